@@ -1,0 +1,214 @@
+"""Run configuration: frozen, validated settings that map one to one onto TOML.
+
+Every field carries its unit and allowed range in its description; unknown keys are
+rejected. ``Config.with_changes({"estimator.c0": 1e6})`` returns a new validated copy.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from typing import Any, Literal
+
+import numpy as np
+import tomli_w
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+PositiveFloat = float
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+
+
+class LinkSettings(_Frozen):
+    """One link of a ``planar`` robot."""
+
+    length: float = Field(gt=0, description="Link length [m], > 0.")
+    mass: float = Field(ge=0, description="Link mass [kg], >= 0.")
+    com: float = Field(0.0, description="Centre of mass along the link from its joint [m].")
+    inertia: float = Field(0.0, ge=0, description="Inertia about the centre of mass [kg m^2], >= 0.")
+    viscous: float = Field(0.0, ge=0, description="Viscous friction of the joint [N m s/rad], >= 0.")
+    coulomb: float = Field(0.0, ge=0, description="Coulomb friction of the joint [N m], >= 0.")
+
+
+class RobotSettings(_Frozen):
+    """The arm: the plant, and which of its parameters the controller must learn."""
+
+    model: Literal["paper-3r", "planar"] = Field(
+        "paper-3r", description="'paper-3r' (spec section 2) or 'planar' (give links).")
+    links: list[LinkSettings] | None = Field(
+        None, description="Links of a 'planar' model, base first.")
+    unknown: list[str] | None = Field(
+        None, description="Parameters the estimator learns, in order; default: the "
+        "model's (paper: m1, m23, Izz, v1). The rest is known exactly.")
+    true_values: dict[str, float] = Field(
+        default_factory=dict, description="Override true parameter values of the plant "
+        "by name (the controller's known part uses them too).")
+    coulomb: Literal["tanh", "sign"] = Field(
+        "tanh", description="Coulomb friction shape: smooth tanh(qd/coulomb_eps) or the "
+        "exact sign function (sign(0) = 0).")
+    coulomb_eps: float = Field(0.01, gt=0, description="Velocity scale of tanh [rad/s], > 0.")
+
+
+class TrajectorySettings(_Frozen):
+    """Point-to-point reference with zero end velocity, held after t_f."""
+
+    kind: Literal["cubic", "quintic"] = Field("cubic", description="Polynomial profile.")
+    start_deg: list[float] = Field([0.0, 30.0, 20.0], description="Start angles [deg].")
+    goal_deg: list[float] = Field([10.0, -50.0, -20.0], description="Goal angles [deg].")
+    t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
+
+
+class ControllerSettings(_Frozen):
+    """Outer loop of the computed-torque law (3): a = qdd_d + Kv de + Kp e."""
+
+    kp: list[float] = Field([100.0] * 3, description="Diagonal of Kp [1/s^2], each > 0.")
+    kv: list[float] = Field([100.0] * 3, description="Diagonal of Kv [1/s], each > 0.")
+
+
+class EstimatorSettings(_Frozen):
+    """Estimator (13) and its free parameters when no supervisor drives them."""
+
+    p0: list[float] = Field([10.0, 5.0, 1.0, 1.0], description="Initial estimate, one per "
+                            "unknown parameter, in robot.unknown order [SI].")
+    f0: float | list[float] | list[list[float]] = Field(
+        1e4, description="Initial gain F_0: a scalar (times I), a diagonal, or a full "
+        "symmetric positive definite matrix.")
+    c0: float = Field(5e6, gt=0, description="Free parameter c_k held constant [N^2 m^2 "
+                      "units of ||W F W^T||], > 0.")
+    lam: float = Field(1.0, gt=0, le=1, description="Forgetting factor lambda_k, in (0, 1].")
+    norm: Literal["spectral", "frobenius"] = Field(
+        "spectral", description="Norm in ||W F W^T||.")
+    acceleration: Literal["ideal", "difference", "filtered"] = Field(
+        "ideal", description="Joint acceleration in the update's regressor: the plant's "
+        "true one just before t_k, a finite difference of measured velocities, or that "
+        "difference low-pass filtered.")
+    acceleration_filter_tau: float = Field(
+        2e-3, gt=0, description="Time constant of the 'filtered' source [s], > 0.")
+
+
+class SamplingSettings(_Frozen):
+    """Sampling instants t_{k+1} = t_k + T_k."""
+
+    law: Literal["constant"] = Field("constant", description="Period law.")
+    t0: float = Field(6e-4, gt=0, description="Nominal period T_0 [s], > 0.")
+
+
+class SimulationSettings(_Frozen):
+    """Sampled-data simulation: ZOH torque, RK4 plant between samples."""
+
+    duration: float = Field(1.0, gt=0, le=1e4, description="Simulated time [s], in (0, 1e4].")
+    substeps: int = Field(4, ge=1, le=10000, description="RK4 steps per sample period, "
+                          "in [1, 10000].")
+    initial_q_deg: list[float] | None = Field(
+        None, description="Initial angles [deg]; default: the trajectory start.")
+    initial_qd: list[float] | None = Field(None, description="Initial rates [rad/s]; default 0.")
+    engine: Literal["auto", "compiled", "python"] = Field(
+        "auto", description="'compiled' Numba loop, 'python' loop (same code, "
+        "interpreted kernels), or 'auto' (compiled where the model allows).")
+    record_covariance: bool = Field(False, description="Also record F_k at every sample.")
+
+
+class Config(_Frozen):
+    """A complete run: robot, reference, controller, estimator, sampling, simulation."""
+
+    name: str = Field("custom", description="Run name.")
+    description: str = Field("", description="Free text.")
+    robot: RobotSettings = RobotSettings()
+    trajectory: TrajectorySettings = TrajectorySettings()
+    controller: ControllerSettings = ControllerSettings()
+    estimator: EstimatorSettings = EstimatorSettings()
+    sampling: SamplingSettings = SamplingSettings()
+    simulation: SimulationSettings = SimulationSettings()
+
+    @model_validator(mode="after")
+    def _cross_checks(self):
+        from adaptarm.robots import get_model
+
+        model = get_model(self.robot.model, self.robot.links)
+        n = model.n_joints
+        model = model.with_values(self.robot.true_values)
+        unknown = self.robot.unknown if self.robot.unknown is not None else model.default_unknown
+        model.split(unknown)
+        for field, seq in (("trajectory.start_deg", self.trajectory.start_deg),
+                           ("trajectory.goal_deg", self.trajectory.goal_deg),
+                           ("controller.kp", self.controller.kp),
+                           ("controller.kv", self.controller.kv),
+                           ("simulation.initial_q_deg", self.simulation.initial_q_deg),
+                           ("simulation.initial_qd", self.simulation.initial_qd)):
+            if seq is not None and len(seq) != n:
+                raise ValueError(f"{field}: {len(seq)} values given; the robot has {n} joints")
+            if seq is not None and not np.all(np.isfinite(seq)):
+                raise ValueError(f"{field}: values must be finite")
+        for field, seq in (("controller.kp", self.controller.kp),
+                           ("controller.kv", self.controller.kv)):
+            if min(seq) <= 0:
+                raise ValueError(f"{field}: {seq}; allowed: each > 0")
+        if len(self.estimator.p0) != len(unknown):
+            raise ValueError(f"estimator.p0: {len(self.estimator.p0)} values for "
+                             f"{len(unknown)} unknown parameters {list(unknown)}")
+        f0 = initial_gain(self.estimator.f0, len(unknown))
+        if not np.allclose(f0, f0.T) or np.linalg.eigvalsh(0.5 * (f0 + f0.T)).min() <= 0:
+            raise ValueError("estimator.f0: must be symmetric positive definite")
+        return self
+
+    def with_changes(self, changes: dict[str, Any]) -> Config:
+        """A validated copy with fields replaced by dotted name, e.g. ``{"estimator.c0": 1e6}``.
+
+        Raises
+        ------
+        ValueError
+            If a name is not a field, or the result does not validate.
+        """
+        data = self.model_dump()
+        for dotted, value in changes.items():
+            node = data
+            parts = dotted.split(".")
+            for part in parts[:-1]:
+                if not isinstance(node.get(part), dict):
+                    raise ValueError(f"{dotted}: no such config section {part!r}")
+                node = node[part]
+            if parts[-1] not in node:
+                raise ValueError(f"{dotted}: no such config field")
+            node[parts[-1]] = value
+        return Config.model_validate(data)
+
+    def to_toml(self) -> str:
+        """The full configuration as TOML text (every field, defaults included)."""
+        return tomli_w.dumps(self.model_dump(exclude_none=True))
+
+    @classmethod
+    def from_toml(cls, text: str) -> Config:
+        """Parse and validate TOML text."""
+        return cls.model_validate(tomllib.loads(text))
+
+
+def initial_gain(f0, r: int) -> np.ndarray:
+    """``F_0`` as an (r, r) array from a scalar, a diagonal or a matrix.
+
+    Raises
+    ------
+    ValueError
+        If the shape does not fit ``r`` unknown parameters.
+    """
+    arr = np.asarray(f0, dtype=float)
+    if arr.ndim == 0:
+        return float(arr) * np.eye(r)
+    if arr.ndim == 1 and arr.shape == (r,):
+        return np.diag(arr)
+    if arr.shape == (r, r):
+        return arr.copy()
+    raise ValueError(f"estimator.f0: shape {arr.shape}; allowed: scalar, ({r},) or ({r}, {r})")
+
+
+def format_validation_error(err: ValidationError) -> list[str]:
+    """One readable line per problem: field, value and what is allowed."""
+    lines = []
+    for e in err.errors():
+        loc = ".".join(str(p) for p in e["loc"]) or "config"
+        msg = e["msg"].removeprefix("Value error, ")
+        if "input" in e and e["type"] != "value_error" and not isinstance(e["input"], dict):
+            lines.append(f"{loc}: {msg} (got {e['input']!r})")
+        else:
+            lines.append(f"{loc}: {msg}" if loc != "config" else msg)
+    return lines

@@ -1,0 +1,242 @@
+"""The record of a run: named arrays, metrics, NetCDF save/load and quick plots.
+
+Schema of :meth:`SimulationResult.to_dataset` (dims ``k`` sample, ``joint``, ``param``):
+
+=============  ===========  ================================================
+variable       dims         meaning
+=============  ===========  ================================================
+``t``          (k)          sample instant t_k [s] (coordinate)
+``q, qd``      (k, joint)   measured angle [rad] and rate [rad/s] at t_k
+``q_ref`` ...  (k, joint)   reference angle, rate, acceleration at t_k
+``tau``        (k, joint)   torque held on [t_k, t_{k+1}) [N m]
+``p_hat``      (k, param)   estimate used at t_k [SI]
+``period``     (k)          T_k = t_{k+1} - t_k [s]
+``c``, ``lam`` (k)          free parameter c_k and forgetting factor lambda_k
+``wfw_norm``   (k)          ||W_k F_k W_k^T|| (NaN at k = 0: no update there)
+``trace_f``    (k)          trace(F_k)
+``f``          (k, param,   F_k, only with ``simulation.record_covariance``
+               param2)
+=============  ===========  ================================================
+
+Attributes: ``config`` (full TOML), ``adaptarm_version``, ``status``, ``p_true``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+#: Variables of the record, in order (``f`` optional).
+RECORD_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat", "period", "c",
+               "lam", "wfw_norm", "trace_f")
+
+
+def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -> dict:
+    """Tracking and estimation metrics of a run (flat dict, JSON-ready).
+
+    Errors ``e = q_ref - q`` [rad]. Per joint ``j`` (1-based suffix ``_jN``) and in
+    total (sum over joints for integrals, max over joints for the peak):
+    ``ise = sum e_k^2 T_k`` [rad^2 s], ``iae = sum |e_k| T_k`` [rad s],
+    ``max_abs_error`` [rad], ``rms_error_after_tf`` [rad] over samples with t_k >= t_f
+    (total: RMS of the error vector's norm). ``final_param_error`` is
+    ``||P_hat_final - P|| / ||P||`` after the last update, with per-parameter
+    relative errors.
+    """
+    e = q_ref - q
+    n = e.shape[1]
+    out: dict = {}
+    after = t >= t_f
+    sq = e**2 * period[:, None]
+    ab = np.abs(e) * period[:, None]
+    out["ise"] = float(sq.sum())
+    out["iae"] = float(ab.sum())
+    out["max_abs_error"] = float(np.abs(e).max()) if e.size else float("nan")
+    out["rms_error_after_tf"] = (float(np.sqrt(np.mean(np.sum(e[after] ** 2, axis=1))))
+                                 if after.any() else float("nan"))
+    for j in range(n):
+        s = f"_j{j + 1}"
+        out["ise" + s] = float(sq[:, j].sum())
+        out["iae" + s] = float(ab[:, j].sum())
+        out["max_abs_error" + s] = float(np.abs(e[:, j]).max()) if e.size else float("nan")
+        out["rms_error_after_tf" + s] = (float(np.sqrt(np.mean(e[after, j] ** 2)))
+                                         if after.any() else float("nan"))
+    p_true = np.asarray(p_true, float)
+    out["final_param_error"] = float(np.linalg.norm(p_final - p_true) / np.linalg.norm(p_true))
+    for name, ph, pt in zip(param_names, p_final, p_true):
+        out[f"p_hat_final_{name}"] = float(ph)
+        out[f"param_error_{name}"] = float(abs(ph - pt) / abs(pt)) if pt != 0 else float(abs(ph))
+    out["n_samples"] = int(len(t))
+    return out
+
+
+@dataclass
+class SimulationResult:
+    """A run's record: named arrays indexed by sample k, plus its config and status.
+
+    Attributes
+    ----------
+    config : Config
+        The configuration that produced it.
+    arrays : dict of str to ndarray
+        ``t`` (K,), ``q`` (K, n), ... as in the module schema; ``f`` may be None.
+    param_names : tuple of str
+        Names of the estimated parameters.
+    p_true : ndarray, shape (r,)
+        True values of the estimated parameters.
+    status : str
+        ``"ok"`` or the reason the run stopped early.
+    wall_time : float
+        Seconds spent in :func:`adaptarm.simulate`.
+    final_p_hat : ndarray, shape (r,)
+        Estimate after the last update.
+    """
+
+    config: object
+    arrays: dict
+    param_names: tuple
+    p_true: np.ndarray
+    status: str
+    wall_time: float
+    final_p_hat: np.ndarray
+    _metrics: dict | None = field(default=None, repr=False)
+
+    def __getattr__(self, name):
+        arrays = self.__dict__.get("arrays", {})
+        if name in arrays:
+            return arrays[name]
+        raise AttributeError(name)
+
+    @property
+    def metrics(self) -> dict:
+        """Metrics dict, as written to ``metrics.json`` (see :func:`compute_metrics`)."""
+        if self._metrics is None:
+            a = self.arrays
+            m = compute_metrics(t=a["t"], q=a["q"], q_ref=a["q_ref"], period=a["period"],
+                                p_final=self.final_p_hat, p_true=self.p_true,
+                                param_names=self.param_names,
+                                t_f=self.config.trajectory.t_f)
+            m["wall_time_s"] = float(self.wall_time)
+            m["status"] = self.status
+            m["name"] = self.config.name
+            self._metrics = m
+        return self._metrics
+
+    def to_dataset(self):
+        """The record as an :class:`xarray.Dataset` (module schema)."""
+        import xarray as xr
+
+        from adaptarm import __version__
+
+        a = self.arrays
+        n = a["q"].shape[1]
+        joints = np.arange(1, n + 1)
+        data = {}
+        for name in RECORD_VARS:
+            arr = a[name]
+            dims = ("k",) if arr.ndim == 1 else (("k", "param") if name == "p_hat" else ("k", "joint"))
+            data[name] = (dims, arr)
+        if a.get("f") is not None:
+            data["f"] = (("k", "param", "param2"), a["f"])
+        ds = xr.Dataset(data, coords={"t": ("k", a["t"]), "joint": joints,
+                                      "param": list(self.param_names)})
+        if a.get("f") is not None:
+            ds = ds.assign_coords(param2=list(self.param_names))
+        ds["t"].attrs["units"] = "s"
+        for nm, unit in (("q", "rad"), ("qd", "rad/s"), ("q_ref", "rad"), ("qd_ref", "rad/s"),
+                         ("qdd_ref", "rad/s^2"), ("tau", "N m"), ("period", "s")):
+            ds[nm].attrs["units"] = unit
+        ds.attrs.update(config=self.config.to_toml(), adaptarm_version=__version__,
+                        status=self.status, p_true=np.asarray(self.p_true, float),
+                        final_p_hat=np.asarray(self.final_p_hat, float),
+                        wall_time_s=float(self.wall_time))
+        return ds
+
+    def save(self, out_dir, *, plots: bool = True) -> Path:
+        """Write ``run.nc``, ``metrics.json`` and (optionally) PNG plots into ``out_dir``."""
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        self.to_dataset().to_netcdf(out / "run.nc", engine="netcdf4")
+        (out / "metrics.json").write_text(json.dumps(self.metrics, indent=2) + "\n")
+        if plots:
+            self.plot(out_dir=out)
+        return out
+
+    @classmethod
+    def load(cls, path) -> SimulationResult:
+        """Read a ``run.nc`` written by :meth:`save`."""
+        import xarray as xr
+
+        from adaptarm.config import Config
+
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            ds = ds.load()
+        arrays = {"t": ds["t"].values}
+        for name in RECORD_VARS:
+            arrays[name] = ds[name].values
+        arrays["f"] = ds["f"].values if "f" in ds else None
+        return cls(config=Config.from_toml(ds.attrs["config"]), arrays=arrays,
+                   param_names=tuple(str(p) for p in ds["param"].values),
+                   p_true=np.atleast_1d(ds.attrs["p_true"]), status=str(ds.attrs["status"]),
+                   wall_time=float(ds.attrs.get("wall_time_s", np.nan)),
+                   final_p_hat=np.atleast_1d(ds.attrs["final_p_hat"]))
+
+    def plot(self, *, out_dir=None) -> dict:
+        """Quick figures: angles vs reference, errors, torques, estimates.
+
+        Returns
+        -------
+        dict of str to matplotlib Figure
+            Keys ``angles``, ``errors``, ``torques``, ``estimates``; saved as
+            ``<key>.png`` in ``out_dir`` when given.
+        """
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        a = self.arrays
+        t = a["t"]
+        n = a["q"].shape[1]
+        figs = {}
+        for key, title in (("angles", "joint angles [deg]"), ("errors", "tracking error [deg]"),
+                           ("torques", "held torque [N m]")):
+            fig, axes = plt.subplots(n, 1, sharex=True, figsize=(7, 1.8 * n + 1), squeeze=False)
+            for j in range(n):
+                ax = axes[j, 0]
+                if key == "angles":
+                    ax.plot(t, np.rad2deg(a["q_ref"][:, j]), "k--", lw=1, label="reference")
+                    ax.plot(t, np.rad2deg(a["q"][:, j]), lw=1.2, label="measured")
+                elif key == "errors":
+                    ax.plot(t, np.rad2deg(a["q_ref"][:, j] - a["q"][:, j]), lw=1.2)
+                else:
+                    ax.step(t, a["tau"][:, j], where="post", lw=1)
+                ax.set_ylabel(f"joint {j + 1}")
+                ax.grid(alpha=0.3)
+            axes[0, 0].set_title(f"{self.config.name}: {title}")
+            if key == "angles":
+                axes[0, 0].legend(loc="best", fontsize=8)
+            axes[-1, 0].set_xlabel("t [s]")
+            figs[key] = fig
+        r = len(self.param_names)
+        fig, axes = plt.subplots(r, 1, sharex=True, figsize=(7, 1.6 * r + 1), squeeze=False)
+        for i, name in enumerate(self.param_names):
+            ax = axes[i, 0]
+            ax.plot(t, a["p_hat"][:, i], lw=1.2, label="estimate")
+            ax.axhline(self.p_true[i], color="k", ls="--", lw=1, label="true")
+            ax.set_ylabel(name)
+            ax.grid(alpha=0.3)
+        axes[0, 0].set_title(f"{self.config.name}: parameter estimates")
+        axes[0, 0].legend(loc="best", fontsize=8)
+        axes[-1, 0].set_xlabel("t [s]")
+        figs["estimates"] = fig
+        for fig in figs.values():
+            fig.tight_layout()
+        if out_dir is not None:
+            for key, fig in figs.items():
+                fig.savefig(Path(out_dir) / f"{key}.png", dpi=110)
+            for fig in figs.values():
+                plt.close(fig)
+        return figs

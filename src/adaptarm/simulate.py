@@ -1,0 +1,267 @@
+"""The sampled-data loop: controller at t_k, ZOH torque, RK4 plant in between.
+
+The loop :func:`_loop` is written once. For the built-in planar arms it is compiled
+by Numba (with ``cache=True``: a second process loads it from disk); for models whose
+dynamics cannot be compiled, the same code object runs as Python with the model's
+``regressor`` and ``forward_dynamics`` bound in its globals (:func:`python_loop`).
+
+At sample k (``t_{k+1} = t_k + T_k``)::
+
+    measure q_k, qd_k, acceleration a_meas   (estimator.acceleration)
+    k >= 1: W_k = W(q_k, qd_k, a_meas);  P_{k+1}, F_{k+1} = eq. (13) with tau_{k-1}
+    tau_k = W(q_k, qd_k, a_k) P_k + tau_known,   a_k = qdd_d + Kv de + Kp e
+    hold tau_k on [t_k, t_k + T_k): RK4 with `substeps` steps
+
+Loop state (arrays mutated in place, so a run can be advanced chunk by chunk):
+``x`` (2n) plant state, ``p_hat`` (r), ``f`` (r, r), ``tau_prev`` (n), ``qd_prev``
+(n), ``acc`` (n) filter state, ``qdd_plant`` (n) plant acceleration just before t_k,
+``scal`` = [t_k, T_{k-1}], ``ints`` = [k, status].
+"""
+
+from __future__ import annotations
+
+import types
+
+import numpy as np
+from numba import njit
+
+from adaptarm.control.computed_torque import computed_torque, outer_loop
+from adaptarm.control.estimator import measured_acceleration, update
+from adaptarm.robots import planar
+from adaptarm.trajectories import point_to_point
+
+#: ``ints[1]`` status codes.
+STATUS_OK = 0
+STATUS_NONFINITE = 1
+STATUS_MESSAGES = {STATUS_OK: "ok", STATUS_NONFINITE: "diverged: non-finite plant state"}
+
+
+@njit(cache=True)
+def regressor(model, q, qd, qdd, out):
+    """Standard regressor of a planar model ``(lengths, g, mode, eps, pi_true)``."""
+    planar.regressor(model[0], model[1], model[2], model[3], q, qd, qdd, out)
+
+
+@njit(cache=True)
+def forward_dynamics(model, q, qd, tau):
+    """Plant acceleration of a planar model ``(lengths, g, mode, eps, pi_true)``."""
+    return planar.forward_dynamics(model[0], model[1], model[2], model[3], model[4], q, qd, tau)
+
+
+def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
+    """Advance the run from the state's sample to ``t_stop`` (or the record's end).
+
+    Parameters
+    ----------
+    model : tuple
+        Model data for ``regressor`` / ``forward_dynamics``.
+    ctrl : tuple
+        ``(a_unknown (s, r), pi_known (s,), kp (n,), kv (n,))``.
+    est : tuple
+        ``(norm, acceleration mode, filter tau, c0, lam0)``.
+    traj : tuple
+        ``(kind, q0 (n,), qf (n,), t_f)``.
+    timing : tuple
+        ``(T0, substeps, duration)``.
+    state : tuple
+        See the module docstring.
+    rec : tuple
+        Record arrays, capacity K: ``t, q, qd, q_ref, qd_ref, qdd_ref, tau, p_hat,
+        period, c, lam, wfw_norm, trace_f, f`` (``f`` (K, r, r) or (0, r, r)).
+
+    Returns
+    -------
+    int
+        Number of samples recorded so far.
+    """
+    a_unknown, pi_known, kp, kv = ctrl
+    norm, acc_mode, acc_tau, c0, lam0 = est
+    kind, q0, qf, t_f = traj
+    period0, substeps, duration = timing
+    x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints = state
+    (r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_period, r_c, r_lam, r_wfw,
+     r_trace, r_f) = rec
+    n = q0.shape[0]
+    s = a_unknown.shape[0]
+    y = np.empty((n, s))
+    capacity = r_t.shape[0]
+    keep_f = r_f.shape[0] > 0
+    while ints[1] == STATUS_OK and ints[0] < capacity and scal[0] < t_stop and scal[0] < duration:
+        k = ints[0]
+        t = scal[0]
+        q = x[:n].copy()
+        qd = x[n:].copy()
+        qr, qdr, qddr = point_to_point(kind, q0, qf, t_f, t)
+        e = qr - q
+        ed = qdr - qd
+        c_k = c0
+        lam_k = lam0
+        # estimator (13) on the interval that just ended
+        if k >= 1:
+            a_meas = measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc,
+                                           acc_tau)
+            acc[:] = a_meas
+            regressor(model, q, qd, a_meas, y)
+            w = y @ a_unknown
+            e_tau = tau_prev - (w @ p_hat + y @ pi_known)
+            p_next, f_next, wfw = update(p_hat, f, w, e_tau, c_k, lam_k, norm)
+        else:
+            p_next = p_hat.copy()
+            f_next = f.copy()
+            wfw = np.nan
+        # control law (2), (3) with the estimate P_k
+        a_cmd = outer_loop(qddr, e, ed, kp, kv)
+        regressor(model, q, qd, a_cmd, y)
+        tau = computed_torque(y, a_unknown, pi_known, p_hat)
+        period = period0
+        # record sample k
+        r_t[k] = t
+        r_q[k] = q
+        r_qd[k] = qd
+        r_qr[k] = qr
+        r_qdr[k] = qdr
+        r_qddr[k] = qddr
+        r_tau[k] = tau
+        r_p[k] = p_hat
+        r_period[k] = period
+        r_c[k] = c_k
+        r_lam[k] = lam_k
+        r_wfw[k] = wfw
+        r_trace[k] = np.trace(f)
+        if keep_f:
+            r_f[k] = f
+        # plant: ZOH torque over [t_k, t_k + T_k), RK4
+        h = period / substeps
+        for _ in range(substeps):
+            xq = x[:n]
+            xv = x[n:]
+            k1 = forward_dynamics(model, xq, xv, tau)
+            k2 = forward_dynamics(model, xq + 0.5 * h * xv, xv + 0.5 * h * k1, tau)
+            v2 = xv + 0.5 * h * k1
+            v3 = xv + 0.5 * h * k2
+            k3 = forward_dynamics(model, xq + 0.5 * h * v2, v3, tau)
+            v4 = xv + h * k3
+            k4 = forward_dynamics(model, xq + h * v3, v4, tau)
+            x[:n] = xq + h / 6.0 * (xv + 2.0 * v2 + 2.0 * v3 + v4)
+            x[n:] = xv + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        qdd_plant[:] = forward_dynamics(model, x[:n], x[n:], tau)
+        if not np.all(np.isfinite(x)):
+            ints[1] = STATUS_NONFINITE
+        p_hat[:] = p_next
+        f[:, :] = f_next
+        tau_prev[:] = tau
+        qd_prev[:] = qd
+        scal[1] = period
+        scal[0] = t + period
+        ints[0] = k + 1
+    return ints[0]
+
+
+compiled_loop = njit(cache=True)(_loop)
+
+
+def python_loop(regressor_fn, forward_dynamics_fn):
+    """The same loop as plain Python, with the given model functions.
+
+    Parameters
+    ----------
+    regressor_fn : callable
+        ``regressor_fn(model, q, qd, qdd, out)`` fills the standard regressor (n, s).
+    forward_dynamics_fn : callable
+        ``forward_dynamics_fn(model, q, qd, tau) -> qdd`` (n,).
+    """
+    env = dict(_loop.__globals__)
+    env.update(regressor=regressor_fn, forward_dynamics=forward_dynamics_fn)
+    return types.FunctionType(_loop.__code__, env, "_loop_python")
+
+
+def _capacity(cfg) -> int:
+    return int(np.ceil(cfg.simulation.duration / cfg.sampling.t0)) + 2
+
+
+def prepare(cfg):
+    """Arrays the loop needs for ``cfg``: ``(model, ctrl, est, traj, timing, state, rec, meta)``.
+
+    ``meta`` holds the resolved model, parameter names and true values.
+    """
+    from adaptarm.config import initial_gain
+    from adaptarm.control.estimator import ACCELERATIONS, NORMS
+    from adaptarm.robots import get_model
+    from adaptarm.trajectories import KINDS
+
+    arm = get_model(cfg.robot.model, cfg.robot.links).with_values(cfg.robot.true_values)
+    unknown = tuple(cfg.robot.unknown) if cfg.robot.unknown is not None else arm.default_unknown
+    a_unknown, pi_known, p_true = arm.split(unknown)
+    n, r = arm.n_joints, len(unknown)
+    mode = planar.COULOMB_SIGN if cfg.robot.coulomb == "sign" else planar.COULOMB_TANH
+    model = (np.array(arm.lengths), float(arm.gravity), mode, float(cfg.robot.coulomb_eps),
+             arm.standard())
+    ctrl = (a_unknown, pi_known, np.array(cfg.controller.kp, float),
+            np.array(cfg.controller.kv, float))
+    e = cfg.estimator
+    est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau),
+           float(e.c0), float(e.lam))
+    tr = cfg.trajectory
+    traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
+            np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
+    timing = (float(cfg.sampling.t0), int(cfg.simulation.substeps),
+              float(cfg.simulation.duration))
+    sim = cfg.simulation
+    q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
+                                 else tr.start_deg, float))
+    qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
+    state = (np.concatenate([q_init, qd_init]), np.array(e.p0, float),
+             initial_gain(e.f0, r), np.zeros(n), qd_init.copy(), np.zeros(n), np.zeros(n),
+             np.array([0.0, cfg.sampling.t0]), np.array([0, STATUS_OK], dtype=np.int64))
+    cap = _capacity(cfg)
+    rec = (np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)),
+           np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, r)),
+           np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap),
+           np.zeros((cap if sim.record_covariance else 0, r, r)))
+    meta = {"arm": arm, "unknown": unknown, "p_true": p_true}
+    return model, ctrl, est, traj, timing, state, rec, meta
+
+
+def simulate(config, *, progress=None, chunks: int = 20):
+    """Run one configuration.
+
+    Parameters
+    ----------
+    config : Config
+        The run.
+    progress : callable, optional
+        ``progress(fraction_done)`` called after each chunk of simulated time.
+    chunks : int
+        Number of chunks the simulated time is cut into (progress granularity).
+
+    Returns
+    -------
+    SimulationResult
+    """
+    import time
+
+    from adaptarm.results import SimulationResult
+
+    t_start = time.perf_counter()
+    model, ctrl, est, traj, timing, state, rec, meta = prepare(config)
+    engine = config.simulation.engine
+    loop = compiled_loop if engine in ("auto", "compiled") else python_loop(
+        regressor.py_func, forward_dynamics.py_func)
+    duration = timing[2]
+    count = 0
+    for i in range(1, chunks + 1):
+        count = loop(model, ctrl, est, traj, timing, state, rec, duration * i / chunks)
+        if progress is not None:
+            progress(min(1.0, state[7][0] / duration))
+        if state[8][1] != STATUS_OK:
+            break
+    wall = time.perf_counter() - t_start
+    status = STATUS_MESSAGES[int(state[8][1])]
+    if status != "ok":
+        status += f" at t={state[7][0]:.6g} s"
+    names = ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat", "period", "c",
+             "lam", "wfw_norm", "trace_f", "f")
+    arrays = {nm: (a[:count] if (nm != "f" or a.shape[0]) else None) for nm, a in zip(names, rec)}
+    return SimulationResult(config=config, arrays=arrays, param_names=meta["unknown"],
+                            p_true=meta["p_true"], status=status, wall_time=wall,
+                            final_p_hat=state[1].copy())

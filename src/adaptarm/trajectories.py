@@ -1,0 +1,91 @@
+"""Reference trajectories: point-to-point polynomials with zero end velocity, then hold.
+
+A trajectory is a closure ``t -> (q, qd, qdd)``; the compiled loop evaluates the same
+function, :func:`point_to_point`, so the two can never disagree.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+#: Profile kinds (config field ``trajectory.kind``).
+KINDS = {"cubic": 0, "quintic": 1}
+
+
+@njit(cache=True)
+def point_to_point(kind, q0, qf, tf, t):
+    """Evaluate a point-to-point profile at time ``t`` [s].
+
+    Parameters
+    ----------
+    kind : int
+        0 cubic ``3s^2 - 2s^3`` (zero end velocity), 1 quintic ``10s^3 - 15s^4 + 6s^5``
+        (zero end velocity and acceleration); ``s = t / tf``.
+    q0, qf : ndarray, shape (n,)
+        Start and goal [rad].
+    tf : float
+        Duration of the move [s]; the reference holds ``q0`` for ``t < 0`` and ``qf``
+        for ``t >= tf``.
+
+    Returns
+    -------
+    q, qd, qdd : ndarray, shape (n,)
+    """
+    n = q0.shape[0]
+    dq = qf - q0
+    if t <= 0.0:
+        return q0.copy(), np.zeros(n), np.zeros(n)
+    if t >= tf:
+        return qf.copy(), np.zeros(n), np.zeros(n)
+    s = t / tf
+    if kind == 0:
+        h = 3.0 * s * s - 2.0 * s**3
+        hd = (6.0 * s - 6.0 * s * s) / tf
+        hdd = (6.0 - 12.0 * s) / (tf * tf)
+    else:
+        h = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+        hd = s * s * (30.0 - 60.0 * s + 30.0 * s * s) / tf
+        hdd = s * (60.0 - 180.0 * s + 120.0 * s * s) / (tf * tf)
+    return q0 + dq * h, dq * hd, dq * hdd
+
+
+@dataclass(frozen=True)
+class PointToPoint:
+    """A point-to-point reference as a closure ``t -> (q, qd, qdd)``.
+
+    Attributes
+    ----------
+    kind : str
+        ``"cubic"`` or ``"quintic"``.
+    start, goal : tuple of float
+        Joint angles [rad].
+    t_f : float
+        Duration of the move [s].
+    """
+
+    kind: str
+    start: tuple[float, ...]
+    goal: tuple[float, ...]
+    t_f: float
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"trajectory.kind: {self.kind!r}; allowed: {sorted(KINDS)}")
+        if len(self.start) != len(self.goal):
+            raise ValueError("trajectory: start and goal need the same number of joints")
+        if not self.t_f > 0:
+            raise ValueError(f"trajectory.t_f: {self.t_f} s; allowed: > 0")
+
+    def __call__(self, t: float):
+        """Reference ``(q, qd, qdd)`` at time ``t`` [s], each shape (n,)."""
+        return point_to_point(KINDS[self.kind], np.asarray(self.start, float),
+                              np.asarray(self.goal, float), float(self.t_f), float(t))
+
+
+def paper_reference(t_f: float = 0.5, kind: str = "cubic") -> PointToPoint:
+    """The reference of section 5: (0, 30, 20) deg to (10, -50, -20) deg in ``t_f`` s."""
+    return PointToPoint(kind, tuple(np.deg2rad([0.0, 30.0, 20.0])),
+                        tuple(np.deg2rad([10.0, -50.0, -20.0])), t_f)
