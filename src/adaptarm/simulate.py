@@ -23,12 +23,12 @@ from __future__ import annotations
 import types
 
 import numpy as np
-from numba import njit
+from adaptarm._jit import inline_kernel, kernel
 
-from adaptarm.control.computed_torque import computed_torque, outer_loop
-from adaptarm.control.estimator import measured_acceleration, update
+from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
+from adaptarm.control.estimator import measured_acceleration, update_into
 from adaptarm.robots import planar
-from adaptarm.trajectories import point_to_point
+from adaptarm.trajectories import point_to_point_into
 
 #: ``ints[1]`` status codes.
 STATUS_OK = 0
@@ -36,16 +36,23 @@ STATUS_NONFINITE = 1
 STATUS_MESSAGES = {STATUS_OK: "ok", STATUS_NONFINITE: "diverged: non-finite plant state"}
 
 
-@njit(cache=True)
-def regressor(model, q, qd, qdd, out):
-    """Standard regressor of a planar model ``(lengths, g, mode, eps, pi_true)``."""
-    planar.regressor(model[0], model[1], model[2], model[3], q, qd, qdd, out)
+@inline_kernel
+def workspace(model, n):
+    """Scratch memory of a planar model ``(lengths, g, mode, eps, pi_true)``."""
+    return np.empty((10 + n, n))
 
 
-@njit(cache=True)
-def forward_dynamics(model, q, qd, tau):
-    """Plant acceleration of a planar model ``(lengths, g, mode, eps, pi_true)``."""
-    return planar.forward_dynamics(model[0], model[1], model[2], model[3], model[4], q, qd, tau)
+@inline_kernel
+def regressor(model, q, qd, qdd, ws, out):
+    """Standard regressor of a planar model into ``out`` (n, 6n)."""
+    planar.regressor_ws(model[0], model[1], model[2], model[3], q, qd, qdd, ws, out)
+
+
+@inline_kernel
+def forward_dynamics(model, q, qd, tau, ws, out):
+    """Plant acceleration of a planar model into ``out`` (n,)."""
+    planar.forward_dynamics_ws(model[0], model[1], model[2], model[3], model[4], q, qd, tau,
+                               ws, out)
 
 
 def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
@@ -83,36 +90,60 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
      r_trace, r_f) = rec
     n = q0.shape[0]
     s = a_unknown.shape[0]
+    r = a_unknown.shape[1]
+    ws = workspace(model, n)
     y = np.empty((n, s))
+    w = np.empty((n, r))
+    known = np.empty(n)
+    e_tau = np.empty(n)
+    p_next = np.empty(r)
+    f_next = np.empty((r, r))
+    fw = np.empty((r, n))
+    wfw_buf = np.empty((n, n))
+    kq = np.empty((4, n))  # RK4 stage velocities
+    kv_ = np.empty((4, n))  # RK4 stage accelerations
+    xs = np.empty(2 * n)  # RK4 stage state
+    q = np.empty(n)
+    qd = np.empty(n)
+    qr = np.empty(n)
+    qdr = np.empty(n)
+    qddr = np.empty(n)
+    e = np.empty(n)
+    ed = np.empty(n)
+    a_cmd = np.empty(n)
+    tau = np.empty(n)
     capacity = r_t.shape[0]
     keep_f = r_f.shape[0] > 0
     while ints[1] == STATUS_OK and ints[0] < capacity and scal[0] < t_stop and scal[0] < duration:
         k = ints[0]
         t = scal[0]
-        q = x[:n].copy()
-        qd = x[n:].copy()
-        qr, qdr, qddr = point_to_point(kind, q0, qf, t_f, t)
-        e = qr - q
-        ed = qdr - qd
+        point_to_point_into(kind, q0, qf, t_f, t, qr, qdr, qddr)
+        for i in range(n):
+            q[i] = x[i]
+            qd[i] = x[n + i]
+            e[i] = qr[i] - q[i]
+            ed[i] = qdr[i] - qd[i]
         c_k = c0
         lam_k = lam0
         # estimator (13) on the interval that just ended
         if k >= 1:
-            a_meas = measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc,
-                                           acc_tau)
-            acc[:] = a_meas
-            regressor(model, q, qd, a_meas, y)
-            w = y @ a_unknown
-            e_tau = tau_prev - (w @ p_hat + y @ pi_known)
-            p_next, f_next, wfw = update(p_hat, f, w, e_tau, c_k, lam_k, norm)
+            measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc_tau, acc)
+            regressor(model, q, qd, acc, ws, y)
+            parameter_regressor(y, a_unknown, pi_known, w, known)
+            for i in range(n):
+                v = known[i]
+                for j in range(r):
+                    v += w[i, j] * p_hat[j]
+                e_tau[i] = tau_prev[i] - v
+            wfw = update_into(p_hat, f, w, e_tau, c_k, lam_k, norm, p_next, f_next, fw, wfw_buf)
         else:
-            p_next = p_hat.copy()
-            f_next = f.copy()
+            p_next[:] = p_hat
+            f_next[:, :] = f
             wfw = np.nan
         # control law (2), (3) with the estimate P_k
-        a_cmd = outer_loop(qddr, e, ed, kp, kv)
-        regressor(model, q, qd, a_cmd, y)
-        tau = computed_torque(y, a_unknown, pi_known, p_hat)
+        outer_loop(qddr, e, ed, kp, kv, a_cmd)
+        regressor(model, q, qd, a_cmd, ws, y)
+        computed_torque(y, a_unknown, pi_known, p_hat, tau)
         period = period0
         # record sample k
         r_t[k] = t
@@ -127,26 +158,33 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
         r_c[k] = c_k
         r_lam[k] = lam_k
         r_wfw[k] = wfw
-        r_trace[k] = np.trace(f)
+        tr = 0.0
+        for i in range(r):
+            tr += f[i, i]
+        r_trace[k] = tr
         if keep_f:
             r_f[k] = f
-        # plant: ZOH torque over [t_k, t_k + T_k), RK4
+        # plant: ZOH torque over [t_k, t_k + T_k), classic RK4 on (q, qd)
         h = period / substeps
         for _ in range(substeps):
-            xq = x[:n]
-            xv = x[n:]
-            k1 = forward_dynamics(model, xq, xv, tau)
-            k2 = forward_dynamics(model, xq + 0.5 * h * xv, xv + 0.5 * h * k1, tau)
-            v2 = xv + 0.5 * h * k1
-            v3 = xv + 0.5 * h * k2
-            k3 = forward_dynamics(model, xq + 0.5 * h * v2, v3, tau)
-            v4 = xv + h * k3
-            k4 = forward_dynamics(model, xq + h * v3, v4, tau)
-            x[:n] = xq + h / 6.0 * (xv + 2.0 * v2 + 2.0 * v3 + v4)
-            x[n:] = xv + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        qdd_plant[:] = forward_dynamics(model, x[:n], x[n:], tau)
-        if not np.all(np.isfinite(x)):
-            ints[1] = STATUS_NONFINITE
+            for stage in range(4):
+                a = 0.0 if stage == 0 else (h if stage == 3 else 0.5 * h)
+                for i in range(n):
+                    if stage == 0:
+                        xs[i] = x[i]
+                        xs[n + i] = x[n + i]
+                    else:
+                        xs[i] = x[i] + a * kq[stage - 1, i]
+                        xs[n + i] = x[n + i] + a * kv_[stage - 1, i]
+                    kq[stage, i] = xs[n + i]
+                forward_dynamics(model, xs[:n], xs[n:], tau, ws, kv_[stage])
+            for i in range(n):
+                x[i] += h / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+                x[n + i] += h / 6.0 * (kv_[0, i] + 2.0 * kv_[1, i] + 2.0 * kv_[2, i] + kv_[3, i])
+        forward_dynamics(model, x[:n], x[n:], tau, ws, qdd_plant)
+        for i in range(2 * n):
+            if not np.isfinite(x[i]):
+                ints[1] = STATUS_NONFINITE
         p_hat[:] = p_next
         f[:, :] = f_next
         tau_prev[:] = tau
@@ -157,21 +195,24 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     return ints[0]
 
 
-compiled_loop = njit(cache=True)(_loop)
+compiled_loop = kernel(_loop)
 
 
-def python_loop(regressor_fn, forward_dynamics_fn):
+def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn):
     """The same loop as plain Python, with the given model functions.
 
     Parameters
     ----------
     regressor_fn : callable
-        ``regressor_fn(model, q, qd, qdd, out)`` fills the standard regressor (n, s).
+        ``regressor_fn(model, q, qd, qdd, ws, out)`` fills the standard regressor (n, s).
     forward_dynamics_fn : callable
-        ``forward_dynamics_fn(model, q, qd, tau) -> qdd`` (n,).
+        ``forward_dynamics_fn(model, q, qd, tau, ws, out)`` fills qdd (n,).
+    workspace_fn : callable
+        ``workspace_fn(model, n)`` returns the scratch object ``ws`` (may be None).
     """
     env = dict(_loop.__globals__)
-    env.update(regressor=regressor_fn, forward_dynamics=forward_dynamics_fn)
+    env.update(regressor=regressor_fn, forward_dynamics=forward_dynamics_fn,
+               workspace=workspace_fn)
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
@@ -246,7 +287,7 @@ def simulate(config, *, progress=None, chunks: int = 20):
     model, ctrl, est, traj, timing, state, rec, meta = prepare(config)
     engine = config.simulation.engine
     loop = compiled_loop if engine in ("auto", "compiled") else python_loop(
-        regressor.py_func, forward_dynamics.py_func)
+        regressor.py_func, forward_dynamics.py_func, workspace.py_func)
     duration = timing[2]
     count = 0
     for i in range(1, chunks + 1):

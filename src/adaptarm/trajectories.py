@@ -9,13 +9,39 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from adaptarm._jit import inline_kernel, kernel
 
 #: Profile kinds (config field ``trajectory.kind``).
 KINDS = {"cubic": 0, "quintic": 1}
 
 
-@njit(cache=True)
+@inline_kernel
+def point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd):
+    """:func:`point_to_point` written into ``q``, ``qd``, ``qdd`` (n,)."""
+    n = q0.shape[0]
+    if t <= 0.0 or t >= tf:
+        for i in range(n):
+            q[i] = q0[i] if t <= 0.0 else qf[i]
+            qd[i] = 0.0
+            qdd[i] = 0.0
+        return
+    s = t / tf
+    if kind == 0:
+        h = 3.0 * s * s - 2.0 * s**3
+        hd = (6.0 * s - 6.0 * s * s) / tf
+        hdd = (6.0 - 12.0 * s) / (tf * tf)
+    else:
+        h = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+        hd = s * s * (30.0 - 60.0 * s + 30.0 * s * s) / tf
+        hdd = s * (60.0 - 180.0 * s + 120.0 * s * s) / (tf * tf)
+    for i in range(n):
+        dq = qf[i] - q0[i]
+        q[i] = q0[i] + dq * h
+        qd[i] = dq * hd
+        qdd[i] = dq * hdd
+
+
+@kernel
 def point_to_point(kind, q0, qf, tf, t):
     """Evaluate a point-to-point profile at time ``t`` [s].
 
@@ -35,21 +61,11 @@ def point_to_point(kind, q0, qf, tf, t):
     q, qd, qdd : ndarray, shape (n,)
     """
     n = q0.shape[0]
-    dq = qf - q0
-    if t <= 0.0:
-        return q0.copy(), np.zeros(n), np.zeros(n)
-    if t >= tf:
-        return qf.copy(), np.zeros(n), np.zeros(n)
-    s = t / tf
-    if kind == 0:
-        h = 3.0 * s * s - 2.0 * s**3
-        hd = (6.0 * s - 6.0 * s * s) / tf
-        hdd = (6.0 - 12.0 * s) / (tf * tf)
-    else:
-        h = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
-        hd = s * s * (30.0 - 60.0 * s + 30.0 * s * s) / tf
-        hdd = s * (60.0 - 180.0 * s + 120.0 * s * s) / (tf * tf)
-    return q0 + dq * h, dq * hd, dq * hdd
+    q = np.empty(n)
+    qd = np.empty(n)
+    qdd = np.empty(n)
+    point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd)
+    return q, qd, qdd
 
 
 @dataclass(frozen=True)

@@ -6,21 +6,40 @@
 
 from __future__ import annotations
 
-from numba import njit
+from adaptarm._jit import inline_kernel
 
 
-@njit(cache=True)
-def outer_loop(qdd_ref, e, ed, kp, kv):
-    """Commanded acceleration ``a = qdd_ref + Kv ed + Kp e``, shape (n,).
+@inline_kernel
+def outer_loop(qdd_ref, e, ed, kp, kv, out):
+    """Commanded acceleration ``a = qdd_ref + Kv ed + Kp e`` into ``out`` (n,).
 
     ``e = q_ref - q`` and ``ed = qd_ref - qd``; ``kp``, ``kv`` are the diagonals (n,).
     """
-    return qdd_ref + kv * ed + kp * e
+    for i in range(out.shape[0]):
+        out[i] = qdd_ref[i] + kv[i] * ed[i] + kp[i] * e[i]
 
 
-@njit(cache=True)
-def computed_torque(y_cmd, a_unknown, pi_known, p_hat):
-    """Torque ``Y(q, qd, a) (A_U P_hat + pi_K)``, shape (n,).
+@inline_kernel
+def parameter_regressor(y, a_unknown, pi_known, w_out, known_out):
+    """Split a standard regressor: ``W = Y A_U`` into ``w_out`` (n, r), ``Y pi_K`` into
+    ``known_out`` (n,). Explicit loops: at these sizes BLAS call overhead dominates."""
+    n, s = y.shape
+    r = a_unknown.shape[1]
+    for i in range(n):
+        kn = 0.0
+        for m in range(s):
+            kn += y[i, m] * pi_known[m]
+        known_out[i] = kn
+        for j in range(r):
+            v = 0.0
+            for m in range(s):
+                v += y[i, m] * a_unknown[m, j]
+            w_out[i, j] = v
+
+
+@inline_kernel
+def computed_torque(y_cmd, a_unknown, pi_known, p_hat, out):
+    """Torque ``Y(q, qd, a) (A_U P_hat + pi_K)`` into ``out`` (n,).
 
     Parameters
     ----------
@@ -33,4 +52,12 @@ def computed_torque(y_cmd, a_unknown, pi_known, p_hat):
     p_hat : ndarray, shape (r,)
         Current estimate.
     """
-    return y_cmd @ (a_unknown @ p_hat + pi_known)
+    n, s = y_cmd.shape
+    for i in range(n):
+        out[i] = 0.0
+    for m in range(s):
+        pm = pi_known[m]
+        for j in range(p_hat.shape[0]):
+            pm += a_unknown[m, j] * p_hat[j]
+        for i in range(n):
+            out[i] += y_cmd[i, m] * pm

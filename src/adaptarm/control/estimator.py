@@ -10,7 +10,7 @@ interval minus the torque the model predicts for the motion it produced.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from adaptarm._jit import inline_kernel, kernel
 
 #: Matrix norms (config field ``estimator.norm``).
 NORMS = {"spectral": 0, "frobenius": 1}
@@ -18,15 +18,105 @@ NORMS = {"spectral": 0, "frobenius": 1}
 ACCELERATIONS = {"ideal": 0, "difference": 1, "filtered": 2}
 
 
-@njit(cache=True)
+@inline_kernel
+def max_eig_sym(a):
+    """Largest eigenvalue of a small symmetric matrix by cyclic Jacobi rotations.
+
+    ``a`` is overwritten (it ends nearly diagonal). Converges quadratically; at
+    n <= 7 it is several times cheaper than a LAPACK call from compiled code.
+    ``tests/test_control.py`` checks it against ``numpy.linalg.eigvalsh``.
+    """
+    n = a.shape[0]
+    if n == 1:
+        return a[0, 0]
+    b = a
+    for _ in range(50):
+        off = 0.0
+        scale = 0.0
+        for i in range(n):
+            scale += b[i, i] * b[i, i]
+            for j in range(i + 1, n):
+                off += b[i, j] * b[i, j]
+        if off <= 1e-36 * scale or off == 0.0:
+            break
+        for p in range(n - 1):
+            for q in range(p + 1, n):
+                apq = b[p, q]
+                if apq == 0.0:
+                    continue
+                theta = (b[q, q] - b[p, p]) / (2.0 * apq)
+                t = (1.0 if theta >= 0.0 else -1.0) / (abs(theta) + np.sqrt(theta * theta + 1.0))
+                c = 1.0 / np.sqrt(t * t + 1.0)
+                s = t * c
+                for k in range(n):
+                    bkp = b[k, p]
+                    bkq = b[k, q]
+                    b[k, p] = c * bkp - s * bkq
+                    b[k, q] = s * bkp + c * bkq
+                for k in range(n):
+                    bpk = b[p, k]
+                    bqk = b[q, k]
+                    b[p, k] = c * bpk - s * bqk
+                    b[q, k] = s * bpk + c * bqk
+    best = b[0, 0]
+    for i in range(1, n):
+        if b[i, i] > best:
+            best = b[i, i]
+    return best
+
+
+@inline_kernel
 def sym_norm(a, norm):
-    """Spectral (largest eigenvalue) or Frobenius norm of a symmetric PSD matrix."""
+    """Spectral (largest eigenvalue) or Frobenius norm of a symmetric PSD matrix.
+
+    ``a`` is used as scratch by the spectral norm (overwritten).
+    """
     if norm == 1:
         return np.sqrt(np.sum(a * a))
-    return np.max(np.abs(np.linalg.eigvalsh(a)))
+    return max_eig_sym(a)
 
 
-@njit(cache=True)
+@inline_kernel
+def update_into(p_hat, f, w, e_tau, c, lam, norm, p_out, f_out, fw, wfw):
+    """Eq. (13) written into ``p_out`` (r,) and ``f_out`` (r, r); returns the norm.
+
+    ``fw`` (r, n) and ``wfw`` (n, n) are scratch. Inputs are not modified (outputs
+    must be other arrays). See :func:`update` for the arguments.
+    """
+    r = p_hat.shape[0]
+    n = e_tau.shape[0]
+    for i in range(r):
+        for j in range(n):
+            v = 0.0
+            for m in range(r):
+                v += f[i, m] * w[j, m]
+            fw[i, j] = v
+    for i in range(n):
+        for j in range(i, n):
+            v = 0.0
+            for m in range(r):
+                v += w[i, m] * fw[m, j]
+            wfw[i, j] = v
+            wfw[j, i] = v
+    nrm = sym_norm(wfw, norm)
+    den = c + nrm
+    for i in range(r):
+        v = 0.0
+        for j in range(n):
+            v += fw[i, j] * e_tau[j]
+        p_out[i] = p_hat[i] + v / den
+    for i in range(r):
+        for j in range(i, r):
+            v = 0.0
+            for m in range(n):
+                v += fw[i, m] * fw[j, m]
+            x = (f[i, j] - v / den) / lam
+            f_out[i, j] = x
+            f_out[j, i] = x
+    return nrm
+
+
+@kernel
 def update(p_hat, f, w, e_tau, c, lam, norm):
     """One step of eq. (13).
 
@@ -51,21 +141,22 @@ def update(p_hat, f, w, e_tau, c, lam, norm):
     -------
     p_next : ndarray, shape (r,)
     f_next : ndarray, shape (r, r)
+        Exactly symmetric.
     wfw_norm : float
         ``||W_k F_k W_k^T||``.
     """
-    fw = f @ w.T
-    wfw = w @ fw
-    nrm = sym_norm(0.5 * (wfw + wfw.T), norm)
-    den = c + nrm
-    p_next = p_hat + fw @ e_tau / den
-    f_next = (f - fw @ fw.T / den) / lam
-    return p_next, 0.5 * (f_next + f_next.T), nrm
+    r = p_hat.shape[0]
+    n = e_tau.shape[0]
+    p_next = np.empty(r)
+    f_next = np.empty((r, r))
+    nrm = update_into(p_hat, f, w, e_tau, c, lam, norm, p_next, f_next, np.empty((r, n)),
+                      np.empty((n, n)))
+    return p_next, f_next, nrm
 
 
-@njit(cache=True)
-def measured_acceleration(mode, qdd_plant, qd, qd_prev, period_prev, acc_prev, tau_filter):
-    """Acceleration used in the update's regressor at ``t_k``, shape (n,).
+@inline_kernel
+def measured_acceleration(mode, qdd_plant, qd, qd_prev, period_prev, tau_filter, acc):
+    """Acceleration used in the update's regressor at ``t_k``, written into ``acc`` (n,).
 
     Parameters
     ----------
@@ -73,12 +164,14 @@ def measured_acceleration(mode, qdd_plant, qd, qd_prev, period_prev, acc_prev, t
         0 ``ideal``: the plant's true acceleration just before ``t_k``;
         1 ``difference``: ``(qd_k - qd_{k-1}) / T_{k-1}``;
         2 ``filtered``: that difference through a first-order low-pass of time
-        constant ``tau_filter`` [s], state ``acc_prev``.
+        constant ``tau_filter`` [s]; ``acc`` holds the filter state (its last output).
     """
-    if mode == 0:
-        return qdd_plant.copy()
-    diff = (qd - qd_prev) / period_prev
-    if mode == 1:
-        return diff
-    alpha = 1.0 - np.exp(-period_prev / tau_filter)
-    return acc_prev + alpha * (diff - acc_prev)
+    for i in range(acc.shape[0]):
+        if mode == 0:
+            acc[i] = qdd_plant[i]
+        else:
+            diff = (qd[i] - qd_prev[i]) / period_prev
+            if mode == 1:
+                acc[i] = diff
+            else:
+                acc[i] += (1.0 - np.exp(-period_prev / tau_filter)) * (diff - acc[i])

@@ -28,7 +28,7 @@ and recursive Newton-Euler inverse dynamics.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from adaptarm._jit import inline_kernel, kernel
 
 #: Coulomb friction modes (config field ``robot.coulomb``).
 COULOMB_SIGN = 0
@@ -40,44 +40,75 @@ def n_standard(n_joints: int) -> int:
     return 6 * n_joints
 
 
-@njit(cache=True)
+@inline_kernel
 def coulomb(qd, mode, eps):
-    """Coulomb friction shape: ``sign(qd)`` (``sign(0) = 0``) or ``tanh(qd / eps)``."""
+    """Coulomb friction shape: ``sign(qd)`` (``sign(0) = 0``) or ``tanh(qd / eps)``.
+
+    tanh is evaluated as ``expm1(2x) / (expm1(2x) + 2)``: accurate to rounding for
+    every x, and about three times cheaper than libm's tanh in the hot loop
+    (``tests/test_robots.py`` compares it with ``numpy.tanh``).
+    """
     if mode == COULOMB_SIGN:
         if qd > 0.0:
             return 1.0
         if qd < 0.0:
             return -1.0
         return 0.0
-    return np.tanh(qd / eps)
+    x = qd / eps
+    if x > 20.0:
+        return 1.0
+    if x < -20.0:
+        return -1.0
+    em = np.expm1(2.0 * x)
+    return em / (em + 2.0)
 
 
-@njit(cache=True)
-def regressor(lengths, gravity, mode, eps, q, qd, qdd, out):
+def workspace(n: int) -> np.ndarray:
+    """Scratch memory for the ``*_ws`` kernels of an ``n``-joint arm, shape (10 + n, n)."""
+    return np.empty((10 + n, n))
+
+
+@inline_kernel
+def frames(lengths, q, ws):
+    """Forward kinematics into ``ws``: rows 0-3 = cos(phi), sin(phi), joint x, joint y."""
+    n = q.shape[0]
+    phi = 0.0
+    x = 0.0
+    y = 0.0
+    for k in range(n):
+        phi += q[k]
+        c = np.cos(phi)
+        s = np.sin(phi)
+        ws[0, k] = c
+        ws[1, k] = s
+        ws[2, k] = x
+        ws[3, k] = y
+        x += lengths[k] * c
+        y += lengths[k] * s
+
+
+@inline_kernel
+def regressor_ws(lengths, gravity, mode, eps, q, qd, qdd, ws, out):
     """Fill ``out`` (n, 6n) with ``Y`` such that ``tau = Y(q, qd, qdd) @ pi``.
 
     Each column is the torque produced by one unit standard parameter: the wrench
     that parameter puts on its link, carried back to every joint at or before it.
+    ``ws`` is scratch from :func:`workspace`.
     """
     n = q.shape[0]
+    frames(lengths, q, ws)
     out[:, :] = 0.0
-    px = np.empty(n)
-    py = np.empty(n)
-    phi = 0.0
     om = 0.0
     al = 0.0
-    x = 0.0
-    y = 0.0
     ax = 0.0
     ay = gravity  # gravity as an upward acceleration of the base
     for k in range(n):
-        phi += q[k]
         om += qd[k]
         al += qdd[k]
-        c = np.cos(phi)
-        s = np.sin(phi)
-        px[k] = x
-        py[k] = y
+        c = ws[0, k]
+        s = ws[1, k]
+        x = ws[2, k]
+        y = ws[3, k]
         om2 = om * om
         # unit first moment along the link, e = (c, s): force and moment about p_k
         fxx = -al * s - om2 * c
@@ -88,159 +119,180 @@ def regressor(lengths, gravity, mode, eps, q, qd, qdd, out):
         fyy = -al * s - om2 * c
         ny = -s * ay - c * ax
         for i in range(k + 1):
-            dx = x - px[i]
-            dy = y - py[i]
+            dx = x - ws[2, i]
+            dy = y - ws[3, i]
             out[i, 4 * k] = dx * ay - dy * ax
             out[i, 4 * k + 1] = nx + dx * fxy - dy * fxx
             out[i, 4 * k + 2] = ny + dx * fyy - dy * fyx
             out[i, 4 * k + 3] = al
         lk = lengths[k]
-        x += lk * c
-        y += lk * s
-        ax += lk * (-al * s - om2 * c)
-        ay += lk * (al * c - om2 * s)
+        ax += lk * fxx
+        ay += lk * fxy
     for i in range(n):
         out[i, 4 * n + i] = qd[i]
         out[i, 5 * n + i] = coulomb(qd[i], mode, eps)
 
 
-@njit(cache=True)
-def mass_matrix(lengths, pi, q, out):
-    """Fill ``out`` (n, n) with ``M(q)`` for standard parameters ``pi`` (closed form).
+@inline_kernel
+def mass_matrix_ws(lengths, pi, ws, out):
+    """Fill ``out`` (n, n) with ``M(q)`` from the frames in ``ws`` (closed form).
 
     ``M_ij = sum_{k >= max(i, j)} J_k + r_k.(2 p_k - p_i - p_j)
     + m_k (p_k - p_i).(p_k - p_j)``, with ``r_k`` the first moment in the world frame.
     """
-    n = q.shape[0]
-    px = np.empty(n)
-    py = np.empty(n)
-    rx = np.empty(n)
-    ry = np.empty(n)
-    phi = 0.0
-    x = 0.0
-    y = 0.0
+    n = out.shape[0]
     for k in range(n):
-        phi += q[k]
-        c = np.cos(phi)
-        s = np.sin(phi)
-        px[k] = x
-        py[k] = y
-        rx[k] = pi[4 * k + 1] * c - pi[4 * k + 2] * s
-        ry[k] = pi[4 * k + 1] * s + pi[4 * k + 2] * c
-        x += lengths[k] * c
-        y += lengths[k] * s
+        c = ws[0, k]
+        s = ws[1, k]
+        ws[4, k] = pi[4 * k + 1] * c - pi[4 * k + 2] * s
+        ws[5, k] = pi[4 * k + 1] * s + pi[4 * k + 2] * c
     for i in range(n):
         for j in range(i, n):
             acc = 0.0
             for k in range(j, n):
-                m = pi[4 * k]
-                dix = px[k] - px[i]
-                diy = py[k] - py[i]
-                djx = px[k] - px[j]
-                djy = py[k] - py[j]
-                acc += (pi[4 * k + 3] + rx[k] * (dix + djx) + ry[k] * (diy + djy)
-                        + m * (dix * djx + diy * djy))
+                dix = ws[2, k] - ws[2, i]
+                diy = ws[3, k] - ws[3, i]
+                djx = ws[2, k] - ws[2, j]
+                djy = ws[3, k] - ws[3, j]
+                acc += (pi[4 * k + 3] + ws[4, k] * (dix + djx) + ws[5, k] * (diy + djy)
+                        + pi[4 * k] * (dix * djx + diy * djy))
             out[i, j] = acc
             out[j, i] = acc
 
 
-@njit(cache=True)
-def inverse_dynamics(lengths, gravity, mode, eps, pi, q, qd, qdd):
-    """Joint torques ``M qdd + V + G + F`` by recursive Newton-Euler, shape (n,)."""
-    n = q.shape[0]
-    fx = np.empty(n)
-    fy = np.empty(n)
-    mom = np.empty(n)
-    ex = np.empty(n)
-    ey = np.empty(n)
-    phi = 0.0
+@inline_kernel
+def inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, qdd, ws, out):
+    """Fill ``out`` (n,) with ``M qdd + V + G + F`` by recursive Newton-Euler.
+
+    Uses the frames already in ``ws`` (:func:`frames`); scratch rows 6-8.
+    """
+    n = qd.shape[0]
     om = 0.0
     al = 0.0
     ax = 0.0
     ay = gravity
     for k in range(n):
-        phi += q[k]
         om += qd[k]
         al += qdd[k]
-        c = np.cos(phi)
-        s = np.sin(phi)
-        ex[k] = c
-        ey[k] = s
+        c = ws[0, k]
+        s = ws[1, k]
         m = pi[4 * k]
         rx = pi[4 * k + 1] * c - pi[4 * k + 2] * s
         ry = pi[4 * k + 1] * s + pi[4 * k + 2] * c
         om2 = om * om
-        fx[k] = m * ax - al * ry - om2 * rx
-        fy[k] = m * ay + al * rx - om2 * ry
-        mom[k] = pi[4 * k + 3] * al + rx * ay - ry * ax
+        ws[6, k] = m * ax - al * ry - om2 * rx
+        ws[7, k] = m * ay + al * rx - om2 * ry
+        ws[8, k] = pi[4 * k + 3] * al + rx * ay - ry * ax
         lk = lengths[k]
         ax += lk * (-al * s - om2 * c)
         ay += lk * (al * c - om2 * s)
-    tau = np.empty(n)
     gx = 0.0
     gy = 0.0
     nz = 0.0
     for k in range(n - 1, -1, -1):
         lk = lengths[k]
-        nz = mom[k] + nz + lk * (ex[k] * gy - ey[k] * gx)
-        gx += fx[k]
-        gy += fy[k]
-        tau[k] = nz + pi[4 * n + k] * qd[k] + pi[5 * n + k] * coulomb(qd[k], mode, eps)
-    return tau
+        nz = ws[8, k] + nz + lk * (ws[0, k] * gy - ws[1, k] * gx)
+        gx += ws[6, k]
+        gy += ws[7, k]
+        out[k] = nz + pi[4 * n + k] * qd[k] + pi[5 * n + k] * coulomb(qd[k], mode, eps)
 
 
-@njit(cache=True)
-def cholesky_solve(a, b):
-    """Solve ``a x = b`` for a small symmetric positive definite ``a`` (n, n).
+@inline_kernel
+def cholesky_solve_inplace(a, b, out):
+    """Solve ``a x = b`` into ``out`` for a small symmetric positive definite ``a``.
 
-    Hand-written because LAPACK's call overhead dominates at n <= 7 in the hot
-    path; ``tests/test_robots.py`` checks it against ``numpy.linalg.solve``.
+    ``b`` and ``out`` may be the same array (the solves read each entry of ``b``
+    before writing it). ``a`` (n, n) is overwritten by its Cholesky factor; one not
+    positive definite gives NaN. Hand-written because LAPACK's call overhead
+    dominates at n <= 7 in the hot path; tests check it against ``numpy.linalg``.
     """
     n = b.shape[0]
-    low = np.zeros((n, n))
     for j in range(n):
         d = a[j, j]
         for k in range(j):
-            d -= low[j, k] * low[j, k]
-        if d <= 0.0:
-            return np.full(n, np.nan)
+            d -= a[j, k] * a[j, k]
+        if not d > 0.0:
+            out[:] = np.nan
+            return
         ljj = np.sqrt(d)
-        low[j, j] = ljj
+        a[j, j] = ljj
         for i in range(j + 1, n):
             v = a[i, j]
             for k in range(j):
-                v -= low[i, k] * low[j, k]
-            low[i, j] = v / ljj
-    z = np.empty(n)
+                v -= a[i, k] * a[j, k]
+            a[i, j] = v / ljj
     for i in range(n):
         v = b[i]
         for k in range(i):
-            v -= low[i, k] * z[k]
-        z[i] = v / low[i, i]
-    x = np.empty(n)
+            v -= a[i, k] * out[k]
+        out[i] = v / a[i, i]
     for i in range(n - 1, -1, -1):
-        v = z[i]
+        v = out[i]
         for k in range(i + 1, n):
-            v -= low[k, i] * x[k]
-        x[i] = v / low[i, i]
-    return x
+            v -= a[k, i] * out[k]
+        out[i] = v / a[i, i]
 
 
-@njit(cache=True)
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (n,) with ``M^-1 (tau - V - G - F)``; ``ws`` from :func:`workspace`."""
+    n = q.shape[0]
+    frames(lengths, q, ws)
+    m = ws[10:10 + n]
+    mass_matrix_ws(lengths, pi, ws, m)
+    ws[9, :] = 0.0
+    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, ws[9], ws, out)
+    for i in range(n):
+        out[i] = tau[i] - out[i]
+    cholesky_solve_inplace(m, out, out)
+
+
+# Allocating forms, for users and tests.
+
+@kernel
+def regressor(lengths, gravity, mode, eps, q, qd, qdd):
+    """Standard regressor ``Y(q, qd, qdd)``, shape (n, 6n)."""
+    n = q.shape[0]
+    out = np.empty((n, 6 * n))
+    regressor_ws(lengths, gravity, mode, eps, q, qd, qdd, np.empty((10 + n, n)), out)
+    return out
+
+
+@kernel
+def mass_matrix(lengths, pi, q):
+    """Mass matrix ``M(q)``, shape (n, n)."""
+    n = q.shape[0]
+    ws = np.empty((10 + n, n))
+    frames(lengths, q, ws)
+    out = np.empty((n, n))
+    mass_matrix_ws(lengths, pi, ws, out)
+    return out
+
+
+@kernel
+def inverse_dynamics(lengths, gravity, mode, eps, pi, q, qd, qdd):
+    """Joint torques ``M qdd + V + G + F`` by recursive Newton-Euler, shape (n,)."""
+    n = q.shape[0]
+    ws = np.empty((10 + n, n))
+    frames(lengths, q, ws)
+    out = np.empty(n)
+    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, qdd, ws, out)
+    return out
+
+
+@kernel
 def forward_dynamics(lengths, gravity, mode, eps, pi, q, qd, tau):
     """Joint accelerations ``M^-1 (tau - V - G - F)``, shape (n,)."""
     n = q.shape[0]
-    bias = inverse_dynamics(lengths, gravity, mode, eps, pi, q, qd, np.zeros(n))
-    m = np.empty((n, n))
-    mass_matrix(lengths, pi, q, m)
-    return cholesky_solve(m, tau - bias)
+    out = np.empty(n)
+    forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, np.empty((10 + n, n)), out)
+    return out
 
 
 def energy(lengths, gravity, pi, q, qd):
     """Kinetic plus potential energy [J] of the rigid arm (friction excluded)."""
     n = len(q)
-    m = np.empty((n, n))
-    mass_matrix(np.asarray(lengths, float), np.asarray(pi, float), np.asarray(q, float), m)
+    m = mass_matrix(np.asarray(lengths, float), np.asarray(pi, float), np.asarray(q, float))
     kinetic = 0.5 * qd @ m @ qd
     phi = np.cumsum(q)
     y = np.concatenate([[0.0], np.cumsum(np.asarray(lengths) * np.sin(phi))])[:n]
