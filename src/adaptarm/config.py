@@ -13,9 +13,6 @@ import numpy as np
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-PositiveFloat = float
-
-
 class _Frozen(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
 
@@ -90,8 +87,22 @@ class EstimatorSettings(_Frozen):
 class SamplingSettings(_Frozen):
     """Sampling instants t_{k+1} = t_k + T_k."""
 
-    law: Literal["constant"] = Field("constant", description="Period law.")
-    t0: float = Field(6e-4, gt=0, description="Nominal period T_0 [s], > 0.")
+    law: Literal["constant", "sequence"] = Field(
+        "constant", description="'constant': T_k = t0. 'sequence': T_k = periods[k mod "
+        "len(periods)] (a fixed pattern, e.g. to model jitter).")
+    t0: float = Field(6e-4, gt=0, le=1.0, description="Nominal period T_0 [s], in (0, 1].")
+    periods: list[float] | None = Field(
+        None, description="Periods of the 'sequence' law [s], each in (0, 1].")
+
+    @model_validator(mode="after")
+    def _periods(self):
+        if self.law == "sequence":
+            if not self.periods:
+                raise ValueError("sampling.periods: the 'sequence' law needs a non-empty list")
+            bad = [p for p in self.periods if not (0 < p <= 1.0)]
+            if bad:
+                raise ValueError(f"sampling.periods: {bad}; allowed: each in (0, 1] s")
+        return self
 
 
 class SimulationSettings(_Frozen):

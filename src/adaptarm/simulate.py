@@ -55,6 +55,43 @@ def forward_dynamics(model, q, qd, tau, ws, out):
                                ws, out)
 
 
+@inline_kernel
+def hold_torque(model, x, tau, period, substeps, ws, stages):
+    """Integrate the plant state ``x`` = (q, qd) (2n,) in place over one period.
+
+    Classic fourth-order Runge-Kutta with ``substeps`` equal steps, the torque
+    ``tau`` (n,) held constant (zero-order hold). ``stages`` is (9, n) scratch.
+    """
+    n = tau.shape[0]
+    kq = stages[0:4]
+    kv = stages[4:8]
+    h = period / substeps
+    for _ in range(substeps):
+        for stage in range(4):
+            a = 0.0 if stage == 0 else (h if stage == 3 else 0.5 * h)
+            qs = stages[8]
+            for i in range(n):
+                if stage == 0:
+                    qs[i] = x[i]
+                    kq[0, i] = x[n + i]
+                else:
+                    qs[i] = x[i] + a * kq[stage - 1, i]
+                    kq[stage, i] = x[n + i] + a * kv[stage - 1, i]
+            forward_dynamics(model, qs, kq[stage], tau, ws, kv[stage])
+        for i in range(n):
+            x[i] += h / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+            x[n + i] += h / 6.0 * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
+
+
+@kernel
+def integrate(model, x, tau, period, substeps):
+    """:func:`hold_torque` on a copy of ``x``; returns the state after one period."""
+    n = tau.shape[0]
+    out = x.copy()
+    hold_torque(model, out, tau, period, substeps, workspace(model, n), np.empty((9, n)))
+    return out
+
+
 def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     """Advance the run from the state's sample to ``t_stop`` (or the record's end).
 
@@ -69,7 +106,8 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     traj : tuple
         ``(kind, q0 (n,), qf (n,), t_f)``.
     timing : tuple
-        ``(T0, substeps, duration)``.
+        ``(periods (m,), substeps, duration)``: the period of sample k is
+        ``periods[k % m]`` (the ``constant`` law is a sequence of one).
     state : tuple
         See the module docstring.
     rec : tuple
@@ -84,7 +122,7 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     a_unknown, pi_known, kp, kv = ctrl
     norm, acc_mode, acc_tau, c0, lam0 = est
     kind, q0, qf, t_f = traj
-    period0, substeps, duration = timing
+    periods, substeps, duration = timing
     x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints = state
     (r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_period, r_c, r_lam, r_wfw,
      r_trace, r_f) = rec
@@ -100,9 +138,7 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     f_next = np.empty((r, r))
     fw = np.empty((r, n))
     wfw_buf = np.empty((n, n))
-    kq = np.empty((4, n))  # RK4 stage velocities
-    kv_ = np.empty((4, n))  # RK4 stage accelerations
-    xs = np.empty(2 * n)  # RK4 stage state
+    stages = np.empty((9, n))  # RK4 scratch
     q = np.empty(n)
     qd = np.empty(n)
     qr = np.empty(n)
@@ -144,7 +180,7 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
         outer_loop(qddr, e, ed, kp, kv, a_cmd)
         regressor(model, q, qd, a_cmd, ws, y)
         computed_torque(y, a_unknown, pi_known, p_hat, tau)
-        period = period0
+        period = periods[k % periods.shape[0]]
         # record sample k
         r_t[k] = t
         r_q[k] = q
@@ -164,23 +200,8 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
         r_trace[k] = tr
         if keep_f:
             r_f[k] = f
-        # plant: ZOH torque over [t_k, t_k + T_k), classic RK4 on (q, qd)
-        h = period / substeps
-        for _ in range(substeps):
-            for stage in range(4):
-                a = 0.0 if stage == 0 else (h if stage == 3 else 0.5 * h)
-                for i in range(n):
-                    if stage == 0:
-                        xs[i] = x[i]
-                        xs[n + i] = x[n + i]
-                    else:
-                        xs[i] = x[i] + a * kq[stage - 1, i]
-                        xs[n + i] = x[n + i] + a * kv_[stage - 1, i]
-                    kq[stage, i] = xs[n + i]
-                forward_dynamics(model, xs[:n], xs[n:], tau, ws, kv_[stage])
-            for i in range(n):
-                x[i] += h / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
-                x[n + i] += h / 6.0 * (kv_[0, i] + 2.0 * kv_[1, i] + 2.0 * kv_[2, i] + kv_[3, i])
+        # plant: ZOH torque over [t_k, t_k + T_k)
+        hold_torque(model, x, tau, period, substeps, ws, stages)
         forward_dynamics(model, x[:n], x[n:], tau, ws, qdd_plant)
         for i in range(2 * n):
             if not np.isfinite(x[i]):
@@ -216,8 +237,13 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn):
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
+def _periods(cfg) -> np.ndarray:
+    smp = cfg.sampling
+    return np.array([smp.t0] if smp.law == "constant" else smp.periods, float)
+
+
 def _capacity(cfg) -> int:
-    return int(np.ceil(cfg.simulation.duration / cfg.sampling.t0)) + 2
+    return int(np.ceil(cfg.simulation.duration / _periods(cfg).min())) + 2
 
 
 def prepare(cfg):
@@ -245,8 +271,7 @@ def prepare(cfg):
     tr = cfg.trajectory
     traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
             np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
-    timing = (float(cfg.sampling.t0), int(cfg.simulation.substeps),
-              float(cfg.simulation.duration))
+    timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration))
     sim = cfg.simulation
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))

@@ -1,0 +1,157 @@
+"""Command line: ``adaptarm run``, ``adaptarm scenarios``, ``adaptarm config show``.
+
+Exit status: 0 success; 2 invalid input (one line per problem, no traceback);
+3 the run stopped early (diverged), its record still written.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from pydantic import ValidationError
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Adaptive computed-torque control with on-line supervision "
+                       "(De la Sen & Almansa, 2002).")
+config_app = typer.Typer(no_args_is_help=True, help="Inspect configurations.")
+app.add_typer(config_app, name="config")
+
+console = Console()
+err_console = Console(stderr=True)
+
+#: The scenario ``adaptarm run`` uses when given no config.
+DEFAULT_SCENARIO = "paper-5.1-unsupervised"
+
+
+def _fail(lines: list[str]) -> None:
+    for line in lines:
+        err_console.print(f"[bold red]error:[/] {line}", highlight=False, markup=True)
+    raise typer.Exit(code=2)
+
+
+def parse_assignment(text: str) -> tuple[str, object]:
+    """Parse ``dotted.key=value``; the value is read as TOML (``1e6``, ``[1, 2]``,
+    ``true``), else taken as a string.
+
+    Raises
+    ------
+    ValueError
+        If there is no ``=`` or the key is empty.
+    """
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ValueError(f"--set {text!r}: expected KEY=VALUE, e.g. estimator.c0=1e6")
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()
+    return key, value
+
+
+def load_config(config_path: Path | None, scenario: str | None, sets: list[str]):
+    """Build the run's config from a file or a scenario, then ``--set`` changes.
+
+    Raises
+    ------
+    ValueError
+        With a list of readable lines in ``args[0]`` when anything is invalid.
+    """
+    from adaptarm.config import Config, format_validation_error
+    from adaptarm.experiments import scenario_text
+
+    if config_path is not None and scenario is not None:
+        raise ValueError(["give either CONFIG or --scenario, not both"])
+    try:
+        if config_path is not None:
+            if not config_path.is_file():
+                raise ValueError([f"CONFIG: {config_path} is not a file"])
+            text = config_path.read_text()
+        else:
+            text = scenario_text(scenario or DEFAULT_SCENARIO)
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError([f"CONFIG: not valid TOML: {exc}"]) from None
+        cfg = Config.model_validate(data)
+        changes = dict(parse_assignment(s) for s in sets)
+        return cfg.with_changes(changes) if changes else cfg
+    except ValidationError as exc:
+        raise ValueError(format_validation_error(exc)) from None
+    except ValueError as exc:
+        arg = exc.args[0] if exc.args else str(exc)
+        raise ValueError(arg if isinstance(arg, list) else [str(arg)]) from None
+
+
+@app.command()
+def run(
+    config: Annotated[Path | None, typer.Argument(help="TOML config file.")] = None,
+    scenario: Annotated[str | None, typer.Option(
+        "--scenario", "-s", help=f"Built-in scenario (default {DEFAULT_SCENARIO}).")] = None,
+    set_: Annotated[list[str] | None, typer.Option(
+        "--set", help="Change a field: dotted.key=value (TOML value). Repeatable.")] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("out"),
+    plots: Annotated[bool, typer.Option(help="Write PNG plots.")] = True,
+) -> None:
+    """Run one simulation; write DIR/run.nc, DIR/metrics.json and PNG plots."""
+    try:
+        cfg = load_config(config, scenario, set_ or [])
+    except ValueError as exc:
+        _fail(exc.args[0])
+    import adaptarm
+
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                  TextColumn("{task.percentage:>5.1f}%"), TimeElapsedColumn(),
+                  console=err_console, transient=False) as progress:
+        task = progress.add_task(f"{cfg.name}", total=1.0)
+        result = adaptarm.simulate(cfg, progress=lambda f: progress.update(task, completed=f))
+    result.save(out, plots=plots)
+    m = result.metrics
+    table = Table(title=f"{cfg.name}: {m['status']}", show_header=True)
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    for key in ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
+                "final_param_error", "wall_time_s"):
+        v = m[key]
+        table.add_row(key, f"{v:.6g}" if isinstance(v, float) else str(v))
+    console.print(table)
+    console.print(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}" + (" and plots" if plots else ""))
+    if result.status != "ok":
+        raise typer.Exit(code=3)
+
+
+@app.command()
+def scenarios() -> None:
+    """List the built-in scenarios."""
+    import adaptarm
+
+    table = Table(show_header=True)
+    table.add_column("name")
+    table.add_column("description")
+    for name in adaptarm.scenarios():
+        table.add_row(name, adaptarm.load_scenario(name).description)
+    console.print(table)
+
+
+@config_app.command("show")
+def config_show(name: Annotated[str, typer.Argument(help="Scenario name.")]) -> None:
+    """Print a scenario's full TOML (every field), to start a new config from."""
+    import adaptarm
+
+    try:
+        cfg = adaptarm.load_scenario(name)
+    except ValueError as exc:
+        _fail([str(exc)])
+    print(f"# adaptarm {adaptarm.__version__}: full configuration of scenario {name!r}")
+    print(cfg.to_toml(), end="")
+
+
+def main() -> None:  # pragma: no cover - console entry point
+    """Entry point."""
+    app()

@@ -1,0 +1,190 @@
+"""Physics of the robot models against independent references."""
+
+import numpy as np
+import pytest
+
+from adaptarm.control.estimator import max_eig_sym
+from adaptarm.robots import paper_arm, planar_arm
+from adaptarm.robots import planar as pl
+from adaptarm.robots.planar import COULOMB_SIGN, COULOMB_TANH
+
+EPS = 0.01
+
+
+def random_planar(n, rng):
+    return planar_arm(lengths=rng.uniform(0.2, 1.0, n), masses=rng.uniform(0.5, 5.0, n),
+                      coms=rng.uniform(0.0, 1.0, n), inertias=rng.uniform(0.01, 0.5, n),
+                      viscous=rng.uniform(0.1, 1.0, n), coulomb=rng.uniform(0.1, 1.0, n),
+                      name=f"planar-{n}")
+
+
+def spec_closed_form(q, qd, qdd, mode):
+    """Spec section 2, eqs. (17), typed from the spec, not from the package."""
+    m1, m23, izz, l1, l2, g = 4.6, 3.3, 0.1, 0.5, 0.5, 9.81
+    c2, s2, c1, c12 = np.cos(q[1]), np.sin(q[1]), np.cos(q[0]), np.cos(q[0] + q[1])
+    m = np.array([
+        [izz + m1 * l1**2 + m23 * (l1**2 + l2**2 + 2 * l1 * l2 * c2),
+         izz + m23 * (l2**2 + l1 * l2 * c2), izz],
+        [izz + m23 * (l2**2 + l1 * l2 * c2), izz + m23 * l2**2, izz],
+        [izz, izz, izz]])
+    v = np.array([-m23 * l1 * l2 * s2 * qd[1] * (2 * qd[0] + qd[1]),
+                  m23 * l1 * l2 * s2 * qd[0] ** 2, 0.0])
+    gv = np.array([(m1 + m23) * g * l1 * c1 + m23 * g * l2 * c12, m23 * g * l2 * c12, 0.0])
+    shape = np.sign(qd) if mode == COULOMB_SIGN else np.tanh(qd / EPS)
+    f = 0.5 * qd + 0.5 * shape
+    return m, v, gv, f
+
+
+@pytest.mark.parametrize("mode", [COULOMB_SIGN, COULOMB_TANH])
+def test_paper_arm_matches_spec_equations(mode):
+    arm = paper_arm()
+    lengths, pi = np.array(arm.lengths), arm.standard()
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        q, qd, qdd = rng.uniform(-3, 3, (3, 3))
+        m, v, g, f = spec_closed_form(q, qd, qdd, mode)
+        np.testing.assert_allclose(pl.mass_matrix(lengths, pi, q), m, rtol=1e-13, atol=1e-14)
+        tau = pl.inverse_dynamics(lengths, 9.81, mode, EPS, pi, q, qd, qdd)
+        np.testing.assert_allclose(tau, m @ qdd + v + g + f, rtol=1e-12, atol=1e-12)
+
+
+def models_and_splits():
+    rng = np.random.default_rng(7)
+    arm = paper_arm()
+    yield arm, ["m1", "m23", "Izz", "v1"]
+    yield arm, ["m23", "k2", "v3"]
+    yield arm, list(arm.names)
+    for n in (2, 4, 6):
+        m = random_planar(n, rng)
+        yield m, list(m.default_unknown)
+        yield m, [f"m{n}", f"I{n}", "v1", f"k{n}"]
+
+
+@pytest.mark.parametrize("model,unknown", list(models_and_splits()),
+                         ids=lambda v: v.name if hasattr(v, "name") else ",".join(v))
+@pytest.mark.parametrize("mode", [COULOMB_SIGN, COULOMB_TANH])
+def test_regressor_identity(model, unknown, mode):
+    """W P + tau_known = M qdd + V + G + F at 1,000 random states (1e-12 relative)."""
+    lengths, pi = np.array(model.lengths), model.standard()
+    a_u, pi_k, p_true = model.split(unknown)
+    n = model.n_joints
+    rng = np.random.default_rng(11)
+    worst = 0.0
+    for _ in range(1000):
+        q, qd, qdd = rng.uniform(-3, 3, (3, n))
+        y = pl.regressor(lengths, model.gravity, mode, EPS, q, qd, qdd)
+        lhs = y @ a_u @ p_true + y @ pi_k
+        # independent path: closed-form M, recursive Newton-Euler bias
+        bias = pl.inverse_dynamics(lengths, model.gravity, mode, EPS, pi, q, qd, np.zeros(n))
+        rhs = pl.mass_matrix(lengths, pi, q) @ qdd + bias
+        scale = np.max(np.abs(rhs)) + 1.0
+        worst = max(worst, np.max(np.abs(lhs - rhs)) / scale)
+    assert worst < 1e-12
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 6])
+def test_rnea_equals_mass_matrix_times_qdd_plus_bias(n):
+    model = paper_arm() if n == 3 else random_planar(n, np.random.default_rng(n))
+    lengths, pi = np.array(model.lengths), model.standard()
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        q, qd, qdd = rng.uniform(-3, 3, (3, n))
+        full = pl.inverse_dynamics(lengths, 9.81, COULOMB_TANH, EPS, pi, q, qd, qdd)
+        bias = pl.inverse_dynamics(lengths, 9.81, COULOMB_TANH, EPS, pi, q, qd, np.zeros(n))
+        np.testing.assert_allclose(full, pl.mass_matrix(lengths, pi, q) @ qdd + bias,
+                                   rtol=1e-12, atol=1e-12)
+        # forward dynamics inverts inverse dynamics
+        back = pl.forward_dynamics(lengths, 9.81, COULOMB_TANH, EPS, pi, q, qd, full)
+        np.testing.assert_allclose(back, qdd, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("n", [2, 3, 4, 6])
+def test_mass_matrix_symmetric_positive_definite(n):
+    model = paper_arm() if n == 3 else random_planar(n, np.random.default_rng(n))
+    lengths, pi = np.array(model.lengths), model.standard()
+    rng = np.random.default_rng(5)
+    for _ in range(500):
+        m = pl.mass_matrix(lengths, pi, rng.uniform(-np.pi, np.pi, n))
+        assert np.array_equal(m, m.T)
+        assert np.linalg.eigvalsh(m).min() > 0
+
+
+def _energy_drift(model, h, steps, x0):
+    """Energy error after ``steps`` RK4 steps, relative to the kinetic energy at start."""
+    from adaptarm.simulate import integrate
+
+    lengths, pi = np.array(model.lengths), model.standard()
+    data = (lengths, model.gravity, COULOMB_TANH, EPS, pi)
+    n = model.n_joints
+    e0 = pl.energy(lengths, model.gravity, pi, x0[:n], x0[n:])
+    kinetic = e0 - pl.energy(lengths, model.gravity, pi, x0[:n], np.zeros(n))
+    x = integrate(data, x0, np.zeros(n), h * steps, steps)
+    return abs(pl.energy(lengths, model.gravity, pi, x[:n], x[n:]) - e0) / kinetic
+
+
+@pytest.mark.parametrize("n", [3, 4])
+def test_energy_conserved_to_fourth_order(n):
+    """No friction, no torque: RK4's energy error shrinks ~h^4 (order measured)."""
+    rng = np.random.default_rng(2)
+    if n == 3:
+        base = paper_arm()
+        model = base.with_values({k: 0.0 for k in ("v1", "v2", "v3", "k1", "k2", "k3")})
+    else:
+        model = planar_arm(lengths=[0.5] * n, masses=[1.0] * n, coms=[0.25] * n,
+                           inertias=[0.02] * n, viscous=[0.0] * n, coulomb=[0.0] * n)
+    x0 = np.concatenate([rng.uniform(-1, 1, n), rng.uniform(-2, 2, n)])
+    t_end = 0.5
+    # h = 1.25 ms .. 0.31 ms: the asymptotic range (the simulator's own step is
+    # 0.15 ms); at 100 steps the order is still 2.9, and below 0.2 ms rounding dominates.
+    steps = np.array([400, 800, 1600])
+    drifts = np.array([_energy_drift(model, t_end / s, s, x0) for s in steps])
+    orders = np.log2(drifts[:-1] / drifts[1:])
+    slope = np.polyfit(np.log(t_end / steps), np.log(drifts), 1)[0]
+    assert drifts[-1] < 1e-9  # relative to the initial kinetic energy
+    assert np.all((orders > 3.5) & (orders < 4.6)), orders
+    assert abs(slope - 4.0) < 0.3, slope
+
+
+def test_cholesky_solve_matches_numpy():
+    rng = np.random.default_rng(0)
+    for n in (1, 2, 3, 6, 7):
+        a = rng.normal(size=(n, n))
+        a = a @ a.T + n * np.eye(n)
+        b = rng.normal(size=n)
+        out = np.empty(n)
+        pl.cholesky_solve_inplace(a.copy(), b, out)
+        np.testing.assert_allclose(out, np.linalg.solve(a, b), rtol=1e-12, atol=1e-13)
+    out = np.empty(2)
+    pl.cholesky_solve_inplace(np.array([[1.0, 2.0], [2.0, 1.0]]), np.ones(2), out)
+    assert np.all(np.isnan(out))  # not positive definite
+
+
+def test_tanh_shape_matches_numpy():
+    x = np.concatenate([np.linspace(-25, 25, 20001), [0.0, 1e-12, -1e-300, 5e-3]])
+    got = np.array([pl.coulomb(v * EPS, COULOMB_TANH, EPS) for v in x])
+    np.testing.assert_allclose(got, np.tanh(x), rtol=4e-16 * 4, atol=1e-300)
+    assert pl.coulomb(0.0, COULOMB_SIGN, EPS) == 0.0
+    assert pl.coulomb(-1e-300, COULOMB_SIGN, EPS) == -1.0
+
+
+def test_max_eigenvalue_matches_lapack():
+    rng = np.random.default_rng(4)
+    for n in (1, 2, 3, 5, 7):
+        for _ in range(200):
+            a = rng.normal(size=(n, 4))
+            s = a @ np.diag(rng.uniform(0, 1e4, 4)) @ a.T
+            assert max_eig_sym(s.copy()) == pytest.approx(np.linalg.eigvalsh(s).max(),
+                                                          rel=1e-13, abs=1e-12)
+
+
+def test_split_validation():
+    arm = paper_arm()
+    with pytest.raises(ValueError, match="not parameters"):
+        arm.split(["m1", "nope"])
+    with pytest.raises(ValueError, match="repeated"):
+        arm.split(["m1", "m1"])
+    with pytest.raises(ValueError, match="at least one"):
+        arm.split([])
+    a_u, pi_k, p = arm.split(["m1", "m23", "Izz", "v1"])
+    assert a_u.shape == (18, 4) and pi_k.shape == (18,)
+    np.testing.assert_array_equal(p, [4.6, 3.3, 0.1, 0.5])

@@ -1,0 +1,169 @@
+"""The sampled-data loop against independent references and the estimator's invariants."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import adaptarm
+from adaptarm.robots import planar as pl
+
+DATA = Path(__file__).parent / "data"
+
+
+@pytest.fixture(scope="module")
+def base():
+    return adaptarm.load_scenario("paper-5.2-unsupervised")
+
+
+def _plant(cfg):
+    from adaptarm.robots import get_model
+
+    arm = get_model(cfg.robot.model, cfg.robot.links).with_values(cfg.robot.true_values)
+    mode = pl.COULOMB_SIGN if cfg.robot.coulomb == "sign" else pl.COULOMB_TANH
+    return np.array(arm.lengths), arm.gravity, mode, cfg.robot.coulomb_eps, arm.standard()
+
+
+def _solve_interval(plant, x0, tau, t0, t1):
+    lengths, g, mode, eps, pi = plant
+    n = len(tau)
+
+    def rhs(_t, x):
+        return np.concatenate([x[n:], pl.forward_dynamics(lengths, g, mode, eps, pi, x[:n],
+                                                           x[n:], tau)])
+
+    sol = solve_ivp(rhs, (t0, t1), x0, method="DOP853", rtol=1e-12, atol=1e-13)
+    assert sol.success
+    return sol.y[:, -1]
+
+
+@pytest.mark.parametrize("periods", [None, [5e-4, 7e-4, 6e-4, 5.5e-4, 6.8e-4]],
+                         ids=["constant", "changing"])
+def test_zoh_matches_solve_ivp_on_every_interval(base, periods):
+    """Each held interval of a 1 s run against DOP853 at rtol 1e-12: within 1e-8 rad."""
+    cfg = base if periods is None else base.with_changes(
+        {"sampling.law": "sequence", "sampling.periods": periods})
+    res = adaptarm.simulate(cfg)
+    a = res.arrays
+    plant = _plant(cfg)
+    n = a["q"].shape[1]
+    if periods is not None:
+        assert len(np.unique(np.round(a["period"], 12))) == len(periods)
+    worst_q = worst_qd = 0.0
+    for k in range(len(a["t"]) - 1):
+        x0 = np.concatenate([a["q"][k], a["qd"][k]])
+        x1 = _solve_interval(plant, x0, a["tau"][k], a["t"][k], a["t"][k + 1])
+        worst_q = max(worst_q, np.max(np.abs(x1[:n] - a["q"][k + 1])))
+        worst_qd = max(worst_qd, np.max(np.abs(x1[n:] - a["qd"][k + 1])))
+    assert worst_q < 1e-8
+    assert worst_qd < 1e-6
+    np.testing.assert_allclose(np.diff(a["t"]), a["period"][:-1], rtol=0, atol=1e-15)
+
+
+def _replay_error(cfg):
+    """Replay a run's held torques open loop from t = 0 through solve_ivp."""
+    a = adaptarm.simulate(cfg).arrays
+    plant = _plant(cfg)
+    n = a["q"].shape[1]
+    x = np.concatenate([a["q"][0], a["qd"][0]])
+    for k in range(len(a["t"]) - 1):
+        x = _solve_interval(plant, x, a["tau"][k], a["t"][k], a["t"][k + 1])
+    return np.max(np.abs(x[:n] - a["q"][-1]))
+
+
+def test_whole_run_replay_converges_at_fourth_order(base):
+    """Global error of the torque replay over 1 s: ~7e-8 rad at 4 substeps, /16 per halving."""
+    e4 = _replay_error(base)
+    e8 = _replay_error(base.with_changes({"simulation.substeps": 8}))
+    assert e4 < 2e-7
+    assert 12 < e4 / e8 < 24, (e4, e8)
+
+
+@pytest.mark.parametrize("changes", [
+    {},
+    {"estimator.lam": 0.999},
+    {"estimator.norm": "frobenius", "estimator.c0": 1e3},
+    {"sampling.law": "sequence", "sampling.periods": [5e-4, 7e-4]},
+], ids=["paper", "forgetting", "frobenius-small-c", "changing-periods"])
+def test_theorem1_invariants_every_sample(base, changes):
+    """F_k symmetric positive definite and V_{k+1} <= lambda_k V_k at every sample."""
+    cfg = base.with_changes({"simulation.record_covariance": True, **changes})
+    res = adaptarm.simulate(cfg)
+    a = res.arrays
+    f = a["f"]
+    assert np.array_equal(f, np.transpose(f, (0, 2, 1)))
+    assert np.linalg.eigvalsh(f).min(axis=1).min() > 0
+    err = res.p_true - a["p_hat"]
+    v = np.array([e @ np.linalg.solve(fk, e) for e, fk in zip(err, f)])
+    # V_1 = V_0 (no update at k = 0); then V_{k+1} <= lam_k V_k
+    lam = a["lam"]
+    ratio = v[2:] / (lam[1:-1] * v[1:-1])
+    assert np.all(ratio <= 1 + 1e-9), ratio.max()
+    assert v[-1] < v[1]
+
+
+def test_estimates_move_towards_truth():
+    for name in ("paper-5.1-unsupervised", "paper-5.2-unsupervised"):
+        cfg = adaptarm.load_scenario(name)
+        res = adaptarm.simulate(cfg)
+        p0 = np.array(cfg.estimator.p0)
+        start = np.linalg.norm(p0 - res.p_true) / np.linalg.norm(res.p_true)
+        assert res.metrics["final_param_error"] < 0.25 * start
+        assert res.status == "ok"
+
+
+def test_python_loop_equals_compiled_loop(base):
+    cfg = base.with_changes({"simulation.duration": 0.1,
+                             "estimator.acceleration": "filtered"})
+    a = adaptarm.simulate(cfg)
+    b = adaptarm.simulate(cfg.with_changes({"simulation.engine": "python"}))
+    for key in ("t", "q", "qd", "tau", "p_hat", "wfw_norm", "trace_f"):
+        np.testing.assert_allclose(a.arrays[key], b.arrays[key], rtol=1e-13, atol=1e-15)
+
+
+def test_deterministic_bit_for_bit(base):
+    a = adaptarm.simulate(base)
+    b = adaptarm.simulate(base)
+    for key, arr in a.arrays.items():
+        if arr is not None:
+            assert np.array_equal(arr, b.arrays[key], equal_nan=True), key
+
+
+@pytest.mark.parametrize("accel", ["difference", "filtered"])
+def test_acceleration_sources_run_and_adapt(base, accel):
+    res = adaptarm.simulate(base.with_changes({"estimator.acceleration": accel}))
+    assert res.status == "ok"
+    assert res.metrics["final_param_error"] < 0.5
+
+
+def test_sign_coulomb_runs(base):
+    res = adaptarm.simulate(base.with_changes({"robot.coulomb": "sign"}))
+    assert res.status == "ok" and np.all(np.isfinite(res.arrays["q"]))
+
+
+def test_divergence_stops_with_status(base):
+    """A run whose state blows up keeps its record up to the failure."""
+    cfg = base.with_changes({"controller.kp": [1e9] * 3, "controller.kv": [1e9] * 3,
+                             "simulation.substeps": 1})
+    res = adaptarm.simulate(cfg)
+    assert res.status.startswith("diverged")
+    assert 0 < len(res.arrays["t"]) < 1667
+    assert np.all(np.isfinite(res.arrays["q"]))
+
+
+def test_matches_stored_reference():
+    """Closed-loop runs against tests/data/reference_runs.json.
+
+    Regenerate (only after an intended change of behaviour) with
+    ``python tests/regenerate_references.py``.
+    """
+    ref = json.loads((DATA / "reference_runs.json").read_text())
+    for name, stored in ref.items():
+        res = adaptarm.simulate(adaptarm.load_scenario(name))
+        idx = stored["samples"]
+        np.testing.assert_allclose(res.arrays["q"][idx], stored["q"], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(res.arrays["p_hat"][idx], stored["p_hat"], rtol=1e-9)
+        for key in ("ise", "max_abs_error", "final_param_error"):
+            assert res.metrics[key] == pytest.approx(stored["metrics"][key], rel=1e-9)
