@@ -96,7 +96,7 @@ def test_theorem1_invariants_every_sample(base, changes):
     assert np.array_equal(f, np.transpose(f, (0, 2, 1)))
     assert np.linalg.eigvalsh(f).min(axis=1).min() > 0
     err = res.p_true - a["p_hat"]
-    v = np.array([e @ np.linalg.solve(fk, e) for e, fk in zip(err, f)])
+    v = np.array([e @ np.linalg.solve(fk, e) for e, fk in zip(err, f, strict=True)])
     # V_1 = V_0 (no update at k = 0); then V_{k+1} <= lam_k V_k
     lam = a["lam"]
     ratio = v[2:] / (lam[1:-1] * v[1:-1])

@@ -36,8 +36,9 @@ def _fail(lines: list[str]) -> None:
 
 
 def parse_assignment(text: str) -> tuple[str, object]:
-    """Parse ``dotted.key=value``; the value is read as TOML (``1e6``, ``[1, 2]``,
-    ``true``), else taken as a string.
+    """Parse ``dotted.key=value`` from ``--set``.
+
+    The value is read as TOML (``1e6``, ``[1, 2]``, ``true``), else taken as a string.
 
     Raises
     ------
@@ -121,7 +122,8 @@ def run(
         v = m[key]
         table.add_row(key, f"{v:.6g}" if isinstance(v, float) else str(v))
     console.print(table)
-    console.print(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}" + (" and plots" if plots else ""))
+    plotted = " and plots" if plots else ""
+    console.print(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}{plotted}")
     if result.status != "ok":
         raise typer.Exit(code=3)
 

@@ -13,6 +13,7 @@ import numpy as np
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+
 class _Frozen(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
 
@@ -23,8 +24,10 @@ class LinkSettings(_Frozen):
     length: float = Field(gt=0, description="Link length [m], > 0.")
     mass: float = Field(ge=0, description="Link mass [kg], >= 0.")
     com: float = Field(0.0, description="Centre of mass along the link from its joint [m].")
-    inertia: float = Field(0.0, ge=0, description="Inertia about the centre of mass [kg m^2], >= 0.")
-    viscous: float = Field(0.0, ge=0, description="Viscous friction of the joint [N m s/rad], >= 0.")
+    inertia: float = Field(0.0, ge=0,
+                           description="Inertia about the centre of mass [kg m^2], >= 0.")
+    viscous: float = Field(0.0, ge=0,
+                           description="Viscous friction of the joint [N m s/rad], >= 0.")
     coulomb: float = Field(0.0, ge=0, description="Coulomb friction of the joint [N m], >= 0.")
 
 
@@ -71,8 +74,8 @@ class EstimatorSettings(_Frozen):
     f0: float | list[float] | list[list[float]] = Field(
         1e4, description="Initial gain F_0: a scalar (times I), a diagonal, or a full "
         "symmetric positive definite matrix.")
-    c0: float = Field(5e6, gt=0, description="Free parameter c_k held constant [N^2 m^2 "
-                      "units of ||W F W^T||], > 0.")
+    c0: float = Field(5e6, gt=0, description="Free parameter c_k when held constant "
+                      "(units of ||W F W^T||), > 0.")
     lam: float = Field(1.0, gt=0, le=1, description="Forgetting factor lambda_k, in (0, 1].")
     norm: Literal["spectral", "frobenius"] = Field(
         "spectral", description="Norm in ||W F W^T||.")
@@ -223,3 +226,25 @@ def format_validation_error(err: ValidationError) -> list[str]:
         else:
             lines.append(f"{loc}: {msg}" if loc != "config" else msg)
     return lines
+
+
+def reference_markdown() -> str:
+    """The configuration reference as Markdown tables, generated from the field docs."""
+    sections = [("(top level)", Config)] + [
+        (name, f.annotation) for name, f in Config.model_fields.items()
+        if isinstance(f.annotation, type) and issubclass(f.annotation, BaseModel)]
+    sections.append(("robot.links[]", LinkSettings))
+    lines = []
+    for title, model in sections:
+        lines += [f"**`[{title}]`**" if title != "(top level)" else "**top level**", "",
+                  "| field | default | meaning |", "|---|---|---|"]
+        for name, f in model.model_fields.items():
+            if isinstance(f.annotation, type) and issubclass(f.annotation, BaseModel):
+                continue
+            default = "required" if f.is_required() else (
+                "{}" if f.default_factory is not None else repr(f.default))
+            default = default.replace("'", '"').replace("None", "unset")
+            desc = (f.description or "").replace("|", "\\|")
+            lines.append(f"| `{name}` | `{default}` | {desc} |")
+        lines.append("")
+    return "\n".join(lines)

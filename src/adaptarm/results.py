@@ -65,7 +65,7 @@ def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -
                                          if after.any() else float("nan"))
     p_true = np.asarray(p_true, float)
     out["final_param_error"] = float(np.linalg.norm(p_final - p_true) / np.linalg.norm(p_true))
-    for name, ph, pt in zip(param_names, p_final, p_true):
+    for name, ph, pt in zip(param_names, p_final, p_true, strict=True):
         out[f"p_hat_final_{name}"] = float(ph)
         out[f"param_error_{name}"] = float(abs(ph - pt) / abs(pt)) if pt != 0 else float(abs(ph))
     out["n_samples"] = int(len(t))
@@ -136,7 +136,10 @@ class SimulationResult:
         data = {}
         for name in RECORD_VARS:
             arr = a[name]
-            dims = ("k",) if arr.ndim == 1 else (("k", "param") if name == "p_hat" else ("k", "joint"))
+            if arr.ndim == 1:
+                dims = ("k",)
+            else:
+                dims = ("k", "param") if name == "p_hat" else ("k", "joint")
             data[name] = (dims, arr)
         if a.get("f") is not None:
             data["f"] = (("k", "param", "param2"), a["f"])

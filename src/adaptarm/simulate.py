@@ -23,8 +23,8 @@ from __future__ import annotations
 import types
 
 import numpy as np
-from adaptarm._jit import inline_kernel, kernel
 
+from adaptarm._jit import inline_kernel, kernel
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
 from adaptarm.control.estimator import measured_acceleration, update_into
 from adaptarm.robots import planar
@@ -311,8 +311,11 @@ def simulate(config, *, progress=None, chunks: int = 20):
     t_start = time.perf_counter()
     model, ctrl, est, traj, timing, state, rec, meta = prepare(config)
     engine = config.simulation.engine
-    loop = compiled_loop if engine in ("auto", "compiled") else python_loop(
-        regressor.py_func, forward_dynamics.py_func, workspace.py_func)
+    if engine in ("auto", "compiled"):
+        loop = compiled_loop
+    else:
+        loop = python_loop(*(getattr(f, "py_func", f)
+                             for f in (regressor, forward_dynamics, workspace)))
     duration = timing[2]
     count = 0
     for i in range(1, chunks + 1):
@@ -327,7 +330,8 @@ def simulate(config, *, progress=None, chunks: int = 20):
         status += f" at t={state[7][0]:.6g} s"
     names = ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat", "period", "c",
              "lam", "wfw_norm", "trace_f", "f")
-    arrays = {nm: (a[:count] if (nm != "f" or a.shape[0]) else None) for nm, a in zip(names, rec)}
+    arrays = {nm: (a[:count] if (nm != "f" or a.shape[0]) else None)
+              for nm, a in zip(names, rec, strict=True)}
     return SimulationResult(config=config, arrays=arrays, param_names=meta["unknown"],
                             p_true=meta["p_true"], status=status, wall_time=wall,
                             final_p_hat=state[1].copy())

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from adaptarm._jit import inline_kernel, kernel
 
 #: Profile kinds (config field ``trajectory.kind``).

@@ -21,8 +21,11 @@ def outer_loop(qdd_ref, e, ed, kp, kv, out):
 
 @inline_kernel
 def parameter_regressor(y, a_unknown, pi_known, w_out, known_out):
-    """Split a standard regressor: ``W = Y A_U`` into ``w_out`` (n, r), ``Y pi_K`` into
-    ``known_out`` (n,). Explicit loops: at these sizes BLAS call overhead dominates."""
+    """Split a standard regressor into ``W = Y A_U`` and the known torque ``Y pi_K``.
+
+    Writes ``w_out`` (n, r) and ``known_out`` (n,). Explicit loops: at these sizes
+    BLAS call overhead dominates.
+    """
     n, s = y.shape
     r = a_unknown.shape[1]
     for i in range(n):

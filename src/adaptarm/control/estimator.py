@@ -10,6 +10,7 @@ interval minus the torque the model predicts for the motion it produced.
 from __future__ import annotations
 
 import numpy as np
+
 from adaptarm._jit import inline_kernel, kernel
 
 #: Matrix norms (config field ``estimator.norm``).

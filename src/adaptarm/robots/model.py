@@ -105,7 +105,7 @@ class ArmModel:
         """All parameter columns side by side, shape (6n, n_params)."""
         return np.array([p.column for p in self.parameters], dtype=float).T
 
-    def split(self, unknown: tuple[str, ...] | list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def split(self, unknown) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Split the parameters into unknown and known.
 
         Parameters

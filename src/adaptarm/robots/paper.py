@@ -8,8 +8,13 @@ it. ``m2`` and ``m3`` appear only as ``m23 = m2 + m3``, so the model's parameter
 
 from __future__ import annotations
 
-from adaptarm.robots.model import (ArmModel, Parameter, friction_columns, inertia_column,
-                                   point_mass_column)
+from adaptarm.robots.model import (
+    ArmModel,
+    Parameter,
+    friction_columns,
+    inertia_column,
+    point_mass_column,
+)
 
 SOURCE = "De la Sen & Almansa (2002), eqs. (17)-(18); spec section 2"
 

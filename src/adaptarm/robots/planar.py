@@ -28,6 +28,7 @@ and recursive Newton-Euler inverse dynamics.
 from __future__ import annotations
 
 import numpy as np
+
 from adaptarm._jit import inline_kernel, kernel
 
 #: Coulomb friction modes (config field ``robot.coulomb``).

@@ -1,0 +1,74 @@
+import json
+import subprocess
+import sys
+
+import pytest
+import xarray as xr
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "adaptarm", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=300)
+
+
+def test_run_scenario_writes_outputs(tmp_path):
+    out = tmp_path / "o"
+    r = cli("run", "--scenario", "paper-5.2-unsupervised", "--set", "simulation.duration=0.2",
+            "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["status"] == "ok" and metrics["n_samples"] == 334
+    with xr.open_dataset(out / "run.nc") as ds:
+        assert ds.sizes["k"] == 334
+        assert "simulation.duration" not in ds.attrs["config"]
+        assert "duration = 0.2" in ds.attrs["config"]
+    for f in ("angles.png", "errors.png", "torques.png", "estimates.png"):
+        assert (out / f).stat().st_size > 1000
+
+
+def test_run_from_config_file(tmp_path):
+    r = cli("config", "show", "paper-5.1-unsupervised")
+    assert r.returncode == 0
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(r.stdout.replace("duration = 1.0", "duration = 0.05"))
+    r = cli("run", str(cfg), "--out", str(tmp_path / "o"), "--no-plots")
+    assert r.returncode == 0, r.stderr
+    assert json.loads((tmp_path / "o" / "metrics.json").read_text())["n_samples"] == 84
+
+
+def test_scenarios_command():
+    r = cli("scenarios")
+    assert r.returncode == 0
+    assert "paper-5.1-unsupervised" in r.stdout and "paper-5.2-unsupervised" in r.stdout
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--set", "estimator.c0=-1"], "estimator.c0"),
+    (["--set", "estimator.lam=2"], "estimator.lam"),
+    (["--set", "nope.x=1"], "nope"),
+    (["--set", "novalue"], "KEY=VALUE"),
+    (["--scenario", "paper-9.9"], "paper-9.9"),
+    (["/no/such/file.toml"], "not a file"),
+    (["--set", 'robot.unknown=["m1"]'], "estimator.p0"),
+])
+def test_bad_input_exit_2_without_traceback(tmp_path, args, needle):
+    r = cli("run", *args, "--out", str(tmp_path / "o"))
+    assert r.returncode == 2
+    assert needle in r.stderr
+    assert "Traceback" not in r.stderr + r.stdout
+
+
+def test_bad_toml_file(tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text("[estimator\nc0 = 1")
+    r = cli("run", str(p), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "TOML" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_diverged_run_exit_3(tmp_path):
+    r = cli("run", "--set", "controller.kp=[1e9, 1e9, 1e9]", "--set",
+            "controller.kv=[1e9, 1e9, 1e9]", "--set", "simulation.substeps=1", "--out",
+            str(tmp_path / "o"), "--no-plots")
+    assert r.returncode == 3, r.stderr
+    m = json.loads((tmp_path / "o" / "metrics.json").read_text())
+    assert m["status"].startswith("diverged")

@@ -1,0 +1,63 @@
+import json
+
+import numpy as np
+import pytest
+
+import adaptarm
+from adaptarm.results import SimulationResult, compute_metrics
+
+
+def test_metrics_hand_computed():
+    t = np.array([0.0, 0.1, 0.3, 0.6])
+    period = np.array([0.1, 0.2, 0.3, 0.3])
+    q_ref = np.zeros((4, 2))
+    q = np.array([[0.0, 0.0], [0.1, -0.2], [-0.3, 0.0], [0.2, 0.1]])
+    m = compute_metrics(t=t, q=q, q_ref=q_ref, period=period, p_final=np.array([1.1, 1.8]),
+                        p_true=np.array([1.0, 2.0]), param_names=("a", "b"), t_f=0.3)
+    assert m["ise_j1"] == pytest.approx(0.01 * 0.2 + 0.09 * 0.3 + 0.04 * 0.3)
+    assert m["ise_j2"] == pytest.approx(0.04 * 0.2 + 0.01 * 0.3)
+    assert m["ise"] == pytest.approx(m["ise_j1"] + m["ise_j2"])
+    assert m["iae_j1"] == pytest.approx(0.1 * 0.2 + 0.3 * 0.3 + 0.2 * 0.3)
+    assert m["max_abs_error_j1"] == pytest.approx(0.3)
+    assert m["max_abs_error"] == pytest.approx(0.3)
+    assert m["rms_error_after_tf_j1"] == pytest.approx(np.sqrt((0.09 + 0.04) / 2))
+    assert m["rms_error_after_tf"] == pytest.approx(np.sqrt((0.09 + 0.05) / 2))
+    assert m["final_param_error"] == pytest.approx(np.sqrt(0.01 + 0.04) / np.sqrt(5))
+    assert m["param_error_b"] == pytest.approx(0.1)
+    assert m["n_samples"] == 4
+
+
+@pytest.fixture(scope="module")
+def result():
+    cfg = adaptarm.load_scenario("paper-5.2-unsupervised").with_changes(
+        {"simulation.duration": 0.05, "simulation.record_covariance": True})
+    return adaptarm.simulate(cfg)
+
+
+def test_dataset_schema(result):
+    ds = result.to_dataset()
+    assert set(ds.dims) >= {"k", "joint", "param"}
+    for name in ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau"):
+        assert ds[name].dims == ("k", "joint")
+    assert ds["p_hat"].dims == ("k", "param")
+    for name in ("period", "c", "lam", "wfw_norm", "trace_f"):
+        assert ds[name].dims == ("k",)
+    assert list(ds["param"].values) == ["m1", "m23", "Izz", "v1"]
+    assert ds["t"].dims == ("k",)
+    for key in ("config", "adaptarm_version", "status", "p_true"):
+        assert key in ds.attrs
+    assert "[estimator]" in ds.attrs["config"]
+
+
+def test_save_load_round_trip(result, tmp_path):
+    result.save(tmp_path, plots=True)
+    for f in ("run.nc", "metrics.json", "angles.png", "errors.png", "torques.png",
+              "estimates.png"):
+        assert (tmp_path / f).stat().st_size > 0
+    back = SimulationResult.load(tmp_path / "run.nc")
+    for key, arr in result.arrays.items():
+        np.testing.assert_array_equal(back.arrays[key], arr)
+    assert back.config == result.config
+    saved = json.loads((tmp_path / "metrics.json").read_text())
+    assert saved["ise"] == result.metrics["ise"]
+    assert back.metrics["ise"] == result.metrics["ise"]
