@@ -24,11 +24,11 @@ def time_loop(scenario: str, duration: float, repeats: int) -> dict:
 
     cfg = adaptarm.load_scenario(scenario).with_changes({"simulation.duration": duration})
     t0 = time.perf_counter()
-    compiled_loop(*prepare(cfg)[:7], duration)  # compile or load from cache
+    compiled_loop(*prepare(cfg)[0], duration)  # compile or load from cache
     first = time.perf_counter() - t0
     per_sample = []
     for _ in range(repeats):
-        args = prepare(cfg)[:7]
+        args = prepare(cfg)[0]
         t0 = time.perf_counter()
         n = compiled_loop(*args, duration)
         per_sample.append((time.perf_counter() - t0) / n)

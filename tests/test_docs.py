@@ -14,7 +14,7 @@ def test_readme_config_reference_is_current():
     start = text.index("<!-- config-reference:start -->") + len("<!-- config-reference:start -->\n")
     end = text.index("<!-- config-reference:end -->")
     assert text[start:end] == reference_markdown(), (
-        "README config reference is stale: regenerate it from adaptarm.config.reference_markdown()")
+        "README config reference is stale: run python docs/update_readme.py")
 
 
 def test_ruff_lint_and_docstrings():

@@ -85,6 +85,85 @@ class EstimatorSettings(_Frozen):
         "difference low-pass filtered.")
     acceleration_filter_tau: float = Field(
         2e-3, gt=0, description="Time constant of the 'filtered' source [s], > 0.")
+    gamma: float = Field(1.0, gt=0, lt=2, description="Step gamma of the parameter "
+                         "correction when not supervised, in (0, 2); 1 is eq. (13).")
+
+
+Weight = float | list[float] | list[list[float]]
+
+
+class SupervisorSettings(_Frozen):
+    """On-line supervision of one free parameter of (13): sections 4.1-4.3, Remark 4."""
+
+    parameter: Literal["none", "c", "lambda", "gamma"] = Field(
+        "none", description="Supervised free parameter: 'c' (Step 1), 'lambda' (Remark 4, "
+        "c_k from the trace rule), 'gamma' (step of the correction, in (0, 2)), or 'none'.")
+    n1: int = Field(0, ge=0, le=100, description="Correction horizon N1 [samples], in "
+                    "[0, 100]. N1 = N2 = 0 switches supervision off.")
+    n2: int = Field(0, ge=0, le=100, description="Prediction horizon N2 [samples], in [0, 100].")
+    q_c: Weight = Field(0.9, description="Weight Q_c of the correction horizon: scalar (times "
+                        "I), diagonal or matrix; positive semidefinite.")
+    q_p: Weight = Field(0.2, description="Weight Q_p of the prediction horizon (and of E_k): "
+                        "scalar, diagonal or matrix; positive semidefinite.")
+    sigma: float = Field(0.5, gt=0, le=1, description="Forgetting factor of the loss, in (0, 1].")
+    prediction: Literal["paper", "quadratic"] = Field(
+        "paper", description="Error prediction: the paper's Taylor form (exact to degree 1) "
+        "or the exact quadratic extrapolation; both on actual sample times.")
+    rule: Literal["literal", "direction-memory"] = Field(
+        "direction-memory", description="Reading of the rho rule (spec section 6): as printed "
+        "(freezes once rho stops) or keeping the direction of the last move.")
+    rise_tol: float = Field(1e-6, ge=0, description="Relative loss rise below which "
+                            "'direction-memory' holds rho, >= 0.")
+    rho0: float = Field(2.0, description="Initial rho_0.")
+    delta_rho: float = Field(0.1, gt=0, description="Step of rho, > 0.")
+    k_bound: float = Field(10.0, description="K of the bound g_k = (K - c_bar) / "
+                           "(||W F W^T|| delta_rho); must exceed c_bar.")
+    c_bar: float = Field(5.0, gt=0, description="c_bar in c_k = rho_k ||W F W^T|| + c_bar, > 0.")
+    c_min: float = Field(5.0, gt=0, description="Lower bound of c_k, > 0.")
+    c_max: float = Field(5e7, gt=0, description="Upper bound of c_k, > c_min.")
+    lam_bar: float = Field(0.98, gt=0, description="lambda_bar in lambda_k = rho_k "
+                           "lambda_{k-1} + lambda_bar, > 0.")
+    delta: float = Field(0.01, gt=0, lt=0.5, description="delta of [lambda_min, lambda_max] "
+                         "= [delta, 1 - delta] and of the trace rule, in (0, 0.5).")
+    lam_min: float | None = Field(None, description="Lower bound of lambda_k; default delta.")
+    lam_max: float | None = Field(None, description="Upper bound of lambda_k; default 1 - "
+                                  "delta (where the trace rule gives c_k = c_max).")
+    trace_bound: float | None = Field(None, description="T_r >= trace(F_0); default trace(F_0).")
+    trace_guard: Literal["scale", "none"] = Field(
+        "scale", description="With 'lambda': 'scale' rescales F_{k+1} to trace T_r when the "
+        "trace rule alone would exceed it (the rule cannot ensure it when W is poor); "
+        "'none' applies the paper's rule only.")
+    gamma_bar: float = Field(0.5, gt=0, description="gamma_bar in gamma_k = rho_k "
+                             "gamma_{k-1} + gamma_bar, > 0.")
+    gamma_min: float = Field(0.05, gt=0, lt=2, description="Lower bound of gamma_k, in (0, 2).")
+    gamma_max: float = Field(1.95, gt=0, lt=2, description="Upper bound of gamma_k, in (0, 2).")
+
+    @property
+    def active(self) -> bool:
+        """Whether the supervisor acts (a parameter is named and N1 + N2 > 0)."""
+        return self.parameter != "none" and (self.n1 > 0 or self.n2 > 0)
+
+    def bounds(self) -> tuple[float, float]:
+        """``(lam_min, lam_max)`` with their defaults filled in."""
+        lo = self.delta if self.lam_min is None else self.lam_min
+        hi = 1.0 - self.delta if self.lam_max is None else self.lam_max
+        return lo, hi
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.c_min >= self.c_max:
+            raise ValueError(f"supervisor.c_min: {self.c_min} must be below c_max {self.c_max}")
+        if self.k_bound <= self.c_bar:
+            raise ValueError(f"supervisor.k_bound: {self.k_bound}; allowed: > c_bar "
+                             f"({self.c_bar}), so that g_k > 0")
+        lo, hi = self.bounds()
+        if not (0 < lo < hi <= 1):
+            raise ValueError(f"supervisor.lam_min/lam_max: [{lo}, {hi}]; allowed: "
+                             "0 < lam_min < lam_max <= 1")
+        if self.gamma_min >= self.gamma_max:
+            raise ValueError(f"supervisor.gamma_min: {self.gamma_min} must be below "
+                             f"gamma_max {self.gamma_max}")
+        return self
 
 
 class SamplingSettings(_Frozen):
@@ -132,6 +211,7 @@ class Config(_Frozen):
     trajectory: TrajectorySettings = TrajectorySettings()
     controller: ControllerSettings = ControllerSettings()
     estimator: EstimatorSettings = EstimatorSettings()
+    supervisor: SupervisorSettings = SupervisorSettings()
     sampling: SamplingSettings = SamplingSettings()
     simulation: SimulationSettings = SimulationSettings()
 
@@ -164,6 +244,26 @@ class Config(_Frozen):
         f0 = initial_gain(self.estimator.f0, len(unknown))
         if not np.allclose(f0, f0.T) or np.linalg.eigvalsh(0.5 * (f0 + f0.T)).min() <= 0:
             raise ValueError("estimator.f0: must be symmetric positive definite")
+        sup = self.supervisor
+        for field, w in (("supervisor.q_c", sup.q_c), ("supervisor.q_p", sup.q_p)):
+            q = weight_matrix(w, n, field)
+            if not np.allclose(q, q.T) or np.linalg.eigvalsh(0.5 * (q + q.T)).min() < -1e-12:
+                raise ValueError(f"{field}: must be symmetric positive semidefinite")
+        if sup.trace_bound is not None and sup.trace_bound < np.trace(f0) * (1 - 1e-12):
+            raise ValueError(f"supervisor.trace_bound: {sup.trace_bound}; allowed: >= "
+                             f"trace(F_0) = {np.trace(f0):g}")
+        if sup.active:
+            e = self.estimator
+            if not sup.c_min <= e.c0 <= sup.c_max:
+                raise ValueError(f"estimator.c0: {e.c0}; allowed with supervision: "
+                                 f"[c_min, c_max] = [{sup.c_min}, {sup.c_max}]")
+            lo, hi = sup.bounds()
+            if sup.parameter == "lambda" and not lo <= e.lam <= hi:
+                raise ValueError(f"estimator.lam: {e.lam}; allowed with lambda supervision: "
+                                 f"[lam_min, lam_max] = [{lo}, {hi}]")
+            if sup.parameter == "gamma" and not sup.gamma_min <= e.gamma <= sup.gamma_max:
+                raise ValueError(f"estimator.gamma: {e.gamma}; allowed with gamma "
+                                 f"supervision: [{sup.gamma_min}, {sup.gamma_max}]")
         return self
 
     def with_changes(self, changes: dict[str, Any]) -> Config:
@@ -213,6 +313,24 @@ def initial_gain(f0, r: int) -> np.ndarray:
     if arr.shape == (r, r):
         return arr.copy()
     raise ValueError(f"estimator.f0: shape {arr.shape}; allowed: scalar, ({r},) or ({r}, {r})")
+
+
+def weight_matrix(w, n: int, field: str = "weight") -> np.ndarray:
+    """A loss weight as an (n, n) array from a scalar, a diagonal or a matrix.
+
+    Raises
+    ------
+    ValueError
+        If the shape does not fit ``n`` joints.
+    """
+    arr = np.asarray(w, dtype=float)
+    if arr.ndim == 0:
+        return float(arr) * np.eye(n)
+    if arr.shape == (n,):
+        return np.diag(arr)
+    if arr.shape == (n, n):
+        return arr.copy()
+    raise ValueError(f"{field}: shape {arr.shape}; allowed: scalar, ({n},) or ({n}, {n})")
 
 
 def format_validation_error(err: ValidationError) -> list[str]:

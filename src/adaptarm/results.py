@@ -12,8 +12,16 @@ variable       dims         meaning
 ``p_hat``      (k, param)   estimate used at t_k [SI]
 ``period``     (k)          T_k = t_{k+1} - t_k [s]
 ``c``, ``lam`` (k)          free parameter c_k and forgetting factor lambda_k
+``gamma``      (k)          step gamma_k of the parameter correction
 ``wfw_norm``   (k)          ||W_k F_k W_k^T|| (NaN at k = 0: no update there)
 ``trace_f``    (k)          trace(F_k)
+``loss``       (k)          supervisor loss J_k (computed with the configured
+                            horizons, also when supervision is off)
+``loss_pred``  (k)          the predicted part of J_k (errors E_{k+1..k+N2})
+``rho``        (k)          rho_k of the supervisor
+``supervisor_  (k)          move of rho at k: -1, 0, +1
+action``
+``trace_guard`` (k)         1 where the trace guard rescaled F_{k+1}, else 0
 ``f``          (k, param,   F_k, only with ``simulation.record_covariance``
                param2)
 =============  ===========  ================================================
@@ -29,9 +37,11 @@ from pathlib import Path
 
 import numpy as np
 
+#: Per-sample scalar variables, in the loop's column order.
+SCALAR_VARS = ("period", "c", "lam", "gamma", "wfw_norm", "trace_f", "loss", "loss_pred",
+               "rho", "supervisor_action", "trace_guard")
 #: Variables of the record, in order (``f`` optional).
-RECORD_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat", "period", "c",
-               "lam", "wfw_norm", "trace_f")
+RECORD_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat") + SCALAR_VARS
 
 
 def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -> dict:

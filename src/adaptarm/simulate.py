@@ -15,7 +15,9 @@ At sample k (``t_{k+1} = t_k + T_k``)::
 Loop state (arrays mutated in place, so a run can be advanced chunk by chunk):
 ``x`` (2n) plant state, ``p_hat`` (r), ``f`` (r, r), ``tau_prev`` (n), ``qd_prev``
 (n), ``acc`` (n) filter state, ``qdd_plant`` (n) plant acceleration just before t_k,
-``scal`` = [t_k, T_{k-1}], ``ints`` = [k, status].
+``scal`` = [t_k, T_{k-1}], ``ints`` = [k, status, errors in history], ``sup_state`` =
+[rho_{k-1}, rho_{k-2}, J_{k-1}, last direction of rho, lambda_{k-1} or gamma_{k-1}],
+``hist_e`` (H, n) and ``hist_t`` (H,) the last errors and their instants.
 """
 
 from __future__ import annotations
@@ -25,10 +27,16 @@ import types
 import numpy as np
 
 from adaptarm._jit import inline_kernel, kernel
+from adaptarm.control import supervisor as sv
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
-from adaptarm.control.estimator import measured_acceleration, update_into
+from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acceleration
+from adaptarm.control.supervisor import free_parameters, loss, rho_step, trace_guard
+from adaptarm.results import SCALAR_VARS
 from adaptarm.robots import planar
 from adaptarm.trajectories import point_to_point_into
+
+#: Columns of the record's per-sample scalars (``rec`` entry ``scalars``), in order.
+SCALARS = SCALAR_VARS
 
 #: ``ints[1]`` status codes.
 STATUS_OK = 0
@@ -92,7 +100,7 @@ def integrate(model, x, tau, period, substeps):
     return out
 
 
-def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
+def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
     """Advance the run from the state's sample to ``t_stop`` (or the record's end).
 
     Parameters
@@ -102,7 +110,9 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     ctrl : tuple
         ``(a_unknown (s, r), pi_known (s,), kp (n,), kv (n,))``.
     est : tuple
-        ``(norm, acceleration mode, filter tau, c0, lam0)``.
+        ``(norm, acceleration mode, filter tau)``.
+    sup : tuple
+        Supervisor settings, laid out as :data:`adaptarm.control.supervisor.SETTINGS`.
     traj : tuple
         ``(kind, q0 (n,), qf (n,), t_f)``.
     timing : tuple
@@ -111,8 +121,9 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     state : tuple
         See the module docstring.
     rec : tuple
-        Record arrays, capacity K: ``t, q, qd, q_ref, qd_ref, qdd_ref, tau, p_hat,
-        period, c, lam, wfw_norm, trace_f, f`` (``f`` (K, r, r) or (0, r, r)).
+        Record arrays, capacity K: ``t (K,)``, ``q, qd, q_ref, qd_ref, qdd_ref, tau``
+        (K, n), ``p_hat`` (K, r), ``scalars`` (K, len(SCALARS)), ``f`` (K, r, r) or
+        (0, r, r).
 
     Returns
     -------
@@ -120,15 +131,20 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
         Number of samples recorded so far.
     """
     a_unknown, pi_known, kp, kv = ctrl
-    norm, acc_mode, acc_tau, c0, lam0 = est
+    norm, acc_mode, acc_tau = est
+    mode, active, n1, n2 = sup[sv.S_MODE], sup[sv.S_ACTIVE], sup[sv.S_N1], sup[sv.S_N2]
+    sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
+    rule, rise_tol, rho0, drho = sup[sv.S_RULE], sup[sv.S_TOL], sup[sv.S_RHO0], sup[sv.S_DRHO]
+    k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
+    c0, lam0, gamma0 = sup[sv.S_C0], sup[sv.S_LAM0], sup[sv.S_GAMMA0]
     kind, q0, qf, t_f = traj
     periods, substeps, duration = timing
-    x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints = state
-    (r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_period, r_c, r_lam, r_wfw,
-     r_trace, r_f) = rec
+    x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t = state
+    r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_s, r_f = rec
     n = q0.shape[0]
     s = a_unknown.shape[0]
     r = a_unknown.shape[1]
+    h_len = hist_e.shape[0]
     ws = workspace(model, n)
     y = np.empty((n, s))
     w = np.empty((n, r))
@@ -139,6 +155,7 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
     fw = np.empty((r, n))
     wfw_buf = np.empty((n, n))
     stages = np.empty((9, n))  # RK4 scratch
+    loss_buf = np.empty((4, n))
     q = np.empty(n)
     qd = np.empty(n)
     qr = np.empty(n)
@@ -159,9 +176,24 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
             qd[i] = x[n + i]
             e[i] = qr[i] - q[i]
             ed[i] = qdr[i] - qd[i]
+        period = periods[k % periods.shape[0]]
+        # loss J_k over [k - N1, k + N2] (section 4.2)
+        for row in range(h_len - 1):
+            hist_e[row] = hist_e[row + 1]
+            hist_t[row] = hist_t[row + 1]
+        hist_e[h_len - 1] = e
+        hist_t[h_len - 1] = t
+        ints[2] = min(ints[2] + 1, h_len)
+        j_k, j_pred = loss(hist_e, hist_t, ints[2], n1, n2, sigma, qc, qp, pred, period,
+                           loss_buf)
         c_k = c0
         lam_k = lam0
-        # estimator (13) on the interval that just ended
+        gamma_k = gamma0
+        rho_k = rho0
+        direction = 1.0
+        action = 0.0
+        guarded = 0.0
+        # estimator (13) on the interval that just ended, with the supervised parameter
         if k >= 1:
             measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc_tau, acc)
             regressor(model, q, qd, acc, ws, y)
@@ -171,16 +203,32 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
                 for j in range(r):
                     v += w[i, j] * p_hat[j]
                 e_tau[i] = tau_prev[i] - v
-            wfw = update_into(p_hat, f, w, e_tau, c_k, lam_k, norm, p_next, f_next, fw, wfw_buf)
+            wfw = gain_norm_into(f, w, norm, fw, wfw_buf)
+            rho_k = sup_state[0]
+            direction = sup_state[3]
+            if active:
+                g = (k_bound - c_bar) / (max(wfw, 1e-300) * drho)
+                rho_k, direction = rho_step(rule, sup_state[0], sup_state[1], sup_state[3],
+                                            j_k, sup_state[2], g, drho, rise_tol)
+                c_k, lam_k, gamma_k = free_parameters(mode, rho_k, wfw, sup_state[4], sup)
+                action = 1.0 if rho_k > sup_state[0] else (-1.0 if rho_k < sup_state[0] else 0.0)
+            apply_into(p_hat, f, fw, e_tau, c_k, lam_k, gamma_k, wfw, p_next, f_next)
+            if active and mode == 2 and guard == 1:
+                guarded = 1.0 if trace_guard(f_next, t_r) else 0.0
+            sup_state[1] = sup_state[0]
         else:
             p_next[:] = p_hat
             f_next[:, :] = f
             wfw = np.nan
+            sup_state[1] = rho0 - drho  # rho_{-1}: the literal rule can start
+        sup_state[0] = rho_k
+        sup_state[2] = j_k
+        sup_state[3] = direction
+        sup_state[4] = lam_k if mode == 2 else gamma_k
         # control law (2), (3) with the estimate P_k
         outer_loop(qddr, e, ed, kp, kv, a_cmd)
         regressor(model, q, qd, a_cmd, ws, y)
         computed_torque(y, a_unknown, pi_known, p_hat, tau)
-        period = periods[k % periods.shape[0]]
         # record sample k
         r_t[k] = t
         r_q[k] = q
@@ -190,14 +238,21 @@ def _loop(model, ctrl, est, traj, timing, state, rec, t_stop):
         r_qddr[k] = qddr
         r_tau[k] = tau
         r_p[k] = p_hat
-        r_period[k] = period
-        r_c[k] = c_k
-        r_lam[k] = lam_k
-        r_wfw[k] = wfw
         tr = 0.0
         for i in range(r):
             tr += f[i, i]
-        r_trace[k] = tr
+        sc = r_s[k]
+        sc[0] = period
+        sc[1] = c_k
+        sc[2] = lam_k
+        sc[3] = gamma_k
+        sc[4] = wfw
+        sc[5] = tr
+        sc[6] = j_k
+        sc[7] = j_pred
+        sc[8] = rho_k
+        sc[9] = action
+        sc[10] = guarded
         if keep_f:
             r_f[k] = f
         # plant: ZOH torque over [t_k, t_k + T_k)
@@ -247,12 +302,20 @@ def _capacity(cfg) -> int:
 
 
 def prepare(cfg):
-    """Arrays the loop needs for ``cfg``: ``(model, ctrl, est, traj, timing, state, rec, meta)``.
+    """Arrays the loop needs for ``cfg``.
 
-    ``meta`` holds the resolved model, parameter names and true values.
+    Returns
+    -------
+    args : tuple
+        ``(model, ctrl, est, sup, traj, timing, state, rec)``, the loop's arguments
+        before ``t_stop``.
+    meta : dict
+        The resolved model, parameter names and true values.
     """
-    from adaptarm.config import initial_gain
+    from adaptarm.config import initial_gain, weight_matrix
     from adaptarm.control.estimator import ACCELERATIONS, NORMS
+    from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
+    from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
     from adaptarm.robots import get_model
     from adaptarm.trajectories import KINDS
 
@@ -266,8 +329,24 @@ def prepare(cfg):
     ctrl = (a_unknown, pi_known, np.array(cfg.controller.kp, float),
             np.array(cfg.controller.kv, float))
     e = cfg.estimator
-    est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau),
-           float(e.c0), float(e.lam))
+    est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau))
+    sv = cfg.supervisor
+    f0 = initial_gain(e.f0, r)
+    lam_min, lam_max = sv.bounds()
+    named = {
+        "mode": PARAMETERS[sv.parameter], "active": bool(sv.active), "n1": int(sv.n1),
+        "n2": int(sv.n2), "sigma": float(sv.sigma), "q_c": weight_matrix(sv.q_c, n),
+        "q_p": weight_matrix(sv.q_p, n), "prediction": PREDICTIONS[sv.prediction],
+        "rule": RULES[sv.rule], "rise_tol": float(sv.rise_tol), "rho0": float(sv.rho0),
+        "delta_rho": float(sv.delta_rho), "k_bound": float(sv.k_bound),
+        "c_bar": float(sv.c_bar), "c_min": float(sv.c_min), "c_max": float(sv.c_max),
+        "c0": float(e.c0), "lam0": float(e.lam), "gamma0": float(e.gamma),
+        "lam_bar": float(sv.lam_bar), "lam_min": float(lam_min), "lam_max": float(lam_max),
+        "delta": float(sv.delta),
+        "trace_bound": float(sv.trace_bound if sv.trace_bound is not None else np.trace(f0)),
+        "guard": 1 if sv.trace_guard == "scale" else 0, "gamma_bar": float(sv.gamma_bar),
+        "gamma_min": float(sv.gamma_min), "gamma_max": float(sv.gamma_max)}
+    sup = tuple(named[key] for key in SUPERVISOR_SETTINGS)
     tr = cfg.trajectory
     traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
             np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
@@ -276,16 +355,19 @@ def prepare(cfg):
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
-    state = (np.concatenate([q_init, qd_init]), np.array(e.p0, float),
-             initial_gain(e.f0, r), np.zeros(n), qd_init.copy(), np.zeros(n), np.zeros(n),
-             np.array([0.0, cfg.sampling.t0]), np.array([0, STATUS_OK], dtype=np.int64))
+    h_len = max(sv.n1, 2) + 1
+    state = (np.concatenate([q_init, qd_init]), np.array(e.p0, float), f0, np.zeros(n),
+             qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0]),
+             np.array([0, STATUS_OK, 0], dtype=np.int64),
+             np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0, 0.0]),
+             np.zeros((h_len, n)), np.zeros(h_len))
     cap = _capacity(cfg)
     rec = (np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)),
            np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, r)),
-           np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap),
+           np.zeros((cap, len(SCALARS))),
            np.zeros((cap if sim.record_covariance else 0, r, r)))
     meta = {"arm": arm, "unknown": unknown, "p_true": p_true}
-    return model, ctrl, est, traj, timing, state, rec, meta
+    return (model, ctrl, est, sup, traj, timing, state, rec), meta
 
 
 def simulate(config, *, progress=None, chunks: int = 20):
@@ -309,17 +391,18 @@ def simulate(config, *, progress=None, chunks: int = 20):
     from adaptarm.results import SimulationResult
 
     t_start = time.perf_counter()
-    model, ctrl, est, traj, timing, state, rec, meta = prepare(config)
+    args, meta = prepare(config)
+    state, rec = args[6], args[7]
     engine = config.simulation.engine
     if engine in ("auto", "compiled"):
         loop = compiled_loop
     else:
         loop = python_loop(*(getattr(f, "py_func", f)
                              for f in (regressor, forward_dynamics, workspace)))
-    duration = timing[2]
+    duration = config.simulation.duration
     count = 0
     for i in range(1, chunks + 1):
-        count = loop(model, ctrl, est, traj, timing, state, rec, duration * i / chunks)
+        count = loop(*args, duration * i / chunks)
         if progress is not None:
             progress(min(1.0, state[7][0] / duration))
         if state[8][1] != STATUS_OK:
@@ -328,10 +411,11 @@ def simulate(config, *, progress=None, chunks: int = 20):
     status = STATUS_MESSAGES[int(state[8][1])]
     if status != "ok":
         status += f" at t={state[7][0]:.6g} s"
-    names = ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat", "period", "c",
-             "lam", "wfw_norm", "trace_f", "f")
-    arrays = {nm: (a[:count] if (nm != "f" or a.shape[0]) else None)
-              for nm, a in zip(names, rec, strict=True)}
+    names = ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat")
+    arrays = {nm: a[:count] for nm, a in zip(names, rec[:8], strict=True)}
+    for col, nm in enumerate(SCALARS):
+        arrays[nm] = rec[8][:count, col].copy()
+    arrays["f"] = rec[9][:count] if rec[9].shape[0] else None
     return SimulationResult(config=config, arrays=arrays, param_names=meta["unknown"],
                             p_true=meta["p_true"], status=status, wall_time=wall,
                             final_p_hat=state[1].copy())

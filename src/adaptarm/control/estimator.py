@@ -78,14 +78,13 @@ def sym_norm(a, norm):
 
 
 @inline_kernel
-def update_into(p_hat, f, w, e_tau, c, lam, norm, p_out, f_out, fw, wfw):
-    """Eq. (13) written into ``p_out`` (r,) and ``f_out`` (r, r); returns the norm.
+def gain_norm_into(f, w, norm, fw, wfw):
+    """``||W F W^T||`` for eq. (13); fills ``fw = F W^T`` (r, n) for :func:`apply_into`.
 
-    ``fw`` (r, n) and ``wfw`` (n, n) are scratch. Inputs are not modified (outputs
-    must be other arrays). See :func:`update` for the arguments.
+    ``wfw`` (n, n) is scratch (overwritten by the spectral norm).
     """
-    r = p_hat.shape[0]
-    n = e_tau.shape[0]
+    r = f.shape[0]
+    n = w.shape[0]
     for i in range(r):
         for j in range(n):
             v = 0.0
@@ -99,13 +98,26 @@ def update_into(p_hat, f, w, e_tau, c, lam, norm, p_out, f_out, fw, wfw):
                 v += w[i, m] * fw[m, j]
             wfw[i, j] = v
             wfw[j, i] = v
-    nrm = sym_norm(wfw, norm)
+    return sym_norm(wfw, norm)
+
+
+@inline_kernel
+def apply_into(p_hat, f, fw, e_tau, c, lam, gamma, nrm, p_out, f_out):
+    """Second half of eq. (13), written into ``p_out`` (r,) and ``f_out`` (r, r).
+
+    ``P_out = P + gamma F W^T E_tau / (c + nrm)``;
+    ``F_out = (F - F W^T W F / (c + nrm)) / lam``, exactly symmetric. ``gamma`` in
+    (0, 2) scales the parameter correction only (the projection algorithm's step,
+    paper section 4.1); ``gamma = 1`` is eq. (13) as printed.
+    """
+    r = p_hat.shape[0]
+    n = e_tau.shape[0]
     den = c + nrm
     for i in range(r):
         v = 0.0
         for j in range(n):
             v += fw[i, j] * e_tau[j]
-        p_out[i] = p_hat[i] + v / den
+        p_out[i] = p_hat[i] + gamma * v / den
     for i in range(r):
         for j in range(i, r):
             v = 0.0
@@ -114,6 +126,17 @@ def update_into(p_hat, f, w, e_tau, c, lam, norm, p_out, f_out, fw, wfw):
             x = (f[i, j] - v / den) / lam
             f_out[i, j] = x
             f_out[j, i] = x
+
+
+@inline_kernel
+def update_into(p_hat, f, w, e_tau, c, lam, norm, p_out, f_out, fw, wfw):
+    """Eq. (13) written into ``p_out`` (r,) and ``f_out`` (r, r); returns the norm.
+
+    ``fw`` (r, n) and ``wfw`` (n, n) are scratch. Inputs are not modified (outputs
+    must be other arrays). See :func:`update` for the arguments.
+    """
+    nrm = gain_norm_into(f, w, norm, fw, wfw)
+    apply_into(p_hat, f, fw, e_tau, c, lam, 1.0, nrm, p_out, f_out)
     return nrm
 
 
