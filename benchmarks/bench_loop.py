@@ -1,11 +1,14 @@
 """Per-sample cost of the sampled-data loop: compiled vs the same code interpreted.
 
-Usage: ``python benchmarks/bench_loop.py [--scenario NAME] [--repeats N]``
+Usage: ``python benchmarks/bench_loop.py [--repeats N]``
 
-Times the compiled loop (warm: compiled or loaded from cache first) on a 1 s run of the
-scenario, then the *same* code with ``NUMBA_DISABLE_JIT=1`` in a subprocess on a
-shorter run, and prints microseconds per control sample and their ratio. The ratio is
-the figure to compare across machines; absolute times depend on the machine.
+1. The compiled loop (warm: compiled or loaded from cache first) on 1 s runs of
+   paper-5.2-unsupervised and of paper-5.2-fixed-period (supervisor on, N1 = 5,
+   N2 = 2), timed alternately so that both see the same machine state; medians.
+2. The *same* code with ``NUMBA_DISABLE_JIT=1`` in a subprocess, on a shorter run.
+
+Prints microseconds per control sample and the ratios (compiled vs interpreted, and
+the supervisor's share). Ratios are the figures to compare across machines.
 """
 
 import argparse
@@ -17,50 +20,64 @@ import time
 
 import numpy as np
 
+SCENARIOS = ("paper-5.2-unsupervised", "paper-5.2-fixed-period")
 
-def time_loop(scenario: str, duration: float, repeats: int) -> dict:
-    import adaptarm
+
+def _one(cfg, duration):
     from adaptarm.simulate import compiled_loop, prepare
 
-    cfg = adaptarm.load_scenario(scenario).with_changes({"simulation.duration": duration})
+    args = prepare(cfg)[0]
     t0 = time.perf_counter()
-    compiled_loop(*prepare(cfg)[0], duration)  # compile or load from cache
+    n = compiled_loop(*args, duration)
+    return (time.perf_counter() - t0) / n, n
+
+
+def time_loops(names, duration, repeats):
+    import adaptarm
+
+    cfgs = [adaptarm.load_scenario(nm).with_changes({"simulation.duration": duration})
+            for nm in names]
+    t0 = time.perf_counter()
+    _one(cfgs[0], duration)  # compile or load from cache
     first = time.perf_counter() - t0
-    per_sample = []
+    for cfg in cfgs[1:]:
+        _one(cfg, duration)
+    times = {nm: [] for nm in names}
+    counts = {}
     for _ in range(repeats):
-        args = prepare(cfg)[0]
-        t0 = time.perf_counter()
-        n = compiled_loop(*args, duration)
-        per_sample.append((time.perf_counter() - t0) / n)
-    return {"samples": int(n), "us_per_sample": float(np.median(per_sample) * 1e6),
-            "us_per_sample_min": float(np.min(per_sample) * 1e6),
-            "run_ms": float(np.median(per_sample) * n * 1e3), "first_call_s": first}
+        for nm, cfg in zip(names, cfgs, strict=True):
+            dt, counts[nm] = _one(cfg, duration)
+            times[nm].append(dt)
+    return {nm: {"samples": int(counts[nm]), "us_per_sample": float(np.median(times[nm]) * 1e6),
+                 "us_per_sample_min": float(np.min(times[nm]) * 1e6),
+                 "run_ms": float(np.median(times[nm]) * counts[nm] * 1e3)} for nm in names}, first
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--scenario", default="paper-5.2-unsupervised")
-    ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--repeats", type=int, default=30)
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
-    ap.add_argument("--duration", type=float, default=1.0)
     args = ap.parse_args()
     if args.child:
-        print(json.dumps(time_loop(args.scenario, args.duration, args.repeats)))
+        res, _ = time_loops(SCENARIOS[:1], 0.05, 3)
+        print(json.dumps(res[SCENARIOS[0]]))
         return
-    compiled = time_loop(args.scenario, 1.0, args.repeats)
+    res, first = time_loops(SCENARIOS, 1.0, args.repeats)
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
-    out = subprocess.run([sys.executable, __file__, "--child", "--scenario", args.scenario,
-                          "--duration", "0.05", "--repeats", "3"], env=env, check=True,
+    out = subprocess.run([sys.executable, __file__, "--child"], env=env, check=True,
                          capture_output=True, text=True).stdout
     interp = json.loads(out.strip().splitlines()[-1])
-    print(f"scenario {args.scenario}: 1 s run, {compiled['samples']} samples, "
-          f"4 RK4 substeps each")
-    print(f"compiled    : {compiled['us_per_sample']:8.2f} us/sample "
-          f"(min {compiled['us_per_sample_min']:.2f}); 1 s run {compiled['run_ms']:.2f} ms; "
-          f"first call in this process {compiled['first_call_s']:.2f} s")
-    print(f"interpreted : {interp['us_per_sample']:8.2f} us/sample (NUMBA_DISABLE_JIT=1, "
-          f"{interp['samples']} samples)")
-    print(f"speed-up    : {interp['us_per_sample'] / compiled['us_per_sample']:8.1f}x")
+    base, sup = res[SCENARIOS[0]], res[SCENARIOS[1]]
+    print(f"1 s runs, {base['samples']} samples, 4 RK4 substeps each; median of {args.repeats}")
+    for nm in SCENARIOS:
+        r = res[nm]
+        print(f"compiled {nm:24s}: {r['us_per_sample']:6.2f} us/sample "
+              f"(min {r['us_per_sample_min']:.2f}); 1 s run {r['run_ms']:.2f} ms")
+    print(f"first call in this process (cache load or compile): {first:.2f} s")
+    print(f"interpreted {SCENARIOS[0]} (NUMBA_DISABLE_JIT=1, {interp['samples']} samples): "
+          f"{interp['us_per_sample']:.1f} us/sample")
+    print(f"compiled vs interpreted: {interp['us_per_sample'] / base['us_per_sample']:.0f}x")
+    print(f"supervisor's share: {100 * (sup['us_per_sample'] / base['us_per_sample'] - 1):+.1f} %")
 
 
 if __name__ == "__main__":

@@ -86,9 +86,15 @@ def test_whole_run_replay_converges_at_fourth_order(base):
     {"estimator.lam": 0.999},
     {"estimator.norm": "frobenius", "estimator.c0": 1e3},
     {"sampling.law": "sequence", "sampling.periods": [5e-4, 7e-4]},
-], ids=["paper", "forgetting", "frobenius-small-c", "changing-periods"])
+    {"supervisor.parameter": "c", "supervisor.n1": 5, "supervisor.n2": 2},
+    {"supervisor.parameter": "c", "supervisor.n1": 3, "supervisor.rule": "literal"},
+], ids=["paper", "forgetting", "frobenius-small-c", "changing-periods", "supervised-c",
+        "supervised-c-literal"])
 def test_theorem1_invariants_every_sample(base, changes):
-    """F_k symmetric positive definite and V_{k+1} <= lambda_k V_k at every sample."""
+    """F_k symmetric positive definite and V_{k+1} <= lambda_k V_k at every sample.
+
+    Theorem 1 (i) unsupervised, and (ii) with c_k supervised inside [c_min, c_max].
+    """
     cfg = base.with_changes({"simulation.record_covariance": True, **changes})
     res = adaptarm.simulate(cfg)
     a = res.arrays
