@@ -167,14 +167,42 @@ class SupervisorSettings(_Frozen):
 
 
 class SamplingSettings(_Frozen):
-    """Sampling instants t_{k+1} = t_k + T_k."""
+    """Sampling instants t_{k+1} = t_k + T_k: fixed, or the period supervisor of 4.4."""
 
-    law: Literal["constant", "sequence"] = Field(
+    law: Literal["constant", "sequence", "eq14", "law1", "law2", "law3", "law4", "law5",
+                 "law6", "second-difference"] = Field(
         "constant", description="'constant': T_k = t0. 'sequence': T_k = periods[k mod "
-        "len(periods)] (a fixed pattern, e.g. to model jitter).")
+        "len(periods)]. 'eq14', 'law1'..'law6': the adaptive laws of section 4.4; "
+        "'second-difference': law2 with beta |second difference| added to |d eps|.")
     t0: float = Field(6e-4, gt=0, le=1.0, description="Nominal period T_0 [s], in (0, 1].")
     periods: list[float] | None = Field(
         None, description="Periods of the 'sequence' law [s], each in (0, 1].")
+    t_min: float = Field(5e-4, gt=0, le=1.0, description="Lower bound T_min of adaptive "
+                         "laws [s], in (0, t0].")
+    t_max: float = Field(7e-4, gt=0, le=1.0, description="Upper bound T_max of adaptive "
+                         "laws [s], >= t0.")
+    c: float = Field(1.0, gt=0, description="The law's constant C, > 0.")
+    beta: float = Field(1.0, ge=0, description="Weight of the second difference in "
+                        "'second-difference', >= 0.")
+    error: Literal["joint", "norm"] = Field(
+        "joint", description="Driving error: one joint's tracking error, or the Euclidean "
+        "norm of the error vector.")
+    joint: int = Field(3, ge=1, description="Joint (1-based) whose error drives the law "
+                       "(paper: 3).")
+    error_unit: Literal["rad", "deg"] = Field(
+        "rad", description="Unit of the driving error in the law's formula.")
+    schedule: Literal["none", "shrink", "converge", "stop"] = Field(
+        "none", description="'shrink': the band closes on t0 as exp(-t/schedule_tau) "
+        "(Rule 3's variant); 'converge': T_k tends to t0 as exp(-t/schedule_tau) "
+        "(Remark 5); 'stop': T_k = t0 from stop_time on (Theorem 1 (ii)).")
+    schedule_tau: float = Field(0.2, gt=0, description="Time constant of 'shrink' and "
+                                "'converge' [s], > 0.")
+    stop_time: float = Field(0.5, ge=0, description="Time after which 'stop' holds t0 [s].")
+
+    @property
+    def adaptive(self) -> bool:
+        """Whether the period is chosen on-line by a law."""
+        return self.law not in ("constant", "sequence")
 
     @model_validator(mode="after")
     def _periods(self):
@@ -184,7 +212,16 @@ class SamplingSettings(_Frozen):
             bad = [p for p in self.periods if not (0 < p <= 1.0)]
             if bad:
                 raise ValueError(f"sampling.periods: {bad}; allowed: each in (0, 1] s")
+        if self.adaptive and not (self.t_min <= self.t0 <= self.t_max):
+            raise ValueError(f"sampling.t0: {self.t0}; allowed with an adaptive law: "
+                             f"[t_min, t_max] = [{self.t_min}, {self.t_max}]")
         return self
+
+    def shortest(self) -> float:
+        """The shortest period the law can choose [s]."""
+        if self.law == "sequence":
+            return min(self.periods)
+        return min(self.t0, self.t_min) if self.adaptive else self.t0
 
 
 class SimulationSettings(_Frozen):
@@ -244,6 +281,9 @@ class Config(_Frozen):
         f0 = initial_gain(self.estimator.f0, len(unknown))
         if not np.allclose(f0, f0.T) or np.linalg.eigvalsh(0.5 * (f0 + f0.T)).min() <= 0:
             raise ValueError("estimator.f0: must be symmetric positive definite")
+        smp = self.sampling
+        if smp.adaptive and smp.error == "joint" and smp.joint > n:
+            raise ValueError(f"sampling.joint: {self.sampling.joint}; allowed: 1..{n}")
         sup = self.supervisor
         for field, w in (("supervisor.q_c", sup.q_c), ("supervisor.q_p", sup.q_p)):
             q = weight_matrix(w, n, field)

@@ -11,6 +11,8 @@ variable       dims         meaning
 ``tau``        (k, joint)   torque held on [t_k, t_{k+1}) [N m]
 ``p_hat``      (k, param)   estimate used at t_k [SI]
 ``period``     (k)          T_k = t_{k+1} - t_k [s]
+``period_law_  (k)          T_bar_k, the law's value before saturation [s]
+raw``                       (= T_k for the fixed laws)
 ``c``, ``lam`` (k)          free parameter c_k and forgetting factor lambda_k
 ``gamma``      (k)          step gamma_k of the parameter correction
 ``wfw_norm``   (k)          ||W_k F_k W_k^T|| (NaN at k = 0: no update there)
@@ -38,8 +40,8 @@ from pathlib import Path
 import numpy as np
 
 #: Per-sample scalar variables, in the loop's column order.
-SCALAR_VARS = ("period", "c", "lam", "gamma", "wfw_norm", "trace_f", "loss", "loss_pred",
-               "rho", "supervisor_action", "trace_guard")
+SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f",
+               "loss", "loss_pred", "rho", "supervisor_action", "trace_guard")
 #: Variables of the record, in order (``f`` optional).
 RECORD_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat") + SCALAR_VARS
 

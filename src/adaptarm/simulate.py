@@ -30,6 +30,7 @@ from adaptarm._jit import inline_kernel, kernel
 from adaptarm.control import supervisor as sv
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
 from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acceleration
+from adaptarm.control.sampling import driving_error, law_raw, next_period
 from adaptarm.control.supervisor import free_parameters, loss, rho_step, trace_guard
 from adaptarm.results import SCALAR_VARS
 from adaptarm.robots import planar
@@ -37,6 +38,10 @@ from adaptarm.trajectories import point_to_point_into
 
 #: Columns of the record's per-sample scalars (``rec`` entry ``scalars``), in order.
 SCALARS = SCALAR_VARS
+(COL_PERIOD, COL_RAW, COL_C, COL_LAM, COL_GAMMA, COL_WFW, COL_TRACE, COL_LOSS, COL_LOSS_PRED,
+ COL_RHO, COL_ACTION, COL_GUARD) = (SCALARS.index(name) for name in (
+    "period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f", "loss",
+    "loss_pred", "rho", "supervisor_action", "trace_guard"))
 
 #: ``ints[1]`` status codes.
 STATUS_OK = 0
@@ -116,8 +121,10 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
     traj : tuple
         ``(kind, q0 (n,), qf (n,), t_f)``.
     timing : tuple
-        ``(periods (m,), substeps, duration)``: the period of sample k is
-        ``periods[k % m]`` (the ``constant`` law is a sequence of one).
+        ``(periods (m,), substeps, duration, law, T_0, T_min, T_max, C, beta, joint,
+        unit scale, schedule, schedule tau, stop time)``. Fixed laws: the period of
+        sample k is ``periods[k % m]`` (``constant`` is a sequence of one); adaptive
+        laws: :mod:`adaptarm.control.sampling`.
     state : tuple
         See the module docstring.
     rec : tuple
@@ -138,7 +145,8 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
     k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
     c0, lam0, gamma0 = sup[sv.S_C0], sup[sv.S_LAM0], sup[sv.S_GAMMA0]
     kind, q0, qf, t_f = traj
-    periods, substeps, duration = timing
+    periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
+    err_joint, unit_scale, schedule, sched_tau, t_stop_law = timing[9:]
     x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t = state
     r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_s, r_f = rec
     n = q0.shape[0]
@@ -176,7 +184,21 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
             qd[i] = x[n + i]
             e[i] = qr[i] - q[i]
             ed[i] = qdr[i] - qd[i]
-        period = periods[k % periods.shape[0]]
+        # period T_k (section 4.4): before E_k enters the history, its last row is E_{k-1}
+        if law <= 1:
+            period = periods[k % periods.shape[0]]
+            raw = period
+        elif k == 0:
+            period = t_0
+            raw = t_0
+        else:
+            eps = driving_error(e, err_joint, unit_scale)
+            eps1 = driving_error(hist_e[h_len - 1], err_joint, unit_scale)
+            dd = 0.0
+            if ints[2] >= 2:
+                dd = eps - 2.0 * eps1 + driving_error(hist_e[h_len - 2], err_joint, unit_scale)
+            raw = law_raw(law, c_law, beta, scal[1], eps - eps1, dd, t_0, t_max)
+            period = next_period(raw, t, t_0, t_min, t_max, schedule, sched_tau, t_stop_law)
         # loss J_k over [k - N1, k + N2] (section 4.2)
         for row in range(h_len - 1):
             hist_e[row] = hist_e[row + 1]
@@ -242,17 +264,18 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         for i in range(r):
             tr += f[i, i]
         sc = r_s[k]
-        sc[0] = period
-        sc[1] = c_k
-        sc[2] = lam_k
-        sc[3] = gamma_k
-        sc[4] = wfw
-        sc[5] = tr
-        sc[6] = j_k
-        sc[7] = j_pred
-        sc[8] = rho_k
-        sc[9] = action
-        sc[10] = guarded
+        sc[COL_PERIOD] = period
+        sc[COL_RAW] = raw
+        sc[COL_C] = c_k
+        sc[COL_LAM] = lam_k
+        sc[COL_GAMMA] = gamma_k
+        sc[COL_WFW] = wfw
+        sc[COL_TRACE] = tr
+        sc[COL_LOSS] = j_k
+        sc[COL_LOSS_PRED] = j_pred
+        sc[COL_RHO] = rho_k
+        sc[COL_ACTION] = action
+        sc[COL_GUARD] = guarded
         if keep_f:
             r_f[k] = f
         # plant: ZOH torque over [t_k, t_k + T_k)
@@ -294,11 +317,11 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn):
 
 def _periods(cfg) -> np.ndarray:
     smp = cfg.sampling
-    return np.array([smp.t0] if smp.law == "constant" else smp.periods, float)
+    return np.array(smp.periods if smp.law == "sequence" else [smp.t0], float)
 
 
 def _capacity(cfg) -> int:
-    return int(np.ceil(cfg.simulation.duration / _periods(cfg).min())) + 2
+    return int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
 
 
 def prepare(cfg):
@@ -314,6 +337,7 @@ def prepare(cfg):
     """
     from adaptarm.config import initial_gain, weight_matrix
     from adaptarm.control.estimator import ACCELERATIONS, NORMS
+    from adaptarm.control.sampling import LAWS, SCHEDULES
     from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
     from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
     from adaptarm.robots import get_model
@@ -350,7 +374,12 @@ def prepare(cfg):
     tr = cfg.trajectory
     traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
             np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
-    timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration))
+    smp = cfg.sampling
+    timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration),
+              LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),
+              float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
+              1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
+              float(smp.schedule_tau), float(smp.stop_time))
     sim = cfg.simulation
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))
