@@ -72,3 +72,18 @@ def test_diverged_run_exit_3(tmp_path):
     assert r.returncode == 3, r.stderr
     m = json.loads((tmp_path / "o" / "metrics.json").read_text())
     assert m["status"].startswith("diverged")
+
+
+def test_laws_command(tmp_path):
+    csv = tmp_path / "laws.csv"
+    r = cli("laws", "--set", "simulation.duration=0.05", "--csv", str(csv))
+    assert r.returncode == 0, r.stderr
+    for law in ("constant", "eq14", "law1", "law2", "law3", "law4", "law5", "law6"):
+        assert law in r.stdout
+    assert "at T_min" in r.stdout
+    import pandas as pd
+
+    df = pd.read_csv(csv)
+    assert len(df) == 9 and df["frac_t_max"].between(0, 1).all()
+    r = cli("laws", "--set", "sampling.joint=7")
+    assert r.returncode == 2 and "sampling.joint" in r.stderr

@@ -39,18 +39,22 @@ def _solve_interval(plant, x0, tau, t0, t1):
     return sol.y[:, -1]
 
 
-@pytest.mark.parametrize("periods", [None, [5e-4, 7e-4, 6e-4, 5.5e-4, 6.8e-4]],
-                         ids=["constant", "changing"])
+@pytest.mark.parametrize("periods", [
+    None, {"sampling.law": "sequence", "sampling.periods": [5e-4, 7e-4, 6e-4, 5.5e-4, 6.8e-4]},
+    {"sampling.law": "law2", "sampling.c": 1e-5},
+    {"sampling.law": "law4", "sampling.c": 1e-2}], ids=["constant", "changing", "law2", "law4"])
 def test_zoh_matches_solve_ivp_on_every_interval(base, periods):
-    """Each held interval of a 1 s run against DOP853 at rtol 1e-12: within 1e-8 rad."""
-    cfg = base if periods is None else base.with_changes(
-        {"sampling.law": "sequence", "sampling.periods": periods})
+    """Each held interval of a 1 s run against DOP853 at rtol 1e-12: within 1e-8 rad.
+
+    Constant periods, a fixed changing pattern, and periods chosen on-line by a law.
+    """
+    cfg = base if periods is None else base.with_changes(periods)
     res = adaptarm.simulate(cfg)
     a = res.arrays
     plant = _plant(cfg)
     n = a["q"].shape[1]
     if periods is not None:
-        assert len(np.unique(np.round(a["period"], 12))) == len(periods)
+        assert len(np.unique(np.round(a["period"], 12))) >= 2
     worst_q = worst_qd = 0.0
     for k in range(len(a["t"]) - 1):
         x0 = np.concatenate([a["q"][k], a["qd"][k]])

@@ -1,4 +1,4 @@
-"""Command line: ``adaptarm run``, ``adaptarm scenarios``, ``adaptarm config show``.
+"""Command line: ``adaptarm run``, ``laws``, ``scenarios``, ``config show``.
 
 Exit status: 0 success; 2 invalid input (one line per problem, no traceback);
 3 the run stopped early (diverged), its record still written.
@@ -6,10 +6,12 @@ Exit status: 0 success; 2 invalid input (one line per problem, no traceback);
 
 from __future__ import annotations
 
+import sys
 import tomllib
 from pathlib import Path
 from typing import Annotated
 
+import numpy as np
 import typer
 from pydantic import ValidationError
 from rich.console import Console
@@ -22,8 +24,9 @@ app = typer.Typer(add_completion=False, no_args_is_help=True,
 config_app = typer.Typer(no_args_is_help=True, help="Inspect configurations.")
 app.add_typer(config_app, name="config")
 
-console = Console()
-err_console = Console(stderr=True)
+# Off a terminal Rich would wrap at 80 columns and cut numbers in tables: use 120.
+console = Console(width=None if sys.stdout.isatty() else 120)
+err_console = Console(stderr=True, width=None if sys.stderr.isatty() else 120)
 
 #: The scenario ``adaptarm run`` uses when given no config.
 DEFAULT_SCENARIO = "paper-5.1-unsupervised"
@@ -126,6 +129,49 @@ def run(
     console.print(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}{plotted}")
     if result.status != "ok":
         raise typer.Exit(code=3)
+
+
+@app.command()
+def laws(
+    config: Annotated[Path | None, typer.Argument(help="TOML config file.")] = None,
+    scenario: Annotated[str | None, typer.Option(
+        "--scenario", "-s", help="Built-in scenario (default paper-5.2).")] = None,
+    set_: Annotated[list[str] | None, typer.Option(
+        "--set", help="Change a field: dotted.key=value (TOML value). Repeatable.")] = None,
+    csv: Annotated[Path | None, typer.Option(help="Also write the table as CSV.")] = None,
+) -> None:
+    """Run a scenario under every sampling law and print a table of the outcomes."""
+    try:
+        cfg = load_config(config, scenario or ("paper-5.2" if config is None else None),
+                          set_ or [])
+    except ValueError as exc:
+        _fail(exc.args[0])
+    from adaptarm.experiments.laws import compare_laws
+
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                  TextColumn("{task.completed}/{task.total}"), TimeElapsedColumn(),
+                  console=err_console) as progress:
+        task = progress.add_task(f"{cfg.name}: laws", total=9)
+        rows = compare_laws(cfg, progress=lambda i, n: progress.update(task, completed=i))
+    j = cfg.sampling.joint
+    smp = cfg.sampling
+    table = Table(title=f"{cfg.name}: sampling laws, T in [{smp.t_min * 1e3:g}, "
+                        f"{smp.t_max * 1e3:g}] ms, C = {smp.c:g}, driving error: "
+                        + (f"joint {j}" if smp.error == "joint" else "norm"))
+    for col in ("law", "samples", "mean T [ms]", "ISE", f"ISE joint {j}",
+                f"max |e| joint {j} [deg]", "at T_min", "at T_max", "status"):
+        table.add_column(col, justify="left" if col in ("law", "status") else "right")
+    for r in rows:
+        table.add_row(r["law"], str(r["samples"]), f"{r['mean_period'] * 1e3:.4f}",
+                      f"{r['ise']:.3e}", f"{r[f'ise_j{j}']:.3e}",
+                      f"{np.rad2deg(r[f'max_abs_error_j{j}']):.4f}", f"{r['frac_t_min']:.1%}",
+                      f"{r['frac_t_max']:.1%}", r["status"])
+    console.print(table)
+    if csv is not None:
+        import pandas as pd
+
+        pd.DataFrame(rows).to_csv(csv, index=False)
+        console.print(f"wrote {csv}")
 
 
 @app.command()

@@ -100,7 +100,8 @@ def next_period(raw, t, t_0, t_min, t_max, schedule, tau, t_stop):
         period = t_0 + (period - t_0) * np.exp(-t / tau)
     elif schedule == 3 and t >= t_stop:
         period = t_0
-    return period
+    # the schedules' arithmetic can round an ulp past a bound: the band is a hard limit
+    return t_min if period < t_min else (t_max if period > t_max else period)
 
 
 @inline_kernel

@@ -1,0 +1,52 @@
+"""All sampling laws side by side on one scenario (``adaptarm laws``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptarm.config import Config
+
+#: The laws compared, the fixed nominal period first as the baseline.
+LAW_ORDER = ("constant", "eq14", "law1", "law2", "law3", "law4", "law5", "law6",
+             "second-difference")
+
+
+def compare_laws(config: Config, *, laws=LAW_ORDER, progress=None) -> list[dict]:
+    """Run ``config`` once per sampling law, everything else unchanged.
+
+    Parameters
+    ----------
+    config : Config
+        The base run; its ``sampling`` band, C and driving error are kept.
+    laws : sequence of str
+        Law names (``sampling.law`` values).
+    progress : callable, optional
+        ``progress(i, n)`` after each run.
+
+    Returns
+    -------
+    list of dict
+        Per law: ``law``, ``samples``, ``ise``, ``ise_jN`` and ``max_abs_error_jN`` of
+        the driving joint N, ``frac_t_min``, ``frac_t_max`` (fraction of samples at
+        each bound), ``mean_period`` [s], ``status``.
+    """
+    from adaptarm.simulate import simulate
+
+    smp = config.sampling
+    j = smp.joint
+    rows = []
+    for i, law in enumerate(laws):
+        res = simulate(config.with_changes({"sampling.law": law}))
+        m = res.metrics
+        period = res.arrays["period"]
+        tol = 1e-12 * smp.t_max
+        rows.append({
+            "law": law, "samples": m["n_samples"], "ise": m["ise"],
+            f"ise_j{j}": m.get(f"ise_j{j}", np.nan),
+            f"max_abs_error_j{j}": m.get(f"max_abs_error_j{j}", np.nan),
+            "frac_t_min": float(np.mean(period <= smp.t_min + tol)),
+            "frac_t_max": float(np.mean(period >= smp.t_max - tol)),
+            "mean_period": float(period.mean()), "status": m["status"]})
+        if progress is not None:
+            progress(i + 1, len(laws))
+    return rows
