@@ -24,7 +24,8 @@ SCENARIOS = ("paper-5.2-unsupervised", "paper-5.2-fixed-period")
 
 
 def _one(cfg, duration):
-    from adaptarm.simulate import compiled_loop, prepare
+    from adaptarm.inputs import prepare
+    from adaptarm.simulate import compiled_loop
 
     args = prepare(cfg)[0]
     t0 = time.perf_counter()

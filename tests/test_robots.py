@@ -188,3 +188,32 @@ def test_split_validation():
     a_u, pi_k, p = arm.split(["m1", "m23", "Izz", "v1"])
     assert a_u.shape == (18, 4) and pi_k.shape == (18,)
     np.testing.assert_array_equal(p, [4.6, 3.3, 0.1, 0.5])
+
+
+@pytest.mark.parametrize("n", [2, 3, 5])
+def test_slotine_li_regressor_skew_symmetry(n):
+    """C(q, qd) x = Y(q, qd, x, 0) pi - Y(q, qd, 0, 0) pi satisfies C qd = V and
+    x^T (M_dot - 2 C) x = 0 (the property Slotine and Li's proof uses)."""
+    model = paper_arm() if n == 3 else random_planar(n, np.random.default_rng(n))
+    lengths, pi = np.array(model.lengths), model.standard()
+    g, mode = model.gravity, COULOMB_TANH
+    rng = np.random.default_rng(9)
+    z = np.zeros(n)
+    for _ in range(100):
+        q, qd, x = rng.uniform(-2, 2, (3, n))
+
+        def c_times(v, q=q, qd=qd):
+            return (pl.regressor_sl(lengths, g, mode, EPS, q, qd, v, z) @ pi
+                    - pl.regressor_sl(lengths, g, mode, EPS, q, qd, z, z) @ pi)
+
+        bias = pl.inverse_dynamics(lengths, g, mode, EPS, pi, q, qd, z)
+        static = pl.inverse_dynamics(lengths, g, mode, EPS, pi, q, z, z)
+        friction = 0.0 * qd
+        for i in range(n):
+            friction[i] = pi[4 * n + i] * qd[i] + pi[5 * n + i] * pl.coulomb(qd[i], mode, EPS)
+        np.testing.assert_allclose(c_times(qd), bias - static - friction, atol=1e-10)
+        h = 1e-6
+        m_dot = (pl.mass_matrix(lengths, pi, q + h * qd)
+                 - pl.mass_matrix(lengths, pi, q - h * qd)) / (2 * h)
+        c = np.column_stack([c_times(e) for e in np.eye(n)])
+        assert abs(x @ (m_dot - 2 * c) @ x) < 1e-6 * (1 + np.abs(m_dot).max())

@@ -39,6 +39,11 @@ from pathlib import Path
 
 import numpy as np
 
+#: Status codes the loop leaves in its ``ints[1]``, and what they mean.
+STATUS_OK = 0
+STATUS_NONFINITE = 1
+STATUS_MESSAGES = {STATUS_OK: "ok", STATUS_NONFINITE: "diverged: non-finite plant state"}
+
 #: Per-sample scalar variables, in the loop's column order.
 SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f",
                "loss", "loss_pred", "rho", "supervisor_action", "trace_guard")

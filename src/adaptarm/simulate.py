@@ -32,7 +32,7 @@ from adaptarm.control.computed_torque import computed_torque, outer_loop, parame
 from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acceleration
 from adaptarm.control.sampling import driving_error, law_raw, next_period
 from adaptarm.control.supervisor import free_parameters, loss, rho_step, trace_guard
-from adaptarm.results import SCALAR_VARS
+from adaptarm.results import SCALAR_VARS, STATUS_MESSAGES, STATUS_NONFINITE, STATUS_OK
 from adaptarm.robots import planar
 from adaptarm.trajectories import point_to_point_into
 
@@ -43,10 +43,6 @@ SCALARS = SCALAR_VARS
     "period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f", "loss",
     "loss_pred", "rho", "supervisor_action", "trace_guard"))
 
-#: ``ints[1]`` status codes.
-STATUS_OK = 0
-STATUS_NONFINITE = 1
-STATUS_MESSAGES = {STATUS_OK: "ok", STATUS_NONFINITE: "diverged: non-finite plant state"}
 
 
 @inline_kernel
@@ -56,9 +52,19 @@ def workspace(model, n):
 
 
 @inline_kernel
-def regressor(model, q, qd, qdd, ws, out):
-    """Standard regressor of a planar model into ``out`` (n, 6n)."""
-    planar.regressor_ws(model[0], model[1], model[2], model[3], q, qd, qdd, ws, out)
+def regressor(model, q, qd, qd_r, qdd, ws, out):
+    """Standard regressor of a planar model into ``out`` (n, 6n).
+
+    ``qd_r = qd`` for inverse dynamics, a reference velocity for Slotine-Li.
+    """
+    planar.regressor_ws(model[0], model[1], model[2], model[3], q, qd, qd_r, qdd, ws, out)
+
+
+@inline_kernel
+def mass_matrix(model, pi, q, ws, out):
+    """Mass matrix of a planar model for standard parameters ``pi`` into ``out`` (n, n)."""
+    planar.frames(model[0], q, ws)
+    planar.mass_matrix_ws(model[0], pi, ws, out)
 
 
 @inline_kernel
@@ -218,7 +224,7 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         # estimator (13) on the interval that just ended, with the supervised parameter
         if k >= 1:
             measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc_tau, acc)
-            regressor(model, q, qd, acc, ws, y)
+            regressor(model, q, qd, qd, acc, ws, y)
             parameter_regressor(y, a_unknown, pi_known, w, known)
             for i in range(n):
                 v = known[i]
@@ -249,7 +255,7 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         sup_state[4] = lam_k if mode == 2 else gamma_k
         # control law (2), (3) with the estimate P_k
         outer_loop(qddr, e, ed, kp, kv, a_cmd)
-        regressor(model, q, qd, a_cmd, ws, y)
+        regressor(model, q, qd, qd, a_cmd, ws, y)
         computed_torque(y, a_unknown, pi_known, p_hat, tau)
         # record sample k
         r_t[k] = t
@@ -315,90 +321,6 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn):
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
-def _periods(cfg) -> np.ndarray:
-    smp = cfg.sampling
-    return np.array(smp.periods if smp.law == "sequence" else [smp.t0], float)
-
-
-def _capacity(cfg) -> int:
-    return int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
-
-
-def prepare(cfg):
-    """Arrays the loop needs for ``cfg``.
-
-    Returns
-    -------
-    args : tuple
-        ``(model, ctrl, est, sup, traj, timing, state, rec)``, the loop's arguments
-        before ``t_stop``.
-    meta : dict
-        The resolved model, parameter names and true values.
-    """
-    from adaptarm.config import initial_gain, weight_matrix
-    from adaptarm.control.estimator import ACCELERATIONS, NORMS
-    from adaptarm.control.sampling import LAWS, SCHEDULES
-    from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
-    from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
-    from adaptarm.robots import get_model
-    from adaptarm.trajectories import KINDS
-
-    arm = get_model(cfg.robot.model, cfg.robot.links).with_values(cfg.robot.true_values)
-    unknown = tuple(cfg.robot.unknown) if cfg.robot.unknown is not None else arm.default_unknown
-    a_unknown, pi_known, p_true = arm.split(unknown)
-    n, r = arm.n_joints, len(unknown)
-    mode = planar.COULOMB_SIGN if cfg.robot.coulomb == "sign" else planar.COULOMB_TANH
-    model = (np.array(arm.lengths), float(arm.gravity), mode, float(cfg.robot.coulomb_eps),
-             arm.standard())
-    ctrl = (a_unknown, pi_known, np.array(cfg.controller.kp, float),
-            np.array(cfg.controller.kv, float))
-    e = cfg.estimator
-    est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau))
-    sv = cfg.supervisor
-    f0 = initial_gain(e.f0, r)
-    lam_min, lam_max = sv.bounds()
-    named = {
-        "mode": PARAMETERS[sv.parameter], "active": bool(sv.active), "n1": int(sv.n1),
-        "n2": int(sv.n2), "sigma": float(sv.sigma), "q_c": weight_matrix(sv.q_c, n),
-        "q_p": weight_matrix(sv.q_p, n), "prediction": PREDICTIONS[sv.prediction],
-        "rule": RULES[sv.rule], "rise_tol": float(sv.rise_tol), "rho0": float(sv.rho0),
-        "delta_rho": float(sv.delta_rho), "k_bound": float(sv.k_bound),
-        "c_bar": float(sv.c_bar), "c_min": float(sv.c_min), "c_max": float(sv.c_max),
-        "c0": float(e.c0), "lam0": float(e.lam), "gamma0": float(e.gamma),
-        "lam_bar": float(sv.lam_bar), "lam_min": float(lam_min), "lam_max": float(lam_max),
-        "delta": float(sv.delta),
-        "trace_bound": float(sv.trace_bound if sv.trace_bound is not None else np.trace(f0)),
-        "guard": 1 if sv.trace_guard == "scale" else 0, "gamma_bar": float(sv.gamma_bar),
-        "gamma_min": float(sv.gamma_min), "gamma_max": float(sv.gamma_max)}
-    sup = tuple(named[key] for key in SUPERVISOR_SETTINGS)
-    tr = cfg.trajectory
-    traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
-            np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
-    smp = cfg.sampling
-    timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration),
-              LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),
-              float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
-              1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
-              float(smp.schedule_tau), float(smp.stop_time))
-    sim = cfg.simulation
-    q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
-                                 else tr.start_deg, float))
-    qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
-    h_len = max(sv.n1, 2) + 1
-    state = (np.concatenate([q_init, qd_init]), np.array(e.p0, float), f0, np.zeros(n),
-             qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0]),
-             np.array([0, STATUS_OK, 0], dtype=np.int64),
-             np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0, 0.0]),
-             np.zeros((h_len, n)), np.zeros(h_len))
-    cap = _capacity(cfg)
-    rec = (np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)),
-           np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, r)),
-           np.zeros((cap, len(SCALARS))),
-           np.zeros((cap if sim.record_covariance else 0, r, r)))
-    meta = {"arm": arm, "unknown": unknown, "p_true": p_true}
-    return (model, ctrl, est, sup, traj, timing, state, rec), meta
-
-
 def simulate(config, *, progress=None, chunks: int = 20):
     """Run one configuration.
 
@@ -420,6 +342,8 @@ def simulate(config, *, progress=None, chunks: int = 20):
     from adaptarm.results import SimulationResult
 
     t_start = time.perf_counter()
+    from adaptarm.inputs import prepare
+
     args, meta = prepare(config)
     state, rec = args[6], args[7]
     engine = config.simulation.engine

@@ -89,8 +89,14 @@ def frames(lengths, q, ws):
 
 
 @inline_kernel
-def regressor_ws(lengths, gravity, mode, eps, q, qd, qdd, ws, out):
-    """Fill ``out`` (n, 6n) with ``Y`` such that ``tau = Y(q, qd, qdd) @ pi``.
+def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
+    """Fill ``out`` (n, 6n) with ``Y`` such that ``tau = Y(q, qd, qd_r, qdd) @ pi``.
+
+    With ``qd_r = qd`` this is the inverse dynamics regressor: ``Y pi = M qdd + V + G
+    + F``. With a reference velocity ``qd_r`` it is Slotine and Li's regressor,
+    ``Y pi = M qdd + C(q, qd) qd_r + G + F(qd)``: every velocity product omega^2 of
+    the planar chain becomes omega omega_r, which gives a C with M_dot - 2C skew
+    symmetric (checked in ``tests/test_robots.py``).
 
     Each column is the torque produced by one unit standard parameter: the wrench
     that parameter puts on its link, carried back to every joint at or before it.
@@ -100,17 +106,19 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qdd, ws, out):
     frames(lengths, q, ws)
     out[:, :] = 0.0
     om = 0.0
+    omr = 0.0
     al = 0.0
     ax = 0.0
     ay = gravity  # gravity as an upward acceleration of the base
     for k in range(n):
         om += qd[k]
+        omr += qd_r[k]
         al += qdd[k]
         c = ws[0, k]
         s = ws[1, k]
         x = ws[2, k]
         y = ws[3, k]
-        om2 = om * om
+        om2 = om * omr
         # unit first moment along the link, e = (c, s): force and moment about p_k
         fxx = -al * s - om2 * c
         fxy = al * c - om2 * s
@@ -255,7 +263,16 @@ def regressor(lengths, gravity, mode, eps, q, qd, qdd):
     """Standard regressor ``Y(q, qd, qdd)``, shape (n, 6n)."""
     n = q.shape[0]
     out = np.empty((n, 6 * n))
-    regressor_ws(lengths, gravity, mode, eps, q, qd, qdd, np.empty((10 + n, n)), out)
+    regressor_ws(lengths, gravity, mode, eps, q, qd, qd, qdd, np.empty((10 + n, n)), out)
+    return out
+
+
+@kernel
+def regressor_sl(lengths, gravity, mode, eps, q, qd, qd_r, qdd_r):
+    """Slotine-Li regressor ``Y(q, qd, qd_r, qdd_r)``, shape (n, 6n)."""
+    n = q.shape[0]
+    out = np.empty((n, 6 * n))
+    regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd_r, np.empty((10 + n, n)), out)
     return out
 
 

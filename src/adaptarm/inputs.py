@@ -1,0 +1,92 @@
+"""Turn a :class:`~adaptarm.config.Config` into the arrays the sampled-data loop takes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptarm.results import SCALAR_VARS, STATUS_OK
+from adaptarm.robots import planar
+
+
+def _periods(cfg) -> np.ndarray:
+    smp = cfg.sampling
+    return np.array(smp.periods if smp.law == "sequence" else [smp.t0], float)
+
+
+def _capacity(cfg) -> int:
+    return int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
+
+
+def prepare(cfg):
+    """Arrays the loop needs for ``cfg``.
+
+    Returns
+    -------
+    args : tuple
+        ``(model, ctrl, est, sup, traj, timing, state, rec)``, the loop's arguments
+        before ``t_stop``.
+    meta : dict
+        The resolved model, parameter names and true values.
+    """
+    from adaptarm.config import initial_gain, weight_matrix
+    from adaptarm.control.estimator import ACCELERATIONS, NORMS
+    from adaptarm.control.sampling import LAWS, SCHEDULES
+    from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
+    from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
+    from adaptarm.robots import get_model
+    from adaptarm.trajectories import KINDS
+
+    arm = get_model(cfg.robot.model, cfg.robot.links).with_values(cfg.robot.true_values)
+    unknown = tuple(cfg.robot.unknown) if cfg.robot.unknown is not None else arm.default_unknown
+    a_unknown, pi_known, p_true = arm.split(unknown)
+    n, r = arm.n_joints, len(unknown)
+    mode = planar.COULOMB_SIGN if cfg.robot.coulomb == "sign" else planar.COULOMB_TANH
+    model = (np.array(arm.lengths), float(arm.gravity), mode, float(cfg.robot.coulomb_eps),
+             arm.standard())
+    ctrl = (a_unknown, pi_known, np.array(cfg.controller.kp, float),
+            np.array(cfg.controller.kv, float))
+    e = cfg.estimator
+    est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau))
+    sv = cfg.supervisor
+    f0 = initial_gain(e.f0, r)
+    lam_min, lam_max = sv.bounds()
+    named = {
+        "mode": PARAMETERS[sv.parameter], "active": bool(sv.active), "n1": int(sv.n1),
+        "n2": int(sv.n2), "sigma": float(sv.sigma), "q_c": weight_matrix(sv.q_c, n),
+        "q_p": weight_matrix(sv.q_p, n), "prediction": PREDICTIONS[sv.prediction],
+        "rule": RULES[sv.rule], "rise_tol": float(sv.rise_tol), "rho0": float(sv.rho0),
+        "delta_rho": float(sv.delta_rho), "k_bound": float(sv.k_bound),
+        "c_bar": float(sv.c_bar), "c_min": float(sv.c_min), "c_max": float(sv.c_max),
+        "c0": float(e.c0), "lam0": float(e.lam), "gamma0": float(e.gamma),
+        "lam_bar": float(sv.lam_bar), "lam_min": float(lam_min), "lam_max": float(lam_max),
+        "delta": float(sv.delta),
+        "trace_bound": float(sv.trace_bound if sv.trace_bound is not None else np.trace(f0)),
+        "guard": 1 if sv.trace_guard == "scale" else 0, "gamma_bar": float(sv.gamma_bar),
+        "gamma_min": float(sv.gamma_min), "gamma_max": float(sv.gamma_max)}
+    sup = tuple(named[key] for key in SUPERVISOR_SETTINGS)
+    tr = cfg.trajectory
+    traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
+            np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
+    smp = cfg.sampling
+    timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration),
+              LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),
+              float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
+              1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
+              float(smp.schedule_tau), float(smp.stop_time))
+    sim = cfg.simulation
+    q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
+                                 else tr.start_deg, float))
+    qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
+    h_len = max(sv.n1, 2) + 1
+    state = (np.concatenate([q_init, qd_init]), np.array(e.p0, float), f0, np.zeros(n),
+             qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0]),
+             np.array([0, STATUS_OK, 0], dtype=np.int64),
+             np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0, 0.0]),
+             np.zeros((h_len, n)), np.zeros(h_len))
+    cap = _capacity(cfg)
+    rec = (np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)),
+           np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, r)),
+           np.zeros((cap, len(SCALAR_VARS))),
+           np.zeros((cap if sim.record_covariance else 0, r, r)))
+    meta = {"arm": arm, "unknown": unknown, "p_true": p_true}
+    return (model, ctrl, est, sup, traj, timing, state, rec), meta
