@@ -1,4 +1,4 @@
-"""Command line: ``adaptarm run``, ``laws``, ``scenarios``, ``config show``.
+"""The ``adaptarm`` command line: reproduce, run, laws, animate, scenarios, config show.
 
 Exit status: 0 success; 2 invalid input (one line per problem, no traceback);
 3 the run stopped early (diverged), its record still written.
@@ -172,6 +172,65 @@ def laws(
 
         pd.DataFrame(rows).to_csv(csv, index=False)
         console.print(f"wrote {csv}")
+
+
+@app.command()
+def reproduce(
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path(
+        "adaptarm-results"),
+    quick: Annotated[bool, typer.Option(help="0.6 s runs (same code path; for tests).")] = False,
+) -> None:
+    """Run every experiment of the paper; write figures, metrics.csv, runs/ and report.html."""
+    from adaptarm.experiments.paper import RUNS
+    from adaptarm.experiments.reproduce import reproduce as run_reproduce
+
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                  TextColumn("{task.completed}/{task.total}"), TimeElapsedColumn(),
+                  console=err_console) as progress:
+        task = progress.add_task("reproducing", total=len(RUNS))
+        summary = run_reproduce(out, quick=quick, progress=lambda i, n, rid: progress.update(
+            task, completed=i, description=f"reproducing: {rid}"))
+    table = Table(title="The paper's claims (details in report.html)")
+    table.add_column("claim", justify="left")
+    table.add_column("verdict", justify="left")
+    for c in summary["claims"]:
+        table.add_row(c["claim"], c["verdict"])
+    console.print(table)
+    res = summary["results"]
+    runs = Table(title="Key runs")
+    for col in ("run", "ISE", "max |e| [deg]", "final param. error", "status"):
+        runs.add_column(col, justify="left" if col in ("run", "status") else "right")
+    for rid in ("5.1-unsupervised", "5.1-supervised-text", "5.1-craig", "5.1-slotine-li",
+                "5.2-unsupervised", "5.2-fixed-period", "5.2-adaptive", "5.2-lambda"):
+        m = res[rid].metrics
+        runs.add_row(rid, f"{m['ise']:.3e}", f"{np.rad2deg(m['max_abs_error']):.4f}",
+                     f"{m['final_param_error']:.2e}", m["status"])
+    console.print(runs)
+    console.print(f"wrote {summary['report']} and {len(summary['figures'])} figures, "
+                  f"{len(res)} runs in {summary['wall_s']:.1f} s")
+
+
+@app.command()
+def animate(
+    runs: Annotated[list[Path], typer.Argument(help="One or two run.nc files.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("arm.gif"),
+    frames: Annotated[int, typer.Option(min=2, max=2000, help="Frames.")] = 60,
+) -> None:
+    """Draw the arm moving against its reference (two runs side by side)."""
+    from adaptarm.animate import animate as draw
+    from adaptarm.results import SimulationResult
+
+    if not 1 <= len(runs) <= 2:
+        _fail([f"RUNS: give one or two run.nc files, got {len(runs)}"])
+    for p in runs:
+        if not p.is_file():
+            _fail([f"RUNS: {p} is not a file"])
+    try:
+        loaded = [SimulationResult.load(p) for p in runs]
+    except (OSError, ValueError, KeyError) as exc:
+        _fail([f"RUNS: cannot read a run record: {exc}"])
+    draw(loaded, out, frames=frames)
+    console.print(f"wrote {out}")
 
 
 @app.command()

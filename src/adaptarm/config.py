@@ -59,11 +59,30 @@ class TrajectorySettings(_Frozen):
     t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
 
 
-class ControllerSettings(_Frozen):
-    """Outer loop of the computed-torque law (3): a = qdd_d + Kv de + Kp e."""
+Gains = float | list[float]
 
+
+class ControllerSettings(_Frozen):
+    """The control law: the paper's adaptive computed torque, or a comparator (spec 10)."""
+
+    kind: Literal["adaptive-ct", "computed-torque", "craig", "slotine-li"] = Field(
+        "adaptive-ct", description="'adaptive-ct': law (2)-(3) with estimator (13) (the "
+        "paper); 'computed-torque': the same law with fixed parameters; 'craig': Craig, "
+        "Hsu & Sastry's adaptive computed torque; 'slotine-li': Slotine and Li's "
+        "adaptive law.")
     kp: list[float] = Field([100.0] * 3, description="Diagonal of Kp [1/s^2], each > 0.")
     kv: list[float] = Field([100.0] * 3, description="Diagonal of Kv [1/s], each > 0.")
+    fixed: Literal["initial", "true"] = Field(
+        "initial", description="Parameters of 'computed-torque': estimator.p0 or the "
+        "true values.")
+    adapt_gain: Gains = Field(1.0, description="Adaptation gain Gamma of 'craig' and "
+                              "'slotine-li': scalar or diagonal (one per unknown), > 0.")
+    psi: Gains = Field(10.0, description="Craig's filter E1 = de + Psi e: scalar or "
+                       "diagonal, each in (0, kv_i).")
+    sl_lambda: Gains = Field(10.0, description="Slotine-Li's Lambda in s = de + Lambda e "
+                             "[1/s]: scalar or diagonal, > 0.")
+    sl_kd: Gains = Field(10.0, description="Slotine-Li's K_D [N m s/rad]: scalar or "
+                         "diagonal, > 0.")
 
 
 class EstimatorSettings(_Frozen):
@@ -281,6 +300,21 @@ class Config(_Frozen):
         f0 = initial_gain(self.estimator.f0, len(unknown))
         if not np.allclose(f0, f0.T) or np.linalg.eigvalsh(0.5 * (f0 + f0.T)).min() <= 0:
             raise ValueError("estimator.f0: must be symmetric positive definite")
+        ctl = self.controller
+        for field, g, size in (("controller.adapt_gain", ctl.adapt_gain, len(unknown)),
+                               ("controller.psi", ctl.psi, n),
+                               ("controller.sl_lambda", ctl.sl_lambda, n),
+                               ("controller.sl_kd", ctl.sl_kd, n)):
+            arr = diagonal(g, size, field)
+            if np.any(arr <= 0) or not np.all(np.isfinite(arr)):
+                raise ValueError(f"{field}: {g}; allowed: each > 0")
+        if ctl.kind == "craig" and np.any(diagonal(ctl.psi, n) >= np.array(ctl.kv)):
+            raise ValueError(f"controller.psi: {ctl.psi}; allowed: each below kv "
+                             f"{ctl.kv} (0 < psi_i < kv_i)")
+        if ctl.kind != "adaptive-ct" and self.supervisor.parameter != "none":
+            raise ValueError(f"supervisor.parameter: {self.supervisor.parameter!r} "
+                             f"supervises estimator (13); controller.kind {ctl.kind!r} "
+                             "does not use it (allowed: 'none')")
         smp = self.sampling
         if smp.adaptive and smp.error == "joint" and smp.joint > n:
             raise ValueError(f"sampling.joint: {self.sampling.joint}; allowed: 1..{n}")
@@ -353,6 +387,22 @@ def initial_gain(f0, r: int) -> np.ndarray:
     if arr.shape == (r, r):
         return arr.copy()
     raise ValueError(f"estimator.f0: shape {arr.shape}; allowed: scalar, ({r},) or ({r}, {r})")
+
+
+def diagonal(g, n: int, field: str = "gain") -> np.ndarray:
+    """A diagonal gain as an (n,) array from a scalar or a list.
+
+    Raises
+    ------
+    ValueError
+        If a list does not have ``n`` entries.
+    """
+    arr = np.asarray(g, dtype=float)
+    if arr.ndim == 0:
+        return np.full(n, float(arr))
+    if arr.shape == (n,):
+        return arr.copy()
+    raise ValueError(f"{field}: {len(arr)} values; allowed: a scalar or {n} values")
 
 
 def weight_matrix(w, n: int, field: str = "weight") -> np.ndarray:

@@ -28,7 +28,8 @@ def prepare(cfg):
     meta : dict
         The resolved model, parameter names and true values.
     """
-    from adaptarm.config import initial_gain, weight_matrix
+    from adaptarm.config import diagonal, initial_gain, weight_matrix
+    from adaptarm.control.comparators import KINDS as COMPARATORS
     from adaptarm.control.estimator import ACCELERATIONS, NORMS
     from adaptarm.control.sampling import LAWS, SCHEDULES
     from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
@@ -43,8 +44,10 @@ def prepare(cfg):
     mode = planar.COULOMB_SIGN if cfg.robot.coulomb == "sign" else planar.COULOMB_TANH
     model = (np.array(arm.lengths), float(arm.gravity), mode, float(cfg.robot.coulomb_eps),
              arm.standard())
-    ctrl = (a_unknown, pi_known, np.array(cfg.controller.kp, float),
-            np.array(cfg.controller.kv, float))
+    ctl = cfg.controller
+    ctrl = (a_unknown, pi_known, np.array(ctl.kp, float), np.array(ctl.kv, float),
+            COMPARATORS[ctl.kind], diagonal(ctl.adapt_gain, r), diagonal(ctl.psi, n),
+            diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n))
     e = cfg.estimator
     est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau))
     sv = cfg.supervisor
@@ -78,7 +81,9 @@ def prepare(cfg):
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
     h_len = max(sv.n1, 2) + 1
-    state = (np.concatenate([q_init, qd_init]), np.array(e.p0, float), f0, np.zeros(n),
+    p0 = p_true.copy() if (ctl.kind == "computed-torque" and ctl.fixed == "true") else \
+        np.array(e.p0, float)
+    state = (np.concatenate([q_init, qd_init]), p0, f0, np.zeros(n),
              qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0]),
              np.array([0, STATUS_OK, 0], dtype=np.int64),
              np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0, 0.0]),

@@ -28,13 +28,17 @@ import numpy as np
 
 from adaptarm._jit import inline_kernel, kernel
 from adaptarm.control import supervisor as sv
+from adaptarm.control.comparators import KINDS, gradient_step, standard_estimate
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
 from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acceleration
 from adaptarm.control.sampling import driving_error, law_raw, next_period
 from adaptarm.control.supervisor import free_parameters, loss, rho_step, trace_guard
 from adaptarm.results import SCALAR_VARS, STATUS_MESSAGES, STATUS_NONFINITE, STATUS_OK
 from adaptarm.robots import planar
+from adaptarm.robots.planar import cholesky_solve_inplace
 from adaptarm.trajectories import point_to_point_into
+
+ADAPTIVE_CT, CRAIG, SLOTINE_LI = KINDS["adaptive-ct"], KINDS["craig"], KINDS["slotine-li"]
 
 #: Columns of the record's per-sample scalars (``rec`` entry ``scalars``), in order.
 SCALARS = SCALAR_VARS
@@ -119,7 +123,8 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
     model : tuple
         Model data for ``regressor`` / ``forward_dynamics``.
     ctrl : tuple
-        ``(a_unknown (s, r), pi_known (s,), kp (n,), kv (n,))``.
+        ``(a_unknown (s, r), pi_known (s,), kp (n,), kv (n,), controller kind,
+        adapt_gain (r,), psi (n,), sl_lambda (n,), sl_kd (n,))``.
     est : tuple
         ``(norm, acceleration mode, filter tau)``.
     sup : tuple
@@ -143,7 +148,7 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
     int
         Number of samples recorded so far.
     """
-    a_unknown, pi_known, kp, kv = ctrl
+    a_unknown, pi_known, kp, kv, ctl_kind, adapt_gain, psi, sl_lambda, sl_kd = ctrl
     norm, acc_mode, acc_tau = est
     mode, active, n1, n2 = sup[sv.S_MODE], sup[sv.S_ACTIVE], sup[sv.S_N1], sup[sv.S_N2]
     sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
@@ -170,6 +175,11 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
     wfw_buf = np.empty((n, n))
     stages = np.empty((9, n))  # RK4 scratch
     loss_buf = np.empty((4, n))
+    pi_buf = np.empty(s)
+    m_buf = np.empty((n, n))
+    e1 = np.empty(n)
+    qd_ref_sl = np.empty(n)
+    s_sl = np.empty(n)
     q = np.empty(n)
     qd = np.empty(n)
     qr = np.empty(n)
@@ -221,8 +231,9 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         direction = 1.0
         action = 0.0
         guarded = 0.0
+        wfw = np.nan
         # estimator (13) on the interval that just ended, with the supervised parameter
-        if k >= 1:
+        if k >= 1 and ctl_kind == ADAPTIVE_CT:
             measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc_tau, acc)
             regressor(model, q, qd, qd, acc, ws, y)
             parameter_regressor(y, a_unknown, pi_known, w, known)
@@ -243,20 +254,50 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
             apply_into(p_hat, f, fw, e_tau, c_k, lam_k, gamma_k, wfw, p_next, f_next)
             if active and mode == 2 and guard == 1:
                 guarded = 1.0 if trace_guard(f_next, t_r) else 0.0
-            sup_state[1] = sup_state[0]
+        elif k >= 1 and ctl_kind == CRAIG:
+            # Craig, Hsu & Sastry: dP/dt = Gamma W^T M_hat^-1 (de + Psi e), measured qdd
+            measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc_tau, acc)
+            regressor(model, q, qd, qd, acc, ws, y)
+            parameter_regressor(y, a_unknown, pi_known, w, known)
+            standard_estimate(a_unknown, pi_known, p_hat, pi_buf)
+            mass_matrix(model, pi_buf, q, ws, m_buf)
+            for i in range(n):
+                e1[i] = ed[i] + psi[i] * e[i]
+            cholesky_solve_inplace(m_buf, e1, e1)
+            gradient_step(p_hat, w, e1, adapt_gain, period, p_next)
+            # keep the estimate where M_hat(q_k) stays positive definite
+            standard_estimate(a_unknown, pi_known, p_next, pi_buf)
+            mass_matrix(model, pi_buf, q, ws, m_buf)
+            cholesky_solve_inplace(m_buf, ed, e1)
+            if not (np.all(np.isfinite(p_next)) and np.isfinite(e1[0])):
+                p_next[:] = p_hat
+            f_next[:, :] = f
         else:
             p_next[:] = p_hat
             f_next[:, :] = f
-            wfw = np.nan
-            sup_state[1] = rho0 - drho  # rho_{-1}: the literal rule can start
+        # rho history: at k = 0, rho_{-1} = rho_0 - delta_rho so the literal rule can start
+        sup_state[1] = rho0 - drho if k == 0 else sup_state[0]
         sup_state[0] = rho_k
         sup_state[2] = j_k
         sup_state[3] = direction
         sup_state[4] = lam_k if mode == 2 else gamma_k
-        # control law (2), (3) with the estimate P_k
-        outer_loop(qddr, e, ed, kp, kv, a_cmd)
-        regressor(model, q, qd, qd, a_cmd, ws, y)
-        computed_torque(y, a_unknown, pi_known, p_hat, tau)
+        if ctl_kind == SLOTINE_LI:
+            # tau = Y(q, qd, qd_r, qdd_r) P + K_D s;  dP/dt = Gamma Y^T s
+            for i in range(n):
+                qd_ref_sl[i] = qdr[i] + sl_lambda[i] * e[i]
+                a_cmd[i] = qddr[i] + sl_lambda[i] * ed[i]
+                s_sl[i] = ed[i] + sl_lambda[i] * e[i]
+            regressor(model, q, qd, qd_ref_sl, a_cmd, ws, y)
+            computed_torque(y, a_unknown, pi_known, p_hat, tau)
+            for i in range(n):
+                tau[i] += sl_kd[i] * s_sl[i]
+            parameter_regressor(y, a_unknown, pi_known, w, known)
+            gradient_step(p_hat, w, s_sl, adapt_gain, period, p_next)
+        else:
+            # control law (2), (3) with the estimate P_k
+            outer_loop(qddr, e, ed, kp, kv, a_cmd)
+            regressor(model, q, qd, qd, a_cmd, ws, y)
+            computed_torque(y, a_unknown, pi_known, p_hat, tau)
         # record sample k
         r_t[k] = t
         r_q[k] = q

@@ -6,6 +6,18 @@ import numpy as np
 
 from adaptarm.config import Config
 
+
+def fraction_at_bounds(period, t_min, t_max, rtol=1e-9):
+    """Fractions of samples whose period is at ``t_min`` and at ``t_max``.
+
+    "At" means within ``rtol`` (relative) of the bound: a law that only approaches a
+    bound (Law 1 and Law 5 come within 1e-4 of T_max) is not counted.
+    """
+    period = np.asarray(period)
+    return (float(np.mean(period <= t_min * (1 + rtol))),
+            float(np.mean(period >= t_max * (1 - rtol))))
+
+
 #: The laws compared, the fixed nominal period first as the baseline.
 LAW_ORDER = ("constant", "eq14", "law1", "law2", "law3", "law4", "law5", "law6",
              "second-difference")
@@ -38,14 +50,13 @@ def compare_laws(config: Config, *, laws=LAW_ORDER, progress=None) -> list[dict]
     for i, law in enumerate(laws):
         res = simulate(config.with_changes({"sampling.law": law}))
         m = res.metrics
+        at_min, at_max = fraction_at_bounds(res.arrays["period"], smp.t_min, smp.t_max)
         period = res.arrays["period"]
-        tol = 1e-12 * smp.t_max
         rows.append({
             "law": law, "samples": m["n_samples"], "ise": m["ise"],
             f"ise_j{j}": m.get(f"ise_j{j}", np.nan),
             f"max_abs_error_j{j}": m.get(f"max_abs_error_j{j}", np.nan),
-            "frac_t_min": float(np.mean(period <= smp.t_min + tol)),
-            "frac_t_max": float(np.mean(period >= smp.t_max - tol)),
+            "frac_t_min": at_min, "frac_t_max": at_max,
             "mean_period": float(period.mean()), "status": m["status"]})
         if progress is not None:
             progress(i + 1, len(laws))
