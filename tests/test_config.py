@@ -72,7 +72,12 @@ def test_planar_robot_config_runs():
         "controller": {"kp": [100, 100], "kv": [20, 20]},
         "estimator": {"p0": [1.0, 2.0, 0.05], "c0": 1e2},
         "simulation": {"duration": 0.3}})
+    # so fast an estimator (c0 = 100) drives M_hat indefinite at once: the run says so
     res = adaptarm.simulate(cfg)
+    assert res.status.startswith("diverged: M_hat(q)")
+    # with the estimates projected onto positive masses and inertia it runs
+    res = adaptarm.simulate(cfg.with_changes({"estimator.p_min": [0.1, 0.1, 1e-3]}))
     assert res.status == "ok"
+    assert np.all(res.arrays["p_hat"] >= [0.1, 0.1, 1e-3])
     assert res.arrays["q"].shape[1] == 2 and res.arrays["p_hat"].shape[1] == 3
     assert np.all(np.isfinite(res.arrays["tau"]))

@@ -83,6 +83,9 @@ class ControllerSettings(_Frozen):
                              "[1/s]: scalar or diagonal, > 0.")
     sl_kd: Gains = Field(10.0, description="Slotine-Li's K_D [N m s/rad]: scalar or "
                          "diagonal, > 0.")
+    tau_max: Gains | None = Field(None, description="Actuator limit |tau_i| <= tau_max_i "
+                                  "[N m]: scalar or per joint, > 0; unset: no limit. The "
+                                  "estimator is told the torque actually applied.")
 
 
 class EstimatorSettings(_Frozen):
@@ -106,6 +109,12 @@ class EstimatorSettings(_Frozen):
         2e-3, gt=0, description="Time constant of the 'filtered' source [s], > 0.")
     gamma: float = Field(1.0, gt=0, lt=2, description="Step gamma of the parameter "
                          "correction when not supervised, in (0, 2); 1 is eq. (13).")
+    p_min: list[float] | None = Field(None, description="Projection: lower bounds of the "
+                                      "estimates (robot.unknown order); unset: none.")
+    p_max: list[float] | None = Field(None, description="Projection: upper bounds of the "
+                                      "estimates; unset: none.")
+    dead_zone: float = Field(0.0, ge=0, description="Skip the update of (13) while "
+                             "max |E_tau| <= dead_zone [N m], >= 0 (0: off).")
 
 
 Weight = float | list[float] | list[list[float]]
@@ -243,6 +252,20 @@ class SamplingSettings(_Frozen):
         return min(self.t0, self.t_min) if self.adaptive else self.t0
 
 
+class FaultSettings(_Frozen):
+    """Sensor faults between plant and controller (the controller sees these readings)."""
+
+    seed: int = Field(0, ge=0, lt=2**63, description="Seed of every fault draw, >= 0.")
+    noise_q: float = Field(0.0, ge=0, description="Std of Gaussian noise on q [rad], >= 0.")
+    noise_qd: float = Field(0.0, ge=0, description="Std of Gaussian noise on qd [rad/s], >= 0.")
+    encoder_counts: int | None = Field(None, ge=1, description="Encoder counts per "
+                                       "revolution: q is quantized to 2 pi / counts.")
+    drop_rate: float = Field(0.0, ge=0, lt=1, description="Probability that a sample "
+                             "brings no reading, in [0, 1).")
+    nonfinite_rate: float = Field(0.0, ge=0, lt=1, description="Probability that a "
+                                  "reading holds a NaN or Inf, in [0, 1).")
+
+
 class SimulationSettings(_Frozen):
     """Sampled-data simulation: ZOH torque, RK4 plant between samples."""
 
@@ -256,6 +279,11 @@ class SimulationSettings(_Frozen):
         "auto", description="'compiled' Numba loop, 'python' loop (same code, "
         "interpreted kernels), or 'auto' (compiled where the model allows).")
     record_covariance: bool = Field(False, description="Also record F_k at every sample.")
+    max_abs_q: float = Field(1e3, gt=0, description="Divergence bound on |q| [rad], > 0.")
+    max_abs_qd: float = Field(1e4, gt=0, description="Divergence bound on |qd| [rad/s], > 0.")
+    max_abs_p: float = Field(1e12, gt=0, description="Divergence bound on |P_hat|, > 0.")
+    check_mass_matrix: bool = Field(True, description="Stop when M_hat(q_k) of the estimate "
+                                    "is not positive definite.")
 
 
 class Config(_Frozen):
@@ -269,6 +297,7 @@ class Config(_Frozen):
     estimator: EstimatorSettings = EstimatorSettings()
     supervisor: SupervisorSettings = SupervisorSettings()
     sampling: SamplingSettings = SamplingSettings()
+    faults: FaultSettings = FaultSettings()
     simulation: SimulationSettings = SimulationSettings()
 
     @model_validator(mode="after")
@@ -294,6 +323,19 @@ class Config(_Frozen):
                            ("controller.kv", self.controller.kv)):
             if min(seq) <= 0:
                 raise ValueError(f"{field}: {seq}; allowed: each > 0")
+        e = self.estimator
+        for field, bound in (("estimator.p_min", e.p_min), ("estimator.p_max", e.p_max)):
+            if bound is not None and len(bound) != len(unknown):
+                raise ValueError(f"{field}: {len(bound)} values for {len(unknown)} unknown "
+                                 f"parameters {list(unknown)}")
+        if e.p_min is not None and e.p_max is not None and any(
+                lo > hi for lo, hi in zip(e.p_min, e.p_max, strict=True)):
+            raise ValueError("estimator.p_min: must not exceed estimator.p_max")
+        if self.controller.tau_max is not None:
+            lim = diagonal(self.controller.tau_max, n, "controller.tau_max")
+            if np.any(lim <= 0):
+                raise ValueError(f"controller.tau_max: {self.controller.tau_max}; allowed: "
+                                 "each > 0")
         if len(self.estimator.p0) != len(unknown):
             raise ValueError(f"estimator.p0: {len(self.estimator.p0)} values for "
                              f"{len(unknown)} unknown parameters {list(unknown)}")

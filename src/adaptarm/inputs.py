@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm.results import SCALAR_VARS, STATUS_OK
+from adaptarm.control.safety import STATUS_OK
+from adaptarm.results import SCALAR_VARS
 from adaptarm.robots import planar
 
 
@@ -23,7 +24,8 @@ def prepare(cfg):
     Returns
     -------
     args : tuple
-        ``(model, ctrl, est, sup, traj, timing, state, rec)``, the loop's arguments
+        ``(model, ctrl, est, sup, traj, timing, faults, safety, state, rec)``, the
+        loop's arguments
         before ``t_stop``.
     meta : dict
         The resolved model, parameter names and true values.
@@ -49,7 +51,18 @@ def prepare(cfg):
             COMPARATORS[ctl.kind], diagonal(ctl.adapt_gain, r), diagonal(ctl.psi, n),
             diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n))
     e = cfg.estimator
-    est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau))
+    est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau),
+           float(e.dead_zone))
+    fl = cfg.faults
+    faults = (int(fl.seed), float(fl.noise_q), float(fl.noise_qd),
+              2 * np.pi / fl.encoder_counts if fl.encoder_counts else 0.0,
+              float(fl.drop_rate), float(fl.nonfinite_rate))
+    sim = cfg.simulation
+    safety = (diagonal(ctl.tau_max, n) if ctl.tau_max is not None else np.full(n, np.inf),
+              np.array(e.p_min, float) if e.p_min is not None else np.full(r, -np.inf),
+              np.array(e.p_max, float) if e.p_max is not None else np.full(r, np.inf),
+              float(sim.max_abs_q), float(sim.max_abs_qd), float(sim.max_abs_p),
+              bool(sim.check_mass_matrix))
     sv = cfg.supervisor
     f0 = initial_gain(e.f0, r)
     lam_min, lam_max = sv.bounds()
@@ -76,7 +89,6 @@ def prepare(cfg):
               float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
               1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
               float(smp.schedule_tau), float(smp.stop_time))
-    sim = cfg.simulation
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
@@ -84,9 +96,10 @@ def prepare(cfg):
     p0 = p_true.copy() if (ctl.kind == "computed-torque" and ctl.fixed == "true") else \
         np.array(e.p0, float)
     state = (np.concatenate([q_init, qd_init]), p0, f0, np.zeros(n),
-             qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0]),
-             np.array([0, STATUS_OK, 0], dtype=np.int64),
-             np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0, 0.0]),
+             qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0, 0.0]),
+             np.array([0, STATUS_OK, 0, 0], dtype=np.int64),
+             np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0,
+                       e.lam if sv.parameter == "lambda" else e.gamma, e.c0, e.lam, e.gamma]),
              np.zeros((h_len, n)), np.zeros(h_len))
     cap = _capacity(cfg)
     rec = (np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)),
@@ -94,4 +107,4 @@ def prepare(cfg):
            np.zeros((cap, len(SCALAR_VARS))),
            np.zeros((cap if sim.record_covariance else 0, r, r)))
     meta = {"arm": arm, "unknown": unknown, "p_true": p_true}
-    return (model, ctrl, est, sup, traj, timing, state, rec), meta
+    return (model, ctrl, est, sup, traj, timing, faults, safety, state, rec), meta

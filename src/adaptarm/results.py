@@ -24,6 +24,7 @@ raw``                       (= T_k for the fixed laws)
 ``supervisor_  (k)          move of rho at k: -1, 0, +1
 action``
 ``trace_guard`` (k)         1 where the trace guard rescaled F_{k+1}, else 0
+``fault``      (k)          0 reading ok, 1 dropped, 2 non-finite reading rejected
 ``f``          (k, param,   F_k, only with ``simulation.record_covariance``
                param2)
 =============  ===========  ================================================
@@ -39,14 +40,15 @@ from pathlib import Path
 
 import numpy as np
 
-#: Status codes the loop leaves in its ``ints[1]``, and what they mean.
-STATUS_OK = 0
-STATUS_NONFINITE = 1
-STATUS_MESSAGES = {STATUS_OK: "ok", STATUS_NONFINITE: "diverged: non-finite plant state"}
+#: What the loop's status codes (``adaptarm.control.safety``) mean.
+STATUS_MESSAGES = {0: "ok", 1: "diverged: non-finite plant state",
+                   2: "diverged: |q| or |qd| beyond simulation.max_abs_q / max_abs_qd",
+                   3: "diverged: estimate non-finite or beyond simulation.max_abs_p",
+                   4: "diverged: M_hat(q) of the estimate not positive definite"}
 
 #: Per-sample scalar variables, in the loop's column order.
 SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f",
-               "loss", "loss_pred", "rho", "supervisor_action", "trace_guard")
+               "loss", "loss_pred", "rho", "supervisor_action", "trace_guard", "fault")
 #: Variables of the record, in order (``f`` optional).
 RECORD_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat") + SCALAR_VARS
 

@@ -15,9 +15,16 @@ At sample k (``t_{k+1} = t_k + T_k``)::
 Loop state (arrays mutated in place, so a run can be advanced chunk by chunk):
 ``x`` (2n) plant state, ``p_hat`` (r), ``f`` (r, r), ``tau_prev`` (n), ``qd_prev``
 (n), ``acc`` (n) filter state, ``qdd_plant`` (n) plant acceleration just before t_k,
-``scal`` = [t_k, T_{k-1}], ``ints`` = [k, status, errors in history], ``sup_state`` =
-[rho_{k-1}, rho_{k-2}, J_{k-1}, last direction of rho, lambda_{k-1} or gamma_{k-1}],
-``hist_e`` (H, n) and ``hist_t`` (H,) the last errors and their instants.
+``scal`` = [t_k, T_{k-1}, time of the last accepted reading], ``ints`` = [k, status,
+errors in history, 1 once a reading was accepted], ``sup_state`` = [rho_{k-1},
+rho_{k-2}, J_{k-1}, last direction of rho, lambda_{k-1} or gamma_{k-1}, c, lambda,
+gamma in force], ``hist_e`` (H, n) and ``hist_t`` (H,) the last accepted errors and
+their instants.
+
+A sample whose reading is rejected (dropped, or NaN/Inf in it) holds the last torque
+and skips the estimator and the supervisor; the next accepted one updates from the
+torque held since (and, for ``difference`` accelerations, the time since the last
+accepted reading).
 """
 
 from __future__ import annotations
@@ -31,9 +38,11 @@ from adaptarm.control import supervisor as sv
 from adaptarm.control.comparators import KINDS, gradient_step, standard_estimate
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
 from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acceleration
+from adaptarm.control.faults import FAULT_OK, measure
+from adaptarm.control.safety import STATUS_MASS, STATUS_OK, check, project, saturate
 from adaptarm.control.sampling import driving_error, law_raw, next_period
 from adaptarm.control.supervisor import free_parameters, loss, rho_step, trace_guard
-from adaptarm.results import SCALAR_VARS, STATUS_MESSAGES, STATUS_NONFINITE, STATUS_OK
+from adaptarm.results import SCALAR_VARS, STATUS_MESSAGES
 from adaptarm.robots import planar
 from adaptarm.robots.planar import cholesky_solve_inplace
 from adaptarm.trajectories import point_to_point_into
@@ -43,10 +52,9 @@ ADAPTIVE_CT, CRAIG, SLOTINE_LI = KINDS["adaptive-ct"], KINDS["craig"], KINDS["sl
 #: Columns of the record's per-sample scalars (``rec`` entry ``scalars``), in order.
 SCALARS = SCALAR_VARS
 (COL_PERIOD, COL_RAW, COL_C, COL_LAM, COL_GAMMA, COL_WFW, COL_TRACE, COL_LOSS, COL_LOSS_PRED,
- COL_RHO, COL_ACTION, COL_GUARD) = (SCALARS.index(name) for name in (
+ COL_RHO, COL_ACTION, COL_GUARD, COL_FAULT) = (SCALARS.index(name) for name in (
     "period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f", "loss",
-    "loss_pred", "rho", "supervisor_action", "trace_guard"))
-
+    "loss_pred", "rho", "supervisor_action", "trace_guard", "fault"))
 
 
 @inline_kernel
@@ -115,7 +123,7 @@ def integrate(model, x, tau, period, substeps):
     return out
 
 
-def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
+def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_stop):
     """Advance the run from the state's sample to ``t_stop`` (or the record's end).
 
     Parameters
@@ -126,7 +134,7 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         ``(a_unknown (s, r), pi_known (s,), kp (n,), kv (n,), controller kind,
         adapt_gain (r,), psi (n,), sl_lambda (n,), sl_kd (n,))``.
     est : tuple
-        ``(norm, acceleration mode, filter tau)``.
+        ``(norm, acceleration mode, filter tau, dead zone)``.
     sup : tuple
         Supervisor settings, laid out as :data:`adaptarm.control.supervisor.SETTINGS`.
     traj : tuple
@@ -136,6 +144,11 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         unit scale, schedule, schedule tau, stop time)``. Fixed laws: the period of
         sample k is ``periods[k % m]`` (``constant`` is a sequence of one); adaptive
         laws: :mod:`adaptarm.control.sampling`.
+    faults : tuple
+        Sensor faults, see :func:`adaptarm.control.faults.measure`.
+    safety : tuple
+        ``(tau_max (n,), p_min (r,), p_max (r,), max_abs_q, max_abs_qd, max_abs_p,
+        check_mass_matrix)``.
     state : tuple
         See the module docstring.
     rec : tuple
@@ -149,15 +162,15 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         Number of samples recorded so far.
     """
     a_unknown, pi_known, kp, kv, ctl_kind, adapt_gain, psi, sl_lambda, sl_kd = ctrl
-    norm, acc_mode, acc_tau = est
+    norm, acc_mode, acc_tau, dead_zone = est
     mode, active, n1, n2 = sup[sv.S_MODE], sup[sv.S_ACTIVE], sup[sv.S_N1], sup[sv.S_N2]
     sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
     rule, rise_tol, rho0, drho = sup[sv.S_RULE], sup[sv.S_TOL], sup[sv.S_RHO0], sup[sv.S_DRHO]
     k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
-    c0, lam0, gamma0 = sup[sv.S_C0], sup[sv.S_LAM0], sup[sv.S_GAMMA0]
     kind, q0, qf, t_f = traj
     periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
     err_joint, unit_scale, schedule, sched_tau, t_stop_law = timing[9:]
+    tau_max, p_min, p_max, max_q, max_qd, max_p, check_mass = safety
     x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t = state
     r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_s, r_f = rec
     n = q0.shape[0]
@@ -195,9 +208,9 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         k = ints[0]
         t = scal[0]
         point_to_point_into(kind, q0, qf, t_f, t, qr, qdr, qddr)
+        fault = measure(x, k, faults, q, qd)  # the controller's reading of the plant
+        valid = fault == FAULT_OK
         for i in range(n):
-            q[i] = x[i]
-            qd[i] = x[n + i]
             e[i] = qr[i] - q[i]
             ed[i] = qdr[i] - qd[i]
         # period T_k (section 4.4): before E_k enters the history, its last row is E_{k-1}
@@ -207,6 +220,9 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         elif k == 0:
             period = t_0
             raw = t_0
+        elif not valid:
+            period = scal[1]  # no reading: keep the last period
+            raw = np.nan
         else:
             eps = driving_error(e, err_joint, unit_scale)
             eps1 = driving_error(hist_e[h_len - 1], err_joint, unit_scale)
@@ -215,50 +231,52 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
                 dd = eps - 2.0 * eps1 + driving_error(hist_e[h_len - 2], err_joint, unit_scale)
             raw = law_raw(law, c_law, beta, scal[1], eps - eps1, dd, t_0, t_max)
             period = next_period(raw, t, t_0, t_min, t_max, schedule, sched_tau, t_stop_law)
-        # loss J_k over [k - N1, k + N2] (section 4.2)
-        for row in range(h_len - 1):
-            hist_e[row] = hist_e[row + 1]
-            hist_t[row] = hist_t[row + 1]
-        hist_e[h_len - 1] = e
-        hist_t[h_len - 1] = t
-        ints[2] = min(ints[2] + 1, h_len)
-        j_k, j_pred = loss(hist_e, hist_t, ints[2], n1, n2, sigma, qc, qp, pred, period,
-                           loss_buf)
-        c_k = c0
-        lam_k = lam0
-        gamma_k = gamma0
-        rho_k = rho0
-        direction = 1.0
+        j_k = np.nan
+        j_pred = np.nan
+        if valid:  # loss J_k over [k - N1, k + N2] (section 4.2)
+            for row in range(h_len - 1):
+                hist_e[row] = hist_e[row + 1]
+                hist_t[row] = hist_t[row + 1]
+            hist_e[h_len - 1] = e
+            hist_t[h_len - 1] = t
+            ints[2] = min(ints[2] + 1, h_len)
+            j_k, j_pred = loss(hist_e, hist_t, ints[2], n1, n2, sigma, qc, qp, pred, period,
+                               loss_buf)
+        c_k, lam_k, gamma_k = sup_state[5], sup_state[6], sup_state[7]
+        rho_k = sup_state[0] if k >= 1 else rho0
+        direction = sup_state[3] if k >= 1 else 1.0
         action = 0.0
         guarded = 0.0
         wfw = np.nan
-        # estimator (13) on the interval that just ended, with the supervised parameter
-        if k >= 1 and ctl_kind == ADAPTIVE_CT:
-            measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc_tau, acc)
+        p_next[:] = p_hat
+        f_next[:, :] = f
+        dt_meas = t - scal[2]  # since the last accepted reading
+        if valid and k >= 1 and ints[3] == 1:
+            measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, dt_meas, acc_tau, acc)
             regressor(model, q, qd, qd, acc, ws, y)
             parameter_regressor(y, a_unknown, pi_known, w, known)
+        if valid and k >= 1 and ints[3] == 1 and ctl_kind == ADAPTIVE_CT:
+            # estimator (13) on the interval that just ended, with the supervised parameter
+            big = 0.0
             for i in range(n):
                 v = known[i]
                 for j in range(r):
                     v += w[i, j] * p_hat[j]
                 e_tau[i] = tau_prev[i] - v
+                big = max(big, abs(e_tau[i]))
             wfw = gain_norm_into(f, w, norm, fw, wfw_buf)
-            rho_k = sup_state[0]
-            direction = sup_state[3]
             if active:
                 g = (k_bound - c_bar) / (max(wfw, 1e-300) * drho)
                 rho_k, direction = rho_step(rule, sup_state[0], sup_state[1], sup_state[3],
                                             j_k, sup_state[2], g, drho, rise_tol)
                 c_k, lam_k, gamma_k = free_parameters(mode, rho_k, wfw, sup_state[4], sup)
                 action = 1.0 if rho_k > sup_state[0] else (-1.0 if rho_k < sup_state[0] else 0.0)
-            apply_into(p_hat, f, fw, e_tau, c_k, lam_k, gamma_k, wfw, p_next, f_next)
-            if active and mode == 2 and guard == 1:
-                guarded = 1.0 if trace_guard(f_next, t_r) else 0.0
-        elif k >= 1 and ctl_kind == CRAIG:
+            if big > dead_zone:
+                apply_into(p_hat, f, fw, e_tau, c_k, lam_k, gamma_k, wfw, p_next, f_next)
+                if active and mode == 2 and guard == 1:
+                    guarded = 1.0 if trace_guard(f_next, t_r) else 0.0
+        elif valid and k >= 1 and ints[3] == 1 and ctl_kind == CRAIG:
             # Craig, Hsu & Sastry: dP/dt = Gamma W^T M_hat^-1 (de + Psi e), measured qdd
-            measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, scal[1], acc_tau, acc)
-            regressor(model, q, qd, qd, acc, ws, y)
-            parameter_regressor(y, a_unknown, pi_known, w, known)
             standard_estimate(a_unknown, pi_known, p_hat, pi_buf)
             mass_matrix(model, pi_buf, q, ws, m_buf)
             for i in range(n):
@@ -271,17 +289,17 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
             cholesky_solve_inplace(m_buf, ed, e1)
             if not (np.all(np.isfinite(p_next)) and np.isfinite(e1[0])):
                 p_next[:] = p_hat
-            f_next[:, :] = f
-        else:
-            p_next[:] = p_hat
-            f_next[:, :] = f
-        # rho history: at k = 0, rho_{-1} = rho_0 - delta_rho so the literal rule can start
-        sup_state[1] = rho0 - drho if k == 0 else sup_state[0]
-        sup_state[0] = rho_k
-        sup_state[2] = j_k
-        sup_state[3] = direction
-        sup_state[4] = lam_k if mode == 2 else gamma_k
-        if ctl_kind == SLOTINE_LI:
+        if valid and active:
+            # rho history: at k = 0, rho_{-1} = rho_0 - delta_rho so the literal rule can start
+            sup_state[1] = rho0 - drho if k == 0 else sup_state[0]
+            sup_state[0] = rho_k
+            sup_state[2] = j_k
+            sup_state[3] = direction
+            sup_state[4] = lam_k if mode == 2 else gamma_k
+            sup_state[5], sup_state[6], sup_state[7] = c_k, lam_k, gamma_k
+        if not valid:
+            tau[:] = tau_prev  # no usable reading: hold the last torque
+        elif ctl_kind == SLOTINE_LI:
             # tau = Y(q, qd, qd_r, qdd_r) P + K_D s;  dP/dt = Gamma Y^T s
             for i in range(n):
                 qd_ref_sl[i] = qdr[i] + sl_lambda[i] * e[i]
@@ -298,10 +316,12 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
             outer_loop(qddr, e, ed, kp, kv, a_cmd)
             regressor(model, q, qd, qd, a_cmd, ws, y)
             computed_torque(y, a_unknown, pi_known, p_hat, tau)
-        # record sample k
+        saturate(tau, tau_max)  # the estimator is told the torque actually applied
+        project(p_next, p_min, p_max)
+        # record sample k: the true plant state, the torque applied
         r_t[k] = t
-        r_q[k] = q
-        r_qd[k] = qd
+        r_q[k] = x[:n]
+        r_qd[k] = x[n:]
         r_qr[k] = qr
         r_qdr[k] = qdr
         r_qddr[k] = qddr
@@ -323,18 +343,27 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
         sc[COL_RHO] = rho_k
         sc[COL_ACTION] = action
         sc[COL_GUARD] = guarded
+        sc[COL_FAULT] = fault
         if keep_f:
             r_f[k] = f
         # plant: ZOH torque over [t_k, t_k + T_k)
         hold_torque(model, x, tau, period, substeps, ws, stages)
         forward_dynamics(model, x[:n], x[n:], tau, ws, qdd_plant)
-        for i in range(2 * n):
-            if not np.isfinite(x[i]):
-                ints[1] = STATUS_NONFINITE
+        status = check(x, p_next, max_q, max_qd, max_p)
+        if status == STATUS_OK and check_mass:
+            standard_estimate(a_unknown, pi_known, p_next, pi_buf)
+            mass_matrix(model, pi_buf, x[:n], ws, m_buf)
+            cholesky_solve_inplace(m_buf, qd_ref_sl, e1)
+            if not np.isfinite(e1[0]):
+                status = STATUS_MASS
+        ints[1] = status
         p_hat[:] = p_next
         f[:, :] = f_next
         tau_prev[:] = tau
-        qd_prev[:] = qd
+        if valid:
+            qd_prev[:] = qd
+            scal[2] = t
+            ints[3] = 1
         scal[1] = period
         scal[0] = t + period
         ints[0] = k + 1
@@ -344,21 +373,33 @@ def _loop(model, ctrl, est, sup, traj, timing, state, rec, t_stop):
 compiled_loop = kernel(_loop)
 
 
-def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn):
+def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn):
     """The same loop as plain Python, with the given model functions.
 
     Parameters
     ----------
     regressor_fn : callable
-        ``regressor_fn(model, q, qd, qdd, ws, out)`` fills the standard regressor (n, s).
+        ``regressor_fn(model, q, qd, qd_r, qdd, ws, out)`` fills the standard
+        regressor (n, s).
     forward_dynamics_fn : callable
         ``forward_dynamics_fn(model, q, qd, tau, ws, out)`` fills qdd (n,).
     workspace_fn : callable
         ``workspace_fn(model, n)`` returns the scratch object ``ws`` (may be None).
+    mass_matrix_fn : callable
+        ``mass_matrix_fn(model, pi, q, ws, out)`` fills M (n, n) for standard
+        parameters ``pi``.
+
+    Returns
+    -------
+    callable
+        The loop, with the model functions bound in its globals, and so in those of
+        the integrator it calls (:func:`hold_torque` is rebuilt from its source too).
     """
     env = dict(_loop.__globals__)
     env.update(regressor=regressor_fn, forward_dynamics=forward_dynamics_fn,
-               workspace=workspace_fn)
+               workspace=workspace_fn, mass_matrix=mass_matrix_fn)
+    hold = getattr(hold_torque, "py_func", hold_torque)
+    env["hold_torque"] = types.FunctionType(hold.__code__, env, "hold_torque_python")
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
@@ -386,13 +427,13 @@ def simulate(config, *, progress=None, chunks: int = 20):
     from adaptarm.inputs import prepare
 
     args, meta = prepare(config)
-    state, rec = args[6], args[7]
+    state, rec = args[-2], args[-1]
     engine = config.simulation.engine
     if engine in ("auto", "compiled"):
         loop = compiled_loop
     else:
         loop = python_loop(*(getattr(f, "py_func", f)
-                             for f in (regressor, forward_dynamics, workspace)))
+                             for f in (regressor, forward_dynamics, workspace, mass_matrix)))
     duration = config.simulation.duration
     count = 0
     for i in range(1, chunks + 1):
