@@ -15,7 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 
 class _Frozen(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    # NaN and +-Inf are refused in every numeric field (with the field's name)
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True,
+                              allow_inf_nan=False)
 
 
 class LinkSettings(_Frozen):
@@ -340,8 +342,7 @@ class Config(_Frozen):
             raise ValueError(f"estimator.p0: {len(self.estimator.p0)} values for "
                              f"{len(unknown)} unknown parameters {list(unknown)}")
         f0 = initial_gain(self.estimator.f0, len(unknown))
-        if not np.allclose(f0, f0.T) or np.linalg.eigvalsh(0.5 * (f0 + f0.T)).min() <= 0:
-            raise ValueError("estimator.f0: must be symmetric positive definite")
+        _check_definite("estimator.f0", f0, strict=True)
         ctl = self.controller
         for field, g, size in (("controller.adapt_gain", ctl.adapt_gain, len(unknown)),
                                ("controller.psi", ctl.psi, n),
@@ -362,9 +363,7 @@ class Config(_Frozen):
             raise ValueError(f"sampling.joint: {self.sampling.joint}; allowed: 1..{n}")
         sup = self.supervisor
         for field, w in (("supervisor.q_c", sup.q_c), ("supervisor.q_p", sup.q_p)):
-            q = weight_matrix(w, n, field)
-            if not np.allclose(q, q.T) or np.linalg.eigvalsh(0.5 * (q + q.T)).min() < -1e-12:
-                raise ValueError(f"{field}: must be symmetric positive semidefinite")
+            _check_definite(field, weight_matrix(w, n, field), strict=False)
         if sup.trace_bound is not None and sup.trace_bound < np.trace(f0) * (1 - 1e-12):
             raise ValueError(f"supervisor.trace_bound: {sup.trace_bound}; allowed: >= "
                              f"trace(F_0) = {np.trace(f0):g}")
@@ -411,6 +410,23 @@ class Config(_Frozen):
     def from_toml(cls, text: str) -> Config:
         """Parse and validate TOML text."""
         return cls.model_validate(tomllib.loads(text))
+
+
+def _check_definite(field: str, mat: np.ndarray, *, strict: bool) -> None:
+    """Check a settings matrix; raise a ValueError naming ``field`` if it fails.
+
+    It must be finite, symmetric, and positive definite (``strict``) or semidefinite.
+    """
+    kind = "positive definite" if strict else "positive semidefinite"
+    if not np.all(np.isfinite(mat)):
+        raise ValueError(f"{field}: values must be finite")
+    try:
+        ok = np.allclose(mat, mat.T) and (
+            np.linalg.eigvalsh(0.5 * (mat + mat.T)).min() > (0 if strict else -1e-12))
+    except (np.linalg.LinAlgError, FloatingPointError):
+        ok = False
+    if not ok:
+        raise ValueError(f"{field}: must be a symmetric {kind} matrix of usable size")
 
 
 def initial_gain(f0, r: int) -> np.ndarray:

@@ -178,30 +178,31 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     r = a_unknown.shape[1]
     h_len = hist_e.shape[0]
     ws = workspace(model, n)
-    y = np.empty((n, s))
-    w = np.empty((n, r))
-    known = np.empty(n)
-    e_tau = np.empty(n)
-    p_next = np.empty(r)
-    f_next = np.empty((r, r))
-    fw = np.empty((r, n))
-    wfw_buf = np.empty((n, n))
-    stages = np.empty((9, n))  # RK4 scratch
-    loss_buf = np.empty((4, n))
-    pi_buf = np.empty(s)
-    m_buf = np.empty((n, n))
-    e1 = np.empty(n)
-    qd_ref_sl = np.empty(n)
-    s_sl = np.empty(n)
-    q = np.empty(n)
-    qd = np.empty(n)
-    qr = np.empty(n)
-    qdr = np.empty(n)
-    qddr = np.empty(n)
-    e = np.empty(n)
-    ed = np.empty(n)
-    a_cmd = np.empty(n)
-    tau = np.empty(n)
+    # scratch, zero-filled: no sample may ever read uninitialized memory
+    y = np.zeros((n, s))
+    w = np.zeros((n, r))
+    known = np.zeros(n)
+    e_tau = np.zeros(n)
+    p_next = np.zeros(r)
+    f_next = np.zeros((r, r))
+    fw = np.zeros((r, n))
+    wfw_buf = np.zeros((n, n))
+    stages = np.zeros((9, n))  # RK4 scratch
+    loss_buf = np.zeros((4, n))
+    pi_buf = np.zeros(s)
+    m_buf = np.zeros((n, n))
+    e1 = np.zeros(n)
+    qd_ref_sl = np.zeros(n)
+    s_sl = np.zeros(n)
+    q = np.zeros(n)
+    qd = np.zeros(n)
+    qr = np.zeros(n)
+    qdr = np.zeros(n)
+    qddr = np.zeros(n)
+    e = np.zeros(n)
+    ed = np.zeros(n)
+    a_cmd = np.zeros(n)
+    tau = np.zeros(n)
     capacity = r_t.shape[0]
     keep_f = r_f.shape[0] > 0
     while ints[1] == STATUS_OK and ints[0] < capacity and scal[0] < t_stop and scal[0] < duration:
@@ -353,7 +354,9 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
         if status == STATUS_OK and check_mass:
             standard_estimate(a_unknown, pi_known, p_next, pi_buf)
             mass_matrix(model, pi_buf, x[:n], ws, m_buf)
-            cholesky_solve_inplace(m_buf, qd_ref_sl, e1)
+            for i in range(n):
+                e1[i] = 1.0  # any finite right-hand side: the factorization is the test
+            cholesky_solve_inplace(m_buf, e1, e1)
             if not np.isfinite(e1[0]):
                 status = STATUS_MASS
         ints[1] = status
