@@ -3,9 +3,11 @@
 Usage: ``python benchmarks/bench_loop.py [--repeats N]``
 
 1. The compiled loop (warm: compiled or loaded from cache first) on 1 s runs of
-   paper-5.2-unsupervised and of paper-5.2-fixed-period (supervisor on, N1 = 5,
-   N2 = 2), timed alternately so that both see the same machine state; medians.
-2. The *same* code with ``NUMBA_DISABLE_JIT=1`` in a subprocess, on a shorter run.
+   paper-5.2-unsupervised, paper-5.2-fixed-period (supervisor on, N1 = 5, N2 = 2) and
+   paper-5.2 (supervisor and adaptive sampling on), timed alternately so that all see
+   the same machine state; medians.
+2. The *same* code with ``NUMBA_DISABLE_JIT=1`` in a subprocess, on a shorter run of
+   paper-5.2.
 
 Prints microseconds per control sample and the ratios (compiled vs interpreted, and
 the supervisor's share). Ratios are the figures to compare across machines.
@@ -20,7 +22,7 @@ import time
 
 import numpy as np
 
-SCENARIOS = ("paper-5.2-unsupervised", "paper-5.2-fixed-period")
+SCENARIOS = ("paper-5.2-unsupervised", "paper-5.2-fixed-period", "paper-5.2")
 
 
 def _one(cfg, duration):
@@ -60,8 +62,8 @@ def main():
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
-        res, _ = time_loops(SCENARIOS[:1], 0.05, 3)
-        print(json.dumps(res[SCENARIOS[0]]))
+        res, _ = time_loops(SCENARIOS[2:], 0.05, 3)
+        print(json.dumps(res[SCENARIOS[2]]))
         return
     res, first = time_loops(SCENARIOS, 1.0, args.repeats)
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
@@ -75,9 +77,11 @@ def main():
         print(f"compiled {nm:24s}: {r['us_per_sample']:6.2f} us/sample "
               f"(min {r['us_per_sample_min']:.2f}); 1 s run {r['run_ms']:.2f} ms")
     print(f"first call in this process (cache load or compile): {first:.2f} s")
-    print(f"interpreted {SCENARIOS[0]} (NUMBA_DISABLE_JIT=1, {interp['samples']} samples): "
+    full = res[SCENARIOS[2]]
+    print(f"interpreted {SCENARIOS[2]} (NUMBA_DISABLE_JIT=1, {interp['samples']} samples): "
           f"{interp['us_per_sample']:.1f} us/sample")
-    print(f"compiled vs interpreted: {interp['us_per_sample'] / base['us_per_sample']:.0f}x")
+    print(f"compiled vs interpreted, {SCENARIOS[2]} (supervisor and adaptive sampling on): "
+          f"{interp['us_per_sample'] / full['us_per_sample']:.0f}x")
     print(f"supervisor's share: {100 * (sup['us_per_sample'] / base['us_per_sample'] - 1):+.1f} %")
 
 

@@ -32,10 +32,11 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0+src"
 
+from adaptarm.batch import simulate_batch  # noqa: E402
 from adaptarm.config import Config  # noqa: E402
 from adaptarm.experiments import load_scenario, scenario_text, scenarios  # noqa: E402
 from adaptarm.results import SimulationResult  # noqa: E402
 from adaptarm.simulate import simulate  # noqa: E402
 
 __all__ = ["Config", "SimulationResult", "load_scenario", "scenario_text", "scenarios",
-           "simulate", "__version__"]
+           "simulate", "simulate_batch", "__version__"]

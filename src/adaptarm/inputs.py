@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.control.safety import STATUS_OK
-from adaptarm.results import SCALAR_VARS
+from adaptarm.results import SCALAR_VARS, metric_accumulators
 from adaptarm.robots import planar
 
 
@@ -18,8 +18,16 @@ def _capacity(cfg) -> int:
     return int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
 
 
-def prepare(cfg):
+def prepare(cfg, *, lean: bool = False):
     """Arrays the loop needs for ``cfg``.
+
+    Parameters
+    ----------
+    cfg : Config
+        The run.
+    lean : bool
+        Record nothing per sample (a ring of two samples) and keep only the running
+        metrics: memory constant in the run's length.
 
     Returns
     -------
@@ -88,7 +96,7 @@ def prepare(cfg):
               LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),
               float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
               1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
-              float(smp.schedule_tau), float(smp.stop_time))
+              float(smp.schedule_tau), float(smp.stop_time), bool(lean))
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
@@ -100,11 +108,11 @@ def prepare(cfg):
              np.array([0, STATUS_OK, 0, 0], dtype=np.int64),
              np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0,
                        e.lam if sv.parameter == "lambda" else e.gamma, e.c0, e.lam, e.gamma]),
-             np.zeros((h_len, n)), np.zeros(h_len))
-    cap = _capacity(cfg)
+             np.zeros((h_len, n)), np.zeros(h_len), metric_accumulators(n))
+    cap = 2 if lean else _capacity(cfg)
     rec = (np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)),
            np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, r)),
            np.zeros((cap, len(SCALAR_VARS))),
-           np.zeros((cap if sim.record_covariance else 0, r, r)))
+           np.zeros((cap if (sim.record_covariance and not lean) else 0, r, r)))
     meta = {"arm": arm, "unknown": unknown, "p_true": p_true}
     return (model, ctrl, est, sup, traj, timing, faults, safety, state, rec), meta

@@ -40,6 +40,8 @@ from pathlib import Path
 
 import numpy as np
 
+from adaptarm._jit import inline_kernel
+
 #: What the loop's status codes (``adaptarm.control.safety``) mean.
 STATUS_MESSAGES = {0: "ok", 1: "diverged: non-finite plant state",
                    2: "diverged: |q| or |qd| beyond simulation.max_abs_q / max_abs_qd",
@@ -51,6 +53,68 @@ SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "tra
                "loss", "loss_pred", "rho", "supervisor_action", "trace_guard", "fault")
 #: Variables of the record, in order (``f`` optional).
 RECORD_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat") + SCALAR_VARS
+
+
+def metric_accumulators(n: int) -> np.ndarray:
+    """Zeroed accumulators for :func:`accumulate_metrics`, shape (4n + 3,)."""
+    return np.zeros(4 * n + 3)
+
+
+@inline_kernel
+def accumulate_metrics(acc, q_ref, x, period, after_tf):
+    """Add sample k to the running metrics (the lean record's only memory).
+
+    ``acc`` (4n + 3,): per joint j, ``acc[4j:4j+4]`` = sum e^2 T, sum |e| T, max |e|,
+    sum e^2 after t_f; then [max |e| over joints, sum ||e||^2 after t_f, samples
+    after t_f]. ``x`` is the true plant state (2n,).
+    """
+    n = q_ref.shape[0]
+    sq_norm = 0.0
+    for j in range(n):
+        e = q_ref[j] - x[j]
+        a = abs(e)
+        acc[4 * j] += e * e * period
+        acc[4 * j + 1] += a * period
+        if a > acc[4 * j + 2]:
+            acc[4 * j + 2] = a
+        if a > acc[4 * n]:
+            acc[4 * n] = a
+        if after_tf:
+            acc[4 * j + 3] += e * e
+        sq_norm += e * e
+    if after_tf:
+        acc[4 * n + 1] += sq_norm
+        acc[4 * n + 2] += 1.0
+
+
+def metrics_from_accumulators(acc, *, n, samples, p_final, p_true, param_names) -> dict:
+    """The :func:`compute_metrics` dict from running accumulators (lean mode)."""
+    out: dict = {}
+    after = acc[4 * n + 2]
+    out["ise"] = float(sum(acc[4 * j] for j in range(n)))
+    out["iae"] = float(sum(acc[4 * j + 1] for j in range(n)))
+    out["max_abs_error"] = float(acc[4 * n]) if samples else float("nan")
+    out["rms_error_after_tf"] = float(np.sqrt(acc[4 * n + 1] / after)) if after else float("nan")
+    for j in range(n):
+        s = f"_j{j + 1}"
+        out["ise" + s] = float(acc[4 * j])
+        out["iae" + s] = float(acc[4 * j + 1])
+        out["max_abs_error" + s] = float(acc[4 * j + 2]) if samples else float("nan")
+        out["rms_error_after_tf" + s] = (float(np.sqrt(acc[4 * j + 3] / after)) if after
+                                         else float("nan"))
+    out.update(_parameter_metrics(p_final, p_true, param_names))
+    out["n_samples"] = int(samples)
+    return out
+
+
+def _parameter_metrics(p_final, p_true, param_names) -> dict:
+    out = {}
+    p_true = np.asarray(p_true, float)
+    out["final_param_error"] = float(np.linalg.norm(p_final - p_true) / np.linalg.norm(p_true))
+    for name, ph, pt in zip(param_names, p_final, p_true, strict=True):
+        out[f"p_hat_final_{name}"] = float(ph)
+        out[f"param_error_{name}"] = float(abs(ph - pt) / abs(pt)) if pt != 0 else float(abs(ph))
+    return out
 
 
 def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -> dict:
@@ -82,11 +146,7 @@ def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -
         out["max_abs_error" + s] = float(np.abs(e[:, j]).max()) if e.size else float("nan")
         out["rms_error_after_tf" + s] = (float(np.sqrt(np.mean(e[after, j] ** 2)))
                                          if after.any() else float("nan"))
-    p_true = np.asarray(p_true, float)
-    out["final_param_error"] = float(np.linalg.norm(p_final - p_true) / np.linalg.norm(p_true))
-    for name, ph, pt in zip(param_names, p_final, p_true, strict=True):
-        out[f"p_hat_final_{name}"] = float(ph)
-        out[f"param_error_{name}"] = float(abs(ph - pt) / abs(pt)) if pt != 0 else float(abs(ph))
+    out.update(_parameter_metrics(p_final, p_true, param_names))
     out["n_samples"] = int(len(t))
     return out
 
@@ -123,7 +183,7 @@ class SimulationResult:
     _metrics: dict | None = field(default=None, repr=False)
 
     def __getattr__(self, name):
-        arrays = self.__dict__.get("arrays", {})
+        arrays = self.__dict__.get("arrays") or {}
         if name in arrays:
             return arrays[name]
         raise AttributeError(name)
@@ -149,6 +209,9 @@ class SimulationResult:
 
         from adaptarm import __version__
 
+        if self.arrays is None:
+            raise ValueError("a lean result (simulate(..., lean=True)) has no per-sample "
+                             "record; run without lean=True to get one")
         a = self.arrays
         n = a["q"].shape[1]
         joints = np.arange(1, n + 1)

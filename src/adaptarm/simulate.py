@@ -42,7 +42,7 @@ from adaptarm.control.faults import FAULT_OK, measure
 from adaptarm.control.safety import STATUS_MASS, STATUS_OK, check, project, saturate
 from adaptarm.control.sampling import driving_error, law_raw, next_period
 from adaptarm.control.supervisor import free_parameters, loss, rho_step, trace_guard
-from adaptarm.results import SCALAR_VARS, STATUS_MESSAGES
+from adaptarm.results import SCALAR_VARS, STATUS_MESSAGES, accumulate_metrics
 from adaptarm.robots import planar
 from adaptarm.robots.planar import cholesky_solve_inplace
 from adaptarm.trajectories import point_to_point_into
@@ -169,9 +169,10 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
     kind, q0, qf, t_f = traj
     periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
-    err_joint, unit_scale, schedule, sched_tau, t_stop_law = timing[9:]
+    err_joint, unit_scale, schedule, sched_tau, t_stop_law, lean = timing[9:]
     tau_max, p_min, p_max, max_q, max_qd, max_p, check_mass = safety
-    x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t = state
+    (x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t,
+     acc_m) = state
     r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_s, r_f = rec
     n = q0.shape[0]
     s = a_unknown.shape[0]
@@ -205,8 +206,10 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     tau = np.zeros(n)
     capacity = r_t.shape[0]
     keep_f = r_f.shape[0] > 0
-    while ints[1] == STATUS_OK and ints[0] < capacity and scal[0] < t_stop and scal[0] < duration:
+    while ints[1] == STATUS_OK and (lean or ints[0] < capacity) and scal[0] < t_stop \
+            and scal[0] < duration:
         k = ints[0]
+        ri = k % capacity if lean else k  # lean: the record is a ring, metrics accumulate
         t = scal[0]
         point_to_point_into(kind, q0, qf, t_f, t, qr, qdr, qddr)
         fault = measure(x, k, faults, q, qd)  # the controller's reading of the plant
@@ -320,18 +323,18 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
         saturate(tau, tau_max)  # the estimator is told the torque actually applied
         project(p_next, p_min, p_max)
         # record sample k: the true plant state, the torque applied
-        r_t[k] = t
-        r_q[k] = x[:n]
-        r_qd[k] = x[n:]
-        r_qr[k] = qr
-        r_qdr[k] = qdr
-        r_qddr[k] = qddr
-        r_tau[k] = tau
-        r_p[k] = p_hat
+        r_t[ri] = t
+        r_q[ri] = x[:n]
+        r_qd[ri] = x[n:]
+        r_qr[ri] = qr
+        r_qdr[ri] = qdr
+        r_qddr[ri] = qddr
+        r_tau[ri] = tau
+        r_p[ri] = p_hat
         tr = 0.0
         for i in range(r):
             tr += f[i, i]
-        sc = r_s[k]
+        sc = r_s[ri]
         sc[COL_PERIOD] = period
         sc[COL_RAW] = raw
         sc[COL_C] = c_k
@@ -346,7 +349,8 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
         sc[COL_GUARD] = guarded
         sc[COL_FAULT] = fault
         if keep_f:
-            r_f[k] = f
+            r_f[ri] = f
+        accumulate_metrics(acc_m, qr, x, period, t >= t_f)
         # plant: ZOH torque over [t_k, t_k + T_k)
         hold_torque(model, x, tau, period, substeps, ws, stages)
         forward_dynamics(model, x[:n], x[n:], tau, ws, qdd_plant)
@@ -406,7 +410,7 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn)
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
-def simulate(config, *, progress=None, chunks: int = 20):
+def simulate(config, *, progress=None, chunks: int = 20, lean: bool = False):
     """Run one configuration.
 
     Parameters
@@ -417,20 +421,22 @@ def simulate(config, *, progress=None, chunks: int = 20):
         ``progress(fraction_done)`` called after each chunk of simulated time.
     chunks : int
         Number of chunks the simulated time is cut into (progress granularity).
+    lean : bool
+        Keep only the metrics (no per-sample record): memory constant in the run's
+        length; the metrics equal the full record's (tests/test_batch.py).
 
     Returns
     -------
     SimulationResult
+        With ``arrays`` None in lean mode.
     """
     import time
 
-    from adaptarm.results import SimulationResult
-
-    t_start = time.perf_counter()
     from adaptarm.inputs import prepare
 
-    args, meta = prepare(config)
-    state, rec = args[-2], args[-1]
+    t_start = time.perf_counter()
+    args, meta = prepare(config, lean=lean)
+    state = args[-2]
     engine = config.simulation.engine
     if engine in ("auto", "compiled"):
         loop = compiled_loop
@@ -438,22 +444,35 @@ def simulate(config, *, progress=None, chunks: int = 20):
         loop = python_loop(*(getattr(f, "py_func", f)
                              for f in (regressor, forward_dynamics, workspace, mass_matrix)))
     duration = config.simulation.duration
-    count = 0
     for i in range(1, chunks + 1):
-        count = loop(*args, duration * i / chunks)
+        loop(*args, duration * i / chunks)
         if progress is not None:
             progress(min(1.0, state[7][0] / duration))
         if state[8][1] != STATUS_OK:
             break
-    wall = time.perf_counter() - t_start
+    return build_result(config, args, meta, time.perf_counter() - t_start, lean=lean)
+
+
+def build_result(config, args, meta, wall: float, *, lean: bool):
+    """The :class:`~adaptarm.results.SimulationResult` of a finished loop's arguments."""
+    from adaptarm.results import SimulationResult, metrics_from_accumulators
+
+    state, rec = args[-2], args[-1]
+    count = int(state[8][0])
     status = STATUS_MESSAGES[int(state[8][1])]
     if status != "ok":
         status += f" at t={state[7][0]:.6g} s"
+    common = dict(config=config, param_names=meta["unknown"], p_true=meta["p_true"],
+                  status=status, wall_time=wall, final_p_hat=state[1].copy())
+    if lean:
+        metrics = metrics_from_accumulators(
+            state[12], n=meta["arm"].n_joints, samples=count, p_final=state[1],
+            p_true=meta["p_true"], param_names=meta["unknown"])
+        metrics.update(wall_time_s=float(wall), status=status, name=config.name)
+        return SimulationResult(arrays=None, _metrics=metrics, **common)
     names = ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat")
     arrays = {nm: a[:count] for nm, a in zip(names, rec[:8], strict=True)}
     for col, nm in enumerate(SCALARS):
         arrays[nm] = rec[8][:count, col].copy()
     arrays["f"] = rec[9][:count] if rec[9].shape[0] else None
-    return SimulationResult(config=config, arrays=arrays, param_names=meta["unknown"],
-                            p_true=meta["p_true"], status=status, wall_time=wall,
-                            final_p_hat=state[1].copy())
+    return SimulationResult(arrays=arrays, **common)

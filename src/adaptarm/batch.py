@@ -1,0 +1,81 @@
+"""Many runs in one call, in parallel over the cores (Numba ``prange``).
+
+Every run goes through the same compiled loop as :func:`adaptarm.simulate`, on its own
+arrays, so a batch result is bit for bit the result of running that config alone
+(tested). Runs whose model cannot be compiled (``simulation.engine = "python"``) run
+one after the other through :func:`adaptarm.simulate`.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import njit, prange
+
+from adaptarm.simulate import build_result, compiled_loop, simulate
+
+
+@njit(parallel=True, cache=True, error_model="numpy")
+def _run_parallel(items, t_stops):
+    for i in prange(len(items)):
+        it = items[np.int64(i)]  # prange's index is unsigned; the list wants a signed one
+        compiled_loop(it[0], it[1], it[2], it[3], it[4], it[5], it[6], it[7], it[8], it[9],
+                      t_stops[i])
+
+
+def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
+                   chunk: int = 256, progress=None) -> list:
+    """Run many configurations; returns one result per config, in order.
+
+    Parameters
+    ----------
+    configs : sequence of Config
+        The runs.
+    lean : bool
+        Keep only each run's metrics (see :func:`adaptarm.simulate`).
+    threads : int, optional
+        Numba threads for this call (default: Numba's, i.e. all cores).
+    chunk : int
+        Runs handed to the parallel kernel at once (progress granularity).
+    progress : callable, optional
+        ``progress(done, total)`` after each chunk.
+
+    Returns
+    -------
+    list of SimulationResult
+    """
+    from numba import get_num_threads, set_num_threads
+    from numba.typed import List
+
+    from adaptarm.inputs import prepare
+
+    configs = list(configs)
+    results: list = [None] * len(configs)
+    compiled = [i for i, c in enumerate(configs) if c.simulation.engine != "python"]
+    for i, cfg in enumerate(configs):
+        if cfg.simulation.engine == "python":
+            results[i] = simulate(cfg, lean=lean)
+    before = get_num_threads()
+    if threads is not None:
+        set_num_threads(threads)
+    try:
+        done = len(configs) - len(compiled)
+        for start in range(0, len(compiled), chunk):
+            idx = compiled[start:start + chunk]
+            t0 = time.perf_counter()
+            prepared = [prepare(configs[i], lean=lean) for i in idx]
+            items = List()
+            for args, _ in prepared:
+                items.append(args)
+            stops = np.array([configs[i].simulation.duration for i in idx])
+            _run_parallel(items, stops)
+            wall = (time.perf_counter() - t0) / max(len(idx), 1)
+            for i, (args, meta) in zip(idx, prepared, strict=True):
+                results[i] = build_result(configs[i], args, meta, wall, lean=lean)
+            done += len(idx)
+            if progress is not None:
+                progress(done, len(configs))
+    finally:
+        set_num_threads(before)
+    return results

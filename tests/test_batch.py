@@ -1,0 +1,69 @@
+"""The batch engine and lean mode give the same numbers as single full runs."""
+
+import numpy as np
+import pytest
+
+import adaptarm
+
+
+@pytest.fixture(scope="module")
+def configs():
+    base = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.3})
+    return [base,
+            base.with_changes({"supervisor.n1": 2, "supervisor.n2": 0}),
+            base.with_changes({"faults.drop_rate": 0.05, "faults.nonfinite_rate": 0.02,
+                               "faults.seed": 3}),
+            adaptarm.load_scenario("paper-5.1-unsupervised").with_changes(
+                {"simulation.duration": 0.3}),
+            base.with_changes({"controller.kind": "slotine-li", "supervisor.parameter": "none",
+                               "sampling.law": "constant"}),
+            base.with_changes({"controller.kp": [1e9] * 3, "controller.kv": [1e9] * 3,
+                               "simulation.substeps": 1})]  # diverges
+
+
+def test_batch_equals_single_runs_bit_for_bit(configs):
+    batch = adaptarm.simulate_batch(configs, threads=2)
+    for cfg, b in zip(configs, batch, strict=True):
+        single = adaptarm.simulate(cfg)
+        assert b.status == single.status
+        for key, arr in single.arrays.items():
+            if arr is not None:
+                assert np.array_equal(arr, b.arrays[key], equal_nan=True), (cfg.name, key)
+        np.testing.assert_array_equal(b.final_p_hat, single.final_p_hat)
+
+
+def test_lean_metrics_equal_full_record_metrics(configs):
+    lean = adaptarm.simulate_batch(configs, lean=True)
+    for cfg, lr in zip(configs, lean, strict=True):
+        full = adaptarm.simulate(cfg)
+        assert lr.arrays is None and lr.status == full.status
+        lm, fm = lr.metrics, full.metrics
+        for key, value in fm.items():
+            if key in ("wall_time_s", "name", "status"):
+                continue
+            if isinstance(value, float) and np.isnan(value):
+                assert np.isnan(lm[key]), key
+            elif key.startswith(("max_abs", "n_samples", "p_hat", "param_error", "final")):
+                assert lm[key] == value, key  # same values, no summation involved
+            else:
+                assert lm[key] == pytest.approx(value, rel=1e-12, abs=1e-300), key
+    with pytest.raises(ValueError, match="lean"):
+        lean[0].to_dataset()
+
+
+def test_lean_single_run_and_batch_agree(configs):
+    one = adaptarm.simulate(configs[2], lean=True)
+    many = adaptarm.simulate_batch([configs[2]], lean=True)[0]
+    assert one.metrics["ise"] == many.metrics["ise"]
+
+
+def test_lean_memory_does_not_grow_with_duration():
+    from adaptarm.inputs import prepare
+
+    cfg = adaptarm.load_scenario("paper-5.2")
+    sizes = []
+    for duration in (1.0, 100.0):
+        args, _ = prepare(cfg.with_changes({"simulation.duration": duration}), lean=True)
+        sizes.append(sum(a.nbytes for a in args[-1]) + sum(
+            a.nbytes for a in args[-2] if hasattr(a, "nbytes")))
+    assert sizes[0] == sizes[1] < 20_000
