@@ -1,4 +1,6 @@
-"""The ``adaptarm`` command line: reproduce, run, laws, animate, scenarios, config show.
+"""The ``adaptarm`` command line.
+
+Commands: reproduce, run, laws, sweep, sweep-plot, animate, scenarios, config show.
 
 Exit status: 0 success; 2 invalid input (one line per problem, no traceback);
 3 the run stopped early (diverged), its record still written.
@@ -231,6 +233,99 @@ def animate(
         _fail([f"RUNS: cannot read a run record: {exc}"])
     draw(loaded, out, frames=frames)
     console.print(f"wrote {out}")
+
+
+@app.command()
+def sweep(
+    sweep_file: Annotated[Path, typer.Argument(help="Sweep file (TOML).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("sweep-out"),
+    scheduler: Annotated[str | None, typer.Option(
+        help="Address of a running Dask scheduler, tcp://HOST:PORT.")] = None,
+    dask_local: Annotated[int | None, typer.Option(
+        min=1, max=256, help="Start a local Dask cluster of N workers.")] = None,
+    keep: Annotated[str | None, typer.Option(
+        help="Save the full record of some runs: best:K (lowest ISE).")] = None,
+    dry_run: Annotated[bool, typer.Option(help="Print the run count and a time estimate.")] = False,
+) -> None:
+    """Run a sweep (grids, Monte Carlo) into DIR/metrics.parquet; rerun to resume."""
+    import os
+
+    from adaptarm.sweep import estimate_seconds, load_spec, run_sweep
+
+    try:
+        spec, _, base = load_spec(sweep_file)
+    except ValueError as exc:
+        _fail(exc.args[0])
+    if dry_run:
+        cores = dask_local or os.cpu_count() or 1
+        est = estimate_seconds(spec, base, cores)
+        console.print(f"{spec.n_runs} runs in {len(range(0, spec.n_runs, spec.chunk))} chunks "
+                      f"of {spec.chunk}; estimated {est:.1f} s on {cores} cores")
+        return
+    from rich.progress import MofNCompleteColumn, TimeRemainingColumn
+
+    with Progress(TextColumn("[bold]sweep"), BarColumn(), MofNCompleteColumn(),
+                  TextColumn("{task.fields[rate]}"), TimeRemainingColumn(),
+                  console=err_console) as bar:
+        task = bar.add_task("sweep", total=spec.n_runs, rate="")
+        state = {"t0": None, "n0": 0}
+
+        def progress(done, total):
+            import time
+
+            if state["t0"] is None:
+                state["t0"], state["n0"] = time.perf_counter(), done
+            dt = time.perf_counter() - state["t0"]
+            rate = f"{(done - state['n0']) / dt:.1f} runs/s" if dt > 0 else ""
+            bar.update(task, completed=done, rate=rate)
+
+        try:
+            summary = run_sweep(sweep_file, out, scheduler=scheduler, dask_local=dask_local,
+                                keep=keep, progress=progress)
+        except ValueError as exc:
+            _fail(exc.args[0])
+    df = summary["table"]
+    console.print(f"{summary['runs']} runs ({summary['computed']} chunks computed now) -> "
+                  f"{out / 'metrics.parquet'}")
+    if df is not None and "status" in df:
+        counts = df["status"].value_counts()
+        fails = Table(title="Runs by status")
+        fails.add_column("status", justify="left")
+        fails.add_column("runs", justify="right")
+        for status, count in counts.items():
+            fails.add_row(str(status), str(count))
+        console.print(fails)
+        ok = df[df["status"] == "ok"]
+        best = Table(title="Best runs")
+        for col in ("metric", "run_id", "value"):
+            best.add_column(col, justify="left" if col == "metric" else "right")
+        for metric in ("ise", "max_abs_error", "final_param_error"):
+            if metric in ok and len(ok):
+                row = ok.loc[ok[metric].idxmin()]
+                best.add_row(metric, str(int(row["run_id"])), f"{row[metric]:.4g}")
+        console.print(best)
+    if summary["kept"]:
+        console.print(f"kept the full record of runs {summary['kept']} in {out / 'runs'}")
+
+
+@app.command("sweep-plot")
+def sweep_plot(
+    out: Annotated[Path, typer.Argument(help="A sweep's output folder.")],
+    metric: Annotated[str, typer.Option(help="Metric column to plot.")] = "ise",
+) -> None:
+    """Heat maps (two-axis grids) and box plots (Monte Carlo) of a sweep, as PNG."""
+    from adaptarm.sweep import plot
+
+    if not (out / "metrics.parquet").is_file() or not (out / "sweep.json").is_file():
+        _fail([f"DIR: {out} holds no finished sweep (metrics.parquet, sweep.json)"])
+    try:
+        paths = plot(out, metric)
+    except ValueError as exc:
+        _fail(exc.args[0])
+    for p in paths:
+        console.print(f"wrote {p}")
+    if not paths:
+        console.print("nothing to plot: the sweep has neither two grid axes nor random draws")
 
 
 @app.command()

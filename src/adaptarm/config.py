@@ -397,7 +397,7 @@ class Config(_Frozen):
                 if not isinstance(node.get(part), dict):
                     raise ValueError(f"{dotted}: no such config section {part!r}")
                 node = node[part]
-            if parts[-1] not in node:
+            if parts[-1] not in node and ".".join(parts[:-1]) not in FREE_DICTS:
                 raise ValueError(f"{dotted}: no such config field")
             node[parts[-1]] = value
         return Config.model_validate(data)
@@ -427,6 +427,10 @@ def _check_definite(field: str, mat: np.ndarray, *, strict: bool) -> None:
         ok = False
     if not ok:
         raise ValueError(f"{field}: must be a symmetric {kind} matrix of usable size")
+
+
+#: Dict fields whose keys are free (``with_changes`` may add one).
+FREE_DICTS = {"robot.true_values"}
 
 
 def initial_gain(f0, r: int) -> np.ndarray:

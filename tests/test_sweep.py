@@ -1,0 +1,202 @@
+"""Sweeps: reproducible runs, resume after kill -9, Dask clusters and dead workers."""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from adaptarm.sweep import SweepSpec, load_spec, run_sweep, run_values
+
+SPEC = textwrap.dedent("""
+    base = "paper-5.2"
+    seed = 7
+    draws = 3
+    chunk = CHUNK
+    [set]
+    "simulation.duration" = DURATION
+    [[grid]]
+    field = "supervisor.n1"
+    values = [0, 2, 5]
+    [[grid]]
+    field = "sampling.law"
+    values = ["constant", "law2"]
+    [[random]]
+    field = "robot.true_values.m1"
+    dist = "uniform"
+    low = 4.0
+    high = 5.2
+    [[random]]
+    field = "faults.noise_q"
+    dist = "loguniform"
+    low = 1e-7
+    high = 1e-5
+""")
+
+
+def write_spec(tmp_path, chunk=4, duration=0.05, name="sweep.toml"):
+    p = tmp_path / name
+    p.write_text(SPEC.replace("CHUNK", str(chunk)).replace("DURATION", str(duration)))
+    return p
+
+
+def table(out: Path) -> pd.DataFrame:
+    df = pd.read_parquet(out / "metrics.parquet")
+    return df.drop(columns=["wall_time_s"]).sort_values("run_id").reset_index(drop=True)
+
+
+def test_run_values_are_reproducible_and_independent_of_chunking(tmp_path):
+    spec, _, _ = load_spec(write_spec(tmp_path))
+    assert spec.n_runs == 3 * 2 * 3
+    v = [run_values(spec, i) for i in range(spec.n_runs)]
+    assert v == [run_values(spec, i) for i in range(spec.n_runs)]
+    assert [x["supervisor.n1"] for x in v[:6]] == [0] * 6 and v[6]["supervisor.n1"] == 2
+    assert [x["sampling.law"] for x in v[:6]] == ["constant"] * 3 + ["law2"] * 3
+    m1 = [x["robot.true_values.m1"] for x in v]
+    assert len(set(m1)) == len(m1) and all(4.0 <= m <= 5.2 for m in m1)
+    a = run_sweep(write_spec(tmp_path, chunk=4), tmp_path / "a")["table"]
+    b = run_sweep(write_spec(tmp_path, chunk=5, name="s5.toml"), tmp_path / "b")["table"]
+    pd.testing.assert_frame_equal(a.drop(columns=["wall_time_s"]),
+                                  b.drop(columns=["wall_time_s"]))
+
+
+def test_local_sweep_table(tmp_path):
+    out = tmp_path / "o"
+    summary = run_sweep(write_spec(tmp_path), out, keep="best:2")
+    df = table(out)
+    assert list(df["run_id"]) == list(range(18))
+    for col in ("param:supervisor.n1", "param:sampling.law", "param:robot.true_values.m1",
+                "ise", "max_abs_error", "status", "seed"):
+        assert col in df
+    assert (df["status"] == "ok").all() and np.isfinite(df["ise"]).all()
+    assert len(summary["kept"]) == 2
+    for rid in summary["kept"]:
+        assert (out / "runs" / f"run-{rid}.nc").stat().st_size > 0
+
+
+def test_resume_computes_only_what_is_missing(tmp_path):
+    out = tmp_path / "o"
+    first = run_sweep(write_spec(tmp_path), out)
+    full = table(out)
+    for part in sorted((out / "parts").glob("chunk-*.parquet"))[1::2]:
+        part.unlink()
+    again = run_sweep(write_spec(tmp_path), out)
+    assert 0 < again["computed"] < first["computed"]
+    pd.testing.assert_frame_equal(table(out), full)
+
+
+def test_changed_sweep_file_is_refused(tmp_path):
+    out = tmp_path / "o"
+    run_sweep(write_spec(tmp_path), out)
+    changed = write_spec(tmp_path, duration=0.06)
+    with pytest.raises(ValueError) as exc:
+        run_sweep(changed, out)
+    assert "different sweep" in exc.value.args[0][0]
+    r = subprocess.run([sys.executable, "-m", "adaptarm", "sweep", str(changed), "--out",
+                        str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "different sweep" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_bad_sweep_files_name_the_problem(tmp_path):
+    bad = tmp_path / "bad.toml"
+    for text, needle in (('base = "paper-5.2"\n[[grid]]\nfield = "estimator.c0"\n', "values"),
+                         ('base = "paper-5.2"\n[[grid]]\nfield = "nope.x"\nvalues = [1]\n',
+                          "nope"),
+                         ('base = "paper-9"\n', "paper-9"),
+                         ('base = "paper-5.2"\n[[random]]\nfield = "estimator.c0"\n'
+                          'dist = "uniform"\nlow = 2\nhigh = 1\n', "low < high")):
+        bad.write_text(text)
+        r = subprocess.run([sys.executable, "-m", "adaptarm", "sweep", str(bad), "--dry-run"],
+                           capture_output=True, text=True, timeout=300)
+        assert r.returncode == 2 and needle in r.stderr, (text, r.stderr)
+        assert "Traceback" not in r.stderr
+
+
+def test_kill_minus_9_then_resume(tmp_path):
+    """kill -9 the driver once chunks have landed; the rerun completes every run once."""
+    spec = write_spec(tmp_path, chunk=1, duration=1.0)  # 18 chunks of ~10 ms each
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-m", "adaptarm", "sweep", str(spec), "--out",
+                             str(out)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 240
+    while time.time() < deadline and len(list((out / "parts").glob("chunk-*"))) < 2:
+        time.sleep(0.005)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    landed = len(list((out / "parts").glob("chunk-*")))
+    assert 2 <= landed < 18, landed  # interrupted mid-sweep
+    r = subprocess.run([sys.executable, "-m", "adaptarm", "sweep", str(spec), "--out",
+                        str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    run_sweep(spec, tmp_path / "clean")
+    killed, clean = table(out), table(tmp_path / "clean")
+    assert list(killed["run_id"]) == list(range(18))
+    pd.testing.assert_frame_equal(killed, clean)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from dask.distributed import LocalCluster
+
+    c = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                     dashboard_address=None)
+    yield c
+    c.close()
+
+
+def test_dask_gives_the_same_table_as_local_processes(tmp_path, cluster):
+    spec = write_spec(tmp_path)
+    run_sweep(spec, tmp_path / "local")
+    run_sweep(spec, tmp_path / "dask", scheduler=cluster.scheduler_address)
+    pd.testing.assert_frame_equal(table(tmp_path / "dask"), table(tmp_path / "local"))
+
+
+def test_a_worker_killed_mid_sweep(tmp_path, cluster):
+    from dask.distributed import Client
+
+    spec = write_spec(tmp_path, chunk=1, duration=1.0)
+    out = tmp_path / "o"
+    with Client(cluster.scheduler_address) as client:
+        pids = list(client.run(os.getpid).values())
+    errors = []
+    worker = threading.Thread(target=lambda: _guard(errors, run_sweep, spec, out,
+                                                    scheduler=cluster.scheduler_address))
+    worker.start()
+    deadline = time.time() + 240
+    while time.time() < deadline and len(list((out / "parts").glob("chunk-*"))) < 1:
+        time.sleep(0.005)
+    os.kill(pids[0], signal.SIGKILL)
+    worker.join(timeout=600)
+    assert not errors, errors
+    df = table(out)
+    assert list(df["run_id"]) == list(range(18)) and (df["status"] == "ok").all()
+
+
+def _guard(errors, fn, *args, **kwargs):
+    try:
+        fn(*args, **kwargs)
+    except Exception as exc:  # noqa: BLE001 - reported by the test
+        errors.append(repr(exc))
+
+
+def test_sweep_plot(tmp_path):
+    out = tmp_path / "o"
+    run_sweep(write_spec(tmp_path), out)
+    r = subprocess.run([sys.executable, "-m", "adaptarm", "sweep-plot", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert (out / "heatmap_ise.png").stat().st_size > 5000
+    assert (out / "box_ise.png").stat().st_size > 5000
+
+
+def test_spec_runs_property():
+    spec = SweepSpec.model_validate({"base": "paper-5.2", "draws": 4, "grid": [
+        {"field": "supervisor.n1", "range": [0, 6, 2]}]})
+    assert spec.grid[0].points() == [0, 2, 4, 6] and spec.n_runs == 16
