@@ -363,7 +363,7 @@ class Config(_Frozen):
             raise ValueError(f"sampling.joint: {self.sampling.joint}; allowed: 1..{n}")
         sup = self.supervisor
         for field, w in (("supervisor.q_c", sup.q_c), ("supervisor.q_p", sup.q_p)):
-            _check_definite(field, weight_matrix(w, n, field), strict=False)
+            _check_definite(field, square_matrix(w, n, field), strict=False)
         if sup.trace_bound is not None and sup.trace_bound < np.trace(f0) * (1 - 1e-12):
             raise ValueError(f"supervisor.trace_bound: {sup.trace_bound}; allowed: >= "
                              f"trace(F_0) = {np.trace(f0):g}")
@@ -434,21 +434,8 @@ FREE_DICTS = {"robot.true_values"}
 
 
 def initial_gain(f0, r: int) -> np.ndarray:
-    """``F_0`` as an (r, r) array from a scalar, a diagonal or a matrix.
-
-    Raises
-    ------
-    ValueError
-        If the shape does not fit ``r`` unknown parameters.
-    """
-    arr = np.asarray(f0, dtype=float)
-    if arr.ndim == 0:
-        return float(arr) * np.eye(r)
-    if arr.ndim == 1 and arr.shape == (r,):
-        return np.diag(arr)
-    if arr.shape == (r, r):
-        return arr.copy()
-    raise ValueError(f"estimator.f0: shape {arr.shape}; allowed: scalar, ({r},) or ({r}, {r})")
+    """``F_0`` as an (r, r) array (see :func:`square_matrix`)."""
+    return square_matrix(f0, r, "estimator.f0")
 
 
 def diagonal(g, n: int, field: str = "gain") -> np.ndarray:
@@ -467,15 +454,15 @@ def diagonal(g, n: int, field: str = "gain") -> np.ndarray:
     raise ValueError(f"{field}: {len(arr)} values; allowed: a scalar or {n} values")
 
 
-def weight_matrix(w, n: int, field: str = "weight") -> np.ndarray:
-    """A loss weight as an (n, n) array from a scalar, a diagonal or a matrix.
+def square_matrix(value, n: int, field: str) -> np.ndarray:
+    """An (n, n) array from a scalar (times I), a diagonal (n,) or a full (n, n) matrix.
 
     Raises
     ------
     ValueError
-        If the shape does not fit ``n`` joints.
+        Naming ``field``, if the shape fits none of these.
     """
-    arr = np.asarray(w, dtype=float)
+    arr = np.asarray(value, dtype=float)
     if arr.ndim == 0:
         return float(arr) * np.eye(n)
     if arr.shape == (n,):

@@ -38,7 +38,7 @@ def prepare(cfg, *, lean: bool = False):
     meta : dict
         The resolved model, parameter names and true values.
     """
-    from adaptarm.config import diagonal, initial_gain, weight_matrix
+    from adaptarm.config import diagonal, initial_gain, square_matrix
     from adaptarm.control.comparators import KINDS as COMPARATORS
     from adaptarm.control.estimator import ACCELERATIONS, NORMS
     from adaptarm.control.sampling import LAWS, SCHEDULES
@@ -76,8 +76,10 @@ def prepare(cfg, *, lean: bool = False):
     lam_min, lam_max = sv.bounds()
     named = {
         "mode": PARAMETERS[sv.parameter], "active": bool(sv.active), "n1": int(sv.n1),
-        "n2": int(sv.n2), "sigma": float(sv.sigma), "q_c": weight_matrix(sv.q_c, n),
-        "q_p": weight_matrix(sv.q_p, n), "prediction": PREDICTIONS[sv.prediction],
+        "n2": int(sv.n2), "sigma": float(sv.sigma),
+        "q_c": square_matrix(sv.q_c, n, "supervisor.q_c"),
+        "q_p": square_matrix(sv.q_p, n, "supervisor.q_p"),
+        "prediction": PREDICTIONS[sv.prediction],
         "rule": RULES[sv.rule], "rise_tol": float(sv.rise_tol), "rho0": float(sv.rho0),
         "delta_rho": float(sv.delta_rho), "k_bound": float(sv.k_bound),
         "c_bar": float(sv.c_bar), "c_min": float(sv.c_min), "c_max": float(sv.c_max),
