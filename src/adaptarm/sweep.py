@@ -21,7 +21,8 @@ Run ``i`` is the ``i``-th point of the grid product (last axis fastest) repeated
 ``draws`` times; its random values come from ``numpy.random.default_rng([seed, i])``,
 so a run's config never depends on how the sweep is cut into chunks or where they run.
 Finished chunks land as ``DIR/parts/chunk-NNNNN.parquet`` (written atomically), so an
-interrupted sweep resumes where it stopped; ``DIR/metrics.parquet`` is their union.
+interrupted sweep resumes where it stopped; ``DIR/metrics.parquet`` is their union,
+rewritten as chunks finish (at most every 2 s) and at the end.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import time
 import tomllib
 from pathlib import Path
 from typing import Literal
@@ -286,6 +288,14 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         progress(finished, spec.n_runs)
     base_toml = base.to_toml()
     client = cluster = None
+    last = [time.perf_counter()]
+
+    def landed(df, ci):
+        _write_atomic(df, out / "parts" / f"chunk-{ci:05d}.parquet")
+        if time.perf_counter() - last[0] > 2.0:  # keep metrics.parquet current as we go
+            combine(out)
+            last[0] = time.perf_counter()
+
     try:
         if scheduler or dask_local:
             from dask.distributed import Client, LocalCluster, as_completed
@@ -300,14 +310,13 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
                                      key=f"adaptarm-{digest[:10]}-{ci}"): ci for ci, ids in todo}
             for fut in as_completed(futures):
                 df = fut.result()
-                _write_atomic(df, out / "parts" / f"chunk-{futures[fut]:05d}.parquet")
+                landed(df, futures[fut])
                 finished += len(df)
                 if progress is not None:
                     progress(finished, spec.n_runs)
         else:
             for ci, ids in todo:
-                df = run_chunk(text, base_toml, ids)
-                _write_atomic(df, out / "parts" / f"chunk-{ci:05d}.parquet")
+                landed(run_chunk(text, base_toml, ids), ci)
                 finished += len(ids)
                 if progress is not None:
                     progress(finished, spec.n_runs)
@@ -339,8 +348,6 @@ def _keep(spec, base, table, out: Path, keep: str) -> list[int]:
 
 def estimate_seconds(spec: SweepSpec, base, cores: int) -> float:
     """Wall time estimate: one lean run of the sweep timed here, times the run count."""
-    import time
-
     from adaptarm.simulate import simulate
 
     cfg = base.with_changes(run_values(spec, 0))
