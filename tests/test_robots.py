@@ -111,7 +111,7 @@ def test_mass_matrix_symmetric_positive_definite(n):
 
 def _energy_drift(model, h, steps, x0):
     """Energy error after ``steps`` RK4 steps, relative to the kinetic energy at start."""
-    from adaptarm.simulate import integrate
+    from adaptarm.plant import integrate
 
     lengths, pi = np.array(model.lengths), model.standard()
     data = (lengths, model.gravity, COULOMB_TANH, EPS, pi)

@@ -13,6 +13,8 @@ import numpy as np
 import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from adaptarm.values import _check_definite, diagonal, initial_gain, square_matrix
+
 
 class _Frozen(BaseModel):
     # NaN and +-Inf are refused in every numeric field (with the field's name)
@@ -412,64 +414,8 @@ class Config(_Frozen):
         return cls.model_validate(tomllib.loads(text))
 
 
-def _check_definite(field: str, mat: np.ndarray, *, strict: bool) -> None:
-    """Check a settings matrix; raise a ValueError naming ``field`` if it fails.
-
-    It must be finite, symmetric, and positive definite (``strict``) or semidefinite.
-    """
-    kind = "positive definite" if strict else "positive semidefinite"
-    if not np.all(np.isfinite(mat)):
-        raise ValueError(f"{field}: values must be finite")
-    try:
-        ok = np.allclose(mat, mat.T) and (
-            np.linalg.eigvalsh(0.5 * (mat + mat.T)).min() > (0 if strict else -1e-12))
-    except (np.linalg.LinAlgError, FloatingPointError):
-        ok = False
-    if not ok:
-        raise ValueError(f"{field}: must be a symmetric {kind} matrix of usable size")
-
-
 #: Dict fields whose keys are free (``with_changes`` may add one).
 FREE_DICTS = {"robot.true_values"}
-
-
-def initial_gain(f0, r: int) -> np.ndarray:
-    """``F_0`` as an (r, r) array (see :func:`square_matrix`)."""
-    return square_matrix(f0, r, "estimator.f0")
-
-
-def diagonal(g, n: int, field: str = "gain") -> np.ndarray:
-    """A diagonal gain as an (n,) array from a scalar or a list.
-
-    Raises
-    ------
-    ValueError
-        If a list does not have ``n`` entries.
-    """
-    arr = np.asarray(g, dtype=float)
-    if arr.ndim == 0:
-        return np.full(n, float(arr))
-    if arr.shape == (n,):
-        return arr.copy()
-    raise ValueError(f"{field}: {len(arr)} values; allowed: a scalar or {n} values")
-
-
-def square_matrix(value, n: int, field: str) -> np.ndarray:
-    """An (n, n) array from a scalar (times I), a diagonal (n,) or a full (n, n) matrix.
-
-    Raises
-    ------
-    ValueError
-        Naming ``field``, if the shape fits none of these.
-    """
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim == 0:
-        return float(arr) * np.eye(n)
-    if arr.shape == (n,):
-        return np.diag(arr)
-    if arr.shape == (n, n):
-        return arr.copy()
-    raise ValueError(f"{field}: shape {arr.shape}; allowed: scalar, ({n},) or ({n}, {n})")
 
 
 def format_validation_error(err: ValidationError) -> list[str]:

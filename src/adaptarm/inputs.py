@@ -38,7 +38,6 @@ def prepare(cfg, *, lean: bool = False):
     meta : dict
         The resolved model, parameter names and true values.
     """
-    from adaptarm.config import diagonal, initial_gain, square_matrix
     from adaptarm.control.comparators import KINDS as COMPARATORS
     from adaptarm.control.estimator import ACCELERATIONS, NORMS
     from adaptarm.control.sampling import LAWS, SCHEDULES
@@ -46,6 +45,7 @@ def prepare(cfg, *, lean: bool = False):
     from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
     from adaptarm.robots import get_model
     from adaptarm.trajectories import KINDS
+    from adaptarm.values import diagonal, initial_gain, square_matrix
 
     arm = get_model(cfg.robot.model, cfg.robot.links).with_values(cfg.robot.true_values)
     unknown = tuple(cfg.robot.unknown) if cfg.robot.unknown is not None else arm.default_unknown
