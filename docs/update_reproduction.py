@@ -23,8 +23,9 @@ lines = [
     "Command: `adaptarm reproduce` (writes `adaptarm-results/`: `report.html`, the figures",
     "`fig05_theta2.png` ... as PNG and SVG, `metrics.csv`, `runs/*.nc`, `arm_5.1.gif`).",
     f"This page: `python docs/update_reproduction.py`; {len(RUNS)} runs, "
-    f"{summary['wall_s']:.1f} s on this machine with a warm Numba cache (55 s with a",
-    "cold cache, compilation included, measured on the project's 2-core machine).",
+    f"{summary['wall_s']:.1f} s on this machine with a warm Numba cache (55 s and 73 s",
+    "in two measurements with a cold cache, compilation included, on the project's 2-core",
+    "machine; the 73 s one was `pip install . && adaptarm reproduce` in a fresh venv).",
     "",
     "Every verdict below is computed by `adaptarm.report` from the runs' metrics. Ratios",
     "below 1 favour the first run named. ISE differences under 10 % are reported as no",
