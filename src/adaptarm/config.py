@@ -310,7 +310,10 @@ class Config(_Frozen):
 
         model = get_model(self.robot.model, self.robot.links)
         n = model.n_joints
-        model = model.with_values(self.robot.true_values)
+        try:
+            model = model.with_values(self.robot.true_values)
+        except ValueError as exc:
+            raise ValueError(f"robot.true_values: {exc}") from None
         unknown = self.robot.unknown if self.robot.unknown is not None else model.default_unknown
         model.split(unknown)
         for field, seq in (("trajectory.start_deg", self.trajectory.start_deg),

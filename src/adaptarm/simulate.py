@@ -33,7 +33,7 @@ import types
 
 import numpy as np
 
-from adaptarm._jit import kernel
+from adaptarm._jit import inline_kernel, kernel
 from adaptarm.control import supervisor as sv
 from adaptarm.control.comparators import KINDS, gradient_step, standard_estimate
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
@@ -61,6 +61,187 @@ SCALARS = SCALAR_VARS
  COL_RHO, COL_ACTION, COL_GUARD, COL_FAULT) = (SCALARS.index(name) for name in (
     "period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f", "loss",
     "loss_pred", "rho", "supervisor_action", "trace_guard", "fault"))
+
+
+BUFFERS = ("ws", "y", "w", "known", "e_tau", "p_next", "f_next", "fw", "wfw_buf", "stages",
+           "loss_buf", "pi_buf", "m_buf", "e1", "qd_ref_sl", "s_sl", "q", "qd", "qr", "qdr",
+           "qddr", "e", "ed", "a_cmd", "tau")
+
+
+@inline_kernel
+def make_buffers(model, n, s, r):
+    """Scratch for :func:`_controller` and the loop, laid out as :data:`BUFFERS`.
+
+    Zero-filled: no sample may ever read uninitialized memory.
+    """
+    return (workspace(model, n), np.zeros((n, s)), np.zeros((n, r)), np.zeros(n), np.zeros(n),
+            np.zeros(r), np.zeros((r, r)), np.zeros((r, n)), np.zeros((n, n)), np.zeros((9, n)),
+            np.zeros((4, n)), np.zeros(s), np.zeros((n, n)), np.zeros(n), np.zeros(n),
+            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
+
+
+@inline_kernel
+def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, fault):
+    """The controller's part of sample k, shared by the loop and :class:`adaptarm.Controller`.
+
+    On entry ``buf``'s ``q``, ``qd`` hold the reading (``fault`` says whether it is one:
+    0 ok, 1 dropped, 2 non-finite) and ``state``'s ``qdd_plant`` the measured
+    acceleration. Writes the torque ``tau`` and the next estimate ``p_next``, ``f_next``
+    (and the reference ``qr``, ``qdr``, ``qddr``) into ``buf``; updates the supervisor's
+    state. See :func:`_loop` for the arguments.
+
+    Returns
+    -------
+    tuple
+        ``(period, raw period, c_k, lambda_k, gamma_k, ||W F W^T||, J_k, predicted J_k,
+        rho_k, rho's move, trace guard acted)``.
+    """
+    a_unknown, pi_known, kp, kv, ctl_kind, adapt_gain, psi, sl_lambda, sl_kd = ctrl
+    norm, acc_mode, acc_tau, dead_zone = est
+    mode, active, n1, n2 = sup[sv.S_MODE], sup[sv.S_ACTIVE], sup[sv.S_N1], sup[sv.S_N2]
+    sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
+    rule, rise_tol, rho0, drho = sup[sv.S_RULE], sup[sv.S_TOL], sup[sv.S_RHO0], sup[sv.S_DRHO]
+    k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
+    kind, q0, qf, t_f = traj
+    periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
+    err_joint, unit_scale, schedule, sched_tau, t_stop_law, lean = timing[9:]
+    tau_max, p_min, p_max, max_q, max_qd, max_p, check_mass = safety
+    (x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t,
+     acc_m) = state
+    (ws, y, w, known, e_tau, p_next, f_next, fw, wfw_buf, stages, loss_buf, pi_buf, m_buf, e1,
+     qd_ref_sl, s_sl, q, qd, qr, qdr, qddr, e, ed, a_cmd, tau) = buf
+    n = q0.shape[0]
+    r = a_unknown.shape[1]
+    h_len = hist_e.shape[0]
+    point_to_point_into(kind, q0, qf, t_f, t, qr, qdr, qddr)
+    valid = fault == FAULT_OK
+    for i in range(n):
+        e[i] = qr[i] - q[i]
+        ed[i] = qdr[i] - qd[i]
+    # period T_k (section 4.4): before E_k enters the history, its last row is E_{k-1}
+    if law <= 1:
+        period = periods[k % periods.shape[0]]
+        raw = period
+    elif k == 0:
+        period = t_0
+        raw = t_0
+    elif not valid:
+        period = scal[1]  # no reading: keep the last period
+        raw = np.nan
+    else:
+        eps = driving_error(e, err_joint, unit_scale)
+        eps1 = driving_error(hist_e[h_len - 1], err_joint, unit_scale)
+        dd = 0.0
+        if ints[2] >= 2:
+            dd = eps - 2.0 * eps1 + driving_error(hist_e[h_len - 2], err_joint, unit_scale)
+        raw = law_raw(law, c_law, beta, scal[1], eps - eps1, dd, t_0, t_max)
+        period = next_period(raw, t, t_0, t_min, t_max, schedule, sched_tau, t_stop_law)
+    j_k = np.nan
+    j_pred = np.nan
+    if valid:  # loss J_k over [k - N1, k + N2] (section 4.2)
+        for row in range(h_len - 1):
+            hist_e[row] = hist_e[row + 1]
+            hist_t[row] = hist_t[row + 1]
+        hist_e[h_len - 1] = e
+        hist_t[h_len - 1] = t
+        ints[2] = min(ints[2] + 1, h_len)
+        j_k, j_pred = loss(hist_e, hist_t, ints[2], n1, n2, sigma, qc, qp, pred, period,
+                           loss_buf)
+    c_k, lam_k, gamma_k = sup_state[5], sup_state[6], sup_state[7]
+    rho_k = sup_state[0] if k >= 1 else rho0
+    direction = sup_state[3] if k >= 1 else 1.0
+    action = 0.0
+    guarded = 0.0
+    wfw = np.nan
+    p_next[:] = p_hat
+    f_next[:, :] = f
+    dt_meas = t - scal[2]  # since the last accepted reading
+    if valid and k >= 1 and ints[3] == 1:
+        measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, dt_meas, acc_tau, acc)
+        regressor(model, q, qd, qd, acc, ws, y)
+        parameter_regressor(y, a_unknown, pi_known, w, known)
+    if valid and k >= 1 and ints[3] == 1 and ctl_kind == ADAPTIVE_CT:
+        # estimator (13) on the interval that just ended, with the supervised parameter
+        big = 0.0
+        for i in range(n):
+            v = known[i]
+            for j in range(r):
+                v += w[i, j] * p_hat[j]
+            e_tau[i] = tau_prev[i] - v
+            big = max(big, abs(e_tau[i]))
+        wfw = gain_norm_into(f, w, norm, fw, wfw_buf)
+        if active:
+            g = (k_bound - c_bar) / (max(wfw, 1e-300) * drho)
+            rho_k, direction = rho_step(rule, sup_state[0], sup_state[1], sup_state[3],
+                                        j_k, sup_state[2], g, drho, rise_tol)
+            c_k, lam_k, gamma_k = free_parameters(mode, rho_k, wfw, sup_state[4], sup)
+            action = 1.0 if rho_k > sup_state[0] else (-1.0 if rho_k < sup_state[0] else 0.0)
+        if big > dead_zone:
+            apply_into(p_hat, f, fw, e_tau, c_k, lam_k, gamma_k, wfw, p_next, f_next)
+            if active and mode == 2 and guard == 1:
+                guarded = 1.0 if trace_guard(f_next, t_r) else 0.0
+    elif valid and k >= 1 and ints[3] == 1 and ctl_kind == CRAIG:
+        # Craig, Hsu & Sastry: dP/dt = Gamma W^T M_hat^-1 (de + Psi e), measured qdd
+        standard_estimate(a_unknown, pi_known, p_hat, pi_buf)
+        mass_matrix(model, pi_buf, q, ws, m_buf)
+        for i in range(n):
+            e1[i] = ed[i] + psi[i] * e[i]
+        cholesky_solve_inplace(m_buf, e1, e1)
+        gradient_step(p_hat, w, e1, adapt_gain, period, p_next)
+        # keep the estimate where M_hat(q_k) stays positive definite
+        standard_estimate(a_unknown, pi_known, p_next, pi_buf)
+        mass_matrix(model, pi_buf, q, ws, m_buf)
+        cholesky_solve_inplace(m_buf, ed, e1)
+        if not (np.all(np.isfinite(p_next)) and np.isfinite(e1[0])):
+            p_next[:] = p_hat
+    if valid and active:
+        # rho history: at k = 0, rho_{-1} = rho_0 - delta_rho so the literal rule can start
+        sup_state[1] = rho0 - drho if k == 0 else sup_state[0]
+        sup_state[0] = rho_k
+        sup_state[2] = j_k
+        sup_state[3] = direction
+        sup_state[4] = lam_k if mode == 2 else gamma_k
+        sup_state[5], sup_state[6], sup_state[7] = c_k, lam_k, gamma_k
+    if not valid:
+        tau[:] = tau_prev  # no usable reading: hold the last torque
+    elif ctl_kind == SLOTINE_LI:
+        # tau = Y(q, qd, qd_r, qdd_r) P + K_D s;  dP/dt = Gamma Y^T s
+        for i in range(n):
+            qd_ref_sl[i] = qdr[i] + sl_lambda[i] * e[i]
+            a_cmd[i] = qddr[i] + sl_lambda[i] * ed[i]
+            s_sl[i] = ed[i] + sl_lambda[i] * e[i]
+        regressor(model, q, qd, qd_ref_sl, a_cmd, ws, y)
+        computed_torque(y, a_unknown, pi_known, p_hat, tau)
+        for i in range(n):
+            tau[i] += sl_kd[i] * s_sl[i]
+        parameter_regressor(y, a_unknown, pi_known, w, known)
+        gradient_step(p_hat, w, s_sl, adapt_gain, period, p_next)
+    else:
+        # control law (2), (3) with the estimate P_k
+        outer_loop(qddr, e, ed, kp, kv, a_cmd)
+        regressor(model, q, qd, qd, a_cmd, ws, y)
+        computed_torque(y, a_unknown, pi_known, p_hat, tau)
+    saturate(tau, tau_max)  # the estimator is told the torque actually applied
+    project(p_next, p_min, p_max)
+    return period, raw, c_k, lam_k, gamma_k, wfw, j_k, j_pred, rho_k, action, guarded
+
+
+@inline_kernel
+def commit(state, buf, k, t, period, valid):
+    """End sample k: the next estimate becomes current, time moves to t + T_k."""
+    p_hat, f, tau_prev, qd_prev, scal, ints = (state[1], state[2], state[3], state[4],
+                                               state[7], state[8])
+    p_hat[:] = buf[5]
+    f[:, :] = buf[6]
+    tau_prev[:] = buf[24]
+    if valid:
+        qd_prev[:] = buf[17]
+        scal[2] = t
+        ints[3] = 1
+    scal[1] = period
+    scal[0] = t + period
+    ints[0] = k + 1
 
 
 def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_stop):
@@ -101,49 +282,18 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     int
         Number of samples recorded so far.
     """
-    a_unknown, pi_known, kp, kv, ctl_kind, adapt_gain, psi, sl_lambda, sl_kd = ctrl
-    norm, acc_mode, acc_tau, dead_zone = est
-    mode, active, n1, n2 = sup[sv.S_MODE], sup[sv.S_ACTIVE], sup[sv.S_N1], sup[sv.S_N2]
-    sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
-    rule, rise_tol, rho0, drho = sup[sv.S_RULE], sup[sv.S_TOL], sup[sv.S_RHO0], sup[sv.S_DRHO]
-    k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
+    a_unknown, pi_known = ctrl[0], ctrl[1]
     kind, q0, qf, t_f = traj
-    periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
-    err_joint, unit_scale, schedule, sched_tau, t_stop_law, lean = timing[9:]
-    tau_max, p_min, p_max, max_q, max_qd, max_p, check_mass = safety
-    (x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t,
-     acc_m) = state
+    substeps, duration, lean = timing[1], timing[2], timing[14]
+    max_q, max_qd, max_p, check_mass = safety[3], safety[4], safety[5], safety[6]
+    x, p_hat, f, qdd_plant, scal, ints, acc_m = (state[0], state[1], state[2], state[6],
+                                                 state[7], state[8], state[12])
     r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_s, r_f = rec
     n = q0.shape[0]
-    s = a_unknown.shape[0]
     r = a_unknown.shape[1]
-    h_len = hist_e.shape[0]
-    ws = workspace(model, n)
-    # scratch, zero-filled: no sample may ever read uninitialized memory
-    y = np.zeros((n, s))
-    w = np.zeros((n, r))
-    known = np.zeros(n)
-    e_tau = np.zeros(n)
-    p_next = np.zeros(r)
-    f_next = np.zeros((r, r))
-    fw = np.zeros((r, n))
-    wfw_buf = np.zeros((n, n))
-    stages = np.zeros((9, n))  # RK4 scratch
-    loss_buf = np.zeros((4, n))
-    pi_buf = np.zeros(s)
-    m_buf = np.zeros((n, n))
-    e1 = np.zeros(n)
-    qd_ref_sl = np.zeros(n)
-    s_sl = np.zeros(n)
-    q = np.zeros(n)
-    qd = np.zeros(n)
-    qr = np.zeros(n)
-    qdr = np.zeros(n)
-    qddr = np.zeros(n)
-    e = np.zeros(n)
-    ed = np.zeros(n)
-    a_cmd = np.zeros(n)
-    tau = np.zeros(n)
+    buf = make_buffers(model, n, a_unknown.shape[0], r)
+    ws, p_next, stages, pi_buf, m_buf, e1 = buf[0], buf[5], buf[9], buf[11], buf[12], buf[13]
+    q, qd, qr, qdr, qddr, tau = buf[16], buf[17], buf[18], buf[19], buf[20], buf[24]
     capacity = r_t.shape[0]
     keep_f = r_f.shape[0] > 0
     while ints[1] == STATUS_OK and (lean or ints[0] < capacity) and scal[0] < t_stop \
@@ -151,117 +301,10 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
         k = ints[0]
         ri = k % capacity if lean else k  # lean: the record is a ring, metrics accumulate
         t = scal[0]
-        point_to_point_into(kind, q0, qf, t_f, t, qr, qdr, qddr)
         fault = measure(x, k, faults, q, qd)  # the controller's reading of the plant
-        valid = fault == FAULT_OK
-        for i in range(n):
-            e[i] = qr[i] - q[i]
-            ed[i] = qdr[i] - qd[i]
-        # period T_k (section 4.4): before E_k enters the history, its last row is E_{k-1}
-        if law <= 1:
-            period = periods[k % periods.shape[0]]
-            raw = period
-        elif k == 0:
-            period = t_0
-            raw = t_0
-        elif not valid:
-            period = scal[1]  # no reading: keep the last period
-            raw = np.nan
-        else:
-            eps = driving_error(e, err_joint, unit_scale)
-            eps1 = driving_error(hist_e[h_len - 1], err_joint, unit_scale)
-            dd = 0.0
-            if ints[2] >= 2:
-                dd = eps - 2.0 * eps1 + driving_error(hist_e[h_len - 2], err_joint, unit_scale)
-            raw = law_raw(law, c_law, beta, scal[1], eps - eps1, dd, t_0, t_max)
-            period = next_period(raw, t, t_0, t_min, t_max, schedule, sched_tau, t_stop_law)
-        j_k = np.nan
-        j_pred = np.nan
-        if valid:  # loss J_k over [k - N1, k + N2] (section 4.2)
-            for row in range(h_len - 1):
-                hist_e[row] = hist_e[row + 1]
-                hist_t[row] = hist_t[row + 1]
-            hist_e[h_len - 1] = e
-            hist_t[h_len - 1] = t
-            ints[2] = min(ints[2] + 1, h_len)
-            j_k, j_pred = loss(hist_e, hist_t, ints[2], n1, n2, sigma, qc, qp, pred, period,
-                               loss_buf)
-        c_k, lam_k, gamma_k = sup_state[5], sup_state[6], sup_state[7]
-        rho_k = sup_state[0] if k >= 1 else rho0
-        direction = sup_state[3] if k >= 1 else 1.0
-        action = 0.0
-        guarded = 0.0
-        wfw = np.nan
-        p_next[:] = p_hat
-        f_next[:, :] = f
-        dt_meas = t - scal[2]  # since the last accepted reading
-        if valid and k >= 1 and ints[3] == 1:
-            measured_acceleration(acc_mode, qdd_plant, qd, qd_prev, dt_meas, acc_tau, acc)
-            regressor(model, q, qd, qd, acc, ws, y)
-            parameter_regressor(y, a_unknown, pi_known, w, known)
-        if valid and k >= 1 and ints[3] == 1 and ctl_kind == ADAPTIVE_CT:
-            # estimator (13) on the interval that just ended, with the supervised parameter
-            big = 0.0
-            for i in range(n):
-                v = known[i]
-                for j in range(r):
-                    v += w[i, j] * p_hat[j]
-                e_tau[i] = tau_prev[i] - v
-                big = max(big, abs(e_tau[i]))
-            wfw = gain_norm_into(f, w, norm, fw, wfw_buf)
-            if active:
-                g = (k_bound - c_bar) / (max(wfw, 1e-300) * drho)
-                rho_k, direction = rho_step(rule, sup_state[0], sup_state[1], sup_state[3],
-                                            j_k, sup_state[2], g, drho, rise_tol)
-                c_k, lam_k, gamma_k = free_parameters(mode, rho_k, wfw, sup_state[4], sup)
-                action = 1.0 if rho_k > sup_state[0] else (-1.0 if rho_k < sup_state[0] else 0.0)
-            if big > dead_zone:
-                apply_into(p_hat, f, fw, e_tau, c_k, lam_k, gamma_k, wfw, p_next, f_next)
-                if active and mode == 2 and guard == 1:
-                    guarded = 1.0 if trace_guard(f_next, t_r) else 0.0
-        elif valid and k >= 1 and ints[3] == 1 and ctl_kind == CRAIG:
-            # Craig, Hsu & Sastry: dP/dt = Gamma W^T M_hat^-1 (de + Psi e), measured qdd
-            standard_estimate(a_unknown, pi_known, p_hat, pi_buf)
-            mass_matrix(model, pi_buf, q, ws, m_buf)
-            for i in range(n):
-                e1[i] = ed[i] + psi[i] * e[i]
-            cholesky_solve_inplace(m_buf, e1, e1)
-            gradient_step(p_hat, w, e1, adapt_gain, period, p_next)
-            # keep the estimate where M_hat(q_k) stays positive definite
-            standard_estimate(a_unknown, pi_known, p_next, pi_buf)
-            mass_matrix(model, pi_buf, q, ws, m_buf)
-            cholesky_solve_inplace(m_buf, ed, e1)
-            if not (np.all(np.isfinite(p_next)) and np.isfinite(e1[0])):
-                p_next[:] = p_hat
-        if valid and active:
-            # rho history: at k = 0, rho_{-1} = rho_0 - delta_rho so the literal rule can start
-            sup_state[1] = rho0 - drho if k == 0 else sup_state[0]
-            sup_state[0] = rho_k
-            sup_state[2] = j_k
-            sup_state[3] = direction
-            sup_state[4] = lam_k if mode == 2 else gamma_k
-            sup_state[5], sup_state[6], sup_state[7] = c_k, lam_k, gamma_k
-        if not valid:
-            tau[:] = tau_prev  # no usable reading: hold the last torque
-        elif ctl_kind == SLOTINE_LI:
-            # tau = Y(q, qd, qd_r, qdd_r) P + K_D s;  dP/dt = Gamma Y^T s
-            for i in range(n):
-                qd_ref_sl[i] = qdr[i] + sl_lambda[i] * e[i]
-                a_cmd[i] = qddr[i] + sl_lambda[i] * ed[i]
-                s_sl[i] = ed[i] + sl_lambda[i] * e[i]
-            regressor(model, q, qd, qd_ref_sl, a_cmd, ws, y)
-            computed_torque(y, a_unknown, pi_known, p_hat, tau)
-            for i in range(n):
-                tau[i] += sl_kd[i] * s_sl[i]
-            parameter_regressor(y, a_unknown, pi_known, w, known)
-            gradient_step(p_hat, w, s_sl, adapt_gain, period, p_next)
-        else:
-            # control law (2), (3) with the estimate P_k
-            outer_loop(qddr, e, ed, kp, kv, a_cmd)
-            regressor(model, q, qd, qd, a_cmd, ws, y)
-            computed_torque(y, a_unknown, pi_known, p_hat, tau)
-        saturate(tau, tau_max)  # the estimator is told the torque actually applied
-        project(p_next, p_min, p_max)
+        (period, raw, c_k, lam_k, gamma_k, wfw, j_k, j_pred, rho_k, action,
+         guarded) = _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t,
+                                fault)
         # record sample k: the true plant state, the torque applied
         r_t[ri] = t
         r_q[ri] = x[:n]
@@ -304,16 +347,7 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
             if not np.isfinite(e1[0]):
                 status = STATUS_MASS
         ints[1] = status
-        p_hat[:] = p_next
-        f[:, :] = f_next
-        tau_prev[:] = tau
-        if valid:
-            qd_prev[:] = qd
-            scal[2] = t
-            ints[3] = 1
-        scal[1] = period
-        scal[0] = t + period
-        ints[0] = k + 1
+        commit(state, buf, k, t, period, fault == FAULT_OK)
     return ints[0]
 
 
@@ -340,13 +374,16 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn)
     -------
     callable
         The loop, with the model functions bound in its globals, and so in those of
-        the integrator it calls (:func:`hold_torque` is rebuilt from its source too).
+        the functions it calls that use them (the integrator, the controller and the
+        buffers are rebuilt from their source in the same globals).
     """
     env = dict(_loop.__globals__)
     env.update(regressor=regressor_fn, forward_dynamics=forward_dynamics_fn,
                workspace=workspace_fn, mass_matrix=mass_matrix_fn)
-    hold = getattr(hold_torque, "py_func", hold_torque)
-    env["hold_torque"] = types.FunctionType(hold.__code__, env, "hold_torque_python")
+    for name in ("hold_torque", "_controller", "make_buffers"):
+        fn = env[name]
+        env[name] = types.FunctionType(getattr(fn, "py_func", fn).__code__, env,
+                                       f"{name}_python")
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
