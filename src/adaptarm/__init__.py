@@ -11,7 +11,7 @@ The loop (everything on the controller side happens at the sampling instants t_k
          |                       ^
          +----- supervisor: c_k or lambda_k, and the next period T_k (later issues)
 
-Quick use::
+Quick use (and ``adaptarm.Controller(cfg).step(t, q, qd, qdd)`` in your own loop)::
 
     import adaptarm
     cfg = adaptarm.load_scenario("paper-5.2-unsupervised")
@@ -34,9 +34,10 @@ except PackageNotFoundError:  # running from a source tree
 
 from adaptarm.batch import simulate_batch  # noqa: E402
 from adaptarm.config import Config  # noqa: E402
+from adaptarm.controller import Controller  # noqa: E402
 from adaptarm.experiments import load_scenario, scenario_text, scenarios  # noqa: E402
 from adaptarm.results import SimulationResult  # noqa: E402
 from adaptarm.simulate import simulate  # noqa: E402
 
-__all__ = ["Config", "SimulationResult", "load_scenario", "scenario_text", "scenarios",
-           "simulate", "simulate_batch", "__version__"]
+__all__ = ["Config", "Controller", "SimulationResult", "load_scenario", "scenario_text",
+           "scenarios", "simulate", "simulate_batch", "__version__"]

@@ -1,0 +1,75 @@
+"""The step API is the simulator's controller: same torques, estimates and periods."""
+
+import numpy as np
+import pytest
+
+import adaptarm
+from adaptarm.inputs import prepare
+from adaptarm.plant import forward_dynamics, integrate, workspace
+
+
+def drive(cfg):
+    """A user's loop: our plant, integrated by hand, driven by Controller.step."""
+    ctl = adaptarm.Controller(cfg)
+    args, _ = prepare(cfg)
+    model, x = args[0], args[-2][0].copy()
+    n = len(cfg.trajectory.start_deg)
+    qdd = np.zeros(n)
+    taus, periods, p_hats, t = [], [], [], 0.0
+    while t < cfg.simulation.duration:
+        p_hats.append(ctl.p_hat)
+        tau, period = ctl.step(t, x[:n], x[n:], qdd)
+        taus.append(tau)
+        periods.append(period)
+        x = integrate(model, x, tau, period, cfg.simulation.substeps)
+        qdd = np.empty(n)
+        forward_dynamics(model, x[:n], x[n:], tau, workspace(model, n), qdd)
+        t += period
+    return np.array(taus), np.array(periods), np.array(p_hats)
+
+
+@pytest.mark.parametrize("scenario,changes", [
+    ("paper-5.2", {}),
+    ("paper-5.2-lambda", {}),
+    ("paper-5.1-unsupervised", {"estimator.acceleration": "difference",
+                                "controller.tau_max": [40.0, 30.0, 5.0]}),
+    ("paper-5.2-unsupervised", {"controller.kind": "slotine-li",
+                                "controller.adapt_gain": [100.0, 100.0, 1.0, 10.0]}),
+])
+def test_step_api_equals_the_simulator(scenario, changes):
+    cfg = adaptarm.load_scenario(scenario).with_changes(
+        {"simulation.duration": 0.3, **changes})
+    res = adaptarm.simulate(cfg)
+    taus, periods, p_hats = drive(cfg)
+    np.testing.assert_array_equal(taus, res.arrays["tau"])
+    np.testing.assert_array_equal(periods, res.arrays["period"])
+    np.testing.assert_array_equal(p_hats, res.arrays["p_hat"])
+
+
+def test_rejected_readings_hold_the_torque_and_reset_restarts():
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"estimator.acceleration":
+                                                            "difference"})
+    ctl = adaptarm.Controller(cfg)
+    q0 = np.deg2rad(cfg.trajectory.start_deg)
+    tau0, t0 = ctl.step(0.0, q0, np.zeros(3))
+    tau1, _ = ctl.step(t0, None, None)
+    np.testing.assert_array_equal(tau1, tau0)
+    assert ctl.last["fault"] == 1
+    tau2, _ = ctl.step(2 * t0, [np.nan, 0, 0], np.zeros(3))
+    np.testing.assert_array_equal(tau2, tau0)
+    assert ctl.last["fault"] == 2
+    ctl.reset()
+    again, _ = ctl.step(0.0, q0, np.zeros(3))
+    np.testing.assert_array_equal(again, tau0)
+
+
+def test_step_input_errors():
+    ctl = adaptarm.Controller(adaptarm.load_scenario("paper-5.2"))
+    q0 = np.deg2rad([0.0, 30.0, 20.0])
+    with pytest.raises(ValueError, match="q: shape"):
+        ctl.step(0.0, [0.0, 0.0], [0.0, 0.0, 0.0])
+    ctl.step(0.0, q0, np.zeros(3))
+    with pytest.raises(ValueError, match="qdd"):
+        ctl.step(6e-4, q0, np.zeros(3))  # 'ideal' acceleration needs qdd
+    with pytest.raises(ValueError, match="t: "):
+        ctl.step(-1.0, q0, np.zeros(3), np.zeros(3))
