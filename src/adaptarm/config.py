@@ -279,6 +279,10 @@ class SimulationSettings(_Frozen):
     initial_q_deg: list[float] | None = Field(
         None, description="Initial angles [deg]; default: the trajectory start.")
     initial_qd: list[float] | None = Field(None, description="Initial rates [rad/s]; default 0.")
+    plant: Literal["internal", "mujoco"] = Field(
+        "internal", description="The plant: adaptarm's RK4 integrator, or MuJoCo (its "
+        "forward dynamics and RK4; the paper arm's MJCF ships with the package). "
+        "'mujoco' runs the loop's Python engine.")
     engine: Literal["auto", "compiled", "python"] = Field(
         "auto", description="'compiled' Numba loop, 'python' loop (same code, "
         "interpreted kernels), or 'auto' (compiled where the model allows).")
@@ -363,6 +367,9 @@ class Config(_Frozen):
             raise ValueError(f"supervisor.parameter: {self.supervisor.parameter!r} "
                              f"supervises estimator (13); controller.kind {ctl.kind!r} "
                              "does not use it (allowed: 'none')")
+        if self.simulation.plant == "mujoco" and self.robot.model != "paper-3r":
+            raise ValueError(f"simulation.plant: 'mujoco' ships a model for 'paper-3r' only, "
+                             f"not robot.model {self.robot.model!r}")
         smp = self.sampling
         if smp.adaptive and smp.error == "joint" and smp.joint > n:
             raise ValueError(f"sampling.joint: {self.sampling.joint}; allowed: 1..{n}")

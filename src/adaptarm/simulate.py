@@ -354,7 +354,8 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
 compiled_loop = kernel(_loop)
 
 
-def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn):
+def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn,
+                hold_torque_fn=None):
     """The same loop as plain Python, with the given model functions.
 
     Parameters
@@ -369,6 +370,9 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn)
     mass_matrix_fn : callable
         ``mass_matrix_fn(model, pi, q, ws, out)`` fills M (n, n) for standard
         parameters ``pi``.
+    hold_torque_fn : callable, optional
+        ``hold_torque_fn(model, x, tau, period, substeps, ws, stages)``: the plant over
+        one period (default: adaptarm's RK4 on ``forward_dynamics_fn``).
 
     Returns
     -------
@@ -384,6 +388,8 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn)
         fn = env[name]
         env[name] = types.FunctionType(getattr(fn, "py_func", fn).__code__, env,
                                        f"{name}_python")
+    if hold_torque_fn is not None:
+        env["hold_torque"] = hold_torque_fn
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
@@ -415,11 +421,18 @@ def simulate(config, *, progress=None, chunks: int = 20, lean: bool = False):
     args, meta = prepare(config, lean=lean)
     state = args[-2]
     engine = config.simulation.engine
-    if engine in ("auto", "compiled"):
+    python_fns = [getattr(f, "py_func", f)
+                  for f in (regressor, forward_dynamics, workspace, mass_matrix)]
+    if config.simulation.plant == "mujoco":
+        from adaptarm import mujoco_plant
+
+        args = (args[0] + mujoco_plant.load(config.robot.model),) + args[1:]
+        python_fns[1] = mujoco_plant.forward_dynamics
+        loop = python_loop(*python_fns, hold_torque_fn=mujoco_plant.hold_torque)
+    elif engine in ("auto", "compiled"):
         loop = compiled_loop
     else:
-        loop = python_loop(*(getattr(f, "py_func", f)
-                             for f in (regressor, forward_dynamics, workspace, mass_matrix)))
+        loop = python_loop(*python_fns)
     duration = config.simulation.duration
     for i in range(1, chunks + 1):
         loop(*args, duration * i / chunks)
