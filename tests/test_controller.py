@@ -73,3 +73,20 @@ def test_step_input_errors():
         ctl.step(6e-4, q0, np.zeros(3))  # 'ideal' acceleration needs qdd
     with pytest.raises(ValueError, match="t: "):
         ctl.step(-1.0, q0, np.zeros(3), np.zeros(3))
+
+
+def test_the_mujoco_example_runs_and_tracks():
+    """examples/step_api_mujoco.py: the step API driving MuJoCo, end to end."""
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("mujoco")
+    example = Path(__file__).resolve().parents[1] / "examples" / "step_api_mujoco.py"
+    r = subprocess.run([sys.executable, str(example)], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    error = float(re.search(r"max tracking error ([0-9.]+) deg", r.stdout).group(1))
+    assert error < 0.1
+    assert len(example.read_text().splitlines()) <= 40
