@@ -35,6 +35,13 @@ class LinkSettings(_Frozen):
     coulomb: float = Field(0.0, ge=0, description="Coulomb friction of the joint [N m], >= 0.")
 
 
+class PlantEvent(_Frozen):
+    """A change of the plant at a time (a payload picked up, say); the controller is not told."""
+
+    time: float = Field(ge=0, description="When [s], >= 0.")
+    true_values: dict[str, float] = Field(description="New true values by parameter name.")
+
+
 class RobotSettings(_Frozen):
     """The arm: the plant, and which of its parameters the controller must learn."""
 
@@ -48,6 +55,9 @@ class RobotSettings(_Frozen):
     true_values: dict[str, float] = Field(
         default_factory=dict, description="Override true parameter values of the plant "
         "by name (the controller's known part uses them too).")
+    events: list[PlantEvent] = Field(
+        default_factory=list, description="Changes of the plant's true values at given "
+        "times, in order (e.g. a payload: m_payload on the paper arm).")
     coulomb: Literal["tanh", "sign"] = Field(
         "tanh", description="Coulomb friction shape: smooth tanh(qd/coulomb_eps) or the "
         "exact sign function (sign(0) = 0).")
@@ -318,6 +328,17 @@ class Config(_Frozen):
             model = model.with_values(self.robot.true_values)
         except ValueError as exc:
             raise ValueError(f"robot.true_values: {exc}") from None
+        times = [ev.time for ev in self.robot.events]
+        if times != sorted(times):
+            raise ValueError(f"robot.events: times {times}; allowed: in increasing order")
+        for i, ev in enumerate(self.robot.events):
+            try:
+                model.with_values(ev.true_values)
+            except ValueError as exc:
+                raise ValueError(f"robot.events[{i}].true_values: {exc}") from None
+        if self.robot.events and self.simulation.plant == "mujoco":
+            raise ValueError("robot.events: not supported with simulation.plant = 'mujoco' "
+                             "(the MJCF model's masses are fixed); allowed: plant 'internal'")
         unknown = self.robot.unknown if self.robot.unknown is not None else model.default_unknown
         model.split(unknown)
         for field, seq in (("trajectory.start_deg", self.trajectory.start_deg),

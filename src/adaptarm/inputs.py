@@ -93,12 +93,20 @@ def prepare(cfg, *, lean: bool = False):
     tr = cfg.trajectory
     traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
             np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
+    values = dict(cfg.robot.true_values)
+    pis = []
+    for ev in cfg.robot.events:  # each event's plant, cumulative
+        values.update(ev.true_values)
+        pis.append(get_model(cfg.robot.model, cfg.robot.links).with_values(values).standard())
+    event_times = np.array([ev.time for ev in cfg.robot.events] + [np.inf])
+    event_pis = np.array(pis + [arm.standard()]).reshape(len(pis) + 1, -1)
     smp = cfg.sampling
     timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration),
               LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),
               float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
               1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
-              float(smp.schedule_tau), float(smp.stop_time), bool(lean))
+              float(smp.schedule_tau), float(smp.stop_time), bool(lean), event_times,
+              event_pis)
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
@@ -107,7 +115,7 @@ def prepare(cfg, *, lean: bool = False):
         np.array(e.p0, float)
     state = (np.concatenate([q_init, qd_init]), p0, f0, np.zeros(n),
              qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0, 0.0]),
-             np.array([0, STATUS_OK, 0, 0], dtype=np.int64),
+             np.array([0, STATUS_OK, 0, 0, 0], dtype=np.int64),
              np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0,
                        e.lam if sv.parameter == "lambda" else e.gamma, e.c0, e.lam, e.gamma]),
              np.zeros((h_len, n)), np.zeros(h_len), metric_accumulators(n))
@@ -116,5 +124,7 @@ def prepare(cfg, *, lean: bool = False):
            np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, r)),
            np.zeros((cap, len(SCALAR_VARS))),
            np.zeros((cap if (sim.record_covariance and not lean) else 0, r, r)))
-    meta = {"arm": arm, "unknown": unknown, "p_true": p_true}
+    # the truth the estimates are judged against: the plant after its last event
+    final_arm = arm.with_values(values) if cfg.robot.events else arm
+    meta = {"arm": arm, "unknown": unknown, "p_true": final_arm.split(unknown)[2]}
     return (model, ctrl, est, sup, traj, timing, faults, safety, state, rec), meta

@@ -105,7 +105,7 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
     k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
     kind, q0, qf, t_f = traj
     periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
-    err_joint, unit_scale, schedule, sched_tau, t_stop_law, lean = timing[9:]
+    err_joint, unit_scale, schedule, sched_tau, t_stop_law = timing[9:14]
     tau_max, p_min, p_max, max_q, max_qd, max_p, check_mass = safety
     (x, p_hat, f, tau_prev, qd_prev, acc, qdd_plant, scal, ints, sup_state, hist_e, hist_t,
      acc_m) = state
@@ -284,7 +284,8 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     """
     a_unknown, pi_known = ctrl[0], ctrl[1]
     kind, q0, qf, t_f = traj
-    substeps, duration, lean = timing[1], timing[2], timing[14]
+    substeps, duration, lean, event_times, event_pis = (timing[1], timing[2], timing[14],
+                                                        timing[15], timing[16])
     max_q, max_qd, max_p, check_mass = safety[3], safety[4], safety[5], safety[6]
     x, p_hat, f, qdd_plant, scal, ints, acc_m = (state[0], state[1], state[2], state[6],
                                                  state[7], state[8], state[12])
@@ -301,6 +302,9 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
         k = ints[0]
         ri = k % capacity if lean else k  # lean: the record is a ring, metrics accumulate
         t = scal[0]
+        while t >= event_times[ints[4]]:  # plant events (a payload...): the plant only
+            model[4][:] = event_pis[ints[4]]
+            ints[4] += 1
         fault = measure(x, k, faults, q, qd)  # the controller's reading of the plant
         (period, raw, c_k, lam_k, gamma_k, wfw, j_k, j_pred, rho_k, action,
          guarded) = _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t,

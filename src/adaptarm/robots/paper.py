@@ -42,6 +42,8 @@ def paper_arm() -> ArmModel:
                   point_mass_column(n, 1, v["l2"])),
         Parameter("Izz", v["Izz"], "kg m^2", "inertia of link 3 about joint 3",
                   inertia_column(n, 2)),
+        Parameter("m_payload", 0.0, "kg", "payload: a point mass at the end of link 3 "
+                  "(l3 from joint 3); 0 in the paper", point_mass_column(n, 2, v["l3"])),
     ]
     for i in range(n):
         cv, ck = friction_columns(n, i)
