@@ -22,7 +22,7 @@ import numpy as np
 
 from adaptarm._jit import kernel
 from adaptarm.control.faults import FAULT_DROPPED, FAULT_NONFINITE, FAULT_OK
-from adaptarm.simulate import _controller, commit, make_buffers
+from adaptarm.simulate import CONTROLLER_OUTPUTS, _controller, commit, make_buffers
 
 
 @kernel
@@ -125,9 +125,7 @@ class Controller:
         out = _step(self._model, self._ctrl, self._est, self._sup, self._traj, self._timing,
                     self._safety, self._state, self._buf, t, fault)
         self._t_last = t
-        keys = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "loss",
-                "loss_pred", "rho", "supervisor_action", "trace_guard")
-        self.last = dict(zip(keys, (float(v) for v in out), strict=True))
+        self.last = dict(zip(CONTROLLER_OUTPUTS, (float(v) for v in out), strict=True))
         self.last["fault"] = int(fault)
         return self._buf[24].copy(), float(out[0])
 

@@ -81,6 +81,11 @@ def make_buffers(model, n, s, r):
             np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
 
 
+#: What :func:`_controller` returns, in order (record names, see ``adaptarm.results``).
+CONTROLLER_OUTPUTS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "loss",
+                      "loss_pred", "rho", "supervisor_action", "trace_guard")
+
+
 @inline_kernel
 def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, fault):
     """The controller's part of sample k, shared by the loop and :class:`adaptarm.Controller`.
@@ -94,8 +99,9 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
     Returns
     -------
     tuple
-        ``(period, raw period, c_k, lambda_k, gamma_k, ||W F W^T||, J_k, predicted J_k,
-        rho_k, rho's move, trace guard acted)``.
+        The values named by :data:`CONTROLLER_OUTPUTS`: T_k, the law's raw period, c_k,
+        lambda_k, gamma_k, ||W F W^T||, J_k, its predicted part, rho_k, rho's move, and
+        whether the trace guard acted.
     """
     a_unknown, pi_known, kp, kv, ctl_kind, adapt_gain, psi, sl_lambda, sl_kd = ctrl
     norm, acc_mode, acc_tau, dead_zone = est
