@@ -217,3 +217,26 @@ def test_slotine_li_regressor_skew_symmetry(n):
                  - pl.mass_matrix(lengths, pi, q - h * qd)) / (2 * h)
         c = np.column_stack([c_times(e) for e in np.eye(n)])
         assert abs(x @ (m_dot - 2 * c) @ x) < 1e-6 * (1 + np.abs(m_dot).max())
+
+
+@pytest.mark.parametrize("norm", [0, 1])
+def test_estimator_update_is_eq13(norm):
+    """The allocating form of the estimator against eq. (13) written out in NumPy."""
+    from adaptarm.control.estimator import update
+
+    rng = np.random.default_rng(12)
+    for _ in range(50):
+        w = rng.normal(size=(3, 4))
+        a = rng.normal(size=(4, 4))
+        f = a @ a.T + np.eye(4)
+        p, e_tau = rng.normal(size=4), rng.normal(size=3)
+        c, lam = rng.uniform(0.1, 10), rng.uniform(0.5, 1.0)
+        wfw = w @ f @ w.T
+        nrm = np.linalg.eigvalsh(wfw).max() if norm == 0 else np.linalg.norm(wfw)
+        p_ref = p + f @ w.T @ e_tau / (c + nrm)
+        f_ref = (f - f @ w.T @ w @ f / (c + nrm)) / lam
+        p_new, f_new, got = update(p, f, w, e_tau, c, lam, norm)
+        assert got == pytest.approx(nrm, rel=1e-12)
+        np.testing.assert_allclose(p_new, p_ref, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(f_new, f_ref, rtol=1e-12, atol=1e-12)
+        assert np.array_equal(f_new, f_new.T)

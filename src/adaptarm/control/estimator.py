@@ -128,18 +128,6 @@ def apply_into(p_hat, f, fw, e_tau, c, lam, gamma, nrm, p_out, f_out):
             f_out[j, i] = x
 
 
-@inline_kernel
-def update_into(p_hat, f, w, e_tau, c, lam, norm, p_out, f_out, fw, wfw):
-    """Eq. (13) written into ``p_out`` (r,) and ``f_out`` (r, r); returns the norm.
-
-    ``fw`` (r, n) and ``wfw`` (n, n) are scratch. Inputs are not modified (outputs
-    must be other arrays). See :func:`update` for the arguments.
-    """
-    nrm = gain_norm_into(f, w, norm, fw, wfw)
-    apply_into(p_hat, f, fw, e_tau, c, lam, 1.0, nrm, p_out, f_out)
-    return nrm
-
-
 @kernel
 def update(p_hat, f, w, e_tau, c, lam, norm):
     """One step of eq. (13).
@@ -173,8 +161,9 @@ def update(p_hat, f, w, e_tau, c, lam, norm):
     n = e_tau.shape[0]
     p_next = np.empty(r)
     f_next = np.empty((r, r))
-    nrm = update_into(p_hat, f, w, e_tau, c, lam, norm, p_next, f_next, np.empty((r, n)),
-                      np.empty((n, n)))
+    fw = np.empty((r, n))
+    nrm = gain_norm_into(f, w, norm, fw, np.empty((n, n)))
+    apply_into(p_hat, f, fw, e_tau, c, lam, 1.0, nrm, p_next, f_next)
     return p_next, f_next, nrm
 
 
