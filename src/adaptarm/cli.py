@@ -15,7 +15,6 @@ from typing import Annotated
 
 import numpy as np
 import typer
-from pydantic import ValidationError
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
@@ -69,7 +68,7 @@ def load_config(config_path: Path | None, scenario: str | None, sets: list[str])
     ValueError
         With a list of readable lines in ``args[0]`` when anything is invalid.
     """
-    from adaptarm.config import Config, format_validation_error
+    from adaptarm.config import Config, readable_errors
     from adaptarm.experiments import scenario_text
 
     if config_path is not None and scenario is not None:
@@ -88,11 +87,8 @@ def load_config(config_path: Path | None, scenario: str | None, sets: list[str])
         cfg = Config.model_validate(data)
         changes = dict(parse_assignment(s) for s in sets)
         return cfg.with_changes(changes) if changes else cfg
-    except ValidationError as exc:
-        raise ValueError(format_validation_error(exc)) from None
-    except ValueError as exc:
-        arg = exc.args[0] if exc.args else str(exc)
-        raise ValueError(arg if isinstance(arg, list) else [str(arg)]) from None
+    except ValueError as exc:  # pydantic's ValidationError is a ValueError too
+        raise ValueError(readable_errors(exc)) from None
 
 
 @app.command()

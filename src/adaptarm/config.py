@@ -449,6 +449,18 @@ class Config(_Frozen):
 FREE_DICTS = {"robot.true_values"}
 
 
+def readable_errors(exc: Exception) -> list[str]:
+    """The lines to show a user for a refused input: one per problem.
+
+    A pydantic ``ValidationError`` gives one line per field; a ``ValueError`` carries
+    either such a list in ``args[0]`` or a single message.
+    """
+    if isinstance(exc, ValidationError):
+        return format_validation_error(exc)
+    arg = exc.args[0] if exc.args else str(exc)
+    return arg if isinstance(arg, list) else [str(arg)]
+
+
 def format_validation_error(err: ValidationError) -> list[str]:
     """One readable line per problem: field, value and what is allowed."""
     lines = []

@@ -133,9 +133,7 @@ def load_spec(path) -> tuple[SweepSpec, str, object]:
     ValueError
         With readable lines in ``args[0]``.
     """
-    from pydantic import ValidationError
-
-    from adaptarm.config import Config, format_validation_error
+    from adaptarm.config import Config, readable_errors
     from adaptarm.experiments import load_scenario
 
     path = Path(path)
@@ -152,11 +150,8 @@ def load_spec(path) -> tuple[SweepSpec, str, object]:
         base.with_changes(probe)  # every swept field exists and takes such values
     except tomllib.TOMLDecodeError as exc:
         raise ValueError([f"SWEEP: not valid TOML: {exc}"]) from None
-    except ValidationError as exc:
-        raise ValueError(format_validation_error(exc)) from None
-    except (ValueError, OSError) as exc:
-        arg = exc.args[0] if exc.args else str(exc)
-        raise ValueError(arg if isinstance(arg, list) else [str(arg)]) from None
+    except (ValueError, OSError) as exc:  # pydantic's ValidationError is a ValueError too
+        raise ValueError(readable_errors(exc)) from None
     return spec, text, base
 
 
