@@ -39,17 +39,21 @@ def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None) -> Pa
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
 
-    from adaptarm.robots import get_model
+    from adaptarm.robots import is_urdf, robot_model
 
     results = list(results)
     if not 1 <= len(results) <= 2:
         raise ValueError(f"animate: give one or two runs, got {len(results)}")
+    spatial = [r.config.robot.model for r in results if is_urdf(r.config.robot.model)]
+    if spatial:
+        raise ValueError(f"animate: draws planar arms only; allowed: 'paper-3r' or "
+                         f"'planar' runs, not {spatial}")
     fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 4.2), squeeze=False)
     artists = []
     reach = 0.0
     for i, res in enumerate(results):
         cfg = res.config
-        lengths = get_model(cfg.robot.model, cfg.robot.links).lengths
+        lengths = robot_model(cfg.robot).lengths
         reach = max(reach, float(np.sum(lengths)))
         a = res.arrays
         idx = np.linspace(0, len(a["t"]) - 1, frames).astype(int)

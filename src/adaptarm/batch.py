@@ -2,8 +2,8 @@
 
 Every run goes through the same compiled loop as :func:`adaptarm.simulate`, on its own
 arrays, so a batch result is bit for bit the result of running that config alone
-(tested). Runs whose model cannot be compiled (``simulation.engine = "python"``) run
-one after the other through :func:`adaptarm.simulate`.
+(tested). Runs the compiled loop cannot take (``simulation.engine = "python"``, URDF
+models, the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import time
 import numpy as np
 from numba import njit, prange
 
-from adaptarm.simulate import build_result, compiled_loop, simulate
+from adaptarm.simulate import build_result, compiled_loop, runs_compiled, simulate
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
@@ -52,9 +52,9 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
 
     configs = list(configs)
     results: list = [None] * len(configs)
-    compiled = [i for i, c in enumerate(configs) if c.simulation.engine != "python"]
+    compiled = [i for i, c in enumerate(configs) if runs_compiled(c)]
     for i, cfg in enumerate(configs):
-        if cfg.simulation.engine == "python":
+        if not runs_compiled(cfg):
             results[i] = simulate(cfg, lean=lean)
     before = get_num_threads()
     if threads is not None:

@@ -227,7 +227,10 @@ def animate(
         loaded = [SimulationResult.load(p) for p in runs]
     except (OSError, ValueError, KeyError) as exc:
         _fail([f"RUNS: cannot read a run record: {exc}"])
-    draw(loaded, out, frames=frames)
+    try:
+        draw(loaded, out, frames=frames)
+    except ValueError as exc:
+        _fail([f"RUNS: {exc}"])
     console.print(f"wrote {out}")
 
 

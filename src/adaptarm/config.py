@@ -45,13 +45,29 @@ class PlantEvent(_Frozen):
 class RobotSettings(_Frozen):
     """The arm: the plant, and which of its parameters the controller must learn."""
 
-    model: Literal["paper-3r", "planar"] = Field(
-        "paper-3r", description="'paper-3r' (spec section 2) or 'planar' (give links).")
+    model: Literal["paper-3r", "planar", "ur5", "panda", "paper-3r-urdf", "urdf"] = Field(
+        "paper-3r", description="'paper-3r' (spec section 2), 'planar' (give links), a "
+        "URDF arm through Pinocchio: 'ur5', 'panda' (7 joints, fingers locked), "
+        "'paper-3r-urdf' (the paper's arm as a URDF), or 'urdf' (give robot.urdf).")
     links: list[LinkSettings] | None = Field(
         None, description="Links of a 'planar' model, base first.")
+    urdf: str | None = Field(None, description="URDF file of model 'urdf'.")
+    locked_joints: list[str] = Field(
+        default_factory=list, description="Joints of model 'urdf' locked at their neutral "
+        "position (a gripper's, say).")
+    tool_frame: str | None = Field(
+        None, description="URDF models: the frame, fixed to the last link, where the "
+        "parameter tool_mass sits; default: the model's (ur5: tool0, panda: "
+        "panda_hand_tcp, paper-3r-urdf: tool; 'urdf': the last link's origin).")
     unknown: list[str] | None = Field(
         None, description="Parameters the estimator learns, in order; default: the "
-        "model's (paper: m1, m23, Izz, v1). The rest is known exactly.")
+        "model's (paper: m1, m23, Izz, v1; URDF arms: tool_mass). The rest is known "
+        "exactly.")
+    base_parameters: bool = Field(
+        False, description="Estimate the identifiable combinations of the unknowns "
+        "instead (QR of stacked regressors, see adaptarm.robots.identify); estimator.p0 "
+        "stays in the named parameters and is mapped; f0 and adapt_gain must be scalars "
+        "and p_min/p_max unset.")
     true_values: dict[str, float] = Field(
         default_factory=dict, description="Override true parameter values of the plant "
         "by name (the controller's known part uses them too).")
@@ -320,9 +336,16 @@ class Config(_Frozen):
 
     @model_validator(mode="after")
     def _cross_checks(self):
-        from adaptarm.robots import get_model
+        from adaptarm.robots import is_urdf, robot_model
 
-        model = get_model(self.robot.model, self.robot.links)
+        if (self.robot.urdf is not None or self.robot.locked_joints) and \
+                self.robot.model != "urdf":
+            raise ValueError(f"robot.urdf: set for robot.model {self.robot.model!r}; allowed "
+                             "only with model 'urdf' (with locked_joints)")
+        if self.robot.tool_frame is not None and not is_urdf(self.robot.model):
+            raise ValueError(f"robot.tool_frame: set for robot.model {self.robot.model!r}; "
+                             "allowed only with a URDF model")
+        model = robot_model(self.robot)
         n = model.n_joints
         try:
             model = model.with_values(self.robot.true_values)
@@ -388,6 +411,20 @@ class Config(_Frozen):
             raise ValueError(f"supervisor.parameter: {self.supervisor.parameter!r} "
                              f"supervises estimator (13); controller.kind {ctl.kind!r} "
                              "does not use it (allowed: 'none')")
+        if is_urdf(self.robot.model) and self.simulation.engine == "compiled":
+            raise ValueError(f"simulation.engine: 'compiled' runs the planar models only; "
+                             f"allowed for robot.model {self.robot.model!r}: 'auto' or "
+                             "'python' (Pinocchio runs the loop's Python engine)")
+        if self.robot.base_parameters:
+            for field, value in (("estimator.f0", e.f0),
+                                 ("controller.adapt_gain", ctl.adapt_gain)):
+                if not isinstance(value, int | float):
+                    raise ValueError(f"{field}: {value}; allowed with robot.base_parameters: "
+                                     "a scalar (the number of base parameters is found "
+                                     "at run time)")
+            if e.p_min is not None or e.p_max is not None:
+                raise ValueError("estimator.p_min: bounds are on named parameters; allowed "
+                                 "with robot.base_parameters: unset p_min and p_max")
         if self.simulation.plant == "mujoco" and self.robot.model != "paper-3r":
             raise ValueError(f"simulation.plant: 'mujoco' ships a model for 'paper-3r' only, "
                              f"not robot.model {self.robot.model!r}")

@@ -2,7 +2,8 @@
 
 It is the simulator's own code: :func:`adaptarm.simulate._controller` (reference,
 sampling law, loss and supervisor, estimator, control law, limits) and
-:func:`adaptarm.simulate.commit`, compiled together, on the arrays
+:func:`adaptarm.simulate.commit`, compiled together (run as Python over Pinocchio for
+URDF arms), on the arrays
 :func:`adaptarm.inputs.prepare` builds from a config. A test drives a plant with it
 and gets the simulator's record bit for bit.
 
@@ -18,20 +19,37 @@ Example::
 
 from __future__ import annotations
 
+import types
+
 import numpy as np
 
 from adaptarm._jit import kernel
 from adaptarm.control.faults import FAULT_DROPPED, FAULT_NONFINITE, FAULT_OK
-from adaptarm.simulate import CONTROLLER_OUTPUTS, _controller, commit, make_buffers
+from adaptarm.simulate import (
+    CONTROLLER_OUTPUTS,
+    _controller,
+    commit,
+    make_buffers,
+    python_env,
+    python_functions,
+)
 
 
-@kernel
-def _step(model, ctrl, est, sup, traj, timing, safety, state, buf, t, fault):
+def _step_code(model, ctrl, est, sup, traj, timing, safety, state, buf, t, fault):
     k = state[8][0]
     state[7][0] = t
     out = _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, fault)
     commit(state, buf, k, t, out[0], fault == 0)
     return out
+
+
+_step = kernel(_step_code)
+
+
+def _python_step(config):
+    """:func:`_step_code` as Python, with the config's model functions (URDF arms)."""
+    env = python_env(*python_functions(config))
+    return types.FunctionType(_step_code.__code__, env, "_step_python"), env["make_buffers"]
 
 
 class Controller:
@@ -44,17 +62,23 @@ class Controller:
         trajectory the reference, its estimator, supervisor and sampling law the
         algorithms. Plant-side settings (faults, duration, substeps) are not used.
 
-    Raises
-    ------
-    ValueError
-        For a model the compiled path cannot run (``simulation.engine = "python"``).
+    Notes
+    -----
+    Planar models run compiled (about 17 us a call from Python, most of it the call
+    itself); URDF models (and ``simulation.engine = "python"``) run the same code as
+    Python over Pinocchio (``benchmarks/bench_step.py`` has both figures).
     """
 
     def __init__(self, config):
-        if config.simulation.engine == "python":
-            raise ValueError("simulation.engine: the step API runs compiled models only; "
-                             "allowed: 'auto' or 'compiled'")
+        from adaptarm.robots import is_urdf
+
         self.config = config
+        self.compiled = config.simulation.engine != "python" and not is_urdf(
+            config.robot.model)
+        if self.compiled:
+            self._step_fn, self._make_buffers = _step, make_buffers
+        else:
+            self._step_fn, self._make_buffers = _python_step(config)
         self.reset()
 
     def reset(self) -> None:
@@ -67,8 +91,8 @@ class Controller:
         self.param_names = meta["unknown"]
         self.n_joints = meta["arm"].n_joints
         a_unknown = self._ctrl[0]
-        self._buf = make_buffers(self._model, self.n_joints, a_unknown.shape[0],
-                                 a_unknown.shape[1])
+        self._buf = self._make_buffers(self._model, self.n_joints, a_unknown.shape[0],
+                                       a_unknown.shape[1])
         self._t_last = -np.inf
         self.last = {}
 
@@ -122,8 +146,8 @@ class Controller:
         elif self.config.estimator.acceleration == "ideal" and self._state[8][0] > 0:
             raise ValueError("qdd: estimator.acceleration = 'ideal' needs the measured "
                              "acceleration; pass qdd or choose 'difference' or 'filtered'")
-        out = _step(self._model, self._ctrl, self._est, self._sup, self._traj, self._timing,
-                    self._safety, self._state, self._buf, t, fault)
+        out = self._step_fn(self._model, self._ctrl, self._est, self._sup, self._traj,
+                            self._timing, self._safety, self._state, self._buf, t, fault)
         self._t_last = t
         self.last = dict(zip(CONTROLLER_OUTPUTS, (float(v) for v in out), strict=True))
         self.last["fault"] = int(fault)

@@ -14,6 +14,18 @@ def _periods(cfg) -> np.ndarray:
     return np.array(smp.periods if smp.law == "sequence" else [smp.t0], float)
 
 
+def _regressor_of(model):
+    """``Y(q, qd, qdd)`` (n, s) of a loop model tuple (planar or Pinocchio)."""
+    if isinstance(model[0], np.ndarray):
+        return lambda q, qd, qdd: planar.regressor(*model[:4], q, qd, qdd)
+
+    def urdf_regressor(q, qd, qdd):
+        out = np.zeros((q.shape[0], model[4].shape[0]))
+        model[0].regressor(q, qd, qd, qdd, out)
+        return out
+    return urdf_regressor
+
+
 def _capacity(cfg) -> int:
     return int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
 
@@ -43,17 +55,32 @@ def prepare(cfg, *, lean: bool = False):
     from adaptarm.control.sampling import LAWS, SCHEDULES
     from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
     from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
-    from adaptarm.robots import get_model
+    from adaptarm.robots import is_urdf, robot_model
+    from adaptarm.robots.identify import base_parameters
     from adaptarm.trajectories import KINDS
     from adaptarm.values import diagonal, initial_gain, square_matrix
 
-    arm = get_model(cfg.robot.model, cfg.robot.links).with_values(cfg.robot.true_values)
+    base_arm = robot_model(cfg.robot)
+    arm = base_arm.with_values(cfg.robot.true_values)
     unknown = tuple(cfg.robot.unknown) if cfg.robot.unknown is not None else arm.default_unknown
     a_unknown, pi_known, p_true = arm.split(unknown)
-    n, r = arm.n_joints, len(unknown)
     mode = planar.COULOMB_SIGN if cfg.robot.coulomb == "sign" else planar.COULOMB_TANH
-    model = (np.array(arm.lengths), float(arm.gravity), mode, float(cfg.robot.coulomb_eps),
-             arm.standard())
+    eps = float(cfg.robot.coulomb_eps)
+    if is_urdf(cfg.robot.model):
+        from adaptarm.urdf_plant import PinocchioDynamics
+
+        dyn = PinocchioDynamics(arm, mode, eps)
+        model = (dyn, float(arm.gravity), mode, eps, arm.standard())
+    else:
+        model = (np.array(arm.lengths), float(arm.gravity), mode, eps, arm.standard())
+    reduction = None
+    if cfg.robot.base_parameters:
+        reduction = base_parameters(_regressor_of(model), a_unknown, unknown,
+                                    n_joints=arm.n_joints)
+        a_unknown = np.ascontiguousarray(a_unknown[:, reduction.independent])
+        p_true = reduction.reduce(p_true)
+        unknown = reduction.names
+    n, r = arm.n_joints, len(unknown)
     ctl = cfg.controller
     ctrl = (a_unknown, pi_known, np.array(ctl.kp, float), np.array(ctl.kv, float),
             COMPARATORS[ctl.kind], diagonal(ctl.adapt_gain, r), diagonal(ctl.psi, n),
@@ -97,7 +124,7 @@ def prepare(cfg, *, lean: bool = False):
     pis = []
     for ev in cfg.robot.events:  # each event's plant, cumulative
         values.update(ev.true_values)
-        pis.append(get_model(cfg.robot.model, cfg.robot.links).with_values(values).standard())
+        pis.append(base_arm.with_values(values).standard())
     event_times = np.array([ev.time for ev in cfg.robot.events] + [np.inf])
     event_pis = np.array(pis + [arm.standard()]).reshape(len(pis) + 1, -1)
     smp = cfg.sampling
@@ -111,8 +138,9 @@ def prepare(cfg, *, lean: bool = False):
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
     h_len = max(sv.n1, 2) + 1
-    p0 = p_true.copy() if (ctl.kind == "computed-torque" and ctl.fixed == "true") else \
-        np.array(e.p0, float)
+    p0 = np.array(e.p0, float) if reduction is None else reduction.reduce(e.p0)
+    if ctl.kind == "computed-torque" and ctl.fixed == "true":
+        p0 = p_true.copy()
     state = (np.concatenate([q_init, qd_init]), p0, f0, np.zeros(n),
              qd_init.copy(), np.zeros(n), np.zeros(n), np.array([0.0, cfg.sampling.t0, 0.0]),
              np.array([0, STATUS_OK, 0, 0, 0], dtype=np.int64),
@@ -126,5 +154,7 @@ def prepare(cfg, *, lean: bool = False):
            np.zeros((cap if (sim.record_covariance and not lean) else 0, r, r)))
     # the truth the estimates are judged against: the plant after its last event
     final_arm = arm.with_values(values) if cfg.robot.events else arm
-    meta = {"arm": arm, "unknown": unknown, "p_true": final_arm.split(unknown)[2]}
+    p_final = final_arm.split(reduction.full_names if reduction else unknown)[2]
+    meta = {"arm": arm, "unknown": unknown, "base": reduction,
+            "p_true": reduction.reduce(p_final) if reduction else p_final}
     return (model, ctrl, est, sup, traj, timing, faults, safety, state, rec), meta

@@ -110,7 +110,9 @@ def metrics_from_accumulators(acc, *, n, samples, p_final, p_true, param_names) 
 def _parameter_metrics(p_final, p_true, param_names) -> dict:
     out = {}
     p_true = np.asarray(p_true, float)
-    out["final_param_error"] = float(np.linalg.norm(p_final - p_true) / np.linalg.norm(p_true))
+    scale = np.linalg.norm(p_true)  # relative; absolute when the truth is 0 (no payload)
+    out["final_param_error"] = float(np.linalg.norm(p_final - p_true) / (scale if scale > 0
+                                                                        else 1.0))
     for name, ph, pt in zip(param_names, p_final, p_true, strict=True):
         out[f"p_hat_final_{name}"] = float(ph)
         out[f"param_error_{name}"] = float(abs(ph - pt) / abs(pt)) if pt != 0 else float(abs(ph))
@@ -125,8 +127,8 @@ def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -
     ``ise = sum e_k^2 T_k`` [rad^2 s], ``iae = sum |e_k| T_k`` [rad s],
     ``max_abs_error`` [rad], ``rms_error_after_tf`` [rad] over samples with t_k >= t_f
     (total: RMS of the error vector's norm). ``final_param_error`` is
-    ``||P_hat_final - P|| / ||P||`` after the last update, with per-parameter
-    relative errors.
+    ``||P_hat_final - P|| / ||P||`` after the last update (``||P_hat_final||`` when
+    P = 0), with per-parameter relative errors (absolute where the truth is 0).
     """
     e = q_ref - q
     n = e.shape[1]

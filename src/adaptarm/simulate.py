@@ -364,9 +364,9 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
 compiled_loop = kernel(_loop)
 
 
-def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn,
-                hold_torque_fn=None):
-    """The same loop as plain Python, with the given model functions.
+def python_env(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn,
+               hold_torque_fn=None) -> dict:
+    """Globals in which the loop's code runs as Python with the given model functions.
 
     Parameters
     ----------
@@ -386,10 +386,10 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn,
 
     Returns
     -------
-    callable
-        The loop, with the model functions bound in its globals, and so in those of
-        the functions it calls that use them (the integrator, the controller and the
-        buffers are rebuilt from their source in the same globals).
+    dict
+        This module's globals with the model functions replaced, and the functions
+        that call them (the integrator, :func:`_controller`, :func:`make_buffers`)
+        rebuilt from their own code in these globals.
     """
     env = dict(_loop.__globals__)
     env.update(regressor=regressor_fn, forward_dynamics=forward_dynamics_fn,
@@ -400,7 +400,37 @@ def python_loop(regressor_fn, forward_dynamics_fn, workspace_fn, mass_matrix_fn,
                                        f"{name}_python")
     if hold_torque_fn is not None:
         env["hold_torque"] = hold_torque_fn
+    return env
+
+
+def python_loop(*model_fns, hold_torque_fn=None):
+    """The same loop as plain Python, with the given model functions.
+
+    ``model_fns`` are ``(regressor, forward_dynamics, workspace, mass_matrix)``, see
+    :func:`python_env`; returns a function with :func:`_loop`'s signature.
+    """
+    env = python_env(*model_fns, hold_torque_fn=hold_torque_fn)
     return types.FunctionType(_loop.__code__, env, "_loop_python")
+
+
+def runs_compiled(config) -> bool:
+    """Whether a config runs :data:`compiled_loop` (planar model, internal plant, not "python")."""
+    from adaptarm.robots import is_urdf
+
+    return (config.simulation.engine != "python" and config.simulation.plant == "internal"
+            and not is_urdf(config.robot.model))
+
+
+def python_functions(config) -> list:
+    """The model functions of :func:`python_loop` for a config's robot family."""
+    from adaptarm.robots import is_urdf
+
+    if is_urdf(config.robot.model):
+        from adaptarm import urdf_plant
+
+        return list(urdf_plant.FUNCTIONS)
+    return [getattr(f, "py_func", f) for f in (regressor, forward_dynamics, workspace,
+                                               mass_matrix)]
 
 
 def simulate(config, *, progress=None, chunks: int = 20, lean: bool = False):
@@ -430,16 +460,14 @@ def simulate(config, *, progress=None, chunks: int = 20, lean: bool = False):
     t_start = time.perf_counter()
     args, meta = prepare(config, lean=lean)
     state = args[-2]
-    engine = config.simulation.engine
-    python_fns = [getattr(f, "py_func", f)
-                  for f in (regressor, forward_dynamics, workspace, mass_matrix)]
+    python_fns = python_functions(config)
     if config.simulation.plant == "mujoco":
         from adaptarm import mujoco_plant
 
         args = (args[0] + mujoco_plant.load(config.robot.model),) + args[1:]
         python_fns[1] = mujoco_plant.forward_dynamics
         loop = python_loop(*python_fns, hold_torque_fn=mujoco_plant.hold_torque)
-    elif engine in ("auto", "compiled"):
+    elif runs_compiled(config):
         loop = compiled_loop
     else:
         loop = python_loop(*python_fns)

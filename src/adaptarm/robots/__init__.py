@@ -1,18 +1,47 @@
-"""Robot models: geometry and physical parameters as data, dynamics as compiled kernels."""
+"""Robot models: geometry and physical parameters as data, dynamics as kernels.
 
-from adaptarm.robots.model import ArmModel, Parameter, planar_arm
+Two families: planar arms (:mod:`adaptarm.robots.planar`, compiled by Numba; the
+paper's arm is one) and URDF arms read by Pinocchio (:mod:`adaptarm.robots.urdf`, run
+by the loop's Python engine).
+"""
+
+from adaptarm.robots.model import ArmModel, Parameter, ParameterTable, planar_arm
 from adaptarm.robots.paper import PAPER_UNKNOWN, paper_arm
 
-__all__ = ["ArmModel", "Parameter", "planar_arm", "paper_arm", "PAPER_UNKNOWN", "get_model"]
+__all__ = ["ArmModel", "Parameter", "ParameterTable", "planar_arm", "paper_arm",
+           "PAPER_UNKNOWN", "get_model", "robot_model", "MODELS", "is_urdf"]
+
+#: Names ``robot.model`` takes.
+MODELS = ("paper-3r", "planar", "ur5", "panda", "paper-3r-urdf", "urdf")
 
 
-def get_model(name: str, links=None) -> ArmModel:
-    """Model by config name: ``"paper-3r"`` or ``"planar"`` (then ``links`` is required).
+def is_urdf(name: str) -> bool:
+    """Whether a model name is of the URDF (Pinocchio) family."""
+    return name in MODELS[2:]
+
+
+def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
+              tool_frame: str | None = None):
+    """Model by config name.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`MODELS`: ``"paper-3r"``, ``"planar"`` (then ``links``), a shipped
+        URDF (``"ur5"``, ``"panda"``, ``"paper-3r-urdf"``), or ``"urdf"`` (then ``urdf``).
+    links : sequence of LinkSettings, optional
+        A planar model's links.
+    urdf : str, optional
+        URDF file of model ``"urdf"``.
+    locked : sequence of str
+        Joints of model ``"urdf"`` to lock at their neutral position.
+    tool_frame : str, optional
+        A URDF model's tool point frame (where ``tool_mass`` sits).
 
     Raises
     ------
     ValueError
-        For an unknown name, or ``"planar"`` without links.
+        For an unknown name, or a missing ``links`` / ``urdf``.
     """
     if name == "paper-3r":
         return paper_arm()
@@ -23,4 +52,20 @@ def get_model(name: str, links=None) -> ArmModel:
             lengths=[lk.length for lk in links], masses=[lk.mass for lk in links],
             coms=[lk.com for lk in links], inertias=[lk.inertia for lk in links],
             viscous=[lk.viscous for lk in links], coulomb=[lk.coulomb for lk in links])
-    raise ValueError(f"robot.model: {name!r} is not a model; allowed: 'paper-3r', 'planar'")
+    if name == "urdf":
+        if not urdf:
+            raise ValueError("robot.urdf: model 'urdf' needs the path of a URDF file")
+        from adaptarm.robots.urdf import urdf_arm
+
+        return urdf_arm(urdf, locked=tuple(locked), tool_frame=tool_frame)
+    if is_urdf(name):
+        from adaptarm.robots.urdf import shipped_arm
+
+        return shipped_arm(name, tool_frame=tool_frame)
+    raise ValueError(f"robot.model: {name!r} is not a model; allowed: {list(MODELS)}")
+
+
+def robot_model(robot):
+    """The model of a config's ``robot`` section (true values not yet applied)."""
+    return get_model(robot.model, robot.links, urdf=robot.urdf, locked=robot.locked_joints,
+                     tool_frame=robot.tool_frame)

@@ -7,7 +7,7 @@ parameters are unknown to the controller is chosen per run (:meth:`ArmModel.spli
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -39,20 +39,18 @@ class Parameter:
     column: tuple[float, ...]
 
 
-@dataclass(frozen=True)
-class ArmModel:
-    """A planar serial arm with revolute joints.
+@dataclass(frozen=True, kw_only=True)
+class ParameterTable:
+    """A model's physical parameters and the unknown/known split (any family).
 
     Attributes
     ----------
     name : str
         Model name.
-    lengths : tuple of float
-        Link lengths [m], shape (n,).
     parameters : tuple of Parameter
         Physical parameters; the standard vector is ``sum(value * column)``.
     gravity : float
-        Gravitational acceleration along ``-y`` [m/s^2].
+        Gravitational acceleration [m/s^2] (its direction is the family's).
     source : str
         Where the values come from.
     default_unknown : tuple of str
@@ -60,7 +58,6 @@ class ArmModel:
     """
 
     name: str
-    lengths: tuple[float, ...]
     parameters: tuple[Parameter, ...]
     gravity: float = 9.81
     source: str = ""
@@ -69,7 +66,12 @@ class ArmModel:
     @property
     def n_joints(self) -> int:
         """Number of joints n."""
-        return len(self.lengths)
+        raise NotImplementedError
+
+    @property
+    def n_standard(self) -> int:
+        """Length s of the standard parameter vector."""
+        return len(self.parameters[0].column)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -80,7 +82,7 @@ class ArmModel:
         """True parameter values by name."""
         return {p.name: p.value for p in self.parameters}
 
-    def with_values(self, changes: dict[str, float]) -> ArmModel:
+    def with_values(self, changes: dict[str, float]):
         """A copy with some true parameter values replaced.
 
         Raises
@@ -94,15 +96,14 @@ class ArmModel:
                              f"allowed: {list(self.names)}")
         params = tuple(Parameter(p.name, float(changes.get(p.name, p.value)), p.unit,
                                  p.description, p.column) for p in self.parameters)
-        return ArmModel(self.name, self.lengths, params, self.gravity, self.source,
-                        self.default_unknown)
+        return replace(self, parameters=params)
 
     def standard(self) -> np.ndarray:
-        """Standard parameter vector of the true arm, shape (6n,)."""
+        """Standard parameter vector of the true arm, shape (s,)."""
         return self.columns() @ np.array([p.value for p in self.parameters])
 
     def columns(self) -> np.ndarray:
-        """All parameter columns side by side, shape (6n, n_params)."""
+        """All parameter columns side by side, shape (s, n_params)."""
         return np.array([p.column for p in self.parameters], dtype=float).T
 
     def split(self, unknown) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -115,9 +116,9 @@ class ArmModel:
 
         Returns
         -------
-        a_unknown : ndarray, shape (6n, r)
+        a_unknown : ndarray, shape (s, r)
             Columns of the unknown parameters: ``W = Y @ a_unknown``.
-        pi_known : ndarray, shape (6n,)
+        pi_known : ndarray, shape (s,)
             Standard vector of the known part: ``tau_known = Y @ pi_known``.
         p_true : ndarray, shape (r,)
             True values of the unknown parameters.
@@ -139,11 +140,29 @@ class ArmModel:
         by_name = {p.name: p for p in self.parameters}
         a_unknown = np.array([by_name[u].column for u in unknown], dtype=float).T
         known = [p for p in self.parameters if p.name not in unknown]
-        pi_known = np.zeros(planar.n_standard(self.n_joints))
+        pi_known = np.zeros(self.n_standard)
         for p in known:
             pi_known += p.value * np.asarray(p.column)
         p_true = np.array([by_name[u].value for u in unknown])
         return a_unknown, pi_known, p_true
+
+
+@dataclass(frozen=True, kw_only=True)
+class ArmModel(ParameterTable):
+    """A planar serial arm with revolute joints (gravity along ``-y``).
+
+    Attributes
+    ----------
+    lengths : tuple of float
+        Link lengths [m], shape (n,).
+    """
+
+    lengths: tuple[float, ...]
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints n."""
+        return len(self.lengths)
 
 
 def _unit(n: int, entries: dict[int, float]) -> tuple[float, ...]:
@@ -206,5 +225,6 @@ def planar_arm(*, lengths, masses, coms, inertias, viscous, coulomb, gravity=9.8
         params.append(Parameter(f"k{i + 1}", float(coulomb[i]), "N m",
                                 f"Coulomb friction of joint {i + 1}", ck))
     unknown = tuple(f"{s}{i + 1}" for i in range(n) for s in ("m", "I"))
-    return ArmModel(name, tuple(float(v) for v in lengths), tuple(params), float(gravity),
-                    source, unknown)
+    return ArmModel(name=name, lengths=tuple(float(v) for v in lengths),
+                    parameters=tuple(params), gravity=float(gravity), source=source,
+                    default_unknown=unknown)

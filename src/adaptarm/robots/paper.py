@@ -53,5 +53,6 @@ def paper_arm() -> ArmModel:
         cv, ck = friction_columns(n, i)
         params.append(Parameter(f"k{i + 1}", v[f"k{i + 1}"], "N m",
                                 f"Coulomb friction of joint {i + 1}", ck))
-    return ArmModel("paper-3r", (v["l1"], v["l2"], v["l3"]), tuple(params), 9.81, SOURCE,
-                    PAPER_UNKNOWN)
+    return ArmModel(name="paper-3r", lengths=(v["l1"], v["l2"], v["l3"]),
+                    parameters=tuple(params), gravity=9.81, source=SOURCE,
+                    default_unknown=PAPER_UNKNOWN)

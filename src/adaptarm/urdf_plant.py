@@ -1,0 +1,144 @@
+"""A URDF arm's functions for the loop's Python engine: Pinocchio regressor, M, and ABA.
+
+The model tuple is laid out as the planar one, ``(dynamics, g, coulomb mode, eps,
+pi_true)``, with a :class:`PinocchioDynamics` first; :func:`adaptarm.simulate.python_loop`
+binds :func:`regressor`, :func:`mass_matrix`, :func:`forward_dynamics` and
+:func:`workspace` in place of the compiled planar kernels. The plant's inertias and
+friction follow ``pi_true`` (a payload event rewrites it), so plant and regressor
+share one parameter vector.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptarm.robots import planar
+
+_coulomb = getattr(planar.coulomb, "py_func", planar.coulomb)
+
+
+def inertia_from_parameters(pin, values):
+    """A ``pin.Inertia`` from 10 dynamic parameters (origin inertia), mass 0 allowed."""
+    m = float(values[0])
+    c = np.asarray(values[1:4], float) / m if m != 0.0 else np.zeros(3)
+    ixx, ixy, iyy, ixz, iyz, izz = values[4:10]
+    i_origin = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], float)
+    i_com = i_origin - m * (c @ c * np.eye(3) - np.outer(c, c))
+    return pin.Inertia(m, c, i_com)
+
+
+class PinocchioDynamics:
+    """Regressor, mass matrix and forward dynamics of a :class:`~adaptarm.robots.urdf.UrdfArm`.
+
+    Parameters
+    ----------
+    arm : UrdfArm
+        The model (its file's kinematics; inertias come from parameter vectors).
+    mode : int
+        Coulomb shape, :data:`adaptarm.robots.planar.COULOMB_TANH` or ``COULOMB_SIGN``.
+    eps : float
+        Velocity scale of the tanh shape [rad/s].
+    """
+
+    def __init__(self, arm, mode: int, eps: float):
+        import pinocchio as pin
+
+        self.pin = pin
+        self.n = arm.n_joints
+        self.mode, self.eps = int(mode), float(eps)
+        self.kin = arm.pin_model()            # regressors: inertias play no part
+        self.kin_data = self.kin.createData()
+        self.kin0 = arm.pin_model()           # the same without gravity: M's columns
+        self.kin0.gravity = pin.Motion.Zero()
+        self.kin0_data = self.kin0.createData()
+        self.plant = arm.pin_model()          # ABA: inertias from the true parameters
+        self.plant_data = self.plant.createData()
+        self._plant_pi = None
+        self._zero = np.zeros(self.n)
+
+    def friction(self, pi, qd, out) -> None:
+        """Viscous and Coulomb friction torque of parameters ``pi`` at rates ``qd``."""
+        n = self.n
+        for i in range(n):
+            out[i] = (pi[10 * n + i] * qd[i]
+                      + pi[11 * n + i] * _coulomb(float(qd[i]), self.mode, self.eps))
+
+    def regressor(self, q, qd, qd_r, qdd, out) -> None:
+        """Fill ``out`` (n, 12 n): ``Y pi = M qdd + C(q, qd) qd_r + G + F(qd)``.
+
+        With ``qd_r`` the same array as ``qd`` this is the inverse-dynamics regressor (one call of
+        ``computeJointTorqueRegressor``). Otherwise (Slotine and Li) the velocity term
+        is the symmetric bilinear form of the Christoffel symbols, by polarization:
+        ``h(a, b) = (h(a + b, a + b) - h(a - b, a - b)) / 4``, ``h(v, v) = C(q, v) v``,
+        so ``M - 2C`` of that C is skew-symmetric (tests/test_urdf.py).
+        """
+        pin, m, d, n = self.pin, self.kin, self.kin_data, self.n
+        nb = 10 * n
+        if qd_r is qd:
+            out[:, :nb] = pin.computeJointTorqueRegressor(m, d, q, qd, qdd)
+        else:
+            y = pin.computeJointTorqueRegressor(m, d, q, self._zero, qdd).copy()
+            y += 0.25 * pin.computeJointTorqueRegressor(self.kin0, self.kin0_data, q,
+                                                        qd + qd_r, self._zero)
+            y -= 0.25 * pin.computeJointTorqueRegressor(self.kin0, self.kin0_data, q,
+                                                        qd - qd_r, self._zero)
+            out[:, :nb] = y
+        out[:, nb:] = 0.0
+        for i in range(n):
+            out[i, nb + i] = qd[i]
+            out[i, nb + n + i] = _coulomb(float(qd[i]), self.mode, self.eps)
+
+    def mass_matrix(self, pi, q, out) -> None:
+        """Fill ``out`` (n, n) with M(q) of standard parameters ``pi`` (any values).
+
+        Column j is the gravity-free regressor at ``(q, 0, e_j)`` times ``pi``: linear
+        in ``pi``, so an estimate need not be a physical body.
+        """
+        pin, n = self.pin, self.n
+        acc = np.zeros(n)
+        body = pi[:10 * n]
+        for j in range(n):
+            acc[j] = 1.0
+            out[:, j] = pin.computeJointTorqueRegressor(self.kin0, self.kin0_data, q,
+                                                        self._zero, acc) @ body
+            acc[j] = 0.0
+
+    def _sync(self, pi) -> None:
+        if self._plant_pi is not None and np.array_equal(pi, self._plant_pi):
+            return
+        for b in range(self.n):
+            self.plant.inertias[b + 1] = inertia_from_parameters(self.pin,
+                                                                 pi[10 * b:10 * b + 10])
+        self._plant_pi = np.array(pi, copy=True)
+
+    def forward_dynamics(self, pi, q, qd, tau, out) -> None:
+        """Fill ``out`` (n,) with qdd of the arm ``pi`` under ``tau``: ABA with friction."""
+        self._sync(pi)
+        net = np.empty(self.n)
+        self.friction(pi, qd, net)
+        out[:] = self.pin.aba(self.plant, self.plant_data, q, qd, tau - net)
+
+
+# --- the loop's model protocol (see adaptarm.plant) -----------------------------------
+
+def workspace(model, n):
+    """No scratch: Pinocchio keeps its own data."""
+    return None
+
+
+def regressor(model, q, qd, qd_r, qdd, ws, out):
+    """Standard regressor (n, 12 n), see :meth:`PinocchioDynamics.regressor`."""
+    model[0].regressor(q, qd, qd_r, qdd, out)
+
+
+def mass_matrix(model, pi, q, ws, out):
+    """M (n, n) of parameters ``pi``, see :meth:`PinocchioDynamics.mass_matrix`."""
+    model[0].mass_matrix(pi, q, out)
+
+
+def forward_dynamics(model, q, qd, tau, ws, out):
+    """Plant acceleration (n,) of the true parameters ``model[4]``."""
+    model[0].forward_dynamics(model[4], q, qd, tau, out)
+
+
+FUNCTIONS = (regressor, forward_dynamics, workspace, mass_matrix)

@@ -1,0 +1,318 @@
+"""URDF arms through Pinocchio: regressor, friction, paper arm as URDF, base parameters,
+the Python engine and the step API on them, and the UR5 payload scenario."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import adaptarm
+from adaptarm.config import Config
+from adaptarm.robots import paper_arm, planar
+from adaptarm.robots.identify import base_parameters
+from adaptarm.robots.urdf import SHIPPED, point_mass, shipped_arm, urdf_arm
+from adaptarm.urdf_plant import PinocchioDynamics, inertia_from_parameters
+
+SHIPPED_NAMES = sorted(SHIPPED)
+
+
+def _with_friction(arm):
+    n = arm.n_joints
+    return arm.with_values({**{f"v{i + 1}": 0.1 + 0.05 * i for i in range(n)},
+                            **{f"k{i + 1}": 0.4 - 0.03 * i for i in range(n)}})
+
+
+def _random_state(rng, n):
+    return (rng.uniform(-np.pi, np.pi, n), rng.standard_normal(n), rng.standard_normal(n),
+            rng.standard_normal(n))
+
+
+def _full_m(model, data, q):
+    m = pin.crba(model, data, q)
+    return np.triu(m) + np.triu(m, 1).T
+
+
+@pytest.mark.parametrize("name", SHIPPED_NAMES)
+@pytest.mark.parametrize("mode", [planar.COULOMB_TANH, planar.COULOMB_SIGN])
+def test_regressor_with_friction_equals_rnea_plus_friction(name, mode):
+    arm = _with_friction(shipped_arm(name))
+    n = arm.n_joints
+    dyn = PinocchioDynamics(arm, mode, 0.02)
+    pi = arm.standard()
+    model, data = arm.pin_model(), None
+    data = model.createData()
+    rng = np.random.default_rng(7)
+    y = np.zeros((n, 12 * n))
+    worst = 0.0
+    for _ in range(300):
+        q, qd, qdd, _ = _random_state(rng, n)
+        dyn.regressor(q, qd, qd, qdd, y)
+        coul = np.where(qd > 0, 1.0, -1.0) if mode == planar.COULOMB_SIGN else np.tanh(qd / 0.02)
+        ref = pin.rnea(model, data, q, qd, qdd) + pi[10 * n:11 * n] * qd + pi[11 * n:] * coul
+        worst = max(worst, np.max(np.abs(y @ pi - ref)) / np.max(np.abs(ref)))
+    assert worst < 1e-10
+
+
+@pytest.mark.parametrize("name", SHIPPED_NAMES)
+def test_slotine_li_regressor_uses_a_skew_symmetric_coriolis_matrix(name):
+    """Y(q, qd, qd_r, qdd_r) pi = M qdd_r + C(q, qd) qd_r + G + F(qd), with Pinocchio's C
+    (for which dM/dt - 2C is skew-symmetric; checked too, dM/dt by central differences)."""
+    arm = _with_friction(shipped_arm(name))
+    n = arm.n_joints
+    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02)
+    pi = arm.standard()
+    model = arm.pin_model()
+    data = model.createData()
+    rng = np.random.default_rng(3)
+    y = np.zeros((n, 12 * n))
+    for _ in range(40):
+        q, qd, qdd_r, qd_r = _random_state(rng, n)
+        dyn.regressor(q, qd, qd_r, qdd_r, y)
+        c = pin.computeCoriolisMatrix(model, data, q, qd)
+        g = pin.computeGeneralizedGravity(model, data, q)
+        fr = np.zeros(n)
+        dyn.friction(pi, qd, fr)
+        ref = _full_m(model, data, q) @ qdd_r + c @ qd_r + g + fr
+        assert np.max(np.abs(y @ pi - ref)) <= 1e-10 * np.max(np.abs(ref))
+        h = 1e-6
+        mdot = (_full_m(model, data, q + h * qd) - _full_m(model, data, q - h * qd)) / (2 * h)
+        skew = mdot - 2 * c
+        assert np.max(np.abs(skew + skew.T)) < 1e-6 * max(1.0, np.max(np.abs(mdot)))
+
+
+def test_paper_arm_as_urdf_has_the_analytic_m_v_g():
+    """The shipped paper_3r.urdf against adaptarm.robots.paper (eqs. 17) to 1e-12."""
+    arm = shipped_arm("paper-3r-urdf")
+    model = arm.pin_model()
+    data = model.createData()
+    ref = paper_arm()
+    lengths, pi_ref = np.array(ref.lengths), ref.standard()
+    rng = np.random.default_rng(11)
+    zero = np.zeros(3)
+    for _ in range(500):
+        q, qd, _, _ = _random_state(rng, 3)
+        m_ref = planar.mass_matrix(lengths, pi_ref, q)
+        g_ref = planar.inverse_dynamics(lengths, 9.81, planar.COULOMB_TANH, 0.01, pi_ref, q,
+                                        zero, zero)
+        fr = pi_ref[12:15] * qd + pi_ref[15:18] * np.tanh(qd / 0.01)
+        v_ref = planar.inverse_dynamics(lengths, 9.81, planar.COULOMB_TANH, 0.01, pi_ref, q,
+                                        qd, zero) - g_ref - fr
+        g = pin.computeGeneralizedGravity(model, data, q)
+        v = pin.nonLinearEffects(model, data, q, qd) - g
+        scale = max(1.0, np.max(np.abs(m_ref)), np.max(np.abs(g_ref)), np.max(np.abs(v_ref)))
+        assert np.max(np.abs(_full_m(model, data, q) - m_ref)) < 1e-12 * scale
+        assert np.max(np.abs(g - g_ref)) < 1e-12 * scale
+        assert np.max(np.abs(v - v_ref)) < 1e-12 * scale
+    # friction from the URDF's <dynamics>, the tool point at l3, as in the paper's model
+    values = arm.values()
+    assert [values[f"v{i}"] for i in (1, 2, 3)] == [0.5] * 3
+    assert [values[f"k{i}"] for i in (1, 2, 3)] == [0.5] * 3
+    tool = np.array([p.column for p in arm.parameters if p.name == "tool_mass"][0])
+    assert np.allclose(tool[20:30], list(point_mass(1.0, [0.3, 0.0, 0.0]).values()))
+
+
+def test_paper_arm_urdf_closed_loop_equals_the_compiled_analytic_run():
+    """Supervisor, Law 2 and estimator through Pinocchio and the Python engine against the
+    compiled planar loop: the same run to rounding (unknowns with the same meaning)."""
+    base = adaptarm.load_scenario("paper-5.2").with_changes(
+        {"robot.unknown": ["v1", "v2"], "estimator.p0": [0.2, 0.8],
+         "simulation.duration": 0.25})
+    ref = adaptarm.simulate(base)
+    res = adaptarm.simulate(base.with_changes({"robot.model": "paper-3r-urdf"}))
+    assert res.status == ref.status == "ok"
+    assert len(res.arrays["t"]) == len(ref.arrays["t"])
+    assert np.array_equal(res.arrays["period"], ref.arrays["period"])
+    for name in ("q", "qd", "tau", "p_hat"):
+        scale = max(1.0, np.max(np.abs(ref.arrays[name])))
+        assert np.max(np.abs(res.arrays[name] - ref.arrays[name])) < 1e-10 * scale, name
+
+
+@pytest.mark.parametrize("name", SHIPPED_NAMES)
+def test_mass_matrix_and_forward_dynamics_of_parameter_vectors(name):
+    arm = _with_friction(shipped_arm(name))
+    n = arm.n_joints
+    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02)
+    pi = arm.standard()
+    model = arm.pin_model()
+    data = model.createData()
+    rng = np.random.default_rng(5)
+    out_m, qdd = np.zeros((n, n)), np.zeros(n)
+    for _ in range(50):
+        q, qd, a, _ = _random_state(rng, n)
+        dyn.mass_matrix(pi, q, out_m)
+        assert np.max(np.abs(out_m - _full_m(model, data, q))) < 1e-12 * np.max(np.abs(out_m))
+        fr = np.zeros(n)
+        dyn.friction(pi, qd, fr)
+        tau = pin.rnea(model, data, q, qd, a) + fr
+        dyn.forward_dynamics(pi, q, qd, tau, qdd)
+        assert np.max(np.abs(qdd - a)) < 1e-8 * max(1.0, np.max(np.abs(a)))
+    # the plant follows a changed parameter vector (a payload event)
+    heavier = arm.with_values(point_mass(2.0, [0.01, 0.05, 0.1])).standard()
+    q, qd, a, _ = _random_state(rng, n)
+    fr = np.zeros(n)
+    dyn.friction(heavier, qd, fr)
+    y = np.zeros((n, 12 * n))
+    dyn.regressor(q, qd, qd, a, y)
+    dyn.forward_dynamics(heavier, q, qd, y @ heavier, qdd)
+    assert np.max(np.abs(qdd - a)) < 1e-8 * max(1.0, np.max(np.abs(a)))
+
+
+def test_inertia_conversion_round_trips_and_point_mass_matches_pinocchio():
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        body = pin.Inertia.Random()
+        back = inertia_from_parameters(pin, body.toDynamicParameters())
+        assert np.allclose(back.toDynamicParameters(), body.toDynamicParameters(), atol=1e-12)
+        c = rng.standard_normal(3)
+        ref = pin.Inertia(1.7, c, np.zeros((3, 3))).toDynamicParameters()
+        assert np.allclose(list(point_mass(1.7, c).values()), ref, atol=1e-12)
+    zero_mass = inertia_from_parameters(pin, np.zeros(10))
+    assert zero_mass.mass == 0.0
+
+
+def _unknown_all(arm):
+    return [p.name for p in arm.parameters if not p.name.startswith(("payload", "tool"))]
+
+
+@pytest.mark.parametrize("name, expected", [("paper-3r-urdf", 15), ("ur5", 48),
+                                            ("panda", 57)])
+def test_base_parameters_reproduce_the_torques(name, expected):
+    """QR reduction: the rank agrees with an SVD of independent states, and the reduced
+    model gives the full model's torques at fresh states."""
+    arm = shipped_arm(name)
+    n = arm.n_joints
+    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02)
+
+    def reg(q, qd, qdd):
+        y = np.zeros((n, 12 * n))
+        dyn.regressor(q, qd, qd, qdd, y)
+        return y
+
+    names = _unknown_all(arm)
+    a_u, _, p_true = arm.split(names)
+    red = base_parameters(reg, a_u, names, n_joints=n)
+    assert len(red.independent) == expected
+    assert red.residual < 1e-9
+    rng = np.random.default_rng(99)
+    w = np.vstack([reg(*_random_state(rng, n)[:3]) @ a_u for _ in range(80)])
+    norms = np.linalg.norm(w, axis=0)
+    live = norms > 1e-12 * norms.max()
+    sv = np.linalg.svd(w[:, live] / norms[live], compute_uv=False)
+    assert int(np.sum(sv > 1e-9 * sv[0])) == expected
+    for _ in range(20):
+        q, qd, qdd, _ = _random_state(rng, n)
+        wq = reg(q, qd, qdd) @ a_u
+        full = wq @ p_true
+        assert np.max(np.abs(wq[:, red.independent] @ red.reduce(p_true) - full)) \
+            < 1e-9 * np.max(np.abs(full))
+    assert any("not identifiable" in line for line in red.describe())
+
+
+def test_base_parameters_run_maps_p0_and_truth():
+    """robot.base_parameters in a run: the estimator works on the base combinations,
+    p0 given in named parameters; the paper arm's 9 parameters of body 3 reduce."""
+    body3 = [f"{f}3" for f in ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")]
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes(
+        {"robot.model": "paper-3r-urdf", "robot.unknown": body3,
+         "robot.base_parameters": True, "estimator.p0": [0.5] + [0.0] * 8 + [0.05],
+         "simulation.duration": 0.05})
+    res = adaptarm.simulate(cfg)
+    assert res.status == "ok"
+    # planar motion about z: m3 (with mx3, my3, Izz3) matters, the rest is invisible
+    assert len(res.param_names) < len(body3)
+    assert "Izz3" in "".join(res.param_names)
+    assert res.arrays["p_hat"].shape[1] == len(res.param_names)
+
+
+def test_refused_inputs_name_the_field():
+    def refused(changes, field):
+        with pytest.raises(ValueError) as exc:
+            Config().with_changes(changes)
+        assert field in str(exc.value), str(exc.value)
+
+    refused({"robot.model": "urdf"}, "robot.urdf")
+    refused({"robot.model": "urdf", "robot.urdf": "/nonexistent.urdf"}, "robot.urdf")
+    refused({"robot.urdf": "/x.urdf"}, "robot.urdf")
+    refused({"robot.tool_frame": "tool0"}, "robot.tool_frame")
+    ur5 = {"robot.model": "ur5", "robot.unknown": ["tool_mass"], "estimator.p0": [0.0],
+           "trajectory.start_deg": [0.0] * 6, "trajectory.goal_deg": [10.0] * 6,
+           "controller.kp": [100.0] * 6, "controller.kv": [100.0] * 6}
+    Config().with_changes(ur5)
+    refused({**ur5, "simulation.engine": "compiled"}, "simulation.engine")
+    refused({**ur5, "robot.tool_frame": "nowhere"}, "robot.tool_frame")
+    refused({**ur5, "robot.tool_frame": "forearm_link"}, "robot.tool_frame")
+    refused({**ur5, "robot.unknown": ["m9"]}, "robot.unknown")
+    refused({**ur5, "robot.base_parameters": True, "estimator.f0": [1.0]},
+            "estimator.f0")
+
+
+def test_urdf_from_a_path_with_locked_joints(tmp_path):
+    from adaptarm.robots.urdf import shipped_path
+
+    arm = urdf_arm(shipped_path("panda"), locked=SHIPPED["panda"].locked)
+    assert arm.n_joints == 7
+    with pytest.raises(ValueError, match="robot.locked_joints"):
+        urdf_arm(shipped_path("panda"), locked=("no_such_joint",))
+    with pytest.raises(ValueError, match="not 1-DoF|robot.urdf"):
+        bad = tmp_path / "bad.urdf"
+        bad.write_text("<robot name='x'><link name='a'/></robot>")
+        urdf_arm(str(bad))
+
+
+def test_step_api_on_a_urdf_arm_equals_the_simulator():
+    """The Python path of Controller.step drives a Pinocchio plant by hand and gets the
+    simulator's record bit for bit (UR5, lambda supervised, payload event)."""
+    from adaptarm.inputs import prepare
+    from adaptarm.urdf_plant import forward_dynamics
+
+    cfg = adaptarm.load_scenario("ur5-payload").with_changes({"simulation.duration": 0.45})
+    ref = adaptarm.simulate(cfg)
+    ctl = adaptarm.Controller(cfg)
+    assert not ctl.compiled
+    args, _ = prepare(cfg)
+    model, timing = args[0], args[5]
+    x = args[8][0].copy()
+    n = 6
+    qdd = np.zeros(n)
+    t = 0.0
+    taus, periods = [], []
+    from adaptarm.plant import hold_torque
+
+    hold = hold_torque.py_func
+    glb = dict(hold.__globals__, forward_dynamics=forward_dynamics)
+    import types
+
+    hold = types.FunctionType(hold.__code__, glb)
+    for k in range(len(ref.arrays["t"])):
+        assert t == ref.arrays["t"][k]
+        if t >= timing[15][0]:
+            model[4][:] = timing[16][0]
+        tau, period = ctl.step(t, x[:n], x[n:], qdd)
+        taus.append(tau)
+        periods.append(period)
+        hold(model, x, tau, period, cfg.simulation.substeps, None, np.zeros((9, n)))
+        forward_dynamics(model, x[:n], x[n:], tau, None, qdd)
+        t = t + period
+    assert np.array_equal(np.array(taus), ref.arrays["tau"])
+    assert np.array_equal(np.array(periods), ref.arrays["period"])
+    assert np.array_equal(ctl.p_hat, ref.final_p_hat)
+
+
+def test_ur5_payload_runs_from_the_cli_and_identifies_the_payload(tmp_path):
+    """Scenario ur5-payload (lambda supervised): the estimate converges to the 1.5 kg
+    payload picked up at t = 0.4 s; the unsupervised estimator is still short of it."""
+    from typer.testing import CliRunner
+
+    from adaptarm.cli import app
+    from adaptarm.results import SimulationResult
+
+    out = tmp_path / "ur5"
+    result = CliRunner().invoke(app, ["run", "--scenario", "ur5-payload", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    res = SimulationResult.load(out / "run.nc")
+    a = res.arrays
+    # nothing to learn before the pick-up (the estimate moves by rounding only)
+    assert np.max(np.abs(a["p_hat"][a["t"] < 0.4])) < 1e-12
+    assert abs(res.final_p_hat[0] - 1.5) < 1e-3 * 1.5
+    unsup = adaptarm.simulate(adaptarm.load_scenario("ur5-payload-unsupervised"))
+    assert unsup.status == "ok"
+    assert abs(unsup.final_p_hat[0] - 1.5) > 0.1  # documented: 1.03 kg after 2.5 s
