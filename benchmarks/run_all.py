@@ -1,8 +1,10 @@
 """Every benchmark in one command: ``python benchmarks/run_all.py [--quick]``.
 
 Runs bench_loop (compiled vs interpreted, the supervisor's share), bench_c (the plain C
-measuring stick), bench_batch (1 vs 2 cores, first result, memory per run) and
-bench_sweep (local vs Dask), each in its own process, and prints their ratios.
+measuring stick), bench_fd (one forward-dynamics call: specialized C, generic C,
+Numba), bench_batch (1 vs 2 cores, first result, memory per run), bench_sweep (local
+vs Dask) and bench_step (the step API, paper arm and 7-DoF Panda), each in its own
+process, and prints their ratios.
 ``--quick`` runs the batch benchmark on 1,000 runs instead of 10,000.
 """
 
@@ -15,9 +17,9 @@ HERE = Path(__file__).parent
 
 def main():
     quick = "--quick" in sys.argv
-    for script, args in (("bench_loop.py", []), ("bench_c.py", []),
+    for script, args in (("bench_loop.py", []), ("bench_c.py", []), ("bench_fd.py", []),
                          ("bench_batch.py", ["--runs", "1000"] if quick else []),
-                         ("bench_sweep.py", [])):
+                         ("bench_sweep.py", []), ("bench_step.py", [])):
         print(f"== {script} {' '.join(args)}", flush=True)
         subprocess.run([sys.executable, str(HERE / script), *args], check=True)
 
