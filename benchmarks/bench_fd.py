@@ -31,7 +31,8 @@ int main(int argc, char **argv) {
   double q[N] = {0.1, 0.2, 0.3}, qd[N] = {0.1, -0.2, 0.3}, tau[N] = {1, 2, 3}, out[N];
   struct timespec a, b; double best = 1e30, acc = 0;
   for (int r = 0; r < 10; r++) { clock_gettime(CLOCK_MONOTONIC, &a);
-    for (int i = 0; i < 1000000; i++) { q[0] += 1e-9; qd[1] += 1e-9; fd(pi, q, qd, tau, out); acc += out[0]; }
+    for (int i = 0; i < 1000000; i++) {
+      q[0] += 1e-9; qd[1] += 1e-9; fd(pi, q, qd, tau, out); acc += out[0]; }
     clock_gettime(CLOCK_MONOTONIC, &b);
     double dt = (b.tv_sec - a.tv_sec) + 1e-9 * (b.tv_nsec - a.tv_nsec); if (dt < best) best = dt; }
   printf("%.3f %.17g\n", best * 1e3, acc); return 0; }

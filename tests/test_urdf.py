@@ -316,3 +316,46 @@ def test_ur5_payload_runs_from_the_cli_and_identifies_the_payload(tmp_path):
     unsup = adaptarm.simulate(adaptarm.load_scenario("ur5-payload-unsupervised"))
     assert unsup.status == "ok"
     assert abs(unsup.final_p_hat[0] - 1.5) > 0.1  # documented: 1.03 kg after 2.5 s
+
+
+def test_base_parameters_of_the_paper_arm_are_the_textbook_regrouping():
+    """Planar 3R with m2, m3 and every body parameter unknown: m2 and m3 fold into the
+    first moments and inertias of the links before them with l1 = l2 = 0.5 m
+    (mx1 + l1 (m2 + m3), Izz1 + l1^2 (m2 + m3), mx2 + l2 m3, Izz2 + l2^2 m3)."""
+    arm = shipped_arm("paper-3r-urdf")
+    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.01)
+
+    def reg(q, qd, qdd):
+        y = np.zeros((3, 36))
+        dyn.regressor(q, qd, qd, qdd, y)
+        return y
+
+    names = ["m1", "mx1", "my1", "Izz1", "m2", "mx2", "my2", "Izz2", "m3", "mx3", "Izz3",
+             "Ixx1"]
+    red = base_parameters(reg, arm.split(names)[0], names, n_joints=3)
+    lines = red.describe()
+    assert "mx1+ = mx1 +0.5 m2 +0.5 m3" in lines
+    assert "Izz1+ = Izz1 +0.25 m2 +0.25 m3" in lines
+    assert "mx2+ = mx2 +0.5 m3" in lines
+    assert "Izz2+ = Izz2 +0.25 m3" in lines
+    assert lines[-1] == "not identifiable (no effect on the torques): m1, Ixx1"
+    assert len(red.independent) == 8
+
+
+def test_cli_config_params_lists_parameters_and_base_combinations():
+    from typer.testing import CliRunner
+
+    from adaptarm.cli import app
+
+    res = CliRunner().invoke(app, ["config", "params", "--scenario", "ur5-payload"])
+    assert res.exit_code == 0, res.output
+    assert "tool_mass" in res.output and "unknown" in res.output and "Izz6" in res.output
+    res = CliRunner().invoke(app, [
+        "config", "params", "--scenario", "paper-5.2", "--set", 'robot.model="paper-3r-urdf"',
+        "--set", "robot.base_parameters=true", "--set",
+        'robot.unknown=["mx1", "Izz1", "m2", "mx2", "Izz2", "m3"]',
+        "--set", "estimator.p0=[2.0, 1.0, 2.0, 1.0, 0.5, 1.0]"])
+    assert res.exit_code == 0, res.output
+    assert "Izz1+ = Izz1 +0.25 m2 +0.25 m3" in res.output
+    res = CliRunner().invoke(app, ["config", "params", "--scenario", "nope"])
+    assert res.exit_code == 2

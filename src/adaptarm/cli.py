@@ -1,6 +1,7 @@
 """The ``adaptarm`` command line.
 
-Commands: reproduce, run, laws, sweep, sweep-plot, animate, scenarios, config show.
+Commands: reproduce, run, laws, sweep, sweep-plot, animate, scenarios, config show,
+config params.
 
 Exit status: 0 success; 2 invalid input (one line per problem, no traceback);
 3 the run stopped early (diverged), its record still written.
@@ -351,6 +352,40 @@ def config_show(name: Annotated[str, typer.Argument(help="Scenario name.")]) -> 
         _fail([str(exc)])
     print(f"# adaptarm {adaptarm.__version__}: full configuration of scenario {name!r}")
     print(cfg.to_toml(), end="")
+
+
+@config_app.command("params")
+def config_params(
+    config: Annotated[Path | None, typer.Argument(help="TOML config file.")] = None,
+    scenario: Annotated[str | None, typer.Option("--scenario", "-s")] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", help="dotted.key=value")] = None,
+) -> None:
+    """List the robot's named parameters, and with robot.base_parameters its base ones.
+
+    Shows each parameter's true value, unit and role (unknown or known), then the
+    identifiable combinations the estimator works on.
+    """
+    try:
+        cfg = load_config(config, scenario, set_ or [])
+    except ValueError as exc:
+        _fail(exc.args[0])
+    from adaptarm.inputs import prepare
+
+    _, meta = prepare(cfg, lean=True)
+    arm, base = meta["arm"], meta["base"]
+    unknown = set(base.full_names if base else meta["unknown"])
+    table = Table(title=f"{arm.name}: {arm.n_joints} joints ({arm.source})")
+    for col in ("parameter", "true value", "unit", "role", "description"):
+        table.add_column(col)
+    for p in arm.parameters:
+        table.add_row(p.name, f"{p.value:.6g}", p.unit,
+                      "unknown" if p.name in unknown else "known", p.description)
+    console.print(table)
+    if base is not None:
+        console.print(f"base parameters ({len(base.independent)} of {len(unknown)}; "
+                      f"torque check {base.residual:.1e}):", highlight=False)
+        for line in base.describe():
+            console.print("  " + line, highlight=False)
 
 
 def main() -> None:  # pragma: no cover - console entry point

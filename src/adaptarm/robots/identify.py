@@ -9,7 +9,9 @@ independent (``B``), the others (``D``) are combinations of them,
 ``W_D = W_B K`` with ``K = R_11^-1 R_12`` (unscaled). Then ``W p = W_B (p_B + K p_D)``
 for every p, so the base parameters are ``p_base = p_B + K p_D`` and their columns
 ``A_U[:, B]``. A column of zeros (a parameter that never moves a torque) is dependent
-with ``K = 0``: it drops out.
+with ``K = 0``: it drops out. Entries of K below ``rtol`` (relative) are rounding noise
+and set to 0. For the paper's planar arm this gives the textbook regrouping, e.g.
+``Izz1 + l1^2 (m2 + m3)`` and ``mx1 + l1 (m2 + m3)``.
 
 Check. On as many fresh states (another seed) the reduced model must reproduce the
 torques: ``max |W p - W_B p_base| <= check_tol * max |W p|`` for random p; otherwise
@@ -144,6 +146,10 @@ def base_parameters(regressor, a_unknown, names, *, n_joints: int, samples: int 
     combination = np.hstack([k_full, np.zeros((rank, dead.size))])
     d_order = np.argsort(dependent)
     dependent, combination = dependent[d_order], combination[:, d_order]
+    # rounding noise of the factorization (1e-17 where the exact entry is 0): dropped,
+    # so the combinations read as the textbook regrouping; the check below still runs
+    if combination.size:
+        combination[np.abs(combination) < rtol * max(1.0, np.abs(combination).max())] = 0.0
     red = BaseReduction(tuple(names), independent, dependent, combination, 0.0)
     # check on fresh states: the reduced model reproduces the torques of random p
     rng = np.random.default_rng(seed + 1)
