@@ -26,6 +26,14 @@ def _random_state(rng, n):
             rng.standard_normal(n))
 
 
+def _setup(name, seed, mode=planar.COULOMB_TANH):
+    """A shipped arm with friction, its dynamics, a Pinocchio reference and a generator."""
+    arm = _with_friction(shipped_arm(name))
+    model = arm.pin_model()
+    return (arm, arm.n_joints, PinocchioDynamics(arm, mode, 0.02), arm.standard(), model,
+            model.createData(), np.random.default_rng(seed))
+
+
 def _full_m(model, data, q):
     m = pin.crba(model, data, q)
     return np.triu(m) + np.triu(m, 1).T
@@ -34,13 +42,7 @@ def _full_m(model, data, q):
 @pytest.mark.parametrize("name", SHIPPED_NAMES)
 @pytest.mark.parametrize("mode", [planar.COULOMB_TANH, planar.COULOMB_SIGN])
 def test_regressor_with_friction_equals_rnea_plus_friction(name, mode):
-    arm = _with_friction(shipped_arm(name))
-    n = arm.n_joints
-    dyn = PinocchioDynamics(arm, mode, 0.02)
-    pi = arm.standard()
-    model, data = arm.pin_model(), None
-    data = model.createData()
-    rng = np.random.default_rng(7)
+    arm, n, dyn, pi, model, data, rng = _setup(name, 7, mode)
     y = np.zeros((n, 12 * n))
     worst = 0.0
     for _ in range(300):
@@ -56,13 +58,7 @@ def test_regressor_with_friction_equals_rnea_plus_friction(name, mode):
 def test_slotine_li_regressor_uses_a_skew_symmetric_coriolis_matrix(name):
     """Y(q, qd, qd_r, qdd_r) pi = M qdd_r + C(q, qd) qd_r + G + F(qd), with Pinocchio's C
     (for which dM/dt - 2C is skew-symmetric; checked too, dM/dt by central differences)."""
-    arm = _with_friction(shipped_arm(name))
-    n = arm.n_joints
-    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02)
-    pi = arm.standard()
-    model = arm.pin_model()
-    data = model.createData()
-    rng = np.random.default_rng(3)
+    arm, n, dyn, pi, model, data, rng = _setup(name, 3)
     y = np.zeros((n, 12 * n))
     for _ in range(40):
         q, qd, qdd_r, qd_r = _random_state(rng, n)
@@ -128,13 +124,7 @@ def test_paper_arm_urdf_closed_loop_equals_the_compiled_analytic_run():
 
 @pytest.mark.parametrize("name", SHIPPED_NAMES)
 def test_mass_matrix_and_forward_dynamics_of_parameter_vectors(name):
-    arm = _with_friction(shipped_arm(name))
-    n = arm.n_joints
-    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02)
-    pi = arm.standard()
-    model = arm.pin_model()
-    data = model.createData()
-    rng = np.random.default_rng(5)
+    arm, n, dyn, pi, model, data, rng = _setup(name, 5)
     out_m, qdd = np.zeros((n, n)), np.zeros(n)
     for _ in range(50):
         q, qd, a, _ = _random_state(rng, n)
