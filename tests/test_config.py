@@ -53,6 +53,11 @@ def test_frozen():
     ({"sampling": {"t0": 0}}, "sampling.t0"),
     ({"simulation": {"substeps": 0}}, "simulation.substeps"),
     ({"trajectory": {"t_f": -1}}, "trajectory.t_f"),
+    ({"robot": {"true_values": {"m1": -1.0}}}, "robot.true_values"),
+    ({"robot": {"true_values": {"v2": -0.1}}}, "robot.true_values"),
+    ({"robot": {"events": [{"time": 0.1, "true_values": {"m_payload": 1.0}},
+                           {"time": 0.2, "true_values": {"m_payload": -0.5}}]}},
+     "robot.events[1].true_values"),
 ])
 def test_errors_name_the_field(changes, field):
     with pytest.raises(ValidationError) as exc:

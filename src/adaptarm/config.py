@@ -320,6 +320,14 @@ class SimulationSettings(_Frozen):
                                     "is not positive definite.")
 
 
+def _check_physical(field: str, arm) -> None:
+    problems = arm.physical_problems()
+    if problems:
+        raise ValueError(f"{field}: the plant would not be a physical arm: "
+                         f"{'; '.join(problems)}; allowed: masses, diagonal inertias and "
+                         "friction coefficients >= 0")
+
+
 class Config(_Frozen):
     """A complete run: robot, reference, controller, estimator, sampling, simulation."""
 
@@ -354,11 +362,14 @@ class Config(_Frozen):
         times = [ev.time for ev in self.robot.events]
         if times != sorted(times):
             raise ValueError(f"robot.events: times {times}; allowed: in increasing order")
-        for i, ev in enumerate(self.robot.events):
+        _check_physical("robot.true_values", model)
+        plant = model
+        for i, ev in enumerate(self.robot.events):  # cumulative, as the plant sees them
             try:
-                model.with_values(ev.true_values)
+                plant = plant.with_values(ev.true_values)
             except ValueError as exc:
                 raise ValueError(f"robot.events[{i}].true_values: {exc}") from None
+            _check_physical(f"robot.events[{i}].true_values", plant)
         if self.robot.events and self.simulation.plant == "mujoco":
             raise ValueError("robot.events: not supported with simulation.plant = 'mujoco' "
                              "(the MJCF model's masses are fixed); allowed: plant 'internal'")

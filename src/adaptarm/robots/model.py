@@ -98,6 +98,21 @@ class ParameterTable:
                                  p.description, p.column) for p in self.parameters)
         return replace(self, parameters=params)
 
+    def _nonnegative(self) -> list[tuple[str, int]]:
+        """Entries of the standard vector a physical arm has >= 0, with their names."""
+        return []
+
+    def physical_problems(self) -> list[str]:
+        """Negative masses, diagonal inertias or friction coefficients of the true arm.
+
+        Returns
+        -------
+        list of str
+            One ``"what = value"`` per problem; empty for a physical arm.
+        """
+        pi = self.standard()
+        return [f"{label} = {pi[i]:.6g}" for label, i in self._nonnegative() if pi[i] < 0]
+
     def standard(self) -> np.ndarray:
         """Standard parameter vector of the true arm, shape (s,)."""
         return self.columns() @ np.array([p.value for p in self.parameters])
@@ -163,6 +178,15 @@ class ArmModel(ParameterTable):
     def n_joints(self) -> int:
         """Number of joints n."""
         return len(self.lengths)
+
+    def _nonnegative(self) -> list[tuple[str, int]]:
+        n = self.n_joints
+        out = []
+        for k in range(n):
+            out += [(f"mass of link {k + 1}", 4 * k),
+                    (f"inertia of link {k + 1} about its joint", 4 * k + 3)]
+        return out + [(f"viscous friction of joint {k + 1}", 4 * n + k) for k in range(n)] \
+            + [(f"Coulomb friction of joint {k + 1}", 5 * n + k) for k in range(n)]
 
 
 def _unit(n: int, entries: dict[int, float]) -> tuple[float, ...]:

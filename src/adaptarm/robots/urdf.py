@@ -159,6 +159,17 @@ class UrdfArm(ParameterTable):
         """Number of joints n."""
         return len(self.joint_names)
 
+    def _nonnegative(self) -> list[tuple[str, int]]:
+        n = self.n_joints
+        out = []
+        for b, link in enumerate(self.link_names):
+            out += [(f"mass of {link} (payload included)", 10 * b)] + [
+                (f"{f} of {link} (payload included)", 10 * b + j)
+                for j, f in ((4, "Ixx"), (6, "Iyy"), (9, "Izz"))]
+        return out + [(f"viscous friction of joint {j}", 10 * n + i)
+                      for i, j in enumerate(self.joint_names)] + [
+            (f"Coulomb friction of joint {j}", 11 * n + i) for i, j in enumerate(self.joint_names)]
+
     def pin_model(self):
         """A fresh copy of the Pinocchio model (inertias as in the file)."""
         import pinocchio as pin
