@@ -1,4 +1,5 @@
-"""MuJoCo as an independent plant agrees with adaptarm's on the paper's arm.
+"""MuJoCo as an independent plant agrees with adaptarm's, on the paper's arm and on the
+URDF arms (UR5, Panda; MuJoCo reads their URDFs itself).
 
 Tolerances and why: the shipped MJCF needs strictly positive link inertias, so links 1
 and 2 carry 1e-9 kg m^2 that the point masses of the paper do not: M(q) differs by
@@ -74,7 +75,7 @@ def test_same_held_torques_same_motion():
     cfg = adaptarm.load_scenario("paper-5.2").with_changes(
         {**NO_COULOMB, "simulation.duration": 0.3})
     a = adaptarm.simulate(cfg).arrays
-    model = prepare(cfg)[0][0] + mujoco_plant.load("paper-3r")
+    model = mujoco_plant.attach(prepare(cfg)[0][0], "paper-3r")
     worst = 0.0
     for k in range(len(a["t"]) - 1):
         x = np.concatenate([a["q"][k], a["qd"][k]])
@@ -83,9 +84,68 @@ def test_same_held_torques_same_motion():
     assert worst < 1e-11
 
 
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_urdf_arms_in_mujoco_match_pinocchio(name):
+    """MuJoCo reads the URDF itself (geometry dropped, Panda's fingers fixed): its M and
+    bias forces equal Pinocchio's to 1e-12, also after a payload is added by sync()."""
+    import mujoco
+    import pinocchio as pin
+
+    from adaptarm import mujoco_plant
+    from adaptarm.inputs import prepare
+    from adaptarm.robots.urdf import point_mass
+
+    cfg = adaptarm.load_scenario(f"{name}-payload")
+    for values in ({}, point_mass(1.2, [0.02, -0.03, 0.05])):
+        cfg_v = cfg.with_changes({"robot.true_values": values})
+        args, meta = prepare(cfg_v)
+        model = mujoco_plant.attach(args[0], name, arm=meta["arm"])
+        mj, data = model[5], model[6]
+        plant = model[0].plant
+        model[0]._sync(model[4])  # Pinocchio's plant with the same true parameters
+        pdata = plant.createData()
+        n = meta["arm"].n_joints
+        assert mj.nv == n
+        rng = np.random.default_rng(1)
+        for _ in range(30):
+            q, qd = rng.uniform(-2, 2, n), rng.standard_normal(n)
+            data.qpos[:], data.qvel[:] = q, qd
+            mujoco.mj_forward(mj, data)
+            m = np.zeros((n, n))
+            mujoco.mj_fullM(mj, data, m)
+            m_pin = pin.crba(plant, pdata, q)
+            m_pin = np.triu(m_pin) + np.triu(m_pin, 1).T
+            assert np.abs(m - m_pin).max() < 1e-12 * np.abs(m_pin).max()
+            bias = pin.nonLinearEffects(plant, pdata, q, qd)
+            assert np.abs(data.qfrc_bias - bias).max() < 1e-12 * np.abs(bias).max()
+
+
+def test_ur5_payload_on_mujoco_equals_the_pinocchio_plant():
+    """The closed loop with the pick-up event at 0.4 s, MuJoCo vs Pinocchio + adaptarm's
+    RK4: the same method on two engines, so they agree to rounding (1e-9 allowed,
+    measured 2e-16); with Coulomb friction, first order in the step (1e-4 allowed)."""
+    cfg = adaptarm.load_scenario("ur5-payload").with_changes({"simulation.duration": 1.0})
+    ours, mj = _pair(cfg)
+    assert np.abs(ours["q"] - mj["q"]).max() < 1e-9
+    assert np.abs(ours["p_hat"] - mj["p_hat"]).max() < 1e-6
+    # Coulomb's tanh(qd / 0.01) is stiff on the light wrist links: 32 MuJoCo steps a
+    # sample keep the per-step evaluation close (measured 6.3e-6 rad; 2.5e-5 at 8)
+    coulomb = {f"k{i}": 0.5 for i in range(1, 7)}
+    ours, mj = _pair(cfg.with_changes({"robot.true_values": coulomb,
+                                       "simulation.duration": 0.5, "simulation.substeps": 32}))
+    assert 0.0 < np.abs(ours["q"] - mj["q"]).max() < 1e-4
+
+
 def test_mujoco_plant_config_errors():
     from pydantic import ValidationError
 
+    paper = adaptarm.load_scenario("paper-5.2")
+    with pytest.raises(ValueError, match="robot.true_values"):
+        paper.with_changes({"simulation.plant": "mujoco", "robot.true_values": {"m1": 5.0}})
+    with pytest.raises(ValueError, match="robot.events"):
+        adaptarm.load_scenario("paper-5.2-payload").with_changes(
+            {"simulation.plant": "mujoco"})
+    paper.with_changes({"simulation.plant": "mujoco", "robot.true_values": {"v1": 0.7}})
     with pytest.raises(ValidationError, match="simulation.plant"):
         adaptarm.Config.model_validate({
             "robot": {"model": "planar", "links": [{"length": 1.0, "mass": 1.0}]},

@@ -307,8 +307,8 @@ class SimulationSettings(_Frozen):
     initial_qd: list[float] | None = Field(None, description="Initial rates [rad/s]; default 0.")
     plant: Literal["internal", "mujoco"] = Field(
         "internal", description="The plant: adaptarm's RK4 integrator, or MuJoCo (its "
-        "forward dynamics and RK4; the paper arm's MJCF ships with the package). "
-        "'mujoco' runs the loop's Python engine.")
+        "forward dynamics and RK4: the paper arm's MJCF ships with the package, URDF "
+        "arms are read from their URDF). 'mujoco' runs the loop's Python engine.")
     engine: Literal["auto", "compiled", "python"] = Field(
         "auto", description="'compiled' Numba loop, 'python' loop (same code, "
         "interpreted kernels), or 'auto' (compiled where the model allows).")
@@ -370,9 +370,16 @@ class Config(_Frozen):
             except ValueError as exc:
                 raise ValueError(f"robot.events[{i}].true_values: {exc}") from None
             _check_physical(f"robot.events[{i}].true_values", plant)
-        if self.robot.events and self.simulation.plant == "mujoco":
-            raise ValueError("robot.events: not supported with simulation.plant = 'mujoco' "
-                             "(the MJCF model's masses are fixed); allowed: plant 'internal'")
+        if self.simulation.plant == "mujoco" and not is_urdf(self.robot.model):
+            if self.robot.events:
+                raise ValueError("robot.events: not supported with simulation.plant = "
+                                 "'mujoco' on the paper arm (its MJCF masses are fixed); "
+                                 "allowed: plant 'internal', or a URDF model")
+            fixed = sorted(k for k in self.robot.true_values if k[0] not in "vk")
+            if fixed:
+                raise ValueError(f"robot.true_values: {fixed} cannot change the paper arm's "
+                                 "MJCF (simulation.plant = 'mujoco'); allowed there: the "
+                                 "friction values v1..v3, k1..k3")
         unknown = self.robot.unknown if self.robot.unknown is not None else model.default_unknown
         model.split(unknown)
         for field, seq in (("trajectory.start_deg", self.trajectory.start_deg),
@@ -436,9 +443,9 @@ class Config(_Frozen):
             if e.p_min is not None or e.p_max is not None:
                 raise ValueError("estimator.p_min: bounds are on named parameters; allowed "
                                  "with robot.base_parameters: unset p_min and p_max")
-        if self.simulation.plant == "mujoco" and self.robot.model != "paper-3r":
-            raise ValueError(f"simulation.plant: 'mujoco' ships a model for 'paper-3r' only, "
-                             f"not robot.model {self.robot.model!r}")
+        if self.simulation.plant == "mujoco" and self.robot.model == "planar":
+            raise ValueError("simulation.plant: 'mujoco' has models for 'paper-3r' and the "
+                             "URDF arms, not robot.model 'planar'")
         smp = self.sampling
         if smp.adaptive and smp.error == "joint" and smp.joint > n:
             raise ValueError(f"sampling.joint: {self.sampling.joint}; allowed: 1..{n}")

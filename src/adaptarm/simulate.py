@@ -464,7 +464,7 @@ def simulate(config, *, progress=None, chunks: int = 20, lean: bool = False):
     if config.simulation.plant == "mujoco":
         from adaptarm import mujoco_plant
 
-        args = (args[0] + mujoco_plant.load(config.robot.model),) + args[1:]
+        args = (mujoco_plant.attach(args[0], config.robot.model, arm=meta["arm"]),) + args[1:]
         python_fns[1] = mujoco_plant.forward_dynamics
         loop = python_loop(*python_fns, hold_torque_fn=mujoco_plant.hold_torque)
     elif runs_compiled(config):
