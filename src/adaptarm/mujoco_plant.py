@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from adaptarm.robots import planar
+from adaptarm.robots.urdf import body_from_parameters, body_parameters
 
 #: MJCF files shipped with the package, by ``robot.model``.
 MJCF = {"paper-3r": "mjcf/paper_3r.xml"}
@@ -118,10 +119,7 @@ def _body_parameters(mujoco, mass, ipos, inertia, iquat):
     rot = np.zeros(9)
     mujoco.mju_quat2Mat(rot, iquat)
     rot = rot.reshape(3, 3)
-    i_origin = rot @ np.diag(inertia) @ rot.T + mass * (ipos @ ipos * np.eye(3)
-                                                        - np.outer(ipos, ipos))
-    return np.array([mass, *(mass * ipos), i_origin[0, 0], i_origin[0, 1], i_origin[1, 1],
-                     i_origin[0, 2], i_origin[1, 2], i_origin[2, 2]])
+    return body_parameters(mass, ipos, rot @ np.diag(inertia) @ rot.T)
 
 
 def sync(model) -> None:
@@ -144,12 +142,8 @@ def sync(model) -> None:
             delta = pi[10 * j:10 * j + 10] - state["pi0"][10 * j:10 * j + 10]
             if not np.any(delta):
                 continue
-            total = _body_parameters(mujoco, *state["original"][b]) + delta
-            m = total[0]
-            c = total[1:4] / m if m > 0 else np.zeros(3)
-            ixx, ixy, iyy, ixz, iyz, izz = total[4:10]
-            i_com = (np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-                     - m * (c @ c * np.eye(3) - np.outer(c, c)))
+            m, c, i_com = body_from_parameters(
+                _body_parameters(mujoco, *state["original"][b]) + delta)
             principal, axes = np.linalg.eigh(i_com)
             if np.linalg.det(axes) < 0:
                 axes[:, 0] = -axes[:, 0]

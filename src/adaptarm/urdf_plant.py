@@ -13,17 +13,14 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.robots import planar
+from adaptarm.robots.urdf import body_from_parameters
 
 _coulomb = getattr(planar.coulomb, "py_func", planar.coulomb)
 
 
 def inertia_from_parameters(pin, values):
     """A ``pin.Inertia`` from 10 dynamic parameters (origin inertia), mass 0 allowed."""
-    m = float(values[0])
-    c = np.asarray(values[1:4], float) / m if m != 0.0 else np.zeros(3)
-    ixx, ixy, iyy, ixz, iyz, izz = values[4:10]
-    i_origin = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], float)
-    i_com = i_origin - m * (c @ c * np.eye(3) - np.outer(c, c))
+    m, c, i_com = body_from_parameters(values)
     return pin.Inertia(m, c, i_com)
 
 

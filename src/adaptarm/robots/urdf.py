@@ -269,6 +269,36 @@ def shipped_arm(name: str, *, tool_frame: str | None = None) -> UrdfArm:
                     name=name, source=item.source)
 
 
+def body_parameters(mass: float, com, inertia_com) -> np.ndarray:
+    """The 10 dynamic parameters (inertia about the frame's origin) of a rigid body.
+
+    Parameters
+    ----------
+    mass : float
+        [kg].
+    com : array_like, shape (3,)
+        Centre of mass in the frame [m].
+    inertia_com : array_like, shape (3, 3)
+        Inertia about the centre of mass, in the frame's axes [kg m^2].
+    """
+    c = np.asarray(com, float)
+    i_o = np.asarray(inertia_com, float) + mass * (c @ c * np.eye(3) - np.outer(c, c))
+    return np.array([mass, *(mass * c), i_o[0, 0], i_o[0, 1], i_o[1, 1], i_o[0, 2],
+                     i_o[1, 2], i_o[2, 2]])
+
+
+def body_from_parameters(values) -> tuple[float, np.ndarray, np.ndarray]:
+    """Inverse of :func:`body_parameters`: ``(mass, com (3,), inertia about com (3, 3))``.
+
+    A zero mass gives the centre of mass at the origin.
+    """
+    m = float(values[0])
+    c = np.asarray(values[1:4], float) / m if m != 0.0 else np.zeros(3)
+    ixx, ixy, iyy, ixz, iyz, izz = values[4:10]
+    i_origin = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]], float)
+    return m, c, i_origin - m * (c @ c * np.eye(3) - np.outer(c, c))
+
+
 def point_mass(mass: float, com) -> dict[str, float]:
     """The 10 ``payload_*`` values of a point mass ``mass`` [kg] at ``com`` [m] (last frame).
 
@@ -281,7 +311,5 @@ def point_mass(mass: float, com) -> dict[str, float]:
     c = np.asarray(com, float)
     if c.shape != (3,):
         raise ValueError(f"com: shape {c.shape}; allowed: (3,)")
-    inertia = mass * (c @ c * np.eye(3) - np.outer(c, c))
-    vals = [mass, *(mass * c), inertia[0, 0], inertia[0, 1], inertia[1, 1], inertia[0, 2],
-            inertia[1, 2], inertia[2, 2]]
+    vals = body_parameters(mass, c, np.zeros((3, 3)))
     return {f"payload_{f}": float(v) for f, v in zip(BODY, vals, strict=True)}
