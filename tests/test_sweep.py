@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import adaptarm
 from adaptarm.sweep import SweepSpec, load_spec, run_sweep, run_values
 
 SPEC = textwrap.dedent("""
@@ -200,3 +201,23 @@ def test_spec_runs_property():
     spec = SweepSpec.model_validate({"base": "paper-5.2", "draws": 4, "grid": [
         {"field": "supervisor.n1", "range": [0, 6, 2]}]})
     assert spec.grid[0].points() == [0, 2, 4, 6] and spec.n_runs == 16
+
+
+def test_sweep_over_an_event_on_a_urdf_arm(tmp_path):
+    """A list entry by index (the payload event's mass) in a sweep of UR5 runs, which the
+    local path runs one after the other through the Python engine."""
+    text = (Path(__file__).parent.parent / "examples" / "sweep_ur5_payload.toml").read_text()
+    text = text.replace("draws = 40", "draws = 3").replace("chunk = 5", "chunk = 2")
+    spec = tmp_path / "ur5.toml"
+    spec.write_text(text + '\n[set]\n"simulation.duration" = 0.5\n')
+    run_sweep(spec, tmp_path / "o")
+    df = table(tmp_path / "o")
+    masses = df["param:robot.events.0.true_values.tool_mass"]
+    assert (df["status"] == "ok").all() and len(set(masses)) == 3
+    assert masses.between(0.5, 3.0).all()
+    cfg = adaptarm.load_scenario("ur5-payload").with_changes(
+        {"robot.events.0.true_values.tool_mass": float(masses[0])})
+    assert cfg.robot.events[0].true_values["tool_mass"] == float(masses[0])
+    with pytest.raises(ValueError, match="allowed: 0..0"):
+        adaptarm.load_scenario("ur5-payload").with_changes(
+            {"robot.events.3.true_values.tool_mass": 1.0})

@@ -257,10 +257,14 @@ def sweep(
     except ValueError as exc:
         _fail(exc.args[0])
     if dry_run:
-        cores = dask_local or os.cpu_count() or 1
+        from adaptarm.simulate import runs_compiled
+
+        # local runs of the Python engine (URDF models) go one after the other
+        cores = dask_local or ((os.cpu_count() or 1) if runs_compiled(base) else 1)
         est = estimate_seconds(spec, base, cores)
+        plural = "s" if cores != 1 else ""
         console.print(f"{spec.n_runs} runs in {len(range(0, spec.n_runs, spec.chunk))} chunks "
-                      f"of {spec.chunk}; estimated {est:.1f} s on {cores} cores")
+                      f"of {spec.chunk}; estimated {est:.1f} s on {cores} core{plural}")
         return
     from rich.progress import MofNCompleteColumn, TimeRemainingColumn
 

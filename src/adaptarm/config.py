@@ -472,6 +472,8 @@ class Config(_Frozen):
     def with_changes(self, changes: dict[str, Any]) -> Config:
         """A validated copy with fields replaced by dotted name, e.g. ``{"estimator.c0": 1e6}``.
 
+        A list entry is addressed by its index: ``"robot.events.0.true_values.tool_mass"``.
+
         Raises
         ------
         ValueError
@@ -482,12 +484,15 @@ class Config(_Frozen):
             node = data
             parts = dotted.split(".")
             for part in parts[:-1]:
-                if not isinstance(node.get(part), dict):
-                    raise ValueError(f"{dotted}: no such config section {part!r}")
-                node = node[part]
-            if parts[-1] not in node and ".".join(parts[:-1]) not in FREE_DICTS:
+                node = _child(node, part, dotted)
+            last = parts[-1]
+            if isinstance(node, list):
+                _child(node, last, dotted)  # the index must exist
+                node[int(last)] = value
+                continue
+            if last not in node and not _free(parts[:-1]):
                 raise ValueError(f"{dotted}: no such config field")
-            node[parts[-1]] = value
+            node[last] = value
         return Config.model_validate(data)
 
     def to_toml(self) -> str:
@@ -500,8 +505,26 @@ class Config(_Frozen):
         return cls.model_validate(tomllib.loads(text))
 
 
-#: Dict fields whose keys are free (``with_changes`` may add one).
+#: Dict fields whose keys are free (``with_changes`` may add one); an event's
+#: ``true_values`` (``robot.events.<i>.true_values``) too.
 FREE_DICTS = {"robot.true_values"}
+
+
+def _free(parts: list[str]) -> bool:
+    return ".".join(parts) in FREE_DICTS or (len(parts) == 4 and parts[:2] == ["robot", "events"]
+                                             and parts[3] == "true_values")
+
+
+def _child(node, part: str, dotted: str):
+    """The section or list entry ``part`` of ``node``, for :meth:`Config.with_changes`."""
+    if isinstance(node, list):
+        if part.isdigit() and int(part) < len(node):
+            return node[int(part)]
+        raise ValueError(f"{dotted}: {part!r} is not an entry of that list; allowed: "
+                         f"0..{len(node) - 1}" if node else f"{dotted}: that list is empty")
+    if isinstance(node, dict) and isinstance(node.get(part), dict | list):
+        return node[part]
+    raise ValueError(f"{dotted}: no such config section {part!r}")
 
 
 def readable_errors(exc: Exception) -> list[str]:

@@ -17,6 +17,12 @@ A sweep file (TOML)::
     low = 4.0
     high = 5.2                    # normal: mean, std, and optional low/high clip
 
+A field is a dotted config name; a list entry is addressed by its index
+(``"robot.events.0.true_values.tool_mass"``, see ``examples/sweep_ur5_payload.toml``).
+Runs of the compiled loop share the local cores (:func:`adaptarm.simulate_batch`);
+URDF runs take the Python engine one after the other, unless a Dask cluster spreads
+the chunks over processes.
+
 Run ``i`` is the ``i``-th point of the grid product (last axis fastest) repeated
 ``draws`` times; its random values come from ``numpy.random.default_rng([seed, i])``,
 so a run's config never depends on how the sweep is cut into chunks or where they run.
