@@ -4,7 +4,8 @@ Usage: ``python examples/payload_urdf.py``. Runs ur5-payload and panda-payload
 (lambda_k supervised), the same with c_k supervised (lambda = 1), unsupervised
 (c = c0, lambda = 1), and computed torque that ignores the payload, and prints the
 Markdown table of docs/results.md; then, on the UR5, the same pick-up with the payload's
-centre of mass unknown too (4 and 10 unknowns instead of ``tool_mass``).
+centre of mass unknown too (4 and 10 unknowns instead of ``tool_mass``); last, the
+UR5 pick-up with other payload masses (lambda_k vs c_k supervised).
 """
 
 import numpy as np
@@ -59,6 +60,17 @@ def main():
             peak = np.rad2deg(np.max(np.abs(a["q_ref"][after] - a["q"][after])))
             print(f"| {len(unknown)}: {', '.join(unknown[:4])}{', ...' if len(unknown) > 4 else ''}"
                   f" | {label} | {res.status} | {res.final_p_hat[0]:.3f} | {peak:.3f} |")
+
+    print()
+    print("| payload [kg] | lambda_k supervised: estimate at 2.5 s [kg] | "
+          "c_k supervised: estimate at 2.5 s [kg] |")
+    print("|---|---|---|")
+    for mass in (0.5, 1.0, 1.5, 2.0, 3.0):
+        est = []
+        for changes in (VARIANTS[0][1], VARIANTS[1][1]):
+            cfg = base.with_changes({**changes, "robot.events.0.true_values.tool_mass": mass})
+            est.append(adaptarm.simulate(cfg, lean=True).final_p_hat[0])
+        print(f"| {mass:g} | {est[0]:.3f} | {est[1]:.3f} |")
 
 
 if __name__ == "__main__":
