@@ -29,6 +29,7 @@ from adaptarm.simulate import (
     CONTROLLER_OUTPUTS,
     _controller,
     commit,
+    compiles,
     make_buffers,
     python_env,
     python_functions,
@@ -70,11 +71,8 @@ class Controller:
     """
 
     def __init__(self, config):
-        from adaptarm.robots import is_urdf
-
         self.config = config
-        self.compiled = config.simulation.engine != "python" and not is_urdf(
-            config.robot.model)
+        self.compiled = compiles(config)
         if self.compiled:
             self._step_fn, self._make_buffers = _step, make_buffers
         else:

@@ -413,12 +413,16 @@ def python_loop(*model_fns, hold_torque_fn=None):
     return types.FunctionType(_loop.__code__, env, "_loop_python")
 
 
-def runs_compiled(config) -> bool:
-    """Whether a config runs :data:`compiled_loop` (planar model, internal plant, not "python")."""
+def compiles(config) -> bool:
+    """Whether a config's controller and model run compiled (a planar model, not "python")."""
     from adaptarm.robots import is_urdf
 
-    return (config.simulation.engine != "python" and config.simulation.plant == "internal"
-            and not is_urdf(config.robot.model))
+    return config.simulation.engine != "python" and not is_urdf(config.robot.model)
+
+
+def runs_compiled(config) -> bool:
+    """Whether a config runs :data:`compiled_loop`: :func:`compiles`, adaptarm's plant."""
+    return compiles(config) and config.simulation.plant == "internal"
 
 
 def python_functions(config) -> list:
