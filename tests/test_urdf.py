@@ -170,13 +170,7 @@ def test_base_parameters_reproduce_the_torques(name, expected):
     model gives the full model's torques at fresh states."""
     arm = shipped_arm(name)
     n = arm.n_joints
-    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02)
-
-    def reg(q, qd, qdd):
-        y = np.zeros((n, 12 * n))
-        dyn.regressor(q, qd, qd, qdd, y)
-        return y
-
+    reg = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02).inverse_dynamics_regressor
     names = _unknown_all(arm)
     a_u, _, p_true = arm.split(names)
     red = base_parameters(reg, a_u, names, n_joints=n)
@@ -313,13 +307,7 @@ def test_base_parameters_of_the_paper_arm_are_the_textbook_regrouping():
     first moments and inertias of the links before them with l1 = l2 = 0.5 m
     (mx1 + l1 (m2 + m3), Izz1 + l1^2 (m2 + m3), mx2 + l2 m3, Izz2 + l2^2 m3)."""
     arm = shipped_arm("paper-3r-urdf")
-    dyn = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.01)
-
-    def reg(q, qd, qdd):
-        y = np.zeros((3, 36))
-        dyn.regressor(q, qd, qd, qdd, y)
-        return y
-
+    reg = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.01).inverse_dynamics_regressor
     names = ["m1", "mx1", "my1", "Izz1", "m2", "mx2", "my2", "Izz2", "m3", "mx3", "Izz3",
              "Ixx1"]
     red = base_parameters(reg, arm.split(names)[0], names, n_joints=3)

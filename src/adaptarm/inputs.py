@@ -14,18 +14,6 @@ def _periods(cfg) -> np.ndarray:
     return np.array(smp.periods if smp.law == "sequence" else [smp.t0], float)
 
 
-def _regressor_of(model):
-    """``Y(q, qd, qdd)`` (n, s) of a loop model tuple (planar or Pinocchio)."""
-    if isinstance(model[0], np.ndarray):
-        return lambda q, qd, qdd: planar.regressor(*model[:4], q, qd, qdd)
-
-    def urdf_regressor(q, qd, qdd):
-        out = np.zeros((q.shape[0], model[4].shape[0]))
-        model[0].regressor(q, qd, qd, qdd, out)
-        return out
-    return urdf_regressor
-
-
 def _capacity(cfg) -> int:
     return int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
 
@@ -71,12 +59,15 @@ def prepare(cfg, *, lean: bool = False):
 
         dyn = PinocchioDynamics(arm, mode, eps)
         model = (dyn, float(arm.gravity), mode, eps, arm.standard())
+        regressor = dyn.inverse_dynamics_regressor
     else:
         model = (np.array(arm.lengths), float(arm.gravity), mode, eps, arm.standard())
+
+        def regressor(q, qd, qdd):
+            return planar.regressor(*model[:4], q, qd, qdd)
     reduction = None
     if cfg.robot.base_parameters:
-        reduction = base_parameters(_regressor_of(model), a_unknown, unknown,
-                                    n_joints=arm.n_joints)
+        reduction = base_parameters(regressor, a_unknown, unknown, n_joints=arm.n_joints)
         a_unknown = np.ascontiguousarray(a_unknown[:, reduction.independent])
         p_true = reduction.reduce(p_true)
         unknown = reduction.names

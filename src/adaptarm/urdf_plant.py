@@ -85,6 +85,12 @@ class PinocchioDynamics:
             out[i, nb + i] = qd[i]
             out[i, nb + n + i] = _coulomb(float(qd[i]), self.mode, self.eps)
 
+    def inverse_dynamics_regressor(self, q, qd, qdd) -> np.ndarray:
+        """``Y(q, qd, qdd)``, shape (n, 12 n), as a new array (:meth:`regressor`)."""
+        out = np.zeros((self.n, 12 * self.n))
+        self.regressor(q, qd, qd, qdd, out)
+        return out
+
     def mass_matrix(self, pi, q, out) -> None:
         """Fill ``out`` (n, n) with M(q) of standard parameters ``pi`` (any values).
 
