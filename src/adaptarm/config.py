@@ -505,14 +505,13 @@ class Config(_Frozen):
         return cls.model_validate(tomllib.loads(text))
 
 
-#: Dict fields whose keys are free (``with_changes`` may add one); an event's
-#: ``true_values`` (``robot.events.<i>.true_values``) too.
-FREE_DICTS = {"robot.true_values"}
+#: Dict fields whose keys are free (``with_changes`` may add one); ``*`` stands for a
+#: list index.
+FREE_DICTS = {"robot.true_values", "robot.events.*.true_values"}
 
 
 def _free(parts: list[str]) -> bool:
-    return ".".join(parts) in FREE_DICTS or (len(parts) == 4 and parts[:2] == ["robot", "events"]
-                                             and parts[3] == "true_values")
+    return ".".join("*" if p.isdigit() else p for p in parts) in FREE_DICTS
 
 
 def _child(node, part: str, dotted: str):
