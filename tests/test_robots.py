@@ -18,6 +18,12 @@ def random_planar(n, rng):
                       name=f"planar-{n}")
 
 
+def arm_of(n):
+    """The paper arm for n = 3, else a random planar arm; with its lengths and pi."""
+    model = paper_arm() if n == 3 else random_planar(n, np.random.default_rng(n))
+    return model, np.array(model.lengths), model.standard()
+
+
 def spec_closed_form(q, qd, qdd, mode):
     """Spec section 2, eqs. (17), typed from the spec, not from the package."""
     m1, m23, izz, l1, l2, g = 4.6, 3.3, 0.1, 0.5, 0.5, 9.81
@@ -84,8 +90,7 @@ def test_regressor_identity(model, unknown, mode):
 
 @pytest.mark.parametrize("n", [2, 3, 4, 6])
 def test_rnea_equals_mass_matrix_times_qdd_plus_bias(n):
-    model = paper_arm() if n == 3 else random_planar(n, np.random.default_rng(n))
-    lengths, pi = np.array(model.lengths), model.standard()
+    model, lengths, pi = arm_of(n)
     rng = np.random.default_rng(3)
     for _ in range(200):
         q, qd, qdd = rng.uniform(-3, 3, (3, n))
@@ -100,8 +105,7 @@ def test_rnea_equals_mass_matrix_times_qdd_plus_bias(n):
 
 @pytest.mark.parametrize("n", [2, 3, 4, 6])
 def test_mass_matrix_symmetric_positive_definite(n):
-    model = paper_arm() if n == 3 else random_planar(n, np.random.default_rng(n))
-    lengths, pi = np.array(model.lengths), model.standard()
+    model, lengths, pi = arm_of(n)
     rng = np.random.default_rng(5)
     for _ in range(500):
         m = pl.mass_matrix(lengths, pi, rng.uniform(-np.pi, np.pi, n))
@@ -194,8 +198,7 @@ def test_split_validation():
 def test_slotine_li_regressor_skew_symmetry(n):
     """C(q, qd) x = Y(q, qd, x, 0) pi - Y(q, qd, 0, 0) pi satisfies C qd = V and
     x^T (M_dot - 2 C) x = 0 (the property Slotine and Li's proof uses)."""
-    model = paper_arm() if n == 3 else random_planar(n, np.random.default_rng(n))
-    lengths, pi = np.array(model.lengths), model.standard()
+    model, lengths, pi = arm_of(n)
     g, mode = model.gravity, COULOMB_TANH
     rng = np.random.default_rng(9)
     z = np.zeros(n)
