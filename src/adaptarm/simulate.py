@@ -33,7 +33,7 @@ import types
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel, kernel
+from adaptarm._jit import inline_kernel, keep_alive, kernel, unowned
 from adaptarm.control import supervisor as sv
 from adaptarm.control.comparators import KINDS, gradient_step, standard_estimate
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
@@ -288,6 +288,8 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     int
         Number of samples recorded so far.
     """
+    model, ctrl, est, sup, traj, timing = unowned((model, ctrl, est, sup, traj, timing))
+    faults, safety, state, rec = unowned((faults, safety, state, rec))
     a_unknown, pi_known = ctrl[0], ctrl[1]
     kind, q0, qf, t_f = traj
     substeps, duration, lean, event_times, event_pis = (timing[1], timing[2], timing[14],
@@ -298,7 +300,8 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     r_t, r_q, r_qd, r_qr, r_qdr, r_qddr, r_tau, r_p, r_s, r_f = rec
     n = q0.shape[0]
     r = a_unknown.shape[1]
-    buf = make_buffers(model, n, a_unknown.shape[0], r)
+    buf_owner = make_buffers(model, n, a_unknown.shape[0], r)
+    buf = unowned(buf_owner)
     ws, p_next, stages, pi_buf, m_buf, e1 = buf[0], buf[5], buf[9], buf[11], buf[12], buf[13]
     q, qd, qr, qdr, qddr, tau = buf[16], buf[17], buf[18], buf[19], buf[20], buf[24]
     capacity = r_t.shape[0]
@@ -358,6 +361,7 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
                 status = STATUS_MASS
         ints[1] = status
         commit(state, buf, k, t, period, fault == FAULT_OK)
+    keep_alive(buf_owner)
     return ints[0]
 
 
