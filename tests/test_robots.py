@@ -156,10 +156,10 @@ def test_cholesky_solve_matches_numpy():
         a = a @ a.T + n * np.eye(n)
         b = rng.normal(size=n)
         out = np.empty(n)
-        pl.cholesky_solve_inplace(a.copy(), b, out)
+        pl.cholesky_solve_inplace(a.copy(), b, out, len(b))
         np.testing.assert_allclose(out, np.linalg.solve(a, b), rtol=1e-12, atol=1e-13)
     out = np.empty(2)
-    pl.cholesky_solve_inplace(np.array([[1.0, 2.0], [2.0, 1.0]]), np.ones(2), out)
+    pl.cholesky_solve_inplace(np.array([[1.0, 2.0], [2.0, 1.0]]), np.ones(2), out, 2)
     assert np.all(np.isnan(out))  # not positive definite
 
 

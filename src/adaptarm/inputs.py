@@ -61,7 +61,9 @@ def prepare(cfg, *, lean: bool = False):
         model = (dyn, float(arm.gravity), mode, eps, arm.standard())
         regressor = dyn.inverse_dynamics_regressor
     else:
-        model = (np.array(arm.lengths), float(arm.gravity), mode, eps, arm.standard())
+        # lengths as a tuple: the joint count is part of the compiled type (loops unroll)
+        model = (tuple(float(v) for v in arm.lengths), float(arm.gravity), mode, eps,
+                 arm.standard())
 
         def regressor(q, qd, qdd):
             return planar.regressor(*model[:4], q, qd, qdd)

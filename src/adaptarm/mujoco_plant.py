@@ -53,7 +53,7 @@ def mjcf_from_urdf(path: str, locked=()) -> str:
 def _layout(model):
     """``(n, index of v_1, index of k_1)`` in the model's standard vector."""
     pi = model[4]
-    if isinstance(model[0], np.ndarray):  # planar: 6 entries a joint
+    if isinstance(model[0], tuple):  # planar (link lengths): 6 entries a joint
         n = pi.shape[0] // 6
         return n, 4 * n, 5 * n
     n = pi.shape[0] // 12                 # URDF: 12 entries a joint
@@ -137,7 +137,7 @@ def sync(model) -> None:
         return
     n, iv, _ = _layout(model)
     mj.dof_damping[:n] = pi[iv:iv + n]
-    if not isinstance(model[0], np.ndarray) and state["pi0"] is not None:
+    if not isinstance(model[0], tuple) and state["pi0"] is not None:
         for j, b in enumerate(state["bodies"][:n]):
             delta = pi[10 * j:10 * j + 10] - state["pi0"][10 * j:10 * j + 10]
             if not np.any(delta):

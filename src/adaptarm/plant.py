@@ -1,6 +1,7 @@
 """The plant side of the loop: a planar model's functions, and the ZOH integrator.
 
-A model is a tuple ``(lengths, g, coulomb mode, eps, pi_true)`` for these functions;
+A model is a tuple ``(lengths, g, coulomb mode, eps, pi_true)`` for these functions
+(``lengths`` a tuple of floats, so that the joint count is a compile-time constant);
 :func:`adaptarm.simulate.python_loop` rebinds the names ``workspace``, ``regressor``,
 ``mass_matrix`` and ``forward_dynamics`` (and rebuilds :func:`hold_torque` with them)
 for models whose dynamics cannot be compiled.
@@ -33,6 +34,7 @@ def regressor(model, q, qd, qd_r, qdd, ws, out):
 def mass_matrix(model, pi, q, ws, out):
     """Mass matrix of a planar model for standard parameters ``pi`` into ``out`` (n, n)."""
     planar.frames(model[0], q, ws)
+    planar.first_moments(model[0], pi, ws)
     planar.mass_matrix_ws(model[0], pi, ws, out)
 
 

@@ -193,12 +193,12 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
         mass_matrix(model, pi_buf, q, ws, m_buf)
         for i in range(n):
             e1[i] = ed[i] + psi[i] * e[i]
-        cholesky_solve_inplace(m_buf, e1, e1)
+        cholesky_solve_inplace(m_buf, e1, e1, n)
         gradient_step(p_hat, w, e1, adapt_gain, period, p_next)
         # keep the estimate where M_hat(q_k) stays positive definite
         standard_estimate(a_unknown, pi_known, p_next, pi_buf)
         mass_matrix(model, pi_buf, q, ws, m_buf)
-        cholesky_solve_inplace(m_buf, ed, e1)
+        cholesky_solve_inplace(m_buf, ed, e1, n)
         if not (np.all(np.isfinite(p_next)) and np.isfinite(e1[0])):
             p_next[:] = p_hat
     if valid and active:
@@ -356,7 +356,7 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
             mass_matrix(model, pi_buf, x[:n], ws, m_buf)
             for i in range(n):
                 e1[i] = 1.0  # any finite right-hand side: the factorization is the test
-            cholesky_solve_inplace(m_buf, e1, e1)
+            cholesky_solve_inplace(m_buf, e1, e1, n)
             if not np.isfinite(e1[0]):
                 status = STATUS_MASS
         ints[1] = status
