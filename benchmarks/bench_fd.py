@@ -7,7 +7,10 @@ sample (4 RK4 stages x 4 substeps + the plant acceleration). This times one call
   the link lengths compile-time constants);
 - the same C text with n and the lengths read at run time (what adaptarm's kernels
   are: one code for every planar arm);
-- adaptarm's compiled ``forward_dynamics`` (Numba).
+- adaptarm's compiled ``forward_dynamics`` (Numba), as the loop calls it: the link
+  lengths a tuple (the joint count known when compiling) and the arrays borrowed
+  (:func:`adaptarm._jit.unowned`); and with the lengths an array (one code for every
+  joint count), for comparison.
 
 Each is called 10^6 times at a state that changes every call (no hoisting), best of 10.
 """
@@ -21,6 +24,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
+from adaptarm._jit import unowned
 from adaptarm.plant import forward_dynamics
 
 HERE = Path(__file__).parent
@@ -68,6 +72,7 @@ def time_c(source: str, tmp: Path, name: str) -> float:
 
 @njit(error_model="numpy")
 def _numba_calls(model, q, qd, tau, ws, out, reps):
+    model, q, qd, tau, ws, out = unowned((model, q, qd, tau, ws, out))
     acc = 0.0
     for _ in range(reps):
         q[0] += 1e-9
@@ -77,9 +82,9 @@ def _numba_calls(model, q, qd, tau, ws, out, reps):
     return acc
 
 
-def time_numba() -> float:
+def time_numba(lengths) -> float:
     pi = 0.1 + 0.01 * np.arange(18)
-    model = (np.array([0.5, 0.5, 0.3]), 9.81, 1, 0.01, pi)
+    model = (lengths, 9.81, 1, 0.01, pi)
     q, qd = np.array([0.1, 0.2, 0.3]), np.array([0.1, -0.2, 0.3])
     tau, out, ws = np.array([1.0, 2.0, 3.0]), np.zeros(3), np.zeros((13, 3))
     _numba_calls(model, q, qd, tau, ws, out, 10)
@@ -96,13 +101,16 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         c_special = time_c(special, Path(tmp), "fd_special")
         c_generic = time_c(generic, Path(tmp), "fd_generic")
-    nb = time_numba()
+    nb = time_numba((0.5, 0.5, 0.3))
+    nb_array = time_numba(np.array([0.5, 0.5, 0.3]))
     print("one forward-dynamics call, paper arm (ns), best of 10 x 10^6 calls:")
     print(f"C, n and lengths compile-time constants : {c_special:7.1f}")
     print(f"C, n and lengths at run time            : {c_generic:7.1f}  "
           f"({c_generic / c_special:.2f}x the specialized C)")
-    print(f"adaptarm (Numba), generic planar kernel : {nb:7.1f}  "
+    print(f"adaptarm (Numba), lengths a tuple (loop): {nb:7.1f}  "
           f"({nb / c_special:.2f}x specialized C, {nb / c_generic:.2f}x generic C)")
+    print(f"adaptarm (Numba), lengths an array      : {nb_array:7.1f}  "
+          f"({nb_array / c_special:.2f}x specialized C, {nb_array / c_generic:.2f}x generic C)")
 
 
 if __name__ == "__main__":
