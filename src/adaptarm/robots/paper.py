@@ -8,6 +8,8 @@ it. ``m2`` and ``m3`` appear only as ``m23 = m2 + m3``, so the model's parameter
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 from adaptarm.robots.model import (
     ArmModel,
     Parameter,
@@ -30,8 +32,12 @@ VALUES = {
 PAPER_UNKNOWN = ("m1", "m23", "Izz", "v1")
 
 
+@lru_cache(maxsize=1)
 def paper_arm() -> ArmModel:
-    """The paper's arm with the values of (18); default unknown split ``PAPER_UNKNOWN``."""
+    """The paper's arm with the values of (18); default unknown split ``PAPER_UNKNOWN``.
+
+    Built once (the model is immutable; a batch of runs asks for it once each).
+    """
     v = VALUES
     n = 3
     params = [
