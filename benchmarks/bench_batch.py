@@ -6,6 +6,11 @@ paper-5.2 in lean mode, each with its own fault seed so that no two are alike).
 Prints control samples per second on 1 and 2 threads and their ratio, the time a
 fresh process needs to its first result (warm Numba cache), and the memory a run
 allocates in lean and in full mode for 1 s and 10 s of simulated time.
+
+The baseline for the 2-core ratio is measured in the same run: the speed-up on 2
+threads of a kernel with nothing serial in it (independent floating-point chains,
+one per ``prange`` iteration), i.e. what this machine's two cores give at best. The
+batch and the baseline are timed alternately, ``--rounds`` times; the best of each.
 """
 
 import argparse
@@ -13,6 +18,9 @@ import subprocess
 import sys
 import time
 import tracemalloc
+
+import numpy as np
+from numba import njit, prange, set_num_threads
 
 
 def throughput(runs: int, threads: int) -> tuple[float, float]:
@@ -25,6 +33,28 @@ def throughput(runs: int, threads: int) -> tuple[float, float]:
     wall = time.perf_counter() - t0
     samples = sum(r.metrics["n_samples"] for r in res)
     return samples / wall, runs / wall
+
+
+@njit(parallel=True)
+def _ceiling_kernel(n, reps):
+    out = np.zeros(n)
+    for i in prange(n):
+        a, b, c, d = 1.0 + i, 2.0 + i, 3.0 + i, 4.0 + i
+        for _ in range(reps):
+            a = a * 0.9999999 + 1e-7
+            b = b * 0.9999999 + 1e-7
+            c = c * 0.9999999 + 1e-7
+            d = d * 0.9999999 + 1e-7
+        out[i] = a + b + c + d
+    return out
+
+
+def ceiling_seconds(threads: int) -> float:
+    """Wall time of the perfectly parallel baseline kernel on ``threads`` threads."""
+    set_num_threads(threads)
+    t0 = time.perf_counter()
+    _ceiling_kernel(16, 5_000_000)
+    return time.perf_counter() - t0
 
 
 def first_result_seconds() -> float:
@@ -53,14 +83,23 @@ def memory_bytes(duration: float, lean: bool) -> int:
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=10_000)
+    ap.add_argument("--rounds", type=int, default=2)
     args = ap.parse_args()
     throughput(8, 2)  # compile or load the parallel kernel
-    s1, r1 = throughput(args.runs, 1)
-    s2, r2 = throughput(args.runs, 2)
-    print(f"batch of {args.runs} paper-5.2 runs, lean mode:")
+    _ceiling_kernel(2, 10)
+    best = {}
+    for _ in range(args.rounds):
+        for threads in (1, 2):
+            s, r = throughput(args.runs, threads)
+            c = ceiling_seconds(threads)
+            old = best.get(threads, (0.0, 0.0, np.inf))
+            best[threads] = (max(old[0], s), max(old[1], r), min(old[2], c))
+    (s1, r1, c1), (s2, r2, c2) = best[1], best[2]
+    print(f"batch of {args.runs} paper-5.2 runs, lean mode (best of {args.rounds} rounds):")
     print(f"  1 thread : {s1:12.0f} control samples/s ({r1:.1f} runs/s)")
     print(f"  2 threads: {s2:12.0f} control samples/s ({r2:.1f} runs/s)")
-    print(f"  speed-up on 2 cores: {s2 / s1:.2f}x")
+    print(f"  speed-up on 2 cores: {s2 / s1:.2f}x  (this machine's ceiling, a perfectly "
+          f"parallel kernel: {c1 / c2:.2f}x)")
     print(f"fresh process to first result (warm cache, import included): "
           f"{first_result_seconds():.2f} s")
     for lean in (True, False):
