@@ -103,6 +103,30 @@ def test_rnea_equals_mass_matrix_times_qdd_plus_bias(n):
         np.testing.assert_allclose(back, qdd, rtol=1e-9, atol=1e-9)
 
 
+@pytest.mark.parametrize("n", [1, 3, 6])
+def test_lengths_tuple_gives_the_array_kernels_numbers_bit_for_bit(n):
+    """The simulator's fast path (lengths a tuple: joint loops of known length,
+    unrolled) against the general one (lengths an array), at random states."""
+    from adaptarm.plant import integrate
+
+    model, lengths, pi = arm_of(n)
+    as_tuple = tuple(float(v) for v in lengths)
+    rng = np.random.default_rng(11)
+    for _ in range(50):
+        q, qd, qdd, tau = rng.uniform(-3, 3, (4, n))
+        for fn, args in ((pl.regressor, (9.81, COULOMB_TANH, EPS, q, qd, qdd)),
+                         (pl.regressor_sl, (9.81, COULOMB_SIGN, EPS, q, qd, qdd, tau)),
+                         (pl.mass_matrix, (pi, q)),
+                         (pl.inverse_dynamics, (9.81, COULOMB_TANH, EPS, pi, q, qd, qdd)),
+                         (pl.forward_dynamics, (9.81, COULOMB_TANH, EPS, pi, q, qd, tau))):
+            assert np.array_equal(fn(as_tuple, *args), fn(lengths, *args)), fn.__name__
+        x = np.concatenate([q, qd])
+        assert np.array_equal(integrate((as_tuple, 9.81, COULOMB_TANH, EPS, pi), x, tau,
+                                        6e-4, 4),
+                              integrate((lengths, 9.81, COULOMB_TANH, EPS, pi), x, tau,
+                                        6e-4, 4))
+
+
 @pytest.mark.parametrize("n", [2, 3, 4, 6])
 def test_mass_matrix_symmetric_positive_definite(n):
     model, lengths, pi = arm_of(n)

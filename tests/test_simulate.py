@@ -177,3 +177,30 @@ def test_matches_stored_reference():
         np.testing.assert_allclose(res.arrays["p_hat"][idx], stored["p_hat"], rtol=1e-9)
         for key in ("ise", "max_abs_error", "final_param_error"):
             assert res.metrics[key] == pytest.approx(stored["metrics"][key], rel=1e-9)
+
+
+def test_unowned_views_share_memory_and_are_identity_in_python():
+    """The loop's borrowed views (no reference counting) read and write the caller's
+    arrays, keep scalars and nesting, and are the objects themselves in Python."""
+    from numba import njit
+
+    from adaptarm._jit import keep_alive, unowned
+
+    @njit
+    def write_through(a, t):
+        a2, t2 = unowned((a, t))
+        a2[0] = t2[1]
+        row = t2[0][1]  # a view of a view
+        row[:] = 7.0
+        own = np.zeros(4)
+        v = unowned(own)
+        v[:] = 2.0
+        total = v.sum()
+        keep_alive(own)
+        return total
+
+    a, b = np.zeros(3), np.zeros((2, 2))
+    assert write_through(a, (b, 5.0)) == 8.0
+    assert a[0] == 5.0 and np.array_equal(b, [[0.0, 0.0], [7.0, 7.0]])
+    x = (a, (b, 1))
+    assert unowned(x) is x and keep_alive(x) is None
