@@ -147,10 +147,11 @@ class ParameterTable:
         unknown = list(unknown)
         if not unknown:
             raise ValueError("robot.unknown: name at least one parameter")
-        bad = [u for u in unknown if u not in self.names]
+        names = self.names
+        bad = [u for u in unknown if u not in names]
         if bad:
             raise ValueError(f"robot.unknown: {bad} not parameters of {self.name!r}; "
-                             f"allowed: {list(self.names)}")
+                             f"allowed: {list(names)}")
         if len(set(unknown)) != len(unknown):
             raise ValueError(f"robot.unknown: repeated names in {unknown}")
         # the table is immutable: a batch of runs of one arm splits it once
