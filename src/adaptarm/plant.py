@@ -18,7 +18,7 @@ from adaptarm.robots import planar
 @inline_kernel
 def workspace(model, n):
     """Scratch memory of a planar model ``(lengths, g, mode, eps, pi_true)``."""
-    return np.empty((10 + n, n))
+    return planar.workspace(n)
 
 
 @inline_kernel

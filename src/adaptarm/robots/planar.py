@@ -71,9 +71,14 @@ def coulomb(qd, mode, eps):
     return em / (em + 2.0)
 
 
-def workspace(n: int) -> np.ndarray:
-    """Scratch memory for the ``*_ws`` kernels of an ``n``-joint arm, shape (10 + n, n)."""
-    return np.empty((10 + n, n))
+@inline_kernel
+def workspace(n):
+    """Scratch memory for the ``*_ws`` kernels of an ``n``-joint arm, shape (9 + n, n).
+
+    Rows 0-3 :func:`frames`, 4-5 :func:`first_moments`, 6-8 Newton-Euler's link
+    wrenches, 9 to 9 + n the mass matrix of :func:`forward_dynamics_ws`.
+    """
+    return np.empty((9 + n, n))
 
 
 @inline_kernel
@@ -269,7 +274,7 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     n = len(lengths)
     frames(lengths, q, ws)
     first_moments(lengths, pi, ws)
-    m = ws[10:10 + n]
+    m = ws[9:9 + n]
     mass_matrix_ws(lengths, pi, ws, m)
     inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
     for i in range(n):
@@ -284,7 +289,7 @@ def regressor(lengths, gravity, mode, eps, q, qd, qdd):
     """Standard regressor ``Y(q, qd, qdd)``, shape (n, 6n)."""
     n = q.shape[0]
     out = np.empty((n, 6 * n))
-    regressor_ws(lengths, gravity, mode, eps, q, qd, qd, qdd, np.empty((10 + n, n)), out)
+    regressor_ws(lengths, gravity, mode, eps, q, qd, qd, qdd, workspace(n), out)
     return out
 
 
@@ -293,7 +298,7 @@ def regressor_sl(lengths, gravity, mode, eps, q, qd, qd_r, qdd_r):
     """Slotine-Li regressor ``Y(q, qd, qd_r, qdd_r)``, shape (n, 6n)."""
     n = q.shape[0]
     out = np.empty((n, 6 * n))
-    regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd_r, np.empty((10 + n, n)), out)
+    regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd_r, workspace(n), out)
     return out
 
 
@@ -301,7 +306,7 @@ def regressor_sl(lengths, gravity, mode, eps, q, qd, qd_r, qdd_r):
 def mass_matrix(lengths, pi, q):
     """Mass matrix ``M(q)``, shape (n, n)."""
     n = q.shape[0]
-    ws = np.empty((10 + n, n))
+    ws = workspace(n)
     frames(lengths, q, ws)
     first_moments(lengths, pi, ws)
     out = np.empty((n, n))
@@ -313,7 +318,7 @@ def mass_matrix(lengths, pi, q):
 def inverse_dynamics(lengths, gravity, mode, eps, pi, q, qd, qdd):
     """Joint torques ``M qdd + V + G + F`` by recursive Newton-Euler, shape (n,)."""
     n = q.shape[0]
-    ws = np.empty((10 + n, n))
+    ws = workspace(n)
     frames(lengths, q, ws)
     first_moments(lengths, pi, ws)
     out = np.empty(n)
@@ -326,7 +331,7 @@ def forward_dynamics(lengths, gravity, mode, eps, pi, q, qd, tau):
     """Joint accelerations ``M^-1 (tau - V - G - F)``, shape (n,)."""
     n = q.shape[0]
     out = np.empty(n)
-    forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, np.empty((10 + n, n)), out)
+    forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, workspace(n), out)
     return out
 
 
