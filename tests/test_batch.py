@@ -67,3 +67,34 @@ def test_lean_memory_does_not_grow_with_duration():
         sizes.append(sum(a.nbytes for a in args[-1]) + sum(
             a.nbytes for a in args[-2] if hasattr(a, "nbytes")))
     assert sizes[0] == sizes[1] < 20_000
+
+
+def test_a_full_record_too_large_for_the_machine_is_refused_naming_the_fields():
+    """10^10 samples of record (TiB) cannot be allocated: a ValueError naming the
+    duration, the periods and the lean mode, before anything is allocated."""
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes(
+        {"simulation.duration": 1e4, "sampling.t0": 1e-6, "sampling.t_min": 1e-6})
+    with pytest.raises(ValueError, match=r"simulation\.duration.*sampling\.t0.*lean"):
+        adaptarm.simulate(cfg)
+
+
+def test_the_robot_inputs_cache_gives_each_run_its_own_arrays():
+    """A sweep over seeds splits the arm once, yet no two runs share an array, and a
+    -0.0 true value is a setting of its own (not the cached 0.0)."""
+    from adaptarm.inputs import prepare
+
+    base = adaptarm.load_scenario("paper-5.2")
+    (args_a, meta_a), (args_b, meta_b) = (prepare(base.with_changes({"faults.seed": s}))
+                                          for s in (1, 2))
+    for part_a, part_b in zip(args_a, args_b, strict=True):
+        for x, y in zip(part_a, part_b, strict=True):
+            if isinstance(x, np.ndarray):
+                assert not np.shares_memory(x, y)
+    assert not np.shares_memory(meta_a["p_true"], meta_b["p_true"])
+    args_a[1][0][:] = np.nan  # a_unknown of run a: run b's, and a new run's, are intact
+    assert np.isfinite(args_b[1][0]).all()
+    assert np.isfinite(prepare(base)[0][1][0]).all()
+    zero, minus = (prepare(base.with_changes({"robot.true_values": {"m_payload": v}}))[1]
+                   for v in (0.0, -0.0))
+    assert str(zero["arm"].values()["m_payload"]) == "0.0"
+    assert str(minus["arm"].values()["m_payload"]) == "-0.0"

@@ -87,3 +87,12 @@ def test_laws_command(tmp_path):
     assert len(df) == 9 and df["frac_t_max"].between(0, 1).all()
     r = cli("laws", "--set", "sampling.joint=7")
     assert r.returncode == 2 and "sampling.joint" in r.stderr
+
+
+def test_run_too_large_for_the_machine_is_an_error_not_a_traceback(tmp_path):
+    r = cli("run", "--scenario", "paper-5.2", "--no-plots", "--out", str(tmp_path / "o"),
+            "--set", "simulation.duration=10000", "--set", "sampling.t0=1e-6",
+            "--set", "sampling.t_min=1e-6")
+    assert r.returncode == 2, r.stderr
+    assert "error:" in r.stderr and "simulation.duration" in r.stderr
+    assert "Traceback" not in r.stderr

@@ -51,6 +51,8 @@ def test_frozen():
     ({"controller": {"kv": [1, -2, 3]}}, "controller.kv"),
     ({"sampling": {"law": "sequence"}}, "sampling.periods"),
     ({"sampling": {"t0": 0}}, "sampling.t0"),
+    ({"sampling": {"t_min": 1e-320}}, "sampling.t_min"),  # a denormal: duration/T = inf
+    ({"sampling": {"law": "sequence", "periods": [5e-4, 1e-9]}}, "sampling.periods"),
     ({"simulation": {"substeps": 0}}, "simulation.substeps"),
     ({"trajectory": {"t_f": -1}}, "trajectory.t_f"),
     ({"robot": {"true_values": {"m1": -1.0}}}, "robot.true_values"),

@@ -113,7 +113,12 @@ def run(
                   TextColumn("{task.percentage:>5.1f}%"), TimeElapsedColumn(),
                   console=err_console, transient=False) as progress:
         task = progress.add_task(f"{cfg.name}", total=1.0)
-        result = adaptarm.simulate(cfg, progress=lambda f: progress.update(task, completed=f))
+        try:
+            result = adaptarm.simulate(cfg,
+                                       progress=lambda f: progress.update(task, completed=f))
+        except ValueError as exc:  # a run the config allows but this machine cannot hold
+            progress.stop()
+            _fail([str(exc)])
     result.save(out, plots=plots)
     m = result.metrics
     table = Table(title=f"{cfg.name}: {m['status']}", show_header=True)

@@ -232,12 +232,13 @@ class SamplingSettings(_Frozen):
         "constant", description="'constant': T_k = t0. 'sequence': T_k = periods[k mod "
         "len(periods)]. 'eq14', 'law1'..'law6': the adaptive laws of section 4.4; "
         "'second-difference': law2 with beta |second difference| added to |d eps|.")
-    t0: float = Field(6e-4, gt=0, le=1.0, description="Nominal period T_0 [s], in (0, 1].")
+    t0: float = Field(6e-4, ge=1e-6, le=1.0,
+                      description="Nominal period T_0 [s], in [1e-6, 1].")
     periods: list[float] | None = Field(
-        None, description="Periods of the 'sequence' law [s], each in (0, 1].")
-    t_min: float = Field(5e-4, gt=0, le=1.0, description="Lower bound T_min of adaptive "
-                         "laws [s], in (0, t0].")
-    t_max: float = Field(7e-4, gt=0, le=1.0, description="Upper bound T_max of adaptive "
+        None, description="Periods of the 'sequence' law [s], each in [1e-6, 1].")
+    t_min: float = Field(5e-4, ge=1e-6, le=1.0, description="Lower bound T_min of "
+                         "adaptive laws [s], in [1e-6, t0].")
+    t_max: float = Field(7e-4, ge=1e-6, le=1.0, description="Upper bound T_max of adaptive "
                          "laws [s], >= t0.")
     c: float = Field(1.0, gt=0, description="The law's constant C, > 0.")
     beta: float = Field(1.0, ge=0, description="Weight of the second difference in "
@@ -267,9 +268,9 @@ class SamplingSettings(_Frozen):
         if self.law == "sequence":
             if not self.periods:
                 raise ValueError("sampling.periods: the 'sequence' law needs a non-empty list")
-            bad = [p for p in self.periods if not (0 < p <= 1.0)]
+            bad = [p for p in self.periods if not (1e-6 <= p <= 1.0)]
             if bad:
-                raise ValueError(f"sampling.periods: {bad}; allowed: each in (0, 1] s")
+                raise ValueError(f"sampling.periods: {bad}; allowed: each in [1e-6, 1] s")
         if self.adaptive and not (self.t_min <= self.t0 <= self.t_max):
             raise ValueError(f"sampling.t0: {self.t0}; allowed with an adaptive law: "
                              f"[t_min, t_max] = [{self.t_min}, {self.t_max}]")

@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import os
+from functools import lru_cache
+
 import numpy as np
+from pydantic import BaseModel
 
 from adaptarm.control.safety import STATUS_OK
 from adaptarm.results import SCALAR_VARS, metric_accumulators
@@ -14,8 +18,106 @@ def _periods(cfg) -> np.ndarray:
     return np.array(smp.periods if smp.law == "sequence" else [smp.t0], float)
 
 
-def _capacity(cfg) -> int:
-    return int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
+def _capacity(cfg, n: int, r: int) -> int:
+    """Samples the full record holds: the most the run can take, plus two.
+
+    Raises
+    ------
+    ValueError
+        If those arrays would not fit in this machine's memory.
+    """
+    sim = cfg.simulation
+    cap = int(np.ceil(sim.duration / cfg.sampling.shortest())) + 2
+    floats = 1 + 6 * n + r + len(SCALAR_VARS) + (r * r if sim.record_covariance else 0)
+    need = 8.0 * cap * floats
+    try:
+        have = float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, ValueError, OSError):  # no sysconf (Windows): no check
+        have = np.inf
+    if need > have:
+        raise ValueError(
+            f"simulation.duration: {sim.duration} s at periods down to "
+            f"{cfg.sampling.shortest()} s is up to {cap} samples, a full record of "
+            f"{need / 2**30:.3g} GiB, more than this machine's {have / 2**30:.3g} GiB; "
+            "allowed: a shorter duration, a longer shortest period (sampling.t0, t_min or "
+            "periods), or the lean mode (metrics only)")
+    return cap
+
+
+def _content(value):
+    """A settings value as nested tuples: equal for equal settings, and hashable."""
+    if isinstance(value, BaseModel):
+        return (type(value).__name__, *((k, _content(v)) for k, v in value.__dict__.items()))
+    if isinstance(value, dict):
+        return tuple(sorted((k, _content(v)) for k, v in value.items()))
+    if isinstance(value, list | tuple):
+        return tuple(_content(v) for v in value)
+    if isinstance(value, float) and value == 0.0:
+        return str(value)  # 0.0 == -0.0, but they are not the same setting
+    return value
+
+
+class _Content:
+    """A settings section, hashed and compared by its content (a cache key)."""
+
+    __slots__ = ("section", "key")
+
+    def __init__(self, section):
+        self.section, self.key = section, _content(section)
+
+    def __hash__(self):
+        return hash(self.key)
+
+    def __eq__(self, other):
+        return isinstance(other, _Content) and self.key == other.key
+
+
+@lru_cache(maxsize=32)
+def _robot_inputs(content: _Content) -> dict:
+    """The robot section's arrays: the arm, the unknowns' split, the event plants.
+
+    Pure in the section's content, so a sweep over other settings computes them once
+    (the base-parameter identification included). The caller copies the arrays.
+    """
+    from adaptarm.robots import is_urdf, robot_model
+    from adaptarm.robots.identify import base_parameters
+
+    robot = content.section
+    base_arm = robot_model(robot)
+    arm = base_arm.with_values(robot.true_values)
+    unknown = tuple(robot.unknown) if robot.unknown is not None else arm.default_unknown
+    a_unknown, pi_known, p_true = arm.split(unknown)
+    reduction = None
+    if robot.base_parameters:
+        mode = planar.COULOMB_SIGN if robot.coulomb == "sign" else planar.COULOMB_TANH
+        eps = float(robot.coulomb_eps)
+        if is_urdf(robot.model):
+            from adaptarm.urdf_plant import PinocchioDynamics
+
+            regressor = PinocchioDynamics(arm, mode, eps).inverse_dynamics_regressor
+        else:
+            lengths = tuple(float(v) for v in arm.lengths)
+
+            def regressor(q, qd, qdd):
+                return planar.regressor(lengths, float(arm.gravity), mode, eps, q, qd, qdd)
+        reduction = base_parameters(regressor, a_unknown, unknown, n_joints=arm.n_joints)
+        a_unknown = np.ascontiguousarray(a_unknown[:, reduction.independent])
+        p_true = reduction.reduce(p_true)
+        unknown = reduction.names
+    values = dict(robot.true_values)
+    pis = []
+    for ev in robot.events:  # each event's plant, cumulative
+        values.update(ev.true_values)
+        pis.append(base_arm.with_values(values).standard())
+    standard = arm.standard()
+    # the truth the estimates are judged against: the plant after its last event
+    final_arm = arm.with_values(values) if robot.events else arm
+    p_final = final_arm.split(reduction.full_names if reduction else unknown)[2]
+    return {"arm": arm, "unknown": unknown, "base": reduction, "a_unknown": a_unknown,
+            "pi_known": pi_known, "p_true": p_true, "standard": standard,
+            "event_times": np.array([ev.time for ev in robot.events] + [np.inf]),
+            "event_pis": np.array(pis + [standard]).reshape(len(pis) + 1, -1),
+            "p_final": reduction.reduce(p_final) if reduction else p_final}
 
 
 def prepare(cfg, *, lean: bool = False):
@@ -43,36 +145,24 @@ def prepare(cfg, *, lean: bool = False):
     from adaptarm.control.sampling import LAWS, SCHEDULES
     from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
     from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
-    from adaptarm.robots import is_urdf, robot_model
-    from adaptarm.robots.identify import base_parameters
+    from adaptarm.robots import is_urdf
     from adaptarm.trajectories import KINDS
     from adaptarm.values import diagonal, initial_gain, square_matrix
 
-    base_arm = robot_model(cfg.robot)
-    arm = base_arm.with_values(cfg.robot.true_values)
-    unknown = tuple(cfg.robot.unknown) if cfg.robot.unknown is not None else arm.default_unknown
-    a_unknown, pi_known, p_true = arm.split(unknown)
+    rob = _robot_inputs(_Content(cfg.robot))
+    arm, unknown, reduction = rob["arm"], rob["unknown"], rob["base"]
+    a_unknown, pi_known, p_true = (rob[k].copy() for k in ("a_unknown", "pi_known", "p_true"))
     mode = planar.COULOMB_SIGN if cfg.robot.coulomb == "sign" else planar.COULOMB_TANH
     eps = float(cfg.robot.coulomb_eps)
     if is_urdf(cfg.robot.model):
         from adaptarm.urdf_plant import PinocchioDynamics
 
-        dyn = PinocchioDynamics(arm, mode, eps)
-        model = (dyn, float(arm.gravity), mode, eps, arm.standard())
-        regressor = dyn.inverse_dynamics_regressor
+        model = (PinocchioDynamics(arm, mode, eps), float(arm.gravity), mode, eps,
+                 rob["standard"].copy())
     else:
         # lengths as a tuple: the joint count is part of the compiled type (loops unroll)
         model = (tuple(float(v) for v in arm.lengths), float(arm.gravity), mode, eps,
-                 arm.standard())
-
-        def regressor(q, qd, qdd):
-            return planar.regressor(*model[:4], q, qd, qdd)
-    reduction = None
-    if cfg.robot.base_parameters:
-        reduction = base_parameters(regressor, a_unknown, unknown, n_joints=arm.n_joints)
-        a_unknown = np.ascontiguousarray(a_unknown[:, reduction.independent])
-        p_true = reduction.reduce(p_true)
-        unknown = reduction.names
+                 rob["standard"].copy())
     n, r = arm.n_joints, len(unknown)
     ctl = cfg.controller
     ctrl = (a_unknown, pi_known, np.array(ctl.kp, float), np.array(ctl.kv, float),
@@ -113,20 +203,13 @@ def prepare(cfg, *, lean: bool = False):
     tr = cfg.trajectory
     traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
             np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
-    values = dict(cfg.robot.true_values)
-    pis = []
-    for ev in cfg.robot.events:  # each event's plant, cumulative
-        values.update(ev.true_values)
-        pis.append(base_arm.with_values(values).standard())
-    event_times = np.array([ev.time for ev in cfg.robot.events] + [np.inf])
-    event_pis = np.array(pis + [arm.standard()]).reshape(len(pis) + 1, -1)
     smp = cfg.sampling
     timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration),
               LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),
               float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
               1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
-              float(smp.schedule_tau), float(smp.stop_time), bool(lean), event_times,
-              event_pis)
+              float(smp.schedule_tau), float(smp.stop_time), bool(lean), rob["event_times"].copy(),
+              rob["event_pis"].copy())
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
@@ -140,14 +223,11 @@ def prepare(cfg, *, lean: bool = False):
              np.array([sv.rho0, sv.rho0 - sv.delta_rho, 0.0, 1.0,
                        e.lam if sv.parameter == "lambda" else e.gamma, e.c0, e.lam, e.gamma]),
              np.zeros((h_len, n)), np.zeros(h_len), metric_accumulators(n))
-    cap = 2 if lean else _capacity(cfg)
+    cap = 2 if lean else _capacity(cfg, n, r)
     rec = (np.zeros(cap), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)),
            np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, n)), np.zeros((cap, r)),
            np.zeros((cap, len(SCALAR_VARS))),
            np.zeros((cap if (sim.record_covariance and not lean) else 0, r, r)))
-    # the truth the estimates are judged against: the plant after its last event
-    final_arm = arm.with_values(values) if cfg.robot.events else arm
-    p_final = final_arm.split(reduction.full_names if reduction else unknown)[2]
     meta = {"arm": arm, "unknown": unknown, "base": reduction,
-            "p_true": reduction.reduce(p_final) if reduction else p_final}
+            "p_true": rob["p_final"].copy()}
     return (model, ctrl, est, sup, traj, timing, faults, safety, state, rec), meta
