@@ -98,3 +98,11 @@ def test_the_robot_inputs_cache_gives_each_run_its_own_arrays():
                    for v in (0.0, -0.0))
     assert str(zero["arm"].values()["m_payload"]) == "0.0"
     assert str(minus["arm"].values()["m_payload"]) == "-0.0"
+
+
+@pytest.mark.parametrize("kwargs,field", [({"threads": 0}, "threads"),
+                                          ({"threads": 10**6}, "threads"),
+                                          ({"chunk": 0}, "chunk")])
+def test_batch_arguments_out_of_range_name_the_argument(configs, kwargs, field):
+    with pytest.raises(ValueError, match=rf"^{field}: .*allowed"):
+        adaptarm.simulate_batch(configs[:1], **kwargs)

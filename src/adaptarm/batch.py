@@ -35,21 +35,33 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     lean : bool
         Keep only each run's metrics (see :func:`adaptarm.simulate`).
     threads : int, optional
-        Numba threads for this call (default: Numba's, i.e. all cores).
+        Numba threads for this call, in [1, ``numba.config.NUMBA_NUM_THREADS``]
+        (default: Numba's, i.e. all cores).
     chunk : int
-        Runs handed to the parallel kernel at once (progress granularity).
+        Runs handed to the parallel kernel at once (>= 1; progress granularity).
     progress : callable, optional
         ``progress(done, total)`` after each chunk.
 
     Returns
     -------
     list of SimulationResult
+
+    Raises
+    ------
+    ValueError
+        If ``threads`` or ``chunk`` is out of range.
     """
+    from numba import config as numba_config
     from numba import get_num_threads, set_num_threads
     from numba.typed import List
 
     from adaptarm.inputs import prepare
 
+    most = numba_config.NUMBA_NUM_THREADS
+    if threads is not None and not (isinstance(threads, int) and 1 <= threads <= most):
+        raise ValueError(f"threads: {threads!r}; allowed: an integer in [1, {most}]")
+    if not (isinstance(chunk, int) and chunk >= 1):
+        raise ValueError(f"chunk: {chunk!r}; allowed: an integer >= 1")
     configs = list(configs)
     results: list = [None] * len(configs)
     compiled = [i for i, c in enumerate(configs) if runs_compiled(c)]
