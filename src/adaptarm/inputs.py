@@ -6,7 +6,6 @@ import os
 from functools import lru_cache
 
 import numpy as np
-from pydantic import BaseModel
 
 from adaptarm.control.safety import STATUS_OK
 from adaptarm.results import SCALAR_VARS, metric_accumulators
@@ -44,26 +43,17 @@ def _capacity(cfg, n: int, r: int) -> int:
     return cap
 
 
-def _content(value):
-    """A settings value as nested tuples: equal for equal settings, and hashable."""
-    if isinstance(value, BaseModel):
-        return (type(value).__name__, *((k, _content(v)) for k, v in value.__dict__.items()))
-    if isinstance(value, dict):
-        return tuple(sorted((k, _content(v)) for k, v in value.items()))
-    if isinstance(value, list | tuple):
-        return tuple(_content(v) for v in value)
-    if isinstance(value, float) and value == 0.0:
-        return str(value)  # 0.0 == -0.0, but they are not the same setting
-    return value
-
-
 class _Content:
-    """A settings section, hashed and compared by its content (a cache key)."""
+    """A settings section, hashed and compared by its content (a cache key).
+
+    The content is the section's JSON: exact for floats (shortest round-trip form, so
+    ``-0.0`` is not ``0.0``), and made by pydantic's compiled serializer.
+    """
 
     __slots__ = ("section", "key")
 
     def __init__(self, section):
-        self.section, self.key = section, _content(section)
+        self.section, self.key = section, section.model_dump_json()
 
     def __hash__(self):
         return hash(self.key)
