@@ -12,8 +12,8 @@ The baseline for the 2-core ratio is measured in the same run: the speed-up on 2
 threads of a kernel with nothing serial in it (independent floating-point chains,
 one per ``prange`` iteration, about 1 s on one thread), i.e. what this machine's two
 cores give at best. The batch and the baseline are timed alternately, ``--rounds``
-times (default 5); each round's ratios are printed (with the CPU time the host took from the VM
-meanwhile, its steal time), then the best of each.
+times (default 5); each round's ratios are printed (with the CPU time the host took
+from the VM meanwhile, its steal time), then the best of each.
 """
 
 import argparse

@@ -106,3 +106,8 @@ def test_the_robot_inputs_cache_gives_each_run_its_own_arrays():
 def test_batch_arguments_out_of_range_name_the_argument(configs, kwargs, field):
     with pytest.raises(ValueError, match=rf"^{field}: .*allowed"):
         adaptarm.simulate_batch(configs[:1], **kwargs)
+
+
+def test_batch_takes_numpy_integers_for_threads_and_chunk(configs):
+    (res,) = adaptarm.simulate_batch(configs[:1], threads=np.int64(1), chunk=np.int64(4))
+    assert res.status == "ok"

@@ -9,6 +9,7 @@ models, the MuJoCo plant) run one after the other through :func:`adaptarm.simula
 from __future__ import annotations
 
 import time
+from numbers import Integral
 
 import numpy as np
 from numba import njit, prange
@@ -58,9 +59,9 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     from adaptarm.inputs import prepare
 
     most = numba_config.NUMBA_NUM_THREADS
-    if threads is not None and not (isinstance(threads, int) and 1 <= threads <= most):
+    if threads is not None and not (isinstance(threads, Integral) and 1 <= threads <= most):
         raise ValueError(f"threads: {threads!r}; allowed: an integer in [1, {most}]")
-    if not (isinstance(chunk, int) and chunk >= 1):
+    if not (isinstance(chunk, Integral) and chunk >= 1):
         raise ValueError(f"chunk: {chunk!r}; allowed: an integer >= 1")
     configs = list(configs)
     results: list = [None] * len(configs)
@@ -70,7 +71,7 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             results[i] = simulate(cfg, lean=lean)
     before = get_num_threads()
     if threads is not None:
-        set_num_threads(threads)
+        set_num_threads(int(threads))
     try:
         done = len(configs) - len(compiled)
         for start in range(0, len(compiled), chunk):

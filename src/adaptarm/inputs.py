@@ -64,10 +64,12 @@ class _Content:
 
 @lru_cache(maxsize=32)
 def _robot_inputs(content: _Content) -> dict:
-    """The robot section's arrays: the arm, the unknowns' split, the event plants.
+    """The robot section's part of the loop's inputs (arrays, and the arm itself).
 
-    Pure in the section's content, so a sweep over other settings computes them once
-    (the base-parameter identification included). The caller copies the arrays.
+    The arm, its friction shape and link lengths (``None`` for a URDF arm), the
+    unknowns' split, the event plants. Pure in the section's content, so a sweep over
+    other settings computes them once (the base-parameter identification included).
+    The caller copies the arrays.
     """
     from adaptarm.robots import is_urdf, robot_model
     from adaptarm.robots.identify import base_parameters
@@ -77,17 +79,17 @@ def _robot_inputs(content: _Content) -> dict:
     arm = base_arm.with_values(robot.true_values)
     unknown = tuple(robot.unknown) if robot.unknown is not None else arm.default_unknown
     a_unknown, pi_known, p_true = arm.split(unknown)
+    mode = planar.COULOMB_SIGN if robot.coulomb == "sign" else planar.COULOMB_TANH
+    eps = float(robot.coulomb_eps)
+    # planar: the lengths as a tuple, so the joint count is part of the compiled type
+    lengths = None if is_urdf(robot.model) else tuple(float(v) for v in arm.lengths)
     reduction = None
     if robot.base_parameters:
-        mode = planar.COULOMB_SIGN if robot.coulomb == "sign" else planar.COULOMB_TANH
-        eps = float(robot.coulomb_eps)
-        if is_urdf(robot.model):
+        if lengths is None:
             from adaptarm.urdf_plant import PinocchioDynamics
 
             regressor = PinocchioDynamics(arm, mode, eps).inverse_dynamics_regressor
         else:
-            lengths = tuple(float(v) for v in arm.lengths)
-
             def regressor(q, qd, qdd):
                 return planar.regressor(lengths, float(arm.gravity), mode, eps, q, qd, qdd)
         reduction = base_parameters(regressor, a_unknown, unknown, n_joints=arm.n_joints)
@@ -103,7 +105,8 @@ def _robot_inputs(content: _Content) -> dict:
     # the truth the estimates are judged against: the plant after its last event
     final_arm = arm.with_values(values) if robot.events else arm
     p_final = final_arm.split(reduction.full_names if reduction else unknown)[2]
-    return {"arm": arm, "unknown": unknown, "base": reduction, "a_unknown": a_unknown,
+    return {"arm": arm, "mode": mode, "eps": eps, "lengths": lengths,
+            "unknown": unknown, "base": reduction, "a_unknown": a_unknown,
             "pi_known": pi_known, "p_true": p_true, "standard": standard,
             "event_times": np.array([ev.time for ev in robot.events] + [np.inf]),
             "event_pis": np.array(pis + [standard]).reshape(len(pis) + 1, -1),
@@ -135,24 +138,18 @@ def prepare(cfg, *, lean: bool = False):
     from adaptarm.control.sampling import LAWS, SCHEDULES
     from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
     from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
-    from adaptarm.robots import is_urdf
     from adaptarm.trajectories import KINDS
     from adaptarm.values import diagonal, initial_gain, square_matrix
 
     rob = _robot_inputs(_Content(cfg.robot))
     arm, unknown, reduction = rob["arm"], rob["unknown"], rob["base"]
     a_unknown, pi_known, p_true = (rob[k].copy() for k in ("a_unknown", "pi_known", "p_true"))
-    mode = planar.COULOMB_SIGN if cfg.robot.coulomb == "sign" else planar.COULOMB_TANH
-    eps = float(cfg.robot.coulomb_eps)
-    if is_urdf(cfg.robot.model):
+    mode, eps, geometry = rob["mode"], rob["eps"], rob["lengths"]
+    if geometry is None:  # a URDF arm: Pinocchio's data is per run
         from adaptarm.urdf_plant import PinocchioDynamics
 
-        model = (PinocchioDynamics(arm, mode, eps), float(arm.gravity), mode, eps,
-                 rob["standard"].copy())
-    else:
-        # lengths as a tuple: the joint count is part of the compiled type (loops unroll)
-        model = (tuple(float(v) for v in arm.lengths), float(arm.gravity), mode, eps,
-                 rob["standard"].copy())
+        geometry = PinocchioDynamics(arm, mode, eps)
+    model = (geometry, float(arm.gravity), mode, eps, rob["standard"].copy())
     n, r = arm.n_joints, len(unknown)
     ctl = cfg.controller
     ctrl = (a_unknown, pi_known, np.array(ctl.kp, float), np.array(ctl.kv, float),
@@ -198,8 +195,8 @@ def prepare(cfg, *, lean: bool = False):
               LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),
               float(smp.beta), smp.joint - 1 if smp.error == "joint" else -1,
               1.0 if smp.error_unit == "rad" else 180.0 / np.pi, SCHEDULES[smp.schedule],
-              float(smp.schedule_tau), float(smp.stop_time), bool(lean), rob["event_times"].copy(),
-              rob["event_pis"].copy())
+              float(smp.schedule_tau), float(smp.stop_time), bool(lean),
+              rob["event_times"].copy(), rob["event_pis"].copy())
     q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
                                  else tr.start_deg, float))
     qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)

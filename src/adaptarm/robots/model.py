@@ -8,7 +8,6 @@ parameters are unknown to the controller is chosen per run (:meth:`ArmModel.spli
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 
 import numpy as np
 
@@ -154,8 +153,14 @@ class ParameterTable:
                              f"allowed: {list(names)}")
         if len(set(unknown)) != len(unknown):
             raise ValueError(f"robot.unknown: repeated names in {unknown}")
-        # the table is immutable: a batch of runs of one arm splits it once
-        return tuple(a.copy() for a in _split(self, tuple(unknown)))
+        by_name = {p.name: p for p in self.parameters}
+        a_unknown = np.array([by_name[u].column for u in unknown], dtype=float).T
+        pi_known = np.zeros(self.n_standard)
+        for p in self.parameters:
+            if p.name not in unknown:
+                pi_known += p.value * np.asarray(p.column)
+        p_true = np.array([by_name[u].value for u in unknown])
+        return a_unknown, pi_known, p_true
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -183,19 +188,6 @@ class ArmModel(ParameterTable):
                     (f"inertia of link {k + 1} about its joint", 4 * k + 3)]
         return out + [(f"viscous friction of joint {k + 1}", 4 * n + k) for k in range(n)] \
             + [(f"Coulomb friction of joint {k + 1}", 5 * n + k) for k in range(n)]
-
-
-@lru_cache(maxsize=64)
-def _split(table: ParameterTable, unknown: tuple[str, ...]):
-    """:meth:`ParameterTable.split` of valid names, cached (callers get copies)."""
-    by_name = {p.name: p for p in table.parameters}
-    a_unknown = np.array([by_name[u].column for u in unknown], dtype=float).T
-    pi_known = np.zeros(table.n_standard)
-    for p in table.parameters:
-        if p.name not in unknown:
-            pi_known += p.value * np.asarray(p.column)
-    p_true = np.array([by_name[u].value for u in unknown])
-    return a_unknown, pi_known, p_true
 
 
 def _unit(n: int, entries: dict[int, float]) -> tuple[float, ...]:
