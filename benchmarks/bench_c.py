@@ -36,11 +36,11 @@ def time_adaptarm(cfg, repeats, lean):
 
     best = np.inf
     for _ in range(repeats + 1):
-        args, _ = prepare(cfg, lean=lean)
+        model, data, record, _ = prepare(cfg, lean=lean)
         t0 = time.perf_counter()
-        compiled_loop(*args, cfg.simulation.duration)
+        samples = compiled_loop(model, data, record, cfg.simulation.duration)
         best = min(best, time.perf_counter() - t0)
-    return best, int(args[-2][8][0]), args[-2][1].copy()
+    return best, int(samples), data.controller.p_hat.copy()
 
 
 def main():

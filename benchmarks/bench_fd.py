@@ -9,7 +9,7 @@ sample (4 RK4 stages x 4 substeps + the plant acceleration). This times one call
   are: one code for every planar arm);
 - adaptarm's compiled ``forward_dynamics`` (Numba), as the loop calls it: the link
   lengths a tuple (the joint count known when compiling) and the arrays borrowed
-  (:func:`adaptarm._jit.unowned`); and with the lengths an array (one code for every
+  (:func:`adaptarm.jit.unowned`); and with the lengths an array (one code for every
   joint count), for comparison.
 
 Each is called 10^6 times at a state that changes every call (no hoisting), best of 10.
@@ -24,8 +24,9 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from adaptarm._jit import unowned
-from adaptarm.plant import forward_dynamics
+from adaptarm.jit import unowned
+from adaptarm.plants import forward_dynamics
+from adaptarm.plants.planar import PlanarPlant
 
 HERE = Path(__file__).parent
 MAIN = r"""
@@ -71,27 +72,27 @@ def time_c(source: str, tmp: Path, name: str) -> float:
 
 
 @njit(error_model="numpy")
-def _numba_calls(model, q, qd, tau, ws, out, reps):
-    model, q, qd, tau, ws, out = unowned((model, q, qd, tau, ws, out))
+def _numba_calls(plant, pi, q, qd, tau, ws, out, reps):
+    q, qd, tau, ws, out = unowned((q, qd, tau, ws, out))
     acc = 0.0
     for _ in range(reps):
         q[0] += 1e-9
         qd[1] += 1e-9
-        forward_dynamics(model, q, qd, tau, ws, out)
+        forward_dynamics(plant, pi, q, qd, tau, ws, out)
         acc += out[0]
     return acc
 
 
 def time_numba(lengths) -> float:
     pi = 0.1 + 0.01 * np.arange(18)
-    model = (lengths, 9.81, 1, 0.01, pi)
+    plant = PlanarPlant(lengths, 9.81, 1, 0.01)
     q, qd = np.array([0.1, 0.2, 0.3]), np.array([0.1, -0.2, 0.3])
     tau, out, ws = np.array([1.0, 2.0, 3.0]), np.zeros(3), np.zeros((13, 3))
-    _numba_calls(model, q, qd, tau, ws, out, 10)
+    _numba_calls(plant, pi, q, qd, tau, ws, out, 10)
     best = np.inf
     for _ in range(10):
         t0 = time.perf_counter()
-        _numba_calls(model, q, qd, tau, ws, out, 1_000_000)
+        _numba_calls(plant, pi, q, qd, tau, ws, out, 1_000_000)
         best = min(best, time.perf_counter() - t0)
     return best * 1e3
 

@@ -29,9 +29,9 @@ def _one(cfg, duration):
     from adaptarm.inputs import prepare
     from adaptarm.simulate import compiled_loop
 
-    args = prepare(cfg)[0]
+    model, data, record, _ = prepare(cfg)
     t0 = time.perf_counter()
-    n = compiled_loop(*args, duration)
+    n = compiled_loop(model, data, record, duration)
     return (time.perf_counter() - t0) / n, n
 
 

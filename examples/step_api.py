@@ -10,22 +10,22 @@ import numpy as np
 
 import adaptarm
 from adaptarm.inputs import prepare
-from adaptarm.plant import forward_dynamics, integrate, workspace
+from adaptarm.plants import acceleration, integrate
 
 cfg = adaptarm.load_scenario("paper-5.2")
 controller = adaptarm.Controller(cfg)
 
 # the plant: replace these lines with your robot's or simulator's
-model = prepare(cfg)[0][0]
+model, data, _, _ = prepare(cfg)
+plant, pi = model.plant, data.plant.pi  # the arm and its true parameters
 x = np.concatenate([np.deg2rad(cfg.trajectory.start_deg), np.zeros(3)])
 qdd = np.zeros(3)
 
 t, worst = 0.0, 0.0
 while t < 1.0:
     tau, period = controller.step(t, x[:3], x[3:], qdd)  # torque to hold, for how long
-    x = integrate(model, x, tau, period, 4)  # the plant moves under the held torque
-    qdd = np.empty(3)
-    forward_dynamics(model, x[:3], x[3:], tau, workspace(model, 3), qdd)  # a sensor's qdd
+    x = integrate(plant, pi, x, tau, period, 4)  # the plant moves under the held torque
+    qdd = acceleration(plant, pi, x[:3], x[3:], tau)  # a sensor's qdd
     t += period
     q_ref = adaptarm.trajectories.paper_reference()(t)[0]
     worst = max(worst, np.abs(q_ref - x[:3]).max())

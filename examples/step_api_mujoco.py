@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 
 import adaptarm
-from adaptarm.mujoco_plant import load
+from adaptarm.plants.mujoco import load
 from adaptarm.trajectories import paper_reference
 
 controller = adaptarm.Controller(adaptarm.load_scenario("paper-5.2"))

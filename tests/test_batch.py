@@ -59,13 +59,15 @@ def test_lean_single_run_and_batch_agree(configs):
 
 def test_lean_memory_does_not_grow_with_duration():
     from adaptarm.inputs import prepare
+    from adaptarm.structures import arrays
 
     cfg = adaptarm.load_scenario("paper-5.2")
     sizes = []
     for duration in (1.0, 100.0):
-        args, _ = prepare(cfg.with_changes({"simulation.duration": duration}), lean=True)
-        sizes.append(sum(a.nbytes for a in args[-1]) + sum(
-            a.nbytes for a in args[-2] if hasattr(a, "nbytes")))
+        _, data, record, _ = prepare(cfg.with_changes({"simulation.duration": duration}),
+                                     lean=True)
+        sizes.append(sum(a.nbytes for _, a in arrays(data)) +
+                     sum(a.nbytes for _, a in arrays(record)))
     assert sizes[0] == sizes[1] < 20_000
 
 
@@ -82,20 +84,22 @@ def test_the_robot_inputs_cache_gives_each_run_its_own_arrays():
     """A sweep over seeds splits the arm once, yet no two runs share an array, and a
     -0.0 true value is a setting of its own (not the cached 0.0)."""
     from adaptarm.inputs import prepare
+    from adaptarm.structures import arrays
 
     base = adaptarm.load_scenario("paper-5.2")
-    (args_a, meta_a), (args_b, meta_b) = (prepare(base.with_changes({"faults.seed": s}))
-                                          for s in (1, 2))
-    for part_a, part_b in zip(args_a, args_b, strict=True):
-        for x, y in zip(part_a, part_b, strict=True):
-            if isinstance(x, np.ndarray):
-                assert not np.shares_memory(x, y)
+    *structs_a, meta_a = prepare(base.with_changes({"faults.seed": 1}))
+    *structs_b, meta_b = prepare(base.with_changes({"faults.seed": 2}))
+    for part_a, part_b in zip(structs_a, structs_b, strict=True):
+        for (name, x), (_, y) in zip(arrays(part_a), arrays(part_b), strict=True):
+            assert not np.shares_memory(x, y), name
     assert not np.shares_memory(meta_a["p_true"], meta_b["p_true"])
-    args_a[1][0][:] = np.nan  # a_unknown of run a: run b's, and a new run's, are intact
-    assert np.isfinite(args_b[1][0]).all()
-    assert np.isfinite(prepare(base)[0][1][0]).all()
-    zero, minus = (prepare(base.with_changes({"robot.true_values": {"m_payload": v}}))[1]
-                   for v in (0.0, -0.0))
+    model_a, model_b = structs_a[0], structs_b[0]
+    model_a.controller.a_unknown[:] = np.nan  # run b's, and a new run's, are intact
+    assert np.isfinite(model_b.controller.a_unknown).all()
+    model_new, *_ = prepare(base)
+    assert np.isfinite(model_new.controller.a_unknown).all()
+    (*_, zero), (*_, minus) = (
+        prepare(base.with_changes({"robot.true_values": {"m_payload": v}})) for v in (0.0, -0.0))
     assert str(zero["arm"].values()["m_payload"]) == "0.0"
     assert str(minus["arm"].values()["m_payload"]) == "-0.0"
 

@@ -59,7 +59,7 @@ def test_frozen():
     ({"robot": {"true_values": {"v2": -0.1}}}, "robot.true_values"),
     ({"robot": {"events": [{"time": 0.1, "true_values": {"m_payload": 1.0}},
                            {"time": 0.2, "true_values": {"m_payload": -0.5}}]}},
-     "robot.events[1].true_values"),
+     "robot.events.1.true_values"),
 ])
 def test_errors_name_the_field(changes, field):
     with pytest.raises(ValidationError) as exc:

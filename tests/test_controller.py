@@ -5,14 +5,14 @@ import pytest
 
 import adaptarm
 from adaptarm.inputs import prepare
-from adaptarm.plant import forward_dynamics, integrate, workspace
+from adaptarm.plants import acceleration, integrate
 
 
 def drive(cfg):
     """A user's loop: our plant, integrated by hand, driven by Controller.step."""
     ctl = adaptarm.Controller(cfg)
-    args, _ = prepare(cfg)
-    model, x = args[0], args[-2][0].copy()
+    model, data, _, _ = prepare(cfg)
+    plant, pi, x = model.plant, data.plant.pi, data.plant.x.copy()
     n = len(cfg.trajectory.start_deg)
     qdd = np.zeros(n)
     taus, periods, p_hats, t = [], [], [], 0.0
@@ -21,9 +21,8 @@ def drive(cfg):
         tau, period = ctl.step(t, x[:n], x[n:], qdd)
         taus.append(tau)
         periods.append(period)
-        x = integrate(model, x, tau, period, cfg.simulation.substeps)
-        qdd = np.empty(n)
-        forward_dynamics(model, x[:n], x[n:], tau, workspace(model, n), qdd)
+        x = integrate(plant, pi, x, tau, period, cfg.simulation.substeps)
+        qdd = acceleration(plant, pi, x[:n], x[n:], tau)
         t += period
     return np.array(taus), np.array(periods), np.array(p_hats)
 

@@ -30,7 +30,7 @@ def _pair(cfg):
 def test_model_matches_the_analytic_arm():
     import mujoco
 
-    from adaptarm import mujoco_plant
+    from adaptarm.plants import mujoco as mujoco_plant
     from adaptarm.robots import paper_arm
     from adaptarm.robots import planar as pl
 
@@ -69,17 +69,18 @@ def test_closed_loop_agrees_with_coulomb_to_first_order():
 
 def test_same_held_torques_same_motion():
     """Replaying adaptarm's held torques through MuJoCo from each recorded state."""
-    from adaptarm import mujoco_plant
     from adaptarm.inputs import prepare
+    from adaptarm.plants.mujoco import MujocoPlant
 
     cfg = adaptarm.load_scenario("paper-5.2").with_changes(
         {**NO_COULOMB, "simulation.duration": 0.3})
     a = adaptarm.simulate(cfg).arrays
-    model = mujoco_plant.attach(prepare(cfg)[0][0], "paper-3r")
+    model, data, _, meta = prepare(cfg)
+    plant = MujocoPlant(model.plant, "paper-3r", arm=meta["arm"])
     worst = 0.0
     for k in range(len(a["t"]) - 1):
         x = np.concatenate([a["q"][k], a["qd"][k]])
-        mujoco_plant.hold_torque(model, x, a["tau"][k], a["period"][k], 4, None, None)
+        plant.hold_torque(data.plant.pi, x, a["tau"][k], a["period"][k], 4, None, None)
         worst = max(worst, np.abs(x[:3] - a["q"][k + 1]).max())
     assert worst < 1e-11
 
@@ -91,18 +92,19 @@ def test_urdf_arms_in_mujoco_match_pinocchio(name):
     import mujoco
     import pinocchio as pin
 
-    from adaptarm import mujoco_plant
     from adaptarm.inputs import prepare
+    from adaptarm.plants.mujoco import MujocoPlant
     from adaptarm.robots.urdf import point_mass
 
     cfg = adaptarm.load_scenario(f"{name}-payload")
     for values in ({}, point_mass(1.2, [0.02, -0.03, 0.05])):
         cfg_v = cfg.with_changes({"robot.true_values": values})
-        args, meta = prepare(cfg_v)
-        model = mujoco_plant.attach(args[0], name, arm=meta["arm"])
-        mj, data = model[5], model[6]
-        plant = model[0].plant
-        model[0]._sync(model[4])  # Pinocchio's plant with the same true parameters
+        model, run_data, _, meta = prepare(cfg_v)
+        mujoco_plant = MujocoPlant(model.plant, name, arm=meta["arm"])
+        mujoco_plant.sync(run_data.plant.pi)
+        mj, data = mujoco_plant.mj, mujoco_plant.data
+        plant = model.plant.plant
+        model.plant.sync(run_data.plant.pi)  # Pinocchio's plant, the same true parameters
         pdata = plant.createData()
         n = meta["arm"].n_joints
         assert mj.nv == n

@@ -47,7 +47,7 @@ def test_event_config_errors():
     with pytest.raises(ValueError, match="robot.events"):
         base.with_changes({"robot.events": [{"time": 0.5, "true_values": {"m_payload": 1}},
                                             {"time": 0.2, "true_values": {"m_payload": 2}}]})
-    with pytest.raises(ValidationError, match=r"robot.events\[0\].true_values"):
+    with pytest.raises(ValidationError, match=r"robot\.events\.0\.true_values"):
         base.with_changes({"robot.events": [{"time": 0.5, "true_values": {"nope": 1.0}}]})
     with pytest.raises(ValidationError, match="robot.events"):
         base.with_changes({"simulation.plant": "mujoco"})

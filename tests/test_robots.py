@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from adaptarm.control.estimator import max_eig_sym
+from adaptarm.enums import Coulomb, Norm
 from adaptarm.robots import paper_arm, planar_arm
 from adaptarm.robots import planar as pl
-from adaptarm.robots.planar import COULOMB_SIGN, COULOMB_TANH
 
 EPS = 0.01
 
@@ -36,12 +36,12 @@ def spec_closed_form(q, qd, qdd, mode):
     v = np.array([-m23 * l1 * l2 * s2 * qd[1] * (2 * qd[0] + qd[1]),
                   m23 * l1 * l2 * s2 * qd[0] ** 2, 0.0])
     gv = np.array([(m1 + m23) * g * l1 * c1 + m23 * g * l2 * c12, m23 * g * l2 * c12, 0.0])
-    shape = np.sign(qd) if mode == COULOMB_SIGN else np.tanh(qd / EPS)
+    shape = np.sign(qd) if mode == Coulomb.SIGN else np.tanh(qd / EPS)
     f = 0.5 * qd + 0.5 * shape
     return m, v, gv, f
 
 
-@pytest.mark.parametrize("mode", [COULOMB_SIGN, COULOMB_TANH])
+@pytest.mark.parametrize("mode", [Coulomb.SIGN, Coulomb.TANH])
 def test_paper_arm_matches_spec_equations(mode):
     arm = paper_arm()
     lengths, pi = np.array(arm.lengths), arm.standard()
@@ -68,7 +68,7 @@ def models_and_splits():
 
 @pytest.mark.parametrize("model,unknown", list(models_and_splits()),
                          ids=lambda v: v.name if hasattr(v, "name") else ",".join(v))
-@pytest.mark.parametrize("mode", [COULOMB_SIGN, COULOMB_TANH])
+@pytest.mark.parametrize("mode", [Coulomb.SIGN, Coulomb.TANH])
 def test_regressor_identity(model, unknown, mode):
     """W P + tau_known = M qdd + V + G + F at 1,000 random states (1e-12 relative)."""
     lengths, pi = np.array(model.lengths), model.standard()
@@ -94,12 +94,12 @@ def test_rnea_equals_mass_matrix_times_qdd_plus_bias(n):
     rng = np.random.default_rng(3)
     for _ in range(200):
         q, qd, qdd = rng.uniform(-3, 3, (3, n))
-        full = pl.inverse_dynamics(lengths, 9.81, COULOMB_TANH, EPS, pi, q, qd, qdd)
-        bias = pl.inverse_dynamics(lengths, 9.81, COULOMB_TANH, EPS, pi, q, qd, np.zeros(n))
+        full = pl.inverse_dynamics(lengths, 9.81, Coulomb.TANH, EPS, pi, q, qd, qdd)
+        bias = pl.inverse_dynamics(lengths, 9.81, Coulomb.TANH, EPS, pi, q, qd, np.zeros(n))
         np.testing.assert_allclose(full, pl.mass_matrix(lengths, pi, q) @ qdd + bias,
                                    rtol=1e-12, atol=1e-12)
         # forward dynamics inverts inverse dynamics
-        back = pl.forward_dynamics(lengths, 9.81, COULOMB_TANH, EPS, pi, q, qd, full)
+        back = pl.forward_dynamics(lengths, 9.81, Coulomb.TANH, EPS, pi, q, qd, full)
         np.testing.assert_allclose(back, qdd, rtol=1e-9, atol=1e-9)
 
 
@@ -107,24 +107,24 @@ def test_rnea_equals_mass_matrix_times_qdd_plus_bias(n):
 def test_lengths_tuple_gives_the_array_kernels_numbers_bit_for_bit(n):
     """The simulator's fast path (lengths a tuple: joint loops of known length,
     unrolled) against the general one (lengths an array), at random states."""
-    from adaptarm.plant import integrate
+    from adaptarm.plants import integrate
+    from adaptarm.plants.planar import PlanarPlant
 
     model, lengths, pi = arm_of(n)
     as_tuple = tuple(float(v) for v in lengths)
     rng = np.random.default_rng(11)
     for _ in range(50):
         q, qd, qdd, tau = rng.uniform(-3, 3, (4, n))
-        for fn, args in ((pl.regressor, (9.81, COULOMB_TANH, EPS, q, qd, qdd)),
-                         (pl.regressor_sl, (9.81, COULOMB_SIGN, EPS, q, qd, qdd, tau)),
+        for fn, args in ((pl.regressor, (9.81, Coulomb.TANH, EPS, q, qd, qdd)),
+                         (pl.regressor_sl, (9.81, Coulomb.SIGN, EPS, q, qd, qdd, tau)),
                          (pl.mass_matrix, (pi, q)),
-                         (pl.inverse_dynamics, (9.81, COULOMB_TANH, EPS, pi, q, qd, qdd)),
-                         (pl.forward_dynamics, (9.81, COULOMB_TANH, EPS, pi, q, qd, tau))):
+                         (pl.inverse_dynamics, (9.81, Coulomb.TANH, EPS, pi, q, qd, qdd)),
+                         (pl.forward_dynamics, (9.81, Coulomb.TANH, EPS, pi, q, qd, tau))):
             assert np.array_equal(fn(as_tuple, *args), fn(lengths, *args)), fn.__name__
         x = np.concatenate([q, qd])
-        assert np.array_equal(integrate((as_tuple, 9.81, COULOMB_TANH, EPS, pi), x, tau,
-                                        6e-4, 4),
-                              integrate((lengths, 9.81, COULOMB_TANH, EPS, pi), x, tau,
-                                        6e-4, 4))
+        assert np.array_equal(
+            integrate(PlanarPlant(as_tuple, 9.81, Coulomb.TANH, EPS), pi, x, tau, 6e-4, 4),
+            integrate(PlanarPlant(lengths, 9.81, Coulomb.TANH, EPS), pi, x, tau, 6e-4, 4))
 
 
 @pytest.mark.parametrize("n", [2, 3, 4, 6])
@@ -139,14 +139,15 @@ def test_mass_matrix_symmetric_positive_definite(n):
 
 def _energy_drift(model, h, steps, x0):
     """Energy error after ``steps`` RK4 steps, relative to the kinetic energy at start."""
-    from adaptarm.plant import integrate
+    from adaptarm.plants import integrate
+    from adaptarm.plants.planar import PlanarPlant
 
     lengths, pi = np.array(model.lengths), model.standard()
-    data = (lengths, model.gravity, COULOMB_TANH, EPS, pi)
+    plant = PlanarPlant(lengths, model.gravity, Coulomb.TANH, EPS)
     n = model.n_joints
     e0 = pl.energy(lengths, model.gravity, pi, x0[:n], x0[n:])
     kinetic = e0 - pl.energy(lengths, model.gravity, pi, x0[:n], np.zeros(n))
-    x = integrate(data, x0, np.zeros(n), h * steps, steps)
+    x = integrate(plant, pi, x0, np.zeros(n), h * steps, steps)
     return abs(pl.energy(lengths, model.gravity, pi, x[:n], x[n:]) - e0) / kinetic
 
 
@@ -189,10 +190,10 @@ def test_cholesky_solve_matches_numpy():
 
 def test_tanh_shape_matches_numpy():
     x = np.concatenate([np.linspace(-25, 25, 20001), [0.0, 1e-12, -1e-300, 5e-3]])
-    got = np.array([pl.coulomb(v * EPS, COULOMB_TANH, EPS) for v in x])
+    got = np.array([pl.coulomb(v * EPS, Coulomb.TANH, EPS) for v in x])
     np.testing.assert_allclose(got, np.tanh(x), rtol=4e-16 * 4, atol=1e-300)
-    assert pl.coulomb(0.0, COULOMB_SIGN, EPS) == 0.0
-    assert pl.coulomb(-1e-300, COULOMB_SIGN, EPS) == -1.0
+    assert pl.coulomb(0.0, Coulomb.SIGN, EPS) == 0.0
+    assert pl.coulomb(-1e-300, Coulomb.SIGN, EPS) == -1.0
 
 
 def test_max_eigenvalue_matches_lapack():
@@ -223,7 +224,7 @@ def test_slotine_li_regressor_skew_symmetry(n):
     """C(q, qd) x = Y(q, qd, x, 0) pi - Y(q, qd, 0, 0) pi satisfies C qd = V and
     x^T (M_dot - 2 C) x = 0 (the property Slotine and Li's proof uses)."""
     model, lengths, pi = arm_of(n)
-    g, mode = model.gravity, COULOMB_TANH
+    g, mode = model.gravity, Coulomb.TANH
     rng = np.random.default_rng(9)
     z = np.zeros(n)
     for _ in range(100):
@@ -246,7 +247,7 @@ def test_slotine_li_regressor_skew_symmetry(n):
         assert abs(x @ (m_dot - 2 * c) @ x) < 1e-6 * (1 + np.abs(m_dot).max())
 
 
-@pytest.mark.parametrize("norm", [0, 1])
+@pytest.mark.parametrize("norm", list(Norm))
 def test_estimator_update_is_eq13(norm):
     """The allocating form of the estimator against eq. (13) written out in NumPy."""
     from adaptarm.control.estimator import update
@@ -259,10 +260,10 @@ def test_estimator_update_is_eq13(norm):
         p, e_tau = rng.normal(size=4), rng.normal(size=3)
         c, lam = rng.uniform(0.1, 10), rng.uniform(0.5, 1.0)
         wfw = w @ f @ w.T
-        nrm = np.linalg.eigvalsh(wfw).max() if norm == 0 else np.linalg.norm(wfw)
+        nrm = np.linalg.eigvalsh(wfw).max() if norm == Norm.SPECTRAL else np.linalg.norm(wfw)
         p_ref = p + f @ w.T @ e_tau / (c + nrm)
         f_ref = (f - f @ w.T @ w @ f / (c + nrm)) / lam
-        p_new, f_new, got = update(p, f, w, e_tau, c, lam, norm)
+        p_new, f_new, got = update(p, f, w, e_tau, c, lam, int(norm))
         assert got == pytest.approx(nrm, rel=1e-12)
         np.testing.assert_allclose(p_new, p_ref, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(f_new, f_ref, rtol=1e-12, atol=1e-12)

@@ -9,9 +9,11 @@ from hypothesis import strategies as st
 
 import adaptarm
 from adaptarm.control import sampling as sm
+from adaptarm.enums import Law, Schedule
 
 T0, TMIN, TMAX = 6e-4, 5e-4, 7e-4
-LAW = sm.LAWS
+LAW = {law.label: int(law) for law in Law}
+ADAPTIVE = [law.label for law in Law if law not in (Law.CONSTANT, Law.SEQUENCE)]
 
 
 @pytest.mark.parametrize("law,c,t_prev,d,dd,expected", [
@@ -35,28 +37,29 @@ def test_zero_difference_gives_t_max(law):
     assert sm.law_raw(LAW[law], 1.0, 0.0, T0, 0.0, 0.0, T0, TMAX) == TMAX
 
 
-@pytest.mark.parametrize("law", [n for n in LAW if LAW[n] >= 2])
+@pytest.mark.parametrize("law", ADAPTIVE)
 def test_nan_gives_t0_and_huge_gives_t_min(law):
     raw = sm.law_raw(LAW[law], 1.0, 1.0, T0, np.nan, 0.0, T0, TMAX)
-    assert sm.next_period(raw, 0.1, T0, TMIN, TMAX, 0, 1.0, 1.0) == T0
+    assert sm.next_period(raw, 0.1, T0, TMIN, TMAX, Schedule.NONE, 1.0, 1.0) == T0
     for huge in (1e300, np.inf, -np.inf):
         raw = sm.law_raw(LAW[law], 1.0, 1.0, T0, huge, huge, T0, TMAX)
-        assert sm.next_period(raw, 0.1, T0, TMIN, TMAX, 0, 1.0, 1.0) == TMIN, (law, huge)
+        period = sm.next_period(raw, 0.1, T0, TMIN, TMAX, Schedule.NONE, 1.0, 1.0)
+        assert period == TMIN, (law, huge)
 
 
 def test_schedules():
     # shrink: band closes on T0
-    assert sm.next_period(1.0, 0.0, T0, TMIN, TMAX, 1, 0.1, 0.0) == TMAX
-    late = sm.next_period(1.0, 5.0, T0, TMIN, TMAX, 1, 0.1, 0.0)
+    assert sm.next_period(1.0, 0.0, T0, TMIN, TMAX, Schedule.SHRINK, 0.1, 0.0) == TMAX
+    late = sm.next_period(1.0, 5.0, T0, TMIN, TMAX, Schedule.SHRINK, 0.1, 0.0)
     assert late == pytest.approx(T0 + (TMAX - T0) * math.exp(-50.0))
-    assert sm.next_period(0.0, 0.1, T0, TMIN, TMAX, 1, 0.1, 0.0) == pytest.approx(
+    assert sm.next_period(0.0, 0.1, T0, TMIN, TMAX, Schedule.SHRINK, 0.1, 0.0) == pytest.approx(
         T0 - (T0 - TMIN) * math.exp(-1.0))
     # converge: saturated value pulled towards T0
-    assert sm.next_period(0.0, 0.2, T0, TMIN, TMAX, 2, 0.1, 0.0) == pytest.approx(
+    assert sm.next_period(0.0, 0.2, T0, TMIN, TMAX, Schedule.CONVERGE, 0.1, 0.0) == pytest.approx(
         T0 + (TMIN - T0) * math.exp(-2.0))
     # stop: T0 from t_s on
-    assert sm.next_period(0.0, 0.49, T0, TMIN, TMAX, 3, 0.1, 0.5) == TMIN
-    assert sm.next_period(0.0, 0.5, T0, TMIN, TMAX, 3, 0.1, 0.5) == T0
+    assert sm.next_period(0.0, 0.49, T0, TMIN, TMAX, Schedule.STOP, 0.1, 0.5) == TMIN
+    assert sm.next_period(0.0, 0.5, T0, TMIN, TMAX, Schedule.STOP, 0.1, 0.5) == T0
 
 
 def test_driving_error():
@@ -71,10 +74,10 @@ FLOATS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
 
 
 @settings(max_examples=2000, deadline=None)
-@given(law=st.sampled_from([n for n in LAW if LAW[n] >= 2]), d=FLOATS, dd=FLOATS,
+@given(law=st.sampled_from(ADAPTIVE), d=FLOATS, dd=FLOATS,
        c=st.floats(1e-12, 1e12), beta=st.floats(0, 1e6),
        t_min=st.floats(1e-5, 1e-2), width=st.floats(0, 1e-2), frac=st.floats(0, 1),
-       schedule=st.sampled_from([0, 1, 2, 3]), t=st.floats(0, 100), tau=st.floats(1e-3, 10))
+       schedule=st.sampled_from(list(Schedule)), t=st.floats(0, 100), tau=st.floats(1e-3, 10))
 def test_period_always_in_band(law, d, dd, c, beta, t_min, width, frac, schedule, t, tau):
     t_max = t_min + width
     t_0 = t_min + frac * width
@@ -85,7 +88,7 @@ def test_period_always_in_band(law, d, dd, c, beta, t_min, width, frac, schedule
 
 
 @settings(max_examples=40, deadline=None)
-@given(law=st.sampled_from([n for n in LAW if LAW[n] >= 2]), c=st.floats(1e-8, 10),
+@given(law=st.sampled_from(ADAPTIVE), c=st.floats(1e-8, 10),
        unit=st.sampled_from(["rad", "deg"]), error=st.sampled_from(["joint", "norm"]),
        joint=st.integers(1, 3), schedule=st.sampled_from(["none", "shrink", "converge", "stop"]))
 def test_closed_loop_periods_in_band(law, c, unit, error, joint, schedule):

@@ -8,6 +8,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import adaptarm
+from adaptarm.enums import Coulomb
 from adaptarm.robots import planar as pl
 
 DATA = Path(__file__).parent / "data"
@@ -22,7 +23,7 @@ def _plant(cfg):
     from adaptarm.robots import get_model
 
     arm = get_model(cfg.robot.model, cfg.robot.links).with_values(cfg.robot.true_values)
-    mode = pl.COULOMB_SIGN if cfg.robot.coulomb == "sign" else pl.COULOMB_TANH
+    mode = Coulomb.SIGN if cfg.robot.coulomb == "sign" else Coulomb.TANH
     return np.array(arm.lengths), arm.gravity, mode, cfg.robot.coulomb_eps, arm.standard()
 
 
@@ -184,7 +185,7 @@ def test_unowned_views_share_memory_and_are_identity_in_python():
     arrays, keep scalars and nesting, and are the objects themselves in Python."""
     from numba import njit
 
-    from adaptarm._jit import keep_alive, unowned
+    from adaptarm.jit import keep_alive, unowned
 
     @njit
     def write_through(a, t):

@@ -7,6 +7,9 @@ from hypothesis import strategies as st
 
 import adaptarm
 from adaptarm.control import supervisor as sv
+from adaptarm.enums import Choice, Prediction, Rule, Supervised, TraceGuard
+
+LITERAL, MEMORY = Rule.LITERAL, Rule.DIRECTION_MEMORY
 
 # ---------------------------------------------------------------- error prediction
 
@@ -25,7 +28,7 @@ def test_quadratic_prediction_exact_to_degree_two(times):
     for _ in range(100):
         a, b, c = rng.normal(size=(3, 2))
         f = [a + b * t + c * t * t for t in times]
-        got = _predict(1, times[:3], f[:3], times[3])
+        got = _predict(Prediction.QUADRATIC, times[:3], f[:3], times[3])
         np.testing.assert_allclose(got, f[3], rtol=1e-12, atol=1e-12 * np.abs(f).max())
 
 
@@ -38,18 +41,19 @@ def test_paper_prediction_first_order(times):
     for _ in range(100):
         a, b, c = rng.normal(size=3)
         lin = [np.array([a + b * t]) for t in times]
-        np.testing.assert_allclose(_predict(0, times[:3], lin[:3], t3), lin[3], atol=1e-12)
+        np.testing.assert_allclose(_predict(Prediction.PAPER, times[:3], lin[:3], t3), lin[3],
+                                   atol=1e-12)
         quad = [np.array([a + b * t + c * t * t]) for t in times]
-        err = _predict(0, times[:3], quad[:3], t3) - quad[3]
+        err = _predict(Prediction.PAPER, times[:3], quad[:3], t3) - quad[3]
         np.testing.assert_allclose(err, -c * (t3 - t2) * (t2 - t1), atol=1e-12)
 
 
 def test_paper_prediction_uniform_formula():
     """On uniform times: f_k + (f_k - f_{k-1}) + (f_k - 2 f_{k-1} + f_{k-2}) / 2."""
     f0, f1, f2 = 0.3, -0.7, 1.9
-    got = _predict(0, (0.0, 0.6e-3, 1.2e-3), [[f0], [f1], [f2]], 1.8e-3)[0]
+    got = _predict(Prediction.PAPER, (0.0, 0.6e-3, 1.2e-3), [[f0], [f1], [f2]], 1.8e-3)[0]
     assert got == pytest.approx(f2 + (f2 - f1) + 0.5 * (f2 - 2 * f1 + f0), rel=1e-12)
-    got = _predict(1, (0.0, 0.6e-3, 1.2e-3), [[f0], [f1], [f2]], 1.8e-3)[0]
+    got = _predict(Prediction.QUADRATIC, (0.0, 0.6e-3, 1.2e-3), [[f0], [f1], [f2]], 1.8e-3)[0]
     assert got == pytest.approx(3 * f2 - 3 * f1 + f0, rel=1e-12)
 
 
@@ -62,7 +66,7 @@ def test_loss_hand_computed():
     t = np.array([0.0, 1.0, 2.0, 3.0])
     qc = np.diag([1.0, 2.0])
     qp = np.diag([3.0, 4.0])
-    j, jp = sv.loss(e, t, 4, 2, 1, 0.5, qc, qp, 1, 1.0, np.empty((4, 2)))
+    j, jp = sv.loss(e, t, 4, 2, 1, 0.5, qc, qp, Prediction.QUADRATIC, 1.0, np.empty((4, 2)))
     e_next = 3 * e[3] - 3 * e[2] + e[1]  # quadratic extrapolation: [4, -1]
     expected_pred = 0.5 * (3 * e_next[0] ** 2 + 4 * e_next[1] ** 2)
     expected = (3 * 9 + 0)  # E_k with Q_p
@@ -75,7 +79,7 @@ def test_loss_horizon_cut_at_start():
     e = np.zeros((4, 1))
     e[-1] = 2.0
     e[-2] = 1.0
-    j, jp = sv.loss(e, np.arange(4.0), 2, 3, 0, 0.5, np.eye(1), np.eye(1), 0, 1.0,
+    j, jp = sv.loss(e, np.arange(4.0), 2, 3, 0, 0.5, np.eye(1), np.eye(1), Prediction.PAPER, 1.0,
                     np.empty((4, 1)))
     assert j == pytest.approx(4.0 + 0.5 * 1.0) and jp == 0.0
 
@@ -95,18 +99,18 @@ DR = 0.1
 ])
 def test_literal_rule_hand_computed(j, j_prev, g, expected):
     # last move was + (rho went 1.9 -> 2.0)
-    rho, _ = sv.rho_step(0, 2.0, 1.9, 1.0, j, j_prev, g, DR, 1e-6)
+    rho, _ = sv.rho_step(LITERAL, 2.0, 1.9, 1.0, j, j_prev, g, DR, 1e-6)
     assert rho == pytest.approx(expected, abs=1e-12)
 
 
 def test_literal_rule_freezes_for_ever():
     """Once rho_k = rho_{k-1}, sign(0) = 0 stops every later move, whatever J does."""
     rho1, rho2 = 2.0, 1.9
-    rho, _ = sv.rho_step(0, rho1, rho2, 1.0, 1.5, 1.0, 10.0, DR, 0.0)  # +50 %: floor 0
+    rho, _ = sv.rho_step(LITERAL, rho1, rho2, 1.0, 1.5, 1.0, 10.0, DR, 0.0)  # +50 %: floor 0
     assert rho == rho1
     rho2, rho1 = rho1, rho
     for j, j_prev in [(0.1, 1.5), (100.0, 0.1), (0.5, 100.0), (7.0, 0.5)]:
-        new, _ = sv.rho_step(0, rho1, rho2, 1.0, j, j_prev, 10.0, DR, 0.0)
+        new, _ = sv.rho_step(LITERAL, rho1, rho2, 1.0, j, j_prev, 10.0, DR, 0.0)
         assert new == rho1
         rho2, rho1 = rho1, new
 
@@ -114,15 +118,15 @@ def test_literal_rule_freezes_for_ever():
 def test_direction_memory_moves_again_after_loss_increase():
     """The same sequence that froze the literal rule: direction-memory reverses and goes on."""
     rho1, rho2, direction = 2.0, 1.9, 1.0
-    rho, direction = sv.rho_step(1, rho1, rho2, direction, 1.5, 1.0, 10.0, DR, 1e-6)
+    rho, direction = sv.rho_step(MEMORY, rho1, rho2, direction, 1.5, 1.0, 10.0, DR, 1e-6)
     assert rho == pytest.approx(1.9) and direction == -1.0  # rise -> reversed
-    rho, direction = sv.rho_step(1, rho, rho1, direction, 0.1, 1.5, 10.0, DR, 1e-6)
+    rho, direction = sv.rho_step(MEMORY, rho, rho1, direction, 0.1, 1.5, 10.0, DR, 1e-6)
     assert rho == pytest.approx(1.8) and direction == -1.0  # fall -> kept
-    rho, direction = sv.rho_step(1, rho, 1.9, direction, 0.1, 0.1, 10.0, DR, 1e-6)
+    rho, direction = sv.rho_step(MEMORY, rho, 1.9, direction, 0.1, 0.1, 10.0, DR, 1e-6)
     assert rho == pytest.approx(1.8)  # flat -> hold, direction remembered
-    rho, direction = sv.rho_step(1, rho, 1.8, direction, 0.05, 0.1, 10.0, DR, 1e-6)
+    rho, direction = sv.rho_step(MEMORY, rho, 1.8, direction, 0.05, 0.1, 10.0, DR, 1e-6)
     assert rho == pytest.approx(1.7) and direction == -1.0  # moves again after the hold
-    rho, direction = sv.rho_step(1, rho, 1.8, direction, 0.5, 0.05, 10.0, DR, 1e-6)
+    rho, direction = sv.rho_step(MEMORY, rho, 1.8, direction, 0.5, 0.05, 10.0, DR, 1e-6)
     assert rho == pytest.approx(1.7 + 9 * DR) and direction == 1.0  # +900 %: 9 steps
 
 
@@ -140,28 +144,31 @@ def test_freeze_and_motion_in_a_full_run():
 
 
 def _settings(**kw):
-    d = dict(mode=1, active=True, n1=1, n2=0, sigma=0.5, q_c=np.eye(3), q_p=np.eye(3),
-             prediction=0, rule=1, rise_tol=1e-6, rho0=2.0, delta_rho=0.1, k_bound=10.0,
-             c_bar=5.0, c_min=5.0, c_max=5e7, c0=5e6, lam0=1.0, gamma0=1.0, lam_bar=0.5,
-             lam_min=0.01, lam_max=0.99, delta=0.01, trace_bound=4e4, guard=1,
+    from adaptarm.structures import SupervisorModel
+
+    d = dict(parameter=Supervised.C, active=True, n1=1, n2=0, sigma=0.5, q_c=np.eye(3),
+             q_p=np.eye(3), prediction=Prediction.PAPER, rule=Rule.DIRECTION_MEMORY,
+             rise_tol=1e-6, rho0=2.0, delta_rho=0.1, k_bound=10.0, c_bar=5.0, c_min=5.0,
+             c_max=5e7, c0=5e6, lam0=1.0, gamma0=1.0, lam_bar=0.5, lam_min=0.01,
+             lam_max=0.99, delta=0.01, trace_bound=4e4, trace_guard=TraceGuard.SCALE,
              gamma_bar=0.5, gamma_min=0.05, gamma_max=1.95)
     d.update(kw)
-    return tuple(d[k] for k in sv.SETTINGS)
+    return SupervisorModel(**{k: int(v) if isinstance(v, Choice) else v for k, v in d.items()})
 
 
 def test_free_parameters_hand_computed():
     s = _settings()
-    assert sv.free_parameters(1, 2.0, 100.0, 0.0, s) == (205.0, 1.0, 1.0)
-    assert sv.free_parameters(1, -3.0, 100.0, 0.0, s)[0] == 5.0  # clipped at c_min
-    assert sv.free_parameters(1, 1e9, 100.0, 0.0, s)[0] == 5e7  # clipped at c_max
-    c, lam, gamma = sv.free_parameters(2, 0.9, 1e5, 0.5, s)
+    assert sv.free_parameters(Supervised.C, 2.0, 100.0, 0.0, s) == (205.0, 1.0, 1.0)
+    assert sv.free_parameters(Supervised.C, -3.0, 100.0, 0.0, s)[0] == 5.0  # clipped at c_min
+    assert sv.free_parameters(Supervised.C, 1e9, 100.0, 0.0, s)[0] == 5e7  # clipped at c_max
+    c, lam, gamma = sv.free_parameters(Supervised.LAMBDA, 0.9, 1e5, 0.5, s)
     assert lam == pytest.approx(0.95)
     assert c == pytest.approx(0.95 * 1e5 / (4e4 * (1 - 0.95 - 0.01)))
-    c, lam, _ = sv.free_parameters(2, 5.0, 1e5, 0.5, s)
+    c, lam, _ = sv.free_parameters(Supervised.LAMBDA, 5.0, 1e5, 0.5, s)
     assert lam == 0.99 and c == 5e7  # at lambda_max the trace rule's gap is 0 -> c_max
-    _, _, gamma = sv.free_parameters(3, 0.5, 1e5, 1.2, s)
+    _, _, gamma = sv.free_parameters(Supervised.GAMMA, 0.5, 1e5, 1.2, s)
     assert gamma == pytest.approx(1.1)
-    assert sv.free_parameters(3, 5.0, 1e5, 1.2, s)[2] == 1.95
+    assert sv.free_parameters(Supervised.GAMMA, 5.0, 1e5, 1.2, s)[2] == 1.95
 
 
 def test_trace_guard():
@@ -178,12 +185,13 @@ LOSSES = st.lists(st.one_of(st.floats(0, 1e6), st.sampled_from([0.0, 1e-300, 1e3
 
 
 @settings(max_examples=300, deadline=None)
-@given(losses=LOSSES, rule=st.sampled_from([0, 1]), mode=st.sampled_from([1, 2, 3]),
+@given(losses=LOSSES, rule=st.sampled_from(list(Rule)),
+       mode=st.sampled_from([Supervised.C, Supervised.LAMBDA, Supervised.GAMMA]),
        nrms=st.lists(st.floats(0, 1e12), min_size=60, max_size=60),
        oscillate=st.booleans(), rho0=st.floats(-10, 10), drho=st.floats(1e-4, 1.0))
 def test_bounds_hold_for_any_loss_sequence(losses, rule, mode, nrms, oscillate, rho0, drho):
     """Whatever the loss does (oscillating, zero, huge), c, lambda, gamma stay in bounds."""
-    s = _settings(mode=mode, rho0=rho0, delta_rho=drho)
+    s = _settings(parameter=mode, rho0=rho0, delta_rho=drho)
     if oscillate:
         losses = [v if i % 2 else 10 * v + 1 for i, v in enumerate(losses)]
     rho1, rho2, direction, prev = rho0, rho0 - drho, 1.0, 0.5
@@ -194,9 +202,9 @@ def test_bounds_hold_for_any_loss_sequence(losses, rule, mode, nrms, oscillate, 
         assert np.isfinite(rho)
         c, lam, gamma = sv.free_parameters(mode, rho, nrms[k], prev, s)
         assert 5.0 <= c <= 5e7
-        assert 0.01 <= lam <= 1.0 and (mode != 2 or lam <= 0.99)
+        assert 0.01 <= lam <= 1.0 and (mode != Supervised.LAMBDA or lam <= 0.99)
         assert 0.05 <= gamma <= 1.95
-        prev = lam if mode == 2 else gamma
+        prev = lam if mode == Supervised.LAMBDA else gamma
         rho2, rho1 = rho1, rho
 
 

@@ -7,10 +7,11 @@ import pytest
 
 import adaptarm
 from adaptarm.config import Config
+from adaptarm.enums import Coulomb
+from adaptarm.plants.pinocchio import PinocchioPlant, inertia_from_parameters
 from adaptarm.robots import paper_arm, planar
 from adaptarm.robots.identify import base_parameters
 from adaptarm.robots.urdf import SHIPPED, point_mass, shipped_arm, urdf_arm
-from adaptarm.urdf_plant import PinocchioDynamics, inertia_from_parameters
 
 SHIPPED_NAMES = sorted(SHIPPED)
 
@@ -26,11 +27,11 @@ def _random_state(rng, n):
             rng.standard_normal(n))
 
 
-def _setup(name, seed, mode=planar.COULOMB_TANH):
+def _setup(name, seed, mode=Coulomb.TANH):
     """A shipped arm with friction, its dynamics, a Pinocchio reference and a generator."""
     arm = _with_friction(shipped_arm(name))
     model = arm.pin_model()
-    return (arm, arm.n_joints, PinocchioDynamics(arm, mode, 0.02), arm.standard(), model,
+    return (arm, arm.n_joints, PinocchioPlant(arm, mode, 0.02), arm.standard(), model,
             model.createData(), np.random.default_rng(seed))
 
 
@@ -40,15 +41,15 @@ def _full_m(model, data, q):
 
 
 @pytest.mark.parametrize("name", SHIPPED_NAMES)
-@pytest.mark.parametrize("mode", [planar.COULOMB_TANH, planar.COULOMB_SIGN])
+@pytest.mark.parametrize("mode", [Coulomb.TANH, Coulomb.SIGN])
 def test_regressor_with_friction_equals_rnea_plus_friction(name, mode):
     arm, n, dyn, pi, model, data, rng = _setup(name, 7, mode)
     y = np.zeros((n, 12 * n))
     worst = 0.0
     for _ in range(300):
         q, qd, qdd, _ = _random_state(rng, n)
-        dyn.regressor(q, qd, qd, qdd, y)
-        coul = np.where(qd > 0, 1.0, -1.0) if mode == planar.COULOMB_SIGN else np.tanh(qd / 0.02)
+        dyn.regressor(q, qd, qd, qdd, None, y)
+        coul = np.where(qd > 0, 1.0, -1.0) if mode == Coulomb.SIGN else np.tanh(qd / 0.02)
         ref = pin.rnea(model, data, q, qd, qdd) + pi[10 * n:11 * n] * qd + pi[11 * n:] * coul
         worst = max(worst, np.max(np.abs(y @ pi - ref)) / np.max(np.abs(ref)))
     assert worst < 1e-10
@@ -62,7 +63,7 @@ def test_slotine_li_regressor_uses_a_skew_symmetric_coriolis_matrix(name):
     y = np.zeros((n, 12 * n))
     for _ in range(40):
         q, qd, qdd_r, qd_r = _random_state(rng, n)
-        dyn.regressor(q, qd, qd_r, qdd_r, y)
+        dyn.regressor(q, qd, qd_r, qdd_r, None, y)
         c = pin.computeCoriolisMatrix(model, data, q, qd)
         g = pin.computeGeneralizedGravity(model, data, q)
         fr = np.zeros(n)
@@ -87,10 +88,10 @@ def test_paper_arm_as_urdf_has_the_analytic_m_v_g():
     for _ in range(500):
         q, qd, _, _ = _random_state(rng, 3)
         m_ref = planar.mass_matrix(lengths, pi_ref, q)
-        g_ref = planar.inverse_dynamics(lengths, 9.81, planar.COULOMB_TANH, 0.01, pi_ref, q,
+        g_ref = planar.inverse_dynamics(lengths, 9.81, Coulomb.TANH, 0.01, pi_ref, q,
                                         zero, zero)
         fr = pi_ref[12:15] * qd + pi_ref[15:18] * np.tanh(qd / 0.01)
-        v_ref = planar.inverse_dynamics(lengths, 9.81, planar.COULOMB_TANH, 0.01, pi_ref, q,
+        v_ref = planar.inverse_dynamics(lengths, 9.81, Coulomb.TANH, 0.01, pi_ref, q,
                                         qd, zero) - g_ref - fr
         g = pin.computeGeneralizedGravity(model, data, q)
         v = pin.nonLinearEffects(model, data, q, qd) - g
@@ -128,12 +129,12 @@ def test_mass_matrix_and_forward_dynamics_of_parameter_vectors(name):
     out_m, qdd = np.zeros((n, n)), np.zeros(n)
     for _ in range(50):
         q, qd, a, _ = _random_state(rng, n)
-        dyn.mass_matrix(pi, q, out_m)
+        dyn.mass_matrix(pi, q, None, out_m)
         assert np.max(np.abs(out_m - _full_m(model, data, q))) < 1e-12 * np.max(np.abs(out_m))
         fr = np.zeros(n)
         dyn.friction(pi, qd, fr)
         tau = pin.rnea(model, data, q, qd, a) + fr
-        dyn.forward_dynamics(pi, q, qd, tau, qdd)
+        dyn.forward_dynamics(pi, q, qd, tau, None, qdd)
         assert np.max(np.abs(qdd - a)) < 1e-8 * max(1.0, np.max(np.abs(a)))
     # the plant follows a changed parameter vector (a payload event)
     heavier = arm.with_values(point_mass(2.0, [0.01, 0.05, 0.1])).standard()
@@ -141,8 +142,8 @@ def test_mass_matrix_and_forward_dynamics_of_parameter_vectors(name):
     fr = np.zeros(n)
     dyn.friction(heavier, qd, fr)
     y = np.zeros((n, 12 * n))
-    dyn.regressor(q, qd, qd, a, y)
-    dyn.forward_dynamics(heavier, q, qd, y @ heavier, qdd)
+    dyn.regressor(q, qd, qd, a, None, y)
+    dyn.forward_dynamics(heavier, q, qd, y @ heavier, None, qdd)
     assert np.max(np.abs(qdd - a)) < 1e-8 * max(1.0, np.max(np.abs(a)))
 
 
@@ -170,7 +171,7 @@ def test_base_parameters_reproduce_the_torques(name, expected):
     model gives the full model's torques at fresh states."""
     arm = shipped_arm(name)
     n = arm.n_joints
-    reg = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.02).inverse_dynamics_regressor
+    reg = PinocchioPlant(arm, Coulomb.TANH, 0.02).inverse_dynamics_regressor
     names = _unknown_all(arm)
     a_u, _, p_true = arm.split(names)
     red = base_parameters(reg, a_u, names, n_joints=n)
@@ -246,35 +247,28 @@ def test_step_api_on_a_urdf_arm_equals_the_simulator():
     """The Python path of Controller.step drives a Pinocchio plant by hand and gets the
     simulator's record bit for bit (UR5, lambda supervised, payload event)."""
     from adaptarm.inputs import prepare
-    from adaptarm.urdf_plant import forward_dynamics
+    from adaptarm.plants import acceleration, integrate
 
     cfg = adaptarm.load_scenario("ur5-payload").with_changes({"simulation.duration": 0.45})
     ref = adaptarm.simulate(cfg)
     ctl = adaptarm.Controller(cfg)
     assert not ctl.compiled
-    args, _ = prepare(cfg)
-    model, timing = args[0], args[5]
-    x = args[8][0].copy()
+    model, data, _, _ = prepare(cfg)
+    plant, pi, events = model.plant, data.plant.pi, model.simulation
+    x = data.plant.x.copy()
     n = 6
     qdd = np.zeros(n)
     t = 0.0
     taus, periods = [], []
-    from adaptarm.plant import hold_torque
-
-    hold = hold_torque.py_func
-    glb = dict(hold.__globals__, forward_dynamics=forward_dynamics)
-    import types
-
-    hold = types.FunctionType(hold.__code__, glb)
     for k in range(len(ref.arrays["t"])):
         assert t == ref.arrays["t"][k]
-        if t >= timing[15][0]:
-            model[4][:] = timing[16][0]
+        if t >= events.event_times[0]:  # the pick-up
+            pi = events.event_pis[0]
         tau, period = ctl.step(t, x[:n], x[n:], qdd)
         taus.append(tau)
         periods.append(period)
-        hold(model, x, tau, period, cfg.simulation.substeps, None, np.zeros((9, n)))
-        forward_dynamics(model, x[:n], x[n:], tau, None, qdd)
+        x = integrate(plant, pi, x, tau, period, cfg.simulation.substeps)
+        qdd = acceleration(plant, pi, x[:n], x[n:], tau)
         t = t + period
     assert np.array_equal(np.array(taus), ref.arrays["tau"])
     assert np.array_equal(np.array(periods), ref.arrays["period"])
@@ -307,7 +301,7 @@ def test_base_parameters_of_the_paper_arm_are_the_textbook_regrouping():
     first moments and inertias of the links before them with l1 = l2 = 0.5 m
     (mx1 + l1 (m2 + m3), Izz1 + l1^2 (m2 + m3), mx2 + l2 m3, Izz2 + l2^2 m3)."""
     arm = shipped_arm("paper-3r-urdf")
-    reg = PinocchioDynamics(arm, planar.COULOMB_TANH, 0.01).inverse_dynamics_regressor
+    reg = PinocchioPlant(arm, Coulomb.TANH, 0.01).inverse_dynamics_regressor
     names = ["m1", "mx1", "my1", "Izz1", "m2", "mx2", "my2", "Izz2", "m3", "mx3", "Izz3",
              "Ixx1"]
     red = base_parameters(reg, arm.split(names)[0], names, n_joints=3)

@@ -15,14 +15,14 @@ import numpy as np
 from numba import njit, prange
 
 from adaptarm.simulate import build_result, compiled_loop, runs_compiled, simulate
+from adaptarm.structures import Run
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _run_parallel(items, t_stops):
-    for i in prange(len(items)):
-        it = items[np.int64(i)]  # prange's index is unsigned; the list wants a signed one
-        compiled_loop(it[0], it[1], it[2], it[3], it[4], it[5], it[6], it[7], it[8], it[9],
-                      t_stops[i])
+def _run_parallel(runs, t_stops):
+    for i in prange(len(runs)):
+        run = runs[np.int64(i)]  # prange's index is unsigned; the list wants a signed one
+        compiled_loop(run.model, run.data, run.record, t_stops[i])
 
 
 def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
@@ -41,7 +41,7 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     chunk : int
         Runs handed to the parallel kernel at once (>= 1; progress granularity).
     progress : callable, optional
-        ``progress(done, total)`` after each chunk.
+        ``progress(done, total)`` in runs, after each chunk.
 
     Returns
     -------
@@ -78,14 +78,14 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             idx = compiled[start:start + chunk]
             t0 = time.perf_counter()
             prepared = [prepare(configs[i], lean=lean) for i in idx]
-            items = List()
-            for args, _ in prepared:
-                items.append(args)
+            runs = List()
+            for model, data, record, _ in prepared:
+                runs.append(Run(model, data, record))
             stops = np.array([configs[i].simulation.duration for i in idx])
-            _run_parallel(items, stops)
+            _run_parallel(runs, stops)
             wall = (time.perf_counter() - t0) / max(len(idx), 1)
-            for i, (args, meta) in zip(idx, prepared, strict=True):
-                results[i] = build_result(configs[i], args, meta, wall, lean=lean)
+            for i, (_, data, record, meta) in zip(idx, prepared, strict=True):
+                results[i] = build_result(configs[i], data, record, meta, wall, lean=lean)
             done += len(idx)
             if progress is not None:
                 progress(done, len(configs))

@@ -115,7 +115,8 @@ def run(
         task = progress.add_task(f"{cfg.name}", total=1.0)
         try:
             result = adaptarm.simulate(cfg,
-                                       progress=lambda f: progress.update(task, completed=f))
+                                       progress=lambda done, total: progress.update(
+                                           task, completed=done / total))
         except ValueError as exc:  # a run the config allows but this machine cannot hold
             progress.stop()
             _fail([str(exc)])
@@ -380,7 +381,7 @@ def config_params(
         _fail(exc.args[0])
     from adaptarm.inputs import prepare
 
-    _, meta = prepare(cfg, lean=True)
+    *_, meta = prepare(cfg, lean=True)
     arm, base = meta["arm"], meta["base"]
     unknown = set(base.full_names if base else meta["unknown"])
     table = Table(title=f"{arm.name}: {arm.n_joints} joints ({arm.source})")

@@ -1,11 +1,10 @@
 """The controller alone, for your own control loop: ``tau, T = controller.step(t, q, qd)``.
 
-It is the simulator's own code: :func:`adaptarm.simulate._controller` (reference,
-sampling law, loss and supervisor, estimator, control law, limits) and
-:func:`adaptarm.simulate.commit`, compiled together (run as Python over Pinocchio for
-URDF arms), on the arrays
-:func:`adaptarm.inputs.prepare` builds from a config. A test drives a plant with it
-and gets the simulator's record bit for bit.
+It is the simulator's own code: :func:`adaptarm.control.sample.controller_sample`
+(reference, sampling law, loss and supervisor, estimator, control law, limits) and
+:func:`adaptarm.control.sample.commit`, compiled together (run as Python over
+Pinocchio for URDF arms), on the structures :mod:`adaptarm.inputs` builds from a
+config. A test drives a plant with it and gets the simulator's record bit for bit.
 
 Example::
 
@@ -19,38 +18,28 @@ Example::
 
 from __future__ import annotations
 
-import types
-
 import numpy as np
 
-from adaptarm._jit import kernel
-from adaptarm.control.faults import FAULT_DROPPED, FAULT_NONFINITE, FAULT_OK
-from adaptarm.simulate import (
-    CONTROLLER_OUTPUTS,
-    _controller,
-    commit,
-    compiles,
-    make_buffers,
-    python_env,
-    python_functions,
-)
+from adaptarm.control.sample import commit, controller_sample
+from adaptarm.enums import Fault
+from adaptarm.jit import kernel
+from adaptarm.plants import compiles
+from adaptarm.structures import SCALARS, make_scratch, records
+
+#: What :attr:`Controller.last` holds after a step (record names, ``adaptarm.results``).
+CONTROLLER_OUTPUTS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "loss",
+                      "loss_pred", "rho", "supervisor_action", "trace_guard")
 
 
-def _step_code(model, ctrl, est, sup, traj, timing, safety, state, buf, t, fault):
-    k = state[8][0]
-    state[7][0] = t
-    out = _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, fault)
-    commit(state, buf, k, t, out[0], fault == 0)
-    return out
+def _step(model, ctl, s, t, fault, out_rows):
+    """Sample k at the caller's instant ``t``: the controller's sample, then the commit."""
+    ctl.clock[0].t = t
+    out = out_rows[0]
+    controller_sample(model, ctl, s, t, fault, out)
+    commit(ctl, s, t, out.period, fault == Fault.OK)
 
 
-_step = kernel(_step_code)
-
-
-def _python_step(config):
-    """:func:`_step_code` as Python, with the config's model functions (URDF arms)."""
-    env = python_env(*python_functions(config))
-    return types.FunctionType(_step_code.__code__, env, "_step_python"), env["make_buffers"]
+_compiled_step = kernel(_step)
 
 
 class Controller:
@@ -72,25 +61,23 @@ class Controller:
 
     def __init__(self, config):
         self.config = config
-        self.compiled = compiles(config)
-        if self.compiled:
-            self._step_fn, self._make_buffers = _step, make_buffers
-        else:
-            self._step_fn, self._make_buffers = _python_step(config)
         self.reset()
 
     def reset(self) -> None:
         """Back to the initial estimate, gain and supervisor state (sample 0)."""
-        from adaptarm.inputs import prepare
+        from adaptarm.inputs import build_model, controller_data
 
-        args, meta = prepare(self.config, lean=True)
-        (self._model, self._ctrl, self._est, self._sup, self._traj, self._timing, _,
-         self._safety, self._state, _) = args
-        self.param_names = meta["unknown"]
-        self.n_joints = meta["arm"].n_joints
-        a_unknown = self._ctrl[0]
-        self._buf = self._make_buffers(self._model, self.n_joints, a_unknown.shape[0],
-                                       a_unknown.shape[1])
+        model, rob = build_model(self.config, lean=True)
+        self._model = model
+        self._data = controller_data(self.config, rob)
+        self.param_names = rob.unknown
+        self.n_joints = rob.n_joints
+        a_unknown = model.controller.a_unknown
+        self._scratch = make_scratch(model.plant, self.n_joints, a_unknown.shape[0],
+                                     a_unknown.shape[1])
+        self._out = records(SCALARS)
+        self.compiled = self.config.simulation.engine != "python" and compiles(model.plant)
+        self._step_fn = _compiled_step if self.compiled else _step
         self._t_last = -np.inf
         self.last = {}
 
@@ -131,27 +118,27 @@ class Controller:
         if not np.isfinite(t) or t < self._t_last:
             raise ValueError(f"t: {t}; allowed: finite and >= the previous step's "
                              f"{self._t_last}")
-        buf_q, buf_qd = self._buf[16], self._buf[17]
+        s = self._scratch
         if q is None or qd is None:
-            fault = FAULT_DROPPED
+            fault = Fault.DROPPED
         else:
-            buf_q[:] = self._vector("q", q)
-            buf_qd[:] = self._vector("qd", qd)
-            fault = FAULT_OK if (np.all(np.isfinite(buf_q)) and np.all(np.isfinite(buf_qd))) \
-                else FAULT_NONFINITE
+            s.q[:] = self._vector("q", q)
+            s.qd[:] = self._vector("qd", qd)
+            fault = Fault.OK if (np.all(np.isfinite(s.q)) and np.all(np.isfinite(s.qd))) \
+                else Fault.NONFINITE
         if qdd is not None:
-            self._state[6][:] = self._vector("qdd", qdd)
-        elif self.config.estimator.acceleration == "ideal" and self._state[8][0] > 0:
+            s.qdd[:] = self._vector("qdd", qdd)
+        elif self.config.estimator.acceleration == "ideal" and self._data.clock.k[0] > 0:
             raise ValueError("qdd: estimator.acceleration = 'ideal' needs the measured "
                              "acceleration; pass qdd or choose 'difference' or 'filtered'")
-        out = self._step_fn(self._model, self._ctrl, self._est, self._sup, self._traj,
-                            self._timing, self._safety, self._state, self._buf, t, fault)
+        self._step_fn(self._model, self._data, s, t, int(fault), self._out)
         self._t_last = t
-        self.last = dict(zip(CONTROLLER_OUTPUTS, (float(v) for v in out), strict=True))
+        out = self._out[0]
+        self.last = {name: float(out[name]) for name in CONTROLLER_OUTPUTS}
         self.last["fault"] = int(fault)
-        return self._buf[24].copy(), float(out[0])
+        return s.tau.copy(), float(out.period)
 
     @property
     def p_hat(self) -> np.ndarray:
         """The current estimate (the one the next step uses), shape (r,)."""
-        return self._state[1].copy()
+        return self._data.p_hat.copy()

@@ -40,67 +40,68 @@ from pathlib import Path
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel
+from adaptarm.jit import inline_kernel
+from adaptarm.structures import METRICS_JOINT, METRICS_TOTAL, SCALAR_VARS, Metrics, records
 
-#: What the loop's status codes (``adaptarm.control.safety``) mean.
-STATUS_MESSAGES = {0: "ok", 1: "diverged: non-finite plant state",
-                   2: "diverged: |q| or |qd| beyond simulation.max_abs_q / max_abs_qd",
-                   3: "diverged: estimate non-finite or beyond simulation.max_abs_p",
-                   4: "diverged: M_hat(q) of the estimate not positive definite"}
-
-#: Per-sample scalar variables, in the loop's column order.
-SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f",
-               "loss", "loss_pred", "rho", "supervisor_action", "trace_guard", "fault")
-#: Variables of the record, in order (``f`` optional).
-RECORD_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat") + SCALAR_VARS
+#: Per-joint variables of the record, in order.
+JOINT_VARS = ("q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau")
+#: Variables of the record, in order (``t`` the coordinate; ``f`` optional).
+RECORD_VARS = JOINT_VARS + ("p_hat",) + SCALAR_VARS
 
 
-def metric_accumulators(n: int) -> np.ndarray:
-    """Zeroed accumulators for :func:`accumulate_metrics`, shape (4n + 3,)."""
-    return np.zeros(4 * n + 3)
+_LEAN = ("a lean result (simulate(..., lean=True)) has no per-sample record; run without "
+         "lean=True to get one")
+
+
+def metric_accumulators(n: int) -> Metrics:
+    """Zeroed running metrics of an n-joint run, for :func:`accumulate_metrics`."""
+    return Metrics(records(METRICS_JOINT, n), records(METRICS_TOTAL))
 
 
 @inline_kernel
-def accumulate_metrics(acc, q_ref, x, period, after_tf):
+def accumulate_metrics(metrics, q_ref, x, period, after_tf):
     """Add sample k to the running metrics (the lean record's only memory).
 
-    ``acc`` (4n + 3,): per joint j, ``acc[4j:4j+4]`` = sum e^2 T, sum |e| T, max |e|,
-    sum e^2 after t_f; then [max |e| over joints, sum ||e||^2 after t_f, samples
-    after t_f]. ``x`` is the true plant state (2n,).
+    Per joint (``metrics.joints``): sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f;
+    over the joints (``metrics.total``): max |e|, sum ||e||^2 after t_f, samples after
+    t_f. ``x`` is the true plant state (2n,).
     """
-    n = q_ref.shape[0]
+    total = metrics.total[0]
     sq_norm = 0.0
-    for j in range(n):
+    for j in range(q_ref.shape[0]):
+        joint = metrics.joints[j]
         e = q_ref[j] - x[j]
         a = abs(e)
-        acc[4 * j] += e * e * period
-        acc[4 * j + 1] += a * period
-        if a > acc[4 * j + 2]:
-            acc[4 * j + 2] = a
-        if a > acc[4 * n]:
-            acc[4 * n] = a
+        joint.ise += e * e * period
+        joint.iae += a * period
+        if a > joint.peak:
+            joint.peak = a
+        if a > total.peak:
+            total.peak = a
         if after_tf:
-            acc[4 * j + 3] += e * e
+            joint.sq_after += e * e
         sq_norm += e * e
     if after_tf:
-        acc[4 * n + 1] += sq_norm
-        acc[4 * n + 2] += 1.0
+        total.sq_after += sq_norm
+        total.n_after += 1.0
 
 
-def metrics_from_accumulators(acc, *, n, samples, p_final, p_true, param_names) -> dict:
-    """The :func:`compute_metrics` dict from running accumulators (lean mode)."""
+def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names) -> dict:
+    """The :func:`compute_metrics` dict from running metrics (lean mode)."""
     out: dict = {}
-    after = acc[4 * n + 2]
-    out["ise"] = float(sum(acc[4 * j] for j in range(n)))
-    out["iae"] = float(sum(acc[4 * j + 1] for j in range(n)))
-    out["max_abs_error"] = float(acc[4 * n]) if samples else float("nan")
-    out["rms_error_after_tf"] = float(np.sqrt(acc[4 * n + 1] / after)) if after else float("nan")
-    for j in range(n):
-        s = f"_j{j + 1}"
-        out["ise" + s] = float(acc[4 * j])
-        out["iae" + s] = float(acc[4 * j + 1])
-        out["max_abs_error" + s] = float(acc[4 * j + 2]) if samples else float("nan")
-        out["rms_error_after_tf" + s] = (float(np.sqrt(acc[4 * j + 3] / after)) if after
+    joints, total = metrics.joints, metrics.total[0]
+    after = float(total.n_after)
+    out["ise"] = float(sum(float(j.ise) for j in joints))
+    out["iae"] = float(sum(float(j.iae) for j in joints))
+    out["max_abs_error"] = float(total.peak) if samples else float("nan")
+    out["rms_error_after_tf"] = (float(np.sqrt(total.sq_after / after)) if after
+                                 else float("nan"))
+    for i, joint in enumerate(joints):
+        s = f"_j{i + 1}"
+        out["ise" + s] = float(joint.ise)
+        out["iae" + s] = float(joint.iae)
+        out["max_abs_error" + s] = float(joint.peak) if samples else float("nan")
+        out["rms_error_after_tf" + s] = (float(np.sqrt(joint.sq_after / after)) if after
                                          else float("nan"))
     out.update(_parameter_metrics(p_final, p_true, param_names))
     out["n_samples"] = int(samples)
@@ -153,42 +154,101 @@ def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -
     return out
 
 
-@dataclass
+Array = np.ndarray | None
+
+
+@dataclass(eq=False)
 class SimulationResult:
     """A run's record: named arrays indexed by sample k, plus its config and status.
+
+    Every array of the module schema is an attribute (``res.q``, ``res.period``, ...):
+    shape (K,) or (K, n) or (K, r); all None for a lean run, ``f`` None unless
+    recorded. :attr:`arrays` gives them as a dict.
 
     Attributes
     ----------
     config : Config
         The configuration that produced it.
-    arrays : dict of str to ndarray
-        ``t`` (K,), ``q`` (K, n), ... as in the module schema; ``f`` may be None.
     param_names : tuple of str
         Names of the estimated parameters.
     p_true : ndarray, shape (r,)
-        True values of the estimated parameters.
+        True values of the estimated parameters (after the plant's last event).
     status : str
         ``"ok"`` or the reason the run stopped early.
     wall_time : float
-        Seconds spent in :func:`adaptarm.simulate`.
+        Seconds spent in :func:`adaptarm.simulate` (compilation included).
     final_p_hat : ndarray, shape (r,)
         Estimate after the last update.
     """
 
     config: object
-    arrays: dict
     param_names: tuple
     p_true: np.ndarray
     status: str
     wall_time: float
     final_p_hat: np.ndarray
+    t: Array = None                 #: (K,) sample instants t_k [s]
+    q: Array = None                 #: (K, n) plant angles at t_k [rad]
+    qd: Array = None                #: (K, n) plant rates [rad/s]
+    q_ref: Array = None             #: (K, n) reference [rad]
+    qd_ref: Array = None            #: (K, n) [rad/s]
+    qdd_ref: Array = None           #: (K, n) [rad/s^2]
+    tau: Array = None               #: (K, n) torque held on [t_k, t_{k+1}) [N m]
+    p_hat: Array = None             #: (K, r) estimate used at t_k
+    period: Array = None            #: (K,) T_k [s]
+    period_law_raw: Array = None    #: (K,) the law's T_bar_k [s]
+    c: Array = None                 #: (K,) c_k
+    lam: Array = None               #: (K,) lambda_k
+    gamma: Array = None             #: (K,) gamma_k
+    wfw_norm: Array = None          #: (K,) ||W_k F_k W_k^T||
+    trace_f: Array = None           #: (K,) trace(F_k)
+    loss: Array = None              #: (K,) J_k
+    loss_pred: Array = None         #: (K,) J_k's predicted part
+    rho: Array = None               #: (K,) rho_k
+    supervisor_action: Array = None  #: (K,) rho's move: -1, 0, +1
+    trace_guard: Array = None       #: (K,) 1 where the trace guard acted
+    fault: Array = None             #: (K,) the reading's fault code
+    f: Array = None                 #: (K, r, r) F_k, with simulation.record_covariance
     _metrics: dict | None = field(default=None, repr=False)
 
-    def __getattr__(self, name):
-        arrays = self.__dict__.get("arrays") or {}
-        if name in arrays:
-            return arrays[name]
-        raise AttributeError(name)
+    @classmethod
+    def from_arrays(cls, arrays: dict | None, **kwargs) -> SimulationResult:
+        """A result from a dict of the schema's arrays (None: a lean result)."""
+        return cls(**kwargs, **(arrays or {}))
+
+    @property
+    def arrays(self) -> dict | None:
+        """The record as ``{name: array}`` (``t``, :data:`RECORD_VARS`, ``f``); None if lean."""
+        if self.t is None:
+            return None
+        return {name: getattr(self, name) for name in ("t",) + RECORD_VARS + ("f",)}
+
+    def to_pandas(self):
+        """The record as a :class:`pandas.DataFrame`, a row a sample, indexed by ``t``.
+
+        Columns: ``q_1`` ... ``tau_n`` (joints 1-based), ``p_hat_<name>`` per estimated
+        parameter, and the per-sample scalars by name (``period``, ``c``, ...). F_k is
+        left out (see :meth:`to_dataset`).
+
+        Raises
+        ------
+        ValueError
+            For a lean result (no per-sample record).
+        """
+        import pandas as pd
+
+        if self.t is None:
+            raise ValueError(_LEAN)
+        cols = {}
+        for name in JOINT_VARS:
+            arr = getattr(self, name)
+            for j in range(arr.shape[1]):
+                cols[f"{name}_{j + 1}"] = arr[:, j]
+        for i, pname in enumerate(self.param_names):
+            cols[f"p_hat_{pname}"] = self.p_hat[:, i]
+        for name in SCALAR_VARS:
+            cols[name] = getattr(self, name)
+        return pd.DataFrame(cols, index=pd.Index(self.t, name="t"))
 
     @property
     def metrics(self) -> dict:
@@ -211,9 +271,8 @@ class SimulationResult:
 
         from adaptarm import __version__
 
-        if self.arrays is None:
-            raise ValueError("a lean result (simulate(..., lean=True)) has no per-sample "
-                             "record; run without lean=True to get one")
+        if self.t is None:
+            raise ValueError(_LEAN)
         a = self.arrays
         n = a["q"].shape[1]
         joints = np.arange(1, n + 1)
@@ -264,7 +323,7 @@ class SimulationResult:
         for name in RECORD_VARS:
             arrays[name] = ds[name].values
         arrays["f"] = ds["f"].values if "f" in ds else None
-        return cls(config=Config.from_toml(ds.attrs["config"]), arrays=arrays,
+        return cls.from_arrays(arrays, config=Config.from_toml(ds.attrs["config"]),
                    param_names=tuple(str(p) for p in ds["param"].values),
                    p_true=np.atleast_1d(ds.attrs["p_true"]), status=str(ds.attrs["status"]),
                    wall_time=float(ds.attrs.get("wall_time_s", np.nan)),

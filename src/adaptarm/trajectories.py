@@ -10,10 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel, kernel
-
-#: Profile kinds (config field ``trajectory.kind``).
-KINDS = {"cubic": 0, "quintic": 1}
+from adaptarm.enums import Profile
+from adaptarm.jit import inline_kernel, kernel
 
 
 @inline_kernel
@@ -27,7 +25,7 @@ def point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd):
             qdd[i] = 0.0
         return
     s = t / tf
-    if kind == 0:
+    if kind == Profile.CUBIC:
         h = 3.0 * s * s - 2.0 * s**3
         hd = (6.0 * s - 6.0 * s * s) / tf
         hdd = (6.0 - 12.0 * s) / (tf * tf)
@@ -49,7 +47,8 @@ def point_to_point(kind, q0, qf, tf, t):
     Parameters
     ----------
     kind : int
-        0 cubic ``3s^2 - 2s^3`` (zero end velocity), 1 quintic ``10s^3 - 15s^4 + 6s^5``
+        A :class:`~adaptarm.enums.Profile`: cubic ``3s^2 - 2s^3`` (zero end velocity),
+        quintic ``10s^3 - 15s^4 + 6s^5``
         (zero end velocity and acceleration); ``s = t / tf``.
     q0, qf : ndarray, shape (n,)
         Start and goal [rad].
@@ -89,8 +88,8 @@ class PointToPoint:
     t_f: float
 
     def __post_init__(self):
-        if self.kind not in KINDS:
-            raise ValueError(f"trajectory.kind: {self.kind!r}; allowed: {sorted(KINDS)}")
+        if self.kind not in Profile.labels():
+            raise ValueError(f"trajectory.kind: {self.kind!r}; allowed: {list(Profile.labels())}")
         if len(self.start) != len(self.goal):
             raise ValueError("trajectory: start and goal need the same number of joints")
         if not self.t_f > 0:
@@ -98,7 +97,7 @@ class PointToPoint:
 
     def __call__(self, t: float):
         """Reference ``(q, qd, qdd)`` at time ``t`` [s], each shape (n,)."""
-        return point_to_point(KINDS[self.kind], np.asarray(self.start, float),
+        return point_to_point(Profile.of(self.kind), np.asarray(self.start, float),
                               np.asarray(self.goal, float), float(self.t_f), float(t))
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def _check_definite(field: str, mat: np.ndarray, *, strict: bool) -> None:
+def check_definite(field: str, mat: np.ndarray, *, strict: bool) -> None:
     """Check a settings matrix; raise a ValueError naming ``field`` if it fails.
 
     It must be finite, symmetric, and positive definite (``strict``) or semidefinite.

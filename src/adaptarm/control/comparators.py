@@ -11,10 +11,12 @@
 
 from __future__ import annotations
 
-from adaptarm._jit import inline_kernel
+import numpy as np
 
-#: Controller kinds (config ``controller.kind``).
-KINDS = {"adaptive-ct": 0, "computed-torque": 1, "craig": 2, "slotine-li": 3}
+from adaptarm.control.computed_torque import computed_torque, parameter_regressor
+from adaptarm.jit import dual_kernel, inline_kernel
+from adaptarm.plants import mass_matrix, regressor
+from adaptarm.robots.planar import cholesky_solve_inplace
 
 
 @inline_kernel
@@ -35,3 +37,47 @@ def gradient_step(p_hat, w, v, gamma, period, out):
         for i in range(v.shape[0]):
             acc += w[i, j] * v[i]
         out[j] = p_hat[j] + period * gamma[j] * acc
+
+
+@dual_kernel
+def craig_update(model, ctl, s, period):
+    """Craig, Hsu & Sastry's update into ``s.p_next``: ``P + T Gamma W^T M_hat^-1 E1``.
+
+    ``E1 = de + Psi e`` with M_hat(q_k) of the current estimate; ``s.w`` holds W on the
+    measured motion. The update is not taken (``P_{k+1} = P_k``) where M_hat(q_k) of the
+    new estimate is not positive definite, or the estimate is not finite.
+    """
+    ctrl = model.controller
+    n = s.e.shape[0]
+    standard_estimate(ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.pi)
+    mass_matrix(model.plant, s.pi, s.q, s.ws, s.m)
+    for i in range(n):
+        s.e1[i] = s.ed[i] + ctrl.psi[i] * s.e[i]
+    cholesky_solve_inplace(s.m, s.e1, s.e1, n)
+    gradient_step(ctl.p_hat, s.w, s.e1, ctrl.adapt_gain, period, s.p_next)
+    # keep the estimate where M_hat(q_k) stays positive definite
+    standard_estimate(ctrl.a_unknown, ctrl.pi_known, s.p_next, s.pi)
+    mass_matrix(model.plant, s.pi, s.q, s.ws, s.m)
+    cholesky_solve_inplace(s.m, s.ed, s.e1, n)
+    if not (np.all(np.isfinite(s.p_next)) and np.isfinite(s.e1[0])):
+        s.p_next[:] = ctl.p_hat
+
+
+@dual_kernel
+def slotine_li(model, ctl, s, period):
+    """Slotine and Li's torque into ``s.tau`` and update into ``s.p_next``.
+
+    ``tau = Y(q, qd, qd_r, qdd_r) P + K_D s``, ``dP/dt = Gamma Y^T s`` with
+    ``s = de + Lambda e``, ``qd_r = qd_d + Lambda e``, ``qdd_r = qdd_d + Lambda de``.
+    """
+    ctrl = model.controller
+    for i in range(s.e.shape[0]):
+        s.qd_r[i] = s.qd_ref[i] + ctrl.sl_lambda[i] * s.e[i]
+        s.a_cmd[i] = s.qdd_ref[i] + ctrl.sl_lambda[i] * s.ed[i]
+        s.sl_s[i] = s.ed[i] + ctrl.sl_lambda[i] * s.e[i]
+    regressor(model.plant, s.q, s.qd, s.qd_r, s.a_cmd, s.ws, s.y)
+    computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.tau)
+    for i in range(s.e.shape[0]):
+        s.tau[i] += ctrl.sl_kd[i] * s.sl_s[i]
+    parameter_regressor(s.y, ctrl.a_unknown, ctrl.pi_known, s.w, s.known)
+    gradient_step(ctl.p_hat, s.w, s.sl_s, ctrl.adapt_gain, period, s.p_next)

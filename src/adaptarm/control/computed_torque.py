@@ -6,7 +6,7 @@
 
 from __future__ import annotations
 
-from adaptarm._jit import inline_kernel
+from adaptarm.jit import inline_kernel
 
 
 @inline_kernel

@@ -11,12 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel, kernel
-
-#: Matrix norms (config field ``estimator.norm``).
-NORMS = {"spectral": 0, "frobenius": 1}
-#: Acceleration sources for the regressor of the update (``estimator.acceleration``).
-ACCELERATIONS = {"ideal": 0, "difference": 1, "filtered": 2}
+from adaptarm.enums import Acceleration, Norm
+from adaptarm.jit import inline_kernel, kernel
 
 
 @inline_kernel
@@ -70,9 +66,10 @@ def max_eig_sym(a):
 def sym_norm(a, norm):
     """Spectral (largest eigenvalue) or Frobenius norm of a symmetric PSD matrix.
 
-    ``a`` is used as scratch by the spectral norm (overwritten).
+    ``a`` is used as scratch by the spectral norm (overwritten); ``norm`` is a
+    :class:`~adaptarm.enums.Norm`.
     """
-    if norm == 1:
+    if norm == Norm.FROBENIUS:
         return np.sqrt(np.sum(a * a))
     return max_eig_sym(a)
 
@@ -147,7 +144,7 @@ def update(p_hat, f, w, e_tau, c, lam, norm):
     lam : float
         Forgetting factor ``lambda_k`` in (0, 1].
     norm : int
-        0 spectral, 1 Frobenius.
+        A :class:`~adaptarm.enums.Norm`.
 
     Returns
     -------
@@ -174,17 +171,17 @@ def measured_acceleration(mode, qdd_plant, qd, qd_prev, period_prev, tau_filter,
     Parameters
     ----------
     mode : int
-        0 ``ideal``: the plant's true acceleration just before ``t_k``;
-        1 ``difference``: ``(qd_k - qd_{k-1}) / T_{k-1}``;
-        2 ``filtered``: that difference through a first-order low-pass of time
+        An :class:`~adaptarm.enums.Acceleration`. ``IDEAL``: the plant's true
+        acceleration just before ``t_k``; ``DIFFERENCE``: ``(qd_k - qd_{k-1}) / T_{k-1}``;
+        ``FILTERED``: that difference through a first-order low-pass of time
         constant ``tau_filter`` [s]; ``acc`` holds the filter state (its last output).
     """
     for i in range(acc.shape[0]):
-        if mode == 0:
+        if mode == Acceleration.IDEAL:
             acc[i] = qdd_plant[i]
         else:
             diff = (qd[i] - qd_prev[i]) / period_prev
-            if mode == 1:
+            if mode == Acceleration.DIFFERENCE:
                 acc[i] = diff
             else:
                 acc[i] += (1.0 - np.exp(-period_prev / tau_filter)) * (diff - acc[i])

@@ -17,11 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel
-
-FAULT_OK = 0
-FAULT_DROPPED = 1
-FAULT_NONFINITE = 2
+from adaptarm.enums import Fault
+from adaptarm.jit import inline_kernel
 
 
 @inline_kernel
@@ -57,24 +54,25 @@ def measure(x, k, faults, q_out, qd_out):
         True plant state.
     k : int
         Sample index.
-    faults : tuple
-        ``(seed, noise_q [rad], noise_qd [rad/s], quantum [rad] (0: off), drop_rate,
-        nonfinite_rate)``.
+    faults : FaultModel
+        Seed, noise on q [rad] and qd [rad/s], encoder quantum [rad] (0: off), drop and
+        non-finite rates.
     q_out, qd_out : ndarray, shape (n,)
         The reading (may hold NaN/Inf when the code says so).
 
     Returns
     -------
     int
-        FAULT_OK, FAULT_DROPPED or FAULT_NONFINITE.
+        A :class:`~adaptarm.enums.Fault` value (kernels return codes as plain ints).
     """
-    seed, noise_q, noise_qd, quantum, drop_rate, nonfinite_rate = faults
+    seed, noise_q, noise_qd, quantum = faults.seed, faults.noise_q, faults.noise_qd, faults.quantum
+    drop_rate, nonfinite_rate = faults.drop_rate, faults.nonfinite_rate
     n = q_out.shape[0]
     for i in range(n):
         q_out[i] = x[i]
         qd_out[i] = x[n + i]
     if drop_rate > 0.0 and uniform(seed, k, 1) < drop_rate:
-        return FAULT_DROPPED
+        return Fault.DROPPED.value
     for i in range(n):
         if noise_q > 0.0:
             q_out[i] += noise_q * normal(seed, k, 100 + i)
@@ -91,5 +89,5 @@ def measure(x, k, faults, q_out, qd_out):
             qd_out[which - n] = bad
     for i in range(n):
         if not (np.isfinite(q_out[i]) and np.isfinite(qd_out[i])):
-            return FAULT_NONFINITE
-    return FAULT_OK
+            return Fault.NONFINITE.value
+    return Fault.OK.value

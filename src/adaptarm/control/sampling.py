@@ -29,13 +29,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel
-
-#: Period laws (config ``sampling.law``); 0 and 1 are the fixed ones.
-LAWS = {"constant": 0, "sequence": 1, "eq14": 2, "law1": 3, "law2": 4, "law3": 5,
-        "law4": 6, "law5": 7, "law6": 8, "second-difference": 9}
-#: Schedules of the band (config ``sampling.schedule``).
-SCHEDULES = {"none": 0, "shrink": 1, "converge": 2, "stop": 3}
+from adaptarm.enums import Law, Schedule
+from adaptarm.jit import dual_kernel, inline_kernel
 
 
 @inline_kernel
@@ -45,7 +40,7 @@ def law_raw(law, c, beta, t_prev, d, dd, t_0, t_max):
     Parameters
     ----------
     law : int
-        A value of :data:`LAWS` >= 2.
+        An adaptive :class:`~adaptarm.enums.Law` (not CONSTANT or SEQUENCE).
     c, beta : float
         The law's constant C > 0 and the second-difference weight beta >= 0.
     t_prev : float
@@ -58,29 +53,31 @@ def law_raw(law, c, beta, t_prev, d, dd, t_0, t_max):
     if np.isnan(d) or np.isnan(dd):
         return t_0
     a = abs(d)
-    if law == 3:
+    if law == Law.LAW1:
         return t_max * t_prev * t_prev / (c * d * d + t_prev * t_prev)
-    if law == 6:
+    if law == Law.LAW4:
         return t_max - c * a / t_prev
-    if law == 7:
+    if law == Law.LAW5:
         return t_max * t_prev / (c * a + t_prev)
-    if law == 9:
+    if law == Law.SECOND_DIFFERENCE:
         den = a + beta * abs(dd)
         return t_max if den == 0.0 else c * t_prev / den
     if a == 0.0:
         return t_max
-    if law == 2:
+    if law == Law.EQ14:
         return c * t_prev / (a / t_prev)
-    if law == 4:
+    if law == Law.LAW2:
         return c * t_prev / a
-    if law == 5:
+    if law == Law.LAW3:
         return c * t_prev ** (2.0 / 3.0) / a ** (2.0 / 3.0)
-    return np.sqrt(c * t_prev / a)  # law6
+    return np.sqrt(c * t_prev / a)  # Law.LAW6
 
 
 @inline_kernel
 def next_period(raw, t, t_0, t_min, t_max, schedule, tau, t_stop):
     """Saturate ``raw`` (T_bar_k) to the band at time ``t`` under a schedule.
+
+    ``schedule`` is a :class:`~adaptarm.enums.Schedule`.
 
     Returns
     -------
@@ -91,14 +88,14 @@ def next_period(raw, t, t_0, t_min, t_max, schedule, tau, t_stop):
         return t_0
     lo = t_min
     hi = t_max
-    if schedule == 1:
+    if schedule == Schedule.SHRINK:
         w = np.exp(-t / tau)
         lo = t_0 - (t_0 - t_min) * w
         hi = t_0 + (t_max - t_0) * w
     period = lo if raw <= lo else (hi if raw >= hi else raw)
-    if schedule == 2:
+    if schedule == Schedule.CONVERGE:
         period = t_0 + (period - t_0) * np.exp(-t / tau)
-    elif schedule == 3 and t >= t_stop:
+    elif schedule == Schedule.STOP and t >= t_stop:
         period = t_0
     # the schedules' arithmetic can round an ulp past a bound: the band is a hard limit
     return t_min if period < t_min else (t_max if period > t_max else period)
@@ -117,3 +114,49 @@ def driving_error(e, joint, unit_scale):
     for i in range(e.shape[0]):
         acc += e[i] * e[i]
     return np.sqrt(acc) * unit_scale
+
+
+@dual_kernel
+def choose_period(smp, clock, hist_e, e, valid, t, out):
+    """T_k of sample k into ``out.period`` (and the law's raw value, ``out.period_law_raw``).
+
+    Parameters
+    ----------
+    smp : SamplingModel
+        The law and its band.
+    clock : record
+        The controller's clock (:data:`adaptarm.structures.CLOCK`): k, T_{k-1} and the
+        number of errors in the history.
+    hist_e : ndarray, shape (H, n)
+        Past accepted errors, oldest first; before E_k is pushed its last row is E_{k-1}.
+    e : ndarray, shape (n,)
+        E_k.
+    valid : bool
+        Whether sample k brought a usable reading (else the last period is kept).
+    t : float
+        t_k [s], for the schedules.
+    out : record
+        A row of :data:`adaptarm.structures.SCALARS`.
+    """
+    k = clock.k
+    last = hist_e.shape[0] - 1
+    if smp.law == Law.CONSTANT or smp.law == Law.SEQUENCE:
+        period = smp.periods[k % smp.periods.shape[0]]
+        raw = period
+    elif k == 0:
+        period = smp.t0
+        raw = smp.t0
+    elif not valid:
+        period = clock.period  # no reading: keep the last period
+        raw = np.nan
+    else:
+        eps = driving_error(e, smp.joint, smp.unit_scale)
+        eps1 = driving_error(hist_e[last], smp.joint, smp.unit_scale)
+        dd = 0.0
+        if clock.n_hist >= 2:
+            dd = eps - 2.0 * eps1 + driving_error(hist_e[last - 1], smp.joint, smp.unit_scale)
+        raw = law_raw(smp.law, smp.c, smp.beta, clock.period, eps - eps1, dd, smp.t0, smp.t_max)
+        period = next_period(raw, t, smp.t0, smp.t_min, smp.t_max, smp.schedule,
+                             smp.schedule_tau, smp.stop_time)
+    out.period = period
+    out.period_law_raw = raw

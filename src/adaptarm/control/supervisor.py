@@ -21,25 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel
-
-#: Supervised free parameter (config ``supervisor.parameter``).
-PARAMETERS = {"none": 0, "c": 1, "lambda": 2, "gamma": 3}
-#: Reading of the rho rule (config ``supervisor.rule``).
-RULES = {"literal": 0, "direction-memory": 1}
-#: Error prediction over the prediction horizon (config ``supervisor.prediction``).
-PREDICTIONS = {"paper": 0, "quadratic": 1}
-
-
-#: Layout of the supervisor settings tuple the loop receives (built by
-#: :func:`adaptarm.simulate.prepare`); ``S_<NAME>`` is the index of each entry.
-SETTINGS = ("mode", "active", "n1", "n2", "sigma", "q_c", "q_p", "prediction", "rule",
-            "rise_tol", "rho0", "delta_rho", "k_bound", "c_bar", "c_min", "c_max", "c0",
-            "lam0", "gamma0", "lam_bar", "lam_min", "lam_max", "delta", "trace_bound",
-            "guard", "gamma_bar", "gamma_min", "gamma_max")
-(S_MODE, S_ACTIVE, S_N1, S_N2, S_SIGMA, S_QC, S_QP, S_PRED, S_RULE, S_TOL, S_RHO0, S_DRHO,
- S_K, S_C_BAR, S_C_MIN, S_C_MAX, S_C0, S_LAM0, S_GAMMA0, S_LAM_BAR, S_LAM_MIN, S_LAM_MAX,
- S_DELTA, S_TRACE, S_GUARD, S_GAMMA_BAR, S_GAMMA_MIN, S_GAMMA_MAX) = range(len(SETTINGS))
+from adaptarm.enums import Prediction, Rule, Supervised
+from adaptarm.jit import dual_kernel, inline_kernel
 
 
 @inline_kernel
@@ -49,11 +32,12 @@ def extrapolate(mode, t0, t1, t2, f0, f1, f2, count, t3, out):
     Parameters
     ----------
     mode : int
-        0 ``paper``: Taylor form ``f2 + h f' + h^2 f''/2`` with ``h = t3 - t2``, ``f'`` the
-        backward difference and ``f''`` twice the second divided difference; on uniform
-        times ``f2 + (f2 - f1) + (f2 - 2 f1 + f0)/2``. Exact for degree <= 1; on a
+        A :class:`~adaptarm.enums.Prediction`. ``PAPER``: Taylor form
+        ``f2 + h f' + h^2 f''/2`` with ``h = t3 - t2``, ``f'`` the backward difference
+        and ``f''`` twice the second divided difference; on uniform times
+        ``f2 + (f2 - f1) + (f2 - 2 f1 + f0)/2``. Exact for degree <= 1; on a
         quadratic ``a + b t + c t^2`` its error is ``-c h (t2 - t1)``.
-        1 ``quadratic``: the parabola through the three samples (Lagrange), exact for
+        ``QUADRATIC``: the parabola through the three samples (Lagrange), exact for
         degree <= 2; on uniform times ``3 f2 - 3 f1 + f0``.
     count : int
         1: constant; 2: linear through (t1, f1), (t2, f2); 3: as ``mode`` says.
@@ -72,7 +56,7 @@ def extrapolate(mode, t0, t1, t2, f0, f1, f2, count, t3, out):
             continue
         d10 = (f1[i] - f0[i]) / (t1 - t0)
         dd = (d21 - d10) / (t2 - t0)
-        if mode == 0:
+        if mode == Prediction.PAPER:
             out[i] = f2[i] + h * d21 + h * h * dd
         else:
             out[i] = f2[i] + (t3 - t2) * d21 + (t3 - t2) * (t3 - t1) * dd
@@ -162,11 +146,12 @@ def rho_step(rule, rho1, rho2, direction, j, j_prev, g, delta_rho, rise_tol):
     Parameters
     ----------
     rule : int
-        0 ``literal``: ``rho_k = rho_{k-1} + min(g_k, floor(r)) sign(rho_{k-2} -
-        rho_{k-1}) drho`` with ``r = (J_k - J_{k-1}) / J_{k-1}`` and ``sign(0) = 0``:
-        once rho stops it never moves again (the freeze). 1 ``direction-memory``:
-        keep the direction of the last non-zero move; reverse it when ``r > rise_tol``,
-        keep it when J fell; step ``min(max(1, floor(r)), g_k) drho``; hold otherwise.
+        A :class:`~adaptarm.enums.Rule`. ``LITERAL``: ``rho_k = rho_{k-1} +
+        min(g_k, floor(r)) sign(rho_{k-2} - rho_{k-1}) drho`` with
+        ``r = (J_k - J_{k-1}) / J_{k-1}`` and ``sign(0) = 0``: once rho stops it never
+        moves again (the freeze). ``DIRECTION_MEMORY``: keep the direction of the last
+        non-zero move; reverse it when ``r > rise_tol``, keep it when J fell; step
+        ``min(max(1, floor(r)), g_k) drho``; hold otherwise.
     rho1, rho2 : float
         rho_{k-1} and rho_{k-2}.
     direction : float
@@ -187,7 +172,7 @@ def rho_step(rule, rho1, rho2, direction, j, j_prev, g, delta_rho, rise_tol):
         ratio = np.inf
     else:
         ratio = 0.0
-    if rule == 0:
+    if rule == Rule.LITERAL:
         s = rho2 - rho1
         sgn = 1.0 if s > 0.0 else (-1.0 if s < 0.0 else 0.0)
         m = min(g, np.floor(ratio))
@@ -214,41 +199,86 @@ def clip(x, lo, hi):
 
 
 @inline_kernel
-def free_parameters(mode, rho, nrm, prev, s):
+def free_parameters(mode, rho, nrm, prev, sup):
     """The free parameters (c_k, lambda_k, gamma_k) for a given rho_k.
 
     Parameters
     ----------
     mode : int
-        1 c, 2 lambda, 3 gamma (see the module docstring).
+        The :class:`~adaptarm.enums.Supervised` parameter (see the module docstring).
     rho : float
         rho_k.
     nrm : float
         ``||W_k F_k W_k^T||``.
     prev : float
         lambda_{k-1} or gamma_{k-1} (unused for c).
-    s : tuple
-        The supervisor settings tuple, laid out as :data:`SETTINGS`.
+    sup : SupervisorModel
+        The supervisor's settings (:class:`adaptarm.structures.SupervisorModel`).
 
     Returns
     -------
     c, lam, gamma : float
     """
-    c_bar, c_min, c_max = s[S_C_BAR], s[S_C_MIN], s[S_C_MAX]
-    c0, lam0, gamma0 = s[S_C0], s[S_LAM0], s[S_GAMMA0]
-    lam_bar, lam_min, lam_max, delta, t_r = (s[S_LAM_BAR], s[S_LAM_MIN], s[S_LAM_MAX],
-                                             s[S_DELTA], s[S_TRACE])
-    gamma_bar, gamma_min, gamma_max = s[S_GAMMA_BAR], s[S_GAMMA_MIN], s[S_GAMMA_MAX]
-    if mode == 1:
-        return clip(rho * nrm + c_bar, c_min, c_max), lam0, gamma0
-    if mode == 2:
-        lam = clip(rho * prev + lam_bar, lam_min, lam_max)
-        gap = 1.0 - lam - delta
-        c = c_max if gap <= 0.0 else clip(lam * nrm / (t_r * gap), c_min, c_max)
-        return c, lam, gamma0
-    if mode == 3:
-        return c0, lam0, clip(rho * prev + gamma_bar, gamma_min, gamma_max)
-    return c0, lam0, gamma0
+    if mode == Supervised.C:
+        return clip(rho * nrm + sup.c_bar, sup.c_min, sup.c_max), sup.lam0, sup.gamma0
+    if mode == Supervised.LAMBDA:
+        lam = clip(rho * prev + sup.lam_bar, sup.lam_min, sup.lam_max)
+        gap = 1.0 - lam - sup.delta
+        c = sup.c_max if gap <= 0.0 else clip(lam * nrm / (sup.trace_bound * gap), sup.c_min,
+                                                  sup.c_max)
+        return c, lam, sup.gamma0
+    if mode == Supervised.GAMMA:
+        return sup.c0, sup.lam0, clip(rho * prev + sup.gamma_bar, sup.gamma_min, sup.gamma_max)
+    return sup.c0, sup.lam0, sup.gamma0
+
+
+@dual_kernel
+def supervise(sup, memory, nrm, j_k, out):
+    """Step 1 at sample k: move rho and set the free parameters into ``out``.
+
+    Parameters
+    ----------
+    sup : SupervisorModel
+    memory : record
+        The supervisor's memory (:data:`adaptarm.structures.MEMORY`): rho_{k-1},
+        rho_{k-2}, J_{k-1}, the last direction, lambda_{k-1} or gamma_{k-1}.
+    nrm : float
+        ``||W_k F_k W_k^T||``.
+    j_k : float
+        The loss J_k.
+    out : record
+        A row of :data:`adaptarm.structures.SCALARS`: ``c``, ``lam``, ``gamma`` and
+        ``supervisor_action`` (rho's move: -1, 0, +1) are written.
+
+    Returns
+    -------
+    rho, direction : float
+    """
+    g = (sup.k_bound - sup.c_bar) / (max(nrm, 1e-300) * sup.delta_rho)
+    rho, direction = rho_step(sup.rule, memory.rho1, memory.rho2, memory.direction, j_k,
+                              memory.j_prev, g, sup.delta_rho, sup.rise_tol)
+    c, lam, gamma = free_parameters(sup.parameter, rho, nrm, memory.prev, sup)
+    out.c = c
+    out.lam = lam
+    out.gamma = gamma
+    out.supervisor_action = 1.0 if rho > memory.rho1 else (-1.0 if rho < memory.rho1 else 0.0)
+    return rho, direction
+
+
+@dual_kernel
+def remember(sup, memory, k, rho, direction, out):
+    """End of sample k for the supervisor: rho_k, J_k and the free parameters remembered.
+
+    At k = 0, rho_{-1} = rho_0 - delta_rho, so that the literal rule can start.
+    """
+    memory.rho2 = sup.rho0 - sup.delta_rho if k == 0 else memory.rho1
+    memory.rho1 = rho
+    memory.j_prev = out.loss
+    memory.direction = direction
+    memory.prev = out.lam if sup.parameter == Supervised.LAMBDA else out.gamma
+    memory.c = out.c
+    memory.lam = out.lam
+    memory.gamma = out.gamma
 
 
 @inline_kernel

@@ -180,6 +180,11 @@ class ArmModel(ParameterTable):
         """Number of joints n."""
         return len(self.lengths)
 
+    @property
+    def friction_offsets(self) -> tuple[int, int]:
+        """Indices of v_1 and k_1 in the standard vector (each followed by the others)."""
+        return 4 * self.n_joints, 5 * self.n_joints
+
     def _nonnegative(self) -> list[tuple[str, int]]:
         n = self.n_joints
         out = []

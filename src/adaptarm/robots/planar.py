@@ -36,11 +36,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm._jit import inline_kernel, kernel
-
-#: Coulomb friction modes (config field ``robot.coulomb``).
-COULOMB_SIGN = 0
-COULOMB_TANH = 1
+from adaptarm.enums import Coulomb
+from adaptarm.jit import inline_kernel, kernel
 
 
 def n_standard(n_joints: int) -> int:
@@ -52,11 +49,13 @@ def n_standard(n_joints: int) -> int:
 def coulomb(qd, mode, eps):
     """Coulomb friction shape: ``sign(qd)`` (``sign(0) = 0``) or ``tanh(qd / eps)``.
 
+    ``mode`` is a :class:`~adaptarm.enums.Coulomb`.
+
     tanh is evaluated as ``expm1(2x) / (expm1(2x) + 2)``: accurate to rounding for
     every x, and about three times cheaper than libm's tanh in the hot loop
     (``tests/test_robots.py`` compares it with ``numpy.tanh``).
     """
-    if mode == COULOMB_SIGN:
+    if mode == Coulomb.SIGN:
         if qd > 0.0:
             return 1.0
         if qd < 0.0:

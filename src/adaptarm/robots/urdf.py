@@ -159,6 +159,11 @@ class UrdfArm(ParameterTable):
         """Number of joints n."""
         return len(self.joint_names)
 
+    @property
+    def friction_offsets(self) -> tuple[int, int]:
+        """Indices of v_1 and k_1 in the standard vector (each followed by the others)."""
+        return 10 * self.n_joints, 11 * self.n_joints
+
     def _nonnegative(self) -> list[tuple[str, int]]:
         n = self.n_joints
         out = []

@@ -1,4 +1,4 @@
-"""The one Numba decorator of the package, and the loop's borrowed-array helper.
+"""The package's Numba decorators, and the loop's borrowed-array helper.
 
 ``cache=True``: a second process loads machine code from ``__pycache__`` instead of
 compiling. ``error_model="numpy"``: division follows IEEE (inf/NaN) instead of
@@ -7,7 +7,8 @@ checks for non-finite states itself. No ``fastmath``: results stay bit-reproduci
 """
 
 from numba import njit, types
-from numba.core import cgutils
+from numba.core import cgutils, ir_utils
+from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
 kernel = njit(cache=True, error_model="numpy")
@@ -61,6 +62,43 @@ def _unowned_impl(x):
     return lambda x: _unowned(x)
 
 
+def _unowned_aliases(lhs, args, alias_map, arg_aliases):
+    """Numba's alias analysis: ``unowned(x)`` is ``x`` (its arrays are the same memory).
+
+    Without this, dead-code elimination (run after an overload is inlined) would take
+    a write into an argument's array, reached through ``unowned``, for a write into a
+    fresh local array that nothing reads, and drop it.
+    """
+    arg_aliases.add(lhs)  # conservative: whatever it returns is memory the caller owns
+
+
+ir_utils.alias_func_extensions[("unowned", __name__)] = _unowned_aliases
+
+
 @overload(keep_alive, jit_options={"cache": True})
 def _keep_alive_impl(x):
     return lambda x: None
+
+
+
+class _DualDispatcher(CPUDispatcher):
+    """A Numba dispatcher whose Python callers run the Python function itself."""
+
+    def __call__(self, *args, **kwargs):
+        return self.py_func(*args, **kwargs)
+
+
+def dual_kernel(fn):
+    """``fn`` itself for Python callers, its compiled form inlined into compiled callers.
+
+    For the kernels that take the plant (or a structure holding it, or a record): with
+    a compiled plant family (:mod:`adaptarm.plants`) they compile into the loop as any
+    :data:`inline_kernel`, while a plant that is a Python object (Pinocchio, MuJoCo)
+    runs the very same code interpreted, with no second copy and no rebinding of
+    globals. Kernels that take only arrays and numbers are plain :data:`inline_kernel`:
+    Python callers run them compiled.
+    """
+    disp = inline_kernel(fn)
+    if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
+        disp.__class__ = _DualDispatcher
+    return disp

@@ -1,17 +1,16 @@
-"""A URDF arm's functions for the loop's Python engine: Pinocchio regressor, M, and ABA.
+"""URDF arms as a plant: Pinocchio's regressor, mass matrix and ABA (a Python family).
 
-The model tuple is laid out as the planar one, ``(dynamics, g, coulomb mode, eps,
-pi_true)``, with a :class:`PinocchioDynamics` first; :func:`adaptarm.simulate.python_loop`
-binds :func:`regressor`, :func:`mass_matrix`, :func:`forward_dynamics` and
-:func:`workspace` in place of the compiled planar kernels. The plant's inertias and
-friction follow ``pi_true`` (a payload event rewrites it), so plant and regressor
-share one parameter vector.
+:class:`PinocchioPlant` implements :class:`adaptarm.plants.Plant` with Pinocchio's
+C++ calls; its methods are Python, so URDF runs take the loop's Python engine. The
+plant's inertias and friction follow the standard vector ``pi`` it is given (a payload
+event rewrites it), so plant and regressor share one parameter vector.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from adaptarm.plants import rk4_hold
 from adaptarm.robots import planar
 from adaptarm.robots.urdf import body_from_parameters
 
@@ -24,15 +23,15 @@ def inertia_from_parameters(pin, values):
     return pin.Inertia(m, c, i_com)
 
 
-class PinocchioDynamics:
-    """Regressor, mass matrix and forward dynamics of a :class:`~adaptarm.robots.urdf.UrdfArm`.
+class PinocchioPlant:
+    """A :class:`~adaptarm.robots.urdf.UrdfArm` as a plant (:class:`adaptarm.plants.Plant`).
 
     Parameters
     ----------
     arm : UrdfArm
         The model (its file's kinematics; inertias come from parameter vectors).
     mode : int
-        Coulomb shape, :data:`adaptarm.robots.planar.COULOMB_TANH` or ``COULOMB_SIGN``.
+        Coulomb shape, :class:`~adaptarm.enums.Coulomb`.
     eps : float
         Velocity scale of the tanh shape [rad/s].
     """
@@ -42,7 +41,7 @@ class PinocchioDynamics:
 
         self.pin = pin
         self.n = arm.n_joints
-        self.mode, self.eps = int(mode), float(eps)
+        self.coulomb, self.eps = int(mode), float(eps)
         self.kin = arm.pin_model()            # regressors: inertias play no part
         self.kin_data = self.kin.createData()
         self.kin0 = arm.pin_model()           # the same without gravity: M's columns
@@ -58,9 +57,13 @@ class PinocchioDynamics:
         n = self.n
         for i in range(n):
             out[i] = (pi[10 * n + i] * qd[i]
-                      + pi[11 * n + i] * _coulomb(float(qd[i]), self.mode, self.eps))
+                      + pi[11 * n + i] * _coulomb(float(qd[i]), self.coulomb, self.eps))
 
-    def regressor(self, q, qd, qd_r, qdd, out) -> None:
+    def workspace(self):
+        """No scratch: Pinocchio keeps its own data."""
+        return None
+
+    def regressor(self, q, qd, qd_r, qdd, ws, out) -> None:
         """Fill ``out`` (n, 12 n): ``Y pi = M qdd + C(q, qd) qd_r + G + F(qd)``.
 
         With ``qd_r`` the same array as ``qd`` this is the inverse-dynamics regressor (one call of
@@ -83,15 +86,15 @@ class PinocchioDynamics:
         out[:, nb:] = 0.0
         for i in range(n):
             out[i, nb + i] = qd[i]
-            out[i, nb + n + i] = _coulomb(float(qd[i]), self.mode, self.eps)
+            out[i, nb + n + i] = _coulomb(float(qd[i]), self.coulomb, self.eps)
 
     def inverse_dynamics_regressor(self, q, qd, qdd) -> np.ndarray:
         """``Y(q, qd, qdd)``, shape (n, 12 n), as a new array (:meth:`regressor`)."""
         out = np.zeros((self.n, 12 * self.n))
-        self.regressor(q, qd, qd, qdd, out)
+        self.regressor(q, qd, qd, qdd, None, out)
         return out
 
-    def mass_matrix(self, pi, q, out) -> None:
+    def mass_matrix(self, pi, q, ws, out) -> None:
         """Fill ``out`` (n, n) with M(q) of standard parameters ``pi`` (any values).
 
         Column j is the gravity-free regressor at ``(q, 0, e_j)`` times ``pi``: linear
@@ -106,7 +109,8 @@ class PinocchioDynamics:
                                                         self._zero, acc) @ body
             acc[j] = 0.0
 
-    def _sync(self, pi) -> None:
+    def sync(self, pi) -> None:
+        """Make the ABA plant's inertias those of the standard vector ``pi`` (cached)."""
         if self._plant_pi is not None and np.array_equal(pi, self._plant_pi):
             return
         for b in range(self.n):
@@ -114,34 +118,13 @@ class PinocchioDynamics:
                                                                  pi[10 * b:10 * b + 10])
         self._plant_pi = np.array(pi, copy=True)
 
-    def forward_dynamics(self, pi, q, qd, tau, out) -> None:
+    def forward_dynamics(self, pi, q, qd, tau, ws, out) -> None:
         """Fill ``out`` (n,) with qdd of the arm ``pi`` under ``tau``: ABA with friction."""
-        self._sync(pi)
+        self.sync(pi)
         net = np.empty(self.n)
         self.friction(pi, qd, net)
         out[:] = self.pin.aba(self.plant, self.plant_data, q, qd, tau - net)
 
-
-# --- the loop's model protocol (see adaptarm.plant) -----------------------------------
-
-def workspace(model, n):
-    """No scratch: Pinocchio keeps its own data."""
-    return None
-
-
-def regressor(model, q, qd, qd_r, qdd, ws, out):
-    """Standard regressor (n, 12 n), see :meth:`PinocchioDynamics.regressor`."""
-    model[0].regressor(q, qd, qd_r, qdd, out)
-
-
-def mass_matrix(model, pi, q, ws, out):
-    """M (n, n) of parameters ``pi``, see :meth:`PinocchioDynamics.mass_matrix`."""
-    model[0].mass_matrix(pi, q, out)
-
-
-def forward_dynamics(model, q, qd, tau, ws, out):
-    """Plant acceleration (n,) of the true parameters ``model[4]``."""
-    model[0].forward_dynamics(model[4], q, qd, tau, out)
-
-
-FUNCTIONS = (regressor, forward_dynamics, workspace, mass_matrix)
+    def hold_torque(self, pi, x, tau, period, substeps, ws, stages) -> None:
+        """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
+        rk4_hold(self, pi, x, tau, period, substeps, ws, stages)

@@ -1,0 +1,213 @@
+"""One model build: a config's robot section made into the arm and its parameter split.
+
+:func:`build_robot` is the single place where a robot section becomes a model: the
+arm (a URDF read once), its true values, the unknown/known split, the base-parameter
+reduction, the plant's events. Config validation (:mod:`adaptarm.config`) and the
+loop's inputs (:func:`adaptarm.inputs.prepare`) both call it, and it is cached by the
+section's content, so a sweep over other settings builds the arm once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from adaptarm.enums import Coulomb
+
+
+@dataclass(frozen=True, eq=False)
+class RobotBuild:
+    """A robot section, built. Arrays are shared by every caller: copy before mutating.
+
+    Attributes
+    ----------
+    arm : ParameterTable
+        The model with the section's true values applied.
+    coulomb : int
+        :class:`~adaptarm.enums.Coulomb`.
+    eps : float
+        Velocity scale of the tanh shape [rad/s].
+    named_unknown : tuple of str
+        The named parameters the controller does not know (``robot.unknown``).
+    unknown : tuple of str
+        What the estimator works on: ``named_unknown``, or their base combinations.
+    reduction : BaseReduction or None
+        The base-parameter reduction (``robot.base_parameters``).
+    a_unknown : ndarray, shape (s, r)
+        Columns of the estimated parameters: ``W = Y A_U``.
+    pi_known : ndarray, shape (s,)
+        Standard vector of the known part.
+    p_true : ndarray, shape (r,)
+        True values of the estimated parameters at t = 0.
+    p_final : ndarray, shape (r,)
+        The same after the plant's last event (what estimates are judged against).
+    standard : ndarray, shape (s,)
+        The plant's true standard vector at t = 0.
+    event_times : ndarray, shape (E + 1,)
+        Event instants [s], then inf.
+    event_pis : ndarray, shape (E + 1, s)
+        The plant's standard vector from each event on (cumulative), then ``standard``.
+    """
+
+    arm: object
+    coulomb: int
+    eps: float
+    named_unknown: tuple
+    unknown: tuple
+    reduction: object
+    a_unknown: np.ndarray
+    pi_known: np.ndarray
+    p_true: np.ndarray
+    p_final: np.ndarray
+    standard: np.ndarray
+    event_times: np.ndarray
+    event_pis: np.ndarray
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints n."""
+        return self.arm.n_joints
+
+    def plant(self):
+        """A new plant object for the loop (:class:`adaptarm.plants.Plant`)."""
+        if is_urdf_arm(self.arm):
+            from adaptarm.plants.pinocchio import PinocchioPlant
+
+            return PinocchioPlant(self.arm, self.coulomb, self.eps)
+        from adaptarm.plants.planar import PlanarPlant
+
+        return PlanarPlant(tuple(float(v) for v in self.arm.lengths), float(self.arm.gravity),
+                           self.coulomb, self.eps)
+
+
+def is_urdf_arm(arm) -> bool:
+    """Whether an arm is of the URDF (Pinocchio) family."""
+    return hasattr(arm, "path")
+
+
+class _Content:
+    """A settings section, hashed and compared by its content (a cache key).
+
+    The content is the section's JSON: exact for floats (shortest round-trip form, so
+    ``-0.0`` is not ``0.0``), and made by pydantic's compiled serializer.
+    """
+
+    __slots__ = ("section", "key")
+
+    def __init__(self, section):
+        self.section, self.key = section, section.model_dump_json()
+
+    def __hash__(self):
+        return hash(self.key)
+
+    def __eq__(self, other):
+        return isinstance(other, _Content) and self.key == other.key
+
+
+def build_robot(robot) -> RobotBuild:
+    """Build a config's ``robot`` section (cached by its content).
+
+    Raises
+    ------
+    ValueError
+        With one line per problem in ``args[0]`` (a list), each naming the field.
+    """
+    return _build(_Content(robot))
+
+
+def _lines(exc: ValueError) -> list[str]:
+    arg = exc.args[0] if exc.args else str(exc)
+    return list(arg) if isinstance(arg, list) else [str(arg)]
+
+
+@lru_cache(maxsize=32)
+def _build(content: _Content) -> RobotBuild:
+    from adaptarm.robots import robot_model
+
+    robot = content.section
+    try:
+        base_arm = robot_model(robot)
+    except ValueError as exc:
+        raise ValueError(_lines(exc)) from None
+    arm, values, pis, problems = _plants(robot, base_arm)
+    named = tuple(robot.unknown) if robot.unknown is not None else arm.default_unknown
+    try:
+        a_unknown, pi_known, p_true = arm.split(named)
+    except ValueError as exc:
+        problems += _lines(exc)
+    if problems:
+        raise ValueError(problems)
+    coulomb = Coulomb.of(robot.coulomb)
+    eps = float(robot.coulomb_eps)
+    unknown, reduction = named, None
+    if robot.base_parameters:
+        reduction = _reduce(arm, coulomb, eps, a_unknown, named)
+        a_unknown = np.ascontiguousarray(a_unknown[:, reduction.independent])
+        p_true = reduction.reduce(p_true)
+        unknown = reduction.names
+    standard = arm.standard()
+    # the truth the estimates are judged against: the plant after its last event
+    final_arm = arm.with_values(values) if robot.events else arm
+    p_final = final_arm.split(named)[2]
+    for a in (a_unknown, pi_known, p_true, standard):
+        a.setflags(write=False)
+    return RobotBuild(
+        arm=arm, coulomb=coulomb, eps=eps, named_unknown=named, unknown=tuple(unknown),
+        reduction=reduction, a_unknown=a_unknown, pi_known=pi_known, p_true=p_true,
+        p_final=reduction.reduce(p_final) if reduction else p_final, standard=standard,
+        event_times=np.array([ev.time for ev in robot.events] + [np.inf]),
+        event_pis=np.array(pis + [standard]).reshape(len(pis) + 1, -1))
+
+
+def _plants(robot, base_arm):
+    """The arm with the true values, each event's plant (cumulative), and the problems."""
+    problems = []
+    try:
+        arm = base_arm.with_values(robot.true_values)
+    except ValueError as exc:
+        raise ValueError([f"robot.true_values: {exc}"]) from None
+    problems += _physical("robot.true_values", arm)
+    times = [ev.time for ev in robot.events]
+    if times != sorted(times):
+        problems.append(f"robot.events: times {times}; allowed: in increasing order")
+    values = dict(robot.true_values)
+    pis = []
+    for i, ev in enumerate(robot.events):
+        values.update(ev.true_values)
+        try:
+            plant = base_arm.with_values(values)
+        except ValueError as exc:
+            problems.append(f"robot.events.{i}.true_values: {exc}")
+            continue
+        problems += _physical(f"robot.events.{i}.true_values", plant)
+        pis.append(plant.standard())
+    return arm, values, pis, problems
+
+
+def _physical(field: str, arm) -> list[str]:
+    problems = arm.physical_problems()
+    if not problems:
+        return []
+    return [f"{field}: the plant would not be a physical arm: {'; '.join(problems)}; "
+            "allowed: masses, diagonal inertias and friction coefficients >= 0"]
+
+
+def _reduce(arm, coulomb, eps, a_unknown, named):
+    from adaptarm.robots import planar
+    from adaptarm.robots.identify import base_parameters
+
+    if is_urdf_arm(arm):
+        from adaptarm.plants.pinocchio import PinocchioPlant
+
+        regressor = PinocchioPlant(arm, coulomb, eps).inverse_dynamics_regressor
+    else:
+        lengths = tuple(float(v) for v in arm.lengths)
+
+        def regressor(q, qd, qdd):
+            return planar.regressor(lengths, float(arm.gravity), coulomb, eps, q, qd, qdd)
+    try:
+        return base_parameters(regressor, a_unknown, named, n_joints=arm.n_joints)
+    except ValueError as exc:
+        raise ValueError([f"robot.base_parameters: {exc}"]) from None

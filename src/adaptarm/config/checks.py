@@ -1,0 +1,209 @@
+"""Rules that relate a config's fields to one another and to the robot, checked at once.
+
+:func:`problems` returns one line per problem (``field: what is wrong; allowed: ...``),
+every rule's, so a config with three unrelated mistakes is told all three. The robot
+comes from :func:`adaptarm.build.build_robot`, the same build the loop's inputs use;
+rules that need the joint or parameter count are skipped when the robot itself cannot
+be built (its problems are reported instead).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptarm.values import check_definite, diagonal, initial_gain, square_matrix
+
+
+def _guard(out: list[str], fn, *args, **kwargs):
+    """``fn(*args, **kwargs)``, a ValueError's message appended to ``out`` instead of raised."""
+    try:
+        return fn(*args, **kwargs)
+    except ValueError as exc:
+        out.append(str(exc))
+        return None
+
+
+def problems(cfg) -> list[str]:
+    """Every cross-field problem of ``cfg`` (empty for a valid config)."""
+    from adaptarm.build import build_robot
+
+    out = _robot_section(cfg) + _supervisor_section(cfg.supervisor) + _sampling_section(
+        cfg.sampling)
+    try:
+        robot = build_robot(cfg.robot)
+    except ValueError as exc:
+        return out + list(exc.args[0])
+    out += _plant_rules(cfg)
+    n, r = robot.n_joints, len(robot.named_unknown)
+    out += _joint_lengths(cfg, n)
+    out += _estimator_rules(cfg, robot.named_unknown, n)
+    out += _controller_rules(cfg, n, r)
+    out += _supervision_rules(cfg, n, r)
+    return out
+
+
+def _robot_section(cfg) -> list[str]:
+    from adaptarm.robots import is_urdf
+
+    out, rob = [], cfg.robot
+    if (rob.urdf is not None or rob.locked_joints) and rob.model != "urdf":
+        out.append(f"robot.urdf: set for robot.model {rob.model!r}; allowed only with model "
+                   "'urdf' (with locked_joints)")
+    if rob.tool_frame is not None and not is_urdf(rob.model):
+        out.append(f"robot.tool_frame: set for robot.model {rob.model!r}; allowed only with a "
+                   "URDF model")
+    if is_urdf(rob.model) and cfg.simulation.engine == "compiled":
+        out.append(f"simulation.engine: 'compiled' runs the planar models only; allowed for "
+                   f"robot.model {rob.model!r}: 'auto' or 'python' (Pinocchio runs the "
+                   "loop's Python engine)")
+    return out
+
+
+def _supervisor_section(sup) -> list[str]:
+    out = []
+    if sup.c_min >= sup.c_max:
+        out.append(f"supervisor.c_min: {sup.c_min} must be below c_max {sup.c_max}")
+    if sup.k_bound <= sup.c_bar:
+        out.append(f"supervisor.k_bound: {sup.k_bound}; allowed: > c_bar ({sup.c_bar}), so "
+                   "that g_k > 0")
+    lo, hi = sup.bounds()
+    if not (0 < lo < hi <= 1):
+        out.append(f"supervisor.lam_min/lam_max: [{lo}, {hi}]; allowed: 0 < lam_min < "
+                   "lam_max <= 1")
+    if sup.gamma_min >= sup.gamma_max:
+        out.append(f"supervisor.gamma_min: {sup.gamma_min} must be below gamma_max "
+                   f"{sup.gamma_max}")
+    return out
+
+
+def _sampling_section(smp) -> list[str]:
+    out = []
+    if smp.law == "sequence":
+        if not smp.periods:
+            out.append("sampling.periods: the 'sequence' law needs a non-empty list")
+        else:
+            bad = [p for p in smp.periods if not (1e-6 <= p <= 1.0)]
+            if bad:
+                out.append(f"sampling.periods: {bad}; allowed: each in [1e-6, 1] s")
+    if smp.adaptive and not (smp.t_min <= smp.t0 <= smp.t_max):
+        out.append(f"sampling.t0: {smp.t0}; allowed with an adaptive law: [t_min, t_max] = "
+                   f"[{smp.t_min}, {smp.t_max}]")
+    return out
+
+
+def _plant_rules(cfg) -> list[str]:
+    from adaptarm.robots import is_urdf
+
+    out, rob = [], cfg.robot
+    if cfg.simulation.plant != "mujoco" or is_urdf(rob.model):
+        return out
+    if rob.model == "planar":
+        return ["simulation.plant: 'mujoco' has models for 'paper-3r' and the URDF arms, not "
+                "robot.model 'planar'"]
+    if rob.events:
+        out.append("robot.events: not supported with simulation.plant = 'mujoco' on the "
+                   "paper arm (its MJCF masses are fixed); allowed: plant 'internal', or a "
+                   "URDF model")
+    fixed = sorted(k for k in rob.true_values if k[0] not in "vk")
+    if fixed:
+        out.append(f"robot.true_values: {fixed} cannot change the paper arm's MJCF "
+                   "(simulation.plant = 'mujoco'); allowed there: the friction values "
+                   "v1..v3, k1..k3")
+    return out
+
+
+def _joint_lengths(cfg, n: int) -> list[str]:
+    out = []
+    for field, seq in (("trajectory.start_deg", cfg.trajectory.start_deg),
+                       ("trajectory.goal_deg", cfg.trajectory.goal_deg),
+                       ("controller.kp", cfg.controller.kp),
+                       ("controller.kv", cfg.controller.kv),
+                       ("simulation.initial_q_deg", cfg.simulation.initial_q_deg),
+                       ("simulation.initial_qd", cfg.simulation.initial_qd)):
+        if seq is not None and len(seq) != n:
+            out.append(f"{field}: {len(seq)} values given; the robot has {n} joints")
+        elif seq is not None and not np.all(np.isfinite(seq)):
+            out.append(f"{field}: values must be finite")
+    for field, seq in (("controller.kp", cfg.controller.kp),
+                       ("controller.kv", cfg.controller.kv)):
+        if seq and min(seq) <= 0:
+            out.append(f"{field}: {seq}; allowed: each > 0")
+    return out
+
+
+def _estimator_rules(cfg, unknown, n: int) -> list[str]:
+    out, e, r = [], cfg.estimator, len(unknown)
+    for field, bound in (("estimator.p_min", e.p_min), ("estimator.p_max", e.p_max)):
+        if bound is not None and len(bound) != r:
+            out.append(f"{field}: {len(bound)} values for {r} unknown parameters "
+                       f"{list(unknown)}")
+    if e.p_min is not None and e.p_max is not None and len(e.p_min) == len(e.p_max) and any(
+            lo > hi for lo, hi in zip(e.p_min, e.p_max, strict=True)):
+        out.append("estimator.p_min: must not exceed estimator.p_max")
+    if len(e.p0) != r:
+        out.append(f"estimator.p0: {len(e.p0)} values for {r} unknown parameters "
+                   f"{list(unknown)}")
+    if cfg.robot.base_parameters:
+        for field, value in (("estimator.f0", e.f0),
+                             ("controller.adapt_gain", cfg.controller.adapt_gain)):
+            if not isinstance(value, int | float):
+                out.append(f"{field}: {value}; allowed with robot.base_parameters: a scalar "
+                           "(the number of base parameters is found at run time)")
+        if e.p_min is not None or e.p_max is not None:
+            out.append("estimator.p_min: bounds are on named parameters; allowed with "
+                       "robot.base_parameters: unset p_min and p_max")
+    return out
+
+
+def _controller_rules(cfg, n: int, r: int) -> list[str]:
+    out, ctl = [], cfg.controller
+    if ctl.tau_max is not None:
+        lim = _guard(out, diagonal, ctl.tau_max, n, "controller.tau_max")
+        if lim is not None and np.any(lim <= 0):
+            out.append(f"controller.tau_max: {ctl.tau_max}; allowed: each > 0")
+    for field, g, size in (("controller.adapt_gain", ctl.adapt_gain, r),
+                           ("controller.psi", ctl.psi, n),
+                           ("controller.sl_lambda", ctl.sl_lambda, n),
+                           ("controller.sl_kd", ctl.sl_kd, n)):
+        arr = _guard(out, diagonal, g, size, field)
+        if arr is not None and (np.any(arr <= 0) or not np.all(np.isfinite(arr))):
+            out.append(f"{field}: {g}; allowed: each > 0")
+    psi = _guard([], diagonal, ctl.psi, n, "controller.psi")
+    if ctl.kind == "craig" and psi is not None and len(ctl.kv) == n and np.any(
+            psi >= np.array(ctl.kv)):
+        out.append(f"controller.psi: {ctl.psi}; allowed: each below kv {ctl.kv} "
+                   "(0 < psi_i < kv_i)")
+    if ctl.kind != "adaptive-ct" and cfg.supervisor.parameter != "none":
+        out.append(f"supervisor.parameter: {cfg.supervisor.parameter!r} supervises estimator "
+                   f"(13); controller.kind {ctl.kind!r} does not use it (allowed: 'none')")
+    smp = cfg.sampling
+    if smp.adaptive and smp.error == "joint" and smp.joint > n:
+        out.append(f"sampling.joint: {smp.joint}; allowed: 1..{n}")
+    return out
+
+
+def _supervision_rules(cfg, n: int, r: int) -> list[str]:
+    out, sup, e = [], cfg.supervisor, cfg.estimator
+    f0 = _guard(out, initial_gain, e.f0, r)
+    if f0 is not None:
+        _guard(out, check_definite, "estimator.f0", f0, strict=True)
+    for field, w in (("supervisor.q_c", sup.q_c), ("supervisor.q_p", sup.q_p)):
+        mat = _guard(out, square_matrix, w, n, field)
+        if mat is not None:
+            _guard(out, check_definite, field, mat, strict=False)
+    if f0 is not None and sup.trace_bound is not None and \
+            sup.trace_bound < np.trace(f0) * (1 - 1e-12):
+        out.append(f"supervisor.trace_bound: {sup.trace_bound}; allowed: >= trace(F_0) = "
+                   f"{np.trace(f0):g}")
+    if sup.active:
+        if not sup.c_min <= e.c0 <= sup.c_max:
+            out.append(f"estimator.c0: {e.c0}; allowed with supervision: [c_min, c_max] = "
+                       f"[{sup.c_min}, {sup.c_max}]")
+        lo, hi = sup.bounds()
+        if sup.parameter == "lambda" and not lo <= e.lam <= hi:
+            out.append(f"estimator.lam: {e.lam}; allowed with lambda supervision: "
+                       f"[lam_min, lam_max] = [{lo}, {hi}]")
+        if sup.parameter == "gamma" and not sup.gamma_min <= e.gamma <= sup.gamma_max:
+            out.append(f"estimator.gamma: {e.gamma}; allowed with gamma supervision: "
+                       f"[{sup.gamma_min}, {sup.gamma_max}]")
+    return out

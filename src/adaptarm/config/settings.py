@@ -1,0 +1,310 @@
+"""The settings sections of a run, one frozen pydantic model each (TOML one to one).
+
+Every field carries its unit and allowed range in its description, which the README's
+configuration reference is generated from. Field-level rules (types, ranges) are
+checked here; rules that relate fields to one another, or to the robot, are checked
+for a whole :class:`~adaptarm.config.Config` at once (:mod:`adaptarm.config.checks`),
+so that every problem is reported in one go.
+"""
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from adaptarm.enums import (
+    Acceleration,
+    ControllerKind,
+    Coulomb,
+    DrivingError,
+    Engine,
+    FixedParameters,
+    Law,
+    Norm,
+    PlantKind,
+    Prediction,
+    Profile,
+    Rule,
+    Schedule,
+    Supervised,
+    TraceGuard,
+)
+from adaptarm.robots import MODELS
+
+
+class Frozen(BaseModel):
+    """Base of every settings section: frozen, unknown keys refused, NaN/Inf refused."""
+
+    """Base of every settings section: frozen, unknown keys refused, NaN/Inf refused."""
+
+    # NaN and +-Inf are refused in every numeric field (with the field's name)
+    model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True,
+                              allow_inf_nan=False)
+
+
+class LinkSettings(Frozen):
+    """One link of a ``planar`` robot."""
+
+    length: float = Field(gt=0, description="Link length [m], > 0.")
+    mass: float = Field(ge=0, description="Link mass [kg], >= 0.")
+    com: float = Field(0.0, description="Centre of mass along the link from its joint [m].")
+    inertia: float = Field(0.0, ge=0,
+                           description="Inertia about the centre of mass [kg m^2], >= 0.")
+    viscous: float = Field(0.0, ge=0,
+                           description="Viscous friction of the joint [N m s/rad], >= 0.")
+    coulomb: float = Field(0.0, ge=0, description="Coulomb friction of the joint [N m], >= 0.")
+
+
+class PlantEvent(Frozen):
+    """A change of the plant at a time (a payload picked up, say); the controller is not told."""
+
+    time: float = Field(ge=0, description="When [s], >= 0.")
+    true_values: dict[str, float] = Field(description="New true values by parameter name.")
+
+
+class RobotSettings(Frozen):
+    """The arm: the plant, and which of its parameters the controller must learn."""
+
+    model: Literal[MODELS] = Field(
+        "paper-3r", description="'paper-3r' (spec section 2), 'planar' (give links), a "
+        "URDF arm through Pinocchio: 'ur5', 'panda' (7 joints, fingers locked), "
+        "'paper-3r-urdf' (the paper's arm as a URDF), or 'urdf' (give robot.urdf).")
+    links: list[LinkSettings] | None = Field(
+        None, description="Links of a 'planar' model, base first.")
+    urdf: str | None = Field(None, description="URDF file of model 'urdf'.")
+    locked_joints: list[str] = Field(
+        default_factory=list, description="Joints of model 'urdf' locked at their neutral "
+        "position (a gripper's, say).")
+    tool_frame: str | None = Field(
+        None, description="URDF models: the frame, fixed to the last link, where the "
+        "parameter tool_mass sits; default: the model's (ur5: tool0, panda: "
+        "panda_hand_tcp, paper-3r-urdf: tool; 'urdf': the last link's origin).")
+    unknown: list[str] | None = Field(
+        None, description="Parameters the estimator learns, in order; default: the "
+        "model's (paper: m1, m23, Izz, v1; URDF arms: tool_mass). The rest is known "
+        "exactly.")
+    base_parameters: bool = Field(
+        False, description="Estimate the identifiable combinations of the unknowns "
+        "instead (QR of stacked regressors, see adaptarm.robots.identify); estimator.p0 "
+        "stays in the named parameters and is mapped; f0 and adapt_gain must be scalars "
+        "and p_min/p_max unset.")
+    true_values: dict[str, float] = Field(
+        default_factory=dict, description="Override true parameter values of the plant "
+        "by name (the controller's known part uses them too).")
+    events: list[PlantEvent] = Field(
+        default_factory=list, description="Changes of the plant's true values at given "
+        "times, in order (e.g. a payload: m_payload on the paper arm).")
+    coulomb: Coulomb.literal() = Field(
+        "tanh", description="Coulomb friction shape: smooth tanh(qd/coulomb_eps) or the "
+        "exact sign function (sign(0) = 0).")
+    coulomb_eps: float = Field(0.01, gt=0, description="Velocity scale of tanh [rad/s], > 0.")
+
+
+class TrajectorySettings(Frozen):
+    """Point-to-point reference with zero end velocity, held after t_f."""
+
+    kind: Profile.literal() = Field("cubic", description="Polynomial profile.")
+    start_deg: list[float] = Field([0.0, 30.0, 20.0], description="Start angles [deg].")
+    goal_deg: list[float] = Field([10.0, -50.0, -20.0], description="Goal angles [deg].")
+    t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
+
+
+Gains = float | list[float]
+
+
+class ControllerSettings(Frozen):
+    """The control law: the paper's adaptive computed torque, or a comparator (spec 10)."""
+
+    kind: ControllerKind.literal() = Field(
+        "adaptive-ct", description="'adaptive-ct': law (2)-(3) with estimator (13) (the "
+        "paper); 'computed-torque': the same law with fixed parameters; 'craig': Craig, "
+        "Hsu & Sastry's adaptive computed torque; 'slotine-li': Slotine and Li's "
+        "adaptive law.")
+    kp: list[float] = Field([100.0] * 3, description="Diagonal of Kp [1/s^2], each > 0.")
+    kv: list[float] = Field([100.0] * 3, description="Diagonal of Kv [1/s], each > 0.")
+    fixed: FixedParameters.literal() = Field(
+        "initial", description="Parameters of 'computed-torque': estimator.p0 or the "
+        "true values.")
+    adapt_gain: Gains = Field(1.0, description="Adaptation gain Gamma of 'craig' and "
+                              "'slotine-li': scalar or diagonal (one per unknown), > 0.")
+    psi: Gains = Field(10.0, description="Craig's filter E1 = de + Psi e: scalar or "
+                       "diagonal, each in (0, kv_i).")
+    sl_lambda: Gains = Field(10.0, description="Slotine-Li's Lambda in s = de + Lambda e "
+                             "[1/s]: scalar or diagonal, > 0.")
+    sl_kd: Gains = Field(10.0, description="Slotine-Li's K_D [N m s/rad]: scalar or "
+                         "diagonal, > 0.")
+    tau_max: Gains | None = Field(None, description="Actuator limit |tau_i| <= tau_max_i "
+                                  "[N m]: scalar or per joint, > 0; unset: no limit. The "
+                                  "estimator is told the torque actually applied.")
+
+
+class EstimatorSettings(Frozen):
+    """Estimator (13) and its free parameters when no supervisor drives them."""
+
+    p0: list[float] = Field([10.0, 5.0, 1.0, 1.0], description="Initial estimate, one per "
+                            "unknown parameter, in robot.unknown order [SI].")
+    f0: float | list[float] | list[list[float]] = Field(
+        1e4, description="Initial gain F_0: a scalar (times I), a diagonal, or a full "
+        "symmetric positive definite matrix.")
+    c0: float = Field(5e6, gt=0, description="Free parameter c_k when held constant "
+                      "(units of ||W F W^T||), > 0.")
+    lam: float = Field(1.0, gt=0, le=1, description="Forgetting factor lambda_k, in (0, 1].")
+    norm: Norm.literal() = Field(
+        "spectral", description="Norm in ||W F W^T||.")
+    acceleration: Acceleration.literal() = Field(
+        "ideal", description="Joint acceleration in the update's regressor: the plant's "
+        "true one just before t_k, a finite difference of measured velocities, or that "
+        "difference low-pass filtered.")
+    acceleration_filter_tau: float = Field(
+        2e-3, gt=0, description="Time constant of the 'filtered' source [s], > 0.")
+    gamma: float = Field(1.0, gt=0, lt=2, description="Step gamma of the parameter "
+                         "correction when not supervised, in (0, 2); 1 is eq. (13).")
+    p_min: list[float] | None = Field(None, description="Projection: lower bounds of the "
+                                      "estimates (robot.unknown order); unset: none.")
+    p_max: list[float] | None = Field(None, description="Projection: upper bounds of the "
+                                      "estimates; unset: none.")
+    dead_zone: float = Field(0.0, ge=0, description="Skip the update of (13) while "
+                             "max |E_tau| <= dead_zone [N m], >= 0 (0: off).")
+
+
+Weight = float | list[float] | list[list[float]]
+
+
+class SupervisorSettings(Frozen):
+    """On-line supervision of one free parameter of (13): sections 4.1-4.3, Remark 4."""
+
+    parameter: Supervised.literal() = Field(
+        "none", description="Supervised free parameter: 'c' (Step 1), 'lambda' (Remark 4, "
+        "c_k from the trace rule), 'gamma' (step of the correction, in (0, 2)), or 'none'.")
+    n1: int = Field(0, ge=0, le=100, description="Correction horizon N1 [samples], in "
+                    "[0, 100]. N1 = N2 = 0 switches supervision off.")
+    n2: int = Field(0, ge=0, le=100, description="Prediction horizon N2 [samples], in [0, 100].")
+    q_c: Weight = Field(0.9, description="Weight Q_c of the correction horizon: scalar (times "
+                        "I), diagonal or matrix; positive semidefinite.")
+    q_p: Weight = Field(0.2, description="Weight Q_p of the prediction horizon (and of E_k): "
+                        "scalar, diagonal or matrix; positive semidefinite.")
+    sigma: float = Field(0.5, gt=0, le=1, description="Forgetting factor of the loss, in (0, 1].")
+    prediction: Prediction.literal() = Field(
+        "paper", description="Error prediction: the paper's Taylor form (exact to degree 1) "
+        "or the exact quadratic extrapolation; both on actual sample times.")
+    rule: Rule.literal() = Field(
+        "direction-memory", description="Reading of the rho rule (spec section 6): as printed "
+        "(freezes once rho stops) or keeping the direction of the last move.")
+    rise_tol: float = Field(1e-6, ge=0, description="Relative loss rise below which "
+                            "'direction-memory' holds rho, >= 0.")
+    rho0: float = Field(2.0, description="Initial rho_0.")
+    delta_rho: float = Field(0.1, gt=0, description="Step of rho, > 0.")
+    k_bound: float = Field(10.0, description="K of the bound g_k = (K - c_bar) / "
+                           "(||W F W^T|| delta_rho); must exceed c_bar.")
+    c_bar: float = Field(5.0, gt=0, description="c_bar in c_k = rho_k ||W F W^T|| + c_bar, > 0.")
+    c_min: float = Field(5.0, gt=0, description="Lower bound of c_k, > 0.")
+    c_max: float = Field(5e7, gt=0, description="Upper bound of c_k, > c_min.")
+    lam_bar: float = Field(0.98, gt=0, description="lambda_bar in lambda_k = rho_k "
+                           "lambda_{k-1} + lambda_bar, > 0.")
+    delta: float = Field(0.01, gt=0, lt=0.5, description="delta of [lambda_min, lambda_max] "
+                         "= [delta, 1 - delta] and of the trace rule, in (0, 0.5).")
+    lam_min: float | None = Field(None, description="Lower bound of lambda_k; default delta.")
+    lam_max: float | None = Field(None, description="Upper bound of lambda_k; default 1 - "
+                                  "delta (where the trace rule gives c_k = c_max).")
+    trace_bound: float | None = Field(None, description="T_r >= trace(F_0); default trace(F_0).")
+    trace_guard: TraceGuard.literal() = Field(
+        "scale", description="With 'lambda': 'scale' rescales F_{k+1} to trace T_r when the "
+        "trace rule alone would exceed it (the rule cannot ensure it when W is poor); "
+        "'none' applies the paper's rule only.")
+    gamma_bar: float = Field(0.5, gt=0, description="gamma_bar in gamma_k = rho_k "
+                             "gamma_{k-1} + gamma_bar, > 0.")
+    gamma_min: float = Field(0.05, gt=0, lt=2, description="Lower bound of gamma_k, in (0, 2).")
+    gamma_max: float = Field(1.95, gt=0, lt=2, description="Upper bound of gamma_k, in (0, 2).")
+
+    @property
+    def active(self) -> bool:
+        """Whether the supervisor acts (a parameter is named and N1 + N2 > 0)."""
+        return self.parameter != "none" and (self.n1 > 0 or self.n2 > 0)
+
+    def bounds(self) -> tuple[float, float]:
+        """``(lam_min, lam_max)`` with their defaults filled in."""
+        lo = self.delta if self.lam_min is None else self.lam_min
+        hi = 1.0 - self.delta if self.lam_max is None else self.lam_max
+        return lo, hi
+
+
+class SamplingSettings(Frozen):
+    """Sampling instants t_{k+1} = t_k + T_k: fixed, or the period supervisor of 4.4."""
+
+    law: Law.literal() = Field(
+        "constant", description="'constant': T_k = t0. 'sequence': T_k = periods[k mod "
+        "len(periods)]. 'eq14', 'law1'..'law6': the adaptive laws of section 4.4; "
+        "'second-difference': law2 with beta |second difference| added to |d eps|.")
+    t0: float = Field(6e-4, ge=1e-6, le=1.0,
+                      description="Nominal period T_0 [s], in [1e-6, 1].")
+    periods: list[float] | None = Field(
+        None, description="Periods of the 'sequence' law [s], each in [1e-6, 1].")
+    t_min: float = Field(5e-4, ge=1e-6, le=1.0, description="Lower bound T_min of "
+                         "adaptive laws [s], in [1e-6, t0].")
+    t_max: float = Field(7e-4, ge=1e-6, le=1.0, description="Upper bound T_max of adaptive "
+                         "laws [s], >= t0.")
+    c: float = Field(1.0, gt=0, description="The law's constant C, > 0.")
+    beta: float = Field(1.0, ge=0, description="Weight of the second difference in "
+                        "'second-difference', >= 0.")
+    error: DrivingError.literal() = Field(
+        "joint", description="Driving error: one joint's tracking error, or the Euclidean "
+        "norm of the error vector.")
+    joint: int = Field(3, ge=1, description="Joint (1-based) whose error drives the law "
+                       "(paper: 3).")
+    error_unit: Literal["rad", "deg"] = Field(
+        "rad", description="Unit of the driving error in the law's formula.")
+    schedule: Schedule.literal() = Field(
+        "none", description="'shrink': the band closes on t0 as exp(-t/schedule_tau) "
+        "(Rule 3's variant); 'converge': T_k tends to t0 as exp(-t/schedule_tau) "
+        "(Remark 5); 'stop': T_k = t0 from stop_time on (Theorem 1 (ii)).")
+    schedule_tau: float = Field(0.2, gt=0, description="Time constant of 'shrink' and "
+                                "'converge' [s], > 0.")
+    stop_time: float = Field(0.5, ge=0, description="Time after which 'stop' holds t0 [s].")
+
+    @property
+    def adaptive(self) -> bool:
+        """Whether the period is chosen on-line by a law."""
+        return self.law not in ("constant", "sequence")
+
+    def shortest(self) -> float:
+        """The shortest period the law can choose [s]."""
+        if self.law == "sequence":
+            return min(self.periods)
+        return min(self.t0, self.t_min) if self.adaptive else self.t0
+
+
+class FaultSettings(Frozen):
+    """Sensor faults between plant and controller (the controller sees these readings)."""
+
+    seed: int = Field(0, ge=0, lt=2**63, description="Seed of every fault draw, >= 0.")
+    noise_q: float = Field(0.0, ge=0, description="Std of Gaussian noise on q [rad], >= 0.")
+    noise_qd: float = Field(0.0, ge=0, description="Std of Gaussian noise on qd [rad/s], >= 0.")
+    encoder_counts: int | None = Field(None, ge=1, description="Encoder counts per "
+                                       "revolution: q is quantized to 2 pi / counts.")
+    drop_rate: float = Field(0.0, ge=0, lt=1, description="Probability that a sample "
+                             "brings no reading, in [0, 1).")
+    nonfinite_rate: float = Field(0.0, ge=0, lt=1, description="Probability that a "
+                                  "reading holds a NaN or Inf, in [0, 1).")
+
+
+class SimulationSettings(Frozen):
+    """Sampled-data simulation: ZOH torque, RK4 plant between samples."""
+
+    duration: float = Field(1.0, gt=0, le=1e4, description="Simulated time [s], in (0, 1e4].")
+    substeps: int = Field(4, ge=1, le=10000, description="RK4 steps per sample period, "
+                          "in [1, 10000].")
+    initial_q_deg: list[float] | None = Field(
+        None, description="Initial angles [deg]; default: the trajectory start.")
+    initial_qd: list[float] | None = Field(None, description="Initial rates [rad/s]; default 0.")
+    plant: PlantKind.literal() = Field(
+        "internal", description="The plant: adaptarm's RK4 integrator, or MuJoCo (its "
+        "forward dynamics and RK4: the paper arm's MJCF ships with the package, URDF "
+        "arms are read from their URDF). 'mujoco' runs the loop's Python engine.")
+    engine: Engine.literal() = Field(
+        "auto", description="'compiled' Numba loop, 'python' loop (same code, "
+        "interpreted kernels), or 'auto' (compiled where the model allows).")
+    record_covariance: bool = Field(False, description="Also record F_k at every sample.")
+    max_abs_q: float = Field(1e3, gt=0, description="Divergence bound on |q| [rad], > 0.")
+    max_abs_qd: float = Field(1e4, gt=0, description="Divergence bound on |qd| [rad/s], > 0.")
+    max_abs_p: float = Field(1e12, gt=0, description="Divergence bound on |P_hat|, > 0.")
+    check_mass_matrix: bool = Field(True, description="Stop when M_hat(q_k) of the estimate "
+                                    "is not positive definite.")

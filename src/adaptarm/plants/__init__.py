@@ -1,0 +1,228 @@
+"""The robot the loop runs: one protocol for every family, one generic function an operation.
+
+The loop and the controller never ask what kind of robot they have. They call
+:func:`workspace`, :func:`regressor`, :func:`mass_matrix`, :func:`forward_dynamics`
+and :func:`hold_torque` with the run's ``plant``, an object with the methods of
+:class:`Plant`:
+
+- **compiled families** (:mod:`adaptarm.plants.planar`; the paper's arm is one) are
+  named tuples registered with :func:`register_compiled`. In compiled code each
+  generic function becomes the family's kernel, chosen from the plant's type when the
+  loop is compiled (Numba overloads: no run-time dispatch, and the loop is cached);
+  their methods call the same kernels, for Python callers.
+- **Python families** (:mod:`adaptarm.plants.pinocchio` for URDF arms,
+  :mod:`adaptarm.plants.mujoco` for MuJoCo as the plant) are ordinary objects: the
+  loop's code (:func:`adaptarm.simulate.run_loop`, written once) then runs
+  interpreted, and each generic function calls the object's method.
+
+This module is the only place that knows the difference (:func:`compiles`).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+from numba.core.errors import TypingError
+from numba.extending import overload
+
+from adaptarm.jit import dual_kernel, kernel
+
+
+@runtime_checkable
+class Plant(Protocol):
+    """What the loop asks of a robot model (shapes: n joints, s standard parameters).
+
+    ``pi`` is a standard parameter vector (s,): the estimate's, for the controller's
+    mass matrix, or the true one, for the plant's motion (events change it, so it is
+    passed rather than stored). ``ws`` is the object :meth:`workspace` returns.
+    """
+
+    def workspace(self) -> Any:
+        """Scratch memory for the other methods (None if the family needs none)."""
+
+    def regressor(self, q, qd, qd_r, qdd, ws, out) -> None:
+        """Fill ``out`` (n, s): ``Y pi = M(q) qdd + C(q, qd) qd_r + G(q) + F(qd)``.
+
+        ``qd_r`` is ``qd`` itself for inverse dynamics, a reference rate for Slotine-Li.
+        """
+
+    def mass_matrix(self, pi, q, ws, out) -> None:
+        """Fill ``out`` (n, n) with M(q) of the standard vector ``pi``."""
+
+    def forward_dynamics(self, pi, q, qd, tau, ws, out) -> None:
+        """Fill ``out`` (n,) with qdd of the arm ``pi`` under the torque ``tau``."""
+
+    def hold_torque(self, pi, x, tau, period, substeps, ws, stages) -> None:
+        """Advance ``x`` = (q, qd) (2n,) in place over ``period`` under ``tau`` held.
+
+        ``stages`` is (9, n) scratch; ``substeps`` the integrator's steps a period.
+        """
+
+
+#: Compiled families: named tuple class -> its kernels (a namespace with the five
+#: operations, each a Numba kernel taking the plant first).
+COMPILED: dict[type, Any] = {}
+
+
+def register_compiled(cls: type, kernels: Any) -> None:
+    """Make a named-tuple family compile into the loop (see the module docstring)."""
+    COMPILED[cls] = kernels
+
+
+def compiles(plant) -> bool:
+    """Whether the loop runs compiled with this plant."""
+    return type(plant) in COMPILED
+
+
+def _kernel(plant_type, operation: str):
+    """The family's kernel for ``operation``, as the Python function Numba compiles."""
+    cls = getattr(plant_type, "instance_class", None)
+    if cls not in COMPILED:
+        raise TypingError(f"{plant_type} is not a compiled plant family; run it through "
+                          "the loop's Python engine (adaptarm.plants.compiles is False)")
+    fn = getattr(COMPILED[cls], operation)
+    return getattr(fn, "py_func", fn)
+
+
+def workspace(plant):
+    """The plant's scratch memory (:meth:`Plant.workspace`)."""
+    return plant.workspace()
+
+
+def regressor(plant, q, qd, qd_r, qdd, ws, out):
+    """The standard regressor into ``out`` (:meth:`Plant.regressor`)."""
+    plant.regressor(q, qd, qd_r, qdd, ws, out)
+
+
+def mass_matrix(plant, pi, q, ws, out):
+    """M(q) of ``pi`` into ``out`` (:meth:`Plant.mass_matrix`)."""
+    plant.mass_matrix(pi, q, ws, out)
+
+
+def forward_dynamics(plant, pi, q, qd, tau, ws, out):
+    """The plant's acceleration into ``out`` (:meth:`Plant.forward_dynamics`)."""
+    plant.forward_dynamics(pi, q, qd, tau, ws, out)
+
+
+def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
+    """The plant over one period under a held torque (:meth:`Plant.hold_torque`)."""
+    plant.hold_torque(pi, x, tau, period, substeps, ws, stages)
+
+
+#: Not inlined at Numba's IR level (LLVM inlines the kernels when it pays): after an
+#: IR-level overload inlining Numba runs a dead-code elimination whose alias analysis
+#: does not follow fields of locally made named tuples, and it dropped writes into the
+#: loop's scratch (found by the stored references). Not cached on their own: the
+#: kernel's Python function is also a dispatcher's (the family's methods call it from
+#: Python), and the two would share one cache entry; the callers' caches hold them.
+_OPTIONS = {"inline": "never", "jit_options": {"error_model": "numpy"}}
+
+
+@overload(workspace, **_OPTIONS)
+def _workspace(plant):
+    return _kernel(plant, "workspace")
+
+
+@overload(regressor, **_OPTIONS)
+def _regressor(plant, q, qd, qd_r, qdd, ws, out):
+    return _kernel(plant, "regressor")
+
+
+@overload(mass_matrix, **_OPTIONS)
+def _mass_matrix(plant, pi, q, ws, out):
+    return _kernel(plant, "mass_matrix")
+
+
+@overload(forward_dynamics, **_OPTIONS)
+def _forward_dynamics(plant, pi, q, qd, tau, ws, out):
+    return _kernel(plant, "forward_dynamics")
+
+
+@overload(hold_torque, **_OPTIONS)
+def _hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
+    return _kernel(plant, "hold_torque")
+
+
+@dual_kernel
+def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
+    """Classic fourth-order Runge-Kutta under a held torque (zero-order hold).
+
+    ``substeps`` equal steps over ``period``, :func:`forward_dynamics` at each stage;
+    ``x`` = (q, qd) (2n,) is advanced in place, ``stages`` is (9, n) scratch. The
+    integrator of every family except MuJoCo (which has its own).
+    """
+    n = tau.shape[0]
+    kq = stages[0:4]
+    kv = stages[4:8]
+    h = period / substeps
+    for _ in range(substeps):
+        for stage in range(4):
+            a = 0.0 if stage == 0 else (h if stage == 3 else 0.5 * h)
+            qs = stages[8]
+            for i in range(n):
+                if stage == 0:
+                    qs[i] = x[i]
+                    kq[0, i] = x[n + i]
+                else:
+                    qs[i] = x[i] + a * kq[stage - 1, i]
+                    kq[stage, i] = x[n + i] + a * kv[stage - 1, i]
+            forward_dynamics(plant, pi, qs, kq[stage], tau, ws, kv[stage])
+        for i in range(n):
+            x[i] += h / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
+            x[n + i] += h / 6.0 * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
+
+
+@kernel
+def _integrate_compiled(plant, pi, x, tau, period, substeps):
+    out = x.copy()
+    hold_torque(plant, pi, out, tau, period, substeps, workspace(plant),
+                np.zeros((9, tau.shape[0])))
+    return out
+
+
+@kernel
+def _acceleration_compiled(plant, pi, q, qd, tau):
+    out = np.empty(tau.shape[0])
+    forward_dynamics(plant, pi, q, qd, tau, workspace(plant), out)
+    return out
+
+
+def integrate(plant, pi, x, tau, period: float, substeps: int) -> np.ndarray:
+    """The plant state after one period under a held torque: a copy of ``x`` advanced.
+
+    Parameters
+    ----------
+    plant : Plant
+        The robot (``model.plant`` of :func:`adaptarm.inputs.prepare`).
+    pi : ndarray, shape (s,)
+        Its true standard parameters (``data.plant.pi``).
+    x : ndarray, shape (2n,)
+        (q, qd) at the start of the period.
+    tau : ndarray, shape (n,)
+        The torque held [N m].
+    period : float
+        [s].
+    substeps : int
+        Integrator steps over the period.
+    """
+    x, tau = np.asarray(x, float), np.asarray(tau, float)
+    if compiles(plant):
+        return _integrate_compiled(plant, pi, x, tau, float(period), int(substeps))
+    out = x.copy()
+    plant.hold_torque(pi, out, tau, period, substeps, plant.workspace(),
+                      np.zeros((9, tau.shape[0])))
+    return out
+
+
+def acceleration(plant, pi, q, qd, tau) -> np.ndarray:
+    """The plant's joint acceleration (n,) at (q, qd) under ``tau`` (see :func:`integrate`)."""
+    q, qd, tau = (np.asarray(a, float) for a in (q, qd, tau))
+    if compiles(plant):
+        return _acceleration_compiled(plant, pi, q, qd, tau)
+    out = np.empty(tau.shape[0])
+    plant.forward_dynamics(pi, q, qd, tau, plant.workspace(), out)
+    return out
+
+
+from adaptarm.plants import planar as _planar  # noqa: E402,F401  (registers the family)

@@ -1,0 +1,196 @@
+"""MuJoCo as the plant: the held torque drives a MuJoCo model instead of our integrator.
+
+``simulation.plant = "mujoco"`` runs the loop on its Python engine with MuJoCo's
+forward dynamics and MuJoCo's RK4 (``mj_step``) between samples: the torque is applied
+as ``qfrc_applied`` and held over ``substeps`` MuJoCo steps of ``T_k / substeps`` each,
+so variable periods are honoured exactly. The controller side (its model, regressor,
+estimator, supervisor) is unchanged. Coulomb friction, which MuJoCo models as a
+constraint (``frictionloss``) rather than adaptarm's tanh or sign, is applied by
+adaptarm as a force evaluated at the start of each MuJoCo step (our integrator
+evaluates it at every RK4 stage: the two agree to first order in the step).
+
+Models: the paper's arm, ``robots/mjcf/paper_3r.xml``, and every URDF arm, which
+MuJoCo reads from its URDF (geometry dropped, locked joints fixed: :func:`mjcf_from_urdf`).
+Viscous friction is MuJoCo's joint damping, set from the run's true parameters; a
+payload event on a URDF arm is added to the MuJoCo body of its joint
+(:meth:`MujocoPlant.sync`).
+"""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from adaptarm.robots import planar
+from adaptarm.robots.urdf import body_from_parameters, body_parameters
+
+#: MJCF files shipped with the package, by ``robot.model``.
+MJCF = {"paper-3r": "mjcf/paper_3r.xml"}
+
+#: Added to a URDF's ``<robot>`` so MuJoCo keeps every link and the file's inertias.
+_COMPILER = ('<mujoco><compiler discardvisual="true" fusestatic="false" '
+             'balanceinertia="false" inertiafromgeom="false"/></mujoco>')
+
+
+def mjcf_from_urdf(path: str, locked=()) -> str:
+    """A URDF's text as MuJoCo loads it: no meshes, locked joints fixed, inertias kept.
+
+    Visual and collision geometry are dropped (the dynamics need neither, and mesh
+    paths such as ``package://`` do not resolve), and each joint in ``locked`` becomes
+    ``fixed`` (as Pinocchio's reduced model locks it at 0).
+    """
+    text = Path(path).read_text()
+    text = re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
+    text = re.sub(r"<collision\b.*?</collision>", "", text, flags=re.S)
+    for joint in locked:
+        text = re.sub(rf'(<joint\s+name="{re.escape(joint)}"\s+type=")\w+(")', r"\1fixed\2",
+                      text)
+    return re.sub(r"(<robot\b[^>]*>)", r"\1" + _COMPILER, text, count=1)
+
+
+def load(model_name: str, *, arm=None):
+    """``(MjModel, MjData)`` of a run's robot, as MuJoCo has it (the file's inertias).
+
+    Parameters
+    ----------
+    model_name : str
+        ``robot.model``: ``"paper-3r"`` (the shipped MJCF) or a URDF model (then
+        ``arm``).
+    arm : UrdfArm, optional
+        The URDF arm, for URDF models.
+
+    Raises
+    ------
+    ValueError
+        If there is no MuJoCo model for ``model_name``.
+    """
+    import mujoco
+
+    if model_name in MJCF:
+        path = resources.files("adaptarm.robots").joinpath(MJCF[model_name])
+        mj = mujoco.MjModel.from_xml_path(str(path))
+    elif arm is not None and hasattr(arm, "path"):
+        mj = mujoco.MjModel.from_xml_string(mjcf_from_urdf(arm.path, arm.locked))
+        mj.dof_frictionloss[:] = 0.0  # Coulomb friction is adaptarm's (see the docstring)
+    else:
+        raise ValueError(f"simulation.plant: 'mujoco' has a model for {sorted(MJCF)} and "
+                         f"the URDF models, not robot.model {model_name!r}")
+    mj.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    return mj, mujoco.MjData(mj)
+
+
+def _body_parameters(mujoco, mass, ipos, inertia, iquat):
+    """10 dynamic parameters (about the body origin) of a MuJoCo body's inertial."""
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, iquat)
+    rot = rot.reshape(3, 3)
+    return body_parameters(mass, ipos, rot @ np.diag(inertia) @ rot.T)
+
+
+class MujocoPlant:
+    """MuJoCo as the plant, with a robot model's regressor for the controller.
+
+    Implements :class:`adaptarm.plants.Plant`: :meth:`forward_dynamics` and
+    :meth:`hold_torque` are MuJoCo's, the rest is ``robot``'s (the controller's model).
+
+    Parameters
+    ----------
+    robot : Plant
+        The controller's model of the arm (its regressor and mass matrix).
+    model_name : str
+        ``robot.model``: ``"paper-3r"`` (the shipped MJCF) or a URDF model.
+    arm : ParameterTable
+        The arm (its friction layout; for URDF models, its file).
+    """
+
+    def __init__(self, robot, model_name: str, *, arm):
+        import mujoco
+
+        self.robot, self.mujoco = robot, mujoco
+        self.mj, self.data = load(model_name, arm=arm)
+        self.n = arm.n_joints
+        self.viscous, self.coulomb_at = arm.friction_offsets
+        self.coulomb_mode, self.eps = int(robot.coulomb), float(robot.eps)
+        self.bodies = [int(self.mj.jnt_bodyid[j]) for j in range(self.mj.njnt)]
+        self.original = {b: (float(self.mj.body_mass[b]), self.mj.body_ipos[b].copy(),
+                             self.mj.body_inertia[b].copy(), self.mj.body_iquat[b].copy())
+                         for b in self.bodies}
+        self.pi_file = None  # the parameters MuJoCo's bodies have: the file's
+        if hasattr(arm, "path"):
+            from adaptarm.robots.urdf import urdf_arm
+
+            self.pi_file = urdf_arm(arm.path, locked=arm.locked,
+                                    tool_frame=arm.tool_frame).standard()
+        self._pi = None
+
+    def workspace(self):
+        """The robot model's workspace."""
+        return self.robot.workspace()
+
+    def regressor(self, q, qd, qd_r, qdd, ws, out):
+        """The robot model's regressor (the controller's)."""
+        self.robot.regressor(q, qd, qd_r, qdd, ws, out)
+
+    def mass_matrix(self, pi, q, ws, out):
+        """The robot model's mass matrix (the controller's)."""
+        self.robot.mass_matrix(pi, q, ws, out)
+
+    def sync(self, pi) -> None:
+        """Make MuJoCo's bodies and damping follow the true parameters ``pi``.
+
+        For URDF arms the difference between a body's 10 parameters and the file's (a
+        changed true value, a payload event) is added to the MuJoCo body of that joint
+        (same frame: the URDF link's); the viscous coefficients become MuJoCo's joint
+        damping.
+        """
+        if self._pi is not None and np.array_equal(pi, self._pi):
+            return
+        n, mj = self.n, self.mj
+        mj.dof_damping[:n] = pi[self.viscous:self.viscous + n]
+        if self.pi_file is not None:
+            for j, b in enumerate(self.bodies[:n]):
+                delta = pi[10 * j:10 * j + 10] - self.pi_file[10 * j:10 * j + 10]
+                if np.any(delta):
+                    self._set_body(b, _body_parameters(self.mujoco, *self.original[b]) + delta)
+        self._pi = pi.copy()
+
+    def _set_body(self, b, values) -> None:
+        m, c, i_com = body_from_parameters(values)
+        principal, axes = np.linalg.eigh(i_com)
+        if np.linalg.det(axes) < 0:
+            axes[:, 0] = -axes[:, 0]
+        quat = np.zeros(4)
+        self.mujoco.mju_mat2Quat(quat, axes.reshape(9))
+        self.mj.body_mass[b], self.mj.body_ipos[b] = m, c
+        self.mj.body_inertia[b], self.mj.body_iquat[b] = np.maximum(principal, 0.0), quat
+
+    def _coulomb(self, pi, qd):
+        k = self.coulomb_at
+        return np.array([pi[k + i] * planar.coulomb(qd[i], self.coulomb_mode, self.eps)
+                         for i in range(self.n)])
+
+    def forward_dynamics(self, pi, q, qd, tau, ws, out):
+        """Plant acceleration from MuJoCo (``mj_forward``) into ``out`` (n,)."""
+        self.sync(pi)
+        n, data = self.n, self.data
+        data.qpos[:n] = q
+        data.qvel[:n] = qd
+        data.qfrc_applied[:n] = tau - self._coulomb(pi, qd)
+        self.mujoco.mj_forward(self.mj, data)
+        out[:] = data.qacc[:n]
+
+    def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
+        """Hold ``tau`` over one period with MuJoCo's RK4; ``x`` = (q, qd) updated in place."""
+        self.sync(pi)
+        n, data = self.n, self.data
+        data.qpos[:n] = x[:n]
+        data.qvel[:n] = x[n:]
+        self.mj.opt.timestep = period / substeps
+        for _ in range(substeps):
+            data.qfrc_applied[:n] = tau - self._coulomb(pi, data.qvel[:n])
+            self.mujoco.mj_step(self.mj, data)
+        x[:n] = data.qpos[:n]
+        x[n:] = data.qvel[:n]

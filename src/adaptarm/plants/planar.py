@@ -1,0 +1,86 @@
+"""The planar family as a compiled plant: :mod:`adaptarm.robots.planar`'s kernels.
+
+:class:`PlanarPlant` carries the link lengths as a tuple, so the joint count is part
+of the compiled type: Numba compiles the loop once per joint count, with every joint
+loop of known length (LLVM unrolls them).
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+from typing import NamedTuple
+
+from adaptarm.jit import inline_kernel
+from adaptarm.plants import register_compiled, rk4_hold
+from adaptarm.robots import planar
+
+
+@inline_kernel
+def _workspace(plant):
+    return planar.workspace(len(plant.lengths))
+
+
+@inline_kernel
+def _regressor(plant, q, qd, qd_r, qdd, ws, out):
+    planar.regressor_ws(plant.lengths, plant.gravity, plant.coulomb, plant.eps, q, qd, qd_r,
+                        qdd, ws, out)
+
+
+@inline_kernel
+def _mass_matrix(plant, pi, q, ws, out):
+    planar.frames(plant.lengths, q, ws)
+    planar.first_moments(plant.lengths, pi, ws)
+    planar.mass_matrix_ws(plant.lengths, pi, ws, out)
+
+
+@inline_kernel
+def _forward_dynamics(plant, pi, q, qd, tau, ws, out):
+    planar.forward_dynamics_ws(plant.lengths, plant.gravity, plant.coulomb, plant.eps, pi, q,
+                               qd, tau, ws, out)
+
+
+class PlanarPlant(NamedTuple):
+    """A planar serial arm with revolute joints, as the loop runs it.
+
+    Attributes
+    ----------
+    lengths : tuple of float
+        Link lengths [m], base first (a tuple: see the module docstring).
+    gravity : float
+        Gravity along ``-y`` [m/s^2].
+    coulomb : int
+        Coulomb friction shape, :class:`~adaptarm.enums.Coulomb`.
+    eps : float
+        Velocity scale of the tanh shape [rad/s].
+    """
+
+    lengths: tuple
+    gravity: float
+    coulomb: int
+    eps: float
+
+    # the Plant protocol for Python callers: the same compiled kernels
+    def workspace(self):
+        """Scratch of the planar kernels, (9 + n, n)."""
+        return _workspace(self)
+
+    def regressor(self, q, qd, qd_r, qdd, ws, out):
+        """See :meth:`adaptarm.plants.Plant.regressor`."""
+        _regressor(self, q, qd, qd_r, qdd, ws, out)
+
+    def mass_matrix(self, pi, q, ws, out):
+        """See :meth:`adaptarm.plants.Plant.mass_matrix`."""
+        _mass_matrix(self, pi, q, ws, out)
+
+    def forward_dynamics(self, pi, q, qd, tau, ws, out):
+        """See :meth:`adaptarm.plants.Plant.forward_dynamics`."""
+        _forward_dynamics(self, pi, q, qd, tau, ws, out)
+
+    def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
+        """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
+        rk4_hold(self, pi, x, tau, period, substeps, ws, stages)
+
+
+register_compiled(PlanarPlant, SimpleNamespace(
+    workspace=_workspace, regressor=_regressor, mass_matrix=_mass_matrix,
+    forward_dynamics=_forward_dynamics, hold_torque=rk4_hold))
