@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import adaptarm
-from adaptarm.results import SimulationResult, compute_metrics
+from adaptarm.metrics import compute_metrics
+from adaptarm.results import SimulationResult
 
 
 def test_metrics_hand_computed():

@@ -1,28 +1,39 @@
 r"""adaptarm: adaptive computed-torque control of manipulators with an on-line supervisor.
 
-Implements De la Sen & Almansa (2002); ``shared/spec.md`` fixes how each part is read.
+Implements De la Sen & Almansa (2002); ``docs/readings.md`` says how each part of the
+paper is read. The flow, module by module::
 
-The loop (everything on the controller side happens at the sampling instants t_k)::
+  Config (config/)  --build_robot (build.py)-->  the arm, its parameter split, events
+      |                                                  |
+      +------------- inputs.prepare ---------------------+
+      v
+  Model (constant) + Data (mutable) + Recording        (structures.py)
+      |
+      v   simulate.run_loop, compiled (Numba) or the same code interpreted
+  +--------------------------- sample k, at t_k ---------------------------------+
+  |  faults: the reading q_k, qd_k            (control/faults.py)                |
+  |  controller: control/sample.controller_sample                              |
+  |     reference -> period T_k (sampling.py) -> loss J_k, rho, c_k / lambda_k  |
+  |     (supervisor.py) -> estimator (13) (estimator.py) -> torque (2),(3)     |
+  |     (computed_torque.py; Craig, Slotine-Li: comparators.py) -> limits     |
+  |  record sample k                                                           |
+  |  plant: tau_k held on [t_k, t_k + T_k)     (plants/: planar | Pinocchio |   |
+  |         RK4, or MuJoCo's own                         MuJoCo)              |
+  +----------------------------------------------------------------------------+
+      v
+  SimulationResult (results.py): named arrays, metrics, NetCDF, plots
+      v
+  sweeps (sweep), tuning (tune/), the paper's reproduction and report (experiments/)
 
-    reference q_d(t) --> computed-torque law (2),(3) with P_hat_k --> ZOH tau_k on
-         ^                       ^                                  [t_k, t_k + T_k)
-         |                       |                                        |
-         |              estimator (13) <-- measured q, qd (and qdd) <-- arm (1), RK4
-         |                       ^
-         +----- supervisor: c_k or lambda_k, and the next period T_k (later issues)
+The same controller sample runs alone in your own loop: ``adaptarm.Controller(cfg)``
+and ``ctl.step(t, q, qd, qdd)`` (controller.py).
 
-Quick use (and ``adaptarm.Controller(cfg).step(t, q, qd, qdd)`` in your own loop)::
+Quick use::
 
     import adaptarm
     cfg = adaptarm.load_scenario("paper-5.2-unsupervised")
     res = adaptarm.simulate(cfg.with_changes({"estimator.c0": 1e6}))
     print(res.metrics["ise"]); res.to_dataset()
-
-Modules: :mod:`~adaptarm.robots` (models, dynamics, regressor),
-:mod:`~adaptarm.trajectories`, :mod:`~adaptarm.control` (control law, estimator),
-:mod:`~adaptarm.simulate` (the sampled-data loop), :mod:`~adaptarm.results`
-(record, metrics), :mod:`~adaptarm.config`, :mod:`~adaptarm.experiments` (scenarios),
-:mod:`~adaptarm.cli`.
 """
 
 from importlib.metadata import PackageNotFoundError, version

@@ -14,7 +14,8 @@ from numbers import Integral
 import numpy as np
 from numba import njit, prange
 
-from adaptarm.simulate import build_result, compiled_loop, runs_compiled, simulate
+from adaptarm.results import result_of_run
+from adaptarm.simulate import compiled_loop, runs_compiled, simulate
 from adaptarm.structures import Run
 
 
@@ -85,7 +86,7 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             _run_parallel(runs, stops)
             wall = (time.perf_counter() - t0) / max(len(idx), 1)
             for i, (_, data, record, meta) in zip(idx, prepared, strict=True):
-                results[i] = build_result(configs[i], data, record, meta, wall, lean=lean)
+                results[i] = result_of_run(configs[i], data, record, meta, wall, lean=lean)
             done += len(idx)
             if progress is not None:
                 progress(done, len(configs))

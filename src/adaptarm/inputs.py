@@ -25,7 +25,7 @@ from adaptarm.enums import (
     Supervised,
     TraceGuard,
 )
-from adaptarm.results import metric_accumulators
+from adaptarm.metrics import metric_accumulators
 from adaptarm.structures import (
     CLOCK,
     EVENTS,

@@ -7,7 +7,7 @@ checks for non-finite states itself. No ``fastmath``: results stay bit-reproduci
 """
 
 from numba import njit, types
-from numba.core import cgutils, ir_utils
+from numba.core import cgutils, ir, ir_utils
 from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
@@ -73,6 +73,26 @@ def _unowned_aliases(lhs, args, alias_map, arg_aliases):
 
 
 ir_utils.alias_func_extensions[("unowned", __name__)] = _unowned_aliases
+
+
+def _tuple_field_aliases(instr, args, typemap, func_ir, alias_map, arg_aliases):
+    """Numba's alias analysis: a field of a tuple is memory of the tuple.
+
+    ``s.e[i] = v`` writes into an array that ``s`` (a named tuple) holds. Numba relates
+    ``getattr(s, "e")`` to ``s`` only when ``s`` is (an alias of) an argument, so after
+    an overload is inlined its dead-code elimination drops writes into the fields of a
+    locally made tuple that is read later only through another ``getattr``. Relate
+    them always (and a tuple unpacking's iterator to its tuple).
+    """
+    if not isinstance(instr, ir.Assign) or not isinstance(instr.value, ir.Expr):
+        return
+    expr = instr.value
+    if expr.op in ("getattr", "exhaust_iter") and typemap is not None and isinstance(
+            typemap.get(expr.value.name), types.BaseTuple):
+        ir_utils._add_alias(instr.target.name, expr.value.name, alias_map, arg_aliases)
+
+
+ir_utils.alias_analysis_extensions[ir.Assign] = _tuple_field_aliases
 
 
 @overload(keep_alive, jit_options={"cache": True})

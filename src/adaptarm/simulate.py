@@ -22,15 +22,14 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
-
 from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import commit, controller_sample
-from adaptarm.enums import STATUS_MESSAGES, Fault, Status
+from adaptarm.enums import Fault, Status
 from adaptarm.jit import dual_kernel, keep_alive, kernel, unowned
+from adaptarm.metrics import accumulate_metrics
 from adaptarm.plants import compiles, forward_dynamics, hold_torque
-from adaptarm.results import SCALAR_VARS, accumulate_metrics
+from adaptarm.results import result_of_run
 from adaptarm.structures import make_scratch
 
 #: Chunks a run's simulated time is cut into (the progress callback's granularity).
@@ -171,29 +170,4 @@ def simulate(config, *, progress=None, lean: bool = False):
             progress(min(duration, float(clock.t[0])), duration)
         if clock.status[0] != Status.OK:
             break
-    return build_result(config, data, record, meta, time.perf_counter() - t_start, lean=lean)
-
-
-def build_result(config, data, record, meta, wall: float, *, lean: bool):
-    """The :class:`~adaptarm.results.SimulationResult` of a finished loop's structures."""
-    from adaptarm.results import SimulationResult, metrics_from_accumulators
-
-    ctl = data.controller
-    count = int(ctl.clock.k[0])
-    status = STATUS_MESSAGES[Status(int(ctl.clock.status[0]))]
-    if status != "ok":
-        status += f" at t={float(ctl.clock.t[0]):.6g} s"
-    common = dict(config=config, param_names=meta["unknown"], p_true=meta["p_true"],
-                  status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy())
-    if lean:
-        metrics = metrics_from_accumulators(
-            data.metrics, samples=count, p_final=ctl.p_hat, p_true=meta["p_true"],
-            param_names=meta["unknown"])
-        metrics.update(wall_time_s=float(wall), status=status, name=config.name)
-        return SimulationResult(_metrics=metrics, **common)
-    arrays = {name: getattr(record, name)[:count]
-              for name in ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat")}
-    for name in SCALAR_VARS:
-        arrays[name] = np.array(record.scalars[name][:count])
-    arrays["f"] = record.f[:count] if record.f.shape[0] else None
-    return SimulationResult.from_arrays(arrays, **common)
+    return result_of_run(config, data, record, meta, time.perf_counter() - t_start, lean=lean)

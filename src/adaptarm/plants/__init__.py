@@ -20,10 +20,11 @@ This module is the only place that knows the difference (:func:`compiles`).
 
 from __future__ import annotations
 
+import warnings
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
-from numba.core.errors import TypingError
+from numba.core.errors import NumbaIRAssumptionWarning, TypingError
 from numba.extending import overload
 
 from adaptarm.jit import dual_kernel, kernel
@@ -110,13 +111,21 @@ def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
     plant.hold_torque(pi, x, tau, period, substeps, ws, stages)
 
 
-#: Not inlined at Numba's IR level (LLVM inlines the kernels when it pays): after an
-#: IR-level overload inlining Numba runs a dead-code elimination whose alias analysis
-#: does not follow fields of locally made named tuples, and it dropped writes into the
-#: loop's scratch (found by the stored references). Not cached on their own: the
-#: kernel's Python function is also a dispatcher's (the family's methods call it from
-#: Python), and the two would share one cache entry; the callers' caches hold them.
-_OPTIONS = {"inline": "never", "jit_options": {"error_model": "numpy"}}
+#: Inlined at Numba's IR level: a real call costs 7 % of the paper-5.2 loop (measured).
+#: Numba's dead-code elimination after such an inlining needs to know that a tuple's
+#: field is the tuple's memory (:mod:`adaptarm.jit` tells it; without, it dropped
+#: writes into the loop's scratch, which the stored references caught). Not cached on
+#: their own: a kernel's Python function is also a dispatcher's (the family's methods
+#: call it from Python), and the two would share one cache entry; the callers' caches
+#: hold them.
+_OPTIONS = {"inline": "always", "jit_options": {"error_model": "numpy"}}
+
+# Inlining a family's kernels makes Numba's SSA pass report some of their variables as
+# "not in scope": an internal pedantic check, not an error (the runs are bit for bit
+# those of the kernels inlined by hand). Silenced for these kernels only.
+warnings.filterwarnings(
+    "ignore", category=NumbaIRAssumptionWarning,
+    message=r".*variable '_(workspace|regressor|mass_matrix|forward_dynamics)_v\d+")
 
 
 @overload(workspace, **_OPTIONS)

@@ -1,0 +1,116 @@
+"""A run's metrics: from the full record, or accumulated sample by sample (lean runs).
+
+Errors ``e = q_ref - q`` [rad]; per joint ``j`` (suffix ``_jN``) and in total:
+``ise = sum e_k^2 T_k`` [rad^2 s], ``iae = sum |e_k| T_k`` [rad s], ``max_abs_error``
+[rad], ``rms_error_after_tf`` [rad]; ``final_param_error`` (relative) and the
+per-parameter estimates and errors; ``n_samples``. The lean accumulators give the same
+numbers as the record (tests/test_batch.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adaptarm.jit import inline_kernel
+from adaptarm.structures import METRICS_JOINT, METRICS_TOTAL, Metrics, records
+
+
+def metric_accumulators(n: int) -> Metrics:
+    """Zeroed running metrics of an n-joint run, for :func:`accumulate_metrics`."""
+    return Metrics(records(METRICS_JOINT, n), records(METRICS_TOTAL))
+
+
+@inline_kernel
+def accumulate_metrics(metrics, q_ref, x, period, after_tf):
+    """Add sample k to the running metrics (the lean record's only memory).
+
+    Per joint (``metrics.joints``): sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f;
+    over the joints (``metrics.total``): max |e|, sum ||e||^2 after t_f, samples after
+    t_f. ``x`` is the true plant state (2n,).
+    """
+    total = metrics.total[0]
+    sq_norm = 0.0
+    for j in range(q_ref.shape[0]):
+        joint = metrics.joints[j]
+        e = q_ref[j] - x[j]
+        a = abs(e)
+        joint.ise += e * e * period
+        joint.iae += a * period
+        if a > joint.peak:
+            joint.peak = a
+        if a > total.peak:
+            total.peak = a
+        if after_tf:
+            joint.sq_after += e * e
+        sq_norm += e * e
+    if after_tf:
+        total.sq_after += sq_norm
+        total.n_after += 1.0
+
+
+def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names) -> dict:
+    """The :func:`compute_metrics` dict from running metrics (lean mode)."""
+    out: dict = {}
+    joints, total = metrics.joints, metrics.total[0]
+    after = float(total.n_after)
+    out["ise"] = float(sum(float(j.ise) for j in joints))
+    out["iae"] = float(sum(float(j.iae) for j in joints))
+    out["max_abs_error"] = float(total.peak) if samples else float("nan")
+    out["rms_error_after_tf"] = (float(np.sqrt(total.sq_after / after)) if after
+                                 else float("nan"))
+    for i, joint in enumerate(joints):
+        s = f"_j{i + 1}"
+        out["ise" + s] = float(joint.ise)
+        out["iae" + s] = float(joint.iae)
+        out["max_abs_error" + s] = float(joint.peak) if samples else float("nan")
+        out["rms_error_after_tf" + s] = (float(np.sqrt(joint.sq_after / after)) if after
+                                         else float("nan"))
+    out.update(_parameter_metrics(p_final, p_true, param_names))
+    out["n_samples"] = int(samples)
+    return out
+
+
+def _parameter_metrics(p_final, p_true, param_names) -> dict:
+    out = {}
+    p_true = np.asarray(p_true, float)
+    scale = np.linalg.norm(p_true)  # relative; absolute when the truth is 0 (no payload)
+    out["final_param_error"] = float(np.linalg.norm(p_final - p_true) / (scale if scale > 0
+                                                                        else 1.0))
+    for name, ph, pt in zip(param_names, p_final, p_true, strict=True):
+        out[f"p_hat_final_{name}"] = float(ph)
+        out[f"param_error_{name}"] = float(abs(ph - pt) / abs(pt)) if pt != 0 else float(abs(ph))
+    return out
+
+
+def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -> dict:
+    """Tracking and estimation metrics of a run (flat dict, JSON-ready).
+
+    Errors ``e = q_ref - q`` [rad]. Per joint ``j`` (1-based suffix ``_jN``) and in
+    total (sum over joints for integrals, max over joints for the peak):
+    ``ise = sum e_k^2 T_k`` [rad^2 s], ``iae = sum |e_k| T_k`` [rad s],
+    ``max_abs_error`` [rad], ``rms_error_after_tf`` [rad] over samples with t_k >= t_f
+    (total: RMS of the error vector's norm). ``final_param_error`` is
+    ``||P_hat_final - P|| / ||P||`` after the last update (``||P_hat_final||`` when
+    P = 0), with per-parameter relative errors (absolute where the truth is 0).
+    """
+    e = q_ref - q
+    n = e.shape[1]
+    out: dict = {}
+    after = t >= t_f
+    sq = e**2 * period[:, None]
+    ab = np.abs(e) * period[:, None]
+    out["ise"] = float(sq.sum())
+    out["iae"] = float(ab.sum())
+    out["max_abs_error"] = float(np.abs(e).max()) if e.size else float("nan")
+    out["rms_error_after_tf"] = (float(np.sqrt(np.mean(np.sum(e[after] ** 2, axis=1))))
+                                 if after.any() else float("nan"))
+    for j in range(n):
+        s = f"_j{j + 1}"
+        out["ise" + s] = float(sq[:, j].sum())
+        out["iae" + s] = float(ab[:, j].sum())
+        out["max_abs_error" + s] = float(np.abs(e[:, j]).max()) if e.size else float("nan")
+        out["rms_error_after_tf" + s] = (float(np.sqrt(np.mean(e[after, j] ** 2)))
+                                         if after.any() else float("nan"))
+    out.update(_parameter_metrics(p_final, p_true, param_names))
+    out["n_samples"] = int(len(t))
+    return out
