@@ -65,6 +65,7 @@ def _check_outcome(sets):
     return cfg
 
 
+@pytest.mark.slow
 @settings(max_examples=2000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(keys=st.lists(KEYS, min_size=1, max_size=3), values=st.lists(TOML_VALUES, min_size=3,
                                                                     max_size=3))

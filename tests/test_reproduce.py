@@ -24,6 +24,7 @@ def out(tmp_path_factory):
     return d
 
 
+@pytest.mark.slow
 def test_every_figure_is_a_nonempty_image(out):
     import matplotlib.image as mpimg
 
@@ -38,6 +39,7 @@ def test_every_figure_is_a_nonempty_image(out):
     assert gif[:6] in (b"GIF89a", b"GIF87a") and len(gif) > 10_000
 
 
+@pytest.mark.slow
 def test_metrics_csv_has_every_run_with_finite_numbers(out):
     df = pd.read_csv(out / "metrics.csv")
     assert sorted(df["run"]) == sorted(s.id for s in RUNS)
@@ -49,6 +51,7 @@ def test_metrics_csv_has_every_run_with_finite_numbers(out):
         assert (out / "runs" / f"{spec.id}.nc").stat().st_size > 0
 
 
+@pytest.mark.slow
 def test_report_references_every_figure_and_claim(out):
     html = (out / "report.html").read_text()
     for name in FIGURES:
@@ -69,6 +72,7 @@ def _chromium():
     return None
 
 
+@pytest.mark.slow
 def test_report_renders_in_headless_chromium(out, tmp_path):
     exe = _chromium()
     if exe is None:

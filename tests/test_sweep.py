@@ -120,6 +120,7 @@ def test_bad_sweep_files_name_the_problem(tmp_path):
         assert "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 def test_kill_minus_9_then_resume(tmp_path):
     """kill -9 the driver once chunks have landed; the rerun completes every run once."""
     spec = write_spec(tmp_path, chunk=1, duration=1.0)  # 18 chunks of ~10 ms each
@@ -152,6 +153,7 @@ def cluster():
     c.close()
 
 
+@pytest.mark.slow
 def test_dask_gives_the_same_table_as_local_processes(tmp_path, cluster):
     spec = write_spec(tmp_path)
     run_sweep(spec, tmp_path / "local")
@@ -159,6 +161,7 @@ def test_dask_gives_the_same_table_as_local_processes(tmp_path, cluster):
     pd.testing.assert_frame_equal(table(tmp_path / "dask"), table(tmp_path / "local"))
 
 
+@pytest.mark.slow
 def test_a_worker_killed_mid_sweep(tmp_path, cluster):
     from dask.distributed import Client
 
