@@ -397,6 +397,9 @@ def config_params(
             console.print("  " + line, highlight=False)
 
 
+__import__("adaptarm.tune.cli", fromlist=["register"]).register(app)  # tune, compare
+
+
 def main() -> None:  # pragma: no cover - console entry point
     """Entry point."""
     app()

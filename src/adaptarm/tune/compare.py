@@ -1,0 +1,272 @@
+r"""``adaptarm compare``: controller families tuned at equal effort, scored on held-out plants.
+
+A compare file holds what a tune file holds (seed, budget, sampler, ``[set]``,
+``[scenarios]``, one ``[[objective]]``, constraints), shared by every family, and a
+list of families::
+
+    [[family]]
+    name = "constant c_0"
+    set = { "supervisor.parameter" = "none" }
+    [[family.search]]
+    field = "estimator.c0"
+    low = 1.0
+    high = 1e8
+    log = true
+
+Every family is tuned with the same trial budget on the same training draws (its own
+study in ``DIR/families/<name>/``, resumable), then its best trial is scored on the same
+held-out draws. A family without ``search`` is scored as it is (computed torque with
+the true parameters: the floor).
+
+**Sampling laws at equal mean period.** For a family whose best config samples
+adaptively, every held-out draw is run a second time with a *constant* period equal
+to the mean period the law achieved on that draw (simulation.duration / n_samples),
+everything else identical (the same tuned supervisor and estimator): the same number of
+samples, i.e. the same computation. The ratio of the two ISEs, draw by draw, says
+whether varying the period beats sampling as often at a constant rate. (A family can
+also be held to the computation of T_0 while it is tuned, with a constraint
+``metric = "mean_period", min = T_0``.)
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import tomllib
+from pathlib import Path
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from adaptarm.tune.spec import (
+    Constraint,
+    Objective,
+    SamplerName,
+    Scenarios,
+    SearchParam,
+    StorageName,
+    _Strict,
+)
+
+#: TuneSpec fields a compare file shares with every family.
+SHARED = ("seed", "trials", "sampler", "startup_trials", "population", "multivariate",
+          "batch", "storage", "scenarios", "require_ok")
+
+
+class Family(_Strict):
+    """One controller family: its changes and its search space."""
+
+    name: str = Field(min_length=1, max_length=80, description="Name in the tables.")
+    base: str | None = Field(None, description="Built-in scenario of this family; default: "
+                             "the compare's base.")
+    config: str | None = Field(None, description="Or a config file (relative to the file).")
+    set: dict[str, object] = Field(default_factory=dict, description="Changes after the "
+                                   "compare's [set].")
+    search: list[SearchParam] = Field(default_factory=list, description="Searched "
+                                      "dimensions (none: scored as it is).")
+    constraint: list[Constraint] = Field(default_factory=list, description="Constraints "
+                                         "of this family, besides the shared ones.")
+    equal_period: bool | None = Field(None, description="Score the constant-period twin "
+                                      "at the law's mean period; default: when the "
+                                      "family samples adaptively.")
+
+    @model_validator(mode="after")
+    def _one(self):
+        if self.base is not None and self.config is not None:
+            raise ValueError("base/config: give at most one")
+        return self
+
+
+class CompareSpec(_Strict):
+    """A comparison: shared tune settings and the families."""
+
+    base: str | None = Field(None, description="Built-in scenario every family starts from.")
+    config: str | None = Field(None, description="Or a config file (relative to the file).")
+    seed: int = Field(0, ge=0, lt=2**32, description="Seed of the samplers and the draws.")
+    trials: int = Field(40, ge=1, le=1_000_000, description="Trial budget of every family.")
+    sampler: SamplerName = Field(
+        "auto", description="Sampler of every family (as in a tune file).")
+    startup_trials: int = Field(10, ge=1, description="As in a tune file.")
+    population: int | None = Field(None, ge=2, description="As in a tune file.")
+    multivariate: bool = Field(False, description="As in a tune file.")
+    batch: int = Field(1, ge=1, le=4096, description="As in a tune file.")
+    storage: StorageName = Field(
+        "journal", description="As in a tune file.")
+    set: dict[str, object] = Field(default_factory=dict, description="Changes for every "
+                                   "family.")
+    scenarios: Scenarios = Field(default_factory=Scenarios, description="The draws every "
+                                 "family is tuned and scored on.")
+    objective: list[Objective] = Field(min_length=1, max_length=1, description="The one "
+                                       "objective every family is tuned for.")
+    constraint: list[Constraint] = Field(default_factory=list, description="Constraints of "
+                                         "every family.")
+    require_ok: bool = Field(True, description="As in a tune file.")
+    family: list[Family] = Field(min_length=1, description="The families compared.")
+
+    @model_validator(mode="after")
+    def _check(self):
+        names = [f.name for f in self.family]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"family: names {dup} appear twice")
+        if self.scenarios.holdout < 1:
+            raise ValueError("scenarios.holdout: a comparison needs held-out draws (>= 1)")
+        return self
+
+
+def slug(name: str) -> str:
+    """A file-safe folder name for a family."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-").lower() or "family"
+
+
+def family_specs(spec: CompareSpec, where: Path) -> list[tuple]:
+    """Per family ``(family, tune spec, its JSON text, base config)``; errors name it.
+
+    Raises
+    ------
+    ValueError
+        With one readable line per problem in ``args[0]``.
+    """
+    from adaptarm.tune.spec import parse_tune
+
+    out, problems = [], []
+    for i, fam in enumerate(spec.family):
+        data = {k: getattr(spec, k) for k in SHARED}
+        data["scenarios"] = spec.scenarios.model_dump()
+        if fam.base or fam.config:
+            data["base" if fam.base else "config"] = fam.base or fam.config
+        else:
+            data["base" if spec.base else "config"] = spec.base or spec.config
+        data["set"] = {**spec.set, **fam.set}
+        data["search"] = [p.model_dump(exclude_none=True) for p in fam.search]
+        data["objective"] = [o.model_dump(exclude_none=True) for o in spec.objective]
+        data["constraint"] = [c.model_dump(exclude_none=True)
+                              for c in [*spec.constraint, *fam.constraint]]
+        data["holdout_trials"] = 1
+        try:
+            tspec, base = parse_tune(data, where)
+        except ValueError as exc:
+            problems += [f"family[{i}] ({fam.name}): {line}" for line in exc.args[0]]
+            continue
+        out.append((fam, tspec, json.dumps(data, sort_keys=True, default=str), base))
+    if problems:
+        raise ValueError(problems)
+    return out
+
+
+def load_compare(path):
+    """Read a compare file: ``(spec, families)``; errors name the field.
+
+    Raises
+    ------
+    ValueError
+        With one readable line per problem in ``args[0]``.
+    """
+    from adaptarm.config import readable_errors
+    from adaptarm.tune.spec import _field_line
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError([f"COMPARE: {path} is not a file"])
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError([f"COMPARE: not valid TOML: {exc}"]) from None
+    try:
+        spec = CompareSpec.model_validate(data)
+    except ValueError as exc:
+        raise ValueError([_field_line(x) for x in readable_errors(exc)]) from None
+    if spec.base is not None and spec.config is not None:
+        raise ValueError(["base/config: give at most one of base (a scenario) or config"])
+    if spec.base is None and spec.config is None and not all(
+            f.base or f.config for f in spec.family):
+        raise ValueError(["base/config: give one of base (a scenario) or config, or one "
+                          "per family"])
+    return spec, family_specs(spec, path.parent)
+
+
+def run_compare(path, out_dir, *, scheduler=None, dask_local=None, progress=None) -> dict:
+    """Tune every family of the compare file at ``path`` and score it on held-out draws.
+
+    Parameters
+    ----------
+    path : path
+        The compare file.
+    out_dir : path
+        Output folder (new, empty, or this comparison's: rerunning resumes).
+    scheduler, dask_local : optional
+        As for :func:`adaptarm.tune.run_tune`.
+    progress : callable, optional
+        ``progress(done, total, family)``: trials done over all families.
+
+    Returns
+    -------
+    dict
+        ``table`` (a row per family), ``per_draw`` (held-out rows), ``files``,
+        ``spec``.
+    """
+    from adaptarm.tune.compare_out import check_compare_dir, summarize
+    from adaptarm.tune.run import tune_spec
+
+    spec, fams = load_compare(path)
+    out = Path(out_dir)
+    check_compare_dir(out, fams)
+    totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
+    results = []
+    for k, (fam, tspec, text, base) in enumerate(fams):
+        before = sum(totals[:k])
+
+        def prog(done, total, before=before, name=fam.name):
+            if progress is not None:
+                progress(before + done, sum(totals), name)
+
+        res = tune_spec(tspec, text, base, out / "families" / slug(fam.name), progress=prog,
+                        scheduler=scheduler, dask_local=dask_local)
+        twins = None
+        if res["best"] is not None and _wants_twin(fam, tspec, base, res["best"]):
+            twins = equal_period_twins(tspec, base, res, out / "families" / slug(fam.name),
+                                       scheduler=scheduler, dask_local=dask_local)
+        results.append((fam, tspec, base, res, twins))
+    return summarize(spec, results, out)
+
+
+def _wants_twin(fam, tspec, base, best) -> bool:
+    from adaptarm.tune.outputs import best_config
+
+    if fam.equal_period is not None:
+        return fam.equal_period
+    return best_config(tspec, base, best).sampling.adaptive
+
+
+def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_local=None):
+    """Held-out rows of the best config at a constant period = the law's mean, per draw.
+
+    Cached in ``fdir/twins.parquet``.
+    """
+    import pandas as pd
+
+    from adaptarm.tune.evaluate import HOLDOUT, draw_ids, param_changes
+    from adaptarm.tune.outputs import write_table
+    from adaptarm.tune.study import Evaluator
+
+    path = fdir / "twins.parquet"
+    if path.is_file():
+        df = pd.read_parquet(path)
+        return [{k: v for k, v in r.items() if not (isinstance(v, float) and v != v)}
+                for r in df.drop(columns=["draw"]).to_dict("records")]
+    best = res["best"]
+    law_rows = res["holdout_rows"][best.number]
+    duration = base.with_changes(param_changes(tspec, best.params)).simulation.duration
+    extra = [{"sampling.law": "constant", "sampling.schedule": "none",
+              "sampling.t0": float(np.clip(duration / r["n_samples"], 1e-6, 1.0))
+              if r.get("n_samples") else 6e-4} for r in law_rows]
+    ev = Evaluator(tspec, base, fdir, scheduler=scheduler, dask_local=dask_local)
+    try:
+        rows = ev.run([(best.number, param_changes(tspec, best.params))], HOLDOUT,
+                      "holdout-equal-period", extra=extra)[0]
+    finally:
+        ev.close()
+    df = pd.DataFrame([{"draw": i, **r} for i, r in zip(draw_ids(tspec, HOLDOUT), rows,
+                                                         strict=True)])
+    write_table(df, path)
+    return rows

@@ -1,0 +1,192 @@
+"""What ``adaptarm compare`` leaves in its folder: compare.parquet, compare.md, figures."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+import numpy as np
+
+from adaptarm.tune._fileio import write_atomic, write_text_atomic
+from adaptarm.tune.outputs import header, markdown, write_table
+
+
+def check_compare_dir(out: Path, fams) -> None:
+    """Refuse a folder with other content or another comparison; record this one.
+
+    Raises
+    ------
+    ValueError
+        As :func:`adaptarm.tune.study.check_out_dir`.
+    """
+    from adaptarm.tune.study import study_hash
+
+    digest = hashlib.sha256("".join(study_hash(t, b) for _, t, _, b in fams).encode()
+                            ).hexdigest()
+    meta = out / "compare.json"
+    if out.exists() and not out.is_dir():
+        raise ValueError([f"--out {out}: is a file; allowed: a new or a comparison's folder"])
+    if meta.is_file():
+        if json.loads(meta.read_text()).get("hash") != digest:
+            raise ValueError([f"--out {out}: holds a different comparison; use another "
+                              "folder, or delete this one"])
+        return
+    if out.is_dir() and any(out.iterdir()):
+        raise ValueError([f"--out {out}: exists and holds other files; allowed: a new or "
+                          "empty folder, or a comparison's folder to resume"])
+    out.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(meta, json.dumps({"hash": digest,
+                                        "families": [f.name for f, *_ in fams]}, indent=1))
+
+
+def _ok_values(rows, metric):
+    return np.array([r.get(metric, np.nan) if r.get("status") == "ok" else np.nan
+                     for r in rows], float)
+
+
+def family_row(spec, fam, tspec, res, twins) -> dict:
+    """The comparison's row of one family."""
+    o = spec.objective[0]
+    best = res["best"]
+    row = {"family": fam.name, "trials": res["n_trials"], "feasible_trials": res["n_feasible"],
+           "best_trial": best.number if best else None,
+           "tuned": json.dumps(best.params, default=str) if best else "",
+           f"train:{o.label}": best.user_attrs["train_values"][0] if best else np.nan}
+    rows = res["holdout_rows"].get(best.number, []) if best else []
+    v = _ok_values(rows, o.metric)
+    held = res["best_holdout"]
+    row[f"holdout:{o.label}"] = held["values"][0] if held else np.nan
+    row["holdout_failed_draws"] = held["failed"] if held else np.nan
+    for name, fn in (("median", np.nanmedian), ("q0.9", lambda a: np.nanquantile(a, 0.9)),
+                     ("max", np.nanmax)):
+        row[f"holdout_ok:{name}({o.metric})"] = float(fn(v)) if np.isfinite(v).any() else np.nan
+    per = _ok_values(rows, "mean_period")
+    row["holdout:mean(mean_period)"] = float(np.nanmean(per)) if np.isfinite(per).any() \
+        else np.nan
+    if twins is not None:
+        t = _ok_values(twins, o.metric)
+        both = np.isfinite(v) & np.isfinite(t) & (t > 0)
+        ratio = v[both] / t[both]
+        row["twin:mean(mean_period)"] = float(np.nanmean(_ok_values(twins, "mean_period")))
+        row[f"twin:mean({o.metric})"] = float(np.mean(t[both])) if both.any() else np.nan
+        row[f"law:mean({o.metric})"] = float(np.mean(v[both])) if both.any() else np.nan
+        row["law/twin:median"] = float(np.median(ratio)) if ratio.size else np.nan
+        row["law_wins"] = float(np.mean(ratio < 1)) if ratio.size else np.nan
+        row["paired_draws"] = int(both.sum())
+    return row
+
+
+def summarize(spec, results, out: Path) -> dict:
+    """Write compare.parquet, holdout_per_draw.parquet, compare.md and the figures."""
+    import pandas as pd
+
+    o = spec.objective[0]
+    rows = [family_row(spec, fam, tspec, res, twins)
+            for fam, tspec, base, res, twins in results]
+    table = pd.DataFrame(rows)
+    write_table(table, out / "compare.parquet")
+    per = []
+    for fam, _, _, res, twins in results:
+        best = res["best"]
+        for i, r in enumerate(res["holdout_rows"].get(best.number, []) if best else []):
+            per.append({"family": fam.name, "draw": i, "kind": "tuned",
+                        **{k: r.get(k) for k in ("status", o.metric, "n_samples",
+                                                  "mean_period")}})
+        for i, r in enumerate(twins or []):
+            per.append({"family": fam.name, "draw": i, "kind": "equal-period constant",
+                        **{k: r.get(k) for k in ("status", o.metric, "n_samples",
+                                                  "mean_period")}})
+    per_df = pd.DataFrame(per)
+    write_table(per_df, out / "holdout_per_draw.parquet")
+    files = [out / "compare.parquet", out / "holdout_per_draw.parquet"]
+    files += compare_figures(spec, table, per_df, out)
+    text = compare_markdown(spec, table)
+    write_text_atomic(out / "compare.md", text)
+    files.append(out / "compare.md")
+    return {"table": table, "per_draw": per_df, "files": files, "spec": spec,
+            "markdown": text}
+
+
+def compare_markdown(spec, table) -> str:
+    """The comparison as Markdown: the families, then the equal-period comparison."""
+    o = spec.objective[0]
+    unit = header("", o.metric).strip()
+    lines = [markdown(
+        ["family", "trials (feasible)", f"training {o.label} {unit}",
+         f"held-out {o.label} {unit}", f"held-out median {o.metric} {unit}",
+         f"held-out max {o.metric} {unit}", "held-out failed draws", "mean period [s]"],
+        [[r["family"], f"{r['trials']} ({r['feasible_trials']})",
+          _g(r[f"train:{o.label}"]), _g(r[f"holdout:{o.label}"]),
+          _g(r[f"holdout_ok:median({o.metric})"]), _g(r[f"holdout_ok:max({o.metric})"]),
+          _g(r["holdout_failed_draws"]), _g(r["holdout:mean(mean_period)"])]
+         for r in table.to_dict("records")])]
+    if "law/twin:median" in table:
+        sub = table[table["law/twin:median"].notna()]
+        lines += ["", markdown(
+            ["family", "law mean period [s]", "twin period [s]",
+             f"law mean {o.metric} {unit} (paired draws)", f"twin mean {o.metric} {unit}",
+             f"median {o.metric} law / twin", "draws the law wins", "paired draws"],
+            [[r["family"], _g(r["holdout:mean(mean_period)"]),
+              _g(r["twin:mean(mean_period)"]), _g(r[f"law:mean({o.metric})"]),
+              _g(r[f"twin:mean({o.metric})"]), _g(r["law/twin:median"]),
+              f"{r['law_wins']:.0%}", str(int(r["paired_draws"]))]
+             for r in sub.to_dict("records")])]
+    return "\n".join(lines) + "\n"
+
+
+def _g(v) -> str:
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return "-" if v is None or v != v else str(v)
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
+    """Distribution of the held-out metric per family; law / equal-period ratios."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    o = spec.objective[0]
+    written = []
+    if per_df.empty:
+        return written
+    tuned = per_df[(per_df["kind"] == "tuned") & (per_df["status"] == "ok")]
+    names = list(table["family"])
+    data = [tuned[tuned["family"] == n][o.metric].dropna().values for n in names]
+    fig, ax = plt.subplots(figsize=(8, 0.35 * len(names) + 1.6))
+    ax.boxplot([d if d.size else [np.nan] for d in data], vert=False,
+               tick_labels=names)
+    if all(d.size and (d > 0).all() for d in data):
+        ax.set_xscale("log")
+    ax.set(xlabel=f"held-out {header(o.metric, o.metric)} (draws that ran ok)",
+           title=f"{o.metric} on {spec.scenarios.holdout} held-out plants, each family tuned "
+                 f"with {spec.trials} trials")
+    written.append(_save(fig, out / f"holdout_{o.metric}.png"))
+    twins = per_df[per_df["kind"] == "equal-period constant"]
+    if not twins.empty:
+        laws = [n for n in names if (twins["family"] == n).any()]
+        ratios = []
+        for n in laws:
+            a = per_df[(per_df["family"] == n) & (per_df["kind"] == "tuned")].set_index("draw")
+            b = twins[twins["family"] == n].set_index("draw")
+            ok = (a["status"] == "ok") & (b["status"] == "ok")
+            ratios.append((a[o.metric][ok] / b[o.metric][ok]).values)
+        fig, ax = plt.subplots(figsize=(7, 0.35 * len(laws) + 1.6))
+        ax.boxplot([r if r.size else [np.nan] for r in ratios], vert=False, tick_labels=laws)
+        ax.axvline(1.0, color="k", lw=0.8)
+        ax.set(xlabel=f"{o.metric} of the law / {o.metric} at a constant period equal to "
+                      "the law's mean (per held-out draw)",
+               title="Sampling laws at equal mean period (below 1: the law wins)")
+        written.append(_save(fig, out / "equal_period.png"))
+    return written
+
+
+def _save(fig, path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
+    plt.close(fig)
+    return path

@@ -1,0 +1,156 @@
+"""``adaptarm tune``: search, held-out scores, outputs (resumable end to end)."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from adaptarm.tune.evaluate import HOLDOUT, draw_ids, param_changes
+from adaptarm.tune.evaluate import score as score_rows
+from adaptarm.tune.outputs import (
+    figures,
+    importances,
+    markdown,
+    summary_rows,
+    trials_table,
+    write_best,
+    write_table,
+)
+from adaptarm.tune.study import Evaluator, check_out_dir, ranked, search, study_hash
+
+
+def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None = None,
+             dask_local: int | None = None, progress=None, on_trial=None) -> dict:
+    """Run (or resume) the tune file at ``path`` into ``out_dir``.
+
+    Parameters
+    ----------
+    path : path
+        The tune file (format in :mod:`adaptarm.tune`).
+    out_dir : path
+        Output folder: new, empty, or this tune's (rerunning resumes).
+    trials : int, optional
+        Budget replacing the file's ``trials``.
+    scheduler : str, optional
+        Address of a running Dask scheduler (trials of a batch run as tasks there).
+    dask_local : int, optional
+        Start a local Dask cluster of this many single-threaded workers.
+    progress : callable, optional
+        ``progress(done, total)`` in trials.
+    on_trial : callable, optional
+        ``on_trial(number, score, best_value)`` after each scored trial.
+
+    Returns
+    -------
+    dict
+        See :func:`tune_spec`.
+
+    Raises
+    ------
+    ValueError
+        A bad tune file or output folder (readable lines in ``args[0]``).
+    """
+    from adaptarm.tune.spec import load_tune
+
+    spec, text, base = load_tune(path, trials=trials)
+    return tune_spec(spec, text, base, Path(out_dir), scheduler=scheduler,
+                     dask_local=dask_local, progress=progress, on_trial=on_trial)
+
+
+def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=None,
+              progress=None, on_trial=None) -> dict:
+    """Run a validated tune (``spec``, its file ``text``, its ``base`` config) into ``out``.
+
+    Returns
+    -------
+    dict
+        ``best`` (the best feasible trial, or None), ``best_holdout`` (its held-out
+        score), ``holdout`` (trial -> held-out score), ``holdout_rows`` (trial -> per-draw
+        rows), ``table`` (trials DataFrame), ``importances``, ``params`` and
+        ``objectives`` (the summary's rows), ``files``, ``computed`` (trials scored now),
+        ``timing`` (``total_s``, ``batch_s`` in simulate_batch, ``ask_s`` in the sampler).
+    """
+    t_start = time.perf_counter()
+    check_out_dir(out, study_hash(spec, base), text)
+    evaluator = Evaluator(spec, base, out, scheduler=scheduler, dask_local=dask_local)
+    try:
+        found = search(spec, base, out, evaluator, progress=progress, on_trial=on_trial)
+        trials = found["trials"]
+        order = ranked(spec, trials)
+        chosen = order if spec.holdout_trials == "all" else order[:spec.holdout_trials]
+        holdout, rows = holdout_scores(spec, evaluator, chosen, out)
+    finally:
+        evaluator.close()
+    best = order[0] if order else None
+    table = trials_table(spec, trials, holdout)
+    write_table(table, out / "trials.parquet")
+    files = [out / "trials.parquet"]
+    if best is not None:
+        write_best(spec, base, best, holdout.get(best.number), out / "best.toml")
+        files.append(out / "best.toml")
+    imp = importances(spec, trials)
+    files += figures(spec, trials, imp, out)
+    params, objs = summary_rows(spec, base, best, holdout.get(best.number) if best else None,
+                                imp)
+    write_summary(spec, best, len(trials), params, objs, out / "summary.md")
+    files.append(out / "summary.md")
+    return {"best": best, "best_holdout": holdout.get(best.number) if best else None,
+            "holdout": holdout, "holdout_rows": rows, "table": table, "importances": imp,
+            "params": params, "objectives": objs, "files": files,
+            "computed": found["computed"], "n_trials": len(trials),
+            "n_feasible": sum(1 for t in trials if t.user_attrs["feasible"]),
+            "timing": {"total_s": time.perf_counter() - t_start,
+                       "batch_s": evaluator.batch_s, "ask_s": found["ask_s"]}}
+
+
+def holdout_scores(spec, evaluator, chosen, out: Path) -> tuple[dict, dict]:
+    """Score ``chosen`` trials on the held-out draws (cached in ``holdout.parquet``).
+
+    Runs only after the search; what it computes never reaches the study.
+    """
+    import pandas as pd
+
+    if spec.scenarios.holdout == 0 or not chosen:
+        return {}, {}
+    path = out / "holdout.parquet"
+    cached = pd.read_parquet(path) if path.is_file() else None
+    have = set(cached["trial"].astype(int)) if cached is not None else set()
+    todo = [t for t in chosen if t.number not in have]
+    frames = [cached] if cached is not None else []
+    if todo:
+        rows = evaluator.run([(t.number, param_changes(spec, t.params)) for t in todo],
+                             HOLDOUT, "holdout")
+        ids = draw_ids(spec, HOLDOUT)
+        for t, r in zip(todo, rows, strict=True):
+            frames.append(pd.DataFrame([{"trial": t.number, "draw": i, **x}
+                                        for i, x in zip(ids, r, strict=True)]))
+        df = pd.concat(frames, ignore_index=True).sort_values(["trial", "draw"])
+        write_table(df.reset_index(drop=True), path)
+    else:
+        df = cached
+    per, scores = {}, {}
+    for t in chosen:
+        sub = df[df["trial"] == t.number].sort_values("draw")
+        recs = [{k: v for k, v in r.items() if not _missing(v)} for r in
+                sub.drop(columns=["trial", "draw"]).to_dict("records")]
+        per[t.number] = recs
+        scores[t.number] = score_rows(spec, recs)
+    return scores, per
+
+
+def _missing(v) -> bool:
+    return isinstance(v, float) and v != v  # NaN from the union of columns
+
+
+def write_summary(spec, best, n_trials: int, params, objs, path: Path) -> None:
+    """``summary.md``: the best trial's parameters and its training/held-out scores."""
+    from adaptarm.tune._fileio import write_text_atomic
+
+    head = (f"Best trial: {best.number} of {n_trials} (feasible, by the training "
+            "objective)" if best is not None else f"No feasible trial among {n_trials}")
+    text = (f"# Tune summary\n\n{head}; {spec.scenarios.train} training draws, "
+            f"{spec.scenarios.holdout} held-out draws, sampler {spec.sampler_name}, "
+            f"seed {spec.seed}.\n\n"
+            + markdown(["parameter", "base value", "tuned value", "importance"], params)
+            + "\n\n" + markdown(["objective", "training", "held-out"], objs) + "\n")
+    write_text_atomic(path, text)

@@ -1,0 +1,417 @@
+"""The tune file: search space, scenario set, objectives, constraints (validated, frozen).
+
+Every field is documented in its ``description``; unknown keys are rejected, and a
+refused file gets one line per problem naming the tune-file field (``search[2].low``).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+#: Metrics adaptarm tune derives from a run besides ``SimulationResult.metrics``:
+#: ``mean_period`` = simulation.duration / n_samples [s] (the computation: samples per
+#: simulated second is its inverse), ``peak_torque`` = max |tau| over joints and samples
+#: [N m] and ``peak_torque_jN`` per joint (these two need the full record: a tune that
+#: names them runs its batches with ``lean=False``).
+DERIVED = ("mean_period", "peak_torque")
+
+Aggregate = Literal["mean", "median", "quantile", "max", "min", "worst"]
+SamplerName = Literal["auto", "tpe", "cmaes", "nsga2", "random"]
+StorageName = Literal["journal", "sqlite"]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+class SearchParam(_Strict):
+    """One searched dimension: a float range (optionally log), an integer range, or choices."""
+
+    field: str | list[str] = Field(description="Dotted config field; a list sets several "
+                                   "fields to the same value (e.g. two gains tied).")
+    name: str | None = Field(None, description="Name in the study and the tables; default: "
+                             "the field (the fields joined by '+').")
+    type: Literal["float", "int", "choice"] | None = Field(
+        None, description="'float' (low..high), 'int' (low..high, both included) or "
+        "'choice' (choices); default: 'choice' when choices are given, else 'float'.")
+    low: float | None = Field(None, description="Lower bound (float, int).")
+    high: float | None = Field(None, description="Upper bound (float, int), > low.")
+    log: bool = Field(False, description="Sample on a log scale (float, int; needs low > 0).")
+    step: float | None = Field(None, gt=0, description="Grid step (float, int), > 0; "
+                               "not with log.")
+    choices: list[str | int | float | bool] | None = Field(
+        None, description="The values of a 'choice' dimension (at least one).")
+
+    @property
+    def kind(self) -> str:
+        """The dimension's type with the default filled in."""
+        return self.type or ("choice" if self.choices is not None else "float")
+
+    @property
+    def fields(self) -> list[str]:
+        """The config fields it sets."""
+        return [self.field] if isinstance(self.field, str) else list(self.field)
+
+    @property
+    def label(self) -> str:
+        """Its name in the study."""
+        return self.name or "+".join(self.fields)
+
+    @model_validator(mode="after")
+    def _check(self):
+        if not self.fields:
+            raise ValueError("field: give at least one config field")
+        if self.kind == "choice":
+            if not self.choices:
+                raise ValueError("choices: a 'choice' dimension needs a non-empty list")
+            if self.low is not None or self.high is not None:
+                raise ValueError("low/high: not used by a 'choice' dimension")
+            return self
+        if self.choices is not None:
+            raise ValueError(f"choices: not used by a {self.kind!r} dimension")
+        if self.low is None or self.high is None or not self.low < self.high:
+            raise ValueError(f"low/high: a {self.kind!r} dimension needs low < high "
+                             f"(got {self.low}, {self.high})")
+        if self.log and self.low <= 0:
+            raise ValueError(f"low: {self.low}; allowed with log = true: > 0")
+        if self.log and self.step is not None:
+            raise ValueError("step: not allowed with log = true")
+        if self.kind == "int" and not (float(self.low).is_integer()
+                                       and float(self.high).is_integer()):
+            raise ValueError(f"low/high: {self.low}, {self.high}; allowed for 'int': integers")
+        return self
+
+    def distribution(self):
+        """The Optuna distribution."""
+        from optuna.distributions import (
+            CategoricalDistribution,
+            FloatDistribution,
+            IntDistribution,
+        )
+
+        if self.kind == "choice":
+            return CategoricalDistribution(list(self.choices))
+        if self.kind == "int":
+            return IntDistribution(int(self.low), int(self.high), log=self.log,
+                                   step=int(self.step or 1))
+        return FloatDistribution(self.low, self.high, log=self.log, step=self.step)
+
+
+class DrawAxis(_Strict):
+    """One field of the scenario set drawn at random, independently for every draw."""
+
+    field: str = Field(description="Dotted config field (e.g. robot.true_values.m1, "
+                       "faults.seed, robot.events.0.time).")
+    dist: Literal["uniform", "loguniform", "normal", "integers", "choice"] = Field(
+        description="'uniform', 'loguniform' (low, high), 'normal' (mean, std, optional "
+        "low/high clip), 'integers' (low..high, both included), 'choice' (values).")
+    low: float | None = Field(None, description="Lower bound (uniform, loguniform, "
+                              "integers; the clip of normal).")
+    high: float | None = Field(None, description="Upper bound (as low).")
+    mean: float | None = Field(None, description="Mean (normal).")
+    std: float | None = Field(None, gt=0, description="Standard deviation (normal), > 0.")
+    values: list[str | int | float | bool] | None = Field(
+        None, description="The values of 'choice', drawn with equal probability.")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.dist in ("uniform", "loguniform", "integers"):
+            if self.low is None or self.high is None or not self.low < self.high:
+                raise ValueError(f"low/high: {self.dist} needs low < high")
+            if self.dist == "loguniform" and self.low <= 0:
+                raise ValueError("low: loguniform needs low > 0")
+            if self.dist == "integers" and not (float(self.low).is_integer()
+                                                and float(self.high).is_integer()):
+                raise ValueError("low/high: integers needs integer bounds")
+        elif self.dist == "normal":
+            if self.mean is None or self.std is None:
+                raise ValueError("mean/std: normal needs mean and std")
+        elif not self.values:
+            raise ValueError("values: choice needs a non-empty list")
+        return self
+
+    def draw(self, rng):
+        """One value from ``rng`` (a :class:`numpy.random.Generator`)."""
+        if self.dist == "uniform":
+            return float(rng.uniform(self.low, self.high))
+        if self.dist == "loguniform":
+            return float(np.exp(rng.uniform(np.log(self.low), np.log(self.high))))
+        if self.dist == "integers":
+            return int(rng.integers(int(self.low), int(self.high), endpoint=True))
+        if self.dist == "choice":
+            return self.values[int(rng.integers(len(self.values)))]
+        v = float(rng.normal(self.mean, self.std))
+        return float(np.clip(v, -np.inf if self.low is None else self.low,
+                             np.inf if self.high is None else self.high))
+
+
+class Scenarios(_Strict):
+    """The plants every trial is scored on: training draws, and held-out draws."""
+
+    train: int = Field(8, ge=1, le=100_000, description="Training draws: every trial "
+                       "of the search runs all of them (the same draws for every trial).")
+    holdout: int = Field(0, ge=0, le=100_000, description="Held-out draws: never run "
+                         "during the search; the chosen trials are scored on them after it.")
+    seed: int | None = Field(None, ge=0, description="Seed of the draws; default: the "
+                             "tune's seed. Draw i of a set comes from "
+                             "numpy.random.default_rng([seed, set, i]) (set 0: training, "
+                             "1: held-out), so neither set depends on the other's size.")
+    random: list[DrawAxis] = Field(default_factory=list, description="The drawn fields "
+                                   "(none: every draw is the base config).")
+
+
+class Objective(_Strict):
+    """One objective: a metric aggregated over the training draws."""
+
+    metric: str = Field(description="A metric of SimulationResult.metrics (ise, iae, "
+                        "max_abs_error, final_param_error, n_samples, ise_j2, ...) or "
+                        "mean_period, peak_torque, peak_torque_jN.")
+    aggregate: Aggregate = Field(
+        "mean", description="Over the draws: 'mean', 'median', 'quantile' (level q), "
+        "'max', 'min', or 'worst' (max when minimizing, min when maximizing). A draw "
+        "that failed (diverged or invalid) counts as the worst possible value.")
+    q: float | None = Field(None, gt=0, lt=1, description="Level of 'quantile', in (0, 1).")
+    direction: Literal["minimize", "maximize"] = Field("minimize", description="Direction.")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if (self.aggregate == "quantile") != (self.q is not None):
+            raise ValueError("q: give q exactly when aggregate = 'quantile'")
+        return self
+
+    @property
+    def label(self) -> str:
+        """Column name, e.g. ``mean(ise)``, ``q0.9(ise)``."""
+        agg = f"q{self.q:g}" if self.aggregate == "quantile" else self.aggregate
+        return f"{agg}({self.metric})"
+
+
+class Constraint(_Strict):
+    """A constraint: a metric aggregated over the draws that ran ok, against a limit."""
+
+    metric: str = Field(description="A metric, as in an objective.")
+    aggregate: Aggregate = Field("worst", description="As in an objective; 'worst' is "
+                                 "max against a max limit, min against a min limit.")
+    q: float | None = Field(None, gt=0, lt=1, description="Level of 'quantile', in (0, 1).")
+    max: float | None = Field(None, description="Upper limit: feasible when the "
+                              "aggregate <= max.")
+    min: float | None = Field(None, description="Lower limit: feasible when the "
+                              "aggregate >= min.")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if (self.max is None) == (self.min is None):
+            raise ValueError("max/min: give exactly one limit")
+        if (self.aggregate == "quantile") != (self.q is not None):
+            raise ValueError("q: give q exactly when aggregate = 'quantile'")
+        return self
+
+    @property
+    def label(self) -> str:
+        """E.g. ``max(peak_torque) <= 200``."""
+        agg = f"q{self.q:g}" if self.aggregate == "quantile" else self.aggregate
+        if agg == "worst":
+            agg = "max" if self.max is not None else "min"
+        return f"{agg}({self.metric}) " + (f"<= {self.max:g}" if self.max is not None
+                                            else f">= {self.min:g}")
+
+
+class TuneSpec(_Strict):
+    """A tune: base config, fixed changes, search space, scenarios, objectives."""
+
+    base: str | None = Field(None, description="Built-in scenario to start from.")
+    config: str | None = Field(None, description="Or a config file (relative to the "
+                               "tune file).")
+    seed: int = Field(0, ge=0, lt=2**32, description="Seed of the sampler (and default of "
+                      "the draws' seed): the same file and seed give the same study.")
+    trials: int = Field(50, ge=1, le=1_000_000, description="Trials of the search "
+                        "(--trials overrides; a larger budget extends the same study).")
+    sampler: SamplerName = Field(
+        "auto", description="Optuna sampler: 'tpe', 'cmaes' (one objective), 'nsga2', "
+        "'random'; 'auto': TPE for one objective, NSGA-II for several.")
+    startup_trials: int = Field(10, ge=1, description="Random trials before TPE or "
+                                "CMA-ES model the results.")
+    population: int | None = Field(None, ge=2, description="Population of NSGA-II and "
+                                   "CMA-ES; default: Optuna's (50, and CMA-ES's rule).")
+    multivariate: bool = Field(False, description="TPE: model the dimensions jointly.")
+    batch: int = Field(1, ge=1, le=4096, description="Trials asked together and "
+                       "evaluated in parallel (on Dask with --dask-local/--scheduler); "
+                       "part of the study's definition, so the same file gives the same "
+                       "study wherever it runs.")
+    storage: StorageName = Field(
+        "journal", description="Study storage in the output folder: Optuna's journal file "
+        "(study.journal) or SQLite (study.db).")
+    set: dict[str, object] = Field(default_factory=dict, description="Fixed changes "
+                                   "applied to the base before everything else.")
+    search: list[SearchParam] = Field(default_factory=list, description="Searched "
+                                      "dimensions (none: one evaluation of the fixed "
+                                      "config).")
+    scenarios: Scenarios = Field(default_factory=Scenarios, description="The scenario set.")
+    objective: list[Objective] = Field(min_length=1, description="One objective or several.")
+    constraint: list[Constraint] = Field(default_factory=list, description="Constraints.")
+    require_ok: bool = Field(True, description="Constraint: status ok on every draw "
+                             "(a diverged or invalid draw makes the trial infeasible).")
+    holdout_trials: int | Literal["all"] = Field(
+        5, description="Trials scored on the held-out draws after the search: the best "
+        "N feasible by the training objective (several objectives: the Pareto set, the "
+        "first N by the first objective), or 'all'.")
+
+    @model_validator(mode="after")
+    def _check(self):
+        if (self.base is None) == (self.config is None):
+            raise ValueError("base/config: give exactly one of base (a scenario) or "
+                             "config (a file)")
+        if self.sampler == "cmaes" and len(self.objective) > 1:
+            raise ValueError("sampler: 'cmaes' takes one objective; allowed for several: "
+                             "'nsga2', 'tpe', 'random'")
+        labels = [p.label for p in self.search]
+        dup = sorted({x for x in labels if labels.count(x) > 1})
+        if dup:
+            raise ValueError(f"search: names {dup} appear twice; give each a distinct name")
+        searched = {f for p in self.search for f in p.fields}
+        both = sorted(searched & {a.field for a in self.scenarios.random})
+        if both:
+            raise ValueError(f"scenarios.random: {both} are searched too; a field is "
+                             "either a design parameter or part of the scenario")
+        if isinstance(self.holdout_trials, int) and self.holdout_trials < 1:
+            raise ValueError("holdout_trials: allowed: an integer >= 1 or 'all'")
+        return self
+
+    @property
+    def sampler_name(self) -> str:
+        """The sampler with 'auto' resolved."""
+        if self.sampler != "auto":
+            return self.sampler
+        return "tpe" if len(self.objective) == 1 else "nsga2"
+
+    def metrics_used(self) -> set[str]:
+        """Every metric named by an objective or a constraint."""
+        return {o.metric for o in self.objective} | {c.metric for c in self.constraint}
+
+    def needs_record(self) -> bool:
+        """Whether a named metric needs the full record (peak torque)."""
+        return any(m.startswith("peak_torque") for m in self.metrics_used())
+
+
+def parse_tune(data: dict, where: Path):
+    """Validate a tune file's TOML table; ``(spec, base config)``; errors name the field.
+
+    Raises
+    ------
+    ValueError
+        With one readable line per problem in ``args[0]``.
+    """
+    from adaptarm.config import Config, readable_errors
+    from adaptarm.experiments import load_scenario
+
+    try:
+        spec = TuneSpec.model_validate(data)
+    except ValueError as exc:
+        raise ValueError([_field_line(line) for line in readable_errors(exc)]) from None
+    try:
+        base = (load_scenario(spec.base) if spec.base else
+                Config.from_toml((where / spec.config).read_text()))
+    except (ValueError, OSError) as exc:
+        raise ValueError([f"{'base' if spec.base else 'config'}: {line}"
+                          for line in readable_errors(exc)]) from None
+    problems = []
+    try:
+        base = base.with_changes(dict(spec.set)) if spec.set else base
+    except ValueError as exc:
+        raise ValueError([f"set: {line}" for line in readable_errors(exc)]) from None
+    problems += _probe_fields(spec, base)
+    problems += _probe_metrics(spec, base)
+    if problems:
+        raise ValueError(problems)
+    return spec, base
+
+
+def _field_line(line: str) -> str:
+    # pydantic's loc "search.2.low" reads as the tune file's search[2].low
+    head, sep, rest = line.partition(": ")
+    parts = head.split(".")
+    out = parts[0]
+    for p in parts[1:]:
+        out += f"[{p}]" if p.isdigit() else f".{p}"
+    return f"{out}{sep}{rest}" if sep else line
+
+
+def _probe_fields(spec: TuneSpec, base) -> list[str]:
+    """Every searched and drawn field exists and takes such values."""
+    from adaptarm.config import readable_errors
+
+    problems = []
+    for i, p in enumerate(spec.search):
+        value = p.choices[0] if p.kind == "choice" else (
+            int(p.low) if p.kind == "int" else p.low)
+        try:
+            base.with_changes({f: value for f in p.fields})
+        except ValueError as exc:
+            if _naming_error(exc):
+                problems.append(f"search[{i}].field: {readable_errors(exc)[0]}")
+    rng = np.random.default_rng(0)
+    for i, a in enumerate(spec.scenarios.random):
+        try:
+            base.with_changes({a.field: a.draw(rng)})
+        except ValueError as exc:
+            if _naming_error(exc):
+                problems.append(f"scenarios.random[{i}].field: {readable_errors(exc)[0]}")
+    return problems
+
+
+def _naming_error(exc: Exception) -> bool:
+    """Whether a refused change names something that does not exist (not a bad value)."""
+    text = str(exc)
+    return any(s in text for s in ("no such config", "not an entry", "list is empty",
+                                   "unknown parameter", "Extra inputs are not permitted"))
+
+
+def _probe_metrics(spec: TuneSpec, base) -> list[str]:
+    """Every named metric is one a run of this base produces."""
+    from adaptarm.simulate import simulate
+
+    probe = base.with_changes({"simulation.duration": 2 * base.sampling.shortest()})
+    metrics = simulate(probe, lean=True).metrics
+    known = {k for k, v in metrics.items() if isinstance(v, int | float)}
+    known |= {"mean_period", "peak_torque"} | {f"peak_torque_j{j + 1}"
+                                               for j in range(len(base.controller.kp))}
+    problems = []
+    for kind, items in (("objective", spec.objective), ("constraint", spec.constraint)):
+        for i, item in enumerate(items):
+            if item.metric not in known:
+                problems.append(f"{kind}[{i}].metric: {item.metric!r} is not a metric of "
+                                f"this config; allowed: e.g. ise, iae, max_abs_error, "
+                                "final_param_error, n_samples, mean_period, peak_torque, "
+                                "ise_j1")
+    return problems
+
+
+def load_tune(path, *, trials: int | None = None):
+    """Read a tune file: ``(spec, text, base config)``; errors name the field.
+
+    ``trials`` (the CLI's ``--trials``) replaces the file's budget.
+
+    Raises
+    ------
+    ValueError
+        With one readable line per problem in ``args[0]``.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError([f"TUNE: {path} is not a file"])
+    text = path.read_text()
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError([f"TUNE: not valid TOML: {exc}"]) from None
+    if trials is not None:
+        if trials < 1:
+            raise ValueError([f"--trials {trials}: allowed: >= 1"])
+        data["trials"] = trials
+    spec, base = parse_tune(data, path.parent)
+    return spec, text, base
