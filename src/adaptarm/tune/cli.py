@@ -109,6 +109,8 @@ def compare(
     compare_file: Annotated[Path, typer.Argument(help="Compare file (TOML).")],
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path(
         "compare-out"),
+    trials: Annotated[int | None, typer.Option(
+        min=1, help="Trial budget of every family (replaces the file's).")] = None,
     scheduler: Annotated[str | None, typer.Option(
         help="Address of a running Dask scheduler, tcp://HOST:PORT.")] = None,
     dask_local: Annotated[int | None, typer.Option(
@@ -120,25 +122,29 @@ def compare(
     if scheduler and dask_local:
         _fail(["give either --scheduler or --dask-local, not both"])
     try:
-        spec, fams = load_compare(compare_file)
+        spec, fams = load_compare(compare_file, trials=trials)
     except ValueError as exc:
         _fail(exc.args[0])
     total = sum(t.trials if t.search else 1 for _, t, _, _ in fams)
     with _progress("compare") as bar:
         task = bar.add_task("compare", total=total, best="")
         try:
-            res = run_compare(compare_file, out, scheduler=scheduler, dask_local=dask_local,
+            res = run_compare(compare_file, out, trials=trials, scheduler=scheduler,
+                              dask_local=dask_local,
                               progress=lambda d, n, name: bar.update(task, completed=d,
                                                                      best=name))
         except ValueError as exc:
             bar.stop()
             _fail(exc.args[0])
     o = spec.objective[0]
-    for block in res["markdown"].strip().split("\n\n"):
+    titles = [f"families tuned with {spec.trials} trials x {spec.scenarios.train} training "
+              f"draws; {o.label} on {spec.scenarios.holdout} held-out draws",
+              "sampling laws against a constant period equal to their mean (per draw)"]
+    for title, block in zip(titles, res["markdown"].strip().split("\n\n"), strict=False):
         lines = [ln.strip("|").split("|") for ln in block.splitlines()]
         headers, rows = [h.strip() for h in lines[0]], [[c.strip() for c in r]
                                                         for r in lines[2:]]
-        console.print(_table(f"{o.label}, held-out", headers, rows))
+        console.print(_table(title, headers, rows))
     console.print(_literal("wrote " + ", ".join(p.name for p in res["files"]) + f" in {out}"))
 
 

@@ -154,8 +154,10 @@ def family_specs(spec: CompareSpec, where: Path) -> list[tuple]:
     return out
 
 
-def load_compare(path):
+def load_compare(path, *, trials: int | None = None):
     """Read a compare file: ``(spec, families)``; errors name the field.
+
+    ``trials`` (the CLI's ``--trials``) replaces the file's budget.
 
     Raises
     ------
@@ -172,6 +174,10 @@ def load_compare(path):
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as exc:
         raise ValueError([f"COMPARE: not valid TOML: {exc}"]) from None
+    if trials is not None:
+        if trials < 1:
+            raise ValueError([f"--trials {trials}: allowed: >= 1"])
+        data["trials"] = trials
     try:
         spec = CompareSpec.model_validate(data)
     except ValueError as exc:
@@ -185,7 +191,8 @@ def load_compare(path):
     return spec, family_specs(spec, path.parent)
 
 
-def run_compare(path, out_dir, *, scheduler=None, dask_local=None, progress=None) -> dict:
+def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, dask_local=None,
+                progress=None) -> dict:
     """Tune every family of the compare file at ``path`` and score it on held-out draws.
 
     Parameters
@@ -194,6 +201,8 @@ def run_compare(path, out_dir, *, scheduler=None, dask_local=None, progress=None
         The compare file.
     out_dir : path
         Output folder (new, empty, or this comparison's: rerunning resumes).
+    trials : int, optional
+        Budget of every family, replacing the file's.
     scheduler, dask_local : optional
         As for :func:`adaptarm.tune.run_tune`.
     progress : callable, optional
@@ -208,7 +217,7 @@ def run_compare(path, out_dir, *, scheduler=None, dask_local=None, progress=None
     from adaptarm.tune.compare_out import check_compare_dir, summarize
     from adaptarm.tune.run import tune_spec
 
-    spec, fams = load_compare(path)
+    spec, fams = load_compare(path, trials=trials)
     out = Path(out_dir)
     check_compare_dir(out, fams)
     totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
@@ -257,8 +266,9 @@ def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_loc
     best = res["best"]
     law_rows = res["holdout_rows"][best.number]
     duration = base.with_changes(param_changes(tspec, best.params)).simulation.duration
+    # a hair above duration / n so that the constant loop takes exactly n samples
     extra = [{"sampling.law": "constant", "sampling.schedule": "none",
-              "sampling.t0": float(np.clip(duration / r["n_samples"], 1e-6, 1.0))
+              "sampling.t0": float(np.clip(duration / r["n_samples"] * (1 + 1e-9), 1e-6, 1.0))
               if r.get("n_samples") else 6e-4} for r in law_rows]
     ev = Evaluator(tspec, base, fdir, scheduler=scheduler, dask_local=dask_local)
     try:

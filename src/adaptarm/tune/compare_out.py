@@ -156,7 +156,7 @@ def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
     names = list(table["family"])
     data = [tuned[tuned["family"] == n][o.metric].dropna().values for n in names]
     fig, ax = plt.subplots(figsize=(8, 0.35 * len(names) + 1.6))
-    ax.boxplot([d if d.size else [np.nan] for d in data], vert=False,
+    ax.boxplot([d if d.size else [np.nan] for d in data], orientation="horizontal",
                tick_labels=names)
     if all(d.size and (d > 0).all() for d in data):
         ax.set_xscale("log")
@@ -174,7 +174,8 @@ def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
             ok = (a["status"] == "ok") & (b["status"] == "ok")
             ratios.append((a[o.metric][ok] / b[o.metric][ok]).values)
         fig, ax = plt.subplots(figsize=(7, 0.35 * len(laws) + 1.6))
-        ax.boxplot([r if r.size else [np.nan] for r in ratios], vert=False, tick_labels=laws)
+        ax.boxplot([r if r.size else [np.nan] for r in ratios], orientation="horizontal",
+                   tick_labels=laws)
         ax.axvline(1.0, color="k", lw=0.8)
         ax.set(xlabel=f"{o.metric} of the law / {o.metric} at a constant period equal to "
                       "the law's mean (per held-out draw)",
