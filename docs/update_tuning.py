@@ -29,6 +29,7 @@ START, END = "<!-- tune-results:start -->", "<!-- tune-results:end -->"
 
 
 def run(args: list[str]) -> float:
+    """Run one adaptarm command from the repository root; its wall time [s]."""
     t0 = time.perf_counter()
     subprocess.run([sys.executable, "-m", "adaptarm", *args], check=True, cwd=ROOT)
     return time.perf_counter() - t0
@@ -67,6 +68,7 @@ def answers(table: pd.DataFrame, per: pd.DataFrame) -> list[str]:
 
 
 def section(work: Path, times: dict) -> str:
+    """The generated part of the results section, between its markers."""
     cmp_dir, sup_dir = work / "compare", work / "supervisor"
     table = pd.read_parquet(cmp_dir / "compare.parquet")
     per = pd.read_parquet(cmp_dir / "holdout_per_draw.parquet")
@@ -98,6 +100,7 @@ def section(work: Path, times: dict) -> str:
 
 
 def main() -> None:
+    """Run both studies and rewrite the section."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--work", type=Path, default=ROOT / "tune-results")
     args = ap.parse_args()
