@@ -20,7 +20,7 @@ from pathlib import Path
 
 import adaptarm
 from adaptarm.tune import tune_spec
-from adaptarm.tune.spec import parse_tune
+from adaptarm.tune.load import parse_tune
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -18,7 +18,7 @@ import adaptarm
 from adaptarm.cli import app
 from adaptarm.tune import run_tune
 from adaptarm.tune.evaluate import draw_values
-from adaptarm.tune.spec import load_tune
+from adaptarm.tune.load import load_tune
 
 TINY = textwrap.dedent("""
     base = "paper-5.2-unsupervised"
@@ -104,7 +104,7 @@ def test_tiny_tune_end_to_end(tmp_path):
 
 
 def test_resume_after_kill_9_gives_the_same_study(tmp_path):
-    spec_file = tiny(tmp_path, trials=14, duration=0.25, train=6, holdout=1)
+    spec_file = tiny(tmp_path, trials=14, duration=0.5, train=8, holdout=1)
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "adaptarm", "tune", str(spec_file), "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -119,6 +119,8 @@ def test_resume_after_kill_9_gives_the_same_study(tmp_path):
     proc.wait()
     stored = len(study_records(out))
     assert 0 < stored < 14, stored  # killed mid-search
+    with open(out / "study.journal", "ab") as f:  # and as if cut in the middle of a write
+        f.write(b'{"op_code": 4, "worker_id": "x", "study_id": 0, "datetime_st')
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert f"{14 - stored} trials computed now" in r.stdout
@@ -313,3 +315,14 @@ def test_compare_end_to_end(tmp_path):
     bad.write_text(COMPARE.replace('field = "sampling.c"', 'field = "sampling.cc"'))
     r = CliRunner().invoke(app, ["compare", str(bad), "--out", str(tmp_path / "b")])
     assert r.exit_code == 2 and "family[2] (law4): search[0].field" in r.output
+
+
+def test_trials_in_parallel_on_dask_give_the_same_study(tmp_path):
+    p = tiny(tmp_path, trials=5, duration=0.05, train=2, holdout=1, top="batch = 3\n")
+    r = subprocess.run([sys.executable, "-m", "adaptarm", "tune", str(p), "--out",
+                        str(tmp_path / "dask"), "--dask-local", "2"], capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    run_tune(p, tmp_path / "local")
+    a, b = study_records(tmp_path / "dask"), study_records(tmp_path / "local")
+    assert len(a) == 5 and a == b

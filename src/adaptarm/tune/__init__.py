@@ -46,7 +46,8 @@ every evaluation ran. Outputs: ``best.toml`` (a config ``adaptarm run`` takes),
 tunes several controller families at equal effort.
 """
 
+from adaptarm.tune.load import load_tune
 from adaptarm.tune.run import run_tune, tune_spec
-from adaptarm.tune.spec import TuneSpec, load_tune
+from adaptarm.tune.spec import TuneSpec
 
 __all__ = ["TuneSpec", "load_tune", "run_tune", "tune_spec"]

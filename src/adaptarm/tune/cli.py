@@ -68,8 +68,8 @@ def tune(
         min=1, max=256, help="Start a local Dask cluster of N workers.")] = None,
 ) -> None:
     """Tune design parameters on Optuna over uncertain plants; rerun to resume."""
+    from adaptarm.tune.load import load_tune
     from adaptarm.tune.run import tune_spec
-    from adaptarm.tune.spec import load_tune
 
     if scheduler and dask_local:
         _fail(["give either --scheduler or --dask-local, not both"])

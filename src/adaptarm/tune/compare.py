@@ -127,7 +127,7 @@ def family_specs(spec: CompareSpec, where: Path) -> list[tuple]:
     ValueError
         With one readable line per problem in ``args[0]``.
     """
-    from adaptarm.tune.spec import parse_tune
+    from adaptarm.tune.load import parse_tune
 
     out, problems = [], []
     for i, fam in enumerate(spec.family):
@@ -165,7 +165,7 @@ def load_compare(path, *, trials: int | None = None):
         With one readable line per problem in ``args[0]``.
     """
     from adaptarm.config import readable_errors
-    from adaptarm.tune.spec import _field_line
+    from adaptarm.tune.load import _field_line
 
     path = Path(path)
     if not path.is_file():

@@ -50,7 +50,7 @@ def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None 
     ValueError
         A bad tune file or output folder (readable lines in ``args[0]``).
     """
-    from adaptarm.tune.spec import load_tune
+    from adaptarm.tune.load import load_tune
 
     spec, text, base = load_tune(path, trials=trials)
     return tune_spec(spec, text, base, Path(out_dir), scheduler=scheduler,

@@ -1,0 +1,129 @@
+"""Reading a tune file: validation, and probes that every named field and metric exists."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from adaptarm.tune.spec import TuneSpec
+
+
+def parse_tune(data: dict, where: Path):
+    """Validate a tune file's TOML table; ``(spec, base config)``; errors name the field.
+
+    Raises
+    ------
+    ValueError
+        With one readable line per problem in ``args[0]``.
+    """
+    from adaptarm.config import Config, readable_errors
+    from adaptarm.experiments import load_scenario
+
+    try:
+        spec = TuneSpec.model_validate(data)
+    except ValueError as exc:
+        raise ValueError([_field_line(line) for line in readable_errors(exc)]) from None
+    try:
+        base = (load_scenario(spec.base) if spec.base else
+                Config.from_toml((where / spec.config).read_text()))
+    except (ValueError, OSError) as exc:
+        raise ValueError([f"{'base' if spec.base else 'config'}: {line}"
+                          for line in readable_errors(exc)]) from None
+    problems = []
+    try:
+        base = base.with_changes(dict(spec.set)) if spec.set else base
+    except ValueError as exc:
+        raise ValueError([f"set: {line}" for line in readable_errors(exc)]) from None
+    problems += _probe_fields(spec, base)
+    problems += _probe_metrics(spec, base)
+    if problems:
+        raise ValueError(problems)
+    return spec, base
+
+
+def _field_line(line: str) -> str:
+    # pydantic's loc "search.2.low" reads as the tune file's search[2].low
+    head, sep, rest = line.partition(": ")
+    parts = head.split(".")
+    out = parts[0]
+    for p in parts[1:]:
+        out += f"[{p}]" if p.isdigit() else f".{p}"
+    return f"{out}{sep}{rest}" if sep else line
+
+
+def _probe_fields(spec: TuneSpec, base) -> list[str]:
+    """Every searched and drawn field exists and takes such values."""
+    from adaptarm.config import readable_errors
+
+    problems = []
+    for i, p in enumerate(spec.search):
+        value = p.choices[0] if p.kind == "choice" else (
+            int(p.low) if p.kind == "int" else p.low)
+        try:
+            base.with_changes({f: value for f in p.fields})
+        except ValueError as exc:
+            if _naming_error(exc):
+                problems.append(f"search[{i}].field: {readable_errors(exc)[0]}")
+    rng = np.random.default_rng(0)
+    for i, a in enumerate(spec.scenarios.random):
+        try:
+            base.with_changes({a.field: a.draw(rng)})
+        except ValueError as exc:
+            if _naming_error(exc):
+                problems.append(f"scenarios.random[{i}].field: {readable_errors(exc)[0]}")
+    return problems
+
+
+def _naming_error(exc: Exception) -> bool:
+    """Whether a refused change names something that does not exist (not a bad value)."""
+    text = str(exc)
+    return any(s in text for s in ("no such config", "not an entry", "list is empty",
+                                   "unknown parameter", "Extra inputs are not permitted"))
+
+
+def _probe_metrics(spec: TuneSpec, base) -> list[str]:
+    """Every named metric is one a run of this base produces."""
+    from adaptarm.simulate import simulate
+
+    probe = base.with_changes({"simulation.duration": 2 * base.sampling.shortest()})
+    metrics = simulate(probe, lean=True).metrics
+    known = {k for k, v in metrics.items() if isinstance(v, int | float)}
+    known |= {"mean_period", "peak_torque"} | {f"peak_torque_j{j + 1}"
+                                               for j in range(len(base.controller.kp))}
+    problems = []
+    for kind, items in (("objective", spec.objective), ("constraint", spec.constraint)):
+        for i, item in enumerate(items):
+            if item.metric not in known:
+                problems.append(f"{kind}[{i}].metric: {item.metric!r} is not a metric of "
+                                f"this config; allowed: e.g. ise, iae, max_abs_error, "
+                                "final_param_error, n_samples, mean_period, peak_torque, "
+                                "ise_j1")
+    return problems
+
+
+def load_tune(path, *, trials: int | None = None):
+    """Read a tune file: ``(spec, text, base config)``; errors name the field.
+
+    ``trials`` (the CLI's ``--trials``) replaces the file's budget.
+
+    Raises
+    ------
+    ValueError
+        With one readable line per problem in ``args[0]``.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError([f"TUNE: {path} is not a file"])
+    text = path.read_text()
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError([f"TUNE: not valid TOML: {exc}"]) from None
+    if trials is not None:
+        if trials < 1:
+            raise ValueError([f"--trials {trials}: allowed: >= 1"])
+        data["trials"] = trials
+    spec, base = parse_tune(data, path.parent)
+    return spec, text, base
