@@ -44,14 +44,20 @@ def main():
         wall = time.perf_counter() - t0
     tm = res["timing"]
     runs = args.trials * args.train + min(5, args.trials) * args.holdout
-    rest = wall - tm["batch_s"] - tm["ask_s"]
     print(f"{args.trials} trials x {args.train} draws (+ held-out {args.holdout} draws for "
           f"the best {min(5, args.trials)}): {runs} runs on {os.cpu_count()} cores")
     print(f"wall {wall:.1f} s ({runs / wall:.0f} runs/s)")
-    print(f"  in simulate_batch  {tm['batch_s']:7.1f} s  {tm['batch_s'] / wall:6.1%}")
-    print(f"  in the sampler     {tm['ask_s']:7.1f} s  {tm['ask_s'] / wall:6.1%}")
-    print(f"  the rest           {rest:7.1f} s  {rest / wall:6.1%}  (storage, scoring, "
-          "outputs, figures)")
+    sb, sa = tm["search_batch_s"], tm["ask_s"]
+    print(f"search loop {tm['search_s']:.1f} s:")
+    print(f"  in simulate_batch  {sb:7.1f} s  {sb / tm['search_s']:6.1%}")
+    print(f"  in the sampler     {sa:7.1f} s  {sa / tm['search_s']:6.1%}")
+    other = tm["search_s"] - sb - sa
+    print(f"  the rest           {other:7.1f} s  {other / tm['search_s']:6.1%}  (study "
+          "storage, scoring, set-up)")
+    after = wall - tm["search_s"]
+    print(f"after the search {after:.1f} s (held-out runs {tm['batch_s'] - sb:.1f} s; "
+          "tables, figures)")
+    print(f"whole tune: {tm['batch_s'] / wall:.1%} of the wall time in simulate_batch")
     print(f"best training mean ISE {res['best'].values[0]:.4g} rad^2 s")
 
 

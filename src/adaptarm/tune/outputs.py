@@ -188,6 +188,10 @@ def figures(spec, trials, imp: dict, out: Path) -> list[Path]:
                 label="feasible trial")
         pf = sorted((t.values[0], t.values[1]) for t in ok if t.number in front)
         ax.plot(*zip(*pf, strict=True), "o-", color="tab:red", ms=4, label="Pareto front")
+        for axis, vals in ((ax.xaxis, [t.values[0] for t in ok]),
+                           (ax.yaxis, [t.values[1] for t in ok])):
+            if min(vals) > 0 and max(vals) / min(vals) > 30:
+                (ax.set_xscale if axis is ax.xaxis else ax.set_yscale)("log")
         ax.set(xlabel=header(a.label, a.metric), ylabel=header(b.label, b.metric),
                title="Pareto front (training draws)")
         ax.legend(fontsize=8)

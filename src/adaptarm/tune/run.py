@@ -68,13 +68,16 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
         score), ``holdout`` (trial -> held-out score), ``holdout_rows`` (trial -> per-draw
         rows), ``table`` (trials DataFrame), ``importances``, ``params`` and
         ``objectives`` (the summary's rows), ``files``, ``computed`` (trials scored now),
-        ``timing`` (``total_s``, ``batch_s`` in simulate_batch, ``ask_s`` in the sampler).
+        ``timing``: ``total_s``, ``batch_s`` (in simulate_batch), ``ask_s`` (in the
+        sampler), ``search_s`` (the search loop, from the start) and ``search_batch_s``
+        (its part in simulate_batch).
     """
     t_start = time.perf_counter()
     check_out_dir(out, study_hash(spec, base), text)
     evaluator = Evaluator(spec, base, out, scheduler=scheduler, dask_local=dask_local)
     try:
         found = search(spec, base, out, evaluator, progress=progress, on_trial=on_trial)
+        search_s, search_batch_s = time.perf_counter() - t_start, evaluator.batch_s
         trials = found["trials"]
         order = ranked(spec, trials)
         chosen = order if spec.holdout_trials == "all" else order[:spec.holdout_trials]
@@ -100,7 +103,8 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
             "computed": found["computed"], "n_trials": len(trials),
             "n_feasible": sum(1 for t in trials if t.user_attrs["feasible"]),
             "timing": {"total_s": time.perf_counter() - t_start,
-                       "batch_s": evaluator.batch_s, "ask_s": found["ask_s"]}}
+                       "batch_s": evaluator.batch_s, "ask_s": found["ask_s"],
+                       "search_s": search_s, "search_batch_s": search_batch_s}}
 
 
 def holdout_scores(spec, evaluator, chosen, out: Path) -> tuple[dict, dict]:
