@@ -326,3 +326,27 @@ def test_trials_in_parallel_on_dask_give_the_same_study(tmp_path):
     run_tune(p, tmp_path / "local")
     a, b = study_records(tmp_path / "dask"), study_records(tmp_path / "local")
     assert len(a) == 5 and a == b
+
+
+def _records(storage_url_or_obj):
+    import optuna
+
+    st = optuna.load_study(study_name="adaptarm-tune", storage=storage_url_or_obj)
+    return [(t.number, t.params, t.values) for t in st.trials]
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # cmaes on a one-dimensional space
+@pytest.mark.parametrize("sampler", ["cmaes", "nsga2"])
+def test_samplers_resume_to_the_same_study_and_sqlite_matches_journal(tmp_path, sampler):
+    top = f'sampler = "{sampler}"\nstartup_trials = 2\npopulation = 3\n'
+    p = tiny(tmp_path, trials=8, train=2, holdout=1, top=top)
+    run_tune(p, tmp_path / "steps", trials=5)
+    run_tune(p, tmp_path / "steps", trials=8)  # a resumed, extended study ...
+    run_tune(p, tmp_path / "straight")          # ... equals one run straight through
+    a, b = study_records(tmp_path / "steps"), study_records(tmp_path / "straight")
+    assert len(a) == 8 and a == b
+    q = tiny(tmp_path, trials=8, train=2, holdout=1, name="sq.toml",
+             top=top + 'storage = "sqlite"\n')
+    run_tune(q, tmp_path / "sqlite")
+    assert _records(f"sqlite:///{tmp_path / 'sqlite' / 'study.db'}") == [
+        (n, par, v) for n, _, par, v, _ in a]
