@@ -173,13 +173,13 @@ def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
             b = twins[twins["family"] == n].set_index("draw")
             ok = (a["status"] == "ok") & (b["status"] == "ok")
             ratios.append((a[o.metric][ok] / b[o.metric][ok]).values)
-        fig, ax = plt.subplots(figsize=(7, 0.35 * len(laws) + 1.6))
+        fig, ax = plt.subplots(figsize=(8.5, 0.35 * len(laws) + 1.6))
         ax.boxplot([r if r.size else [np.nan] for r in ratios], orientation="horizontal",
                    tick_labels=laws)
         ax.axvline(1.0, color="k", lw=0.8)
-        ax.set(xlabel=f"{o.metric} of the law / {o.metric} at a constant period equal to "
-                      "the law's mean (per held-out draw)",
-               title="Sampling laws at equal mean period (below 1: the law wins)")
+        ax.set(xlabel=f"{o.metric} of the law / {o.metric} at a constant period = the law's "
+                      "mean (per held-out plant)",
+               title="Sampling laws at equal mean period (< 1: the law wins)")
         written.append(_save(fig, out / "equal_period.png"))
     return written
 
