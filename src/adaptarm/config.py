@@ -87,6 +87,12 @@ class TrajectorySettings(_Frozen):
     start_deg: list[float] = Field([0.0, 30.0, 20.0], description="Start angles [deg].")
     goal_deg: list[float] = Field([10.0, -50.0, -20.0], description="Goal angles [deg].")
     t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
+    start_acceleration: Literal["profile", "zero"] = Field(
+        "zero", description="Reference acceleration at t = 0: 'profile', the polynomial's "
+        "own (a cubic from rest starts at 6 (goal - start) / t_f^2; the paper's (19) "
+        "defines the reference by the polynomial for 0 <= t <= t_f, and the hold after "
+        "t_f is taken right-continuously the same way), or 'zero' (replaced by 0 at "
+        "t = 0 only). See docs/readings.md.")
 
 
 Gains = float | list[float]

@@ -138,7 +138,7 @@ def prepare(cfg, *, lean: bool = False):
     from adaptarm.control.sampling import LAWS, SCHEDULES
     from adaptarm.control.supervisor import PARAMETERS, PREDICTIONS, RULES
     from adaptarm.control.supervisor import SETTINGS as SUPERVISOR_SETTINGS
-    from adaptarm.trajectories import KINDS
+    from adaptarm.trajectories import KINDS, STARTS
     from adaptarm.values import diagonal, initial_gain, square_matrix
 
     rob = _robot_inputs(_Content(cfg.robot))
@@ -189,7 +189,8 @@ def prepare(cfg, *, lean: bool = False):
     sup = tuple(named[key] for key in SUPERVISOR_SETTINGS)
     tr = cfg.trajectory
     traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),
-            np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f))
+            np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f),
+            STARTS[tr.start_acceleration])
     smp = cfg.sampling
     timing = (_periods(cfg), int(cfg.simulation.substeps), float(cfg.simulation.duration),
               LAWS[smp.law], float(smp.t0), float(smp.t_min), float(smp.t_max), float(smp.c),

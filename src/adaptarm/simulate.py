@@ -109,7 +109,7 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
     sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
     rule, rise_tol, rho0, drho = sup[sv.S_RULE], sup[sv.S_TOL], sup[sv.S_RHO0], sup[sv.S_DRHO]
     k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
-    kind, q0, qf, t_f = traj
+    kind, q0, qf, t_f, start_acc = traj
     periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
     err_joint, unit_scale, schedule, sched_tau, t_stop_law = timing[9:14]
     tau_max, p_min, p_max, max_q, max_qd, max_p, check_mass = safety
@@ -120,7 +120,7 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
     n = q0.shape[0]
     r = a_unknown.shape[1]
     h_len = hist_e.shape[0]
-    point_to_point_into(kind, q0, qf, t_f, t, qr, qdr, qddr)
+    point_to_point_into(kind, q0, qf, t_f, t, qr, qdr, qddr, start_acc)
     valid = fault == FAULT_OK
     for i in range(n):
         e[i] = qr[i] - q[i]
@@ -265,7 +265,8 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     sup : tuple
         Supervisor settings, laid out as :data:`adaptarm.control.supervisor.SETTINGS`.
     traj : tuple
-        ``(kind, q0 (n,), qf (n,), t_f)``.
+        ``(kind, q0 (n,), qf (n,), t_f, start)``: see
+        :func:`adaptarm.trajectories.point_to_point`.
     timing : tuple
         ``(periods (m,), substeps, duration, law, T_0, T_min, T_max, C, beta, joint,
         unit scale, schedule, schedule tau, stop time)``. Fixed laws: the period of
@@ -291,7 +292,7 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
     model, ctrl, est, sup, traj, timing = unowned((model, ctrl, est, sup, traj, timing))
     faults, safety, state, rec = unowned((faults, safety, state, rec))
     a_unknown, pi_known = ctrl[0], ctrl[1]
-    kind, q0, qf, t_f = traj
+    q0, t_f = traj[1], traj[3]
     substeps, duration, lean, event_times, event_pis = (timing[1], timing[2], timing[14],
                                                         timing[15], timing[16])
     max_q, max_qd, max_p, check_mass = safety[3], safety[4], safety[5], safety[6]

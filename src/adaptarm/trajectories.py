@@ -14,13 +14,15 @@ from adaptarm._jit import inline_kernel, kernel
 
 #: Profile kinds (config field ``trajectory.kind``).
 KINDS = {"cubic": 0, "quintic": 1}
+#: Acceleration at t = 0 (config field ``trajectory.start_acceleration``).
+STARTS = {"profile": 0, "zero": 1}
 
 
 @inline_kernel
-def point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd):
+def point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd, start=0):
     """:func:`point_to_point` written into ``q``, ``qd``, ``qdd`` (n,)."""
     n = q0.shape[0]
-    if t <= 0.0 or t >= tf:
+    if t < 0.0 or t >= tf or (t == 0.0 and start == 1):
         for i in range(n):
             q[i] = q0[i] if t <= 0.0 else qf[i]
             qd[i] = 0.0
@@ -43,7 +45,7 @@ def point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd):
 
 
 @kernel
-def point_to_point(kind, q0, qf, tf, t):
+def point_to_point(kind, q0, qf, tf, t, start=0):
     """Evaluate a point-to-point profile at time ``t`` [s].
 
     Parameters
@@ -55,7 +57,12 @@ def point_to_point(kind, q0, qf, tf, t):
         Start and goal [rad].
     tf : float
         Duration of the move [s]; the reference holds ``q0`` for ``t < 0`` and ``qf``
-        for ``t >= tf``.
+        for ``t >= tf``: right-continuous at both ends, so at ``t = 0`` it is the
+        polynomial's own value (a cubic from rest starts with acceleration
+        ``6 (qf - q0) / tf^2``).
+    start : int
+        0 (``"profile"``): that value; 1 (``"zero"``): the acceleration at ``t = 0``
+        replaced by 0 (angle and rate are the same either way).
 
     Returns
     -------
@@ -65,7 +72,7 @@ def point_to_point(kind, q0, qf, tf, t):
     q = np.empty(n)
     qd = np.empty(n)
     qdd = np.empty(n)
-    point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd)
+    point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd, start)
     return q, qd, qdd
 
 
@@ -81,12 +88,15 @@ class PointToPoint:
         Joint angles [rad].
     t_f : float
         Duration of the move [s].
+    start_acceleration : str
+        ``"profile"`` (the polynomial's acceleration at t = 0) or ``"zero"``.
     """
 
     kind: str
     start: tuple[float, ...]
     goal: tuple[float, ...]
     t_f: float
+    start_acceleration: str = "profile"
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -95,11 +105,15 @@ class PointToPoint:
             raise ValueError("trajectory: start and goal need the same number of joints")
         if not self.t_f > 0:
             raise ValueError(f"trajectory.t_f: {self.t_f} s; allowed: > 0")
+        if self.start_acceleration not in STARTS:
+            raise ValueError(f"trajectory.start_acceleration: {self.start_acceleration!r}; "
+                             f"allowed: {sorted(STARTS)}")
 
     def __call__(self, t: float):
         """Reference ``(q, qd, qdd)`` at time ``t`` [s], each shape (n,)."""
         return point_to_point(KINDS[self.kind], np.asarray(self.start, float),
-                              np.asarray(self.goal, float), float(self.t_f), float(t))
+                              np.asarray(self.goal, float), float(self.t_f), float(t),
+                              STARTS[self.start_acceleration])
 
 
 def paper_reference(t_f: float = 0.5, kind: str = "cubic") -> PointToPoint:
