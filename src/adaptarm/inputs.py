@@ -157,7 +157,7 @@ def prepare(cfg, *, lean: bool = False):
             diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n))
     e = cfg.estimator
     est = (NORMS[e.norm], ACCELERATIONS[e.acceleration], float(e.acceleration_filter_tau),
-           float(e.dead_zone))
+           float(e.dead_zone), e.torque_estimate == "updated")
     fl = cfg.faults
     faults = (int(fl.seed), float(fl.noise_q), float(fl.noise_qd),
               2 * np.pi / fl.encoder_counts if fl.encoder_counts else 0.0,

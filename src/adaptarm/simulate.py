@@ -9,7 +9,8 @@ At sample k (``t_{k+1} = t_k + T_k``)::
 
     measure q_k, qd_k, acceleration a_meas   (estimator.acceleration)
     k >= 1: W_k = W(q_k, qd_k, a_meas);  P_{k+1}, F_{k+1} = eq. (13) with tau_{k-1}
-    tau_k = W(q_k, qd_k, a_k) P_k + tau_known,   a_k = qdd_d + Kv de + Kp e
+    tau_k = W(q_k, qd_k, a_k) P + tau_known,   a_k = qdd_d + Kv de + Kp e,
+            P = P_k, or P_{k+1} with estimator.torque_estimate = "updated"
     hold tau_k on [t_k, t_k + T_k): RK4 with `substeps` steps
 
 Loop state (arrays mutated in place, so a run can be advanced chunk by chunk):
@@ -104,7 +105,7 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
         whether the trace guard acted.
     """
     a_unknown, pi_known, kp, kv, ctl_kind, adapt_gain, psi, sl_lambda, sl_kd = ctrl
-    norm, acc_mode, acc_tau, dead_zone = est
+    norm, acc_mode, acc_tau, dead_zone, torque_updated = est
     mode, active, n1, n2 = sup[sv.S_MODE], sup[sv.S_ACTIVE], sup[sv.S_N1], sup[sv.S_N2]
     sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
     rule, rise_tol, rho0, drho = sup[sv.S_RULE], sup[sv.S_TOL], sup[sv.S_RHO0], sup[sv.S_DRHO]
@@ -224,10 +225,14 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
         parameter_regressor(y, a_unknown, pi_known, w, known)
         gradient_step(p_hat, w, s_sl, adapt_gain, period, p_next)
     else:
-        # control law (2), (3) with the estimate P_k
+        # control law (2), (3) with the estimate P_k, or P_{k+1} (estimator.torque_estimate)
         outer_loop(qddr, e, ed, kp, kv, a_cmd)
         regressor(model, q, qd, qd, a_cmd, ws, y)
-        computed_torque(y, a_unknown, pi_known, p_hat, tau)
+        p_use = p_hat
+        if torque_updated and ctl_kind == ADAPTIVE_CT:
+            project(p_next, p_min, p_max)
+            p_use = p_next
+        computed_torque(y, a_unknown, pi_known, p_use, tau)
     saturate(tau, tau_max)  # the estimator is told the torque actually applied
     project(p_next, p_min, p_max)
     return period, raw, c_k, lam_k, gamma_k, wfw, j_k, j_pred, rho_k, action, guarded
@@ -261,7 +266,7 @@ def _loop(model, ctrl, est, sup, traj, timing, faults, safety, state, rec, t_sto
         ``(a_unknown (s, r), pi_known (s,), kp (n,), kv (n,), controller kind,
         adapt_gain (r,), psi (n,), sl_lambda (n,), sl_kd (n,))``.
     est : tuple
-        ``(norm, acceleration mode, filter tau, dead zone)``.
+        ``(norm, acceleration mode, filter tau, dead zone, torque with P_{k+1})``.
     sup : tuple
         Supervisor settings, laid out as :data:`adaptarm.control.supervisor.SETTINGS`.
     traj : tuple

@@ -1,0 +1,49 @@
+"""The readings of the paper that are options (docs/readings.md): each does what it says."""
+
+import numpy as np
+import pytest
+
+import adaptarm
+from adaptarm.control.computed_torque import computed_torque, outer_loop
+from adaptarm.inputs import prepare
+from adaptarm.plant import regressor, workspace
+
+
+def _torques_from_record(cfg, res, shift):
+    """tau_k rebuilt from the record with the estimate p_hat[k + shift]."""
+    args, _ = prepare(cfg)
+    model, ctrl = args[0], args[1]
+    a_unknown, pi_known, kp, kv = ctrl[:4]
+    a = res.arrays
+    n = a["q"].shape[1]
+    ws, y = workspace(model, n), np.zeros((n, a_unknown.shape[0]))
+    out = []
+    for k in range(len(a["t"]) - 1):
+        acc, tau = np.zeros(n), np.zeros(n)
+        outer_loop(a["qdd_ref"][k], a["q_ref"][k] - a["q"][k], a["qd_ref"][k] - a["qd"][k],
+                   kp, kv, acc)
+        regressor(model, a["q"][k], a["qd"][k], a["qd"][k], acc, ws, y)
+        computed_torque(y, a_unknown, pi_known, a["p_hat"][k + shift], tau)
+        out.append(tau)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("order,shift", [("updated", 1), ("previous", 0)])
+def test_torque_uses_the_estimate_the_option_names(order, shift):
+    cfg = adaptarm.load_scenario("paper-5.1").with_changes(
+        {"simulation.duration": 0.02, "estimator.torque_estimate": order})
+    res = adaptarm.simulate(cfg)
+    tau = res.arrays["tau"][:-1]
+    np.testing.assert_allclose(_torques_from_record(cfg, res, shift), tau, rtol=1e-10,
+                               atol=1e-9)
+    other = _torques_from_record(cfg, res, 1 - shift)
+    assert np.abs(other - tau).max() > 1e-3  # the two readings are distinguishable here
+
+
+def test_comparators_ignore_the_torque_estimate_option():
+    cfg = adaptarm.load_scenario("paper-5.2-unsupervised").with_changes(
+        {"simulation.duration": 0.05, "controller.kind": "craig",
+         "controller.adapt_gain": [100.0, 100.0, 1.0, 10.0]})
+    a = adaptarm.simulate(cfg.with_changes({"estimator.torque_estimate": "updated"}))
+    b = adaptarm.simulate(cfg.with_changes({"estimator.torque_estimate": "previous"}))
+    np.testing.assert_array_equal(a.arrays["tau"], b.arrays["tau"])
