@@ -47,3 +47,31 @@ def test_comparators_ignore_the_torque_estimate_option():
     a = adaptarm.simulate(cfg.with_changes({"estimator.torque_estimate": "updated"}))
     b = adaptarm.simulate(cfg.with_changes({"estimator.torque_estimate": "previous"}))
     np.testing.assert_array_equal(a.arrays["tau"], b.arrays["tau"])
+
+
+@pytest.mark.parametrize("option", ["lam_bar", "c_bar"])
+def test_lambda_mode_bounds_rhos_step_by_the_named_constant(option):
+    """|rho_k - rho_{k-1}| <= g_k delta_rho = (K - x) / ||W F W^T||, attained, x per option."""
+    cfg = adaptarm.load_scenario("paper-5.2-lambda").with_changes(
+        {"simulation.duration": 0.05, "supervisor.lambda_g": option})
+    a = adaptarm.simulate(cfg).arrays
+    sup = cfg.supervisor
+    x = sup.lam_bar if option == "lam_bar" else sup.c_bar
+    steps = np.abs(np.diff(a["rho"]))
+    bound = (sup.k_bound - x) / a["wfw_norm"][1:]
+    assert np.all(steps <= bound * (1 + 1e-9))
+    assert np.max(steps / bound) == pytest.approx(1.0, rel=1e-9)
+
+
+def test_lambda_g_changes_nothing_in_c_mode():
+    cfg = adaptarm.load_scenario("paper-5.1").with_changes({"simulation.duration": 0.05})
+    a = adaptarm.simulate(cfg.with_changes({"supervisor.lambda_g": "lam_bar"})).arrays
+    b = adaptarm.simulate(cfg.with_changes({"supervisor.lambda_g": "c_bar"})).arrays
+    np.testing.assert_array_equal(a["rho"], b["rho"])
+
+
+def test_lambda_g_needs_k_above_lam_bar():
+    cfg = adaptarm.load_scenario("paper-5.2-lambda")
+    with pytest.raises(ValueError, match="supervisor.k_bound"):
+        cfg.with_changes({"supervisor.lambda_g": "lam_bar", "supervisor.c_bar": 0.5,
+                          "supervisor.k_bound": 0.9})

@@ -144,7 +144,7 @@ def _settings(**kw):
              prediction=0, rule=1, rise_tol=1e-6, rho0=2.0, delta_rho=0.1, k_bound=10.0,
              c_bar=5.0, c_min=5.0, c_max=5e7, c0=5e6, lam0=1.0, gamma0=1.0, lam_bar=0.5,
              lam_min=0.01, lam_max=0.99, delta=0.01, trace_bound=4e4, guard=1,
-             gamma_bar=0.5, gamma_min=0.05, gamma_max=1.95)
+             gamma_bar=0.5, gamma_min=0.05, gamma_max=1.95, g_offset=5.0)
     d.update(kw)
     return tuple(d[k] for k in sv.SETTINGS)
 

@@ -203,6 +203,11 @@ class SupervisorSettings(_Frozen):
         "scale", description="With 'lambda': 'scale' rescales F_{k+1} to trace T_r when the "
         "trace rule alone would exceed it (the rule cannot ensure it when W is poor); "
         "'none' applies the paper's rule only.")
+    lambda_g: Literal["lam_bar", "c_bar"] = Field(
+        "c_bar", description="With 'lambda': the constant x in the bound g_k = (K - x) / "
+        "(||W F W^T|| delta_rho) of rho's step: 'lam_bar', Remark 4's change c_bar -> "
+        "lambda_bar applied to g_k as well (then K must exceed lam_bar); 'c_bar', Step 1's "
+        "g_k unchanged. See docs/readings.md.")
     gamma_bar: float = Field(0.5, gt=0, description="gamma_bar in gamma_k = rho_k "
                              "gamma_{k-1} + gamma_bar, > 0.")
     gamma_min: float = Field(0.05, gt=0, lt=2, description="Lower bound of gamma_k, in (0, 2).")
@@ -226,6 +231,11 @@ class SupervisorSettings(_Frozen):
         if self.k_bound <= self.c_bar:
             raise ValueError(f"supervisor.k_bound: {self.k_bound}; allowed: > c_bar "
                              f"({self.c_bar}), so that g_k > 0")
+        if self.parameter == "lambda" and self.lambda_g == "lam_bar" and \
+                self.k_bound <= self.lam_bar:
+            raise ValueError(f"supervisor.k_bound: {self.k_bound}; allowed with "
+                             f"lambda_g = 'lam_bar': > lam_bar ({self.lam_bar}), so that "
+                             "g_k > 0")
         lo, hi = self.bounds()
         if not (0 < lo < hi <= 1):
             raise ValueError(f"supervisor.lam_min/lam_max: [{lo}, {hi}]; allowed: "

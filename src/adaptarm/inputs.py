@@ -185,7 +185,9 @@ def prepare(cfg, *, lean: bool = False):
         "delta": float(sv.delta),
         "trace_bound": float(sv.trace_bound if sv.trace_bound is not None else np.trace(f0)),
         "guard": 1 if sv.trace_guard == "scale" else 0, "gamma_bar": float(sv.gamma_bar),
-        "gamma_min": float(sv.gamma_min), "gamma_max": float(sv.gamma_max)}
+        "gamma_min": float(sv.gamma_min), "gamma_max": float(sv.gamma_max),
+        "g_offset": float(sv.lam_bar if sv.parameter == "lambda" and sv.lambda_g == "lam_bar"
+                          else sv.c_bar)}
     sup = tuple(named[key] for key in SUPERVISOR_SETTINGS)
     tr = cfg.trajectory
     traj = (KINDS[tr.kind], np.deg2rad(np.array(tr.start_deg, float)),

@@ -109,7 +109,7 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
     mode, active, n1, n2 = sup[sv.S_MODE], sup[sv.S_ACTIVE], sup[sv.S_N1], sup[sv.S_N2]
     sigma, qc, qp, pred = sup[sv.S_SIGMA], sup[sv.S_QC], sup[sv.S_QP], sup[sv.S_PRED]
     rule, rise_tol, rho0, drho = sup[sv.S_RULE], sup[sv.S_TOL], sup[sv.S_RHO0], sup[sv.S_DRHO]
-    k_bound, c_bar, t_r, guard = sup[sv.S_K], sup[sv.S_C_BAR], sup[sv.S_TRACE], sup[sv.S_GUARD]
+    k_bound, t_r, guard = sup[sv.S_K], sup[sv.S_TRACE], sup[sv.S_GUARD]
     kind, q0, qf, t_f, start_acc = traj
     periods, substeps, duration, law, t_0, t_min, t_max, c_law, beta = timing[:9]
     err_joint, unit_scale, schedule, sched_tau, t_stop_law = timing[9:14]
@@ -179,7 +179,7 @@ def _controller(model, ctrl, est, sup, traj, timing, safety, state, buf, k, t, f
             big = max(big, abs(e_tau[i]))
         wfw = gain_norm_into(f, w, norm, fw, wfw_buf)
         if active:
-            g = (k_bound - c_bar) / (max(wfw, 1e-300) * drho)
+            g = (k_bound - sup[sv.S_G_OFFSET]) / (max(wfw, 1e-300) * drho)
             rho_k, direction = rho_step(rule, sup_state[0], sup_state[1], sup_state[3],
                                         j_k, sup_state[2], g, drho, rise_tol)
             c_k, lam_k, gamma_k = free_parameters(mode, rho_k, wfw, sup_state[4], sup)

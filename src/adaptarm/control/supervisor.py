@@ -36,10 +36,14 @@ PREDICTIONS = {"paper": 0, "quadratic": 1}
 SETTINGS = ("mode", "active", "n1", "n2", "sigma", "q_c", "q_p", "prediction", "rule",
             "rise_tol", "rho0", "delta_rho", "k_bound", "c_bar", "c_min", "c_max", "c0",
             "lam0", "gamma0", "lam_bar", "lam_min", "lam_max", "delta", "trace_bound",
-            "guard", "gamma_bar", "gamma_min", "gamma_max")
+            "guard", "gamma_bar", "gamma_min", "gamma_max", "g_offset")
 (S_MODE, S_ACTIVE, S_N1, S_N2, S_SIGMA, S_QC, S_QP, S_PRED, S_RULE, S_TOL, S_RHO0, S_DRHO,
  S_K, S_C_BAR, S_C_MIN, S_C_MAX, S_C0, S_LAM0, S_GAMMA0, S_LAM_BAR, S_LAM_MIN, S_LAM_MAX,
- S_DELTA, S_TRACE, S_GUARD, S_GAMMA_BAR, S_GAMMA_MIN, S_GAMMA_MAX) = range(len(SETTINGS))
+ S_DELTA, S_TRACE, S_GUARD, S_GAMMA_BAR, S_GAMMA_MIN, S_GAMMA_MAX,
+ S_G_OFFSET) = range(len(SETTINGS))
+#: What ``g_offset`` is, by mode: the constant x of g_k = (K - x) / (||W F W^T|| delta_rho);
+#: c_bar (Step 1), or lambda_bar in the lambda mode when ``supervisor.lambda_g`` says so
+#: (Remark 4's change c_bar -> lambda_bar, applied to g_k too).
 
 
 @inline_kernel
