@@ -211,6 +211,7 @@ def supervised_configs(draw):
     gamma_min = draw(st.floats(0.01, 1.0))
     gamma_max = draw(st.floats(gamma_min + 0.01, 1.99))
     kv = draw(st.floats(2.0, 100.0))  # low damping: oscillating errors and losses
+    lam_bar = draw(st.floats(0.01, 1.0))
     changes = {
         "supervisor.parameter": parameter,
         "supervisor.n1": draw(st.integers(0, 6)), "supervisor.n2": draw(st.integers(0, 4)),
@@ -220,9 +221,9 @@ def supervised_configs(draw):
         "supervisor.rho0": draw(st.floats(-5, 5)),
         "supervisor.delta_rho": draw(st.floats(1e-3, 1.0)),
         "supervisor.c_min": c_min, "supervisor.c_max": c_max,
-        "supervisor.c_bar": c_min, "supervisor.k_bound": c_min * 2,
+        "supervisor.c_bar": c_min, "supervisor.k_bound": max(c_min, lam_bar) * 2,
         "supervisor.delta": delta, "supervisor.lam_min": lam_min,
-        "supervisor.lam_max": lam_max, "supervisor.lam_bar": draw(st.floats(0.01, 1.0)),
+        "supervisor.lam_max": lam_max, "supervisor.lam_bar": lam_bar,
         "supervisor.gamma_min": gamma_min, "supervisor.gamma_max": gamma_max,
         "supervisor.gamma_bar": draw(st.floats(0.01, 1.5)),
         "supervisor.trace_guard": "scale",

@@ -88,7 +88,7 @@ class TrajectorySettings(_Frozen):
     goal_deg: list[float] = Field([10.0, -50.0, -20.0], description="Goal angles [deg].")
     t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
     start_acceleration: Literal["profile", "zero"] = Field(
-        "zero", description="Reference acceleration at t = 0: 'profile', the polynomial's "
+        "profile", description="Reference acceleration at t = 0: 'profile', the polynomial's "
         "own (a cubic from rest starts at 6 (goal - start) / t_f^2; the paper's (19) "
         "defines the reference by the polynomial for 0 <= t <= t_f, and the hold after "
         "t_f is taken right-continuously the same way), or 'zero' (replaced by 0 at "
@@ -152,7 +152,7 @@ class EstimatorSettings(_Frozen):
     dead_zone: float = Field(0.0, ge=0, description="Skip the update of (13) while "
                              "max |E_tau| <= dead_zone [N m], >= 0 (0: off).")
     torque_estimate: Literal["updated", "previous"] = Field(
-        "previous", description="Estimate in the torque (2) at t_k: 'updated', P_hat_{k+1}, "
+        "updated", description="Estimate in the torque (2) at t_k: 'updated', P_hat_{k+1}, "
         "which (13) computes at t_k from data already measured (Step 2 of section 4.2: "
         "apply (13), then generate the torque); 'previous', P_hat_k, as eq. (12) is "
         "indexed. Controller 'adaptive-ct' only (the comparators use their estimate at "
@@ -204,7 +204,7 @@ class SupervisorSettings(_Frozen):
         "trace rule alone would exceed it (the rule cannot ensure it when W is poor); "
         "'none' applies the paper's rule only.")
     lambda_g: Literal["lam_bar", "c_bar"] = Field(
-        "c_bar", description="With 'lambda': the constant x in the bound g_k = (K - x) / "
+        "lam_bar", description="With 'lambda': the constant x in the bound g_k = (K - x) / "
         "(||W F W^T|| delta_rho) of rho's step: 'lam_bar', Remark 4's change c_bar -> "
         "lambda_bar applied to g_k as well (then K must exceed lam_bar); 'c_bar', Step 1's "
         "g_k unchanged. See docs/readings.md.")
