@@ -270,27 +270,61 @@ class SimulationResult:
                    wall_time=float(ds.attrs.get("wall_time_s", np.nan)),
                    final_p_hat=np.atleast_1d(ds.attrs["final_p_hat"]))
 
+    def _truth_steps(self):
+        """The true values of the estimated parameters over time: [(t_from, values)].
+
+        From t = 0 the plant's values, then each ``robot.events`` entry from its time
+        (a payload from its pick-up); only the final values if the names cannot be
+        resolved (base parameters).
+        """
+        from adaptarm.robots import robot_model
+
+        robot = self.config.robot
+        if not robot.events:
+            return [(0.0, np.asarray(self.p_true, float))]
+        try:
+            arm = robot_model(robot)
+            values = dict(robot.true_values)
+            steps = [(0.0, arm.with_values(values).split(self.param_names)[2])]
+            for ev in robot.events:
+                values.update(ev.true_values)
+                steps.append((ev.time, arm.with_values(values).split(self.param_names)[2]))
+        except (ValueError, KeyError):
+            return [(0.0, np.asarray(self.p_true, float))]
+        return steps
+
     def plot(self, *, out_dir=None) -> dict:
-        """Quick figures: angles vs reference, errors, torques, estimates.
+        """Quick figures: angles vs reference, errors, torques, estimates, supervisor.
+
+        Matplotlib's object API: no backend is selected (a notebook's stays the
+        user's) and saving works headless. The run name is shown literally (``$`` is
+        not mathtext). The true value of each estimate is drawn as it was at each time
+        (a payload from its pick-up, ``robot.events``).
 
         Returns
         -------
         dict of str to matplotlib Figure
-            Keys ``angles``, ``errors``, ``torques``, ``estimates``; saved as
+            Keys ``angles``, ``errors``, ``torques``, ``estimates`` and ``supervisor``
+            (T_k, c_k, lambda_k and ||W F W^T|| against time); saved as
             ``<key>.png`` in ``out_dir`` when given.
         """
-        import matplotlib
+        from matplotlib.figure import Figure
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        from adaptarm.experiments.report import param_unit
 
         a = self.arrays
         t = a["t"]
         n = a["q"].shape[1]
+        name = str(self.config.name).replace("$", r"\$")
+
+        def panels(rows, height):
+            fig = Figure(figsize=(7, height * rows + 1), layout="constrained")
+            return fig, fig.subplots(rows, 1, sharex=True, squeeze=False)
+
         figs = {}
         for key, title in (("angles", "joint angles [deg]"), ("errors", "tracking error [deg]"),
                            ("torques", "held torque [N m]")):
-            fig, axes = plt.subplots(n, 1, sharex=True, figsize=(7, 1.8 * n + 1), squeeze=False)
+            fig, axes = panels(n, 1.8)
             for j in range(n):
                 ax = axes[j, 0]
                 if key == "angles":
@@ -302,28 +336,41 @@ class SimulationResult:
                     ax.step(t, a["tau"][:, j], where="post", lw=1)
                 ax.set_ylabel(f"joint {j + 1}")
                 ax.grid(alpha=0.3)
-            axes[0, 0].set_title(f"{self.config.name}: {title}")
+            axes[0, 0].set_title(f"{name}: {title}")
             if key == "angles":
                 axes[0, 0].legend(loc="best", fontsize=8)
             axes[-1, 0].set_xlabel("t [s]")
             figs[key] = fig
         r = len(self.param_names)
-        fig, axes = plt.subplots(r, 1, sharex=True, figsize=(7, 1.6 * r + 1), squeeze=False)
-        for i, name in enumerate(self.param_names):
+        fig, axes = panels(r, 1.6)
+        steps = self._truth_steps()
+        edges = [s[0] for s in steps[1:]] + [float(t[-1]) if len(t) else 0.0]
+        for i, pname in enumerate(self.param_names):
             ax = axes[i, 0]
             ax.plot(t, a["p_hat"][:, i], lw=1.2, label="estimate")
-            ax.axhline(self.p_true[i], color="k", ls="--", lw=1, label="true")
-            ax.set_ylabel(name)
+            for (t0, vals), t1 in zip(steps, edges, strict=True):
+                ax.plot([t0, max(t1, t0)], [vals[i]] * 2, color="k", ls="--", lw=1,
+                        label="true" if t0 == 0.0 else None)
+            ax.set_ylabel(f"{pname} [{param_unit(pname)}]".replace("$", r"\$"))
             ax.grid(alpha=0.3)
-        axes[0, 0].set_title(f"{self.config.name}: parameter estimates")
+        axes[0, 0].set_title(f"{name}: parameter estimates")
         axes[0, 0].legend(loc="best", fontsize=8)
         axes[-1, 0].set_xlabel("t [s]")
         figs["estimates"] = fig
-        for fig in figs.values():
-            fig.tight_layout()
+        fig, axes = panels(4, 1.5)
+        for ax, (key, label, log) in zip(axes[:, 0], (
+                ("period", "T_k [ms]", False), ("c", "c_k", True), ("lam", "lambda_k", False),
+                ("wfw_norm", "||W F W^T||", True)), strict=True):
+            y = a[key] * (1e3 if key == "period" else 1.0)
+            ax.step(t, y, where="post", lw=1)
+            if log and np.nanmin(y, initial=np.inf) > 0:
+                ax.set_yscale("log")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3, which="both")
+        axes[0, 0].set_title(f"{name}: sampling period and the estimator's free parameters")
+        axes[-1, 0].set_xlabel("t [s]")
+        figs["supervisor"] = fig
         if out_dir is not None:
             for key, fig in figs.items():
                 fig.savefig(Path(out_dir) / f"{key}.png", dpi=110)
-            for fig in figs.values():
-                plt.close(fig)
         return figs
