@@ -1,7 +1,14 @@
-"""Animated drawing of a planar arm following its reference (``adaptarm animate``)."""
+"""Animated drawing of a planar arm following its reference (``adaptarm animate``).
+
+Two runs are drawn side by side on one clock: frame i shows each run at the same time
+t_i (its last sample at or before t_i), whatever their periods. Each panel is titled
+with the settings in which its run differs from the other. Drawn with matplotlib's
+object API (no backend is selected) and written with Pillow, atomically.
+"""
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
@@ -15,76 +22,138 @@ def joint_positions(lengths, q):
     return np.concatenate([zero, np.cumsum(steps, axis=-2)], axis=-2)
 
 
-def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None) -> Path:
-    """Write a GIF of one or two runs side by side (arm, and reference as a ghost).
+def _flat(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flat(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def differences(configs, *, limit: int = 4) -> list[str]:
+    """Per config, the settings in which it differs from the others (``"a.b = v"``).
+
+    ``name`` and ``description`` are left out; at most ``limit`` entries, then "...".
+    With one config: its name.
+    """
+    if len(configs) == 1:
+        return [configs[0].name]
+    flat = [_flat(c.model_dump(exclude={"name", "description"})) for c in configs]
+    keys = sorted(set().union(*flat))
+    diff = [k for k in keys if len({repr(f.get(k)) for f in flat}) > 1]
+    out = []
+    for f in flat:
+        items = [f"{k} = {f.get(k)!r}".replace("'", "") for k in diff]
+        out.append(", ".join(items[:limit]) + (", ..." if len(items) > limit else "")
+                   or "same settings")
+    return out
+
+
+def frame_times(results, frames: int) -> np.ndarray:
+    """``frames`` common instants from 0 to the end of the shorter run [s]."""
+    end = min(float(r.arrays["t"][-1]) for r in results)
+    return np.linspace(0.0, end, frames)
+
+
+def _check_out(out, still: bool) -> Path:
+    out = Path(out)
+    want = ".png" if still else ".gif"
+    if out.suffix.lower() != want:
+        what = ("a still (one PNG frame, the last)" if still else
+                "an animated GIF; for one PNG frame ask for a still")
+        raise ValueError(f"--out: {out.name} has suffix {out.suffix or '(none)'!r}; "
+                         f"animate writes {what}: allowed suffix {want!r}")
+    return out
+
+
+def _panel(ax, res, title, times):
+    from adaptarm.experiments.plotting import literal
+    from adaptarm.robots import robot_model
+
+    lengths = robot_model(res.config.robot).lengths
+    a = res.arrays
+    idx = np.clip(np.searchsorted(a["t"], times, side="right") - 1, 0, len(a["t"]) - 1)
+    arm = joint_positions(lengths, a["q"][idx])
+    ref = joint_positions(lengths, a["q_ref"][idx])
+    err = np.rad2deg(np.abs(a["q_ref"][idx] - a["q"][idx]).max(axis=1))
+    ghost, = ax.plot([], [], "o--", color="0.6", lw=2, ms=4, label="reference")
+    body, = ax.plot([], [], "o-", color="C0", lw=3, ms=6, label="arm")
+    label = ax.text(0.02, 0.97, "", transform=ax.transAxes, fontsize=8, va="top")
+    ax.set_title(literal(title), fontsize=8, wrap=True)
+    ax.legend(loc="lower right", fontsize=7)
+    reach = 1.05 * float(np.sum(lengths))
+    ax.set(xlim=(-reach, reach), ylim=(-reach, reach), aspect="equal", xlabel="x [m]",
+           ylabel="y [m]")
+    ax.grid(alpha=0.3)
+    return ghost, body, label, arm, ref, a["t"][idx], err
+
+
+def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None,
+            still: bool = False) -> Path:
+    """Write a GIF of one or two runs side by side, on one clock (or a still PNG).
 
     Parameters
     ----------
     results : sequence of SimulationResult
         One or two runs (planar arms).
     out : path
-        The GIF to write.
+        The GIF to write (suffix ``.gif``), or with ``still`` the PNG (``.png``).
     frames, fps : int
-        Number of frames over the run, and playback rate.
+        Number of frames over the shorter run, and playback rate.
     titles : sequence of str, optional
-        One title per run (default: the run names).
+        One title per panel (default: what differs between the runs' configs); taken
+        literally (``$`` is not mathtext).
+    still : bool
+        Write one PNG frame, the last, instead of an animation.
 
     Returns
     -------
     Path
+
+    Raises
+    ------
+    ValueError
+        Naming ``--out`` for a suffix that does not match what is written; for not one
+        or two runs, or a spatial (URDF) arm.
     """
-    import matplotlib
+    from matplotlib.figure import Figure
+    from PIL import Image
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
-
-    from adaptarm.robots import is_urdf, robot_model
+    from adaptarm.experiments._atomic import replacing
+    from adaptarm.robots import is_urdf
 
     results = list(results)
+    out = _check_out(out, still)
     if not 1 <= len(results) <= 2:
         raise ValueError(f"animate: give one or two runs, got {len(results)}")
     spatial = [r.config.robot.model for r in results if is_urdf(r.config.robot.model)]
     if spatial:
         raise ValueError(f"animate: draws planar arms only; allowed: 'paper-3r' or "
                          f"'planar' runs, not {spatial}")
-    fig, axes = plt.subplots(1, len(results), figsize=(4.2 * len(results), 4.2), squeeze=False)
-    artists = []
-    reach = 0.0
-    for i, res in enumerate(results):
-        cfg = res.config
-        lengths = robot_model(cfg.robot).lengths
-        reach = max(reach, float(np.sum(lengths)))
-        a = res.arrays
-        idx = np.linspace(0, len(a["t"]) - 1, frames).astype(int)
-        arm = joint_positions(lengths, a["q"][idx])
-        ref = joint_positions(lengths, a["q_ref"][idx])
-        ax = axes[0, i]
-        ghost, = ax.plot([], [], "o--", color="0.6", lw=2, ms=4, label="reference")
-        body, = ax.plot([], [], "o-", color="C0", lw=3, ms=6, label="arm")
-        label = ax.text(0.02, 0.95, "", transform=ax.transAxes, fontsize=9, va="top")
-        ax.set_title((titles[i] if titles else cfg.name), fontsize=9)
-        ax.legend(loc="lower right", fontsize=8)
-        artists.append((ghost, body, label, arm, ref, a["t"][idx],
-                        np.rad2deg(np.abs(a["q_ref"][idx] - a["q"][idx]).max(axis=1))))
-    for ax in axes[0]:
-        ax.set_xlim(-1.05 * reach, 1.05 * reach)
-        ax.set_ylim(-1.05 * reach, 1.05 * reach)
-        ax.set_aspect("equal")
-        ax.grid(alpha=0.3)
-
-    def update(f):
-        out_artists = []
-        for ghost, body, label, arm, ref, t, err in artists:
+    titles = list(titles) if titles else differences([r.config for r in results])
+    times = frame_times(results, max(frames, 2))
+    if still:
+        times = times[-1:]
+    fig = Figure(figsize=(4.4 * len(results), 4.8), layout="constrained")
+    axes = fig.subplots(1, len(results), squeeze=False)[0]
+    panels = [_panel(ax, r, t, times) for ax, r, t in zip(axes, results, titles, strict=True)]
+    images = []
+    for f in range(len(times)):
+        for ghost, body, label, arm, ref, t, err in panels:
             ghost.set_data(ref[f, :, 0], ref[f, :, 1])
             body.set_data(arm[f, :, 0], arm[f, :, 1])
-            label.set_text(f"t = {t[f]:.3f} s, max |e| = {err[f]:.3f} deg")
-            out_artists += [ghost, body, label]
-        return out_artists
-
-    anim = FuncAnimation(fig, update, frames=frames, blit=True)
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    anim.save(out, writer=PillowWriter(fps=fps))
-    plt.close(fig)
+            label.set_text(f"t = {times[f]:.3f} s (sample at {t[f]:.4f} s)\n"
+                           f"max |e| = {err[f]:.3f} deg")
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=80)
+        images.append(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
+    with replacing(out) as tmp:
+        if still:
+            images[0].save(tmp, format="PNG")
+        else:
+            images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
+                           duration=int(1000 / fps), loop=0)
     return out
