@@ -1,81 +1,134 @@
-"""Regenerate docs/paper-reproduction.md from a full ``adaptarm reproduce`` run.
+"""Regenerate docs/paper-reproduction.md, and the measured block of docs/readings.md.
 
 ``python docs/update_reproduction.py [OUT_DIR]`` (default ./adaptarm-results): runs the
-reproduction, then writes the findings with their numbers. Every number on that page
-comes from this run.
+full reproduction, then writes its findings. Every number and comparison on both pages
+comes from this run, through the functions the report uses.
 """
 
 import sys
 from pathlib import Path
 
-import numpy as np
-
+from adaptarm.experiments.notes import figure_notes
 from adaptarm.experiments.paper import COMPARATOR_GAINS, RUNS
+from adaptarm.experiments.report import METRICS, comparison_rows, grid_noise, readings
 from adaptarm.experiments.reproduce import reproduce
-from adaptarm.report import claims, comparison_rows, figure_notes, readings
+from adaptarm.experiments.verdicts import ISE_NOISE, PEAK_NOISE
 
-out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "adaptarm-results")
-summary = reproduce(out_dir)
-res = summary["results"]
-lines = [
-    "# Reproduction of De la Sen & Almansa (2002)",
-    "",
-    "Command: `adaptarm reproduce` (writes `adaptarm-results/`: `report.html`, the figures",
-    "`fig05_theta2.png` ... as PNG and SVG, `metrics.csv`, `runs/*.nc`, `arm_5.1.gif`).",
-    f"This page: `python docs/update_reproduction.py`; {len(RUNS)} runs, "
-    f"{summary['wall_s']:.1f} s on this machine with a warm Numba cache (55 s and 73 s",
-    "in two measurements with a cold cache, compilation included, on the project's 2-core",
-    "machine; the 73 s one was `pip install . && adaptarm reproduce` in a fresh venv).",
-    "",
-    "Every verdict below is computed by `adaptarm.report` from the runs' metrics. Ratios",
-    "below 1 favour the first run named. ISE differences under 10 % are reported as no",
-    "measurable difference: moving a constant sampling period by 0.17 % alone changes the",
-    "supervised loop's joint-3 ISE by 10 % (docs/results.md).",
-    "",
-    "## The paper's claims (spec section 9)",
-    "",
-]
-for c in claims(res):
-    lines += [f"- **{c['claim']}** Verdict: **{c['verdict']}**. {c['numbers']}", ""]
+HERE = Path(__file__).parent
+
+
 def cell(text):
     """Escape a Markdown table cell."""
     return str(text).replace("|", "\\|")
 
 
-lines += ["## Figures", "", "| figure | the paper says | our runs |", "|---|---|---|"]
-for name, (claim, seen) in figure_notes(res).items():
-    lines.append(f"| `{name}` | {cell(claim)} | {cell(seen)} |")
-lines += ["", "Where text and caption disagree, both are drawn: 5.1's horizons (N1 = 3, N2 = 1",
-          "in the text, 5, 2 in the captions; identical trajectories), m1_hat(0) (9.2 in",
-          "Fig. 9's text, 10 in the initial vector), Fig. 8's window ('50 to 65 secs' read",
-          "as samples 50-65 of a 1 s run), and Figs 10-12's axes (angle versus time as the",
-          "captions say, error versus samples as the text says).", "",
-          "## Where we read the paper differently", "",
-          "Each reading of spec section 5-8 that has an option, against its default:", "",
-          "| reading (vs the default) | ISE ratio | max abs e ratio | final param. error ratio |",
-          "|---|---|---|---|"]
-for r in readings(res):
-    lines.append(f"| {cell(r['what'])} | {r['ise']:.3g} | {r['max_abs_error']:.3g} "
-                 f"| {r['final_param_error']:.3g} |")
-lines += ["", "## Comparators (spec section 10)", "",
-          "Same arm, reference and initial estimates, constant T_0. Gains: the paper gives",
-          "none; the adaptive comparators' gains are the best of a coarse grid scan on",
-          "paper-5.1-unsupervised (`python examples/tune_comparators.py`; the mass gains",
-          "sit at the edge of that scan):", ""]
-for kind, gains in COMPARATOR_GAINS.items():
-    lines.append(f"- {kind}: " + ", ".join(f"`{k.split('.')[1]} = {v}`"
-                                             for k, v in gains.items()))
-lines += ["", "| run | controller / variant | ISE [rad^2 s] | IAE [rad s] | max abs e [deg] "
-          "| RMS e after t_f [deg] | final param. error |", "|---|---|---|---|---|---|---|"]
-for r in comparison_rows(res):
-    lines.append(f"| {r['run']} | {r['label']} | {r['ise']:.3e} | {r['iae']:.3e} "
-                 f"| {r['max_abs_error']:.4f} | {r['rms_error_after_tf']:.4f} "
-                 f"| {r['final_param_error']:.2e} |")
-ct = res["5.1-ct-true"].metrics
-lines += ["", "Sanity checks (tests/test_comparators.py): computed torque with the true "
-          f"parameters tracks to {np.rad2deg(ct['max_abs_error']):.4f} deg, the lag of the "
-          "held torque (it halves when T halves); Craig and Slotine-Li drive the parameter "
-          "error below a third of its start and the tracking error to under half its "
-          "transient peak within 2 s, on both experiments' initial estimates.", ""]
-Path(__file__).with_name("paper-reproduction.md").write_text("\n".join(lines))
-print(f"wrote docs/paper-reproduction.md from {len(res)} runs")
+def readings_table(facts):
+    """The readings table as Markdown lines."""
+    lines = ["| reading (vs the default) | run / default | ISE ratio | max abs e ratio "
+             "| final param. error ratio | detail |", "|---|---|---|---|---|---|"]
+    for r in readings(facts):
+        lines.append(f"| {cell(r['what'])} | {r['run']} / {r['against']} | {r['ise']:.3g} "
+                     f"| {r['max_abs_error']:.3g} | {r['final_param_error']:.3g} "
+                     f"| {cell(r['detail'])} |")
+    return lines
+
+
+def claim_lines(found):
+    """The claims with their parts, as Markdown."""
+    lines = []
+    for c in found:
+        lines += [f"- **{c['claim']}** Verdict: **{c['verdict']}**. {c['numbers']}"]
+        lines += [f"  - {p['what']}: **{p['verdict']}**. {p['numbers']}" for p in c["parts"]]
+        lines.append("")
+    return lines
+
+
+def comparator_lines(res, facts):
+    """The comparators' section: gains, every run's metrics, the sanity checks."""
+    lines = ["## Every run", "",
+             "Same arm, reference and initial estimates within each experiment. Gains of the",
+             "comparators: the paper gives none. `craig` and `slotine-li` below are the best",
+             "of the 81-set scan of `python examples/tune_comparators.py` on",
+             "paper-5.1-unsupervised; the `craig-gamma-*` runs are the tuning grid of claim 5.",
+             ""]
+    for kind, gains in COMPARATOR_GAINS.items():
+        lines.append(f"- {kind}: " + ", ".join(f"`{k.split('.')[1]} = {v}`"
+                                                 for k, v in gains.items()))
+    lines += ["", "| run | controller / variant | " + " | ".join(
+        f"{h} [{u}]" for _, h, u in METRICS).replace("|e|", "abs e") + " | status |",
+        "|---|---|" + "---|" * len(METRICS) + "---|"]
+    for r in comparison_rows(res):
+        lines.append(f"| {r['run']} | {cell(r['label'])} | " + " | ".join(
+            f"{r[k]:.3e}" for k, *_ in METRICS) + f" | {cell(r['status'])} |")
+    ct, half = facts["5.1-ct-true"], facts["5.1-ct-true-half-period"]
+    lines += ["", f"Computed torque with the true parameters tracks to "
+              f"{ct['max_abs_error']:.3g} rad at T_0 = {ct['t0']:g} s and to "
+              f"{half['max_abs_error']:.3g} rad at {half['t0']:g} s (ratio "
+              f"{half['max_abs_error'] / ct['max_abs_error']:.3g}): the residue is the lag "
+              "of the held torque. Final relative parameter error, from "
+              f"{facts['5.1-ct-initial']['final_param_error']:.3g} (5.1) and "
+              f"{facts['5.2-ct-initial']['final_param_error']:.3g} (5.2) at the start: "
+              + "; ".join(f"{rid} {facts[rid]['final_param_error']:.3g}" for rid in (
+                  "5.1-craig", "5.1-slotine-li", "5.2-craig", "5.2-slotine-li")) + ".", ""]
+    return lines
+
+
+def page(summary):
+    """docs/paper-reproduction.md as lines."""
+    res, facts = summary["results"], summary["facts"]
+    lines = [
+        "# Reproduction of De la Sen & Almansa (2002)", "",
+        "Command: `adaptarm reproduce` (writes `adaptarm-results/`: `report.html`, the",
+        "figures `fig05_theta2.png` ... as PNG and SVG, `metrics.csv` (units in the",
+        "headers), `runs/*.nc`, `arm_5.1.gif`). This page: `python",
+        f"docs/update_reproduction.py`; {len(RUNS)} runs, {summary['wall_s']:.1f} s for",
+        "this run on its machine (Numba's cache warm or not, as it happened).", "",
+        "How each formula is read, and the options: [readings.md](readings.md).", "",
+        "Every verdict below is computed by `adaptarm.experiments.verdicts` from the runs.",
+        f"Ratios below 1 favour the first run named. ISE ratios within {ISE_NOISE:.0%} of 1",
+        f"are no measurable difference, peak and set-point errors within {PEAK_NOISE:.0%}. "
+        + grid_noise(facts), "", "## The paper's claims", ""]
+    lines += claim_lines(summary["claims"])
+    lines += ["## Figures", "", "| figure | the paper says | our runs |", "|---|---|---|"]
+    for name, (claim, seen) in figure_notes(res, facts).items():
+        lines.append(f"| `{name}` | {cell(claim)} | {cell(seen)} |")
+    lines += ["", "## Where the paper can be read more than one way", "",
+              "Each reading that is an option (docs/readings.md), against the run with "
+              "the default:", ""]
+    lines += readings_table(facts) + [""]
+    lines += comparator_lines(res, facts)
+    return lines
+
+
+def measured_block(summary):
+    """The generated section of docs/readings.md."""
+    found = {c["claim"].split(":")[0]: c for c in summary["claims"]}
+    lines = ["Generated by `python docs/update_reproduction.py` from a full `adaptarm "
+             "reproduce`. Ratios: the run with the reading changed / the run with "
+             "adaptarm's default.", ""]
+    lines += readings_table(summary["facts"]) + [""]
+    for key in ("Remark 2", "Remark 4"):
+        c = found[key]
+        lines += [f"**{c['claim']}** Verdict: **{c['verdict']}**. {c['numbers']}", ""]
+    return lines
+
+
+def main():
+    """Run the reproduction and write both pages."""
+    out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "adaptarm-results")
+    summary = reproduce(out_dir)
+    (HERE / "paper-reproduction.md").write_text("\n".join(page(summary)))
+    doc = HERE / "readings.md"
+    text = doc.read_text()
+    start, end = "<!-- measured: generated", "<!-- /measured -->"
+    head = text[:text.index(start)]
+    marker = text[text.index(start):].split("\n", 1)[0]
+    body = "\n".join(measured_block(summary))
+    doc.write_text(head + marker + "\n" + body + "\n" + end + text.split(end, 1)[1])
+    held = sum(c["verdict"] == "holds" for c in summary["claims"])
+    print(f"wrote docs/paper-reproduction.md and docs/readings.md from "
+          f"{len(summary['results'])} runs; {held} of {len(summary['claims'])} claims hold")
+
+
+if __name__ == "__main__":
+    main()

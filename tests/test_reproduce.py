@@ -1,15 +1,20 @@
-"""adaptarm reproduce (quick form, same code path): files, table, report, browser render."""
+"""adaptarm reproduce (quick form, same code path): files, tables, verdicts, browser render."""
 
+import html as htmllib
+import re
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from adaptarm.experiments.figures import FIGURES
-from adaptarm.experiments.paper import RUNS
+from adaptarm.experiments.paper import MAY_STOP, RUNS, grid_ids
+from adaptarm.experiments.verdicts import claims, summarize
+from adaptarm.results import SimulationResult
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -18,13 +23,18 @@ PNG = b"\x89PNG\r\n\x1a\n"
 def out(tmp_path_factory):
     d = tmp_path_factory.mktemp("repro")
     r = subprocess.run([sys.executable, "-m", "adaptarm", "reproduce", "--quick", "--out",
-                        str(d)], capture_output=True, text=True, timeout=600)
+                        str(d)], capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr[-3000:]
     assert "The paper's claims" in r.stdout
     return d
 
 
-def test_every_figure_is_a_nonempty_image(out):
+@pytest.fixture(scope="module")
+def facts(out):
+    return summarize({s.id: SimulationResult.load(out / "runs" / f"{s.id}.nc") for s in RUNS})
+
+
+def test_every_figure_is_a_nonempty_image_and_quick_drops_the_svgs(out):
     import matplotlib.image as mpimg
 
     for name in FIGURES:
@@ -32,33 +42,68 @@ def test_every_figure_is_a_nonempty_image(out):
         assert png.read_bytes()[:8] == PNG, name
         img = mpimg.imread(png)
         assert img.shape[0] > 100 and img.shape[1] > 100 and img.std() > 0.01, name
-        svg = (out / f"{name}.svg").read_text()
-        assert "<svg" in svg and len(svg) > 5000, name
+        assert not (out / f"{name}.svg").exists(), name  # quick: no SVG copies
     gif = (out / "arm_5.1.gif").read_bytes()
     assert gif[:6] in (b"GIF89a", b"GIF87a") and len(gif) > 10_000
+    assert not list(out.glob(".*.tmp")) and not list(out.glob(".*"))  # no temporary left
 
 
-def test_metrics_csv_has_every_run_with_finite_numbers(out):
+def _may_stop(rid):
+    return rid in MAY_STOP or any(rid in grid_ids(g)[1] for g in ("5.1", "5.2"))
+
+
+def test_metrics_csv_has_every_run_with_units_in_its_headers(out):
     df = pd.read_csv(out / "metrics.csv")
     assert sorted(df["run"]) == sorted(s.id for s in RUNS)
-    for col in ("ise", "iae", "max_abs_error", "rms_error_after_tf", "final_param_error",
-                "ise_j2", "ise_j3"):
-        assert np.all(np.isfinite(df[col])), col
-    assert (df["status"] == "ok").all()
+    ok = df[df["status"] == "ok"]
+    for col in ("ise [rad^2 s]", "iae [rad s]", "max_abs_error [rad]",
+                "rms_error_after_tf [rad]", "final_param_error [rel.]", "ise_j2 [rad^2 s]",
+                "ise_j3 [rad^2 s]", "p_hat_final_m1 [kg]", "p_hat_final_Izz [kg m^2]",
+                "p_hat_final_v1 [N m s/rad]", "wall_time_s [s]"):
+        assert np.all(np.isfinite(ok[col])), col
+    for col in df.columns:  # every quantity with a unit says it
+        if col.startswith(("ise", "iae", "max_abs", "rms", "final_param", "p_hat", "param_")):
+            assert re.search(r" \[.+\]$", col), col
+    stopped = df.loc[df["status"] != "ok", "run"]
+    assert all(_may_stop(rid) for rid in stopped), list(stopped)
     for spec in RUNS:
         assert (out / "runs" / f"{spec.id}.nc").stat().st_size > 0
 
 
-def test_report_references_every_figure_and_claim(out):
-    html = (out / "report.html").read_text()
+def _report(out):
+    return (out / "report.html").read_text()
+
+
+def test_report_references_every_figure_readings_and_no_shared_folder(out):
+    page = _report(out)
     for name in FIGURES:
-        assert f'alt="{name}"' in html
-    assert html.count("data:image/png;base64,") == len(FIGURES)
-    assert "data:image/gif;base64," in html
-    assert html.count("Verdict:") == 5
-    for verdict in ("holds", "does not hold", "depends"):
-        assert verdict in html
-    assert "Where we read the paper differently" in html
+        assert f'alt="{name}"' in page
+    assert page.count("data:image/png;base64,") == len(FIGURES)
+    assert "data:image/gif;base64," in page
+    assert "Quick mode" in page
+    assert "shared/" not in page
+    assert "readings.md" in page
+    for row in ("reference acceleration at t = 0", "torque (2) at t_k with P_hat_k",
+                "Remark 4: the trace rule alone", "Remark 4: g_k with c_bar",
+                "Remark 4: c_k clipped to [c_min, c_max], no trace guard"):
+        assert htmllib.escape(row) in page, row
+    for unit in ("ISE [rad^2 s]", "max |e| [rad]", "final param. error [rel.]"):
+        assert htmllib.escape(unit) in page
+
+
+def test_report_verdicts_follow_from_the_runs(out, facts):
+    """The report's verdicts are those the verdict logic gives on the saved records."""
+    page = htmllib.unescape(_report(out))
+    found = claims(facts)
+    shown = re.findall(r"Verdict: <b class=\"\w+\">([a-z ]+)</b>", page)
+    assert shown == [c["verdict"] for c in found]
+    for c in found:
+        assert c["claim"] in page
+        for p in c["parts"]:
+            assert f"{p['what']}: <b class=\"{p['verdict'].split()[0]}\">{p['verdict']}" in page
+    sampling = next(c for c in found if c["claim"].startswith("Adaptive sampling"))
+    ratio = facts["5.2-fig10-adaptive"]["ise_j3"] / facts["5.2-fig10-constant"]["ise_j3"]
+    assert f"{ratio:.3g}" in sampling["parts"][0]["numbers"]
 
 
 def _chromium():
@@ -69,26 +114,42 @@ def _chromium():
     return None
 
 
-def test_report_renders_in_headless_chromium(out, tmp_path):
+LAYOUT = """() => {
+  const vw = document.documentElement.clientWidth;
+  const imgs = Array.from(document.images).map(i => {
+    const r = i.getBoundingClientRect();
+    return [i.alt, i.complete && i.naturalWidth > 0, r.left, r.right];
+  });
+  const clipped = Array.from(document.querySelectorAll('h1, h2, h3, figcaption, .claim, p'))
+    .filter(e => e.scrollWidth > e.clientWidth + 1).map(e => e.textContent.slice(0, 60));
+  return {vw: vw, page: document.documentElement.scrollWidth, imgs: imgs, clipped: clipped};
+}"""
+
+
+@pytest.mark.parametrize("width", [1400, 420])
+def test_report_fits_the_screen_in_headless_chromium(out, tmp_path, width):
     exe = _chromium()
     if exe is None:
-        pytest.skip("Chromium is not installed here (.ci/run installs Debian's chromium)")
+        pytest.skip("Chromium is not installed here (apt-get install chromium); "
+                    "the report's layout is not checked")
     sync = pytest.importorskip("playwright.sync_api", reason="playwright not installed")
     with sync.sync_playwright() as p:
         browser = p.chromium.launch(executable_path=exe, args=[
             "--no-sandbox", "--disable-gpu", "--disable-background-networking",
             "--disable-component-update", "--disable-sync", "--no-first-run"])
-        page = browser.new_page(viewport={"width": 1100, "height": 900})
-        page.goto((out / "report.html").as_uri())
+        page = browser.new_page(viewport={"width": width, "height": 900})
+        page.goto(Path(out / "report.html").as_uri())
         page.wait_for_load_state("load")
-        images = page.evaluate(
-            "() => Array.from(document.images).map(i => [i.alt, i.complete, i.naturalWidth])")
-        shot = tmp_path / "report.png"
+        layout = page.evaluate(LAYOUT)
+        shot = tmp_path / f"report-{width}.png"
         page.screenshot(path=str(shot), full_page=True)
         title = page.title()
         browser.close()
-    assert len(images) == len(FIGURES) + 1
-    broken = [alt for alt, done, width in images if not (done and width > 0)]
-    assert not broken, broken
+    assert len(layout["imgs"]) == len(FIGURES) + 1
+    assert all(ok for _, ok, *_ in layout["imgs"]), layout["imgs"]
+    wide = [alt for alt, _, left, right in layout["imgs"] if left < 0 or right > layout["vw"]]
+    assert not wide, (width, wide)
+    assert layout["page"] <= layout["vw"], "the page scrolls sideways"
+    assert not layout["clipped"], layout["clipped"]
     assert "De la Sen" in title
     assert shot.stat().st_size > 50_000

@@ -1,10 +1,10 @@
 r"""adaptarm: adaptive computed-torque control of manipulators with an on-line supervisor.
 
-Implements De la Sen & Almansa (2002); ``shared/spec.md`` fixes how each part is read.
+Implements De la Sen & Almansa (2002); ``docs/readings.md`` says how each part is read.
 
 The loop (everything on the controller side happens at the sampling instants t_k)::
 
-    reference q_d(t) --> computed-torque law (2),(3) with P_hat_k --> ZOH tau_k on
+    reference q_d(t) --> computed-torque law (2),(3) with P_hat --> ZOH tau_k on
          ^                       ^                                  [t_k, t_k + T_k)
          |                       |                                        |
          |              estimator (13) <-- measured q, qd (and qdd) <-- arm (1), RK4

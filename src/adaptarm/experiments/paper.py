@@ -48,6 +48,44 @@ class RunSpec:
     changes: dict = field(default_factory=dict)
 
 
+#: Constant periods a hair from T_0 = 0.6 ms [s]: how much the sample grid alone moves
+#: the metrics (the verdicts' noise band, :func:`adaptarm.experiments.verdicts.noise_band`).
+GRID_NOISE = (5.99e-4, 6.01e-4, 6.05e-4)
+
+#: The tuning grid of claims 1 and 5: j = 0..6 decades of each side's adaptation-rate
+#: knob from its untuned value, c_0 = 5e6 / 10^j for (13), Gamma = 10^j I for Craig.
+GRID = tuple(range(7))
+
+
+def grid_c0(j: int) -> float:
+    """c_0 of grid point ``j`` [units of ||W F W^T||]."""
+    return 5e6 / 10.0**j
+
+
+def grid_gamma(j: int) -> float:
+    """Craig's scalar Gamma of grid point ``j``."""
+    return 10.0**j
+
+
+def grid_ids(group: str) -> tuple[list[str], list[str]]:
+    """Run ids of the tuning grid of ``group``: (paper's loop, Craig), j = 0 first."""
+    return ([f"{group}-unsupervised"] + [f"{group}-unsupervised-c0-{grid_c0(j):g}"
+                                         for j in GRID[1:]],
+            [f"{group}-craig-gamma-{grid_gamma(j):g}" for j in GRID])
+
+
+def _grid(group: str, scenario: str) -> list[RunSpec]:
+    base = {"supervisor.parameter": "none", "sampling.law": "constant"}
+    return [*[RunSpec(f"{group}-unsupervised-c0-{grid_c0(j):g}", scenario,
+                      f"unsupervised, constant c_0 = {grid_c0(j):g}", group,
+                      {"estimator.c0": grid_c0(j)}) for j in GRID[1:]],
+            *[RunSpec(f"{group}-craig-gamma-{grid_gamma(j):g}", scenario,
+                      f"Craig-Hsu-Sastry, Gamma = {grid_gamma(j):g} I" +
+                      (" (untuned)" if j == 0 else ""), group,
+                      {**base, "controller.kind": "craig", "controller.adapt_gain": grid_gamma(j),
+                       "controller.psi": 10.0}) for j in GRID]]
+
+
 def _comparators(group: str, scenario: str) -> list[RunSpec]:
     base = {"supervisor.parameter": "none", "sampling.law": "constant"}
     return [
@@ -55,15 +93,24 @@ def _comparators(group: str, scenario: str) -> list[RunSpec]:
                 {**base, "controller.kind": "computed-torque", "controller.fixed": "true"}),
         RunSpec(f"{group}-ct-initial", scenario, "computed torque, initial estimates, "
                 "no adaptation", group, {**base, "controller.kind": "computed-torque"}),
-        RunSpec(f"{group}-craig", scenario, "Craig-Hsu-Sastry adaptive CT", group,
-                {**base, "controller.kind": "craig", **COMPARATOR_GAINS["craig"]}),
-        RunSpec(f"{group}-craig-gamma-1", scenario, "Craig-Hsu-Sastry, Gamma = 1 "
-                "(untuned)", group, {**base, "controller.kind": "craig",
-                                     "controller.adapt_gain": 1.0, "controller.psi": 10.0}),
-        RunSpec(f"{group}-slotine-li", scenario, "Slotine-Li", group,
+        RunSpec(f"{group}-craig", scenario, "Craig-Hsu-Sastry adaptive CT (81-set scan)",
+                group, {**base, "controller.kind": "craig", **COMPARATOR_GAINS["craig"]}),
+        RunSpec(f"{group}-slotine-li", scenario, "Slotine-Li (scan)", group,
                 {**base, "controller.kind": "slotine-li", **COMPARATOR_GAINS["slotine-li"]}),
+        *_grid(group, scenario),
     ]
 
+
+#: Remark 4's trace rule alone: c_k unclipped (c_min only keeps it > 0 where
+#: ||W F W^T|| = 0, c_max far above any value the rule gives) and no trace guard.
+RULE_ALONE = {"supervisor.trace_guard": "none", "supervisor.c_min": 1e-12,
+              "supervisor.c_max": 1e300}
+#: Sensor noise of the noise runs (issue 9): 5 s, differenced accelerations, seed 1.
+NOISE = {"faults.noise_qd": 1e-3, "faults.noise_q": 1e-5, "faults.seed": 1,
+         "estimator.acceleration": "difference", "simulation.duration": 5.0}
+#: Runs whose record may end early by design (the noise runs show the drift that stops
+#: the plain estimator); every other run must end with status "ok".
+MAY_STOP = ("5.2-noise-plain", "5.2-noise-dead-zone")
 
 RUNS: list[RunSpec] = [
     # section 5.1: supervision of c_k (Figs 5-9)
@@ -74,10 +121,11 @@ RUNS: list[RunSpec] = [
             "supervised, N1 = 5, N2 = 2 (captions)", "5.1"),
     RunSpec("5.1-supervised-m1-9.2", "paper-5.1", "supervised, m1_hat(0) = 9.2 (Fig. 9 text)",
             "5.1", {"estimator.p0": [9.2, 5.0, 1.0, 1.0]}),
-    *[RunSpec(f"5.1-unsupervised-c0-{c0:g}", "paper-5.1-unsupervised",
-              f"unsupervised, constant c_0 = {c0:g}", "5.1", {"estimator.c0": c0})
-      for c0 in (1e4, 1e5)],
     *_comparators("5.1", "paper-5.1-unsupervised"),
+    RunSpec("5.1-ct-true-half-period", "paper-5.1-unsupervised",
+            "computed torque, true parameters, T = T_0 / 2", "5.1",
+            {"supervisor.parameter": "none", "controller.kind": "computed-torque",
+             "controller.fixed": "true", "sampling.t0": 3e-4}),
     # section 5.2: supervision of c_k and of the period (Figs 10-12)
     RunSpec("5.2-unsupervised", "paper-5.2-unsupervised", "unsupervised, constant T_0", "5.2"),
     RunSpec("5.2-fixed-period", "paper-5.2-fixed-period",
@@ -87,6 +135,9 @@ RUNS: list[RunSpec] = [
             {**FIG10, "sampling.law": "constant"}),
     RunSpec("5.2-fig10-adaptive", "paper-5.2", "adaptive sampling, Law 2 (N1 = 3, N2 = 0)",
             "5.2", FIG10),
+    *[RunSpec(f"5.2-grid-noise-{t0 * 1e3:g}ms", "paper-5.2",
+              f"constant T = {t0 * 1e3:g} ms (N1 = 3, N2 = 0)", "5.2",
+              {**FIG10, "sampling.law": "constant", "sampling.t0": t0}) for t0 in GRID_NOISE],
     *[RunSpec(f"5.2-fig11-n1-{n1}", "paper-5.2", f"N1 = {n1}, N2 = 0", "5.2",
               {"supervisor.n1": n1, "supervisor.n2": 0}) for n1 in (0, 1, 6)],
     *[RunSpec(f"5.2-fig12-n2-{n2}", "paper-5.2", f"N1 = 5, N2 = {n2}", "5.2",
@@ -97,8 +148,19 @@ RUNS: list[RunSpec] = [
     RunSpec("5.2-n1-1-n2-3", "paper-5.2", "N1 = 1, N2 = 3 (N2 > N1)", "5.2",
             {"supervisor.n1": 1, "supervisor.n2": 3}),
     RunSpec("5.2-lambda", "paper-5.2-lambda", "lambda_k supervised (Remark 4)", "5.2"),
+    RunSpec("5.2-lambda-4s", "paper-5.2-lambda", "lambda_k supervised (Remark 4), 4 s", "5.2",
+            {"simulation.duration": 4.0}),
     *_comparators("5.2", "paper-5.2-unsupervised"),
-    # readings of the paper that the spec leaves open (each against its default)
+    # faults and noise (issue 9): drops and NaN readings, and noise on q, qd
+    RunSpec("5.2-faults", "paper-5.2", "5 % dropped, 1 % NaN readings", "5.2",
+            {"faults.drop_rate": 0.05, "faults.nonfinite_rate": 0.01}),
+    RunSpec("5.2-noise-plain", "paper-5.2-unsupervised", "noise, plain estimator", "5.2", NOISE),
+    RunSpec("5.2-noise-dead-zone", "paper-5.2-unsupervised", "noise, dead zone 1 N m", "5.2",
+            {**NOISE, "estimator.dead_zone": 1.0}),
+    RunSpec("5.2-noise-projection", "paper-5.2-unsupervised", "noise, projection", "5.2",
+            {**NOISE, "estimator.p_min": [3.0, 2.0, 0.05, 0.1],
+             "estimator.p_max": [6.0, 5.0, 0.2, 1.0]}),
+    # readings of the paper that are options (each against its default)
     RunSpec("read-literal-rule", "paper-5.1", "literal rho rule", "5.1",
             {"supervisor.rule": "literal"}),
     RunSpec("read-quadratic-prediction", "paper-5.1-captions", "quadratic prediction", "5.1",
@@ -113,32 +175,64 @@ RUNS: list[RunSpec] = [
             {"estimator.norm": "frobenius"}),
     RunSpec("read-error-in-degrees", "paper-5.2", "sampling error in degrees", "5.2",
             {**FIG10, "sampling.error_unit": "deg"}),
-    RunSpec("read-no-trace-guard", "paper-5.2-lambda", "trace rule without the guard", "5.2",
-            {"supervisor.trace_guard": "none"}),
+    RunSpec("read-start-zero-5.2-unsupervised", "paper-5.2-unsupervised",
+            "reference acceleration zeroed at t = 0", "5.2",
+            {"trajectory.start_acceleration": "zero"}),
+    RunSpec("read-start-zero-5.2", "paper-5.2-fixed-period",
+            "reference acceleration zeroed at t = 0", "5.2",
+            {"trajectory.start_acceleration": "zero"}),
+    RunSpec("read-previous-estimate-5.1", "paper-5.1", "torque with P_hat_k", "5.1",
+            {"estimator.torque_estimate": "previous"}),
+    RunSpec("read-previous-estimate-5.2", "paper-5.2-fixed-period", "torque with P_hat_k",
+            "5.2", {"estimator.torque_estimate": "previous"}),
+    RunSpec("read-no-trace-guard", "paper-5.2-lambda", "trace rule, c_k clipped, no guard",
+            "5.2", {"supervisor.trace_guard": "none"}),
+    RunSpec("read-rule-alone", "paper-5.2-lambda", "the paper's trace rule alone", "5.2",
+            RULE_ALONE),
+    RunSpec("read-rule-alone-4s", "paper-5.2-lambda", "the paper's trace rule alone, 4 s",
+            "5.2", {**RULE_ALONE, "simulation.duration": 4.0}),
+    RunSpec("read-lambda-g-c-bar", "paper-5.2-lambda", "g_k with c_bar", "5.2",
+            {"supervisor.lambda_g": "c_bar"}),
 ]
 
-#: Each open reading: (its run, the default run it is compared with, what differs).
+#: Each open reading: (its run, the default run it is compared with, what differs, the
+#: detail computed for it: "" or "trace", "ratio-5.2" (supervised / unsupervised ISE)).
 READINGS = [
-    ("read-literal-rule", "5.1-supervised-text",
-     "rho rule: 'literal' (as printed; freezes once rho stops) vs 'direction-memory'"),
-    ("read-quadratic-prediction", "5.1-supervised-captions",
-     "error prediction: exact quadratic extrapolation vs the paper's Taylor form"),
-    ("read-difference-acceleration", "5.1-supervised-text",
-     "acceleration in the estimator's regressor: finite difference vs ideal sensor"),
-    ("read-filtered-acceleration", "5.1-supervised-text",
-     "acceleration: difference through a 2 ms low-pass vs ideal sensor"),
-    ("read-sign-coulomb", "5.1-supervised-text",
-     "Coulomb friction: exact sign vs tanh(qd / 0.01 rad/s)"),
-    ("read-frobenius-norm", "5.1-supervised-text",
-     "norm in ||W F W^T||: Frobenius vs spectral"),
-    ("read-error-in-degrees", "5.2-fig10-adaptive",
-     "sampling law's error in degrees (the unit of eqs. 19) vs radians"),
+    ("read-start-zero-5.2-unsupervised", "5.2-unsupervised",
+     "reference acceleration at t = 0: zero vs the cubic's own (5.2, unsupervised)", ""),
+    ("read-start-zero-5.2", "5.2-fixed-period",
+     "reference acceleration at t = 0: zero vs the cubic's own (5.2, c_k supervised)",
+     "ratio-5.2"),
+    ("read-previous-estimate-5.1", "5.1-supervised-text",
+     "torque (2) at t_k with P_hat_k vs with P_hat_{k+1} (5.1, supervised)", ""),
+    ("read-previous-estimate-5.2", "5.2-fixed-period",
+     "torque (2) at t_k with P_hat_k vs with P_hat_{k+1} (5.2, supervised)", ""),
     ("read-no-trace-guard", "5.2-lambda",
-     "Remark 4 without adaptarm's trace guard vs with it"),
+     "Remark 4: c_k clipped to [c_min, c_max], no trace guard vs with the guard", "trace"),
+    ("read-rule-alone", "5.2-lambda",
+     "Remark 4: the trace rule alone (c_k unclipped, no guard) vs adaptarm's", "trace"),
+    ("read-rule-alone-4s", "5.2-lambda-4s",
+     "Remark 4: the trace rule alone vs adaptarm's, over 4 s", "trace"),
+    ("read-lambda-g-c-bar", "5.2-lambda",
+     "Remark 4: g_k with c_bar vs with lambda_bar", ""),
+    ("read-literal-rule", "5.1-supervised-text",
+     "rho rule: 'literal' (as printed; freezes once rho stops) vs 'direction-memory'", ""),
+    ("read-quadratic-prediction", "5.1-supervised-captions",
+     "error prediction: exact quadratic extrapolation vs the paper's Taylor form", ""),
+    ("read-difference-acceleration", "5.1-supervised-text",
+     "acceleration in the estimator's regressor: finite difference vs ideal sensor", ""),
+    ("read-filtered-acceleration", "5.1-supervised-text",
+     "acceleration: difference through a 2 ms low-pass vs ideal sensor", ""),
+    ("read-sign-coulomb", "5.1-supervised-text",
+     "Coulomb friction: exact sign vs tanh(qd / 0.01 rad/s)", ""),
+    ("read-frobenius-norm", "5.1-supervised-text",
+     "norm in ||W F W^T||: Frobenius vs spectral", ""),
+    ("read-error-in-degrees", "5.2-fig10-adaptive",
+     "sampling law's error in degrees (the unit of eqs. 19) vs radians", ""),
     ("5.1-supervised-captions", "5.1-supervised-text",
-     "5.1's horizons: N1 = 5, N2 = 2 (captions) vs N1 = 3, N2 = 1 (text)"),
+     "5.1's horizons: N1 = 5, N2 = 2 (captions) vs N1 = 3, N2 = 1 (text)", ""),
     ("5.1-supervised-m1-9.2", "5.1-supervised-text",
-     "5.1's m1_hat(0): 9.2 (Fig. 9's text) vs 10 (the initial vector)"),
+     "5.1's m1_hat(0): 9.2 (Fig. 9's text) vs 10 (the initial vector)", ""),
 ]
 
 

@@ -5,20 +5,78 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+#: Frames of the 5.1 animation, full and quick.
+FRAMES, QUICK_FRAMES = 40, 6
+
+
+def check_out_dir(out_dir) -> Path:
+    """The output folder, created; a ``ValueError`` naming ``--out`` if it cannot be used.
+
+    Checked before any run, so a bad path costs nothing.
+    """
+    import tempfile
+
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out: {out} exists and is not a folder; allowed: a folder "
+                         "(created if missing)")
+    try:
+        (out / "runs").mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as exc:
+        raise ValueError(f"--out: cannot write into {out}: {exc.strerror or exc}") from None
+    return out
+
+
+def write_metrics(results, path) -> Path:
+    """``metrics.csv``: a row per run, every header with its unit (``ise [rad^2 s]``).
+
+    Columns: ``run``, ``experiment``, ``label``, ``scenario``, then the metrics of
+    :func:`adaptarm.results.compute_metrics` under :func:`~adaptarm.experiments.report.
+    metric_header` names (SI units, relative errors ``[rel.]``).
+    """
+    import pandas as pd
+
+    from adaptarm.experiments._atomic import write_text
+    from adaptarm.experiments.paper import RUNS
+    from adaptarm.experiments.report import metric_header
+
+    specs = {s.id: s for s in RUNS}
+    rows = [{"run": rid, "experiment": specs[rid].group, "label": specs[rid].label,
+             "scenario": specs[rid].scenario,
+             **{metric_header(k): v for k, v in res.metrics.items()}}
+            for rid, res in results.items()]
+    return write_text(path, pd.DataFrame(rows).to_csv(index=False))
+
+
+def _save_runs(results, out: Path) -> None:
+    from adaptarm.experiments._atomic import replacing
+
+    for rid, res in results.items():
+        with replacing(out / "runs" / f"{rid}.nc") as tmp:
+            res.to_dataset().to_netcdf(tmp, engine="netcdf4")
+
 
 def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
               animation: bool = True) -> dict:
     """Run every experiment and write the reproduction into ``out_dir``.
 
-    Writes ``runs/<id>.nc`` (one per run), ``metrics.csv`` (a row per run),
-    ``fig*.png`` and ``fig*.svg``, ``arm_5.1.gif`` and ``report.html``.
+    Writes ``runs/<id>.nc`` (one per run), ``metrics.csv`` (a row per run, units in
+    the headers), ``fig*.png`` and ``fig*.svg``, ``arm_5.1.gif`` and ``report.html``,
+    each file atomically (a temporary file, then a rename).
 
     Parameters
     ----------
     out_dir : path
-        Output folder (created).
+        Output folder (created). Checked before the first run: a ``ValueError``
+        naming ``--out`` if it is a file or cannot be written.
     quick : bool
-        Shorten every run to 0.6 s, just past t_f (the same code path, for tests).
+        The same runs and code path, shorter and lighter: every run lasts 0.6 s (just
+        past t_f, so every metric is defined; the 4 s and 5 s runs too), no SVG copies
+        of the figures, and an animation of 6 frames instead of 40. The report says it
+        is a quick one. Less than half the time of a full run once Numba's cache is warm; the
+        first run in a fresh environment is dominated by compilation either way.
     progress : callable, optional
         ``progress(i, n, run_id)`` after each run.
     animation : bool
@@ -27,34 +85,29 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
     Returns
     -------
     dict
-        ``results`` (run id -> SimulationResult), ``claims``, ``figures`` (name -> PNG
-        path), ``report`` (path), ``wall_s``.
+        ``results`` (run id -> SimulationResult), ``facts`` (run id -> the facts of
+        :func:`~adaptarm.experiments.verdicts.summarize`), ``claims``, ``figures``
+        (name -> PNG path), ``report`` (path), ``wall_s``.
     """
-    import pandas as pd
-
     from adaptarm.animate import animate
     from adaptarm.experiments.figures import draw_all
-    from adaptarm.experiments.paper import RUNS, run_all
-    from adaptarm.report import claims, write_html
+    from adaptarm.experiments.paper import run_all
+    from adaptarm.experiments.report import write_html
+    from adaptarm.experiments.verdicts import claims, summarize
 
     t0 = time.perf_counter()
-    out = Path(out_dir)
-    (out / "runs").mkdir(parents=True, exist_ok=True)
+    out = check_out_dir(out_dir)
     results = run_all(quick=quick, progress=progress)
-    specs = {s.id: s for s in RUNS}
-    rows = []
-    for rid, res in results.items():
-        res.to_dataset().to_netcdf(out / "runs" / f"{rid}.nc", engine="netcdf4")
-        rows.append({"run": rid, "experiment": specs[rid].group, "label": specs[rid].label,
-                     "scenario": specs[rid].scenario, **res.metrics})
-    pd.DataFrame(rows).to_csv(out / "metrics.csv", index=False)
-    figures = draw_all(results, out)
+    _save_runs(results, out)
+    write_metrics(results, out / "metrics.csv")
+    facts = summarize(results)
+    figures = draw_all(results, out, svg=not quick)
     gif = None
     if animation:
         gif = animate([results["5.1-unsupervised"], results["5.1-supervised-text"]],
-                      out / "arm_5.1.gif", frames=40,
-                      titles=["5.1 unsupervised (c_k = 5e6)", "5.1 supervised (N1 = 3, N2 = 1)"])
+                      out / "arm_5.1.gif", frames=QUICK_FRAMES if quick else FRAMES)
     wall = time.perf_counter() - t0
-    report = write_html(results, figures, out / "report.html", animation=gif, wall_s=wall)
-    return {"results": results, "claims": claims(results), "figures": figures,
+    report = write_html(results, facts, figures, out / "report.html", animation=gif,
+                        wall_s=wall, quick=quick)
+    return {"results": results, "facts": facts, "claims": claims(facts), "figures": figures,
             "report": report, "wall_s": time.perf_counter() - t0}

@@ -1,0 +1,168 @@
+"""The reproduction's figures hold the data they claim; run plots and the animation."""
+
+import re
+
+import matplotlib
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+import adaptarm
+from adaptarm.animate import animate, differences, frame_times
+from adaptarm.experiments.figures import FIGURES
+from adaptarm.experiments.paper import run_all
+from adaptarm.experiments.plotting import IDENTICAL, draw, figure
+
+
+@pytest.fixture(scope="module")
+def res():
+    return run_all(quick=True)
+
+
+@pytest.fixture(scope="module")
+def figs(res):
+    return {name: fn(res) for name, fn in FIGURES.items()}
+
+
+def labels(fig):
+    return [line.get_label() for ax in fig.axes for line in ax.get_lines()]
+
+
+def line(fig, ax_index, start):
+    ax = fig.axes[ax_index]
+    found = [ln for ln in ax.get_lines() if ln.get_label().startswith(start)]
+    assert found, (start, [ln.get_label() for ln in ax.get_lines()])
+    return found[0]
+
+
+def test_every_figure_has_curves_and_its_texts_inside_the_image(figs):
+    for name, fig in figs.items():
+        assert any(ax.get_lines() for ax in fig.axes), name
+        canvas = FigureCanvasAgg(fig)
+        canvas.draw()
+        box = fig.bbox
+        texts = [fig._suptitle] if fig._suptitle is not None else []
+        texts += [ax.title for ax in fig.axes] + [t for lg in fig.legends for t in lg.texts]
+        for text in texts:
+            if not text.get_text():
+                continue
+            ext = text.get_window_extent(canvas.get_renderer())
+            assert ext.x0 >= box.x0 - 1 and ext.x1 <= box.x1 + 1, (name, text.get_text())
+            assert ext.y0 >= box.y0 - 1 and ext.y1 <= box.y1 + 1, (name, text.get_text())
+
+
+def test_identical_runs_are_drawn_once_and_marked(res, figs):
+    np.testing.assert_array_equal(res["5.1-supervised-text"].arrays["q"],
+                                  res["5.1-supervised-captions"].arrays["q"])
+    merged = [lb for lb in labels(figs["fig05_theta2"]) if IDENTICAL in lb]
+    assert merged and "text" in merged[0] and "captions" in merged[0]
+    assert not any(lb.startswith("supervised, N1 = 5") for lb in labels(figs["fig05_theta2"]))
+    n1 = labels(figs["fig11_horizon_n1"])
+    assert any(lb.startswith("N1 = 0") for lb in n1)
+
+
+def test_draw_merges_only_equal_curves():
+    fig, ax = figure()
+    x = np.arange(4.0)
+    groups = draw(ax[0, 0], [{"label": "a", "x": x, "y": x}, {"label": "b", "x": x, "y": x},
+                             {"label": "c", "x": x, "y": x + 1e-12},
+                             {"label": "d", "x": x, "y": np.r_[np.nan, x[1:]]},
+                             {"label": "e", "x": x, "y": np.r_[np.nan, x[1:]]}])
+    assert groups == [["a", "b"], ["c"], ["d", "e"]]
+    assert [ln.get_label() for ln in ax[0, 0].get_lines()][0] == f"a = b {IDENTICAL}"
+
+
+def test_errors_are_against_time(res, figs):
+    for name, rid in (("fig10_theta3_sampling", "5.2-fig10-adaptive"),
+                      ("fig11_horizon_n1", "5.2-fig11-n1-0"),
+                      ("fig12_horizon_n2", "5.2-fig12-n2-0")):
+        fig = figs[name]
+        assert fig.axes[1].get_xlabel() == "t [s]"
+        xs = [ln.get_xdata() for ln in fig.axes[1].get_lines()]
+        assert any(np.array_equal(x, res[rid].arrays["t"]) for x in xs), name
+
+
+def test_torque_figures_show_the_transient(figs):
+    for name in ("fig06_tau1", "fig07_tau2"):
+        fig = figs[name]
+        assert fig.axes[1].get_xlim() == (0.0, 0.03)
+        lo, hi = fig.axes[1].get_ylim()
+        ln = line(fig, 1, "supervised")
+        tau = ln.get_ydata()[ln.get_xdata() <= 0.03]
+        assert lo <= tau.min() and tau.max() <= hi
+        assert tau.max() - tau.min() > 0.5 * (hi - lo)  # the transient fills the panel
+
+
+def test_fig8_plain_ticks_and_window(figs):
+    fig = figs["fig08_c_wfw"]
+    x = line(fig, 0, "supervised").get_xdata()
+    assert x[0] == 50 and x[-1] == 65
+    for ax in fig.axes:
+        assert ax.get_yscale() == "linear"
+    FigureCanvasAgg(fig).draw()
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            ticks = [t.get_text().replace("\u2212", "-") for t in axis.get_ticklabels()
+                     if t.get_visible() and t.get_text()]
+            assert ticks or axis is ax.xaxis  # shared x: only the bottom panel labels it
+            assert all(re.fullmatch(r"-?\d+(\.\d+)?", t) for t in ticks), ticks
+            assert axis.get_offset_text().get_text() == ""  # no offset or x 10^n
+
+
+def test_new_figures_hold_their_data(res, figs):
+    per = figs["fig_periods"]
+    law4 = line(per, 0, "Law 4")
+    np.testing.assert_array_equal(law4.get_ydata(), res["5.2-law4"].arrays["period"] * 1e3)
+    assert per.axes[0].get_xlabel() == "t [s]"
+    cw = line(figs["fig_c_whole"], 0, "5.2, constant")
+    np.testing.assert_array_equal(cw.get_ydata(), res["5.2-fixed-period"].arrays["c"])
+    lam = figs["fig_lambda"]
+    np.testing.assert_array_equal(line(lam, 0, "adaptarm").get_ydata(),
+                                  res["5.2-lambda-4s"].arrays["lam"])
+    assert any(lb.startswith("the rule alone") for lb in labels(lam))
+    v1 = line(figs["fig_v1"], 0, "5.1 unsupervised")
+    np.testing.assert_array_equal(v1.get_ydata(), res["5.1-unsupervised"].arrays["p_hat"][:, 3])
+    comp = labels(figs["fig_comparators"])
+    for start in ("paper, unsupervised", "Craig, Gamma = I", "Slotine-Li", "CT, true P"):
+        assert sum(lb.startswith(start) for lb in comp) >= 2, start  # both experiments
+    faults = figs["fig_faults"]
+    assert any(lb.startswith("rejected readings") for lb in labels(faults))
+    for start in ("plain", "dead zone", "projection"):
+        assert any(lb.startswith(start) for lb in labels(faults)), start
+
+
+def test_run_plot_panels_backend_and_literal_names(tmp_path):
+    backend = matplotlib.get_backend()
+    cfg = adaptarm.load_scenario("paper-5.2-payload").with_changes(
+        {"simulation.duration": 0.4, "name": "$x^$ run"})
+    res = adaptarm.simulate(cfg)
+    figs = res.plot(out_dir=tmp_path)
+    assert matplotlib.get_backend() == backend
+    assert set(figs) == {"angles", "errors", "torques", "estimates", "supervisor"}
+    assert (tmp_path / "supervisor.png").stat().st_size > 1000
+    ylabels = [ax.get_ylabel() for ax in figs["supervisor"].axes]
+    assert ylabels == ["T_k [ms]", "c_k", "lambda_k", "||W F W^T||"]
+    assert r"\$x^\$" in figs["angles"].axes[0].get_title()
+    truth = [ln for ln in figs["estimates"].axes[0].get_lines() if ln.get_linestyle() == "--"]
+    t_event = cfg.robot.events[0].time
+    assert [tuple(ln.get_xdata()) for ln in truth][0] == (0.0, t_event)
+    assert truth[0].get_ydata()[0] == 0.0  # no payload before the pick-up
+    assert truth[1].get_xdata()[0] == t_event
+    assert truth[1].get_ydata()[0] == cfg.robot.events[0].true_values["m_payload"]
+
+
+def test_animation_one_clock_titles_and_refused_suffix(res, tmp_path):
+    a, b = res["5.2-fig10-constant"], res["5.2-fig10-adaptive"]
+    assert len(a.arrays["t"]) != len(b.arrays["t"])
+    times = frame_times([a, b], 5)
+    assert times[0] == 0.0 and times[-1] == min(a.arrays["t"][-1], b.arrays["t"][-1])
+    titles = differences([a.config, b.config])
+    assert titles == ["sampling.law = constant", "sampling.law = law2"]
+    out = animate([a, b], tmp_path / "two.gif", frames=4)
+    assert out.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
+    with pytest.raises(ValueError, match="--out"):
+        animate([a, b], tmp_path / "x.png")
+    with pytest.raises(ValueError, match="--out"):
+        animate([a], tmp_path / "x.gif", still=True)
+    still = animate([a, b], tmp_path / "x.png", still=True)
+    assert still.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
