@@ -166,3 +166,13 @@ def test_animation_one_clock_titles_and_refused_suffix(res, tmp_path):
         animate([a], tmp_path / "x.gif", still=True)
     still = animate([a, b], tmp_path / "x.png", still=True)
     assert still.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_laws_table_units():
+    from adaptarm.experiments.laws import UNITS, header
+    from adaptarm.experiments.report import metric_header
+
+    assert header("ise_j3") == "ise_j3 [rad^2 s]" == metric_header("ise_j3")
+    assert header("max_abs_error_j3") == metric_header("max_abs_error_j3")
+    assert header("mean_period") == "mean_period [s]" and header("frac_t_max") == "frac_t_max"
+    assert UNITS["max_abs_error"] == "rad"  # one unit per quantity, as in metrics.csv

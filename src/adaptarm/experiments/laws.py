@@ -18,6 +18,19 @@ def fraction_at_bounds(period, t_min, t_max, rtol=1e-9):
             float(np.mean(period >= t_max * (1 - rtol))))
 
 
+#: Units of :func:`compare_laws`' row entries (SI; fractions of samples and counts have
+#: none). ``ise_jN`` and ``max_abs_error_jN`` take the unit of ``ise`` and ``max_abs_error``.
+UNITS = {"ise": "rad^2 s", "max_abs_error": "rad", "frac_t_min": "", "frac_t_max": "",
+         "mean_period": "s", "samples": "", "law": "", "status": ""}
+
+
+def header(key: str) -> str:
+    """A table header for a row entry of :func:`compare_laws`: ``key [unit]`` or ``key``."""
+    base = key.rsplit("_j", 1)[0] if key.rsplit("_j", 1)[-1].isdigit() else key
+    unit = UNITS.get(base, "")
+    return f"{key} [{unit}]" if unit else key
+
+
 #: The laws compared, the fixed nominal period first as the baseline.
 LAW_ORDER = ("constant", "eq14", "law1", "law2", "law3", "law4", "law5", "law6",
              "second-difference")
@@ -38,9 +51,10 @@ def compare_laws(config: Config, *, laws=LAW_ORDER, progress=None) -> list[dict]
     Returns
     -------
     list of dict
-        Per law: ``law``, ``samples``, ``ise``, ``ise_jN`` and ``max_abs_error_jN`` of
-        the driving joint N, ``frac_t_min``, ``frac_t_max`` (fraction of samples at
-        each bound), ``mean_period`` [s], ``status``.
+        Per law: ``law``, ``samples``, ``ise`` [rad^2 s], ``ise_jN`` [rad^2 s] and
+        ``max_abs_error_jN`` [rad] of the driving joint N, ``frac_t_min``,
+        ``frac_t_max`` (fraction of samples at each bound), ``mean_period`` [s],
+        ``status``; :data:`UNITS` and :func:`header` give the units for a table.
     """
     from adaptarm.simulate import simulate
 
