@@ -36,7 +36,8 @@ def _flat(d, prefix=""):
 def differences(configs, *, limit: int = 4) -> list[str]:
     """Per config, the settings in which it differs from the others (``"a.b = v"``).
 
-    ``name`` and ``description`` are left out; at most ``limit`` entries, then "...".
+    One per line; ``name`` and ``description`` are left out; at most ``limit`` entries,
+    then "...".
     With one config: its name.
     """
     if len(configs) == 1:
@@ -47,7 +48,7 @@ def differences(configs, *, limit: int = 4) -> list[str]:
     out = []
     for f in flat:
         items = [f"{k} = {f.get(k)!r}".replace("'", "") for k in diff]
-        out.append(", ".join(items[:limit]) + (", ..." if len(items) > limit else "")
+        out.append("\n".join(items[:limit] + (["..."] if len(items) > limit else []))
                    or "same settings")
     return out
 
@@ -82,7 +83,7 @@ def _panel(ax, res, title, times):
     ghost, = ax.plot([], [], "o--", color="0.6", lw=2, ms=4, label="reference")
     body, = ax.plot([], [], "o-", color="C0", lw=3, ms=6, label="arm")
     label = ax.text(0.02, 0.97, "", transform=ax.transAxes, fontsize=8, va="top")
-    ax.set_title(literal(title), fontsize=8, wrap=True)
+    ax.set_title(literal(title), fontsize=8)
     ax.legend(loc="lower right", fontsize=7)
     reach = 1.05 * float(np.sum(lengths))
     ax.set(xlim=(-reach, reach), ylim=(-reach, reach), aspect="equal", xlabel="x [m]",
