@@ -12,7 +12,7 @@ from adaptarm.experiments.notes import figure_notes
 from adaptarm.experiments.paper import COMPARATOR_GAINS, RUNS
 from adaptarm.experiments.report import METRICS, comparison_rows, grid_noise, readings
 from adaptarm.experiments.reproduce import reproduce
-from adaptarm.experiments.verdicts import ISE_NOISE, PEAK_NOISE
+from adaptarm.experiments.verdicts import PEAK_NOISE, noise_band
 
 HERE = Path(__file__).parent
 
@@ -81,13 +81,13 @@ def page(summary):
         "Command: `adaptarm reproduce` (writes `adaptarm-results/`: `report.html`, the",
         "figures `fig05_theta2.png` ... as PNG and SVG, `metrics.csv` (units in the",
         "headers), `runs/*.nc`, `arm_5.1.gif`). This page: `python",
-        f"docs/update_reproduction.py`; {len(RUNS)} runs, {summary['wall_s']:.1f} s for",
-        "this run on its machine (Numba's cache warm or not, as it happened).", "",
+        f"docs/update_reproduction.py`; {len(RUNS)} runs, {summary['wall_s']:.1f} s wall time",
+        "for this reproduction on the machine that wrote this page.", "",
         "How each formula is read, and the options: [readings.md](readings.md).", "",
         "Every verdict below is computed by `adaptarm.experiments.verdicts` from the runs.",
-        f"Ratios below 1 favour the first run named. ISE ratios within {ISE_NOISE:.0%} of 1",
-        f"are no measurable difference, peak and set-point errors within {PEAK_NOISE:.0%}. "
-        + grid_noise(facts), "", "## The paper's claims", ""]
+        f"Ratios below 1 favour the first run named. ISE ratios within {noise_band(facts):.0%}"
+        f" of 1 are no measurable difference, peak and set-point errors within {PEAK_NOISE:.0%}.",
+        grid_noise(facts), "", "## The paper's claims", ""]
     lines += claim_lines(summary["claims"])
     lines += ["## Figures", "", "| figure | the paper says | our runs |", "|---|---|---|"]
     for name, (claim, seen) in figure_notes(res, facts).items():
