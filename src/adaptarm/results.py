@@ -358,14 +358,12 @@ class SimulationResult:
         axes[-1, 0].set_xlabel("t [s]")
         figs["estimates"] = fig
         fig, axes = panels(4, 1.5)
-        for ax, (key, label, log) in zip(axes[:, 0], (
-                ("period", "T_k [ms]", False), ("c", "c_k", True), ("lam", "lambda_k", False),
-                ("wfw_norm", "||W F W^T||", True)), strict=True):
-            y = a[key] * (1e3 if key == "period" else 1.0)
-            ax.step(t, y, where="post", lw=1)
-            if log and np.nanmin(y, initial=np.inf) > 0:
-                ax.set_yscale("log")
-            ax.set_ylabel(label)
+        for ax, (key, label, scale) in zip(axes[:, 0], (
+                ("period", "T_k [ms]", 1e3), ("c", "c_k", 0), ("lam", "lambda_k", 1),
+                ("wfw_norm", "||W F W^T||", 0)), strict=True):  # scale 0: log axis
+            ax.step(t, a[key] * (scale or 1.0), where="post", lw=1)
+            ax.set(ylabel=label, yscale="log" if not scale and np.nanmin(
+                a[key], initial=np.inf) > 0 else "linear")
             ax.grid(alpha=0.3, which="both")
         axes[0, 0].set_title(f"{name}: sampling period and the estimator's free parameters")
         axes[-1, 0].set_xlabel("t [s]")

@@ -2,8 +2,9 @@
 
 A :class:`RunSpec` names a built-in scenario and the changes that make one run;
 :data:`RUNS` is the whole reproduction (figures 5-12, the laws, the comparators and
-one run per reading of the paper that the spec leaves open). :func:`run_all` runs
-them and returns their results keyed by run id.
+their tuning grid, faults and noise, and one run per reading of the paper that is an
+option, docs/readings.md). :func:`run_all` runs them and returns their results keyed
+by run id.
 """
 
 from __future__ import annotations
