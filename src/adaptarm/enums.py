@@ -155,6 +155,35 @@ class Profile(Choice):
     QUINTIC = 1
 
 
+class StartAcceleration(Choice):
+    """The reference acceleration at t = 0 (``trajectory.start_acceleration``)."""
+
+    PROFILE = 0
+    ZERO = 1
+
+
+class TorqueEstimate(Choice):
+    """Which estimate the torque (2) at t_k uses (``estimator.torque_estimate``)."""
+
+    UPDATED = 0
+    PREVIOUS = 1
+
+
+class LambdaG(Choice):
+    """The constant x of g_k = (K - x) / (||W F W^T|| delta_rho) with lambda supervision.
+
+    Labels are the supervisor fields' names (``supervisor.lambda_g``).
+    """
+
+    LAM_BAR = 0
+    C_BAR = 1
+
+    @property
+    def label(self) -> str:
+        """The member as written in a config file (the field it names)."""
+        return self.name.lower()
+
+
 class PlantKind(Choice):
     """Which integrator is the plant (``simulation.plant``)."""
 

@@ -21,8 +21,10 @@ from adaptarm.enums import (
     Profile,
     Rule,
     Schedule,
+    StartAcceleration,
     Status,
     Supervised,
+    TorqueEstimate,
     TraceGuard,
 )
 from adaptarm.metrics import metric_accumulators
@@ -93,7 +95,9 @@ def _supervisor(cfg, f0) -> SupervisorModel:
         delta=float(sv.delta),
         trace_bound=float(sv.trace_bound if sv.trace_bound is not None else np.trace(f0)),
         trace_guard=TraceGuard.of(sv.trace_guard), gamma_bar=float(sv.gamma_bar),
-        gamma_min=float(sv.gamma_min), gamma_max=float(sv.gamma_max))
+        gamma_min=float(sv.gamma_min), gamma_max=float(sv.gamma_max),
+        g_offset=float(sv.lam_bar if sv.parameter == "lambda" and sv.lambda_g == "lam_bar"
+                       else sv.c_bar))
 
 
 def _sampling(cfg) -> SamplingModel:
@@ -117,15 +121,17 @@ def build_model(cfg, *, lean: bool = False) -> tuple[Model, object]:
     f0 = initial_gain(e.f0, r)
     model = Model(
         plant=rob.plant(),
-        trajectory=TrajectoryModel(Profile.of(tr.kind), np.deg2rad(np.array(tr.start_deg, float)),
-                                   np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f)),
+        trajectory=TrajectoryModel(
+            Profile.of(tr.kind), np.deg2rad(np.array(tr.start_deg, float)),
+            np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f),
+            StartAcceleration.of(tr.start_acceleration)),
         controller=ControllerModel(
             ControllerKind.of(ctl.kind), rob.a_unknown.copy(), rob.pi_known.copy(),
             np.array(ctl.kp, float), np.array(ctl.kv, float), diagonal(ctl.adapt_gain, r),
             diagonal(ctl.psi, n), diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n)),
         estimator=EstimatorModel(
             Norm.of(e.norm), Acceleration.of(e.acceleration), float(e.acceleration_filter_tau),
-            float(e.dead_zone),
+            float(e.dead_zone), TorqueEstimate.of(e.torque_estimate),
             np.array(e.p_min, float) if e.p_min is not None else np.full(r, -np.inf),
             np.array(e.p_max, float) if e.p_max is not None else np.full(r, np.inf)),
         supervisor=_supervisor(cfg, f0),

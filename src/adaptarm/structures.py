@@ -76,6 +76,7 @@ class TrajectoryModel(NamedTuple):
     start: np.ndarray       #: (n,) start angles [rad]
     goal: np.ndarray        #: (n,) goal angles [rad]
     t_f: float              #: duration of the move [s]
+    start_acceleration: int  #: :class:`~adaptarm.enums.StartAcceleration`
 
 
 class ControllerModel(NamedTuple):
@@ -99,6 +100,7 @@ class EstimatorModel(NamedTuple):
     acceleration: int       #: :class:`~adaptarm.enums.Acceleration`
     filter_tau: float       #: time constant of the filtered acceleration [s]
     dead_zone: float        #: no update while max |E_tau| <= this [N m]
+    torque_estimate: int    #: :class:`~adaptarm.enums.TorqueEstimate`
     p_min: np.ndarray       #: (r,) lower bounds of the estimate (-inf: none)
     p_max: np.ndarray       #: (r,) upper bounds (inf: none)
 
@@ -134,6 +136,7 @@ class SupervisorModel(NamedTuple):
     gamma_bar: float
     gamma_min: float
     gamma_max: float
+    g_offset: float         #: x in g_k = (K - x) / (||W F W^T|| drho): c_bar or lam_bar
 
 
 class SamplingModel(NamedTuple):

@@ -66,6 +66,9 @@ def _supervisor_section(sup) -> list[str]:
     if sup.k_bound <= sup.c_bar:
         out.append(f"supervisor.k_bound: {sup.k_bound}; allowed: > c_bar ({sup.c_bar}), so "
                    "that g_k > 0")
+    if sup.parameter == "lambda" and sup.lambda_g == "lam_bar" and sup.k_bound <= sup.lam_bar:
+        out.append(f"supervisor.k_bound: {sup.k_bound}; allowed with lambda_g = 'lam_bar': "
+                   f"> lam_bar ({sup.lam_bar}), so that g_k > 0")
     lo, hi = sup.bounds()
     if not (0 < lo < hi <= 1):
         out.append(f"supervisor.lam_min/lam_max: [{lo}, {hi}]; allowed: 0 < lam_min < "

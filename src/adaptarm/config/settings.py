@@ -18,6 +18,7 @@ from adaptarm.enums import (
     DrivingError,
     Engine,
     FixedParameters,
+    LambdaG,
     Law,
     Norm,
     PlantKind,
@@ -25,7 +26,9 @@ from adaptarm.enums import (
     Profile,
     Rule,
     Schedule,
+    StartAcceleration,
     Supervised,
+    TorqueEstimate,
     TraceGuard,
 )
 from adaptarm.robots import MODELS
@@ -106,6 +109,12 @@ class TrajectorySettings(Frozen):
     start_deg: list[float] = Field([0.0, 30.0, 20.0], description="Start angles [deg].")
     goal_deg: list[float] = Field([10.0, -50.0, -20.0], description="Goal angles [deg].")
     t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
+    start_acceleration: StartAcceleration.literal() = Field(
+        "profile", description="Reference acceleration at t = 0: 'profile', the polynomial's "
+        "own (a cubic from rest starts at 6 (goal - start) / t_f^2; the paper's (19) "
+        "defines the reference by the polynomial for 0 <= t <= t_f, and the hold after "
+        "t_f is taken right-continuously the same way), or 'zero' (replaced by 0 at "
+        "t = 0 only). See docs/readings.md.")
 
 
 Gains = float | list[float]
@@ -164,6 +173,12 @@ class EstimatorSettings(Frozen):
                                       "estimates; unset: none.")
     dead_zone: float = Field(0.0, ge=0, description="Skip the update of (13) while "
                              "max |E_tau| <= dead_zone [N m], >= 0 (0: off).")
+    torque_estimate: TorqueEstimate.literal() = Field(
+        "updated", description="Estimate in the torque (2) at t_k: 'updated', P_hat_{k+1}, "
+        "which (13) computes at t_k from data already measured (Step 2 of section 4.2: "
+        "apply (13), then generate the torque); 'previous', P_hat_k, as eq. (12) is "
+        "indexed. Controller 'adaptive-ct' only (the comparators use their estimate at "
+        "t_k). See docs/readings.md.")
 
 
 Weight = float | list[float] | list[list[float]]
@@ -210,6 +225,11 @@ class SupervisorSettings(Frozen):
         "scale", description="With 'lambda': 'scale' rescales F_{k+1} to trace T_r when the "
         "trace rule alone would exceed it (the rule cannot ensure it when W is poor); "
         "'none' applies the paper's rule only.")
+    lambda_g: LambdaG.literal() = Field(
+        "lam_bar", description="With 'lambda': the constant x in the bound g_k = (K - x) / "
+        "(||W F W^T|| delta_rho) of rho's step: 'lam_bar', Remark 4's change c_bar -> "
+        "lambda_bar applied to g_k as well (then K must exceed lam_bar); 'c_bar', Step 1's "
+        "g_k unchanged. See docs/readings.md.")
     gamma_bar: float = Field(0.5, gt=0, description="gamma_bar in gamma_k = rho_k "
                              "gamma_{k-1} + gamma_bar, > 0.")
     gamma_min: float = Field(0.05, gt=0, lt=2, description="Lower bound of gamma_k, in (0, 2).")

@@ -7,7 +7,8 @@ At sample k, with the reading ``s.q``, ``s.qd`` (and ``s.qdd``) in the scratch::
     loss           E_k into the history; J_k over [k - N1, k + N2] (section 4.2)
     estimator      k >= 1: W_k on the measured motion; eq. (13) with the supervised
                    free parameter (Step 1), or Craig's update
-    control law    tau_k = W(q_k, qd_k, a_k) P_k + tau_known (eqs. 2, 3), or Slotine-Li
+    control law    tau_k = W(q_k, qd_k, a_k) P + tau_known (eqs. 2, 3), P = P_{k+1}
+                   (estimator.torque_estimate, default) or P_k; or Slotine-Li
     saturation     |tau_i| <= tau_max_i; the next estimate projected onto its box
 
 :func:`commit` then makes the next estimate current and moves the clock to
@@ -30,7 +31,7 @@ from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acce
 from adaptarm.control.safety import project, saturate
 from adaptarm.control.sampling import choose_period
 from adaptarm.control.supervisor import loss, remember, supervise, trace_guard
-from adaptarm.enums import ControllerKind, Fault, Supervised, TraceGuard
+from adaptarm.enums import ControllerKind, Fault, Supervised, TorqueEstimate, TraceGuard
 from adaptarm.jit import dual_kernel
 from adaptarm.plants import regressor
 from adaptarm.trajectories import point_to_point_into
@@ -40,7 +41,7 @@ from adaptarm.trajectories import point_to_point_into
 def reference_and_errors(traj, t, s):
     """The reference at ``t`` into ``s.q_ref``, ``s.qd_ref``, ``s.qdd_ref``; E and dE."""
     point_to_point_into(traj.kind, traj.start, traj.goal, traj.t_f, t, s.q_ref, s.qd_ref,
-                        s.qdd_ref)
+                        s.qdd_ref, traj.start_acceleration)
     for i in range(s.e.shape[0]):
         s.e[i] = s.q_ref[i] - s.q[i]
         s.ed[i] = s.qd_ref[i] - s.qd[i]
@@ -108,16 +109,26 @@ def adaptive_update(model, ctl, s, out, rho, direction):
 
 @dual_kernel
 def control_law(model, ctl, s, valid, period):
-    """The torque of sample k into ``s.tau`` (the last one held without a reading)."""
-    ctrl = model.controller
+    """The torque of sample k into ``s.tau`` (the last one held without a reading).
+
+    Law (2), (3) with P_k, or (``estimator.torque_estimate`` "updated", the paper's own
+    estimator only) with P_{k+1}, which (13) has just computed from data measured up to
+    t_k (projected onto its box first).
+    """
+    ctrl, est = model.controller, model.estimator
     if not valid:
         s.tau[:] = ctl.tau_prev  # no usable reading: hold the last torque
     elif ctrl.kind == ControllerKind.SLOTINE_LI:
         slotine_li(model, ctl, s, period)
-    else:  # law (2), (3) with the estimate P_k
+    else:
         outer_loop(s.qdd_ref, s.e, s.ed, ctrl.kp, ctrl.kv, s.a_cmd)
         regressor(model.plant, s.q, s.qd, s.qd, s.a_cmd, s.ws, s.y)
-        computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.tau)
+        if est.torque_estimate == TorqueEstimate.UPDATED and \
+                ctrl.kind == ControllerKind.ADAPTIVE_CT:
+            project(s.p_next, est.p_min, est.p_max)
+            computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, s.p_next, s.tau)
+        else:
+            computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.tau)
 
 
 @dual_kernel

@@ -159,7 +159,8 @@ def rho_step(rule, rho1, rho2, direction, j, j_prev, g, delta_rho, rise_tol):
     j, j_prev : float
         J_k and J_{k-1}. ``J_{k-1} = 0`` reads as ``r = +inf`` if ``J_k > 0``, else 0.
     g : float
-        The bound g_k = (K - c_bar) / (||W F W^T|| drho), > 0.
+        The bound g_k = (K - x) / (||W F W^T|| drho) > 0, x = c_bar (or lambda_bar with
+        lambda supervision, ``supervisor.lambda_g``).
 
     Returns
     -------
@@ -254,7 +255,7 @@ def supervise(sup, memory, nrm, j_k, out):
     -------
     rho, direction : float
     """
-    g = (sup.k_bound - sup.c_bar) / (max(nrm, 1e-300) * sup.delta_rho)
+    g = (sup.k_bound - sup.g_offset) / (max(nrm, 1e-300) * sup.delta_rho)
     rho, direction = rho_step(sup.rule, memory.rho1, memory.rho2, memory.direction, j_k,
                               memory.j_prev, g, sup.delta_rho, sup.rise_tol)
     c, lam, gamma = free_parameters(sup.parameter, rho, nrm, memory.prev, sup)
