@@ -506,6 +506,22 @@ class Config(_Frozen):
         return cls.model_validate(tomllib.loads(text))
 
 
+def flat_changes(changes: dict, prefix: str = "") -> dict:
+    """Nested tables of changes as dotted names: ``{"a": {"b": 1}}`` -> ``{"a.b": 1}``.
+
+    So that ``[set.simulation]`` or ``--set 'simulation={duration = 1}'`` changes the
+    fields it names and keeps the section's others (an empty table stays a value).
+    """
+    flat = {}
+    for key, value in changes.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict) and value:
+            flat.update(flat_changes(value, f"{name}."))
+        else:
+            flat[name] = value
+    return flat
+
+
 #: Dict fields whose keys are free (``with_changes`` may add one); ``*`` stands for a
 #: list index.
 FREE_DICTS = {"robot.true_values", "robot.events.*.true_values"}
@@ -540,16 +556,26 @@ def readable_errors(exc: Exception) -> list[str]:
 
 
 def format_validation_error(err: ValidationError) -> list[str]:
-    """One readable line per problem: field, value and what is allowed."""
+    """One readable line per problem: field, value and what is allowed.
+
+    A validator that finds several problems reports them one per line of its message.
+    """
     lines = []
     for e in err.errors():
         loc = ".".join(str(p) for p in e["loc"]) or "config"
-        msg = e["msg"].removeprefix("Value error, ")
-        if "input" in e and e["type"] != "value_error" and not isinstance(e["input"], dict):
-            lines.append(f"{loc}: {msg} (got {e['input']!r})")
-        else:
-            lines.append(f"{loc}: {msg}" if loc != "config" else msg)
+        for msg in e["msg"].removeprefix("Value error, ").splitlines() or [""]:
+            if "input" in e and e["type"] != "value_error" and \
+                    not isinstance(e["input"], dict):
+                lines.append(f"{loc}: {msg} (got {_shown(e['input'])})")
+            else:
+                lines.append(f"{loc}: {msg}" if loc != "config" else msg)
     return lines
+
+
+def _shown(value) -> str:
+    """A refused input for a message: its repr, cut to 200 characters."""
+    text = repr(value)
+    return text if len(text) <= 200 else text[:197] + "..."
 
 
 def reference_markdown() -> str:

@@ -34,7 +34,6 @@ Attributes: ``config`` (full TOML), ``adaptarm_version``, ``status``, ``p_true``
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -242,29 +241,56 @@ class SimulationResult:
         return ds
 
     def save(self, out_dir, *, plots: bool = True) -> Path:
-        """Write ``run.nc``, ``metrics.json`` and (optionally) PNG plots into ``out_dir``."""
+        """Write ``run.nc``, ``metrics.json`` and (optionally) PNG plots into ``out_dir``.
+
+        Each file is written atomically (:mod:`adaptarm.fileio`): a reader or a crash
+        sees the old file or the new one, never a part; the record comes first, so a
+        failure drawing the plots leaves it written.
+        """
+        from adaptarm.fileio import atomic_path, save_figures, write_json
+
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        self.to_dataset().to_netcdf(out / "run.nc", engine="netcdf4")
-        (out / "metrics.json").write_text(json.dumps(self.metrics, indent=2) + "\n")
+        with atomic_path(out / "run.nc") as tmp:
+            self.to_dataset().to_netcdf(tmp, engine="netcdf4")
+        write_json(out / "metrics.json", self.metrics)
         if plots:
-            self.plot(out_dir=out)
+            save_figures(self.plot(), out, dpi=110)
         return out
 
     @classmethod
     def load(cls, path) -> SimulationResult:
-        """Read a ``run.nc`` written by :meth:`save`."""
+        """Read a ``run.nc`` written by :meth:`save`.
+
+        Raises
+        ------
+        ValueError
+            Naming the file, if it is not a run record this version can read.
+        """
         import xarray as xr
 
-        from adaptarm.config import Config
+        from adaptarm.config import Config, readable_errors
 
-        with xr.open_dataset(path, engine="netcdf4") as ds:
-            ds = ds.load()
+        try:
+            with xr.open_dataset(path, engine="netcdf4") as ds:
+                ds = ds.load()
+        except (OSError, ValueError) as exc:
+            raise ValueError(f"{path}: not a NetCDF run record ({exc})") from None
+        missing = [v for v in ("t", "param", *RECORD_VARS) if v not in ds.variables]
+        missing += [a for a in ("config", "status", "p_true", "final_p_hat")
+                    if a not in ds.attrs]
+        if missing:
+            raise ValueError(f"{path}: not an adaptarm run record (no {', '.join(missing)})")
+        try:
+            config = Config.from_toml(str(ds.attrs["config"]))
+        except ValueError as exc:
+            raise ValueError(f"{path}: its config does not validate: "
+                             f"{'; '.join(readable_errors(exc))}") from None
         arrays = {"t": ds["t"].values}
         for name in RECORD_VARS:
             arrays[name] = ds[name].values
         arrays["f"] = ds["f"].values if "f" in ds else None
-        return cls(config=Config.from_toml(ds.attrs["config"]), arrays=arrays,
+        return cls(config=config, arrays=arrays,
                    param_names=tuple(str(p) for p in ds["param"].values),
                    p_true=np.atleast_1d(ds.attrs["p_true"]), status=str(ds.attrs["status"]),
                    wall_time=float(ds.attrs.get("wall_time_s", np.nan)),

@@ -1,0 +1,59 @@
+"""The ``adaptarm`` command line.
+
+Commands: reproduce, run, laws, animate, sweep, sweep-plot, scenarios, config show,
+config params; ``adaptarm --version``.
+
+Exit status: 0 success; 2 invalid input (one line per problem naming the field, option
+or path; no traceback); 3 the run stopped early (diverged), its record still written;
+4 a sweep finished but some of its chunks failed (their rows in metrics.parquet say
+why; rerun the same command to retry them); 130 interrupted (Ctrl-C).
+
+Layout: one module per command group, each with ``register(app)``; a new group is one
+more name in :data:`COMMAND_MODULES`. Everything a command prints goes through
+:mod:`adaptarm.cli.output` (literal text, no markup, no terminal escapes), and every
+output path is checked before the work by :mod:`adaptarm.fileio`.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Annotated
+
+import typer
+
+from adaptarm.cli.common import DEFAULT_SCENARIO, load_config, parse_assignment
+
+__all__ = ["COMMAND_MODULES", "DEFAULT_SCENARIO", "app", "load_config", "main",
+           "parse_assignment"]
+
+#: Modules of ``adaptarm.cli`` that add commands, in the order ``--help`` lists them.
+COMMAND_MODULES = ("reproduce", "run", "sweep", "info")
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+                  pretty_exceptions_show_locals=False,
+                  help="Adaptive computed-torque control with on-line supervision "
+                       "(De la Sen & Almansa, 2002).")
+
+
+def _version(value: bool) -> None:
+    if value:
+        import adaptarm
+
+        typer.echo(f"adaptarm {adaptarm.__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(version: Annotated[bool, typer.Option(
+        "--version", callback=_version, is_eager=True,
+        help="Print the version and exit.")] = False) -> None:
+    """Adaptive computed-torque control with on-line supervision (De la Sen & Almansa)."""
+
+
+for _name in COMMAND_MODULES:
+    import_module(f"adaptarm.cli.{_name}").register(app)
+
+
+def main() -> None:  # pragma: no cover - console entry point
+    """Entry point."""
+    app(prog_name="adaptarm")

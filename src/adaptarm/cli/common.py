@@ -1,0 +1,70 @@
+"""What several commands share: reading a config, ``--set``, the common options."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from adaptarm.config import flat_changes
+from adaptarm.fileio import parse_toml, read_text_file
+
+#: The scenario ``adaptarm run`` uses when given no config.
+DEFAULT_SCENARIO = "paper-5.1-unsupervised"
+
+ConfigArg = Annotated[Path | None, typer.Argument(help="TOML config file.")]
+SetOption = Annotated[list[str] | None, typer.Option(
+    "--set", help="Change a field: dotted.key=value (TOML value). Repeatable.")]
+
+
+def parse_assignment(text: str) -> tuple[str, object]:
+    """Parse ``dotted.key=value`` from ``--set``.
+
+    The value is read as TOML (``1e6``, ``[1, 2]``, ``true``), else taken as a string.
+
+    Raises
+    ------
+    ValueError
+        If there is no ``=`` or the key is empty.
+    """
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise ValueError(f"--set {text!r}: expected KEY=VALUE, e.g. estimator.c0=1e6")
+    try:
+        value = tomllib.loads(f"v = {raw.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()
+    return key, value
+
+
+def load_config(config_path: Path | None, scenario: str | None, sets: list[str]):
+    """Build the run's config from a file or a scenario, then ``--set`` changes.
+
+    Raises
+    ------
+    ValueError
+        With a list of readable lines in ``args[0]`` when anything is invalid.
+    """
+    from adaptarm.config import Config, readable_errors
+    from adaptarm.experiments import scenario_text
+
+    if config_path is not None and scenario is not None:
+        raise ValueError(["give either CONFIG or --scenario, not both"])
+    try:
+        if config_path is not None:
+            data = parse_toml(read_text_file(config_path, "CONFIG"), f"CONFIG {config_path}")
+        else:
+            name = scenario or DEFAULT_SCENARIO
+            data = parse_toml(scenario_text(name), f"--scenario {name}")
+        cfg = Config.model_validate(data)
+        changes = {}
+        for s in sets:
+            key, value = parse_assignment(s)
+            changes.update(flat_changes({key: value}))
+        return cfg.with_changes(changes) if changes else cfg
+    except ValueError as exc:  # pydantic's ValidationError is a ValueError too
+        raise ValueError(readable_errors(exc)) from None
+

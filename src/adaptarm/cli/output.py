@@ -1,0 +1,184 @@
+r"""The one boundary between the command line and the terminal: everything is literal.
+
+Every message, table cell, title and progress label goes through :func:`visible` and
+reaches Rich as a :class:`rich.text.Text` (never as markup), so user text (a run name,
+a path, a field value) and our own bracketed text (``[c_min, c_max]``) print as
+written: no Rich markup, no emoji codes, no hyperlinks, and terminal control
+characters (ESC, the other C0 and C1 controls, DEL, bidirectional overrides) shown as
+``\xNN`` / ``\uNNNN`` escapes instead of acting on the terminal.
+
+A command module uses :func:`say`, :func:`warn`, :func:`fail`, :func:`table`,
+:func:`show` and :func:`progress_bar`; nothing else prints.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from typing import NoReturn
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+from rich.text import Text
+
+# C0 controls but tab and newline, DEL, C1 controls, and the bidirectional and
+# zero-width format characters that reorder or hide text on a terminal.
+_CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u200b-\u200f\u2028-\u202e"
+                      "\u2060-\u2069\ufeff]")
+_CONTROL_OR_NEWLINE = re.compile(_CONTROL.pattern[:-1] + "\n\t]")
+
+# Off a terminal Rich would wrap at 80 columns and cut numbers in tables: use 120.
+out = Console(width=None if sys.stdout.isatty() else 120, emoji=False, markup=False,
+              highlight=False)
+err = Console(stderr=True, width=None if sys.stderr.isatty() else 120, emoji=False,
+              markup=False, highlight=False)
+
+
+def _escape(match: re.Match) -> str:
+    c = match.group()
+    if c == "\n":
+        return "\\n"
+    if c == "\t":
+        return "\\t"
+    code = ord(c)
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+
+
+def visible(obj, *, one_line: bool = False) -> str:
+    """``str(obj)`` with control characters replaced by visible escapes.
+
+    Parameters
+    ----------
+    obj : object
+        Anything; converted with ``str``.
+    one_line : bool
+        Also escape newlines and tabs (for one-line messages).
+
+    Returns
+    -------
+    str
+    """
+    return (_CONTROL_OR_NEWLINE if one_line else _CONTROL).sub(_escape, str(obj))
+
+
+def literal(obj, *, style: str | None = None, one_line: bool = False) -> Text:
+    """A :class:`~rich.text.Text` of ``obj`` printed exactly as written (see module)."""
+    return Text(visible(obj, one_line=one_line), style=style or "")
+
+
+def say(*parts, stderr: bool = False) -> None:
+    """Print one line: ``parts`` are strings (literal) or ``(string, style)`` pairs."""
+    line = Text()
+    for p in parts:
+        text, style = p if isinstance(p, tuple) else (p, None)
+        line.append_text(literal(text, style=style))
+    (err if stderr else out).print(line, soft_wrap=True)
+
+
+def warn(line) -> None:
+    """Print ``warning: line`` on stderr."""
+    say(("warning: ", "bold yellow"), visible(line, one_line=True), stderr=True)
+
+
+def problem_lines(problems) -> list[str]:
+    """One line per problem from a string, a list of strings or an exception.
+
+    A ``ValueError`` carries a list of lines or one message in ``args[0]``; a pydantic
+    ``ValidationError`` gives a line per field; an ``OSError`` gives its file name and
+    reason, never a bare errno.
+    """
+    from pydantic import ValidationError
+
+    from adaptarm.config import readable_errors
+
+    if isinstance(problems, ValidationError):
+        return readable_errors(problems)
+    if isinstance(problems, OSError):
+        where = f"{problems.filename}: " if problems.filename else ""
+        return [f"{where}{problems.strerror or type(problems).__name__}"]
+    if isinstance(problems, BaseException):
+        arg = problems.args[0] if problems.args else type(problems).__name__
+        problems = arg if isinstance(arg, list) else str(arg)
+    if isinstance(problems, str):
+        return [problems]
+    return [str(p) for p in problems] or ["invalid input"]
+
+
+def fail(problems, *, code: int = 2) -> NoReturn:
+    """Print ``error: ...`` for each problem (one line each) and exit with ``code``."""
+    for line in problem_lines(problems):
+        say(("error: ", "bold red"), visible(line, one_line=True), stderr=True)
+    raise typer.Exit(code=code)
+
+
+def table(title, columns: Iterable, rows: Iterable[Iterable], *,
+          right: Iterable[str] = ()) -> Table:
+    """A table whose title, headers and cells are all literal text.
+
+    Parameters
+    ----------
+    title : object or None
+        Title line.
+    columns : iterable of str
+        Headers.
+    rows : iterable of iterables
+        Cells (any objects, shown with ``str``).
+    right : iterable of str
+        Headers of right-aligned columns.
+
+    Returns
+    -------
+    rich.table.Table
+    """
+    right = set(right)
+    t = Table(title=None if title is None else literal(title), show_header=True)
+    for col in columns:
+        t.add_column(literal(col), justify="right" if col in right else "left")
+    for row in rows:
+        t.add_row(*(literal(c) for c in row))
+    return t
+
+
+def show(renderable) -> None:
+    """Print a renderable made here (a :func:`table`) on stdout."""
+    out.print(renderable)
+
+
+@contextmanager
+def progress_bar(label, total: float, *, counts: bool = False) -> Iterator:
+    """A progress bar on stderr, shown from the first update; yields ``update(done, total)``.
+
+    ``update`` takes the project's progress shape: ``done`` and ``total`` in the
+    operation's units (simulated seconds, runs); a single argument is read as the
+    fraction done. ``update.label(text)`` changes the label. Nothing is shown if the
+    work fails before its first update (its error lines stand alone).
+    """
+    shown = (TextColumn("{task.completed:.0f}/{task.total:.0f}") if counts else
+             TextColumn("{task.percentage:>5.1f}%"))
+    bar = Progress(TextColumn("{task.description}", markup=False, style="bold"), BarColumn(),
+                   shown, TimeElapsedColumn(), console=err, transient=False)
+    task = bar.add_task(visible(label, one_line=True), total=float(total))
+    started = False
+
+    def update(done, of=None, *_):
+        nonlocal started
+        if of is None:  # a fraction
+            done, of = float(done) * total, total
+        if not started:
+            bar.start()
+            started = True
+        bar.update(task, completed=float(done), total=float(of))
+
+    def relabel(text):
+        bar.update(task, description=visible(text, one_line=True))
+
+    update.label = relabel
+    try:
+        yield update
+    finally:
+        if started:
+            bar.stop()

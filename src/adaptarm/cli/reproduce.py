@@ -1,0 +1,58 @@
+"""``adaptarm reproduce``: the paper, end to end."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from adaptarm.cli.output import fail, progress_bar, say, show, table
+
+KEY_RUNS = ("5.1-unsupervised", "5.1-supervised-text", "5.1-craig", "5.1-slotine-li",
+            "5.2-unsupervised", "5.2-fixed-period", "5.2-adaptive", "5.2-lambda")
+
+
+def reproduce(
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path(
+        "adaptarm-results"),
+    quick: Annotated[bool, typer.Option(help="0.6 s runs (same code path; for tests).")] = False,
+) -> None:
+    """Run every experiment of the paper; write figures, metrics.csv, runs/ and report.html."""
+    from adaptarm.experiments.paper import RUNS
+    from adaptarm.experiments.reproduce import reproduce as run_reproduce
+    from adaptarm.fileio import check_output_dir
+
+    try:
+        check_output_dir(out, option="--out")
+    except ValueError as exc:
+        fail(exc)
+    with progress_bar("reproducing", len(RUNS), counts=True) as update:
+        def progress(done, total, *rest):  # (done, total) or (done, total, run id)
+            update(done, total)
+            if rest:
+                update.label(f"reproducing: {rest[0]}")
+
+        try:
+            summary = run_reproduce(out, quick=quick, progress=progress)
+        except OSError as exc:
+            fail([f"--out {out}: cannot write there ({exc.strerror or exc}: "
+                  f"{exc.filename or ''})"])
+    show(table("The paper's claims (details in report.html)", ("claim", "verdict"),
+               ((c["claim"], c["verdict"]) for c in summary["claims"])))
+    res = summary["results"]
+    rows = []
+    for rid in KEY_RUNS:
+        if rid in res:
+            m = res[rid].metrics
+            rows.append((rid, f"{m['ise']:.3e}", f"{m['max_abs_error']:.4g}",
+                         f"{m['final_param_error']:.2e}", m["status"]))
+    cols = ("run", "ISE [rad^2 s]", "max |e| [rad]", "final param. error [rel.]", "status")
+    show(table("Key runs", cols, rows, right=cols[1:-1]))
+    say(f"wrote {summary['report']} and {len(summary['figures'])} figures, "
+        f"{len(res)} runs in {summary['wall_s']:.1f} s")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``reproduce`` to ``app``."""
+    app.command()(reproduce)

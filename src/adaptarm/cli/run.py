@@ -1,0 +1,154 @@
+"""``adaptarm run``, ``laws`` and ``animate``: single runs and what is drawn from them."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from adaptarm.cli.common import DEFAULT_SCENARIO, ConfigArg, SetOption, load_config
+from adaptarm.cli.output import fail, progress_bar, say, show, table, warn
+
+METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
+                 "final_param_error", "wall_time_s")
+UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
+         "rms_error_after_tf": "rad", "final_param_error": "rel.", "wall_time_s": "s"}
+
+
+def run(
+    config: ConfigArg = None,
+    scenario: Annotated[str | None, typer.Option(
+        "--scenario", "-s", help=f"Built-in scenario (default {DEFAULT_SCENARIO}).")] = None,
+    set_: SetOption = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("out"),
+    plots: Annotated[bool, typer.Option(help="Write PNG plots.")] = True,
+) -> None:
+    """Run one simulation; write DIR/run.nc, DIR/metrics.json and PNG plots."""
+    from adaptarm.fileio import check_output_dir, record_bytes, save_figures
+
+    try:
+        cfg = load_config(config, scenario, set_ or [])
+        check_output_dir(out, option="--out", need_bytes=record_bytes(cfg),
+                         what="the run's full record (simulation.duration over the "
+                              "shortest sampling period)")
+    except ValueError as exc:
+        fail(exc)
+    import adaptarm
+
+    with progress_bar(cfg.name, cfg.simulation.duration) as update:
+        try:
+            result = adaptarm.simulate(cfg, progress=update)
+        except ValueError as exc:  # a run the config allows but this machine cannot hold
+            fail(exc)
+    try:
+        result.save(out, plots=False)
+    except OSError as exc:
+        fail([f"--out {out}: cannot write the record ({exc.strerror or exc})"])
+    plotted = ""
+    if plots:
+        try:
+            save_figures(result.plot(), out, dpi=110)
+            plotted = " and plots"
+        except (ValueError, RuntimeError, OSError) as exc:  # the record is safe already
+            warn(f"plots not drawn: {type(exc).__name__}: {exc}")
+    m = result.metrics
+    rows = [(key, f"{m[key]:.6g}" if isinstance(m[key], float) else m[key],
+             UNITS.get(key, "")) for key in METRICS_SHOWN]
+    show(table(f"{cfg.name}: {m['status']}", ("metric", "value", "unit"), rows,
+               right=("value",)))
+    say(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}{plotted}")
+    if result.status != "ok":
+        raise typer.Exit(code=3)
+
+
+def laws(
+    config: ConfigArg = None,
+    scenario: Annotated[str | None, typer.Option(
+        "--scenario", "-s", help="Built-in scenario (default paper-5.2).")] = None,
+    set_: SetOption = None,
+    csv: Annotated[Path | None, typer.Option(help="Also write the table as CSV.")] = None,
+) -> None:
+    """Run a scenario under every sampling law and print a table of the outcomes."""
+    from adaptarm.fileio import check_output_file
+
+    try:
+        cfg = load_config(config, scenario or ("paper-5.2" if config is None else None),
+                          set_ or [])
+        if csv is not None:
+            check_output_file(csv, option="--csv")
+    except ValueError as exc:
+        fail(exc)
+    from adaptarm.experiments.laws import LAW_ORDER, compare_laws
+
+    with progress_bar(f"{cfg.name}: laws", len(LAW_ORDER), counts=True) as update:
+        try:
+            rows = compare_laws(cfg, progress=update)
+        except ValueError as exc:
+            fail(exc)
+    smp = cfg.sampling
+    j = smp.joint
+    title = (f"{cfg.name}: sampling laws, T in [{smp.t_min:g}, {smp.t_max:g}] s, "
+             f"C = {smp.c:g}, driving error: " + (f"joint {j}" if smp.error == "joint"
+                                                    else "norm"))
+    cols = ("law", "samples", "mean T [s]", "ISE [rad^2 s]", f"ISE joint {j} [rad^2 s]",
+            f"max |e| joint {j} [rad]", "at T_min", "at T_max", "status")
+    cells = [(r["law"], r["samples"], f"{r['mean_period']:.6g}", f"{r['ise']:.3e}",
+              f"{r[f'ise_j{j}']:.3e}", f"{r[f'max_abs_error_j{j}']:.4g}",
+              f"{r['frac_t_min']:.1%}", f"{r['frac_t_max']:.1%}", r["status"]) for r in rows]
+    show(table(title, cols, cells, right=cols[1:-1]))
+    if csv is not None:
+        import pandas as pd
+
+        from adaptarm.fileio import atomic_file
+
+        try:
+            with atomic_file(csv, "w") as f:
+                pd.DataFrame(rows).to_csv(f, index=False)
+        except OSError as exc:
+            fail([f"--csv {csv}: cannot write it ({exc.strerror or exc})"])
+        say(f"wrote {csv}")
+
+
+def animate(
+    runs: Annotated[list[Path], typer.Argument(help="One or two run.nc files.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("arm.gif"),
+    frames: Annotated[int, typer.Option(min=2, max=2000, help="Frames.")] = 60,
+) -> None:
+    """Draw the arm moving against its reference (two runs side by side)."""
+    from adaptarm.animate import animate as draw
+    from adaptarm.fileio import atomic_path, check_output_file
+    from adaptarm.results import SimulationResult
+
+    problems = []
+    if not 1 <= len(runs) <= 2:
+        problems.append(f"RUNS: give one or two run.nc files, got {len(runs)}")
+    problems += [f"RUNS {p}: is {'a folder' if p.is_dir() else 'not a file'}; allowed: a "
+                 "run.nc file" for p in runs if not p.is_file()]
+    try:
+        check_output_file(out, option="--out", suffixes=(".gif",))
+    except ValueError as exc:
+        problems.append(str(exc))
+    if problems:
+        fail(problems)
+    loaded = []
+    for p in runs:
+        try:
+            loaded.append(SimulationResult.load(p))
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
+            fail([f"RUNS {p}: not a readable run record ({type(exc).__name__}: {exc})"])
+    try:
+        with atomic_path(out) as tmp:
+            draw(loaded, tmp, frames=frames)
+    except ValueError as exc:
+        fail([f"RUNS: {exc}"])
+    except OSError as exc:
+        fail([f"--out {out}: cannot write it ({exc.strerror or exc})"])
+    say(f"wrote {out}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``run``, ``laws`` and ``animate`` to ``app``."""
+    app.command()(run)
+    app.command()(laws)
+    app.command()(animate)

@@ -1,0 +1,138 @@
+"""``--dry-run``: the sweep's wall time from a short calibration on this machine.
+
+The calibration runs a few of the sweep's own runs (spread over its run ids, so over
+its axes) through the chunk function the sweep uses, in this process:
+
+1. one run, twice: the first pays the loading (or compiling) of the compiled loop,
+   the second is warm;
+2. a batch of up to one chunk of sampled runs, as the sweep would run it (all cores
+   for the local path, one thread for a Dask worker), sized to fit the time budget;
+3. the writing and reading of one chunk's table (the part file, and its share of
+   metrics.parquet).
+
+The estimate is then: loading + chunks x (time of a chunk + its files), the chunks
+divided over the Dask workers (at most the cores they share here), plus a cluster's
+start-up (:data:`CLUSTER_START_S` + :data:`WORKER_START_S` per worker, measured on
+the project's 2-core machine) for ``--dask-local``.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+#: Start-up of a local Dask cluster, and per worker [s] (its process and imports).
+CLUSTER_START_S, WORKER_START_S = 1.2, 0.4
+#: Per-task overhead of Dask (scheduling, pickling a chunk's table) [s].
+TASK_OVERHEAD_S = 0.01
+
+
+def _spread(n_runs: int, k: int) -> list[int]:
+    return sorted(set(np.linspace(0, n_runs - 1, max(1, min(k, n_runs))).astype(np.int64)
+                      .tolist()))
+
+
+def _timed(fn, *args):
+    t0 = time.perf_counter()
+    out = fn(*args)
+    return out, time.perf_counter() - t0
+
+
+def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster: bool = False,
+             budget_s: float = 2.0, task=None) -> dict:
+    """Estimate a sweep's wall time from a calibration run (see the module).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    text : str
+        The sweep file's text (the chunk function's input).
+    base : Config
+        The base config with ``[set]``.
+    workers : int, optional
+        Dask workers (one thread each); None: the local path (all cores).
+    local_cluster : bool
+        The workers are a local cluster started for the sweep (``--dask-local``).
+    budget_s : float
+        Time the calibration batch may take, > 0.
+    task : callable, optional
+        The chunk function (default :func:`~adaptarm.sweep.chunk.run_chunk`).
+
+    Returns
+    -------
+    dict
+        ``seconds`` (the estimate), ``load_s``, ``run_s`` (a warm run, mean of the
+        batch), ``chunk_s``, ``io_s`` (per chunk), ``parallel`` (chunks at once),
+        ``calibrated`` (runs timed), ``invalid`` (sampled runs whose config is invalid).
+
+    Raises
+    ------
+    ValueError
+        If ``workers`` or ``budget_s`` is out of range.
+    """
+    from adaptarm.sweep.chunk import run_chunk
+
+    if workers is not None and not (isinstance(workers, int) and workers >= 1):
+        raise ValueError(f"workers: {workers!r}; allowed: an integer >= 1")
+    if not (isinstance(budget_s, int | float) and budget_s > 0):
+        raise ValueError(f"budget_s: {budget_s!r}; allowed: > 0")
+    task = task or run_chunk
+    threads = 1 if workers is not None else None
+    base_toml = base.to_toml()
+    first = _spread(spec.n_runs, 1)
+    _, t_first = _timed(task, text, base_toml, first, True, threads)
+    _, t_warm = _timed(task, text, base_toml, first, True, threads)
+    cores = os.cpu_count() or 1
+    size = min(spec.chunk, spec.n_runs)
+    k = int(min(size, max(min(size, cores), budget_s / max(t_warm, 1e-6))))
+    ids = _spread(spec.n_runs, k)
+    df, t_batch = _timed(task, text, base_toml, ids, True, threads)
+    per_run = t_batch / len(ids)
+    io = _io_seconds(df, size)
+    chunk_s = per_run * size + (TASK_OVERHEAD_S if workers else 0.0)
+    parallel = min(workers, cores) if workers else 1
+    load = max(0.0, t_first - t_warm)
+    n_chunks = spec.n_chunks
+    seconds = load + n_chunks * chunk_s / parallel + n_chunks * io
+    if workers and local_cluster:
+        seconds += CLUSTER_START_S + WORKER_START_S * workers
+    invalid = int(df["status"].astype(str).str.startswith("invalid").sum()) if "status" in df \
+        else 0
+    return {"seconds": seconds, "load_s": load, "run_s": per_run, "chunk_s": chunk_s,
+            "io_s": io, "parallel": parallel, "calibrated": len(ids) + 2, "invalid": invalid,
+            "sampled": len(ids)}
+
+
+def _io_seconds(df, size: int) -> float:
+    """Writing one chunk's part, and reading it back (for metrics.parquet) [s]."""
+    import pandas as pd
+
+    from adaptarm.sweep.store import write_part
+
+    reps = max(1, -(-size // max(len(df), 1)))
+    frame = pd.concat([df] * reps, ignore_index=True).iloc[:size]
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "chunk-00000.parquet"
+        t0 = time.perf_counter()
+        write_part(frame, path, "0" * 64)
+        pd.read_parquet(path)
+        return time.perf_counter() - t0
+
+
+def estimate_seconds(spec, base, cores: int | None = None, *, text: str | None = None) -> float:
+    """The estimated wall time [s] of the local path (see :func:`estimate`).
+
+    ``cores`` is accepted for compatibility; the calibration measures the cores'
+    effect itself. ``text`` is the sweep file's text (default: the spec's JSON form).
+    """
+    del cores
+    if text is None:
+        import tomli_w
+
+        text = tomli_w.dumps(spec.model_dump(exclude_none=True))
+    return estimate(spec, text, base)["seconds"]

@@ -1,0 +1,141 @@
+"""Dask for sweeps: the scheduler address checked fast, chunks streamed and released.
+
+Chunks are submitted a window at a time and each result is handed over as it
+completes, then released on the cluster, so a worker that dies later costs only the
+chunks it was running (a finished chunk is never recomputed: nothing holds it). A chunk
+whose task keeps killing workers (Dask's ``KilledWorker``, after
+``distributed.scheduler.allowed-failures`` deaths) or raises comes back as a failure
+with its reason; the sweep goes on.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import socket
+import uuid
+
+_ADDRESS = re.compile(r"^(?:(tcp|tls)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(\d{1,5})$")
+#: Seconds to wait for a TCP connection, then for the scheduler's answer.
+CONNECT_TIMEOUT, HANDSHAKE_TIMEOUT = 3.0, 10.0
+
+
+def check_address(address: str) -> str:
+    """Check a scheduler address's form and that something listens there.
+
+    Returns
+    -------
+    str
+        The address, with ``tcp://`` added when no scheme was given.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``--scheduler``: malformed, unknown host, or nothing answering
+        within :data:`CONNECT_TIMEOUT` seconds.
+    """
+    m = _ADDRESS.match(address.strip()) if isinstance(address, str) else None
+    if m is None or not 1 <= int(m.group(3)) <= 65535:
+        raise ValueError(f"--scheduler {address!r}: not a scheduler address; allowed: "
+                         "tcp://HOST:PORT (or tls://HOST:PORT), port 1-65535")
+    scheme, host, port = m.group(1) or "tcp", m.group(2).strip("[]"), int(m.group(3))
+    try:
+        with socket.create_connection((host, port), timeout=CONNECT_TIMEOUT):
+            pass
+    except socket.gaierror as exc:
+        raise ValueError(f"--scheduler {address}: unknown host {host!r} "
+                         f"({exc.strerror or exc})") from None
+    except OSError as exc:
+        why = "no answer" if isinstance(exc, TimeoutError) else (exc.strerror or str(exc))
+        raise ValueError(f"--scheduler {address}: no Dask scheduler reachable there "
+                         f"({why}); start one (dask scheduler) or check the address") from None
+    return f"{scheme}://{m.group(2)}:{port}"
+
+
+def connect(*, scheduler: str | None, dask_local: int | None):
+    """``(client, cluster)``: a client of ``scheduler`` or of a new local cluster.
+
+    Raises
+    ------
+    ValueError
+        If the scheduler does not answer as a Dask scheduler in time.
+    """
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler:
+        try:
+            return Client(scheduler, timeout=HANDSHAKE_TIMEOUT), None
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"--scheduler {scheduler}: something listens there but no Dask "
+                             f"scheduler answered within {HANDSHAKE_TIMEOUT:g} s "
+                             f"({type(exc).__name__})") from None
+    cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
+    return Client(cluster), cluster
+
+
+def _reason(fut) -> str:
+    from dask.distributed import KilledWorker
+
+    if fut.status == "cancelled":
+        return "cancelled by the Dask scheduler (lost)"
+    exc = fut.exception()
+    if isinstance(exc, KilledWorker):
+        return ("KilledWorker: every Dask worker that ran this chunk died (a crash or "
+                "out of memory in one of its runs)")
+    first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+    return f"{type(exc).__name__}: {first}"[:500]
+
+
+def stream(client, task, args_of, todo, *, window: int | None = None):
+    """Run ``task(*args_of(ci, ids))`` for each chunk on the cluster, yielding as they end.
+
+    Parameters
+    ----------
+    client : dask.distributed.Client
+        The cluster.
+    task : callable
+        The chunk function (pickled to the workers).
+    args_of : callable
+        ``args_of(ci, ids)``: the task's arguments.
+    todo : iterable of (int, range)
+        Chunks to run (consumed lazily).
+    window : int, optional
+        Chunks in flight at once (default: twice the cluster's threads, at least 4).
+
+    Yields
+    ------
+    (ci, ids, DataFrame or None, reason or None)
+    """
+    from dask.distributed import as_completed
+
+    window = window or max(4, 2 * sum(client.nthreads().values()))
+    token = uuid.uuid4().hex[:8]
+    pending = iter(todo)
+    owner = {}
+    ac = as_completed()
+
+    def submit() -> None:
+        item = next(pending, None)
+        if item is not None:
+            ci, ids = item
+            fut = client.submit(task, *args_of(ci, ids), pure=False,
+                                key=f"adaptarm-chunk-{token}-{ci}")
+            owner[fut.key] = (ci, ids)
+            ac.add(fut)
+
+    for _ in range(window):
+        submit()
+    for fut in ac:
+        if fut.status not in ("finished", "error", "cancelled"):
+            ac.add(fut)  # its result was lost with a worker: wait for the recompute
+            continue
+        ci, ids = owner.pop(fut.key)
+        if fut.status == "finished":
+            df, reason = fut.result(), None
+        else:
+            df, reason = None, _reason(fut)
+        fut.release()  # nothing keeps the result on the cluster: never recomputed
+        del fut
+        submit()
+        yield ci, ids, df, reason

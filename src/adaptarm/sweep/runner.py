@@ -1,0 +1,220 @@
+"""Running (or resuming) a sweep into its folder: checks first, then chunks as they land."""
+
+from __future__ import annotations
+
+import time
+from numbers import Integral
+from pathlib import Path
+
+from adaptarm.sweep.chunk import failed_chunk, run_chunk, spec_hash
+from adaptarm.sweep.spec import chunks
+
+#: Upper bound of a table row's size on disk (in the part and in metrics.parquet).
+ROW_BYTES = 2048
+
+
+def parse_keep(keep) -> int | None:
+    """The K of ``--keep best:K`` (None when not given).
+
+    Raises
+    ------
+    ValueError
+        Naming ``--keep``, if it is not ``best:K`` with an integer K >= 1.
+    """
+    if keep is None:
+        return None
+    kind, _, count = str(keep).partition(":")
+    if kind != "best" or not count.isdigit() or not 1 <= int(count) <= 10**6:
+        raise ValueError(f"--keep {keep!r}: expected best:K with K in 1..1000000, e.g. "
+                         "best:10")
+    return int(count)
+
+
+def check_cluster_options(scheduler, dask_local) -> str | None:
+    """Check ``scheduler`` and ``dask_local``; returns the scheduler's full address.
+
+    Raises
+    ------
+    ValueError
+        Both given, ``dask_local`` not an integer in [1, 256], or a scheduler address
+        that is malformed or does not answer (:func:`~adaptarm.sweep.cluster.check_address`).
+    """
+    from adaptarm.sweep.cluster import check_address
+
+    if scheduler is not None and dask_local is not None:
+        raise ValueError("--scheduler and --dask-local: give one of them, not both")
+    if dask_local is not None and not (isinstance(dask_local, Integral)
+                                       and not isinstance(dask_local, bool)
+                                       and 1 <= dask_local <= 256):
+        raise ValueError(f"dask_local: {dask_local!r}; allowed: an integer in [1, 256]")
+    return None if scheduler is None else check_address(scheduler)
+
+
+def _landed(out: Path, ci: int, df, digest: str) -> None:
+    from adaptarm.sweep.store import part_path, write_part
+
+    write_part(df, part_path(out, ci), digest)
+    part_path(out, ci, failed=True).unlink(missing_ok=True)
+
+
+def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress,
+             finished) -> dict:
+    """Run the chunks of ``todo`` and write each as it lands; counts of computed, failed."""
+    from adaptarm.sweep.store import combine, part_path, write_part
+
+    counts = {"computed": 0, "failed": 0}
+    last, every = time.perf_counter(), 2.0
+
+    def landed(ci, ids, df, reason):
+        nonlocal last, every, finished
+        if reason is None:
+            _landed(out, ci, df, digest)
+        else:
+            write_part(failed_chunk(spec, ids, reason), part_path(out, ci, failed=True),
+                       digest)
+            counts["failed"] += 1
+        counts["computed"] += 1
+        finished += len(ids)
+        if progress is not None:
+            progress(finished, spec.n_runs)
+        if time.perf_counter() - last > every:  # keep metrics.parquet current as we go
+            t0 = time.perf_counter()
+            combine(out)
+            last = time.perf_counter()
+            every = max(2.0, 4 * (last - t0))  # combining costs at most a fifth
+
+    if client is not None:
+        from adaptarm.sweep.cluster import stream
+
+        for item in stream(client, task, lambda ci, ids: (text, base_toml, list(ids), True, 1),
+                           todo):
+            landed(*item)
+    else:
+        for ci, ids in todo:
+            try:
+                df, reason = task(text, base_toml, ids), None
+            except Exception as exc:  # noqa: BLE001 - recorded as the chunk's failure
+                df, reason = None, f"{type(exc).__name__}: {exc}"[:500]
+            landed(ci, ids, df, reason)
+    return counts
+
+
+def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | None = None,
+              keep: str | None = None, progress=None, task=None) -> dict:
+    """Run (or resume) a sweep; returns a summary.
+
+    Everything is checked before any run: the sweep file in full, ``keep``, the
+    cluster options and the scheduler's address, the output folder (writable, free
+    space, not another sweep's).
+
+    Parameters
+    ----------
+    path : path
+        The sweep file.
+    out_dir : path
+        Output folder; rerunning into the same folder computes only missing (and
+        failed) chunks.
+    scheduler : str, optional
+        Address of a running Dask scheduler (``tcp://host:port``).
+    dask_local : int, optional
+        Start a local Dask cluster of this many single-threaded worker processes.
+    keep : str, optional
+        ``"best:K"``: rerun the K runs of lowest ISE in full and save ``runs/run-ID.nc``.
+    progress : callable, optional
+        ``progress(done, total)`` in runs.
+    task : callable, optional
+        The chunk function (default :func:`~adaptarm.sweep.chunk.run_chunk`; tests
+        and instrumentation wrap it).
+
+    Returns
+    -------
+    dict
+        ``runs``, ``computed`` (chunks computed now), ``failed`` (of those, chunks that
+        failed), ``table`` (DataFrame), ``kept`` (run ids), ``notes`` (part files
+        computed again), ``out``.
+
+    Raises
+    ------
+    ValueError
+        With readable lines in ``args[0]``: a bad sweep file, option or folder.
+    """
+    from adaptarm.fileio import check_output_dir
+    from adaptarm.sweep.load import load_spec
+    from adaptarm.sweep.store import claim_folder, clean, combine, finished_parts, locked
+
+    try:
+        k = parse_keep(keep)
+        address = check_cluster_options(scheduler, dask_local)
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
+    spec, text, base = load_spec(path)
+    digest = spec_hash(text)
+    try:
+        out = check_output_dir(out_dir, option="--out",
+                               need_bytes=2 * ROW_BYTES * spec.n_runs + _keep_bytes(base, k),
+                               what="the sweep's tables (and kept records)")
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
+    meta = {"hash": digest, "runs": spec.n_runs, "chunk": spec.chunk, "sweep": text}
+    client = cluster = None
+    with locked(out):
+        claim_folder(out, digest, meta)
+        clean(out)
+        done, notes = finished_parts(out, spec, digest)
+        todo = ((ci, ids) for ci, ids in chunks(spec) if ci not in done)
+        finished = sum(len(spec.chunk_ids(ci)) for ci in done)
+        if progress is not None:
+            progress(finished, spec.n_runs)
+        try:
+            if address or dask_local:
+                from adaptarm.sweep.cluster import connect
+
+                try:
+                    client, cluster = connect(scheduler=address, dask_local=dask_local)
+                except ValueError as exc:
+                    raise ValueError([str(exc)]) from None
+            counts = _compute(spec, text, base.to_toml(), todo, out, digest, client=client,
+                              task=task or run_chunk, progress=progress, finished=finished)
+        finally:
+            if client is not None:
+                client.close()
+            if cluster is not None:
+                cluster.close()
+        table = combine(out)
+        kept = _keep(spec, base, table, out, k) if k else []
+    return {"runs": spec.n_runs, **counts, "table": table, "kept": kept, "notes": notes,
+            "out": out}
+
+
+def _keep_bytes(base, k) -> float:
+    from adaptarm.fileio import record_bytes
+
+    return k * record_bytes(base) if k else 0.0
+
+
+def _keep(spec, base, table, out: Path, k: int) -> list[int]:
+    from adaptarm.fileio import atomic_path
+    from adaptarm.simulate import simulate
+    from adaptarm.sweep.spec import run_values
+
+    if table is None or "ise" not in table:
+        return []
+    ok = table[table["status"] == "ok"] if "status" in table else table
+    ids = ok.nsmallest(k, "ise")["run_id"].astype(int).tolist()
+    (out / "runs").mkdir(exist_ok=True)
+    for rid in ids:
+        with atomic_path(out / "runs" / f"run-{rid}.nc") as tmp:
+            simulate(base.with_changes(run_values(spec, rid))).to_dataset().to_netcdf(
+                tmp, engine="netcdf4")
+    return ids
+
+
+def sweep_meta(out: Path) -> dict:
+    """A finished sweep folder's ``sweep.json`` (a clear error when absent or corrupt)."""
+    from adaptarm.sweep.store import SweepFolderError, read_meta
+
+    meta = read_meta(Path(out))
+    if meta is None or "sweep" not in meta:
+        raise SweepFolderError([f"DIR {out}: holds no sweep (no usable sweep.json)"])
+    return meta
+
