@@ -30,20 +30,30 @@ def initial_gain(f0, r: int) -> np.ndarray:
     return square_matrix(f0, r, "estimator.f0")
 
 
+def _array(value, field: str, allowed: str) -> np.ndarray:
+    """``value`` as a float array; a ragged or non-numeric nesting is refused by name."""
+    try:
+        return np.asarray(value, dtype=float)
+    except (ValueError, TypeError):
+        raise ValueError(f"{field}: {value!r} is not a scalar, a list or a list of equal-"
+                         f"length lists of numbers; allowed: {allowed}") from None
+
+
 def diagonal(g, n: int, field: str = "gain") -> np.ndarray:
     """A diagonal gain as an (n,) array from a scalar or a list.
 
     Raises
     ------
     ValueError
-        If a list does not have ``n`` entries.
+        Naming ``field``, if a list does not have ``n`` entries or is ragged.
     """
-    arr = np.asarray(g, dtype=float)
+    arr = _array(g, field, f"a scalar or {n} values")
     if arr.ndim == 0:
         return np.full(n, float(arr))
     if arr.shape == (n,):
         return arr.copy()
-    raise ValueError(f"{field}: {len(arr)} values; allowed: a scalar or {n} values")
+    what = f"{len(arr)} values" if arr.ndim == 1 else f"shape {arr.shape}"
+    raise ValueError(f"{field}: {what}; allowed: a scalar or {n} values")
 
 
 def square_matrix(value, n: int, field: str) -> np.ndarray:
@@ -52,9 +62,9 @@ def square_matrix(value, n: int, field: str) -> np.ndarray:
     Raises
     ------
     ValueError
-        Naming ``field``, if the shape fits none of these.
+        Naming ``field``, if the shape fits none of these (or the lists are ragged).
     """
-    arr = np.asarray(value, dtype=float)
+    arr = _array(value, field, f"scalar, ({n},) or ({n}, {n})")
     if arr.ndim == 0:
         return float(arr) * np.eye(n)
     if arr.shape == (n,):
