@@ -16,10 +16,13 @@ output path is checked before the work by :mod:`adaptarm.fileio`.
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from importlib import import_module
 from typing import Annotated
 
+import click
 import typer
+from typer.core import TyperGroup
 
 from adaptarm.cli.common import DEFAULT_SCENARIO, load_config, parse_assignment
 
@@ -29,7 +32,36 @@ __all__ = ["COMMAND_MODULES", "DEFAULT_SCENARIO", "app", "load_config", "main",
 #: Modules of ``adaptarm.cli`` that add commands, in the order ``--help`` lists them.
 COMMAND_MODULES = ("reproduce", "run", "sweep", "info")
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
+
+
+@contextmanager
+def _literal_errors():
+    """Click's own usage errors quote user text: escape it as our messages are."""
+    try:
+        yield
+    except click.ClickException as exc:
+        from adaptarm.cli.output import visible
+
+        exc.message = visible(exc.message, one_line=True)
+        if isinstance(exc, click.NoSuchOption) and exc.possibilities:
+            exc.possibilities = [visible(p, one_line=True) for p in exc.possibilities]
+        raise
+
+
+class _Group(TyperGroup):
+    """The command group, with every usage error printed literally (one line)."""
+
+    def make_context(self, *args, **kwargs):  # noqa: D102 - click's
+        with _literal_errors():
+            return super().make_context(*args, **kwargs)
+
+    def invoke(self, ctx):  # noqa: D102 - click's
+        with _literal_errors():
+            return super().invoke(ctx)
+
+
+app = typer.Typer(cls=_Group, add_completion=False, no_args_is_help=True,
+                  rich_markup_mode=None,
                   pretty_exceptions_show_locals=False,
                   help="Adaptive computed-torque control with on-line supervision "
                        "(De la Sen & Almansa, 2002).")

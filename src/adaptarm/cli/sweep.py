@@ -54,6 +54,10 @@ def _dry_run(sweep_file: Path, out: Path, scheduler, dask_local) -> None:
     say(f"{spec.n_runs} runs in {spec.n_chunks} chunks of {spec.chunk}{resume}; estimated "
         f"{est['seconds'] + t_load:.1f} s on {where} (calibrated on {est['calibrated']} "
         f"runs here: {est['run_s'] * 1e3:.3g} ms a run, loading {est['load_s']:.1f} s)")
+    if est["load_s"] > 5:
+        say(f"(loading took {est['load_s']:.0f} s: the compiled loop was built here, once, "
+            "and is cached now; the sweep itself should take about "
+            f"{est['seconds'] - est['load_s'] + t_load:.1f} s)")
     if est["invalid"]:
         warn(f"{est['invalid']} of {est['sampled']} sampled runs have an invalid config "
              "(a combination of axis values): their rows will say why")
