@@ -5,8 +5,9 @@ its axes) through the chunk function the sweep uses, in this process:
 
 1. one run, twice: the first pays the loading (or compiling) of the compiled loop,
    the second is warm;
-2. a batch of up to one chunk of sampled runs, as the sweep would run it (all cores
-   for the local path, one thread for a Dask worker), sized to fit the time budget;
+2. up to :data:`MAX_BATCHES` batches of up to one chunk of sampled runs each, as the
+   sweep would run them (all cores for the local path, one thread for a Dask
+   worker), as many as fit the time budget;
 3. the writing and reading of one chunk's table (the part file, and its share of
    metrics.parquet).
 
@@ -27,6 +28,8 @@ import numpy as np
 
 #: Start-up of a local Dask cluster, and per worker [s] (its process and imports).
 CLUSTER_START_S, WORKER_START_S = 1.2, 0.4
+#: Most calibration batches (of up to a chunk each).
+MAX_BATCHES = 8
 #: Per-task overhead of Dask (scheduling, pickling a chunk's table) [s].
 TASK_OVERHEAD_S = 0.01
 
@@ -90,10 +93,16 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     cores = os.cpu_count() or 1
     size = min(spec.chunk, spec.n_runs)
     k = int(min(size, max(min(size, cores), budget_s / max(t_warm, 1e-6))))
-    ids = _spread(spec.n_runs, k)
-    df, t_batch = _timed(task, text, base_toml, ids, True, threads)
-    per_run = t_batch / len(ids)
-    io = _io_seconds(df, size)
+    guess = t_warm * k / (1 if workers else min(cores, k))
+    batches = int(min(MAX_BATCHES, spec.n_chunks, max(1, budget_s / max(guess, 1e-6))))
+    ids = _spread(spec.n_runs, k * batches)
+    times, frames = [], []
+    for b in range(batches):
+        df, t = _timed(task, text, base_toml, ids[b::batches], True, threads)
+        times.append(t / len(ids[b::batches]))
+        frames.append(df)
+    per_run = float(np.mean(times))
+    io = min(_io_seconds(frames[0], size) for _ in range(2))
     chunk_s = per_run * size + (TASK_OVERHEAD_S if workers else 0.0)
     parallel = min(workers, cores) if workers else 1
     load = max(0.0, t_first - t_warm)
@@ -101,8 +110,8 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     seconds = load + n_chunks * chunk_s / parallel + n_chunks * io
     if workers and local_cluster:
         seconds += CLUSTER_START_S + WORKER_START_S * workers
-    invalid = int(df["status"].astype(str).str.startswith("invalid").sum()) if "status" in df \
-        else 0
+    statuses = [str(s) for f in frames if "status" in f for s in f["status"]]
+    invalid = sum(s.startswith("invalid") for s in statuses)
     return {"seconds": seconds, "load_s": load, "run_s": per_run, "chunk_s": chunk_s,
             "io_s": io, "parallel": parallel, "calibrated": len(ids) + 2, "invalid": invalid,
             "sampled": len(ids)}

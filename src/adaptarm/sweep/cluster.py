@@ -4,8 +4,10 @@ Chunks are submitted a window at a time and each result is handed over as it
 completes, then released on the cluster, so a worker that dies later costs only the
 chunks it was running (a finished chunk is never recomputed: nothing holds it). A chunk
 whose task keeps killing workers (Dask's ``KilledWorker``, after
-``distributed.scheduler.allowed-failures`` deaths) or raises comes back as a failure
-with its reason; the sweep goes on.
+``distributed.scheduler.allowed-failures`` deaths, twice: a chunk that only ran beside
+the culprit gets a second chance) or raises comes back as a failure with its reason;
+the sweep goes on. A local cluster gives each worker one task at a time, so a death
+takes only the chunk it was running.
 """
 
 from __future__ import annotations
@@ -52,6 +54,31 @@ def check_address(address: str) -> str:
     return f"{scheme}://{m.group(2)}:{port}"
 
 
+def _identity(address: str) -> dict:
+    """Ask ``address`` who it is, within :data:`HANDSHAKE_TIMEOUT`.
+
+    (A Client may wait for ever on a listener that never answers.)
+    """
+    import asyncio
+
+    from distributed.core import rpc
+
+    async def ask():
+        r = rpc(address, timeout=HANDSHAKE_TIMEOUT)
+        try:
+            return await r.identity()
+        finally:
+            await r.close_rpc()
+
+    async def bounded():
+        return await asyncio.wait_for(ask(), HANDSHAKE_TIMEOUT)
+
+    who = asyncio.run(bounded())
+    if not isinstance(who, dict) or who.get("type") != "Scheduler":
+        raise ValueError(f"not a scheduler: {str(who)[:80]}")
+    return who
+
+
 def connect(*, scheduler: str | None, dask_local: int | None):
     """``(client, cluster)``: a client of ``scheduler`` or of a new local cluster.
 
@@ -64,13 +91,18 @@ def connect(*, scheduler: str | None, dask_local: int | None):
 
     if scheduler:
         try:
+            _identity(scheduler)
             return Client(scheduler, timeout=HANDSHAKE_TIMEOUT), None
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError, TypeError, KeyError) as exc:
             raise ValueError(f"--scheduler {scheduler}: something listens there but no Dask "
                              f"scheduler answered within {HANDSHAKE_TIMEOUT:g} s "
                              f"({type(exc).__name__})") from None
-    cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.CRITICAL)
+    import dask
+
+    # one task on a worker at a time: a worker that dies takes only its running chunk
+    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}):
+        cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 
@@ -115,17 +147,18 @@ def stream(client, task, args_of, todo, *, window: int | None = None):
     owner = {}
     ac = as_completed()
 
-    def submit() -> None:
-        item = next(pending, None)
+    def submit(item=None, again: bool = False) -> None:
+        item = item or next(pending, None)
         if item is not None:
             ci, ids = item
             fut = client.submit(task, *args_of(ci, ids), pure=False,
-                                key=f"adaptarm-chunk-{token}-{ci}")
+                                key=f"adaptarm-chunk-{token}-{ci}{'-again' * again}")
             owner[fut.key] = (ci, ids)
             ac.add(fut)
 
     for _ in range(window):
         submit()
+    retried = set()
     for fut in ac:
         if fut.status not in ("finished", "error", "cancelled"):
             ac.add(fut)  # its result was lost with a worker: wait for the recompute
@@ -137,5 +170,9 @@ def stream(client, task, args_of, todo, *, window: int | None = None):
             df, reason = None, _reason(fut)
         fut.release()  # nothing keeps the result on the cluster: never recomputed
         del fut
+        if reason is not None and reason.startswith("KilledWorker") and ci not in retried:
+            retried.add(ci)  # once more, alone: it may have died beside the culprit
+            submit((ci, ids), again=True)
+            continue
         submit()
         yield ci, ids, df, reason

@@ -30,8 +30,6 @@ from adaptarm.fileio import atomic_file, claim, remove_temps
 HASH_KEY = b"adaptarm.sweep_hash"
 LOCK = ".adaptarm-sweep.lock"
 _PART = re.compile(r"^(chunk|failed)-(\d+)\.parquet$")
-#: Names a sweep folder may hold (anything else: the folder is someone else's).
-OWN = {"sweep.json", LOCK, "parts", "metrics.parquet", "runs"}
 
 
 class SweepFolderError(ValueError):
@@ -78,10 +76,21 @@ def read_meta(out: Path) -> dict | None:
 
 
 def foreign_entries(out: Path) -> list[str]:
-    """Entries of ``out`` that a sweep does not write (temporary files aside)."""
+    """Entries of an unclaimed ``out`` that a new sweep must not take over.
+
+    Before ``sweep.json`` exists a sweep has written only its lock (and perhaps a
+    temporary file); anything else, parts included, is someone else's.
+    """
     from adaptarm.fileio import is_temp
 
-    return sorted(e for e in os.listdir(out) if e not in OWN and not is_temp(e))
+    def ours(name: str) -> bool:
+        path = out / name
+        if name == LOCK or is_temp(name):
+            return True
+        return name == "parts" and path.is_dir() and not path.is_symlink() and \
+            not any(path.iterdir())
+
+    return sorted(e for e in os.listdir(out) if not ours(e))
 
 
 def claim_folder(out: Path, digest: str, meta: dict) -> None:
