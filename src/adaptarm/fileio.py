@@ -115,8 +115,14 @@ def check_output_dir(path, *, option: str = "--out", need_bytes: float = 0,
         free space. Folders this call created are removed again.
     """
     path = Path(path)
-    if str(path) == "":
-        raise ValueError(f"{option}: empty path; allowed: a folder")
+    try:
+        return _check_dir(path, option, need_bytes, what)
+    except OSError as exc:  # a name too long, a loop of links: the path itself is unusable
+        raise ValueError(f"{option} {path}: cannot use this path ({_reason(exc)}); allowed: "
+                         "a folder you can write to") from None
+
+
+def _check_dir(path: Path, option: str, need_bytes: float, what: str) -> Path:
     if path.exists() and not path.is_dir():
         raise ValueError(f"{option} {path}: is a file; allowed: a folder (created if "
                          "missing), e.g. a new name")
@@ -174,8 +180,15 @@ def check_output_file(path, *, option: str = "--out", need_bytes: float = 0,
         a wrong suffix, a location the system refuses, too little free space.
     """
     path = Path(path)
-    if str(path) in ("", "."):
-        raise ValueError(f"{option}: empty path; allowed: a file name")
+    try:
+        return _check_file(path, option, need_bytes, suffixes, what)
+    except OSError as exc:
+        raise ValueError(f"{option} {path}: cannot use this path ({_reason(exc)}); allowed: "
+                         "a file you can write") from None
+
+
+def _check_file(path: Path, option: str, need_bytes: float, suffixes: tuple[str, ...],
+                what: str) -> Path:
     if path.is_dir():
         example = path / ("out" + (suffixes[0] if suffixes else ".csv"))
         raise ValueError(f"{option} {path}: is a folder; allowed: a file path, e.g. "

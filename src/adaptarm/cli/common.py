@@ -14,7 +14,8 @@ from adaptarm.fileio import parse_toml, read_text_file
 #: The scenario ``adaptarm run`` uses when given no config.
 DEFAULT_SCENARIO = "paper-5.1-unsupervised"
 
-ConfigArg = Annotated[Path | None, typer.Argument(help="TOML config file.")]
+ConfigArg = Annotated[Path | None, typer.Argument(metavar="CONFIG",
+                                                 help="TOML config file.")]
 SetOption = Annotated[list[str] | None, typer.Option(
     "--set", help="Change a field: dotted.key=value (TOML value). Repeatable.")]
 

@@ -19,7 +19,9 @@ def scenarios() -> None:
                 for name in adaptarm.scenarios())))
 
 
-def config_show(name: Annotated[str, typer.Argument(help="Scenario name.")]) -> None:
+def config_show(
+        name: Annotated[str, typer.Argument(metavar="NAME", help="Scenario name.")],
+) -> None:
     """Print a scenario's full TOML (every field), to start a new config from."""
     import adaptarm
 

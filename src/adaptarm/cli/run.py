@@ -111,7 +111,8 @@ def laws(
 
 
 def animate(
-    runs: Annotated[list[Path], typer.Argument(help="One or two run.nc files.")],
+    runs: Annotated[list[Path], typer.Argument(metavar="RUNS",
+                                               help="One or two run.nc files.")],
     out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("arm.gif"),
     frames: Annotated[int, typer.Option(min=2, max=2000, help="Frames.")] = 60,
 ) -> None:

@@ -72,7 +72,7 @@ def _done(out: Path, spec) -> set[int]:
 
 
 def sweep(
-    sweep_file: Annotated[Path, typer.Argument(help="Sweep file (TOML).")],
+    sweep_file: Annotated[Path, typer.Argument(metavar="SWEEP", help="Sweep file (TOML).")],
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("sweep-out"),
     scheduler: Annotated[str | None, typer.Option(
         help="Address of a running Dask scheduler, tcp://HOST:PORT.")] = None,
@@ -130,7 +130,7 @@ def _report(summary: dict, out: Path) -> None:
 
 
 def sweep_plot(
-    out: Annotated[Path, typer.Argument(help="A sweep's output folder.")],
+    out: Annotated[Path, typer.Argument(metavar="DIR", help="A sweep's output folder.")],
     metric: Annotated[str, typer.Option(help="Metric column to plot.")] = "ise",
     axes: Annotated[str | None, typer.Option(
         help="Two grid fields for the heat map, FIELD1,FIELD2 (with more than two axes; "
