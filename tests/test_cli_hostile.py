@@ -250,3 +250,13 @@ def test_a_nested_set_table_changes_only_its_fields():
     base = adaptarm.load_scenario("paper-5.2")
     assert cfg.simulation.duration == 0.3
     assert cfg.simulation.substeps == base.simulation.substeps
+
+
+def test_a_plant_the_library_refuses_at_run_time_is_an_error_line(tmp_path):
+    """Found by the fuzz test: Pinocchio refuses the Panda with m1 = 0.0625 (inertia not
+    positive) although the config validates; the CLI says so in one line."""
+    r = invoke("run", "--scenario", "panda-payload", "--set", "robot.true_values.m1=0.0625",
+               "--set", "simulation.duration=0.003", "--no-plots", "--out", tmp_path / "o")
+    assert r.exit_code == 2
+    (line,) = errors(r)
+    assert line.startswith("error: config: refused while running: RuntimeError: ")

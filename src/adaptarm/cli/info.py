@@ -7,7 +7,7 @@ from typing import Annotated
 import typer
 
 from adaptarm.cli.common import ConfigArg, SetOption, load_config
-from adaptarm.cli.output import fail, say, show, table
+from adaptarm.cli.output import fail, refusals, say, show, table
 
 
 def scenarios() -> None:
@@ -49,10 +49,8 @@ def config_params(
         fail(exc)
     from adaptarm.inputs import prepare
 
-    try:
+    with refusals("config"):
         _, meta = prepare(cfg, lean=True)
-    except ValueError as exc:
-        fail(exc)
     arm, base = meta["arm"], meta["base"]
     unknown = set(base.full_names if base else meta["unknown"])
     show(table(f"{arm.name}: {arm.n_joints} joints ({arm.source})",

@@ -115,6 +115,27 @@ def fail(problems, *, code: int = 2) -> NoReturn:
     raise typer.Exit(code=code)
 
 
+@contextmanager
+def refusals(what: str) -> Iterator[None]:
+    """Turn what the work raises into error lines (exit 2), never a traceback.
+
+    A ``ValueError`` is the input's fault and already says why; anything else (a
+    library refusing a config that adaptarm's checks let through) is reported with
+    ``what`` (the input it came from) and its type. ``OSError`` (the caller names the
+    path) and ``KeyboardInterrupt`` pass.
+    """
+    try:
+        yield
+    except ValueError as exc:
+        fail(exc)
+    except OSError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the last line of defence at the boundary
+        first = (str(exc).strip().splitlines() or [""])[0]
+        fail([f"{what}: refused while running: {type(exc).__name__}: {first} (a check "
+              "adaptarm should make when reading the input; please report it)"])
+
+
 def table(title, columns: Iterable, rows: Iterable[Iterable], *,
           right: Iterable[str] = ()) -> Table:
     """A table whose title, headers and cells are all literal text.

@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from adaptarm.cli.common import DEFAULT_SCENARIO, ConfigArg, SetOption, load_config
-from adaptarm.cli.output import fail, progress_bar, say, show, table, warn
+from adaptarm.cli.output import fail, progress_bar, refusals, say, show, table, warn
 
 METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
                  "final_param_error", "wall_time_s")
@@ -36,11 +36,8 @@ def run(
         fail(exc)
     import adaptarm
 
-    with progress_bar(cfg.name, cfg.simulation.duration) as update:
-        try:
-            result = adaptarm.simulate(cfg, progress=update)
-        except ValueError as exc:  # a run the config allows but this machine cannot hold
-            fail(exc)
+    with progress_bar(cfg.name, cfg.simulation.duration) as update, refusals("config"):
+        result = adaptarm.simulate(cfg, progress=update)
     try:
         result.save(out, plots=False)
     except OSError as exc:
@@ -81,11 +78,9 @@ def laws(
         fail(exc)
     from adaptarm.experiments.laws import LAW_ORDER, compare_laws
 
-    with progress_bar(f"{cfg.name}: laws", len(LAW_ORDER), counts=True) as update:
-        try:
-            rows = compare_laws(cfg, progress=update)
-        except ValueError as exc:
-            fail(exc)
+    with progress_bar(f"{cfg.name}: laws", len(LAW_ORDER), counts=True) as update, \
+            refusals("config"):
+        rows = compare_laws(cfg, progress=update)
     smp = cfg.sampling
     j = smp.joint
     title = (f"{cfg.name}: sampling laws, T in [{smp.t_min:g}, {smp.t_max:g}] s, "
@@ -139,10 +134,8 @@ def animate(
         except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
             fail([f"RUNS {p}: not a readable run record ({type(exc).__name__}: {exc})"])
     try:
-        with atomic_path(out) as tmp:
+        with refusals("RUNS"), atomic_path(out) as tmp:
             draw(loaded, tmp, frames=frames)
-    except ValueError as exc:
-        fail([f"RUNS: {exc}"])
     except OSError as exc:
         fail([f"--out {out}: cannot write it ({exc.strerror or exc})"])
     say(f"wrote {out}")
