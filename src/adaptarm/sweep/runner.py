@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import time
 from numbers import Integral
 from pathlib import Path
@@ -138,7 +139,6 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
     ValueError
         With readable lines in ``args[0]``: a bad sweep file, option or folder.
     """
-    from adaptarm.fileio import check_output_dir
     from adaptarm.sweep.load import load_spec
     from adaptarm.sweep.store import claim_folder, clean, combine, finished_parts, locked
 
@@ -149,14 +149,8 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         raise ValueError([str(exc)]) from None
     spec, text, base = load_spec(path)
     digest = spec_hash(text)
-    try:
-        out = check_output_dir(out_dir, option="--out",
-                               need_bytes=2 * ROW_BYTES * spec.n_runs + _keep_bytes(base, k),
-                               what="the sweep's tables (and kept records)")
-    except ValueError as exc:
-        raise ValueError([str(exc)]) from None
+    out = _checked_out(out_dir, spec, base, k)
     meta = {"hash": digest, "runs": spec.n_runs, "chunk": spec.chunk, "sweep": text}
-    client = cluster = None
     with locked(out):
         claim_folder(out, digest, meta)
         clean(out)
@@ -165,25 +159,45 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         finished = sum(len(spec.chunk_ids(ci)) for ci in done)
         if progress is not None:
             progress(finished, spec.n_runs)
-        try:
-            if address or dask_local:
-                from adaptarm.sweep.cluster import connect
-
-                try:
-                    client, cluster = connect(scheduler=address, dask_local=dask_local)
-                except ValueError as exc:
-                    raise ValueError([str(exc)]) from None
+        with _cluster(address, dask_local) as client:
             counts = _compute(spec, text, base.to_toml(), todo, out, digest, client=client,
                               task=task or run_chunk, progress=progress, finished=finished)
-        finally:
-            if client is not None:
-                client.close()
-            if cluster is not None:
-                cluster.close()
         table = combine(out)
         kept = _keep(spec, base, table, out, k) if k else []
     return {"runs": spec.n_runs, **counts, "table": table, "kept": kept, "notes": notes,
             "out": out}
+
+
+def _checked_out(out_dir, spec, base, k) -> Path:
+    """The output folder, checked (and made) before any run."""
+    from adaptarm.fileio import check_output_dir
+
+    try:
+        return check_output_dir(out_dir, option="--out",
+                                need_bytes=2 * ROW_BYTES * spec.n_runs + _keep_bytes(base, k),
+                                what="the sweep's tables (and kept records)")
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
+
+
+@contextlib.contextmanager
+def _cluster(address, dask_local):
+    """A Dask client for the sweep (None for the local path), closed afterwards."""
+    if not (address or dask_local):
+        yield None
+        return
+    from adaptarm.sweep.cluster import connect
+
+    try:
+        client, cluster = connect(scheduler=address, dask_local=dask_local)
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
+    try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def _keep_bytes(base, k) -> float:

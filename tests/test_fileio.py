@@ -1,0 +1,96 @@
+"""The atomic writer and the output checks (adaptarm.fileio, adaptarm.outpaths)."""
+
+import os
+import stat
+
+import pytest
+
+from adaptarm.fileio import (
+    atomic_file,
+    atomic_path,
+    check_output_dir,
+    check_output_file,
+    is_temp,
+    remove_temps,
+    write_json,
+    write_text,
+)
+
+
+def test_a_failed_write_leaves_the_old_file_and_no_temp(tmp_path):
+    target = tmp_path / "t.json"
+    target.write_text("old")
+    with pytest.raises(RuntimeError), atomic_file(target, "w") as f:
+        f.write("half of the new")
+        raise RuntimeError("killed mid-write")
+    assert target.read_text() == "old" and os.listdir(tmp_path) == ["t.json"]
+    with pytest.raises(RuntimeError), atomic_path(target) as tmp:
+        tmp.write_text("half")
+        assert is_temp(tmp) and tmp.parent == tmp_path and tmp.suffix == ".json"
+        raise RuntimeError
+    assert target.read_text() == "old" and os.listdir(tmp_path) == ["t.json"]
+
+
+def test_a_symlink_at_the_target_is_replaced_not_followed(tmp_path):
+    victim = tmp_path / "victim"
+    victim.write_text("precious")
+    target = tmp_path / "out.txt"
+    target.symlink_to(victim)
+    write_text(target, "new")
+    assert victim.read_text() == "precious"
+    assert not target.is_symlink() and target.read_text() == "new"
+
+
+def test_written_files_have_the_usual_permissions(tmp_path):
+    mask = os.umask(0o022)
+    try:
+        write_json(tmp_path / "m.json", {"a": 1})
+    finally:
+        os.umask(mask)
+    assert stat.S_IMODE((tmp_path / "m.json").stat().st_mode) == 0o644
+
+
+def test_remove_temps_touches_only_temp_names_and_never_follows(tmp_path):
+    victim = tmp_path / "victim"
+    victim.write_text("precious")
+    (tmp_path / "d").mkdir()
+    keep = tmp_path / "d" / "chunk-00001.parquet"
+    keep.write_text("data")
+    stale = tmp_path / "d" / ".chunk-00002.parquet.ab_3x9kq.tmp.parquet"
+    stale.write_text("half")
+    link = tmp_path / "d" / ".metrics.parquet.zzzzzzzz.tmp.parquet"
+    link.symlink_to(victim)
+    assert sorted(p.name for p in remove_temps(tmp_path / "d")) == sorted([stale.name,
+                                                                          link.name])
+    assert os.listdir(tmp_path / "d") == [keep.name] and victim.read_text() == "precious"
+
+
+def test_check_output_dir(tmp_path):
+    (tmp_path / "f").write_text("x")
+    for path, needle in ((tmp_path / "f", "is a file"),
+                         (tmp_path / "f" / "sub", "is a file, not a folder"),
+                         ("/proc/x", "cannot write there"),
+                         (tmp_path / ("n" * 300), "cannot use this path")):
+        with pytest.raises(ValueError, match=needle) as exc:
+            check_output_dir(path, option="--out")
+        assert str(exc.value).startswith(f"--out {path}: ")
+    assert check_output_dir(tmp_path / "a" / "b").is_dir()
+    with pytest.raises(ValueError, match="needs up to 8e\\+03 GiB") as exc:
+        check_output_dir(tmp_path / "big" / "er", need_bytes=8e3 * 2**30, what="the record")
+    assert "the record" in str(exc.value) and not (tmp_path / "big").exists()
+    with pytest.raises(ValueError, match="need_bytes"):
+        check_output_dir(tmp_path, need_bytes=float("nan"))
+
+
+def test_check_output_file(tmp_path):
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(ValueError, match="is a folder; allowed: a file path"):
+        check_output_file(tmp_path, option="--csv")
+    with pytest.raises(ValueError, match="f is a file, not a folder"):
+        check_output_file(tmp_path / "f" / "x.csv", option="--csv")
+    with pytest.raises(ValueError, match="suffix '.png'; allowed: .gif"):
+        check_output_file(tmp_path / "a.png", suffixes=(".gif",))
+    with pytest.raises(ValueError, match="--out /proc/x.gif: cannot write there"):
+        check_output_file("/proc/x.gif", suffixes=(".gif",))
+    assert check_output_file(tmp_path / "new" / "x.GIF", suffixes=(".gif",)).parent.is_dir()
+    assert check_output_file(tmp_path / "f") == tmp_path / "f"  # replaced when written
