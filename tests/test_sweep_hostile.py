@@ -253,6 +253,17 @@ def test_claim_is_exclusive_under_a_race(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["sweep.json"]
 
 
+def test_a_planted_lock_link_is_refused_not_followed(tmp_path):
+    victim = tmp_path / "victim"
+    victim.write_text("precious")
+    spec = sweep_file(tmp_path, GRID)
+    (tmp_path / "o").mkdir()
+    (tmp_path / "o" / ".adaptarm-sweep.lock").symlink_to(victim)
+    r = invoke("sweep", spec, "--out", tmp_path / "o")
+    assert r.exit_code == 2 and "cannot open its lock" in r.stderr
+    assert victim.read_text() == "precious"
+
+
 def test_a_foreign_folder_is_not_taken(tmp_path):
     (tmp_path / "o").mkdir()
     (tmp_path / "o" / "thesis.tex").write_text("mine")

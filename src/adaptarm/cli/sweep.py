@@ -100,6 +100,10 @@ def sweep(
                                 keep=keep, progress=update)
         except ValueError as exc:
             fail(exc)
+        except OSError as exc:  # the disk filled up, a folder vanished: what landed stays
+            fail([f"--out {out}: cannot write {exc.filename or 'there'} "
+                  f"({exc.strerror or exc}); the chunks already written are kept: rerun "
+                  "to resume"])
     for note in summary["notes"]:
         warn(note)
     _report(summary, out)

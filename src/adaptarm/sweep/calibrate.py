@@ -9,7 +9,9 @@ its axes) through the chunk function the sweep uses, in this process:
    sweep would run them (all cores for the local path, one thread for a Dask
    worker), as many as fit the time budget;
 3. the writing and reading of one chunk's table (the part file, and its share of
-   metrics.parquet).
+   metrics.parquet);
+4. for Dask, one chunk in a fresh Python process: a worker's import and loading of the
+   compiled loop, which every worker pays (at once, on the cores they share).
 
 The estimate is then: loading + chunks x (time of a chunk + its files), the chunks
 divided over the Dask workers (at most the cores they share here), plus a cluster's
@@ -106,6 +108,9 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     chunk_s = per_run * size + (TASK_OVERHEAD_S if workers else 0.0)
     parallel = min(workers, cores) if workers else 1
     load = max(0.0, t_first - t_warm)
+    if workers:  # each worker is a fresh process: it pays the loading whatever we did here
+        cold = _cold_start(text, base_toml, first) - t_warm
+        load = max(load, cold) * workers / parallel
     n_chunks = spec.n_chunks
     seconds = load + n_chunks * chunk_s / parallel + n_chunks * io
     if workers and local_cluster:
@@ -115,6 +120,24 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     return {"seconds": seconds, "load_s": load, "run_s": per_run, "chunk_s": chunk_s,
             "io_s": io, "parallel": parallel, "calibrated": len(ids) + 2, "invalid": invalid,
             "sampled": len(ids)}
+
+
+def _cold_start(text: str, base_toml: str, ids: list[int]) -> float:
+    """Seconds a fresh Python process takes to import adaptarm and run one chunk."""
+    import pickle
+    import subprocess
+    import sys
+
+    code = ("import pickle, sys, time\nt = time.perf_counter()\n"
+            "from adaptarm.sweep.chunk import run_chunk\n"
+            "run_chunk(*pickle.load(sys.stdin.buffer))\nprint(time.perf_counter() - t)")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+    r = subprocess.run([sys.executable, "-c", code], input=pickle.dumps(
+        (text, base_toml, ids, True, 1)), capture_output=True, env=env, timeout=900)
+    try:
+        return float(r.stdout.decode().strip().splitlines()[-1])
+    except (ValueError, IndexError):  # it failed: the sweep's own runs will say why
+        return 0.0
 
 
 def _io_seconds(df, size: int) -> float:

@@ -141,6 +141,8 @@ def stream(client, task, args_of, todo, *, window: int | None = None):
     """
     from dask.distributed import as_completed
 
+    if window is not None and not (isinstance(window, int) and window >= 1):
+        raise ValueError(f"window: {window!r}; allowed: an integer >= 1")
     window = window or max(4, 2 * sum(client.nthreads().values()))
     token = uuid.uuid4().hex[:8]
     pending = iter(todo)

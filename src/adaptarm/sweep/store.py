@@ -44,7 +44,12 @@ def locked(out: Path):
     except ImportError:  # no flock (Windows): the exclusive claim still protects
         yield
         return
-    fd = os.open(out / LOCK, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o666)
+    try:
+        fd = os.open(out / LOCK, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o666)
+    except OSError as exc:  # a planted link (no following), or no rights
+        raise SweepFolderError([f"--out {out}: cannot open its lock {out / LOCK} "
+                                f"({exc.strerror or exc}); remove it if it is not a file "
+                                "adaptarm made"]) from None
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
