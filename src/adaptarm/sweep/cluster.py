@@ -91,7 +91,8 @@ def connect(*, scheduler: str | None, dask_local: int | None):
 
     if scheduler:
         try:
-            _identity(scheduler)
+            if scheduler.startswith("tcp://"):  # (TLS needs the user's security settings)
+                _identity(scheduler)
             return Client(scheduler, timeout=HANDSHAKE_TIMEOUT), None
         except (OSError, TimeoutError, ValueError, TypeError, KeyError) as exc:
             raise ValueError(f"--scheduler {scheduler}: something listens there but no Dask "
