@@ -123,7 +123,7 @@ def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None,
     from matplotlib.figure import Figure
     from PIL import Image
 
-    from adaptarm.experiments._atomic import replacing
+    from adaptarm.fileio import atomic_path
     from adaptarm.robots import is_urdf
 
     results = list(results)
@@ -151,7 +151,8 @@ def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None,
         buf = io.BytesIO()
         fig.savefig(buf, format="png", dpi=80)
         images.append(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
-    with replacing(out) as tmp:
+    Path(out).parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(out) as tmp:
         if still:
             images[0].save(tmp, format="PNG")
         else:

@@ -13,7 +13,7 @@ import tomllib
 from typing import Any
 
 import tomli_w
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, model_validator
 
 from adaptarm.config.settings import (
     ControllerSettings,
@@ -32,7 +32,8 @@ from adaptarm.config.settings import (
 __all__ = ["Config", "ControllerSettings", "EstimatorSettings", "FaultSettings",
            "LinkSettings", "PlantEvent", "RobotSettings", "SamplingSettings",
            "SimulationSettings", "SupervisorSettings", "TrajectorySettings",
-           "format_validation_error", "readable_errors", "reference_markdown", "FREE_DICTS"]
+           "flat_changes", "format_validation_error", "readable_errors", "reference_markdown",
+           "toml_value", "FREE_DICTS"]
 
 
 class Config(Frozen):
@@ -115,33 +116,26 @@ def _child(node, part: str, dotted: str):
     raise ValueError(f"{dotted}: no such config section {part!r}")
 
 
-def readable_errors(exc: Exception) -> list[str]:
-    """The lines to show a user for a refused input: one per problem.
+def flat_changes(changes: dict, prefix: str = "") -> dict:
+    """Nested tables of changes as dotted names: ``{"a": {"b": 1}}`` -> ``{"a.b": 1}``.
 
-    A pydantic ``ValidationError`` gives one line per field; a ``ValueError`` carries
-    either such a list in ``args[0]`` or a single message.
+    So that ``[set.simulation]`` or ``--set 'simulation={duration = 1}'`` changes the
+    fields it names and keeps the section's others (an empty table stays a value).
     """
-    if isinstance(exc, ValidationError):
-        return format_validation_error(exc)
-    arg = exc.args[0] if exc.args else str(exc)
-    return arg if isinstance(arg, list) else [str(arg)]
-
-
-def format_validation_error(err: ValidationError) -> list[str]:
-    """One readable line per problem: field, value and what is allowed."""
-    lines = []
-    for e in err.errors():
-        loc = ".".join(str(p) for p in e["loc"]) or "config"
-        msg = e["msg"].removeprefix("Value error, ")
-        if "input" in e and e["type"] != "value_error" and not isinstance(e["input"], dict):
-            lines.append(f"{loc}: {msg} (got {e['input']!r})")
-        elif loc == "config":  # the cross-field checks: one problem a line
-            lines.extend(msg.splitlines())
+    flat = {}
+    for key, value in changes.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict) and value:
+            flat.update(flat_changes(value, f"{name}."))
         else:
-            lines.append(f"{loc}: {msg}")
-    return lines
+            flat[name] = value
+    return flat
 
 
-
-
-from adaptarm.config.reference import reference_markdown  # noqa: E402
+# The config as text for people (error lines, the reference): adaptarm.config.text.
+from adaptarm.config.text import (  # noqa: E402
+    format_validation_error,
+    readable_errors,
+    reference_markdown,
+    toml_value,
+)

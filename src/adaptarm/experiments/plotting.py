@@ -143,7 +143,7 @@ def plain_ticks(ax) -> None:
 
 def save(fig, path, **kw) -> Path:
     """``fig.savefig`` into memory, then written atomically; format from the suffix."""
-    from adaptarm.experiments._atomic import write_bytes
+    from adaptarm.fileio import write_bytes
 
     buf = io.BytesIO()
     fig.savefig(buf, format=Path(path).suffix.lstrip("."), **kw)

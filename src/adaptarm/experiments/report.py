@@ -189,7 +189,7 @@ def render(res, s, figures: dict, out: Path, *, animation: Path | None = None,
 
 def write_html(res, s, figures: dict, out, **kw) -> Path:
     """Write the self-contained report to ``out`` (atomically); see :func:`render`."""
-    from adaptarm.experiments._atomic import write_text
+    from adaptarm.fileio import write_text
 
     out = Path(out)
     return write_text(out, render(res, s, figures, out, **kw))

@@ -38,9 +38,9 @@ def write_metrics(results, path) -> Path:
     """
     import pandas as pd
 
-    from adaptarm.experiments._atomic import write_text
     from adaptarm.experiments.paper import RUNS
     from adaptarm.experiments.report import metric_header
+    from adaptarm.fileio import write_text
 
     specs = {s.id: s for s in RUNS}
     rows = [{"run": rid, "experiment": specs[rid].group, "label": specs[rid].label,
@@ -51,10 +51,10 @@ def write_metrics(results, path) -> Path:
 
 
 def _save_runs(results, out: Path) -> None:
-    from adaptarm.experiments._atomic import replacing
+    from adaptarm.fileio import atomic_path
 
     for rid, res in results.items():
-        with replacing(out / "runs" / f"{rid}.nc") as tmp:
+        with atomic_path(out / "runs" / f"{rid}.nc") as tmp:
             res.to_dataset().to_netcdf(tmp, engine="netcdf4")
 
 

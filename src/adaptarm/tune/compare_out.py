@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adaptarm.tune._fileio import write_atomic, write_text_atomic
+from adaptarm.fileio import atomic_path, write_text
 from adaptarm.tune.outputs import header, markdown, write_table
 
 
@@ -36,7 +36,7 @@ def check_compare_dir(out: Path, fams) -> None:
         raise ValueError([f"--out {out}: exists and holds other files; allowed: a new or "
                           "empty folder, or a comparison's folder to resume"])
     out.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(meta, json.dumps({"hash": digest,
+    write_text(meta, json.dumps({"hash": digest,
                                         "families": [f.name for f, *_ in fams]}, indent=1))
 
 
@@ -102,7 +102,7 @@ def summarize(spec, results, out: Path) -> dict:
     files = [out / "compare.parquet", out / "holdout_per_draw.parquet"]
     files += compare_figures(spec, table, per_df, out)
     text = compare_markdown(spec, table)
-    write_text_atomic(out / "compare.md", text)
+    write_text(out / "compare.md", text)
     files.append(out / "compare.md")
     return {"table": table, "per_draw": per_df, "files": files, "spec": spec,
             "markdown": text}
@@ -188,6 +188,7 @@ def _save(fig, path: Path) -> Path:
     import matplotlib.pyplot as plt
 
     fig.tight_layout()
-    write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
     plt.close(fig)
     return path

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adaptarm.tune._fileio import write_atomic, write_text_atomic
+from adaptarm.fileio import atomic_path, write_text
 
 
 def metric_unit(metric: str) -> str:
@@ -78,7 +78,8 @@ def _status(spec, ua) -> str:
 
 def write_table(df, path: Path) -> None:
     """``df`` as Parquet, atomically."""
-    write_atomic(path, lambda tmp: df.to_parquet(tmp, index=False))
+    with atomic_path(path) as tmp:
+        df.to_parquet(tmp, index=False)
 
 
 def best_config(spec, base, trial):
@@ -100,7 +101,7 @@ def write_best(spec, base, trial, holdout, path: Path) -> None:
         held = f"{holdout['values'][i]:.6g}" if holdout else "not evaluated"
         lines.append(f"# {o.label}: training {trial.user_attrs['train_values'][i]:.6g}, "
                      f"held-out {held}")
-    write_text_atomic(path, "\n".join(lines) + "\n" + cfg.to_toml())
+    write_text(path, "\n".join(lines) + "\n" + cfg.to_toml())
 
 
 def importances(spec, trials) -> dict:
@@ -203,7 +204,8 @@ def _save(fig, path: Path) -> Path:
     import matplotlib.pyplot as plt
 
     fig.tight_layout()
-    write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
     plt.close(fig)
     return path
 

@@ -148,7 +148,7 @@ def _missing(v) -> bool:
 
 def write_summary(spec, best, n_trials: int, params, objs, path: Path) -> None:
     """``summary.md``: the best trial's parameters and its training/held-out scores."""
-    from adaptarm.tune._fileio import write_text_atomic
+    from adaptarm.fileio import write_text
 
     head = (f"Best trial: {best.number} of {n_trials} (feasible, by the training "
             "objective)" if best is not None else f"No feasible trial among {n_trials}")
@@ -157,4 +157,4 @@ def write_summary(spec, best, n_trials: int, params, objs, path: Path) -> None:
             f"seed {spec.seed}.\n\n"
             + markdown(["parameter", "base value", "tuned value", "importance"], params)
             + "\n\n" + markdown(["objective", "training", "held-out"], objs) + "\n")
-    write_text_atomic(path, text)
+    write_text(path, text)

@@ -98,10 +98,10 @@ def check_out_dir(out: Path, digest: str, text: str) -> None:
     if out.is_dir() and any(out.iterdir()):
         raise ValueError([f"--out {out}: exists and holds other files; allowed: a new or "
                           "empty folder, or a tune's folder to resume"])
-    from adaptarm.tune._fileio import write_text_atomic
+    from adaptarm.fileio import write_text
 
     out.mkdir(parents=True, exist_ok=True)
-    write_text_atomic(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
+    write_text(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
 
 
 def _repair_journal(path: Path) -> None:

@@ -1,0 +1,103 @@
+"""``adaptarm tune`` and ``adaptarm compare`` (:mod:`adaptarm.tune`)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from adaptarm.cli.output import fail, progress_bar, say, show, table, warn
+
+_SCHEDULER = typer.Option(help="Address of a running Dask scheduler, tcp://HOST:PORT.")
+_LOCAL = typer.Option(min=1, max=256, help="Start a local Dask cluster of N workers.")
+
+
+def tune(
+    tune_file: Annotated[Path, typer.Argument(help="Tune file (TOML).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("tune-out"),
+    trials: Annotated[int | None, typer.Option(
+        min=1, help="Trial budget (replaces the file's; a larger one extends the study).")
+    ] = None,
+    scheduler: Annotated[str | None, _SCHEDULER] = None,
+    dask_local: Annotated[int | None, _LOCAL] = None,
+) -> None:
+    """Tune design parameters on Optuna over uncertain plants; rerun to resume."""
+    from adaptarm.tune.load import load_tune
+    from adaptarm.tune.run import tune_spec
+
+    if scheduler and dask_local:
+        fail(["give either --scheduler or --dask-local, not both"])
+    try:
+        spec, text, base = load_tune(tune_file, trials=trials)
+    except ValueError as exc:
+        fail(exc)
+    if (scheduler or dask_local) and spec.batch == 1:
+        warn("batch = 1 in the tune file: trials run one at a time; set batch = N to run N "
+             "trials at once on Dask")
+    with progress_bar("tune", spec.trials if spec.search else 1, counts=True) as update:
+        def on_trial(number, result, best):
+            if best is not None:
+                update.label(f"tune: best {spec.objective[0].label} = {best:.4g}")
+
+        try:
+            res = tune_spec(spec, text, base, out, scheduler=scheduler, dask_local=dask_local,
+                            progress=update, on_trial=on_trial)
+        except ValueError as exc:
+            fail(exc)
+    best = res["best"]
+    title = (f"best trial {best.number} of {res['n_trials']} ({res['n_feasible']} feasible)"
+             if best is not None else f"no feasible trial among {res['n_trials']}")
+    show(table(title, ["parameter", "base value", "tuned value", "importance"], res["params"],
+               right=["base value", "tuned value", "importance"]))
+    show(table("objectives of the best trial", ["objective", "training", "held-out"],
+               res["objectives"], right=["training", "held-out"]))
+    say(f"{res['computed']} trials computed now; wrote "
+        + ", ".join(p.name for p in res["files"]) + f" in {out}")
+
+
+def compare(
+    compare_file: Annotated[Path, typer.Argument(help="Compare file (TOML).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path(
+        "compare-out"),
+    trials: Annotated[int | None, typer.Option(
+        min=1, help="Trial budget of every family (replaces the file's).")] = None,
+    scheduler: Annotated[str | None, _SCHEDULER] = None,
+    dask_local: Annotated[int | None, _LOCAL] = None,
+) -> None:
+    """Tune every controller family at equal effort; score all on the same held-out plants."""
+    from adaptarm.tune.compare import load_compare, run_compare
+
+    if scheduler and dask_local:
+        fail(["give either --scheduler or --dask-local, not both"])
+    try:
+        spec, fams = load_compare(compare_file, trials=trials)
+    except ValueError as exc:
+        fail(exc)
+    total = sum(t.trials if t.search else 1 for _, t, _, _ in fams)
+    with progress_bar("compare", total, counts=True) as update:
+        def progress(done, of, name):
+            update(done, of)
+            update.label(f"compare: {name}")
+
+        try:
+            res = run_compare(compare_file, out, trials=trials, scheduler=scheduler,
+                              dask_local=dask_local, progress=progress)
+        except ValueError as exc:
+            fail(exc)
+    o = spec.objective[0]
+    titles = [f"families tuned with {spec.trials} trials x {spec.scenarios.train} training "
+              f"draws; {o.label} on {spec.scenarios.holdout} held-out draws",
+              "sampling laws against a constant period equal to their mean (per draw)"]
+    for title, block in zip(titles, res["markdown"].strip().split("\n\n"), strict=False):
+        lines = [ln.strip("|").split("|") for ln in block.splitlines()]
+        headers = [h.strip() for h in lines[0]]
+        rows = [[c.strip() for c in r] for r in lines[2:]]
+        show(table(title, headers, rows, right=headers[1:]))
+    say("wrote " + ", ".join(p.name for p in res["files"]) + f" in {out}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``tune`` and ``compare`` to the ``adaptarm`` command line."""
+    app.command("tune")(tune)
+    app.command("compare")(compare)

@@ -1,0 +1,244 @@
+"""Output files that a crash cannot corrupt and a planted link cannot redirect.
+
+Two halves, used by every command that writes (and meant for every writer of the
+package):
+
+- **Checks before the work** (:mod:`adaptarm.outpaths`, re-exported here):
+  :func:`check_output_dir` and :func:`check_output_file` refuse, naming the option, an
+  output that cannot be written, before anything is computed.
+- **Atomic writes.** :func:`atomic_path` and :func:`atomic_file` write through a
+  temporary file made by :func:`tempfile.mkstemp` in the target's own folder (an
+  exclusive create: a name planted there in advance, symlink or not, is never
+  followed), move it onto the target with :func:`os.replace` (a reader sees the old
+  file or the new one, never half of one; a symlink at the target is replaced, not
+  followed), and remove it on any failure. :func:`claim` creates a file that must not
+  exist yet, complete or not at all. A temporary name is
+  ``.<target name>.<random>.tmp<target suffix>`` (:func:`is_temp`); a process killed
+  mid-write leaves one behind, which :func:`remove_temps` clears.
+
+Example, for any library that writes to a path or to a file object::
+
+    with atomic_path(out / "run.nc") as tmp:
+        ds.to_netcdf(tmp)
+    with atomic_file(out / "table.csv", "w") as f:
+        df.to_csv(f, index=False)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import json
+import os
+import re
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+from adaptarm.outpaths import (
+    check_output_dir,
+    check_output_file,
+    parse_toml,
+    read_text_file,
+    record_bytes,
+)
+
+__all__ = ["atomic_file", "atomic_path", "check_output_dir", "check_output_file", "claim",
+           "is_temp", "parse_toml", "read_text_file", "record_bytes", "remove_temps",
+           "save_figures", "write_bytes", "write_json", "write_text"]
+
+_TEMP = re.compile(r"^\..+\.[a-z0-9_]{8}\.tmp(\.[^.]*)?$")
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+@contextlib.contextmanager
+def atomic_path(target, *, mode: int | None = None) -> Iterator[Path]:
+    """A temporary path next to ``target``; moved onto it when the block succeeds.
+
+    The temporary file exists (empty, created exclusively) when the block starts, has
+    ``target``'s suffix (for writers that choose the format by it), and is removed if
+    the block raises. Use it for libraries that only write to a name (NetCDF, GIF).
+
+    Parameters
+    ----------
+    target : path
+        The final file; its folder must exist.
+    mode : int, optional
+        Permission bits of the result (default: as a new file, 0o666 less the umask).
+
+    Yields
+    ------
+    Path
+    """
+    target = Path(target)
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
+                                dir=target.parent)
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.chmod(tmp, 0o666 & ~_umask() if mode is None else mode)
+        os.replace(tmp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+@contextlib.contextmanager
+def atomic_file(target, mode: str = "wb", *, encoding: str | None = None) -> Iterator:
+    """An open file object on a temporary file; moved onto ``target`` on success.
+
+    The file is the one :func:`tempfile.mkstemp` created (never reopened by name), so
+    nothing can be swapped in between; it is flushed and synced before the move.
+
+    Parameters
+    ----------
+    target : path
+        The final file; its folder must exist.
+    mode : str
+        ``"wb"`` or ``"w"`` (text, UTF-8 unless ``encoding``).
+    encoding : str, optional
+        Text encoding of mode ``"w"``.
+
+    Yields
+    ------
+    file object
+    """
+    if mode not in ("w", "wb"):
+        raise ValueError(f"mode: {mode!r}; allowed: 'w' or 'wb'")
+    with atomic_path(target) as tmp:
+        fd = os.open(tmp, os.O_WRONLY | getattr(os, "O_NOFOLLOW", 0))
+        kwargs = {} if mode == "wb" else {"encoding": encoding or "utf-8", "newline": ""}
+        with os.fdopen(fd, mode, **kwargs) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+
+
+def write_bytes(target, data: bytes) -> Path:
+    """Write ``data`` to ``target`` atomically; returns the path."""
+    with atomic_file(target, "wb") as f:
+        f.write(data)
+    return Path(target)
+
+
+def write_text(target, text: str) -> Path:
+    """Write UTF-8 ``text`` to ``target`` atomically; returns the path."""
+    return write_bytes(target, text.encode("utf-8"))
+
+
+def write_json(target, obj, *, indent: int = 2) -> Path:
+    """Write ``obj`` as JSON to ``target`` atomically; returns the path."""
+    return write_text(target, json.dumps(obj, indent=indent) + "\n")
+
+
+def claim(target, data: bytes) -> bool:
+    """Create ``target`` with ``data`` only if it does not exist: complete or not at all.
+
+    The content is written to a temporary file first, then hard-linked to ``target``
+    (an exclusive create, atomic); where hard links are not supported, an exclusive
+    open writes it in place.
+
+    Returns
+    -------
+    bool
+        True if this call created ``target``; False if it already existed.
+    """
+    target = Path(target)
+    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
+                                dir=target.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(name, 0o666 & ~_umask())
+        try:
+            os.link(name, target)
+            return True
+        except FileExistsError:
+            return False
+        except OSError as exc:
+            if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV):
+                raise
+        try:  # no hard links here: an exclusive open
+            out = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL
+                          | getattr(os, "O_NOFOLLOW", 0), 0o666)
+        except FileExistsError:
+            return False
+        with os.fdopen(out, "wb") as f:
+            f.write(data)
+        return True
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(name)
+
+
+def is_temp(path) -> bool:
+    """Whether a file name is one of :func:`atomic_path`'s temporary names."""
+    return bool(_TEMP.match(Path(path).name))
+
+
+def remove_temps(folder) -> list[Path]:
+    """Remove the temporary files a killed writer left in ``folder`` (not recursive).
+
+    Only names of :func:`is_temp`'s pattern are touched; a symlink is removed itself,
+    never followed. Call it only while no other process writes into ``folder``.
+
+    Returns
+    -------
+    list of Path
+        The files removed.
+    """
+    removed = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    for entry in entries:
+        if is_temp(entry.name) and not entry.is_dir(follow_symlinks=False):
+            with contextlib.suppress(OSError):
+                os.unlink(entry.path)
+                removed.append(Path(entry.path))
+    return removed
+
+
+def save_figures(figures: dict, folder, *, dpi: int = 110, formats=("png",)) -> list[Path]:
+    """Write matplotlib figures atomically as ``<folder>/<name>.<format>`` and close them.
+
+    Parameters
+    ----------
+    figures : dict of str to matplotlib Figure
+        Figures by file stem.
+    folder : path
+        An existing folder.
+    dpi : int
+        Resolution of raster formats.
+    formats : sequence of str
+        File formats (``"png"``, ``"svg"``, ``"pdf"``).
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    import matplotlib.pyplot as plt
+
+    written = []
+    try:
+        for name, fig in figures.items():
+            for fmt in formats:
+                path = Path(folder) / f"{name}.{fmt}"
+                with atomic_file(path, "wb") as f:
+                    fig.savefig(f, format=fmt, dpi=dpi)
+                written.append(path)
+    finally:
+        for fig in figures.values():
+            plt.close(fig)
+    return written
