@@ -58,7 +58,7 @@ def _files_in(page):
 
 def test_the_tutorials_files_load_and_the_loop_tracks(tmp_path, monkeypatch, capsys):
     """The URDF, config and sweep files of the tutorials are valid as printed, and the
-    step-API tutorial's loop tracks as its page says (the simulator's 0.0541 deg)."""
+    step-API tutorial's loop prints what its page shows: the simulator's own numbers."""
     from adaptarm.cli import load_config
     from adaptarm.sweep import load_spec
 
@@ -73,4 +73,12 @@ def test_the_tutorials_files_load_and_the_loop_tracks(tmp_path, monkeypatch, cap
     assert cfg.robot.model == "urdf" and cfg.robot.unknown == ["tool_mass"]
     assert load_spec(tmp_path / "my_sweep.toml")[0].n_runs == 36
     runpy.run_path(str(tmp_path / "my_loop.py"))
-    assert "1429 samples, max tracking error 0.0541 deg" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert printed.strip() in (ROOT / "docs" / "tutorials" / "step-api.md").read_text()
+    import numpy as np
+
+    import adaptarm
+
+    sim = adaptarm.simulate(adaptarm.load_scenario("paper-5.2")).metrics
+    assert (f"{sim['n_samples']} samples, max tracking error "
+            f"{np.rad2deg(sim['max_abs_error']):.4f} deg") in printed

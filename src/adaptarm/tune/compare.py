@@ -45,7 +45,7 @@ from adaptarm.tune.spec import (
     Scenarios,
     SearchParam,
     StorageName,
-    _Strict,
+    Strict,
 )
 
 #: TuneSpec fields a compare file shares with every family.
@@ -53,7 +53,7 @@ SHARED = ("seed", "trials", "sampler", "startup_trials", "population", "multivar
           "batch", "storage", "scenarios", "require_ok")
 
 
-class Family(_Strict):
+class Family(Strict):
     """One controller family: its changes and its search space."""
 
     name: str = Field(min_length=1, max_length=80, description="Name in the tables.")
@@ -77,7 +77,7 @@ class Family(_Strict):
         return self
 
 
-class CompareSpec(_Strict):
+class CompareSpec(Strict):
     """A comparison: shared tune settings and the families."""
 
     base: str | None = Field(None, description="Built-in scenario every family starts from.")
@@ -165,7 +165,7 @@ def load_compare(path, *, trials: int | None = None):
         With one readable line per problem in ``args[0]``.
     """
     from adaptarm.config import readable_errors
-    from adaptarm.tune.load import _field_line
+    from adaptarm.tune.load import field_line
 
     path = Path(path)
     if not path.is_file():
@@ -181,7 +181,7 @@ def load_compare(path, *, trials: int | None = None):
     try:
         spec = CompareSpec.model_validate(data)
     except ValueError as exc:
-        raise ValueError([_field_line(x) for x in readable_errors(exc)]) from None
+        raise ValueError([field_line(x) for x in readable_errors(exc)]) from None
     if spec.base is not None and spec.config is not None:
         raise ValueError(["base/config: give at most one of base (a scenario) or config"])
     if spec.base is None and spec.config is None and not all(

@@ -24,7 +24,7 @@ def parse_tune(data: dict, where: Path):
     try:
         spec = TuneSpec.model_validate(data)
     except ValueError as exc:
-        raise ValueError([_field_line(line) for line in readable_errors(exc)]) from None
+        raise ValueError([field_line(line) for line in readable_errors(exc)]) from None
     try:
         base = (load_scenario(spec.base) if spec.base else
                 Config.from_toml((where / spec.config).read_text()))
@@ -43,8 +43,11 @@ def parse_tune(data: dict, where: Path):
     return spec, base
 
 
-def _field_line(line: str) -> str:
-    # pydantic's loc "search.2.low" reads as the tune file's search[2].low
+def field_line(line: str) -> str:
+    """An error line with pydantic's location written as the tune file's field.
+
+    ``search.2.low: ...`` reads ``search[2].low: ...``.
+    """
     head, sep, rest = line.partition(": ")
     parts = head.split(".")
     out = parts[0]

@@ -23,11 +23,13 @@ SamplerName = Literal["auto", "tpe", "cmaes", "nsga2", "random"]
 StorageName = Literal["journal", "sqlite"]
 
 
-class _Strict(BaseModel):
+class Strict(BaseModel):
+    """Base of the tune file's sections: frozen, unknown keys and NaN/Inf refused."""
+
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
-class SearchParam(_Strict):
+class SearchParam(Strict):
     """One searched dimension: a float range (optionally log), an integer range, or choices."""
 
     field: str | list[str] = Field(description="Dotted config field; a list sets several "
@@ -100,7 +102,7 @@ class SearchParam(_Strict):
         return FloatDistribution(self.low, self.high, log=self.log, step=self.step)
 
 
-class DrawAxis(_Strict):
+class DrawAxis(Strict):
     """One field of the scenario set drawn at random, independently for every draw."""
 
     field: str = Field(description="Dotted config field (e.g. robot.true_values.m1, "
@@ -148,7 +150,7 @@ class DrawAxis(_Strict):
                              np.inf if self.high is None else self.high))
 
 
-class Scenarios(_Strict):
+class Scenarios(Strict):
     """The plants every trial is scored on: training draws, and held-out draws."""
 
     train: int = Field(8, ge=1, le=100_000, description="Training draws: every trial "
@@ -163,7 +165,7 @@ class Scenarios(_Strict):
                                    "(none: every draw is the base config).")
 
 
-class Objective(_Strict):
+class Objective(Strict):
     """One objective: a metric aggregated over the training draws."""
 
     metric: str = Field(description="A metric of SimulationResult.metrics (ise, iae, "
@@ -189,7 +191,7 @@ class Objective(_Strict):
         return f"{agg}({self.metric})"
 
 
-class Constraint(_Strict):
+class Constraint(Strict):
     """A constraint: a metric aggregated over the draws that ran ok, against a limit."""
 
     metric: str = Field(description="A metric, as in an objective.")
@@ -219,7 +221,7 @@ class Constraint(_Strict):
                                             else f">= {self.min:g}")
 
 
-class TuneSpec(_Strict):
+class TuneSpec(Strict):
     """A tune: base config, fixed changes, search space, scenarios, objectives."""
 
     base: str | None = Field(None, description="Built-in scenario to start from.")
