@@ -125,13 +125,44 @@ def test_estimates_move_towards_truth():
         assert res.status == "ok"
 
 
-def test_python_loop_equals_compiled_loop(base):
-    cfg = base.with_changes({"simulation.duration": 0.1,
-                             "estimator.acceleration": "filtered"})
-    a = adaptarm.simulate(cfg)
+ENGINE_CASES = {
+    "paper-5.2": {}, "faults": {"faults.noise_q": 1e-4, "faults.noise_qd": 1e-3,
+                                "faults.drop_rate": 0.05, "faults.nonfinite_rate": 0.02,
+                                "faults.encoder_counts": 100000, "faults.seed": 3},
+    "craig": {"controller.kind": "craig", "supervisor.parameter": "none",
+              "controller.adapt_gain": [100.0, 100.0, 1.0, 10.0]},
+    "slotine-li": {"controller.kind": "slotine-li", "supervisor.parameter": "none",
+                   "controller.adapt_gain": [100.0, 100.0, 1.0, 10.0]},
+    "filtered-quintic-law3": {"estimator.acceleration": "filtered", "trajectory.kind": "quintic",
+                              "sampling.law": "law3", "sampling.schedule": "converge"},
+    "gamma-sign-frobenius": {"supervisor.parameter": "gamma", "robot.coulomb": "sign",
+                             "estimator.norm": "frobenius", "supervisor.prediction": "quadratic"},
+}
+
+
+@pytest.mark.parametrize("case", list(ENGINE_CASES), ids=list(ENGINE_CASES))
+def test_interpreted_engine_equals_compiled_bit_for_bit(case):
+    """The loop's code run as Python (nothing compiled) gives the compiled loop's record,
+    every number the same: both use libm's functions and the same order of operations."""
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes(
+        {"simulation.duration": 0.3, **ENGINE_CASES[case]})
+    a = adaptarm.simulate(cfg.with_changes({"simulation.engine": "compiled"}))
     b = adaptarm.simulate(cfg.with_changes({"simulation.engine": "python"}))
-    for key in ("t", "q", "qd", "tau", "p_hat", "wfw_norm", "trace_f"):
-        np.testing.assert_allclose(a.arrays[key], b.arrays[key], rtol=1e-13, atol=1e-15)
+    assert (a.engine, b.engine) == ("compiled", "python")
+    for key, arr in a.arrays.items():
+        if arr is not None:
+            assert np.array_equal(arr, b.arrays[key], equal_nan=True), key
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["paper-5.1", "paper-5.2-lambda", "paper-5.2-law4"])
+def test_interpreted_engine_equals_compiled_over_whole_runs(name):
+    cfg = adaptarm.load_scenario(name)
+    a = adaptarm.simulate(cfg.with_changes({"simulation.engine": "compiled"}))
+    b = adaptarm.simulate(cfg.with_changes({"simulation.engine": "python"}))
+    for key, arr in a.arrays.items():
+        if arr is not None:
+            assert np.array_equal(arr, b.arrays[key], equal_nan=True), key
 
 
 def test_deterministic_bit_for_bit(base):

@@ -1,9 +1,23 @@
-"""The package's Numba decorators, and the loop's borrowed-array helper.
+"""The package's Numba decorators, and the loop's borrowed-array helpers.
+
+Three decorators:
+
+- :data:`kernel`: compiled, for every caller (entry points such as the loop, and the
+  allocating forms users call).
+- :func:`inline_kernel`: the pieces of the loop. Compiled callers inline them at
+  Numba's IR level (no call, no reference counting of the arguments); Python callers
+  run the Python function itself. So the loop's code, run as Python, compiles nothing:
+  that is the interpreted engine (a Python plant, or the first run while the compiled
+  loop builds), and it gives the compiled loop's numbers bit for bit (tested).
+- :func:`call_kernel`: as :func:`inline_kernel`, but compiled callers call it instead:
+  for the loop's cold paths (the comparators), which would make it slower to compile.
 
 ``cache=True``: a second process loads machine code from ``__pycache__`` instead of
 compiling. ``error_model="numpy"``: division follows IEEE (inf/NaN) instead of
 raising, which removes a branch from every division in the hot path; the loop
-checks for non-finite states itself. No ``fastmath``: results stay bit-reproducible.
+checks for non-finite states itself (the interpreted engine runs under
+``numpy.errstate(all="ignore")`` to match). No ``fastmath``: results stay
+bit-reproducible.
 """
 
 from numba import njit, types
@@ -12,10 +26,7 @@ from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
 kernel = njit(cache=True, error_model="numpy")
-
-#: For small kernels called in the hot loop: inlined at Numba IR level, which removes
-#: the call and the reference counting of every array argument.
-inline_kernel = njit(cache=True, error_model="numpy", inline="always")
+_inlined = njit(cache=True, error_model="numpy", inline="always")
 
 
 def unowned(x):
@@ -108,17 +119,17 @@ class _DualDispatcher(CPUDispatcher):
         return self.py_func(*args, **kwargs)
 
 
-def dual_kernel(fn):
-    """``fn`` itself for Python callers, its compiled form inlined into compiled callers.
-
-    For the kernels that take the plant (or a structure holding it, or a record): with
-    a compiled plant family (:mod:`adaptarm.plants`) they compile into the loop as any
-    :data:`inline_kernel`, while a plant that is a Python object (Pinocchio, MuJoCo)
-    runs the very same code interpreted, with no second copy and no rebinding of
-    globals. Kernels that take only arrays and numbers are plain :data:`inline_kernel`:
-    Python callers run them compiled.
-    """
-    disp = inline_kernel(fn)
+def _dual(disp):
     if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
         disp.__class__ = _DualDispatcher
     return disp
+
+
+def inline_kernel(fn):
+    """A piece of the loop: inlined into compiled callers, Python for Python callers."""
+    return _dual(_inlined(fn))
+
+
+def call_kernel(fn):
+    """A cold path of the loop: called (not inlined) by compiled callers, Python for Python."""
+    return _dual(kernel(fn))

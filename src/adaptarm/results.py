@@ -73,9 +73,13 @@ class SimulationResult:
     status : str
         ``"ok"`` or the reason the run stopped early.
     wall_time : float
-        Seconds spent in :func:`adaptarm.simulate` (compilation included).
+        Seconds the run took in :func:`adaptarm.simulate`, without ``compile_time``.
     final_p_hat : ndarray, shape (r,)
         Estimate after the last update.
+    engine : str
+        ``"compiled"`` or ``"python"`` (the same code interpreted; the same numbers).
+    compile_time : float
+        Seconds spent building (or loading from Numba's cache) the compiled loop.
     """
 
     config: object
@@ -84,6 +88,8 @@ class SimulationResult:
     status: str
     wall_time: float
     final_p_hat: np.ndarray
+    engine: str = "compiled"
+    compile_time: float = 0.0
     t: Array = None                 #: (K,) sample instants t_k [s]
     q: Array = None                 #: (K, n) plant angles at t_k [rad]
     qd: Array = None                #: (K, n) plant rates [rad/s]
@@ -157,6 +163,8 @@ class SimulationResult:
                                 param_names=self.param_names,
                                 t_f=self.config.trajectory.t_f)
             m["wall_time_s"] = float(self.wall_time)
+            m["compile_time_s"] = float(self.compile_time)
+            m["engine"] = self.engine
             m["status"] = self.status
             m["name"] = self.config.name
             self._metrics = m
@@ -194,7 +202,8 @@ class SimulationResult:
         ds.attrs.update(config=self.config.to_toml(), adaptarm_version=__version__,
                         status=self.status, p_true=np.asarray(self.p_true, float),
                         final_p_hat=np.asarray(self.final_p_hat, float),
-                        wall_time_s=float(self.wall_time))
+                        wall_time_s=float(self.wall_time), engine=self.engine,
+                        compile_time_s=float(self.compile_time))
         return ds
 
     def save(self, out_dir, *, plots: bool = True) -> Path:
@@ -251,7 +260,9 @@ class SimulationResult:
             arrays, config=config, param_names=tuple(str(p) for p in ds["param"].values),
             p_true=np.atleast_1d(ds.attrs["p_true"]), status=str(ds.attrs["status"]),
             wall_time=float(ds.attrs.get("wall_time_s", np.nan)),
-            final_p_hat=np.atleast_1d(ds.attrs["final_p_hat"]))
+            final_p_hat=np.atleast_1d(ds.attrs["final_p_hat"]),
+            engine=str(ds.attrs.get("engine", "compiled")),
+            compile_time=float(ds.attrs.get("compile_time_s", 0.0)))
 
     def _truth_steps(self):
         """The true values of the estimated parameters over time: [(t_from, values)].
@@ -357,11 +368,14 @@ class SimulationResult:
         return figs
 
 
-def result_of_run(config, data, record, meta, wall: float, *, lean: bool):
+def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
+                  engine: str = "compiled", compile_time: float = 0.0):
     """The :class:`SimulationResult` of a run's structures once the loop has finished.
 
     ``data`` and ``record`` as :func:`adaptarm.inputs.prepare` made them (and the loop
-    advanced them), ``meta`` its dict, ``wall`` the seconds spent.
+    advanced them), ``meta`` its dict, ``wall`` the seconds the run took (without
+    ``compile_time``, the seconds spent building or loading the compiled loop), and
+    ``engine`` the engine that ran it.
     """
     ctl = data.controller
     count = int(ctl.clock.k[0])
@@ -369,12 +383,14 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool):
     if status != "ok":
         status += f" at t={float(ctl.clock.t[0]):.6g} s"
     common = dict(config=config, param_names=meta["unknown"], p_true=meta["p_true"],
-                  status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy())
+                  status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
+                  engine=engine, compile_time=compile_time)
     if lean:
         metrics = metrics_from_accumulators(
             data.metrics, samples=count, p_final=ctl.p_hat, p_true=meta["p_true"],
             param_names=meta["unknown"])
-        metrics.update(wall_time_s=float(wall), status=status, name=config.name)
+        metrics.update(wall_time_s=float(wall), compile_time_s=float(compile_time),
+                       engine=engine, status=status, name=config.name)
         return SimulationResult(_metrics=metrics, **common)
     arrays = {name: getattr(record, name)[:count]
               for name in ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat")}

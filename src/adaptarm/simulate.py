@@ -20,13 +20,17 @@ progress callback) and stops cleanly, with its record, on divergence.
 
 from __future__ import annotations
 
+import contextlib
 import time
+from typing import NamedTuple
+
+import numpy as np
 
 from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
-from adaptarm.jit import dual_kernel, keep_alive, kernel, unowned
+from adaptarm.jit import inline_kernel, keep_alive, kernel, unowned
 from adaptarm.metrics import accumulate_metrics
 from adaptarm.plants import compiles, forward_dynamics, hold_torque
 from adaptarm.results import result_of_run
@@ -94,7 +98,7 @@ def run_loop(model, data, record, t_stop):
     return clock.k
 
 
-@dual_kernel
+@inline_kernel
 def store(record, row, t, x, s, ctl, keep_f):
     """Record sample k in ``row``: the true plant state, the torque applied, P_k, trace(F_k)."""
     n = s.q.shape[0]
@@ -125,12 +129,53 @@ def runs_compiled(config) -> bool:
             and config.simulation.plant == "internal")
 
 
+class Plan(NamedTuple):
+    """How a run is executed (:func:`plan`)."""
+
+    loop: object         #: :data:`compiled_loop` or :func:`run_loop` (interpreted)
+    engine: str          #: "compiled" or "python"
+    building: bool       #: the compiled loop is being built in the background meanwhile
+    compiles_here: bool  #: the compiled loop is not cached: this process builds it first
+
+
 def loop_for(config, model):
-    """The loop that runs ``model``: compiled, or the same code interpreted."""
+    """The loop that can run ``model``: compiled, or the same code interpreted."""
     if config.simulation.engine != "python" and config.simulation.plant == "internal" and \
             compiles(model.plant):
         return compiled_loop
     return run_loop
+
+
+def plan(config, model, args, *, start_build: bool = True) -> Plan:
+    """Which engine runs ``args`` (the loop's arguments) under ``simulation.engine``.
+
+    ``"auto"``: the compiled loop if it is built (in this process or Numba's disk
+    cache); if not, the interpreted engine now (the same numbers, bit for bit) while
+    the compiled loop builds in the background for the next runs
+    (:mod:`adaptarm.precompile`; with ``start_build`` False nothing is started, and
+    the plan says what a run would do).
+    ``"compiled"``: the compiled loop, built here first if needed. ``"python"``, a
+    Python plant (Pinocchio) or MuJoCo: interpreted.
+    """
+    from adaptarm import precompile
+
+    if loop_for(config, model) is run_loop:
+        return Plan(run_loop, "python", False, False)
+    if precompile.available(compiled_loop, args):
+        return Plan(compiled_loop, "compiled", False, False)
+    if config.simulation.engine == "auto" and precompile.enabled():
+        sig = precompile.signature(compiled_loop, args)
+        if precompile.running(sig) or not start_build or precompile.start(config, sig):
+            return Plan(run_loop, "python", True, False)
+    return Plan(compiled_loop, "compiled", False, True)
+
+
+def plan_for(config) -> Plan:
+    """:func:`plan` for a config, without starting anything (what a run would do)."""
+    from adaptarm.inputs import prepare
+
+    model, data, record, _ = prepare(config, lean=True)
+    return plan(config, model, (model, data, record, 0.0), start_build=False)
 
 
 def simulate(config, *, progress=None, lean: bool = False):
@@ -150,7 +195,9 @@ def simulate(config, *, progress=None, lean: bool = False):
     Returns
     -------
     SimulationResult
-        With no arrays in lean mode.
+        With no arrays in lean mode; ``engine`` says which engine ran (see
+        :func:`plan`), ``compile_time`` the seconds spent building or loading the
+        compiled loop, ``wall_time`` the rest.
     """
     from adaptarm.inputs import prepare
 
@@ -161,13 +208,20 @@ def simulate(config, *, progress=None, lean: bool = False):
 
         model = model._replace(plant=MujocoPlant(model.plant, config.robot.model,
                                                  arm=meta["arm"]))
-    loop = loop_for(config, model)
+    how = plan(config, model, (model, data, record, 0.0))
+    t_compile = time.perf_counter()
+    how.loop(model, data, record, 0.0)  # builds or loads the compiled loop; no sample
+    compile_time = time.perf_counter() - t_compile
     duration = config.simulation.duration
     clock = data.controller.clock
-    for i in range(1, CHUNKS + 1):
-        loop(model, data, record, duration * i / CHUNKS)
-        if progress is not None:
-            progress(min(duration, float(clock.t[0])), duration)
-        if clock.status[0] != Status.OK:
-            break
-    return result_of_run(config, data, record, meta, time.perf_counter() - t_start, lean=lean)
+    # the interpreted engine follows the compiled one's IEEE arithmetic (no warnings)
+    with np.errstate(all="ignore") if how.engine == "python" else contextlib.nullcontext():
+        for i in range(1, CHUNKS + 1):
+            how.loop(model, data, record, duration * i / CHUNKS)
+            if progress is not None:
+                progress(min(duration, float(clock.t[0])), duration)
+            if clock.status[0] != Status.OK:
+                break
+    wall = time.perf_counter() - t_start - compile_time
+    return result_of_run(config, data, record, meta, wall, lean=lean, engine=how.engine,
+                         compile_time=compile_time)

@@ -27,7 +27,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from adaptarm.jit import dual_kernel
+from adaptarm.jit import inline_kernel
 from adaptarm.plants import workspace
 
 F8, I8 = np.float64, np.int64
@@ -293,7 +293,7 @@ class Scratch(NamedTuple):
     tau: np.ndarray         #: (n,) the torque of this sample
 
 
-@dual_kernel
+@inline_kernel
 def make_scratch(plant, n, s, r):
     """Zero-filled :class:`Scratch` for an n-joint plant, s standard and r estimated parameters.
 

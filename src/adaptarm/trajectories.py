@@ -26,11 +26,11 @@ def point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd, start=StartAcceleration
         return
     s = t / tf
     if kind == Profile.CUBIC:
-        h = 3.0 * s * s - 2.0 * s**3
+        h = 3.0 * s * s - 2.0 * (s * s * s)
         hd = (6.0 * s - 6.0 * s * s) / tf
         hdd = (6.0 - 12.0 * s) / (tf * tf)
     else:
-        h = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+        h = (s * s * s) * (10.0 - 15.0 * s + 6.0 * s * s)
         hd = s * s * (30.0 - 60.0 * s + 30.0 * s * s) / tf
         hdd = s * (60.0 - 180.0 * s + 120.0 * s * s) / (tf * tf)
     for i in range(n):

@@ -11,9 +11,25 @@ from adaptarm.cli.common import DEFAULT_SCENARIO, ConfigArg, SetOption, load_con
 from adaptarm.cli.output import fail, progress_bar, refusals, say, show, table, warn
 
 METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
-                 "final_param_error", "wall_time_s")
+                 "final_param_error", "wall_time_s", "compile_time_s", "engine")
 UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
-         "rms_error_after_tf": "rad", "final_param_error": "rel.", "wall_time_s": "s"}
+         "rms_error_after_tf": "rad", "final_param_error": "rel.", "wall_time_s": "s",
+         "compile_time_s": "s"}
+
+
+def announce_engine(cfg) -> None:
+    """Say, before a run, if the compiled loop is not built yet and what happens instead."""
+    from adaptarm.precompile import TYPICAL_SECONDS
+    from adaptarm.simulate import plan_for
+
+    how = plan_for(cfg)
+    if how.building:
+        say(f"the compiled loop is being built in the background (once for this robot, "
+            f"about {TYPICAL_SECONDS} s); this run uses the interpreted engine: the same "
+            "numbers, about 2 ms a sample", stderr=True)
+    elif how.compiles_here:
+        say(f"compiling the loop once for this robot (about {TYPICAL_SECONDS} s on 2 cores; "
+            "cached for later runs)", stderr=True)
 
 
 def run(
@@ -36,6 +52,8 @@ def run(
         fail(exc)
     import adaptarm
 
+    with refusals("config"):
+        announce_engine(cfg)
     with progress_bar(cfg.name, cfg.simulation.duration) as update, refusals("config"):
         result = adaptarm.simulate(cfg, progress=update)
     try:

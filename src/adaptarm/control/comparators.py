@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.control.computed_torque import computed_torque, parameter_regressor
-from adaptarm.jit import dual_kernel, inline_kernel
+from adaptarm.jit import call_kernel, inline_kernel
 from adaptarm.plants import mass_matrix, regressor
 from adaptarm.robots.planar import cholesky_solve_inplace
 
@@ -39,7 +39,7 @@ def gradient_step(p_hat, w, v, gamma, period, out):
         out[j] = p_hat[j] + period * gamma[j] * acc
 
 
-@dual_kernel
+@call_kernel
 def craig_update(model, ctl, s, period):
     """Craig, Hsu & Sastry's update into ``s.p_next``: ``P + T Gamma W^T M_hat^-1 E1``.
 
@@ -63,7 +63,7 @@ def craig_update(model, ctl, s, period):
         s.p_next[:] = ctl.p_hat
 
 
-@dual_kernel
+@call_kernel
 def slotine_li(model, ctl, s, period):
     """Slotine and Li's torque into ``s.tau`` and update into ``s.p_next``.
 

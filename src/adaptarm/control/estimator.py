@@ -9,6 +9,8 @@ interval minus the torque the model predicts for the motion it produced.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from adaptarm.enums import Acceleration, Norm
@@ -70,7 +72,11 @@ def sym_norm(a, norm):
     :class:`~adaptarm.enums.Norm`.
     """
     if norm == Norm.FROBENIUS:
-        return np.sqrt(np.sum(a * a))
+        acc = 0.0  # in order (NumPy's pairwise sum would round differently in Python)
+        for i in range(a.shape[0]):
+            for j in range(a.shape[1]):
+                acc += a[i, j] * a[i, j]
+        return math.sqrt(acc)
     return max_eig_sym(a)
 
 
@@ -184,4 +190,4 @@ def measured_acceleration(mode, qdd_plant, qd, qd_prev, period_prev, tau_filter,
             if mode == Acceleration.DIFFERENCE:
                 acc[i] = diff
             else:
-                acc[i] += (1.0 - np.exp(-period_prev / tau_filter)) * (diff - acc[i])
+                acc[i] += (1.0 - math.exp(-period_prev / tau_filter)) * (diff - acc[i])

@@ -15,6 +15,8 @@ of one.)
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from adaptarm.enums import Fault
@@ -41,7 +43,7 @@ def normal(seed, k, channel):
     """A standard normal number (Box-Muller on two of :func:`uniform`'s channels)."""
     u1 = uniform(seed, k, 2 * channel)
     u2 = uniform(seed, k, 2 * channel + 1)
-    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
+    return math.sqrt(-2.0 * math.log(u1)) * math.cos(2.0 * math.pi * u2)
 
 
 @inline_kernel

@@ -6,7 +6,7 @@ import numpy as np
 
 from adaptarm.control.comparators import standard_estimate
 from adaptarm.enums import Status
-from adaptarm.jit import dual_kernel, inline_kernel
+from adaptarm.jit import inline_kernel
 from adaptarm.plants import mass_matrix
 from adaptarm.robots.planar import cholesky_solve_inplace
 
@@ -50,7 +50,7 @@ def check(x, p, max_q, max_qd, max_p):
     return Status.OK.value
 
 
-@dual_kernel
+@inline_kernel
 def status_after_sample(model, s, x):
     """The run's :class:`~adaptarm.enums.Status` once sample k's interval is integrated.
 

@@ -32,12 +32,12 @@ from adaptarm.control.safety import project, saturate
 from adaptarm.control.sampling import choose_period
 from adaptarm.control.supervisor import loss, remember, supervise, trace_guard
 from adaptarm.enums import ControllerKind, Fault, Supervised, TorqueEstimate, TraceGuard
-from adaptarm.jit import dual_kernel
+from adaptarm.jit import inline_kernel
 from adaptarm.plants import regressor
 from adaptarm.trajectories import point_to_point_into
 
 
-@dual_kernel
+@inline_kernel
 def reference_and_errors(traj, t, s):
     """The reference at ``t`` into ``s.q_ref``, ``s.qd_ref``, ``s.qdd_ref``; E and dE."""
     point_to_point_into(traj.kind, traj.start, traj.goal, traj.t_f, t, s.q_ref, s.qd_ref,
@@ -47,7 +47,7 @@ def reference_and_errors(traj, t, s):
         s.ed[i] = s.qd_ref[i] - s.qd[i]
 
 
-@dual_kernel
+@inline_kernel
 def remember_error(sup, ctl, clock, e, t, period, scratch, out):
     """Push E_k (at t_k) into the error history and evaluate J_k into ``out.loss``."""
     h_len = ctl.hist_e.shape[0]
@@ -61,7 +61,7 @@ def remember_error(sup, ctl, clock, e, t, period, scratch, out):
                                    sup.sigma, sup.q_c, sup.q_p, sup.prediction, period, scratch)
 
 
-@dual_kernel
+@inline_kernel
 def measured_regressor(model, ctl, clock, s, t):
     """W_k and tau_known on the measured motion, into ``s.w`` and ``s.known``.
 
@@ -76,7 +76,7 @@ def measured_regressor(model, ctl, clock, s, t):
     parameter_regressor(s.y, ctrl.a_unknown, ctrl.pi_known, s.w, s.known)
 
 
-@dual_kernel
+@inline_kernel
 def adaptive_update(model, ctl, s, out, rho, direction):
     """Estimator (13) on the interval that just ended, with the supervised free parameter.
 
@@ -107,7 +107,7 @@ def adaptive_update(model, ctl, s, out, rho, direction):
     return rho, direction
 
 
-@dual_kernel
+@inline_kernel
 def control_law(model, ctl, s, valid, period):
     """The torque of sample k into ``s.tau`` (the last one held without a reading).
 
@@ -131,7 +131,7 @@ def control_law(model, ctl, s, valid, period):
             computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.tau)
 
 
-@dual_kernel
+@inline_kernel
 def controller_sample(model, ctl, s, t, fault, out):
     """The controller's part of sample k (see the module docstring).
 
@@ -191,7 +191,7 @@ def controller_sample(model, ctl, s, t, fault, out):
     project(s.p_next, model.estimator.p_min, model.estimator.p_max)
 
 
-@dual_kernel
+@inline_kernel
 def commit(ctl, s, t, period, valid):
     """End sample k: the next estimate and gain become current, time moves to t + T_k."""
     clock = ctl.clock[0]

@@ -27,10 +27,12 @@ from ``t_s`` on.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from adaptarm.enums import Law, Schedule
-from adaptarm.jit import dual_kernel, inline_kernel
+from adaptarm.jit import inline_kernel
 
 
 @inline_kernel
@@ -69,7 +71,7 @@ def law_raw(law, c, beta, t_prev, d, dd, t_0, t_max):
     if law == Law.LAW2:
         return c * t_prev / a
     if law == Law.LAW3:
-        return c * t_prev ** (2.0 / 3.0) / a ** (2.0 / 3.0)
+        return c * math.pow(t_prev, 2.0 / 3.0) / math.pow(a, 2.0 / 3.0)
     return np.sqrt(c * t_prev / a)  # Law.LAW6
 
 
@@ -89,12 +91,12 @@ def next_period(raw, t, t_0, t_min, t_max, schedule, tau, t_stop):
     lo = t_min
     hi = t_max
     if schedule == Schedule.SHRINK:
-        w = np.exp(-t / tau)
+        w = math.exp(-t / tau)
         lo = t_0 - (t_0 - t_min) * w
         hi = t_0 + (t_max - t_0) * w
     period = lo if raw <= lo else (hi if raw >= hi else raw)
     if schedule == Schedule.CONVERGE:
-        period = t_0 + (period - t_0) * np.exp(-t / tau)
+        period = t_0 + (period - t_0) * math.exp(-t / tau)
     elif schedule == Schedule.STOP and t >= t_stop:
         period = t_0
     # the schedules' arithmetic can round an ulp past a bound: the band is a hard limit
@@ -116,7 +118,7 @@ def driving_error(e, joint, unit_scale):
     return np.sqrt(acc) * unit_scale
 
 
-@dual_kernel
+@inline_kernel
 def choose_period(smp, clock, hist_e, e, valid, t, out):
     """T_k of sample k into ``out.period`` (and the law's raw value, ``out.period_law_raw``).
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.enums import Prediction, Rule, Supervised
-from adaptarm.jit import dual_kernel, inline_kernel
+from adaptarm.jit import inline_kernel
 
 
 @inline_kernel
@@ -233,7 +233,7 @@ def free_parameters(mode, rho, nrm, prev, sup):
     return sup.c0, sup.lam0, sup.gamma0
 
 
-@dual_kernel
+@inline_kernel
 def supervise(sup, memory, nrm, j_k, out):
     """Step 1 at sample k: move rho and set the free parameters into ``out``.
 
@@ -266,7 +266,7 @@ def supervise(sup, memory, nrm, j_k, out):
     return rho, direction
 
 
-@dual_kernel
+@inline_kernel
 def remember(sup, memory, k, rho, direction, out):
     """End of sample k for the supervisor: rho_k, J_k and the free parameters remembered.
 

@@ -27,7 +27,7 @@ import numpy as np
 from numba.core.errors import NumbaIRAssumptionWarning, TypingError
 from numba.extending import overload
 
-from adaptarm.jit import dual_kernel, kernel
+from adaptarm.jit import inline_kernel, kernel
 
 
 @runtime_checkable
@@ -153,7 +153,7 @@ def _hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
     return _kernel(plant, "hold_torque")
 
 
-@dual_kernel
+@inline_kernel
 def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
     """Classic fourth-order Runge-Kutta under a held torque (zero-order hold).
 

@@ -34,6 +34,8 @@ for every count.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from adaptarm.enums import Coulomb
@@ -66,7 +68,7 @@ def coulomb(qd, mode, eps):
         return 1.0
     if x < -20.0:
         return -1.0
-    em = np.expm1(2.0 * x)
+    em = math.expm1(2.0 * x)
     return em / (em + 2.0)
 
 
@@ -89,8 +91,8 @@ def frames(lengths, q, ws):
     y = 0.0
     for k in range(n):
         phi += q[k]
-        c = np.cos(phi)
-        s = np.sin(phi)
+        c = math.cos(phi)
+        s = math.sin(phi)
         ws[0, k] = c
         ws[1, k] = s
         ws[2, k] = x

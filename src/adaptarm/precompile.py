@@ -1,0 +1,148 @@
+"""The compiled loop's first build: in the background, while the first runs are interpreted.
+
+Compiling the loop for a robot family takes about a minute (once; Numba caches it on
+disk). A run that finds no compiled loop for its structures (:func:`available`) need
+not wait: :func:`adaptarm.simulate` runs the same code interpreted (the same numbers,
+bit for bit, about 2 ms a sample) and :func:`start` builds the compiled loop in a
+detached process (``python -m adaptarm.precompile``, the run's config on its stdin),
+which fills the cache; later runs, in this process or another, load it.
+
+One build at a time per loop signature: the process holds a lock file in the system's
+temporary folder (a stale one, whose process is gone, is taken over).
+``ADAPTARM_BACKGROUND_COMPILE=0`` switches this off (the first run then compiles in its
+own process, as ``simulation.engine = "compiled"`` always does).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+#: How long a first compile of the paper arm's loop took on the project's 2-core
+#: machine (benchmarks/bench_cold.py; docs/benchmarks.md), for the messages.
+TYPICAL_SECONDS = 60
+
+
+def signature(dispatcher, args) -> tuple:
+    """The argument types ``dispatcher`` compiles ``args`` for."""
+    return tuple(dispatcher.typeof_pyval(a) for a in args)
+
+
+def available(dispatcher, args) -> bool:
+    """Whether ``dispatcher`` has machine code for ``args`` here or in its disk cache.
+
+    Numba has no public call for "is it cached": this asks the dispatcher's cache as
+    :meth:`numba.core.dispatcher.Dispatcher.compile` does before compiling, and leaves
+    the loading to the call itself.
+    """
+    sig = signature(dispatcher, args)
+    if sig in dispatcher.overloads:
+        return True
+    cache = getattr(dispatcher, "_cache", None)
+    if cache is None:
+        return False
+    try:
+        return cache.load_overload(sig, dispatcher.targetctx) is not None
+    except Exception:  # noqa: BLE001 - an unreadable cache is a miss, never an error
+        return False
+
+
+def enabled() -> bool:
+    """Whether background builds are allowed (``ADAPTARM_BACKGROUND_COMPILE``)."""
+    return os.environ.get("ADAPTARM_BACKGROUND_COMPILE", "1") != "0"
+
+
+def _lock_path(sig) -> Path:
+    import numba
+
+    import adaptarm
+
+    key = f"{adaptarm.__file__}|{numba.__version__}|{sig!r}"
+    return Path(tempfile.gettempdir()) / (
+        f"adaptarm-compile-{hashlib.sha256(key.encode()).hexdigest()[:16]}.lock")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def running(sig) -> bool:
+    """Whether a background build of this signature is under way."""
+    lock = _lock_path(sig)
+    try:
+        pid = int(lock.read_text().strip() or 0)
+    except (OSError, ValueError):
+        return False
+    return pid > 0 and _alive(pid)
+
+
+def start(config, sig) -> bool:
+    """Start building the compiled loop for ``config`` in a detached process.
+
+    Returns True if a build is under way (started now or already running), False if
+    none could be started (switched off, or the process could not be spawned).
+    """
+    if not enabled():
+        return False
+    if running(sig):
+        return True
+    lock = _lock_path(sig)
+    lock.unlink(missing_ok=True)  # stale: its process is gone
+    try:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "adaptarm.precompile", str(lock)],
+            stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            start_new_session=True)
+        proc.stdin.write(config.to_toml().encode())
+        proc.stdin.close()
+    except OSError:
+        return False
+    return True
+
+
+def wait(sig, timeout: float) -> bool:
+    """Wait until no background build of ``sig`` runs (or ``timeout`` s); True if done."""
+    end = time.monotonic() + timeout
+    while running(sig):
+        if time.monotonic() > end:
+            return False
+        time.sleep(0.5)
+    return True
+
+
+def main(argv=None) -> int:
+    """The background process: build the loop for the config on stdin, then exit."""
+    argv = sys.argv[1:] if argv is None else argv
+    lock = Path(argv[0])
+    try:
+        fd = os.open(lock, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
+    except FileExistsError:
+        return 0  # another build holds it
+    try:
+        os.write(fd, str(os.getpid()).encode())
+        os.close(fd)
+        from adaptarm.config import Config
+        from adaptarm.inputs import prepare
+        from adaptarm.simulate import compiled_loop
+
+        cfg = Config.from_toml(sys.stdin.read())
+        model, data, record, _ = prepare(cfg, lean=True)
+        compiled_loop(model, data, record, 0.0)  # compiles (and caches); runs no sample
+        return 0
+    finally:
+        lock.unlink(missing_ok=True)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,74 @@
+"""The first run on a cold cache: interpreted at once, the compiled loop built meanwhile."""
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+
+def _run(out: Path, env: dict) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "adaptarm", "run", "--scenario", "paper-5.2",
+                           "--set", "simulation.duration=0.5", "--out", str(out),
+                           "--no-plots"], capture_output=True, text=True, env=env,
+                          timeout=600)
+
+
+@pytest.mark.slow
+def test_cold_cache_runs_interpreted_then_compiled(tmp_path):
+    """An empty Numba cache: the first run is interpreted (and says why) while a detached
+    process builds the compiled loop; once it is built a run loads it, and both records
+    are the same bit for bit."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), TMPDIR=str(tmp_path))
+    first = _run(tmp_path / "a", env)
+    assert first.returncode == 0, first.stderr
+    assert "built in the background" in first.stderr
+    m = json.loads((tmp_path / "a" / "metrics.json").read_text())
+    assert m["engine"] == "python"
+    deadline = time.monotonic() + 500
+    while list(tmp_path.glob("adaptarm-compile-*.lock")):
+        assert time.monotonic() < deadline, "the background build did not finish"
+        time.sleep(2)
+    second = _run(tmp_path / "b", env)
+    assert second.returncode == 0, second.stderr
+    assert "background" not in second.stderr and "compiling" not in second.stderr
+    m = json.loads((tmp_path / "b" / "metrics.json").read_text())
+    assert m["engine"] == "compiled" and m["compile_time_s"] < 10
+    with xr.open_dataset(tmp_path / "a" / "run.nc") as a, \
+            xr.open_dataset(tmp_path / "b" / "run.nc") as b:
+        for name in a.data_vars:
+            assert np.array_equal(a[name].values, b[name].values, equal_nan=True), name
+
+
+def test_plan_without_a_cache_interprets_and_builds(monkeypatch):
+    """The decision itself: no compiled loop for these structures -> interpreted while
+    a build runs; ADAPTARM_BACKGROUND_COMPILE=0 -> compile here; engine 'compiled' ->
+    always the compiled loop."""
+    import adaptarm
+    from adaptarm import precompile
+    from adaptarm.simulate import plan, plan_for
+
+    cfg = adaptarm.load_scenario("paper-5.2")
+    monkeypatch.setattr(precompile, "available", lambda dispatcher, args: False)
+    monkeypatch.setattr(precompile, "running", lambda sig: False)
+    started = []
+    monkeypatch.setattr(precompile, "start", lambda config, sig: started.append(sig) or True)
+    from adaptarm.inputs import prepare
+
+    model, data, record, _ = prepare(cfg, lean=True)
+    args = (model, data, record, 0.0)
+    how = plan(cfg, model, args)
+    assert (how.engine, how.building, how.compiles_here) == ("python", True, False)
+    assert started
+    assert plan_for(cfg).building and len(started) == 1  # plan_for starts nothing
+    monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "0")
+    how = plan(cfg, model, args)
+    assert (how.engine, how.compiles_here) == ("compiled", True)
+    monkeypatch.delenv("ADAPTARM_BACKGROUND_COMPILE")
+    compiled = cfg.with_changes({"simulation.engine": "compiled"})
+    assert plan(compiled, model, args).engine == "compiled"
