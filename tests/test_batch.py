@@ -39,7 +39,7 @@ def test_lean_metrics_equal_full_record_metrics(configs):
         assert lr.arrays is None and lr.status == full.status
         lm, fm = lr.metrics, full.metrics
         for key, value in fm.items():
-            if key in ("wall_time_s", "compile_time_s", "engine", "name", "status"):
+            if key in ("wall_time_s", "compile_time_s", "engine", "name", "status"):  # not numbers
                 continue
             if isinstance(value, float) and np.isnan(value):
                 assert np.isnan(lm[key]), key

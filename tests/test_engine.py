@@ -51,7 +51,7 @@ def test_plan_without_a_cache_interprets_and_builds(monkeypatch):
     always the compiled loop."""
     import adaptarm
     from adaptarm import precompile
-    from adaptarm.simulate import plan, plan_for
+    from adaptarm.engine import plan, plan_for
 
     cfg = adaptarm.load_scenario("paper-5.2")
     monkeypatch.setattr(precompile, "available", lambda dispatcher, args: False)

@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 
 import adaptarm
+from adaptarm.metrics import TIMING
 from adaptarm.sweep import SweepSpec, load_spec, run_sweep, run_values
 
 SPEC = textwrap.dedent("""
@@ -50,7 +51,7 @@ def write_spec(tmp_path, chunk=4, duration=0.05, name="sweep.toml"):
 
 def table(out: Path) -> pd.DataFrame:
     df = pd.read_parquet(out / "metrics.parquet")
-    return df.drop(columns=["wall_time_s"]).sort_values("run_id").reset_index(drop=True)
+    return df.drop(columns=list(TIMING)).sort_values("run_id").reset_index(drop=True)
 
 
 def test_run_values_are_reproducible_and_independent_of_chunking(tmp_path):
@@ -64,8 +65,8 @@ def test_run_values_are_reproducible_and_independent_of_chunking(tmp_path):
     assert len(set(m1)) == len(m1) and all(4.0 <= m <= 5.2 for m in m1)
     a = run_sweep(write_spec(tmp_path, chunk=4), tmp_path / "a")["table"]
     b = run_sweep(write_spec(tmp_path, chunk=5, name="s5.toml"), tmp_path / "b")["table"]
-    pd.testing.assert_frame_equal(a.drop(columns=["wall_time_s"]),
-                                  b.drop(columns=["wall_time_s"]))
+    pd.testing.assert_frame_equal(a.drop(columns=list(TIMING)),
+                                  b.drop(columns=list(TIMING)))
 
 
 def test_local_sweep_table(tmp_path):

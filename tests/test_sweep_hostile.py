@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 
 from adaptarm.cli import app
 from adaptarm.fileio import claim, is_temp
+from adaptarm.metrics import TIMING
 from adaptarm.sweep import load_spec, run_sweep, run_values
 from adaptarm.sweep import runner as runner_mod
 
@@ -177,14 +178,14 @@ def test_a_corrupt_chunk_is_computed_again(tmp_path):
     spec = sweep_file(tmp_path, GRID + '[[grid]]\nfield = "sampling.law"\n'
                                        'values = ["law1", "law2"]\n')
     out = tmp_path / "o"
-    clean = run_sweep(spec, out)["table"].drop(columns="wall_time_s")
+    clean = run_sweep(spec, out)["table"].drop(columns=list(TIMING))
     parts = sorted((out / "parts").glob("chunk-*"))
     parts[0].write_bytes(b"")
     parts[1].write_bytes(parts[1].read_bytes()[:40])
     r = invoke("sweep", spec, "--out", out)
     assert r.exit_code == 0, r.output
     assert r.stderr.count("computing chunk") == 2
-    again = pd.read_parquet(out / "metrics.parquet").drop(columns="wall_time_s")
+    again = pd.read_parquet(out / "metrics.parquet").drop(columns=list(TIMING))
     pd.testing.assert_frame_equal(again, clean)
 
 

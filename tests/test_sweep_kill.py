@@ -20,8 +20,10 @@ import time
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from adaptarm.fileio import is_temp
+from adaptarm.metrics import TIMING
 from adaptarm.sweep import run_sweep
 
 SPEC = """
@@ -91,6 +93,7 @@ def _temps(out: Path) -> list[Path]:
     return [p for p in out.rglob("*") if is_temp(p)]
 
 
+@pytest.mark.slow
 def test_twenty_kills_at_random_moments_lose_and_duplicate_nothing(tmp_path):
     spec = tmp_path / "s.toml"
     spec.write_text(SPEC)
@@ -119,8 +122,8 @@ def test_twenty_kills_at_random_moments_lose_and_duplicate_nothing(tmp_path):
     clean = run_sweep(spec, tmp_path / "clean", keep="best:2")
     got = pd.read_parquet(out / "metrics.parquet")
     assert list(got["run_id"]) == list(range(RUNS))
-    pd.testing.assert_frame_equal(got.drop(columns="wall_time_s"),
-                                  clean["table"].drop(columns="wall_time_s"))
+    pd.testing.assert_frame_equal(got.drop(columns=list(TIMING)),
+                                  clean["table"].drop(columns=list(TIMING)))
     assert sorted(p.name for p in (out / "parts").iterdir()) == [
         f"chunk-{i:05d}.parquet" for i in range(RUNS)]
     assert sorted(p.name for p in (out / "runs").iterdir()) == sorted(

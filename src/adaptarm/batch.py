@@ -14,8 +14,9 @@ from numbers import Integral
 import numpy as np
 from numba import njit, prange
 
+from adaptarm.engine import runs_compiled
 from adaptarm.results import result_of_run
-from adaptarm.simulate import compiled_loop, runs_compiled, simulate
+from adaptarm.simulate import compiled_loop, simulate
 from adaptarm.structures import Run
 
 

@@ -14,6 +14,10 @@ import numpy as np
 from adaptarm.jit import inline_kernel
 from adaptarm.structures import METRICS_JOINT, METRICS_TOTAL, Metrics, records
 
+#: Metrics that time a run (they vary from run to run; every other metric is
+#: deterministic for a config).
+TIMING = ("wall_time_s", "compile_time_s")
+
 
 def metric_accumulators(n: int) -> Metrics:
     """Zeroed running metrics of an n-joint run, for :func:`accumulate_metrics`."""

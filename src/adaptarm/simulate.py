@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import contextlib
 import time
-from typing import NamedTuple
 
 import numpy as np
 
@@ -32,7 +31,7 @@ from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel, keep_alive, kernel, unowned
 from adaptarm.metrics import accumulate_metrics
-from adaptarm.plants import compiles, forward_dynamics, hold_torque
+from adaptarm.plants import forward_dynamics, hold_torque
 from adaptarm.results import result_of_run
 from adaptarm.structures import make_scratch
 
@@ -121,63 +120,6 @@ def store(record, row, t, x, s, ctl, keep_f):
 compiled_loop = kernel(run_loop)
 
 
-def runs_compiled(config) -> bool:
-    """Whether a config runs :data:`compiled_loop` (a compiled plant, adaptarm's integrator)."""
-    from adaptarm.robots import is_urdf
-
-    return (config.simulation.engine != "python" and not is_urdf(config.robot.model)
-            and config.simulation.plant == "internal")
-
-
-class Plan(NamedTuple):
-    """How a run is executed (:func:`plan`)."""
-
-    loop: object         #: :data:`compiled_loop` or :func:`run_loop` (interpreted)
-    engine: str          #: "compiled" or "python"
-    building: bool       #: the compiled loop is being built in the background meanwhile
-    compiles_here: bool  #: the compiled loop is not cached: this process builds it first
-
-
-def loop_for(config, model):
-    """The loop that can run ``model``: compiled, or the same code interpreted."""
-    if config.simulation.engine != "python" and config.simulation.plant == "internal" and \
-            compiles(model.plant):
-        return compiled_loop
-    return run_loop
-
-
-def plan(config, model, args, *, start_build: bool = True) -> Plan:
-    """Which engine runs ``args`` (the loop's arguments) under ``simulation.engine``.
-
-    ``"auto"``: the compiled loop if it is built (in this process or Numba's disk
-    cache); if not, the interpreted engine now (the same numbers, bit for bit) while
-    the compiled loop builds in the background for the next runs
-    (:mod:`adaptarm.precompile`; with ``start_build`` False nothing is started, and
-    the plan says what a run would do).
-    ``"compiled"``: the compiled loop, built here first if needed. ``"python"``, a
-    Python plant (Pinocchio) or MuJoCo: interpreted.
-    """
-    from adaptarm import precompile
-
-    if loop_for(config, model) is run_loop:
-        return Plan(run_loop, "python", False, False)
-    if precompile.available(compiled_loop, args):
-        return Plan(compiled_loop, "compiled", False, False)
-    if config.simulation.engine == "auto" and precompile.enabled():
-        sig = precompile.signature(compiled_loop, args)
-        if precompile.running(sig) or not start_build or precompile.start(config, sig):
-            return Plan(run_loop, "python", True, False)
-    return Plan(compiled_loop, "compiled", False, True)
-
-
-def plan_for(config) -> Plan:
-    """:func:`plan` for a config, without starting anything (what a run would do)."""
-    from adaptarm.inputs import prepare
-
-    model, data, record, _ = prepare(config, lean=True)
-    return plan(config, model, (model, data, record, 0.0), start_build=False)
-
-
 def simulate(config, *, progress=None, lean: bool = False):
     """Run one configuration.
 
@@ -196,9 +138,10 @@ def simulate(config, *, progress=None, lean: bool = False):
     -------
     SimulationResult
         With no arrays in lean mode; ``engine`` says which engine ran (see
-        :func:`plan`), ``compile_time`` the seconds spent building or loading the
+        :func:`adaptarm.engine.plan`), ``compile_time`` the seconds spent building or loading the
         compiled loop, ``wall_time`` the rest.
     """
+    from adaptarm.engine import plan
     from adaptarm.inputs import prepare
 
     t_start = time.perf_counter()
@@ -208,7 +151,7 @@ def simulate(config, *, progress=None, lean: bool = False):
 
         model = model._replace(plant=MujocoPlant(model.plant, config.robot.model,
                                                  arm=meta["arm"]))
-    how = plan(config, model, (model, data, record, 0.0))
+    how = plan(config, model, (model, data, record, 0.0))  # compiled, or interpreted
     t_compile = time.perf_counter()
     how.loop(model, data, record, 0.0)  # builds or loads the compiled loop; no sample
     compile_time = time.perf_counter() - t_compile

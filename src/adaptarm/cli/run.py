@@ -19,8 +19,8 @@ UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
 
 def announce_engine(cfg) -> None:
     """Say, before a run, if the compiled loop is not built yet and what happens instead."""
+    from adaptarm.engine import plan_for
     from adaptarm.precompile import TYPICAL_SECONDS
-    from adaptarm.simulate import plan_for
 
     how = plan_for(cfg)
     if how.building:

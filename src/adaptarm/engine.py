@@ -1,0 +1,68 @@
+"""Which engine runs a config: the compiled loop, or the same code interpreted.
+
+:func:`plan` decides for one run (see :func:`adaptarm.simulate`); the background build
+of the compiled loop is :mod:`adaptarm.precompile`.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+from adaptarm import precompile
+from adaptarm.plants import compiles
+from adaptarm.simulate import compiled_loop, run_loop
+
+
+def runs_compiled(config) -> bool:
+    """Whether a config runs :data:`compiled_loop` (a compiled plant, adaptarm's integrator)."""
+    from adaptarm.robots import is_urdf
+
+    return (config.simulation.engine != "python" and not is_urdf(config.robot.model)
+            and config.simulation.plant == "internal")
+
+
+class Plan(NamedTuple):
+    """How a run is executed (:func:`plan`)."""
+
+    loop: object         #: :data:`compiled_loop` or :func:`run_loop` (interpreted)
+    engine: str          #: "compiled" or "python"
+    building: bool       #: the compiled loop is being built in the background meanwhile
+    compiles_here: bool  #: the compiled loop is not cached: this process builds it first
+
+
+def loop_for(config, model):
+    """The loop that can run ``model``: compiled, or the same code interpreted."""
+    if config.simulation.engine != "python" and config.simulation.plant == "internal" and \
+            compiles(model.plant):
+        return compiled_loop
+    return run_loop
+
+
+def plan(config, model, args, *, start_build: bool = True) -> Plan:
+    """Which engine runs ``args`` (the loop's arguments) under ``simulation.engine``.
+
+    ``"auto"``: the compiled loop if it is built (in this process or Numba's disk
+    cache); if not, the interpreted engine now (the same numbers, bit for bit) while
+    the compiled loop builds in the background for the next runs
+    (:mod:`adaptarm.precompile`; with ``start_build`` False nothing is started, and
+    the plan says what a run would do).
+    ``"compiled"``: the compiled loop, built here first if needed. ``"python"``, a
+    Python plant (Pinocchio) or MuJoCo: interpreted.
+    """
+    if loop_for(config, model) is run_loop:
+        return Plan(run_loop, "python", False, False)
+    if precompile.available(compiled_loop, args):
+        return Plan(compiled_loop, "compiled", False, False)
+    if config.simulation.engine == "auto" and precompile.enabled():
+        sig = precompile.signature(compiled_loop, args)
+        if precompile.running(sig) or not start_build or precompile.start(config, sig):
+            return Plan(run_loop, "python", True, False)
+    return Plan(compiled_loop, "compiled", False, True)
+
+
+def plan_for(config) -> Plan:
+    """:func:`plan` for a config, without starting anything (what a run would do)."""
+    from adaptarm.inputs import prepare
+
+    model, data, record, _ = prepare(config, lean=True)
+    return plan(config, model, (model, data, record, 0.0), start_build=False)
