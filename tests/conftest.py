@@ -20,6 +20,10 @@ import time
 
 import pytest
 
+# The suite compiles the loop in its own process (the warm-up below), not in a detached
+# background build (adaptarm.precompile): tests of that build set the variable back.
+os.environ["ADAPTARM_BACKGROUND_COMPILE"] = "0"
+
 #: Source text that marks a test module as a user of the loop (single runs) ...
 _LOOP_USERS = ("simulate(", "Controller(", '"-m", "adaptarm"', "CliRunner", "run_sweep")
 #: ... and of the batch kernel (parallel runs, sweeps, the paper's reproduction).

@@ -115,3 +115,12 @@ def test_batch_arguments_out_of_range_name_the_argument(configs, kwargs, field):
 def test_batch_takes_numpy_integers_for_threads_and_chunk(configs):
     (res,) = adaptarm.simulate_batch(configs[:1], threads=np.int64(1), chunk=np.int64(4))
     assert res.status == "ok"
+
+
+def test_batch_arguments_of_the_wrong_kind_name_the_argument(configs):
+    with pytest.raises(ValueError, match=r"^configs\[1\]: "):
+        adaptarm.simulate_batch([configs[0], "paper-5.2"])
+    with pytest.raises(ValueError, match="^configs: "):
+        adaptarm.simulate_batch(5)
+    with pytest.raises(ValueError, match="^lean: "):
+        adaptarm.simulate_batch(configs[:1], lean=1)

@@ -89,3 +89,55 @@ def test_the_mujoco_example_runs_and_tracks():
     error = float(re.search(r"max tracking error ([0-9.]+) deg", r.stdout).group(1))
     assert error < 0.1
     assert len(example.read_text().splitlines()) <= 40
+
+
+def test_an_absurd_reading_is_refused_and_the_torque_stays_finite():
+    """qd = 1e155 is finite but beyond simulation.max_abs_qd: refused as a NaN is (the
+    last torque held), even with tau_max set; before, it gave tau = NaN."""
+    from adaptarm.enums import Fault
+
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"controller.tau_max": 50.0})
+    ctl = adaptarm.Controller(cfg)
+    q0 = np.deg2rad(cfg.trajectory.start_deg)
+    tau0, t0 = ctl.step(0.0, q0, np.zeros(3), np.zeros(3))
+    tau1, _ = ctl.step(t0, q0, [0.0, 1e155, 0.0], np.zeros(3))
+    assert ctl.last["fault"] == Fault.OUT_OF_RANGE
+    np.testing.assert_array_equal(tau1, tau0)
+    assert ctl.status == "ok"
+
+
+def test_a_non_finite_estimate_diverges_the_controller_until_reset():
+    """With the bounds opened, qd = 1e100 overflows the estimate: the controller reports
+    'diverged', holds its last (finite) torque from then on, and reset() restarts it."""
+    cfg = adaptarm.load_scenario("paper-5.2-unsupervised").with_changes(
+        {"estimator.acceleration": "difference", "simulation.max_abs_qd": 1e300,
+         "simulation.max_abs_p": 1e300})
+    ctl = adaptarm.Controller(cfg)
+    q0 = np.deg2rad(cfg.trajectory.start_deg)
+    tau0, t0 = ctl.step(0.0, q0, np.zeros(3))
+    held = None
+    t = t0
+    for _ in range(5):
+        tau, period = ctl.step(t, q0, [0.0, 1e100, 0.0])
+        assert np.all(np.isfinite(tau))
+        t += period
+        if ctl.status != "ok":
+            held = tau
+            break
+    assert held is not None and ctl.status.startswith("diverged")
+    again, _ = ctl.step(t, q0, np.zeros(3))
+    np.testing.assert_array_equal(again, held)  # still holding
+    ctl.reset()
+    assert ctl.status == "ok"
+    fresh, _ = ctl.step(0.0, q0, np.zeros(3))
+    np.testing.assert_array_equal(fresh, tau0)
+
+
+def test_simulate_arguments_are_checked():
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.01})
+    with pytest.raises(ValueError, match="^lean: "):
+        adaptarm.simulate(cfg, lean="yes")
+    with pytest.raises(ValueError, match="^progress: "):
+        adaptarm.simulate(cfg, progress=3)
+    with pytest.raises(ValueError, match="^config: "):
+        adaptarm.simulate({"name": "x"})

@@ -24,7 +24,8 @@ def test_cold_cache_runs_interpreted_then_compiled(tmp_path):
     """An empty Numba cache: the first run is interpreted (and says why) while a detached
     process builds the compiled loop; once it is built a run loads it, and both records
     are the same bit for bit."""
-    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), TMPDIR=str(tmp_path))
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), TMPDIR=str(tmp_path),
+               ADAPTARM_BACKGROUND_COMPILE="1")
     first = _run(tmp_path / "a", env)
     assert first.returncode == 0, first.stderr
     assert "built in the background" in first.stderr
@@ -54,6 +55,7 @@ def test_plan_without_a_cache_interprets_and_builds(monkeypatch):
     from adaptarm.engine import plan, plan_for
 
     cfg = adaptarm.load_scenario("paper-5.2")
+    monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "1")
     monkeypatch.setattr(precompile, "available", lambda dispatcher, args: False)
     monkeypatch.setattr(precompile, "running", lambda sig: False)
     started = []
@@ -69,6 +71,6 @@ def test_plan_without_a_cache_interprets_and_builds(monkeypatch):
     monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "0")
     how = plan(cfg, model, args)
     assert (how.engine, how.compiles_here) == ("compiled", True)
-    monkeypatch.delenv("ADAPTARM_BACKGROUND_COMPILE")
+    monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "1")
     compiled = cfg.with_changes({"simulation.engine": "compiled"})
     assert plan(compiled, model, args).engine == "compiled"

@@ -62,3 +62,26 @@ def test_save_load_round_trip(result, tmp_path):
     saved = json.loads((tmp_path / "metrics.json").read_text())
     assert saved["ise"] == result.metrics["ise"]
     assert back.metrics["ise"] == result.metrics["ise"]
+
+
+def test_arrays_are_typed_attributes_and_to_pandas_has_one_row_a_sample():
+    import dataclasses
+
+    import adaptarm
+
+    res = adaptarm.simulate(adaptarm.load_scenario("paper-5.2").with_changes(
+        {"simulation.duration": 0.05}))
+    fields = {f.name for f in dataclasses.fields(SimulationResult)}
+    assert {"t", "q", "tau", "p_hat", "period", "c", "f"} <= fields  # declared, not dynamic
+    assert not hasattr(SimulationResult, "__getattr__")
+    assert res.q is res.arrays["q"] and res.period.shape == res.t.shape
+    df = res.to_pandas()
+    assert len(df) == len(res.t) and df.index.name == "t"
+    np.testing.assert_array_equal(df.index.values, res.t)
+    np.testing.assert_array_equal(df["q_2"].values, res.q[:, 1])
+    np.testing.assert_array_equal(df["p_hat_m23"].values, res.p_hat[:, 1])
+    np.testing.assert_array_equal(df["period"].values, res.period)
+    lean = adaptarm.simulate(res.config, lean=True)
+    assert lean.q is None and lean.arrays is None
+    with pytest.raises(ValueError, match="lean"):
+        lean.to_pandas()

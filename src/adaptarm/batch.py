@@ -52,12 +52,14 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     Raises
     ------
     ValueError
-        If ``threads`` or ``chunk`` is out of range.
+        If ``threads`` or ``chunk`` is out of range, or an argument is of the wrong kind
+        (:func:`adaptarm.engine.check_arguments`).
     """
     from numba import config as numba_config
     from numba import get_num_threads, set_num_threads
     from numba.typed import List
 
+    from adaptarm.engine import check_arguments
     from adaptarm.inputs import prepare
 
     most = numba_config.NUMBA_NUM_THREADS
@@ -65,7 +67,12 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         raise ValueError(f"threads: {threads!r}; allowed: an integer in [1, {most}]")
     if not (isinstance(chunk, Integral) and chunk >= 1):
         raise ValueError(f"chunk: {chunk!r}; allowed: an integer >= 1")
-    configs = list(configs)
+    try:
+        configs = list(configs)
+    except TypeError:
+        raise ValueError(f"configs: a {type(configs).__name__}; allowed: a sequence of "
+                         "adaptarm.Config") from None
+    check_arguments(configs=configs, progress=progress, lean=lean)
     results: list = [None] * len(configs)
     compiled = [i for i, c in enumerate(configs) if runs_compiled(c)]
     for i, cfg in enumerate(configs):

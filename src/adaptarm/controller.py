@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.control.sample import commit, controller_sample
-from adaptarm.enums import Fault
+from adaptarm.enums import STATUS_MESSAGES, Fault, Status
 from adaptarm.jit import kernel
 from adaptarm.plants import compiles
 from adaptarm.structures import SCALARS, make_scratch, records
@@ -35,7 +35,8 @@ def _step(model, ctl, s, t, fault, out_rows):
     """Sample k at the caller's instant ``t``: the controller's sample, then the commit."""
     ctl.clock[0].t = t
     out = out_rows[0]
-    controller_sample(model, ctl, s, t, fault, out)
+    fault = controller_sample(model, ctl, s, t, fault, out)
+    out.fault = fault
     commit(ctl, s, t, out.period, fault == Fault.OK)
 
 
@@ -60,6 +61,9 @@ class Controller:
     """
 
     def __init__(self, config):
+        from adaptarm.engine import check_arguments
+
+        check_arguments(config)
         self.config = config
         self.reset()
 
@@ -96,16 +100,21 @@ class Controller:
             Sample instant [s], not before the previous one.
         q, qd : array_like, shape (n,), or None
             Measured angles [rad] and rates [rad/s]; ``None`` for a sample that brought
-            no reading. A reading with NaN/Inf is rejected. Either way the last torque
-            is held and the estimator and supervisor skip this sample.
+            no reading. A reading with NaN/Inf, or beyond ``simulation.max_abs_q`` /
+            ``max_abs_qd`` (physically absurd), is rejected. Either way the last torque
+            is held and the estimator and supervisor skip this sample (``last["fault"]``).
         qdd : array_like, shape (n,), optional
             Measured acceleration just before ``t`` [rad/s^2]; needed when
-            ``estimator.acceleration = "ideal"`` (the other sources use ``qd``).
+            ``estimator.acceleration = "ideal"`` (the other sources use ``qd``); NaN/Inf
+            in it rejects the reading too.
 
         Returns
         -------
         tau : ndarray, shape (n,)
-            Torque [N m], saturated to ``controller.tau_max`` if set.
+            Torque [N m], saturated to ``controller.tau_max`` if set. Always finite: if
+            the estimate or the torque would not be (an absurd but finite reading can
+            overflow), the controller is diverged (:attr:`status`) and holds its last
+            torque until :meth:`reset`.
         period : float
             T_k [s]: the sampling law's choice for the next interval.
 
@@ -128,15 +137,26 @@ class Controller:
                 else Fault.NONFINITE
         if qdd is not None:
             s.qdd[:] = self._vector("qdd", qdd)
+            if fault == Fault.OK and not np.all(np.isfinite(s.qdd)):
+                fault = Fault.NONFINITE
         elif self.config.estimator.acceleration == "ideal" and self._data.clock.k[0] > 0:
             raise ValueError("qdd: estimator.acceleration = 'ideal' needs the measured "
                              "acceleration; pass qdd or choose 'difference' or 'filtered'")
-        self._step_fn(self._model, self._data, s, t, int(fault), self._out)
         self._t_last = t
+        if self._data.clock.status[0] != Status.OK:  # diverged: hold until reset()
+            self.last = {"fault": int(fault), "status": self.status}
+            return self._data.tau_prev.copy(), float(self._data.clock.period[0])
+        self._step_fn(self._model, self._data, s, t, int(fault), self._out)
         out = self._out[0]
         self.last = {name: float(out[name]) for name in CONTROLLER_OUTPUTS}
-        self.last["fault"] = int(fault)
+        self.last["fault"] = int(out.fault)
+        self.last["status"] = self.status
         return s.tau.copy(), float(out.period)
+
+    @property
+    def status(self) -> str:
+        """``"ok"``, or why the controller diverged (it then holds its last torque)."""
+        return STATUS_MESSAGES[Status(int(self._data.clock.status[0]))]
 
     @property
     def p_hat(self) -> np.ndarray:

@@ -66,3 +66,28 @@ def plan_for(config) -> Plan:
 
     model, data, record, _ = prepare(config, lean=True)
     return plan(config, model, (model, data, record, 0.0), start_build=False)
+
+
+def check_arguments(config=None, *, progress=None, lean=False, configs=None) -> None:
+    """Refuse a run's arguments of the wrong kind, each with a ValueError naming it.
+
+    Raises
+    ------
+    ValueError
+        If ``config`` (or an entry of ``configs``) is not a :class:`~adaptarm.Config`,
+        ``progress`` is neither None nor callable, or ``lean`` is not a bool.
+    """
+    from adaptarm.config import Config
+
+    for name, cfg in ([("config", config)] if configs is None else
+                      [(f"configs[{i}]", c) for i, c in enumerate(configs)]):
+        if not isinstance(cfg, Config):
+            raise ValueError(f"{name}: a {type(cfg).__name__}; allowed: an adaptarm.Config "
+                             "(adaptarm.load_scenario, Config.from_toml, "
+                             "Config.model_validate)")
+    if progress is not None and not callable(progress):
+        raise ValueError(f"progress: {progress!r}; allowed: None or a callable "
+                         "progress(done, total)")
+    if not isinstance(lean, bool):
+        raise ValueError(f"lean: {lean!r}; allowed: True or False")
+

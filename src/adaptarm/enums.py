@@ -200,11 +200,17 @@ class Engine(Choice):
 
 
 class Fault(Choice):
-    """What the controller got at a sample (the record's ``fault``)."""
+    """What the controller got at a sample (the record's ``fault``).
+
+    Every fault but OK holds the last torque and skips the estimator and supervisor.
+    OUT_OF_RANGE is a finite reading beyond the safety bounds (``simulation.max_abs_q``,
+    ``max_abs_qd``): physically absurd, refused as a non-finite one is.
+    """
 
     OK = 0
     DROPPED = 1
     NONFINITE = 2
+    OUT_OF_RANGE = 3
 
 
 class Status(Choice):
@@ -215,6 +221,7 @@ class Status(Choice):
     STATE_BOUND = 2
     ESTIMATE = 3
     MASS = 4
+    TORQUE = 5
 
 
 #: What each :class:`Status` means, as a run's ``status`` string.
@@ -224,4 +231,5 @@ STATUS_MESSAGES = {
     Status.STATE_BOUND: "diverged: |q| or |qd| beyond simulation.max_abs_q / max_abs_qd",
     Status.ESTIMATE: "diverged: estimate non-finite or beyond simulation.max_abs_p",
     Status.MASS: "diverged: M_hat(q) of the estimate not positive definite",
+    Status.TORQUE: "diverged: the control law gave a non-finite torque",
 }

@@ -81,7 +81,7 @@ def run_loop(model, data, record, t_stop):
         fault = measure(plant.x, k, model.faults, s.q, s.qd)  # the controller's reading
         s.qdd[:] = plant.qdd
         out = record.scalars[row]
-        controller_sample(model, ctl, s, t, fault, out)
+        fault = controller_sample(model, ctl, s, t, fault, out)
         store(record, row, t, plant.x, s, ctl, keep_f)
         out.fault = fault
         accumulate_metrics(data.metrics, s.q_ref, plant.x, out.period,
@@ -91,7 +91,8 @@ def run_loop(model, data, record, t_stop):
                     s.stages)
         forward_dynamics(model.plant, plant.pi, plant.x[:n], plant.x[n:], s.tau, s.ws,
                          plant.qdd)
-        clock.status = status_after_sample(model, s, plant.x)
+        if clock.status == Status.OK:  # the controller may have diverged already
+            clock.status = status_after_sample(model, s, plant.x)
         commit(ctl, s, t, out.period, fault == Fault.OK)
     keep_alive(scratch)
     return clock.k
@@ -141,9 +142,10 @@ def simulate(config, *, progress=None, lean: bool = False):
         :func:`adaptarm.engine.plan`), ``compile_time`` the seconds spent building or loading the
         compiled loop, ``wall_time`` the rest.
     """
-    from adaptarm.engine import plan
+    from adaptarm.engine import check_arguments, plan
     from adaptarm.inputs import prepare
 
+    check_arguments(config, progress=progress, lean=lean)
     t_start = time.perf_counter()
     model, data, record, meta = prepare(config, lean=lean)
     if config.simulation.plant == "mujoco":

@@ -28,10 +28,10 @@ def reproduce(
     except ValueError as exc:
         fail(exc)
     with progress_bar("reproducing", len(RUNS), counts=True) as update:
-        def progress(done, total, *rest):  # (done, total) or (done, total, run id)
+        def progress(done, total):
             update(done, total)
-            if rest:
-                update.label(f"reproducing: {rest[0]}")
+            if done < len(RUNS):
+                update.label(f"reproducing: {RUNS[done].id}")
 
         try:
             summary = run_reproduce(out, quick=quick, progress=progress)

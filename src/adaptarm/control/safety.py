@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.control.comparators import standard_estimate
-from adaptarm.enums import Status
+from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel
 from adaptarm.plants import mass_matrix
 from adaptarm.robots.planar import cholesky_solve_inplace
@@ -44,10 +44,51 @@ def check(x, p, max_q, max_qd, max_p):
     for i in range(n):
         if abs(x[i]) > max_q or abs(x[n + i]) > max_qd:
             return Status.STATE_BOUND.value
+    return estimate_status(p, max_p)
+
+
+@inline_kernel
+def estimate_status(p, max_p):
+    """``Status.ESTIMATE`` if the estimate ``p`` (r,) is non-finite or beyond ``max_p``."""
     for j in range(p.shape[0]):
         if not (abs(p[j]) <= max_p):
             return Status.ESTIMATE.value
     return Status.OK.value
+
+
+@inline_kernel
+def screen_reading(safety, q, qd, fault):
+    """The reading's :class:`~adaptarm.enums.Fault` once screened against the bounds.
+
+    A reading already refused keeps its fault; a finite one beyond ``max_abs_q`` or
+    ``max_abs_qd`` (physically absurd: a broken sensor, an overflow) is
+    ``OUT_OF_RANGE``, refused in the same way (the last torque is held).
+    """
+    if fault != Fault.OK:
+        return fault
+    for i in range(q.shape[0]):
+        if not (abs(q[i]) <= safety.max_abs_q and abs(qd[i]) <= safety.max_abs_qd):
+            return Fault.OUT_OF_RANGE.value
+    return fault
+
+
+@inline_kernel
+def guard_divergence(safety, ctl, s):
+    """Make the controller diverged, holding its last torque, if it cannot go on.
+
+    After the controller's sample: a non-finite or unbounded next estimate, or a
+    non-finite torque, sets the clock's status (which of the two) and puts the last
+    torque, a finite one, in place of this sample's.
+    """
+    clock = ctl.clock[0]
+    status = estimate_status(s.p_next, safety.max_abs_p)
+    if status == Status.OK:
+        for i in range(s.tau.shape[0]):
+            if not np.isfinite(s.tau[i]):
+                status = Status.TORQUE.value
+    if status != Status.OK:
+        s.tau[:] = ctl.tau_prev
+        clock.status = status
 
 
 @inline_kernel

@@ -15,10 +15,12 @@ At sample k, with the reading ``s.q``, ``s.qd`` (and ``s.qdd``) in the scratch::
 t_k + T_k. The simulator (:mod:`adaptarm.simulate`) and the step API
 (:class:`adaptarm.Controller`) both call these two, so they cannot disagree.
 
-A sample whose reading is rejected (dropped, or NaN/Inf in it) holds the last torque
-and skips the estimator and the supervisor; the next accepted one updates from the
-torque held since (and, for ``difference`` accelerations, the time since the last
-accepted reading). At k = 0 there is no previous torque, so no update.
+A sample whose reading is rejected (dropped, NaN/Inf in it, or beyond the safety
+bounds) holds the last torque and skips the estimator and the supervisor; the next
+accepted one updates from the torque held since (and, for ``difference``
+accelerations, the time since the last accepted reading). At k = 0 there is no
+previous torque, so no update. A next estimate or a torque that is not finite leaves
+the controller diverged, holding its last torque (the simulator stops there).
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import numpy as np
 from adaptarm.control.comparators import craig_update, slotine_li
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
 from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acceleration
-from adaptarm.control.safety import project, saturate
+from adaptarm.control.safety import guard_divergence, project, saturate, screen_reading
 from adaptarm.control.sampling import choose_period
 from adaptarm.control.supervisor import loss, remember, supervise, trace_guard
 from adaptarm.enums import ControllerKind, Fault, Supervised, TorqueEstimate, TraceGuard
@@ -149,16 +151,25 @@ def controller_sample(model, ctl, s, t, fault, out):
     t : float
         t_k [s].
     fault : int
-        The reading's :class:`~adaptarm.enums.Fault`.
+        The reading's :class:`~adaptarm.enums.Fault` (screened here against the safety
+        bounds: :func:`~adaptarm.control.safety.screen_reading`).
     out : record
         A row of :data:`adaptarm.structures.SCALARS`; everything but ``trace_f`` and
         ``fault`` is written (T_k, the law's raw period, c_k, lambda_k, gamma_k,
         ||W F W^T||, J_k and its predicted part, rho_k, rho's move, the trace guard).
+
+    Returns
+    -------
+    int
+        The reading's fault once screened. A non-finite estimate or torque leaves the
+        controller diverged (its clock's status), holding the last torque
+        (:func:`~adaptarm.control.safety.guard_divergence`).
     """
     clock = ctl.clock[0]
     memory = ctl.memory[0]
     sup = model.supervisor
     k = clock.k
+    fault = screen_reading(model.safety, s.q, s.qd, fault)
     valid = fault == Fault.OK
     reference_and_errors(model.trajectory, t, s)
     # T_k (section 4.4): before E_k enters the history, its last row is E_{k-1}
@@ -189,6 +200,8 @@ def controller_sample(model, ctl, s, t, fault, out):
     control_law(model, ctl, s, valid, out.period)
     saturate(s.tau, model.safety.tau_max)  # the estimator is told the torque applied
     project(s.p_next, model.estimator.p_min, model.estimator.p_max)
+    guard_divergence(model.safety, ctl, s)
+    return fault
 
 
 @inline_kernel

@@ -46,7 +46,7 @@ def compare_laws(config: Config, *, laws=LAW_ORDER, progress=None) -> list[dict]
     laws : sequence of str
         Law names (``sampling.law`` values).
     progress : callable, optional
-        ``progress(i, n)`` after each run.
+        ``progress(done, total)`` in runs, after each run (:mod:`adaptarm.progress`).
 
     Returns
     -------

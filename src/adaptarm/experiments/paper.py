@@ -257,7 +257,8 @@ def configs(quick: bool = False):
 def run_all(*, quick: bool = False, progress=None) -> dict:
     """Run every :data:`RUNS` entry; returns ``{run id: SimulationResult}``.
 
-    ``progress(i, n, run_id)`` is called after each run.
+    ``progress(done, total)`` (runs) is called after each run (:mod:`adaptarm.progress`);
+    run ``done`` was ``RUNS[done - 1]``.
     """
     from adaptarm.simulate import simulate
 
@@ -266,5 +267,5 @@ def run_all(*, quick: bool = False, progress=None) -> dict:
     for i, (rid, cfg) in enumerate(cfgs.items()):
         results[rid] = simulate(cfg)
         if progress is not None:
-            progress(i + 1, len(cfgs), rid)
+            progress(i + 1, len(cfgs))
     return results

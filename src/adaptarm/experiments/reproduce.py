@@ -78,7 +78,7 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
         is a quick one. Less than half the time of a full run once Numba's cache is warm; the
         first run in a fresh environment is dominated by compilation either way.
     progress : callable, optional
-        ``progress(i, n, run_id)`` after each run.
+        ``progress(done, total)`` in runs, after each run (:mod:`adaptarm.progress`).
     animation : bool
         Also draw the 5.1 animation (supervised vs unsupervised).
 
