@@ -16,7 +16,9 @@ KEY_RUNS = ("5.1-unsupervised", "5.1-supervised-text", "5.1-craig", "5.1-slotine
 def reproduce(
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path(
         "adaptarm-results"),
-    quick: Annotated[bool, typer.Option(help="0.6 s runs (same code path; for tests).")] = False,
+    quick: Annotated[bool, typer.Option(
+        help="A check, not the reproduction: every run cut to 0.6 s (just past t_f), no SVG "
+             "copies of the figures, a 6-frame animation; the report says so.")] = False,
 ) -> None:
     """Run every experiment of the paper; write figures, metrics.csv, runs/ and report.html."""
     from adaptarm.experiments.paper import RUNS

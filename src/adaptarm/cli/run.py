@@ -94,7 +94,7 @@ def laws(
             check_output_file(csv, option="--csv")
     except ValueError as exc:
         fail(exc)
-    from adaptarm.experiments.laws import LAW_ORDER, compare_laws
+    from adaptarm.experiments.laws import LAW_ORDER, compare_laws, header
 
     with progress_bar(f"{cfg.name}: laws", len(LAW_ORDER), counts=True) as update, \
             refusals("config"):
@@ -116,8 +116,8 @@ def laws(
         from adaptarm.fileio import atomic_file
 
         try:
-            with atomic_file(csv, "w") as f:
-                pd.DataFrame(rows).to_csv(f, index=False)
+            with atomic_file(csv, "w") as f:  # headers with units, as metrics.csv's
+                pd.DataFrame(rows).rename(columns=header).to_csv(f, index=False)
         except OSError as exc:
             fail([f"--csv {csv}: cannot write it ({exc.strerror or exc})"])
         say(f"wrote {csv}")
@@ -126,12 +126,14 @@ def laws(
 def animate(
     runs: Annotated[list[Path], typer.Argument(metavar="RUNS",
                                                help="One or two run.nc files.")],
-    out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write.")] = Path("arm.gif"),
+    out: Annotated[Path, typer.Option("--out", "-o", help="GIF to write (a PNG with --still).")
+                   ] = Path("arm.gif"),
     frames: Annotated[int, typer.Option(min=2, max=2000, help="Frames.")] = 60,
+    still: Annotated[bool, typer.Option(help="Write one PNG, the last frame.")] = False,
 ) -> None:
-    """Draw the arm moving against its reference (two runs side by side)."""
+    """Draw the arm moving against its reference (two runs side by side, on one clock)."""
     from adaptarm.animate import animate as draw
-    from adaptarm.fileio import atomic_path, check_output_file
+    from adaptarm.fileio import check_output_file
     from adaptarm.results import SimulationResult
 
     problems = []
@@ -140,7 +142,7 @@ def animate(
     problems += [f"RUNS {p}: is {'a folder' if p.is_dir() else 'not a file'}; allowed: a "
                  "run.nc file" for p in runs if not p.is_file()]
     try:
-        check_output_file(out, option="--out", suffixes=(".gif",))
+        check_output_file(out, option="--out", suffixes=(".png",) if still else (".gif",))
     except ValueError as exc:
         problems.append(str(exc))
     if problems:
@@ -152,8 +154,8 @@ def animate(
         except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
             fail([f"RUNS {p}: not a readable run record ({type(exc).__name__}: {exc})"])
     try:
-        with refusals("RUNS"), atomic_path(out) as tmp:
-            draw(loaded, tmp, frames=frames)
+        with refusals("RUNS"):
+            draw(loaded, out, frames=frames, still=still)  # written atomically
     except OSError as exc:
         fail([f"--out {out}: cannot write it ({exc.strerror or exc})"])
     say(f"wrote {out}")
