@@ -43,7 +43,8 @@ def test_lean_metrics_equal_full_record_metrics(configs):
                 continue
             if isinstance(value, float) and np.isnan(value):
                 assert np.isnan(lm[key]), key
-            elif key.startswith(("max_abs", "n_samples", "p_hat", "param_error", "final")):
+            elif key.startswith(("max_abs", "peak_torque", "n_samples", "p_hat", "param_error",
+                                 "final")):
                 assert lm[key] == value, key  # same values, no summation involved
             else:
                 assert lm[key] == pytest.approx(value, rel=1e-12, abs=1e-300), key

@@ -13,8 +13,10 @@ def test_metrics_hand_computed():
     period = np.array([0.1, 0.2, 0.3, 0.3])
     q_ref = np.zeros((4, 2))
     q = np.array([[0.0, 0.0], [0.1, -0.2], [-0.3, 0.0], [0.2, 0.1]])
-    m = compute_metrics(t=t, q=q, q_ref=q_ref, period=period, p_final=np.array([1.1, 1.8]),
-                        p_true=np.array([1.0, 2.0]), param_names=("a", "b"), t_f=0.3)
+    tau = np.array([[1.0, -2.0], [-5.0, 0.5], [3.0, 4.0], [0.0, -1.0]])
+    m = compute_metrics(t=t, q=q, q_ref=q_ref, tau=tau, period=period,
+                        p_final=np.array([1.1, 1.8]), p_true=np.array([1.0, 2.0]),
+                        param_names=("a", "b"), t_f=0.3)
     assert m["ise_j1"] == pytest.approx(0.01 * 0.2 + 0.09 * 0.3 + 0.04 * 0.3)
     assert m["ise_j2"] == pytest.approx(0.04 * 0.2 + 0.01 * 0.3)
     assert m["ise"] == pytest.approx(m["ise_j1"] + m["ise_j2"])
@@ -26,6 +28,7 @@ def test_metrics_hand_computed():
     assert m["final_param_error"] == pytest.approx(np.sqrt(0.01 + 0.04) / np.sqrt(5))
     assert m["param_error_b"] == pytest.approx(0.1)
     assert m["n_samples"] == 4
+    assert (m["peak_torque_j1"], m["peak_torque_j2"], m["peak_torque"]) == (5.0, 4.0, 5.0)
 
 
 @pytest.fixture(scope="module")

@@ -2,9 +2,10 @@
 
 Errors ``e = q_ref - q`` [rad]; per joint ``j`` (suffix ``_jN``) and in total:
 ``ise = sum e_k^2 T_k`` [rad^2 s], ``iae = sum |e_k| T_k`` [rad s], ``max_abs_error``
-[rad], ``rms_error_after_tf`` [rad]; ``final_param_error`` (relative) and the
-per-parameter estimates and errors; ``n_samples``. The lean accumulators give the same
-numbers as the record (tests/test_batch.py).
+[rad], ``rms_error_after_tf`` [rad], ``peak_torque`` = max |tau| [N m];
+``final_param_error`` (relative) and the per-parameter estimates and errors;
+``n_samples``. The lean accumulators give the same numbers as the record
+(tests/test_batch.py).
 """
 
 from __future__ import annotations
@@ -25,12 +26,13 @@ def metric_accumulators(n: int) -> Metrics:
 
 
 @inline_kernel
-def accumulate_metrics(metrics, q_ref, x, period, after_tf):
+def accumulate_metrics(metrics, q_ref, x, tau, period, after_tf):
     """Add sample k to the running metrics (the lean record's only memory).
 
-    Per joint (``metrics.joints``): sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f;
-    over the joints (``metrics.total``): max |e|, sum ||e||^2 after t_f, samples after
-    t_f. ``x`` is the true plant state (2n,).
+    Per joint (``metrics.joints``): sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f,
+    max |tau|; over the joints (``metrics.total``): max |e|, sum ||e||^2 after t_f,
+    samples after t_f, max |tau|. ``x`` is the true plant state (2n,), ``tau`` the
+    torque held over the sample (n,).
     """
     total = metrics.total[0]
     sq_norm = 0.0
@@ -47,6 +49,11 @@ def accumulate_metrics(metrics, q_ref, x, period, after_tf):
         if after_tf:
             joint.sq_after += e * e
         sq_norm += e * e
+        u = abs(tau[j])
+        if u > joint.tau_peak:
+            joint.tau_peak = u
+        if u > total.tau_peak:
+            total.tau_peak = u
     if after_tf:
         total.sq_after += sq_norm
         total.n_after += 1.0
@@ -62,6 +69,7 @@ def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names)
     out["max_abs_error"] = float(total.peak) if samples else float("nan")
     out["rms_error_after_tf"] = (float(np.sqrt(total.sq_after / after)) if after
                                  else float("nan"))
+    out["peak_torque"] = float(total.tau_peak) if samples else float("nan")
     for i, joint in enumerate(joints):
         s = f"_j{i + 1}"
         out["ise" + s] = float(joint.ise)
@@ -69,6 +77,7 @@ def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names)
         out["max_abs_error" + s] = float(joint.peak) if samples else float("nan")
         out["rms_error_after_tf" + s] = (float(np.sqrt(joint.sq_after / after)) if after
                                          else float("nan"))
+        out["peak_torque" + s] = float(joint.tau_peak) if samples else float("nan")
     out.update(_parameter_metrics(p_final, p_true, param_names))
     out["n_samples"] = int(samples)
     return out
@@ -86,14 +95,16 @@ def _parameter_metrics(p_final, p_true, param_names) -> dict:
     return out
 
 
-def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -> dict:
+def compute_metrics(*, t, q, q_ref, tau, period, p_final, p_true, param_names,
+                    t_f) -> dict:
     """Tracking and estimation metrics of a run (flat dict, JSON-ready).
 
     Errors ``e = q_ref - q`` [rad]. Per joint ``j`` (1-based suffix ``_jN``) and in
     total (sum over joints for integrals, max over joints for the peak):
     ``ise = sum e_k^2 T_k`` [rad^2 s], ``iae = sum |e_k| T_k`` [rad s],
     ``max_abs_error`` [rad], ``rms_error_after_tf`` [rad] over samples with t_k >= t_f
-    (total: RMS of the error vector's norm). ``final_param_error`` is
+    (total: RMS of the error vector's norm), ``peak_torque`` = max |tau_k| [N m] of the
+    torques ``tau`` (samples, n) held. ``final_param_error`` is
     ``||P_hat_final - P|| / ||P||`` after the last update (``||P_hat_final||`` when
     P = 0), with per-parameter relative errors (absolute where the truth is 0).
     """
@@ -108,6 +119,7 @@ def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -
     out["max_abs_error"] = float(np.abs(e).max()) if e.size else float("nan")
     out["rms_error_after_tf"] = (float(np.sqrt(np.mean(np.sum(e[after] ** 2, axis=1))))
                                  if after.any() else float("nan"))
+    out["peak_torque"] = float(np.abs(tau).max()) if tau.size else float("nan")
     for j in range(n):
         s = f"_j{j + 1}"
         out["ise" + s] = float(sq[:, j].sum())
@@ -115,6 +127,8 @@ def compute_metrics(*, t, q, q_ref, period, p_final, p_true, param_names, t_f) -
         out["max_abs_error" + s] = float(np.abs(e[:, j]).max()) if e.size else float("nan")
         out["rms_error_after_tf" + s] = (float(np.sqrt(np.mean(e[after, j] ** 2)))
                                          if after.any() else float("nan"))
+        out["peak_torque" + s] = (float(np.abs(tau[:, j]).max()) if tau.size
+                                  else float("nan"))
     out.update(_parameter_metrics(p_final, p_true, param_names))
     out["n_samples"] = int(len(t))
     return out

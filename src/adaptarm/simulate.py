@@ -84,7 +84,7 @@ def run_loop(model, data, record, t_stop):
         fault = controller_sample(model, ctl, s, t, fault, out)
         store(record, row, t, plant.x, s, ctl, keep_f)
         out.fault = fault
-        accumulate_metrics(data.metrics, s.q_ref, plant.x, out.period,
+        accumulate_metrics(data.metrics, s.q_ref, plant.x, s.tau, out.period,
                            t >= model.trajectory.t_f)
         # the plant: the torque held over [t_k, t_k + T_k)
         hold_torque(model.plant, plant.pi, plant.x, s.tau, out.period, sim.substeps, s.ws,

@@ -45,10 +45,13 @@ MEMORY = np.dtype([("rho1", F8), ("rho2", F8), ("j_prev", F8), ("direction", F8)
                    ("prev", F8), ("c", F8), ("lam", F8), ("gamma", F8)])
 #: The plant's event cursor (:attr:`PlantData.events`): index of the next event.
 EVENTS = np.dtype([("next", I8)])
-#: Running metrics per joint: sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f.
-METRICS_JOINT = np.dtype([("ise", F8), ("iae", F8), ("peak", F8), ("sq_after", F8)])
-#: Running metrics over the joints: max |e|, sum ||e||^2 after t_f, samples after t_f.
-METRICS_TOTAL = np.dtype([("peak", F8), ("sq_after", F8), ("n_after", F8)])
+#: Running metrics per joint: sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f, max |tau|.
+METRICS_JOINT = np.dtype([("ise", F8), ("iae", F8), ("peak", F8), ("sq_after", F8),
+                          ("tau_peak", F8)])
+#: Running metrics over the joints: max |e|, sum ||e||^2 after t_f, samples after t_f,
+#: max |tau|.
+METRICS_TOTAL = np.dtype([("peak", F8), ("sq_after", F8), ("n_after", F8),
+                          ("tau_peak", F8)])
 #: Per-sample scalars of the record, in order (``adaptarm.results`` documents each).
 SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f",
                "loss", "loss_pred", "rho", "supervisor_action", "trace_guard", "fault")

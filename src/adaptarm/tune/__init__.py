@@ -27,8 +27,8 @@ A tune file (TOML; every field documented in :mod:`adaptarm.tune.spec`)::
     low = 3.7
     high = 5.5
     [[objective]]                    # one or several
-    metric = "ise"                   # any metric of SimulationResult.metrics, or
-    aggregate = "mean"               # mean_period, peak_torque; mean | median |
+    metric = "ise"                   # any metric of SimulationResult.metrics
+    aggregate = "mean"               # (peak_torque among them) or mean_period; mean | median |
                                      # quantile (q) | max | min | worst
     [[constraint]]                   # besides "status ok on every draw" (require_ok)
     metric = "peak_torque"

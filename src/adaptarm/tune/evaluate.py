@@ -59,9 +59,8 @@ def run_configs(base_toml: str, changes: list[dict], *, lean: bool = True,
     Returns
     -------
     list of dict
-        Per run: its metrics plus ``mean_period`` (and ``peak_torque``, ``peak_torque_jN``
-        when not lean) and ``status``; an invalid config gives ``status = "invalid:
-        <reason>"`` and no metrics (never an exception).
+        Per run: its metrics plus ``mean_period`` and ``status``; an invalid config
+        gives ``status = "invalid: <reason>"`` and no metrics (never an exception).
     """
     import adaptarm
     from adaptarm.config import Config, readable_errors
@@ -87,11 +86,6 @@ def run_configs(base_toml: str, changes: list[dict], *, lean: bool = True,
         res = next(it)
         m = {k: v for k, v in res.metrics.items() if k not in ("name",)}
         m["mean_period"] = cfg.simulation.duration / max(m["n_samples"], 1)
-        if not lean:
-            tau = np.abs(res.arrays["tau"])
-            m["peak_torque"] = float(tau.max()) if tau.size else float("nan")
-            for j in range(tau.shape[1]):
-                m[f"peak_torque_j{j + 1}"] = float(tau[:, j].max()) if tau.size else np.nan
         out.append(m)
     return out
 

@@ -93,8 +93,7 @@ def _probe_metrics(spec: TuneSpec, base) -> list[str]:
     probe = base.with_changes({"simulation.duration": 2 * base.sampling.shortest()})
     metrics = simulate(probe, lean=True).metrics
     known = {k for k, v in metrics.items() if isinstance(v, int | float)}
-    known |= {"mean_period", "peak_torque"} | {f"peak_torque_j{j + 1}"
-                                               for j in range(len(base.controller.kp))}
+    known.add("mean_period")
     problems = []
     for kind, items in (("objective", spec.objective), ("constraint", spec.constraint)):
         for i, item in enumerate(items):

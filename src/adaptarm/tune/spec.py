@@ -11,12 +11,10 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-#: Metrics adaptarm tune derives from a run besides ``SimulationResult.metrics``:
+#: The metric adaptarm tune derives from a run besides ``SimulationResult.metrics``:
 #: ``mean_period`` = simulation.duration / n_samples [s] (the computation: samples per
-#: simulated second is its inverse), ``peak_torque`` = max |tau| over joints and samples
-#: [N m] and ``peak_torque_jN`` per joint (these two need the full record: a tune that
-#: names them runs its batches with ``lean=False``).
-DERIVED = ("mean_period", "peak_torque")
+#: simulated second is its inverse). ``peak_torque`` (max |tau| [N m]) is a run metric.
+DERIVED = ("mean_period",)
 
 Aggregate = Literal["mean", "median", "quantile", "max", "min", "worst"]
 SamplerName = Literal["auto", "tpe", "cmaes", "nsga2", "random"]
@@ -292,7 +290,3 @@ class TuneSpec(Strict):
     def metrics_used(self) -> set[str]:
         """Every metric named by an objective or a constraint."""
         return {o.metric for o in self.objective} | {c.metric for c in self.constraint}
-
-    def needs_record(self) -> bool:
-        """Whether a named metric needs the full record (peak torque)."""
-        return any(m.startswith("peak_torque") for m in self.metrics_used())

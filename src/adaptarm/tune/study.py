@@ -203,7 +203,7 @@ class Evaluator:
     def __init__(self, spec, base, out: Path, *, scheduler=None, dask_local=None):
         self.spec, self.base, self.out = spec, base, out
         self.base_toml = base.to_toml()
-        self.lean = not spec.needs_record()
+        self.lean = True  # every metric a tune names is accumulated in lean runs
         self.client = self.cluster = None
         self.batch_s = 0.0
         if scheduler or dask_local:
