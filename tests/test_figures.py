@@ -168,6 +168,33 @@ def test_animation_one_clock_titles_and_refused_suffix(res, tmp_path):
     assert still.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_animation_frames_are_full_drawings(res, tmp_path):
+    """Each frame (drawn on a stored background) has the pixels of a full drawing."""
+    import io
+
+    from PIL import Image, ImageSequence
+
+    import adaptarm.animate as anim
+
+    a, b = res["5.2-fig10-constant"], res["5.2-fig10-adaptive"]
+    titles = differences([a.config, b.config])
+    times = frame_times([a, b], 3)
+    gif = animate([a, b], tmp_path / "two.gif", frames=3)
+    frames = [np.asarray(f.convert("RGB")) for f in ImageSequence.Iterator(Image.open(gif))]
+    assert len(frames) == 3
+    for f in (0, 2):
+        fig, _, panels = anim._figure([a, b], titles, times)
+        for panel in panels:
+            anim._set_frame(panel, f, times)
+        png, quantized = io.BytesIO(), io.BytesIO()
+        fig.savefig(png, format="png")
+        Image.open(png).convert("RGB").save(quantized, format="GIF")
+        full = np.asarray(Image.open(quantized).convert("RGB"))
+        assert full.shape == frames[f].shape
+        assert np.array_equal(full, frames[f]), f"frame {f} differs from a full drawing"
+    assert not np.array_equal(frames[0], frames[2])  # the arms moved
+
+
 def test_laws_table_units():
     from adaptarm.experiments.laws import UNITS, header
     from adaptarm.experiments.report import metric_header

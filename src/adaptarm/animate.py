@@ -8,7 +8,6 @@ object API (no backend is selected) and written with Pillow, atomically.
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import numpy as np
@@ -92,6 +91,56 @@ def _panel(ax, res, title, times):
     return ghost, body, label, arm, ref, a["t"][idx], err
 
 
+def _figure(results, titles, times):
+    """The animation's figure at 80 dpi, its axes and one :func:`_panel` per run."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4.4 * len(results), 4.8), layout="constrained", dpi=80)
+    axes = fig.subplots(1, len(results), squeeze=False)[0]
+    panels = [_panel(ax, r, t, times) for ax, r, t in zip(axes, results, titles, strict=True)]
+    return fig, axes, panels
+
+
+def _set_frame(panel, f, times):
+    """Put frame ``f``'s arm, reference and label into one panel."""
+    ghost, body, label, arm, ref, t, err = panel
+    ghost.set_data(ref[f, :, 0], ref[f, :, 1])
+    body.set_data(arm[f, :, 0], arm[f, :, 1])
+    label.set_text(f"t = {times[f]:.3f} s (sample at {t[f]:.4f} s)\n"
+                   f"max |e| = {err[f]:.3f} deg")
+
+
+def _frames(results, titles, times) -> list:
+    """One RGB image a time of ``times``, each the pixels of a full drawing.
+
+    The layout and everything that does not move are drawn once (the arms, their labels
+    and the legends above them are "animated": left out of that drawing); each frame
+    restores that background and draws the moving artists on it in the full drawing's
+    order (tests/test_figures.py compares a frame with a full drawing, pixel for pixel).
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    fig, axes, panels = _figure(results, titles, times)
+    canvas = FigureCanvasAgg(fig)
+    moving = [[ghost, body, label, ax.get_legend()]
+              for ax, (ghost, body, label, *_) in zip(axes, panels, strict=True)]
+    for artist in (a for group in moving for a in group):
+        artist.set_animated(True)
+    canvas.draw()
+    fig.set_layout_engine("none")
+    background = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for f in range(len(times)):
+        canvas.restore_region(background)
+        for ax, panel, group in zip(axes, panels, moving, strict=True):
+            _set_frame(panel, f, times)
+            for artist in group:
+                ax.draw_artist(artist)
+        images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())).convert("RGB"))
+    return images
+
+
 def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None,
             still: bool = False) -> Path:
     """Write a GIF of one or two runs side by side, on one clock (or a still PNG).
@@ -120,9 +169,6 @@ def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None,
         Naming ``--out`` for a suffix that does not match what is written; for not one
         or two runs, or a spatial (URDF) arm.
     """
-    from matplotlib.figure import Figure
-    from PIL import Image
-
     from adaptarm.fileio import atomic_path
     from adaptarm.robots import is_urdf
 
@@ -138,19 +184,7 @@ def animate(results, out, *, frames: int = 60, fps: int = 15, titles=None,
     times = frame_times(results, max(frames, 2))
     if still:
         times = times[-1:]
-    fig = Figure(figsize=(4.4 * len(results), 4.8), layout="constrained")
-    axes = fig.subplots(1, len(results), squeeze=False)[0]
-    panels = [_panel(ax, r, t, times) for ax, r, t in zip(axes, results, titles, strict=True)]
-    images = []
-    for f in range(len(times)):
-        for ghost, body, label, arm, ref, t, err in panels:
-            ghost.set_data(ref[f, :, 0], ref[f, :, 1])
-            body.set_data(arm[f, :, 0], arm[f, :, 1])
-            label.set_text(f"t = {times[f]:.3f} s (sample at {t[f]:.4f} s)\n"
-                           f"max |e| = {err[f]:.3f} deg")
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png", dpi=80)
-        images.append(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
+    images = _frames(results, titles, times)
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(out) as tmp:
         if still:

@@ -207,13 +207,18 @@ FIGURES = {"fig05_theta2": fig05_theta2, "fig06_tau1": fig06_tau1, "fig07_tau2":
 
 
 def draw_all(res, out_dir, *, svg: bool = True) -> dict:
-    """Write every figure as ``<name>.png`` (and ``.svg``); returns name -> PNG path."""
+    """Write every figure as ``<name>.png`` (and ``.svg``); returns name -> PNG path.
+
+    The SVG keeps the layout the PNG was drawn with (computed once: the layout is most
+    of a figure's drawing time).
+    """
     out = Path(out_dir)
     paths = {}
     for name, fn in FIGURES.items():
         fig = fn(res)
         save(fig, out / f"{name}.png", dpi=100)
         if svg:
+            fig.set_layout_engine("none")
             save(fig, out / f"{name}.svg")
         paths[name] = out / f"{name}.png"
     return paths
