@@ -159,8 +159,7 @@ class SimulationResult:
         if self._metrics is None:
             a = self.arrays
             m = compute_metrics(t=a["t"], q=a["q"], q_ref=a["q_ref"], tau=a["tau"],
-                                period=a["period"],
-                                p_final=self.final_p_hat, p_true=self.p_true,
+                                period=a["period"], p_final=self.final_p_hat, p_true=self.p_true,
                                 param_names=self.param_names,
                                 t_f=self.config.trajectory.t_f)
             m["wall_time_s"] = float(self.wall_time)

@@ -50,7 +50,8 @@ def write_metrics(results, path) -> Path:
     return write_text(path, pd.DataFrame(rows).to_csv(index=False))
 
 
-def _save_runs(results, out: Path) -> None:
+def save_runs(results, out: Path) -> None:
+    """Every run's full record as ``out/runs/<id>.nc`` (NetCDF), each written atomically."""
     from adaptarm.fileio import atomic_path
 
     for rid, res in results.items():
@@ -98,7 +99,7 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
     t0 = time.perf_counter()
     out = check_out_dir(out_dir)
     results = run_all(quick=quick, progress=progress)
-    _save_runs(results, out)
+    save_runs(results, out)
     write_metrics(results, out / "metrics.csv")
     facts = summarize(results)
     figures = draw_all(results, out, svg=not quick)
