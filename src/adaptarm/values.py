@@ -5,24 +5,37 @@ Every error names the config field it concerns.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 
 def check_definite(field: str, mat: np.ndarray, *, strict: bool) -> None:
     """Check a settings matrix; raise a ValueError naming ``field`` if it fails.
 
-    It must be finite, symmetric, and positive definite (``strict``) or semidefinite.
+    It must be finite, symmetric (``numpy.allclose`` to its transpose), and positive
+    definite (``strict``) or semidefinite. The verdict of a matrix is cached: a sweep's
+    load validates the same matrices once per axis value.
     """
-    kind = "positive definite" if strict else "positive semidefinite"
+    mat = np.asarray(mat, dtype=float)
+    problem = _definiteness(mat.tobytes(), mat.shape, strict)
+    if problem:
+        raise ValueError(f"{field}: {problem}")
+
+
+@functools.lru_cache(maxsize=256)
+def _definiteness(data: bytes, shape: tuple, strict: bool) -> str:
+    """What is wrong with the matrix ``data`` (empty if nothing); see check_definite."""
+    mat = np.frombuffer(data, dtype=float).reshape(shape)
     if not np.all(np.isfinite(mat)):
-        raise ValueError(f"{field}: values must be finite")
+        return "values must be finite"
     try:
         ok = np.allclose(mat, mat.T) and (
             np.linalg.eigvalsh(0.5 * (mat + mat.T)).min() > (0 if strict else -1e-12))
-    except (np.linalg.LinAlgError, FloatingPointError):
+    except (np.linalg.LinAlgError, FloatingPointError, ValueError):
         ok = False
-    if not ok:
-        raise ValueError(f"{field}: must be a symmetric {kind} matrix of usable size")
+    kind = "positive definite" if strict else "positive semidefinite"
+    return "" if ok else f"must be a symmetric {kind} matrix of usable size"
 
 
 def initial_gain(f0, r: int) -> np.ndarray:

@@ -50,7 +50,8 @@ def run_configs(base_toml: str, changes: list[dict], *, lean: bool = True,
     changes : list of dict
         Dotted-field changes, one dict per run.
     lean : bool
-        Keep metrics only; False adds the derived torque metrics (full record).
+        Run in lean mode (every metric, peak torque included, is accumulated in the
+        loop); False runs with the full record, which gives the same metrics.
     threads : int, optional
         Numba threads (Dask workers pass 1).
     progress : callable, optional
