@@ -94,6 +94,7 @@ def test_urdf_arms_in_mujoco_match_pinocchio(name):
 
     from adaptarm.inputs import prepare
     from adaptarm.plants.mujoco import MujocoPlant
+    from adaptarm.plants.pinocchio import PinocchioPlant
     from adaptarm.robots.urdf import point_mass
 
     cfg = adaptarm.load_scenario(f"{name}-payload")
@@ -103,8 +104,9 @@ def test_urdf_arms_in_mujoco_match_pinocchio(name):
         mujoco_plant = MujocoPlant(model.plant, name, arm=meta["arm"])
         mujoco_plant.sync(run_data.plant.pi)
         mj, data = mujoco_plant.mj, mujoco_plant.data
-        plant = model.plant.plant
-        model.plant.sync(run_data.plant.pi)  # Pinocchio's plant, the same true parameters
+        ref = PinocchioPlant(meta["arm"], model.plant.coulomb, model.plant.eps)
+        plant = ref.plant
+        ref.sync(run_data.plant.pi)  # Pinocchio's plant, the same true parameters
         pdata = plant.createData()
         n = meta["arm"].n_joints
         assert mj.nv == n

@@ -222,7 +222,7 @@ def test_refused_inputs_name_the_field():
            "trajectory.start_deg": [0.0] * 6, "trajectory.goal_deg": [10.0] * 6,
            "controller.kp": [100.0] * 6, "controller.kv": [100.0] * 6}
     Config().with_changes(ur5)
-    refused({**ur5, "simulation.engine": "compiled"}, "simulation.engine")
+    Config().with_changes({**ur5, "simulation.engine": "compiled"})  # URDF arms compile too
     refused({**ur5, "robot.tool_frame": "nowhere"}, "robot.tool_frame")
     refused({**ur5, "robot.tool_frame": "forearm_link"}, "robot.tool_frame")
     refused({**ur5, "robot.unknown": ["m9"]}, "robot.unknown")
@@ -244,15 +244,16 @@ def test_urdf_from_a_path_with_locked_joints(tmp_path):
 
 
 def test_step_api_on_a_urdf_arm_equals_the_simulator():
-    """The Python path of Controller.step drives a Pinocchio plant by hand and gets the
-    simulator's record bit for bit (UR5, lambda supervised, payload event)."""
+    """Controller.step (compiled: URDF arms have a compiled family) drives the tree plant by
+    hand and gets the simulator's record bit for bit (UR5, lambda supervised, payload
+    event)."""
     from adaptarm.inputs import prepare
     from adaptarm.plants import acceleration, integrate
 
     cfg = adaptarm.load_scenario("ur5-payload").with_changes({"simulation.duration": 0.45})
     ref = adaptarm.simulate(cfg)
     ctl = adaptarm.Controller(cfg)
-    assert not ctl.compiled
+    assert ctl.compiled
     model, data, _, _ = prepare(cfg)
     plant, pi, events = model.plant, data.plant.pi, model.simulation
     x = data.plant.x.copy()

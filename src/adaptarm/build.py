@@ -73,9 +73,9 @@ class RobotBuild:
     def plant(self):
         """A new plant object for the loop (:class:`adaptarm.plants.Plant`)."""
         if is_urdf_arm(self.arm):
-            from adaptarm.plants.pinocchio import PinocchioPlant
+            from adaptarm.plants.tree import tree_plant
 
-            return PinocchioPlant(self.arm, self.coulomb, self.eps)
+            return tree_plant(self.arm, self.coulomb, self.eps)
         from adaptarm.plants.planar import PlanarPlant
 
         return PlanarPlant(tuple(float(v) for v in self.arm.lengths), float(self.arm.gravity),

@@ -2,8 +2,8 @@
 
 It is the simulator's own code: :func:`adaptarm.control.sample.controller_sample`
 (reference, sampling law, loss and supervisor, estimator, control law, limits) and
-:func:`adaptarm.control.sample.commit`, compiled together (run as Python over
-Pinocchio for URDF arms), on the structures :mod:`adaptarm.inputs` builds from a
+:func:`adaptarm.control.sample.commit`, compiled together (run as Python with
+``simulation.engine = "python"``), on the structures :mod:`adaptarm.inputs` builds from a
 config. A test drives a plant with it and gets the simulator's record bit for bit.
 
 Example::
@@ -55,9 +55,9 @@ class Controller:
 
     Notes
     -----
-    Planar models run compiled (about 17 us a call from Python, most of it the call
-    itself); URDF models (and ``simulation.engine = "python"``) run the same code as
-    Python over Pinocchio (``benchmarks/bench_step.py`` has both figures).
+    Planar and URDF models run compiled (about 17 us a call from Python for the paper
+    arm, most of it the call itself); ``simulation.engine = "python"`` runs the same code
+    as Python (``benchmarks/bench_step.py`` has both figures).
     """
 
     def __init__(self, config):

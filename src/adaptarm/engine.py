@@ -14,11 +14,12 @@ from adaptarm.simulate import compiled_loop, run_loop
 
 
 def runs_compiled(config) -> bool:
-    """Whether a config runs :data:`compiled_loop` (a compiled plant, adaptarm's integrator)."""
-    from adaptarm.robots import is_urdf
+    """Whether a config runs :data:`compiled_loop` (a compiled plant, adaptarm's integrator).
 
-    return (config.simulation.engine != "python" and not is_urdf(config.robot.model)
-            and config.simulation.plant == "internal")
+    Every robot model has a compiled family (planar arms, URDF chains); MuJoCo as the
+    plant and ``simulation.engine = "python"`` run the loop interpreted.
+    """
+    return config.simulation.engine != "python" and config.simulation.plant == "internal"
 
 
 class Plan(NamedTuple):
@@ -46,8 +47,8 @@ def plan(config, model, args, *, start_build: bool = True) -> Plan:
     the compiled loop builds in the background for the next runs
     (:mod:`adaptarm.precompile`; with ``start_build`` False nothing is started, and
     the plan says what a run would do).
-    ``"compiled"``: the compiled loop, built here first if needed. ``"python"``, a
-    Python plant (Pinocchio) or MuJoCo: interpreted.
+    ``"compiled"``: the compiled loop, built here first if needed. ``"python"``, or MuJoCo
+    as the plant: interpreted.
     """
     if loop_for(config, model) is run_loop:
         return Plan(run_loop, "python", False, False)

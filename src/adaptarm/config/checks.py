@@ -52,10 +52,6 @@ def _robot_section(cfg) -> list[str]:
     if rob.tool_frame is not None and not is_urdf(rob.model):
         out.append(f"robot.tool_frame: set for robot.model {rob.model!r}; allowed only with a "
                    "URDF model")
-    if is_urdf(rob.model) and cfg.simulation.engine == "compiled":
-        out.append(f"simulation.engine: 'compiled' runs the planar models only; allowed for "
-                   f"robot.model {rob.model!r}: 'auto' or 'python' (Pinocchio runs the "
-                   "loop's Python engine)")
     return out
 
 

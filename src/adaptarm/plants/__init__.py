@@ -5,13 +5,14 @@ The loop and the controller never ask what kind of robot they have. They call
 and :func:`hold_torque` with the run's ``plant``, an object with the methods of
 :class:`Plant`:
 
-- **compiled families** (:mod:`adaptarm.plants.planar`; the paper's arm is one) are
+- **compiled families** (:mod:`adaptarm.plants.planar`, the paper's arm is one;
+  :mod:`adaptarm.plants.tree`, every URDF serial arm) are
   named tuples registered with :func:`register_compiled`. In compiled code each
   generic function becomes the family's kernel, chosen from the plant's type when the
   loop is compiled (Numba overloads: no run-time dispatch, and the loop is cached);
   their methods call the same kernels, for Python callers.
-- **Python families** (:mod:`adaptarm.plants.pinocchio` for URDF arms,
-  :mod:`adaptarm.plants.mujoco` for MuJoCo as the plant) are ordinary objects: the
+- **Python families** (:mod:`adaptarm.plants.mujoco` for MuJoCo as the plant;
+  :mod:`adaptarm.plants.pinocchio`, the tests' reference for URDF arms) are ordinary objects: the
   loop's code (:func:`adaptarm.simulate.run_loop`, written once) then runs
   interpreted, and each generic function calls the object's method.
 
@@ -235,3 +236,4 @@ def acceleration(plant, pi, q, qd, tau) -> np.ndarray:
 
 
 from adaptarm.plants import planar as _planar  # noqa: E402,F401  (registers the family)
+from adaptarm.plants import tree as _tree  # noqa: E402,F401  (registers the family)

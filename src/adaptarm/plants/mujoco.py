@@ -109,6 +109,12 @@ class MujocoPlant:
     def __init__(self, robot, model_name: str, *, arm):
         import mujoco
 
+        if hasattr(arm, "path"):
+            # the loop runs interpreted: Pinocchio's C++ calls are the fast controller
+            # model from Python (the tree kernels, same values, run as Python there)
+            from adaptarm.plants.pinocchio import PinocchioPlant
+
+            robot = PinocchioPlant(arm, robot.coulomb, robot.eps)
         self.robot, self.mujoco = robot, mujoco
         self.mj, self.data = load(model_name, arm=arm)
         self.n = arm.n_joints

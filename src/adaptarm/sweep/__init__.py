@@ -22,9 +22,9 @@ A field is a dotted config name; a list entry is addressed by its index
 A field appears in one place only (one axis, or ``[set]``). The whole file is
 validated when it is read, ``--dry-run`` included (:mod:`adaptarm.sweep.load`): every
 problem is one line naming the file's field (``grid.1.values[3]``) and the reason.
-Runs of the compiled loop share the local cores (:func:`adaptarm.simulate_batch`);
-URDF runs take the Python engine one after the other, unless a Dask cluster spreads
-the chunks over processes.
+Runs of the compiled loop (every internal-plant run, URDF arms included) share the
+local cores (:func:`adaptarm.simulate_batch`); MuJoCo runs take the Python engine one
+after the other, unless a Dask cluster spreads the chunks over processes.
 
 Run ``i`` is the ``i``-th point of the grid product (last axis fastest) repeated
 ``draws`` times; its random values come from ``numpy.random.default_rng([seed, i])``,
