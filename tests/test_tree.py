@@ -196,3 +196,68 @@ def test_interpreted_tree_loop_equals_the_compiled_one_bit_for_bit():
         elif isinstance(a, np.ndarray):
             for sub in a.dtype.names:
                 assert np.array_equal(a[sub], b[sub], equal_nan=True), (field, sub)
+
+
+def _link(name, mass=1.0):
+    return (f'<link name="{name}"><inertial><origin xyz="0.05 0.02 0.1" rpy="0.1 0.2 0.3"/>'
+            f'<mass value="{mass}"/><inertia ixx="0.02" ixy="0.001" ixz="0" iyy="0.03" '
+            'iyz="0.002" izz="0.01"/></inertial></link>')
+
+
+def _joint(name, kind, parent, child, axis="0 0 1", xyz="0 0 0.2", rpy="0 0 0"):
+    limit = ('<limit lower="-0.5" upper="0.5" effort="100" velocity="10"/>'
+             if kind in ("revolute", "prismatic") else "")
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+            f'<child link="{child}"/><origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>'
+            f'{limit}<dynamics damping="0.2" friction="0.1"/></joint>')
+
+
+def _urdf(tmp_path, body, name="arm"):
+    path = tmp_path / f"{name}.urdf"
+    path.write_text(f'<?xml version="1.0"?><robot name="{name}"><link name="base"/>{body}'
+                    "</robot>")
+    return str(path)
+
+
+def test_continuous_prismatic_and_fixed_joints_run_compiled(tmp_path):
+    """A URDF with a continuous joint (Pinocchio's nq = 2), a prismatic one along a tilted
+    axis and a fixed link between: the compiled run equals the Pinocchio plant's. (No
+    event here: right after a pick-up this small, fast arm's estimator amplifies the two
+    plants' last-bit differences to 5e-5 rad, which tells nothing about the joints; the
+    UR5 and Panda runs above have their events.)"""
+    body = (_link("a") + _joint("spin", "continuous", "base", "a")
+            + _link("b", 0.5) + _joint("weld", "fixed", "a", "b", rpy="0.3 0 0")
+            + _link("c") + _joint("slide", "prismatic", "b", "c", axis="0.6 0 0.8")
+            + _link("d", 0.8) + _joint("elbow", "revolute", "c", "d", axis="0 1 0",
+                                       rpy="0 0.4 0"))
+    path = _urdf(tmp_path, body)
+    config = adaptarm.Config().with_changes({
+        "robot.model": "urdf", "robot.urdf": path, "robot.unknown": ["tool_mass"],
+        "robot.true_values": {"tool_mass": 0.3},
+        "estimator.p0": [0.0], "estimator.f0": 1e2, "trajectory.start_deg": [150.0, 5.0, 10.0],
+        "trajectory.goal_deg": [200.0, 15.0, -20.0], "trajectory.t_f": 0.1,
+        "controller.kp": [100.0] * 3, "controller.kv": [20.0] * 3,
+        "simulation.duration": 0.1})
+    res = adaptarm.simulate(config)
+    assert res.engine == "compiled" and res.status == "ok"
+    assert res.arrays["q"][-1, 0] > np.pi  # the continuous joint went past pi
+    ref, k = _pinocchio_run(config)
+    assert len(res.arrays["t"]) == k
+    for field in ("q", "qd", "tau", "p_hat"):
+        a, b = res.arrays[field], getattr(ref, field)[:k]
+        assert np.max(np.abs(a - b)) < 1e-9 * max(1.0, np.max(np.abs(b))), field
+
+
+@pytest.mark.parametrize("body,element", [
+    (_link("a") + _joint("free", "floating", "base", "a"), "'free'"),
+    (_link("a") + _joint("flat", "planar", "base", "a"), "'flat'"),
+    (_link("a") + _joint("j1", "revolute", "base", "a") + _link("b")
+     + _joint("j2", "revolute", "base", "b"), "'j2'"),
+])
+def test_robots_the_kernels_cannot_compile_name_the_joint(tmp_path, body, element):
+    """A floating or planar joint, a branched tree: a ValueError naming robot.urdf and the
+    URDF joint (the CLI prints that one line, exit 2)."""
+    path = _urdf(tmp_path, body)
+    with pytest.raises(ValueError) as exc:
+        adaptarm.Config().with_changes({"robot.model": "urdf", "robot.urdf": path})
+    assert "robot.urdf" in str(exc.value) and element in str(exc.value), str(exc.value)

@@ -1,7 +1,9 @@
 """URDF arms as a plant: Pinocchio's regressor, mass matrix and ABA (a Python family).
 
 :class:`PinocchioPlant` implements :class:`adaptarm.plants.Plant` with Pinocchio's
-C++ calls; its methods are Python, so URDF runs take the loop's Python engine. The
+C++ calls. URDF runs use the compiled family :mod:`adaptarm.plants.tree`; this one is
+its independent reference in the tests, and the controller's model when MuJoCo is the
+plant (the loop then runs interpreted, where these C++ calls are the fast ones). The
 plant's inertias and friction follow the standard vector ``pi`` it is given (a payload
 event rewrites it), so plant and regressor share one parameter vector.
 """
@@ -12,6 +14,7 @@ import numpy as np
 
 from adaptarm.plants import rk4_hold
 from adaptarm.robots import planar
+from adaptarm.robots.tree import pin_configuration
 from adaptarm.robots.urdf import body_from_parameters
 
 _coulomb = getattr(planar.coulomb, "py_func", planar.coulomb)
@@ -74,6 +77,7 @@ class PinocchioPlant:
         """
         pin, m, d, n = self.pin, self.kin, self.kin_data, self.n
         nb = 10 * n
+        q = pin_configuration(m, q)  # continuous joints: (cos, sin)
         if qd_r is qd:
             out[:, :nb] = pin.computeJointTorqueRegressor(m, d, q, qd, qdd)
         else:
@@ -103,6 +107,7 @@ class PinocchioPlant:
         pin, n = self.pin, self.n
         acc = np.zeros(n)
         body = pi[:10 * n]
+        q = pin_configuration(self.kin0, q)
         for j in range(n):
             acc[j] = 1.0
             out[:, j] = pin.computeJointTorqueRegressor(self.kin0, self.kin0_data, q,
@@ -123,7 +128,8 @@ class PinocchioPlant:
         self.sync(pi)
         net = np.empty(self.n)
         self.friction(pi, qd, net)
-        out[:] = self.pin.aba(self.plant, self.plant_data, q, qd, tau - net)
+        out[:] = self.pin.aba(self.plant, self.plant_data, pin_configuration(self.plant, q), qd,
+                              tau - net)
 
     def hold_torque(self, pi, x, tau, period, substeps, ws, stages) -> None:
         """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""

@@ -1,8 +1,8 @@
 """Robot models: geometry and physical parameters as data, dynamics as kernels.
 
 Two families: planar arms (:mod:`adaptarm.robots.planar`, compiled by Numba; the
-paper's arm is one) and URDF arms read by Pinocchio (:mod:`adaptarm.robots.urdf`, run
-by the loop's Python engine).
+paper's arm is one) and URDF arms read by Pinocchio (:mod:`adaptarm.robots.urdf`), whose
+serial chains compile too (:mod:`adaptarm.robots.tree` and its kernels).
 """
 
 from adaptarm.robots.model import ArmModel, Parameter, ParameterTable, planar_arm

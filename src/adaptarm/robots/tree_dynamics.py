@@ -1,8 +1,8 @@
 """Rigid-body kernels of a serial chain: kinematics, RNEA, mass matrix, forward dynamics.
 
-The chain is :mod:`adaptarm.robots.tree`'s.
-Spatial algebra in each body's own frame (joint i's), Pinocchio's conventions: a motion
-is (linear, angular), a force (force, moment), a body's inertia its 10 dynamic
+The chain is :mod:`adaptarm.robots.tree`'s. Spatial algebra in each body's own frame
+(joint i's), Pinocchio's conventions: a motion is (linear, angular), a force (force,
+moment), a body's inertia its 10 dynamic
 parameters ``m, m c, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz`` (about the frame's origin),
 read from the standard vector ``pi`` (:mod:`adaptarm.robots.urdf`'s layout). One
 kinematics pass (:func:`kinematics`) gives every body's placement and its Jacobian's

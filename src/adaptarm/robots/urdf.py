@@ -111,13 +111,12 @@ def _load(path: str, locked: tuple[str, ...]):
                              f"allowed: {list(model.names)[1:]}")
         ids = [model.getJointId(j) for j in locked]
         model = pin.buildReducedModel(model, ids, pin.neutral(model))
-    bad = [model.names[i] for i in range(1, model.njoints) if model.joints[i].nv != 1
-           or model.joints[i].nq != 1]
-    if bad:
-        raise ValueError(f"robot.urdf: joints {bad} of {path!r} are not 1-DoF revolute or "
-                         "prismatic with one coordinate (continuous, floating and "
-                         "multi-DoF joints are not supported); lock them with "
-                         "robot.locked_joints")
+    from adaptarm.robots.tree import joint_problem
+
+    for i in range(1, model.njoints):
+        problem = joint_problem(model, i)
+        if problem:
+            raise ValueError(f"robot.urdf: {path!r}: {problem}")
     if model.nv == 0:
         raise ValueError(f"robot.urdf: {path!r} has no moving joint")
     return model
