@@ -10,7 +10,8 @@ Usage: ``python benchmarks/bench_urdf.py [--part loop|batch|cold|all] [--repeats
   states (``4 substeps`` aba calls of RK4 plus the loop's aba after the period, two
   ``computeJointTorqueRegressor`` calls, one ``crba`` for the M_hat check), and that
   floor less Pinocchio's Python call overhead (a call of ``aba`` on a one-joint model,
-  timed the same way, times the number of calls): the C++ cost.
+  timed the same way, times the number of calls): the C++ cost. The ratios compare
+  best with best (the loop's fastest run, the floor's fastest of 3 passes).
 - ``batch``: ``--runs`` UR5 lean runs (``ur5-payload`` of ``--duration`` s, each with its
   own fault seed) through ``simulate_batch`` on 1 and 2 threads, alternately, best of
   ``--rounds`` (bench_batch.py's method and its ceiling, a perfectly parallel kernel;
@@ -107,8 +108,8 @@ def part_loop(repeats):
         print(f"{name}: compiled loop {med:.2f} us/sample median ({low:.2f} min) over {n} "
               f"samples; Pinocchio floor {floor * 1e6:.2f} us/sample from Python "
               f"({calls} calls), C++ alone about {cpp * 1e6:.2f} us (call overhead "
-              f"{overhead * 1e6:.2f} us each); loop / floor {med / (floor * 1e6):.2f}x, "
-              f"loop / C++ {med / (cpp * 1e6):.2f}x", flush=True)
+              f"{overhead * 1e6:.2f} us each); best loop / best floor {low / (floor * 1e6):.2f}x, "
+              f"best loop / C++ {low / (cpp * 1e6):.2f}x", flush=True)
         print("   Pinocchio per call from Python (us): " + ", ".join(
             f"{k} {v * 1e6:.2f}" for k, v in per_call.items()), flush=True)
 

@@ -261,3 +261,16 @@ def test_robots_the_kernels_cannot_compile_name_the_joint(tmp_path, body, elemen
     with pytest.raises(ValueError) as exc:
         adaptarm.Config().with_changes({"robot.model": "urdf", "robot.urdf": path})
     assert "robot.urdf" in str(exc.value) and element in str(exc.value), str(exc.value)
+
+
+def test_a_batch_of_planar_and_urdf_arms_equals_the_single_runs():
+    """simulate_batch runs a planar arm, the UR5 and the Panda compiled (one parallel call
+    per compiled type), each bit for bit its single run."""
+    configs = [adaptarm.load_scenario(name).with_changes({"simulation.duration": 0.02})
+               for name in ("paper-5.2", "ur5-payload", "panda-payload", "ur5-payload")]
+    batch = adaptarm.simulate_batch(configs, threads=2)
+    for config, res in zip(configs, batch, strict=True):
+        ref = adaptarm.simulate(config)
+        assert res.engine == ref.engine == "compiled"
+        for name in ("q", "qd", "tau", "p_hat"):
+            assert np.array_equal(res.arrays[name], ref.arrays[name]), name

@@ -2,8 +2,9 @@
 
 Every run goes through the same compiled loop as :func:`adaptarm.simulate`, on its own
 arrays, so a batch result is bit for bit the result of running that config alone
-(tested). Runs the compiled loop cannot take (``simulation.engine = "python"``, URDF
-models, the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
+(tested). Runs of different compiled types (a planar and a URDF arm) go to separate
+parallel calls. Runs the compiled loop cannot take (``simulation.engine = "python"``,
+the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import time
 from numbers import Integral
 
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, typeof
 
 from adaptarm.engine import runs_compiled
 from adaptarm.results import result_of_run
@@ -25,6 +26,14 @@ def _run_parallel(runs, t_stops):
     for i in prange(len(runs)):
         run = runs[np.int64(i)]  # prange's index is unsigned; the list wants a signed one
         compiled_loop(run.model, run.data, run.record, t_stops[i])
+
+
+def _same_types(prepared) -> list[list[int]]:
+    """Indices of the prepared runs grouped by their compiled type (one parallel call each)."""
+    groups: dict = {}
+    for j, (model, data, record, _) in enumerate(prepared):
+        groups.setdefault(typeof(Run(model, data, record)), []).append(j)
+    return list(groups.values())
 
 
 def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
@@ -87,11 +96,12 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             idx = compiled[start:start + chunk]
             t0 = time.perf_counter()
             prepared = [prepare(configs[i], lean=lean) for i in idx]
-            runs = List()
-            for model, data, record, _ in prepared:
-                runs.append(Run(model, data, record))
             stops = np.array([configs[i].simulation.duration for i in idx])
-            _run_parallel(runs, stops)
+            for members in _same_types(prepared):  # a planar and a URDF arm, say
+                runs = List()
+                for j in members:
+                    runs.append(Run(*prepared[j][:3]))
+                _run_parallel(runs, stops[members])
             wall = (time.perf_counter() - t0) / max(len(idx), 1)
             for i, (_, data, record, meta) in zip(idx, prepared, strict=True):
                 results[i] = result_of_run(configs[i], data, record, meta, wall, lean=lean)
