@@ -252,11 +252,15 @@ def test_a_nested_set_table_changes_only_its_fields():
     assert cfg.simulation.substeps == base.simulation.substeps
 
 
-def test_a_plant_the_library_refuses_at_run_time_is_an_error_line(tmp_path):
-    """Found by the fuzz test: Pinocchio refuses the Panda with m1 = 0.0625 (inertia not
-    positive) although the config validates; the CLI says so in one line."""
+def test_a_link_inertia_that_is_not_a_rigid_body_is_an_error_line(tmp_path):
+    """Found by the fuzz test: the Panda with m1 = 0.0625 leaves link 1's inertia about its
+    centre of mass indefinite (Pinocchio refused it at run time); the config is refused,
+    one line for the plant and one for its event, naming the URDF link."""
     r = invoke("run", "--scenario", "panda-payload", "--set", "robot.true_values.m1=0.0625",
                "--set", "simulation.duration=0.003", "--no-plots", "--out", tmp_path / "o")
     assert r.exit_code == 2
-    (line,) = errors(r)
-    assert line.startswith("error: config: refused while running: RuntimeError: ")
+    lines = errors(r)
+    assert [line.split(":")[1].strip() for line in lines] == [
+        "robot.true_values", "robot.events.0.true_values"]
+    assert all("'panda_link1'" in line and "not positive semi-definite" in line
+               for line in lines)

@@ -81,7 +81,7 @@ def test_kernels_equal_pinocchio(name, model):
     """rnea, crba, aba, computeJointTorqueRegressor and the Slotine-Li regressor with
     computeCoriolisMatrix, at 200 random states, to 1e-10 relative."""
     n, data = model.nv, model.createData()
-    tree = tree_plant(model, 1, 0.01)
+    tree = tree_plant(model, mode=1, eps=0.01)
     pi = _standard(model)
     rng = np.random.default_rng(len(name))
     qs, qds, qdrs, qdds, taus = (rng.uniform(-3, 3, (STATES, n)) for _ in range(5))
@@ -111,7 +111,7 @@ def test_kernels_equal_pinocchio(name, model):
 def test_python_kernels_equal_the_compiled_ones_bit_for_bit(name, model):
     """The kernels run as Python (the interpreted engine) round as compiled ones do."""
     n = model.nv
-    tree = tree_plant(model, 1, 0.01)
+    tree = tree_plant(model, mode=1, eps=0.01)
     pi = _standard(model)
     rng = np.random.default_rng(5)
     qs, qds, qdrs, qdds, taus = (rng.uniform(-3, 3, (3, n)) for _ in range(5))
@@ -136,7 +136,7 @@ def test_regressor_split_reproduces_rnea(unknown):
                                           **{f"k{i}": 0.05 * i for i in range(1, 7)}})
     a_unknown, pi_known, p_true = arm.split(unknown)
     standard = arm.standard()
-    plant = tree_plant(arm, 1, 0.02)
+    plant = tree_plant(arm, mode=1, eps=0.02)
     ref_plant = PinocchioPlant(arm, 1, 0.02)
     ref_plant.sync(standard)
     n = arm.n_joints

@@ -75,7 +75,7 @@ class RobotBuild:
         if is_urdf_arm(self.arm):
             from adaptarm.plants.tree import tree_plant
 
-            return tree_plant(self.arm, self.coulomb, self.eps)
+            return tree_plant(self.arm, mode=self.coulomb, eps=self.eps)
         from adaptarm.plants.planar import PlanarPlant
 
         return PlanarPlant(tuple(float(v) for v in self.arm.lengths), float(self.arm.gravity),
@@ -191,7 +191,8 @@ def _physical(field: str, arm) -> list[str]:
     if not problems:
         return []
     return [f"{field}: the plant would not be a physical arm: {'; '.join(problems)}; "
-            "allowed: masses, diagonal inertias and friction coefficients >= 0"]
+            "allowed: masses, diagonal inertias and friction coefficients >= 0 (URDF arms: "
+            "each link's inertia about its centre of mass positive semi-definite)"]
 
 
 def _reduce(arm, coulomb, eps, a_unknown, named):

@@ -114,7 +114,7 @@ def _chain(path: str, locked: tuple):
     return chain_arrays(urdf_arm(path, locked=locked).pin_model())
 
 
-def tree_plant(arm, mode: int, eps: float) -> TreePlant:
+def tree_plant(arm, *, mode: int, eps: float) -> TreePlant:
     """The compiled plant of a :class:`~adaptarm.robots.urdf.UrdfArm` (or a Pinocchio model).
 
     Parameters

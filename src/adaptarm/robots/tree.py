@@ -96,11 +96,6 @@ def chain_arrays(model) -> ChainArrays:
     return ChainArrays(rot, trans, axis, prismatic, np.array(model.gravity.linear, float))
 
 
-def continuous_joints(model) -> np.ndarray:
-    """Mask (n,) of the joints Pinocchio stores as (cos, sin) (nq = 2)."""
-    return np.array([model.joints[i].nq == 2 for i in range(1, model.njoints)])
-
-
 def pin_configuration(model, q) -> np.ndarray:
     """Pinocchio's configuration (nq,) of joint positions ``q`` (n,).
 

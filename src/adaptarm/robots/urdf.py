@@ -174,6 +174,23 @@ class UrdfArm(ParameterTable):
                       for i, j in enumerate(self.joint_names)] + [
             (f"Coulomb friction of joint {j}", 11 * n + i) for i, j in enumerate(self.joint_names)]
 
+    def physical_problems(self) -> list[str]:
+        """:meth:`ParameterTable.physical_problems`, and indefinite link inertias.
+
+        Each link's inertia about its centre of mass (payload included) must be positive
+        semi-definite, as Pinocchio requires of a rigid body.
+        """
+        out = super().physical_problems()
+        pi = self.standard()
+        for b, link in enumerate(self.link_names):
+            m, _, i_com = body_from_parameters(pi[10 * b:10 * b + 10])
+            eig = np.linalg.eigvalsh(i_com)
+            if eig[0] < -1e-9 * max(1.0, abs(eig[-1])):
+                out.append(f"inertia of link {link!r} about its centre of mass (payload "
+                           f"included, mass {m:.6g} kg) not positive semi-definite: "
+                           f"eigenvalues {', '.join(f'{e:.3g}' for e in eig)} kg m^2")
+        return out
+
     def pin_model(self):
         """A fresh copy of the Pinocchio model (inertias as in the file)."""
         import pinocchio as pin
