@@ -7,7 +7,8 @@ joint loops run to the arrays' length). The standard vector is
 payloads are parameter columns onto the last body's block, so they need nothing here.
 
 Run as Python (``simulation.engine = "python"``, or while the compiled loop builds) the
-same kernels give the compiled loop's record bit for bit (tests/test_tree.py);
+same kernels give the compiled loop's record bit for bit (tests/test_tree.py), slowly
+(about 30 ms a UR5 sample: docs/benchmarks.md);
 :class:`adaptarm.plants.pinocchio.PinocchioPlant` stays as the independent reference the
 tests compare with.
 """
