@@ -111,13 +111,12 @@ def _load(path: str, locked: tuple[str, ...]):
                              f"allowed: {list(model.names)[1:]}")
         ids = [model.getJointId(j) for j in locked]
         model = pin.buildReducedModel(model, ids, pin.neutral(model))
-    bad = [model.names[i] for i in range(1, model.njoints) if model.joints[i].nv != 1
-           or model.joints[i].nq != 1]
-    if bad:
-        raise ValueError(f"robot.urdf: joints {bad} of {path!r} are not 1-DoF revolute or "
-                         "prismatic with one coordinate (continuous, floating and "
-                         "multi-DoF joints are not supported); lock them with "
-                         "robot.locked_joints")
+    from adaptarm.robots.tree import joint_problem
+
+    for i in range(1, model.njoints):
+        problem = joint_problem(model, i)
+        if problem:
+            raise ValueError(f"robot.urdf: {path!r}: {problem}")
     if model.nv == 0:
         raise ValueError(f"robot.urdf: {path!r} has no moving joint")
     return model
@@ -174,6 +173,23 @@ class UrdfArm(ParameterTable):
         return out + [(f"viscous friction of joint {j}", 10 * n + i)
                       for i, j in enumerate(self.joint_names)] + [
             (f"Coulomb friction of joint {j}", 11 * n + i) for i, j in enumerate(self.joint_names)]
+
+    def physical_problems(self) -> list[str]:
+        """:meth:`ParameterTable.physical_problems`, and indefinite link inertias.
+
+        Each link's inertia about its centre of mass (payload included) must be positive
+        semi-definite, as Pinocchio requires of a rigid body.
+        """
+        out = super().physical_problems()
+        pi = self.standard()
+        for b, link in enumerate(self.link_names):
+            m, _, i_com = body_from_parameters(pi[10 * b:10 * b + 10])
+            eig = np.linalg.eigvalsh(i_com)
+            if eig[0] < -1e-9 * max(1.0, abs(eig[-1])):
+                out.append(f"inertia of link {link!r} about its centre of mass (payload "
+                           f"included, mass {m:.6g} kg) not positive semi-definite: "
+                           f"eigenvalues {', '.join(f'{e:.3g}' for e in eig)} kg m^2")
+        return out
 
     def pin_model(self):
         """A fresh copy of the Pinocchio model (inertias as in the file)."""
