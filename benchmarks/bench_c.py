@@ -1,13 +1,20 @@
-"""The machine's limit: paper-5.2's loop in plain C (gcc -O3) against adaptarm's.
+"""The machine's limit: paper-5.2's loops in plain C (gcc -O3) against adaptarm's.
 
 Usage: ``python benchmarks/bench_c.py [--repeats N]``
 
-Writes ``loop_c.c.txt`` (the same algorithm, specialized to 3 joints and 4 unknowns)
-into a temporary folder, builds it with ``gcc -O3``, checks that it reproduces
-adaptarm's run (same number of samples, same final estimates to 1e-6), then times
-both on the same machine in the same run and prints the ratio. adaptarm is timed as
-it runs by default (full record, divergence and M_hat checks, fault hooks) and in lean
-mode with the M_hat check off, which is the closest to the C loop's work.
+Builds, in a temporary folder, with ``gcc -O3``:
+
+- ``loop_c.c.txt``: a transliteration of adaptarm's own algorithm (generic planar
+  regressor and mass matrix, Cholesky, Jacobi spectral norm), supervised paper-5.2;
+- ``loop_closed_c.c.txt``: a closed-form loop written from the paper's equations
+  (M, V, G, F by (17), the 3x3 solve through M's structure, a 3x3 eigenvalue in closed
+  form), built twice: as is, paper-5.2-unsupervised; with ``-DSUPERVISED``, paper-5.2.
+
+Each C loop is checked against adaptarm's run of its scenario (same number of
+samples, same final estimates to 1e-6); then everything is timed in the same run on
+the same machine (best of ``--repeats``) and the ratios printed. adaptarm is timed as
+it runs by default (full record, divergence and M_hat checks) and lean with the M_hat
+check off, which is the closest to the C loops' work.
 """
 
 import argparse
@@ -21,13 +28,27 @@ import numpy as np
 
 HERE = Path(__file__).parent
 
+#: name -> (source, extra gcc flags, adaptarm scenario it reproduces)
+LOOPS = {
+    "C transliteration, paper-5.2": ("loop_c.c.txt", [], "paper-5.2"),
+    "C closed form, paper-5.2-unsupervised": ("loop_closed_c.c.txt", [],
+                                              "paper-5.2-unsupervised"),
+    "C closed form, paper-5.2": ("loop_closed_c.c.txt", ["-DSUPERVISED"], "paper-5.2"),
+}
 
-def build_c(tmp: Path) -> Path:
-    src = tmp / "loop.c"
-    src.write_text((HERE / "loop_c.c.txt").read_text())
-    exe = tmp / "loop"
-    subprocess.run(["gcc", "-O3", "-o", str(exe), str(src), "-lm"], check=True)
+
+def build_c(tmp: Path, source: str, flags, name: str) -> Path:
+    src = tmp / f"{name}.c"
+    src.write_text((HERE / source).read_text())
+    exe = tmp / name
+    subprocess.run(["gcc", "-O3", *flags, "-o", str(exe), str(src), "-lm"], check=True)
     return exe
+
+
+def run_c(exe: Path, repeats: int):
+    out = subprocess.run([str(exe), str(repeats)], check=True, capture_output=True,
+                         text=True).stdout.split()
+    return int(out[0]), float(out[1]), np.array([float(v) for v in out[2:]])
 
 
 def time_adaptarm(cfg, repeats, lean):
@@ -40,7 +61,7 @@ def time_adaptarm(cfg, repeats, lean):
         t0 = time.perf_counter()
         samples = compiled_loop(model, data, record, cfg.simulation.duration)
         best = min(best, time.perf_counter() - t0)
-    return best, int(samples), data.controller.p_hat.copy()
+    return best / samples, int(samples), data.controller.p_hat.copy()
 
 
 def main():
@@ -51,26 +72,28 @@ def main():
         raise SystemExit("gcc not found")
     import adaptarm
 
-    cfg = adaptarm.load_scenario("paper-5.2")
+    c_res = {}
     with tempfile.TemporaryDirectory() as tmp:
-        exe = build_c(Path(tmp))
-        out = subprocess.run([str(exe), str(args.repeats)], check=True, capture_output=True,
-                             text=True).stdout.split()
-    c_samples, c_time = int(out[0]), float(out[1])
-    c_p = np.array([float(v) for v in out[2:]])
-    full, n, p = time_adaptarm(cfg, args.repeats, lean=False)
-    lean, n_lean, _ = time_adaptarm(cfg.with_changes({"simulation.check_mass_matrix": False}),
-                                    args.repeats, lean=True)
-    same = n == c_samples and np.allclose(p, c_p, rtol=1e-6)
-    print(f"paper-5.2 (c_k supervised, Law 2), 1 s, {n} samples; best of {args.repeats}")
-    print(f"C (gcc -O3)               : {c_time / c_samples * 1e6:6.2f} us/sample "
-          f"({c_time * 1e3:.2f} ms a run)")
-    print(f"adaptarm compiled, full   : {full / n * 1e6:6.2f} us/sample  "
-          f"ratio to C {full / n / (c_time / c_samples):.2f}x")
-    print(f"adaptarm compiled, lean, no M_hat check: {lean / n_lean * 1e6:6.2f} us/sample  "
-          f"ratio to C {lean / n_lean / (c_time / c_samples):.2f}x")
-    print(f"same run as C (samples, final estimates to 1e-6): {same}; "
-          f"max |P_hat difference| {np.abs(p - c_p).max():.2e}")
+        for i, (name, (source, flags, _)) in enumerate(LOOPS.items()):
+            c_res[name] = run_c(build_c(Path(tmp), source, flags, f"loop{i}"), args.repeats)
+    ours = {}
+    for scenario in sorted({sc for _, _, sc in LOOPS.values()}):
+        cfg = adaptarm.load_scenario(scenario)
+        full, n, p = time_adaptarm(cfg, args.repeats, lean=False)
+        lean, _, _ = time_adaptarm(cfg.with_changes({"simulation.check_mass_matrix": False}),
+                                   args.repeats, lean=True)
+        ours[scenario] = (full, lean, n, p)
+    print(f"1 s runs, best of {args.repeats}; us per sample")
+    for scenario, (full, lean, n, _) in ours.items():
+        print(f"adaptarm {scenario} ({n} samples): full {full * 1e6:.2f}, "
+              f"lean without the M_hat check {lean * 1e6:.2f}")
+    for name, (c_n, c_time, c_p) in c_res.items():
+        full, lean, n, p = ours[LOOPS[name][2]]
+        per = c_time / c_n
+        same = n == c_n and np.allclose(p, c_p, rtol=1e-6, atol=0.0)
+        print(f"{name:40s}: {per * 1e6:5.2f}  adaptarm/C: full {full / per:.2f}x, "
+              f"lean {lean / per:.2f}x; same run (samples, P_hat to 1e-6): {same}, "
+              f"max |P_hat difference| {np.abs(p - c_p).max():.1e}")
 
 
 if __name__ == "__main__":
