@@ -1,5 +1,8 @@
 """The planar family as a compiled plant: :mod:`adaptarm.robots.planar`'s kernels.
 
+Where a generated closed form is measured faster (:data:`adaptarm.robots.planar_closed.FASTER`),
+:mod:`adaptarm.robots.planar_closed` runs it instead, for both engines alike.
+
 :class:`PlanarPlant` carries the link lengths as a tuple, so the joint count is part
 of the compiled type: Numba compiles the loop once per joint count, with every joint
 loop of known length (LLVM unrolls them).
@@ -12,7 +15,7 @@ from typing import NamedTuple
 
 from adaptarm.jit import inline_kernel
 from adaptarm.plants import register_compiled, rk4_hold
-from adaptarm.robots import planar
+from adaptarm.robots import planar, planar_closed
 
 
 @inline_kernel
@@ -22,21 +25,19 @@ def _workspace(plant):
 
 @inline_kernel
 def _regressor(plant, q, qd, qd_r, qdd, ws, out):
-    planar.regressor_ws(plant.lengths, plant.gravity, plant.coulomb, plant.eps, q, qd, qd_r,
-                        qdd, ws, out)
+    planar_closed.regressor_ws(plant.lengths, plant.gravity, plant.coulomb, plant.eps, q, qd,
+                               qd_r, qdd, ws, out)
 
 
 @inline_kernel
 def _mass_matrix(plant, pi, q, ws, out):
-    planar.frames(plant.lengths, q, ws)
-    planar.first_moments(plant.lengths, pi, ws)
-    planar.mass_matrix_ws(plant.lengths, pi, ws, out)
+    planar_closed.mass_matrix(plant.lengths, pi, q, ws, out)
 
 
 @inline_kernel
 def _forward_dynamics(plant, pi, q, qd, tau, ws, out):
-    planar.forward_dynamics_ws(plant.lengths, plant.gravity, plant.coulomb, plant.eps, pi, q,
-                               qd, tau, ws, out)
+    planar_closed.forward_dynamics_ws(plant.lengths, plant.gravity, plant.coulomb, plant.eps,
+                                      pi, q, qd, tau, ws, out)
 
 
 class PlanarPlant(NamedTuple):

@@ -1,0 +1,305 @@
+"""Closed-form dynamics of the 3-joint planar arm. GENERATED: do not edit.
+
+Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic kernels of
+:mod:`adaptarm.robots.planar` are the reference (``tests/test_planar_closed.py``).
+"""
+
+import math
+
+from adaptarm.jit import inline_kernel
+from adaptarm.robots.planar import (
+    cholesky_solve_inplace,
+    coulomb,
+    first_moments,
+    frames,
+    inverse_dynamics_ws,
+)
+
+
+@inline_kernel
+def mass_matrix_frames(lengths, pi, ws, out):
+    """Fill ``out`` (3, 3) with M(q) of ``pi``; ``ws`` holds ``planar.frames`` of q."""
+    l0 = lengths[0]
+    l1 = lengths[1]
+    pi3 = pi[3]
+    pi4 = pi[4]
+    pi5 = pi[5]
+    pi6 = pi[6]
+    pi7 = pi[7]
+    pi8 = pi[8]
+    pi9 = pi[9]
+    pi10 = pi[10]
+    pi11 = pi[11]
+    c0 = ws[0, 0]
+    s0 = ws[1, 0]
+    c1 = ws[0, 1]
+    s1 = ws[1, 1]
+    c2 = ws[0, 2]
+    s2 = ws[1, 2]
+    c0_1 = c0*c1 + s0*s1
+    s0_1 = s1*c0 - c1*s0
+    c0_2 = c0*c2 + s0*s2
+    s0_2 = s2*c0 - c2*s0
+    c1_2 = c1*c2 + s1*s2
+    s1_2 = s2*c1 - c2*s1
+    x0 = (l0*l0)
+    x1 = l0*pi10*s0_2
+    x2 = l0*pi6*s0_1
+    x3 = c0_1*l0
+    x4 = pi5*x3
+    x5 = c0_2*l0*pi9
+    x6 = l1*pi8*x3
+    x7 = c1_2*l1*pi9
+    x8 = l1*pi10*s1_2
+    x9 = (l1*l1)*pi8 + pi11 + pi7 + 2.0*x7 - 2.0*x8
+    x10 = -x1 + x5
+    x11 = pi11 + x7 - x8
+    out[0, 0] = pi3 + pi4*x0 + pi8*x0 - 2.0*x1 - 2.0*x2 + 2.0*x4 + 2.0*x5 + 2.0*x6 + x9
+    out[0, 1] = x10 - x2 + x4 + x6 + x9
+    out[0, 2] = x10 + x11
+    out[1, 1] = x9
+    out[1, 2] = x11
+    out[2, 2] = pi11
+    out[1, 0] = out[0, 1]
+    out[2, 0] = out[0, 2]
+    out[2, 1] = out[1, 2]
+
+
+@inline_kernel
+def bias(lengths, gravity, pi, q, qd, out):
+    """Fill ``out`` (3,) with ``C(q, qd) qd + G(q)`` of ``pi`` (no friction)."""
+    l0 = lengths[0]
+    l1 = lengths[1]
+    g = gravity
+    pi1 = pi[1]
+    pi2 = pi[2]
+    pi4 = pi[4]
+    pi5 = pi[5]
+    pi6 = pi[6]
+    pi8 = pi[8]
+    pi9 = pi[9]
+    pi10 = pi[10]
+    qd0 = qd[0]
+    qd1 = qd[1]
+    qd2 = qd[2]
+    phi = 0.0
+    phi += q[0]
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
+    phi += q[1]
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
+    phi += q[2]
+    c2 = math.cos(phi)
+    s2 = math.sin(phi)
+    c0_1 = c0*c1 + s0*s1
+    s0_1 = s1*c0 - c1*s0
+    c0_2 = c0*c2 + s0*s2
+    s0_2 = s2*c0 - c2*s0
+    c1_2 = c1*c2 + s1*s2
+    s1_2 = s2*c1 - c2*s1
+    x0 = g*pi10*s2
+    x1 = g*pi6*s1
+    x2 = (qd1*qd1)
+    x3 = l0*x2
+    x4 = c0_1*pi6
+    x5 = c0_2*pi10
+    x6 = (qd2*qd2)
+    x7 = l0*x6
+    x8 = l1*x6
+    x9 = c1_2*pi10
+    x10 = x8*x9
+    x11 = pi5*s0_1
+    x12 = pi9*s0_2
+    x13 = pi9*s1_2
+    x14 = x13*x8
+    x15 = 2.0*qd0
+    x16 = l0*x15
+    x17 = qd1*x16
+    x18 = qd2*x5
+    x19 = 2.0*qd1
+    x20 = l0*x19
+    x21 = l1*x9
+    x22 = qd2*x21
+    x23 = x15*x22
+    x24 = x19*x22
+    x25 = qd2*x12
+    x26 = l1*x13
+    x27 = qd2*x26
+    x28 = x15*x27
+    x29 = x19*x27
+    x30 = l1*pi8
+    x31 = s0_1*x30
+    x32 = c1*g
+    x33 = (qd0*qd0)
+    x34 = l0*x33
+    x35 = c2*g*pi9 - x0 + x12*x34 + x34*x5
+    x36 = qd1*x15
+    out[0] = (c0*g*l0*pi4 + c0*g*l0*pi8 + c0*g*pi1 + c1*g*l1*pi8 + c1*g*pi5 + c2*g*pi9 - g*pi2*s0 -
+        x0 - x1 - x10 - x11*x17 - x11*x3 - x12*x17 - x12*x3 - x12*x7 - x14 - x16*x18 - x16*x25 -
+        x17*x31 - x17*x4 - x17*x5 - x18*x20 - x20*x25 - x23 - x24 - x28 - x29 - x3*x31 - x3*x4 -
+        x3*x5 - x5*x7)
+    out[1] = (pi5*x32 - x1 - x10 + x11*x34 - x14 - x23 - x24 - x28 - x29 + x30*x32 + x31*x34 +
+        x34*x4 + x35)
+    out[2] = x2*x21 + x2*x26 + x21*x33 + x21*x36 + x26*x33 + x26*x36 + x35
+
+
+@inline_kernel
+def regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out):
+    """Columns 0 .. 11 of the regressor ``Y(q, qd, qd_r, qdd)``, into ``out`` (3, 18)."""
+    l0 = lengths[0]
+    l1 = lengths[1]
+    g = gravity
+    qd0 = qd[0]
+    qd1 = qd[1]
+    qd2 = qd[2]
+    qdr0 = qd_r[0]
+    qdr1 = qd_r[1]
+    qdr2 = qd_r[2]
+    qdd0 = qdd[0]
+    qdd1 = qdd[1]
+    qdd2 = qdd[2]
+    phi = 0.0
+    phi += q[0]
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
+    phi += q[1]
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
+    phi += q[2]
+    c2 = math.cos(phi)
+    s2 = math.sin(phi)
+    c0_1 = c0*c1 + s0*s1
+    s0_1 = s1*c0 - c1*s0
+    c0_2 = c0*c2 + s0*s2
+    s0_2 = s2*c0 - c2*s0
+    c1_2 = c1*c2 + s1*s2
+    s1_2 = s2*c1 - c2*s1
+    x0 = c0*g
+    x1 = l0*qdd0
+    x2 = c1*g
+    x3 = l0*qdd1
+    x4 = c0_1*x1
+    x5 = 2.0*x4
+    x6 = l0*s0_1
+    x7 = qd0*qdr1
+    x8 = x6*x7
+    x9 = qd1*x6
+    x10 = qdr0*x9
+    x11 = qdr1*x9
+    x12 = g*s1
+    x13 = s0_1*x1
+    x14 = c0_1*l0
+    x15 = qd1*x14
+    x16 = qdd0 + qdd1
+    x17 = (l1*l1)
+    x18 = l1*qdd1
+    x19 = l0*s0_2
+    x20 = qdr2*x19
+    x21 = qd1*x19
+    x22 = qd2*x19
+    x23 = l1*s1_2
+    x24 = qd0*qdr2
+    x25 = x23*x24
+    x26 = qdr2*x23
+    x27 = qd1*x26
+    x28 = qd2*x23
+    x29 = qdr0*x28
+    x30 = qdr1*x28
+    x31 = qd2*x26
+    x32 = s0_2*x1
+    x33 = c0_2*l0
+    x34 = qd1*x33
+    x35 = qd2*x33
+    x36 = g*s2
+    x37 = l1*qdd2
+    x38 = l1*qdd0
+    x39 = s1_2*x38
+    x40 = s1_2*x18
+    x41 = c1_2*l1
+    x42 = qdr2*x41
+    x43 = qd2*x41
+    x44 = qd1*x42 + qd2*x42 + qdr0*x43 + qdr1*x43 + s1_2*x37 + x24*x41 + x36 + 2.0*x39 + 2.0*x40
+    x45 = qdd2 + x16
+    x46 = qd0*qdr0
+    x47 = x2 + x4 + x46*x6
+    x48 = c1_2*x38
+    x49 = c1_2*x18
+    x50 = c0_2*x1 + c2*g + x19*x46
+    x51 = qd1*x23
+    x52 = qd1*x41
+    out[0, 0] = 0.0
+    out[0, 1] = x0
+    out[0, 2] = -g*s0
+    out[0, 3] = qdd0
+    out[0, 4] = l0*(x0 + x1)
+    out[0, 5] = c0_1*x3 - x10 - x11 + x2 + x5 - x8
+    out[0, 6] = -qdr0*x15 - qdr1*x15 - s0_1*x3 - x12 - 2.0*x13 - x14*x7
+    out[0, 7] = x16
+    out[0, 8] = ((l0*l0)*qdd0 + l0*x0 - l1*x10 - l1*x11 + l1*x2 + l1*x5 - l1*x8 + qdd0*x17 +
+        qdd1*x17 + x14*x18)
+    out[0, 9] = (2.0*c0_2*l0*qdd0 + c0_2*l0*qdd1 + c0_2*l0*qdd2 + 2.0*c1_2*l1*qdd0 +
+        2.0*c1_2*l1*qdd1 + c1_2*l1*qdd2 + c2*g - qd0*x20 - qd1*x20 - qd2*x20 - qdr0*x21 - qdr0*x22
+        - qdr1*x21 - qdr1*x22 - x19*x7 - x25 - x27 - x29 - x30 - x31)
+    out[0, 10] = (-l0*qdd2*s0_2 - qdr0*x34 - qdr0*x35 - qdr1*x34 - qdr1*x35 - qdr2*x34 - qdr2*x35 -
+        s0_2*x3 - x24*x33 - 2.0*x32 - x33*x7 - x44)
+    out[0, 11] = x45
+    out[1, 0] = 0.0
+    out[1, 1] = 0.0
+    out[1, 2] = 0.0
+    out[1, 3] = 0.0
+    out[1, 4] = 0.0
+    out[1, 5] = x47
+    out[1, 6] = c0_1*l0*qd0*qdr0 - x12 - x13
+    out[1, 7] = x16
+    out[1, 8] = l1*(x18 + x38 + x47)
+    out[1, 9] = c1_2*x37 - x25 - x27 - x29 - x30 - x31 + 2.0*x48 + 2.0*x49 + x50
+    out[1, 10] = c0_2*l0*qd0*qdr0 - x32 - x44
+    out[1, 11] = x45
+    out[2, 0] = 0.0
+    out[2, 1] = 0.0
+    out[2, 2] = 0.0
+    out[2, 3] = 0.0
+    out[2, 4] = 0.0
+    out[2, 5] = 0.0
+    out[2, 6] = 0.0
+    out[2, 7] = 0.0
+    out[2, 8] = 0.0
+    out[2, 9] = qdr0*x51 + qdr1*x51 + x23*x46 + x23*x7 + x48 + x49 + x50
+    out[2, 10] = qdr0*x52 + qdr1*x52 - x32 + x33*x46 - x36 - x39 - x40 + x41*x46 + x41*x7
+    out[2, 11] = x45
+
+
+@inline_kernel
+def mass_matrix_ws(lengths, pi, q, ws, out):
+    """Fill ``out`` (3, 3) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
+    frames(lengths, q, ws)
+    mass_matrix_frames(lengths, pi, ws, out)
+
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (3,) with ``M^-1 (tau - V - G - F)``; ``ws`` from ``planar.workspace``.
+
+    M(q) in closed form, the bias torques by Newton-Euler (cheaper than their closed
+    form, :func:`bias`: ``benchmarks/bench_kernels.py``).
+    """
+    frames(lengths, q, ws)
+    first_moments(lengths, pi, ws)
+    m = ws[9:9 + 3]
+    mass_matrix_frames(lengths, pi, ws, m)
+    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
+    for i in range(3):
+        out[i] = tau[i] - out[i]
+    cholesky_solve_inplace(m, out, out, 3)
+
+
+@inline_kernel
+def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
+    """Fill ``out`` (3, 18) with ``Y(q, qd, qd_r, qdd)`` (``ws`` unused)."""
+    regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out)
+    for i in range(3):
+        for j in range(12, 18):
+            out[i, j] = 0.0
+        out[i, 12 + i] = qd[i]
+        out[i, 12 + 3 + i] = coulomb(qd[i], mode, eps)

@@ -1,0 +1,114 @@
+"""The generated closed-form planar kernels: against the generic ones and their generator."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from adaptarm.enums import Coulomb
+from adaptarm.robots import planar as pl
+from adaptarm.robots import planar_closed
+from adaptarm.robots.planar_closed import MODULES
+
+ROOT = Path(__file__).resolve().parents[1]
+EPS = 0.01
+RTOL = 1e-12
+
+
+def _arm(n, rng):
+    """Random lengths (a tuple, as the plant has them) and a physical standard vector."""
+    lengths = tuple(float(v) for v in rng.uniform(0.2, 1.0, n))
+    pi = np.zeros(6 * n)
+    for k in range(n):
+        m = rng.uniform(0.5, 5.0)
+        cx, cy = rng.uniform(0.0, lengths[k]), rng.uniform(-0.1, 0.1)
+        pi[4 * k:4 * k + 4] = (m, m * cx, m * cy, m * (cx * cx + cy * cy) + rng.uniform(0.01, 0.5))
+    pi[4 * n:] = rng.uniform(0.1, 1.0, 2 * n)
+    return lengths, pi
+
+
+def _close(a, b):
+    """Equal to 1e-12 relative to the largest entry (entries near zero cancel)."""
+    scale = np.abs(b).max()
+    assert np.abs(a - b).max() <= RTOL * max(scale, 1e-300), (np.abs(a - b).max(), scale)
+
+
+def test_every_size_is_generated():
+    assert sorted(MODULES) == [1, 2, 3, 4, 5, 6]
+
+
+@pytest.mark.parametrize("n", sorted(MODULES))
+@pytest.mark.parametrize("mode", [Coulomb.SIGN, Coulomb.TANH])
+def test_closed_forms_equal_the_generic_kernels(n, mode):
+    """Regressor (qd_r != qd), M(q), the bias torques, forward dynamics: 40 random states."""
+    rng = np.random.default_rng(100 + n)
+    mod = MODULES[n]
+    for _ in range(40):
+        lengths, pi = _arm(n, rng)
+        q, qd, qd_r, qdd, tau = rng.uniform(-3, 3, (5, n))
+        ws = pl.workspace(n)
+        y_ref, y = np.empty((n, 6 * n)), np.full((n, 6 * n), np.nan)
+        pl.regressor_ws(lengths, 9.81, mode, EPS, q, qd, qd_r, qdd, ws, y_ref)
+        mod.regressor_ws(lengths, 9.81, mode, EPS, q, qd, qd_r, qdd, pl.workspace(n), y)
+        for i in range(n):
+            _close(y[i], y_ref[i])
+        m_ref = pl.mass_matrix(np.array(lengths), pi, q)
+        m = np.full((n, n), np.nan)
+        mod.mass_matrix_ws(lengths, pi, q, pl.workspace(n), m)
+        _close(m, m_ref)
+        b_ref = pl.inverse_dynamics(np.array(lengths), 9.81, mode, EPS, pi, q, qd, 0.0 * q)
+        b = np.full(n, np.nan)
+        mod.bias(lengths, 9.81, pi, q, qd, b)
+        _close(b + pi[4 * n:5 * n] * qd + pi[5 * n:] * [pl.coulomb(v, mode, EPS) for v in qd],
+               b_ref)
+        a_ref = pl.forward_dynamics(np.array(lengths), 9.81, mode, EPS, pi, q, qd, tau)
+        a = np.full(n, np.nan)
+        mod.forward_dynamics_ws(lengths, 9.81, mode, EPS, pi, q, qd, tau, pl.workspace(n), a)
+        # M^-1 amplifies M's rounding by its condition number: relative to that
+        _close(a, a_ref) if np.linalg.cond(m_ref) < 1e3 else np.testing.assert_allclose(
+            a, a_ref, rtol=RTOL * np.linalg.cond(m_ref))
+
+
+@pytest.mark.parametrize("n", [2, 3, 6])
+def test_dispatch_compiled_equals_python(n):
+    """The dispatching kernels pick the same code compiled (tuple lengths) as in Python."""
+    from numba import njit
+
+    @njit(error_model="numpy")
+    def both(lengths, pi, q, qd, tau, ws, y, m, a):
+        planar_closed.regressor_ws(lengths, 9.81, Coulomb.TANH, EPS, q, qd, qd, tau, ws, y)
+        planar_closed.mass_matrix(lengths, pi, q, ws, m)
+        planar_closed.forward_dynamics_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q, qd, tau, ws,
+                                          a)
+
+    rng = np.random.default_rng(n)
+    lengths, pi = _arm(n, rng)
+    q, qd, tau = rng.uniform(-2, 2, (3, n))
+    outs = []
+    for fn in (both, both.py_func):
+        y, m, a = np.zeros((n, 6 * n)), np.zeros((n, n)), np.zeros(n)
+        fn(lengths, pi, q, qd, tau, pl.workspace(n), y, m, a)
+        outs.append((y, m, a))
+    for c, p in zip(*outs, strict=True):
+        np.testing.assert_array_equal(c, p)
+
+
+def test_committed_modules_are_what_the_generator_writes():
+    pytest.importorskip("sympy")  # the dev extra
+    spec = importlib.util.spec_from_file_location(
+        "generate_planar_closed", ROOT / "tools" / "generate_planar_closed.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    for n in (1, 2, 3):  # the larger sizes take a minute: run the tool with --check
+        assert gen.generate(n) == (gen.OUT / f"n{n}.py").read_text(), n
+
+
+@pytest.mark.slow
+def test_every_committed_module_is_what_the_generator_writes():
+    pytest.importorskip("sympy")
+    spec = importlib.util.spec_from_file_location(
+        "generate_planar_closed", ROOT / "tools" / "generate_planar_closed.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    assert gen.main(["--check"]) == 0
