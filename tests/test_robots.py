@@ -7,6 +7,7 @@ from adaptarm.control.estimator import max_eig_sym
 from adaptarm.enums import Coulomb, Norm
 from adaptarm.robots import paper_arm, planar_arm
 from adaptarm.robots import planar as pl
+from adaptarm.robots.planar_closed import FASTER
 
 EPS = 0.01
 
@@ -106,7 +107,9 @@ def test_rnea_equals_mass_matrix_times_qdd_plus_bias(n):
 @pytest.mark.parametrize("n", [1, 3, 6])
 def test_lengths_tuple_gives_the_array_kernels_numbers_bit_for_bit(n):
     """The simulator's fast path (lengths a tuple: joint loops of known length,
-    unrolled) against the general one (lengths an array), at random states."""
+    unrolled) against the general one (lengths an array), at random states; the plant
+    with the tuple runs the generated closed form where it is faster
+    (adaptarm.robots.planar_closed.FASTER), equal to rounding then."""
     from adaptarm.plants import integrate
     from adaptarm.plants.planar import PlanarPlant
 
@@ -122,9 +125,12 @@ def test_lengths_tuple_gives_the_array_kernels_numbers_bit_for_bit(n):
                          (pl.forward_dynamics, (9.81, Coulomb.TANH, EPS, pi, q, qd, tau))):
             assert np.array_equal(fn(as_tuple, *args), fn(lengths, *args)), fn.__name__
         x = np.concatenate([q, qd])
-        assert np.array_equal(
-            integrate(PlanarPlant(as_tuple, 9.81, Coulomb.TANH, EPS), pi, x, tau, 6e-4, 4),
-            integrate(PlanarPlant(lengths, 9.81, Coulomb.TANH, EPS), pi, x, tau, 6e-4, 4))
+        fast = integrate(PlanarPlant(as_tuple, 9.81, Coulomb.TANH, EPS), pi, x, tau, 6e-4, 4)
+        general = integrate(PlanarPlant(lengths, 9.81, Coulomb.TANH, EPS), pi, x, tau, 6e-4, 4)
+        if n in FASTER["forward_dynamics"]:  # the tuple's plant runs the closed form
+            np.testing.assert_allclose(fast, general, rtol=1e-12, atol=1e-12)
+        else:
+            assert np.array_equal(fast, general)
 
 
 @pytest.mark.parametrize("n", [2, 3, 4, 6])
