@@ -1,6 +1,6 @@
 """Generate the closed-form planar kernels, src/adaptarm/robots/planar_closed/n<N>.py.
 
-Usage: ``python tools/generate_planar_closed.py [--check]`` (SymPy, the ``dev`` extra).
+Usage: ``python tools/generate_planar_closed.py [--check]`` (SymPy, pinned in the ``dev`` extra).
 ``--check`` writes nothing and exits 1 if a committed module differs from what this
 script generates (``tests/test_planar_closed.py`` runs it).
 
