@@ -74,3 +74,32 @@ def test_plan_without_a_cache_interprets_and_builds(monkeypatch):
     monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "1")
     compiled = cfg.with_changes({"simulation.engine": "compiled"})
     assert plan(compiled, model, args).engine == "compiled"
+
+
+def test_a_urdf_arm_runs_pinocchio_while_its_loop_builds(monkeypatch):
+    """While the compiled loop builds, a URDF run takes Pinocchio's dynamics (the tree
+    kernels interpreted cost ~30 ms a sample); its record is the compiled one's to 1e-9.
+    A planar arm keeps its own plant (bit for bit, above)."""
+    import adaptarm
+    from adaptarm import precompile
+    from adaptarm.engine import interim_model
+    from adaptarm.inputs import prepare
+    from adaptarm.plants.pinocchio import PinocchioPlant
+
+    cfg = adaptarm.load_scenario("ur5-payload").with_changes({"simulation.duration": 0.3})
+    model, _, _, meta = prepare(cfg, lean=True)
+    assert isinstance(interim_model(model, meta["arm"]).plant, PinocchioPlant)
+    planar_model, _, _, planar_meta = prepare(adaptarm.load_scenario("paper-5.2"), lean=True)
+    assert interim_model(planar_model, planar_meta["arm"]) is planar_model
+    compiled = adaptarm.simulate(cfg.with_changes({"simulation.engine": "compiled"}))
+    monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "1")
+    monkeypatch.setattr(precompile, "available", lambda dispatcher, args: False)
+    monkeypatch.setattr(precompile, "running", lambda sig: True)  # a build is under way
+    start = time.perf_counter()
+    interim = adaptarm.simulate(cfg)
+    seconds = time.perf_counter() - start
+    assert (interim.engine, compiled.engine) == ("python", "compiled")
+    samples = len(interim.arrays["t"])
+    assert samples == len(compiled.arrays["t"]) and seconds / samples < 10e-3
+    assert np.allclose(interim.arrays["q"], compiled.arrays["q"], rtol=0, atol=1e-9)
+    assert np.allclose(interim.final_p_hat, compiled.final_p_hat, rtol=1e-9, atol=1e-12)

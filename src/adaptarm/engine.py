@@ -61,6 +61,25 @@ def plan(config, model, args, *, start_build: bool = True) -> Plan:
     return Plan(compiled_loop, "compiled", False, True)
 
 
+def interim_model(model, arm):
+    """The model an interim interpreted run uses while the compiled loop builds.
+
+    A planar arm keeps its plant (interpreted, its kernels give the compiled record bit
+    for bit). A URDF arm's tree kernels interpreted cost about 30 ms a sample, so the
+    interim run takes Pinocchio's C++ dynamics instead
+    (:class:`~adaptarm.plants.pinocchio.PinocchioPlant`, the same standard vector): about
+    0.5 ms a sample, its record equal to the compiled one's to about 1e-9
+    (tests/test_tree.py), not bit for bit.
+    """
+    from adaptarm.build import is_urdf_arm
+
+    if not is_urdf_arm(arm):
+        return model
+    from adaptarm.plants.pinocchio import PinocchioPlant
+
+    return model._replace(plant=PinocchioPlant(arm, model.plant.coulomb, model.plant.eps))
+
+
 def plan_for(config) -> Plan:
     """:func:`plan` for a config, without starting anything (what a run would do)."""
     from adaptarm.inputs import prepare

@@ -142,7 +142,7 @@ def simulate(config, *, progress=None, lean: bool = False):
         :func:`adaptarm.engine.plan`), ``compile_time`` the seconds spent building or loading the
         compiled loop, ``wall_time`` the rest.
     """
-    from adaptarm.engine import check_arguments, plan
+    from adaptarm.engine import check_arguments, interim_model, plan
     from adaptarm.inputs import prepare
 
     check_arguments(config, progress=progress, lean=lean)
@@ -154,6 +154,8 @@ def simulate(config, *, progress=None, lean: bool = False):
         model = model._replace(plant=MujocoPlant(model.plant, config.robot.model,
                                                  arm=meta["arm"]))
     how = plan(config, model, (model, data, record, 0.0))  # compiled, or interpreted
+    if how.building:  # interpreted while the compiled loop builds elsewhere
+        model = interim_model(model, meta["arm"])
     t_compile = time.perf_counter()
     how.loop(model, data, record, 0.0)  # builds or loads the compiled loop; no sample
     compile_time = time.perf_counter() - t_compile

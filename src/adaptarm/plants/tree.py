@@ -6,11 +6,12 @@ joint loops run to the arrays' length). The standard vector is
 :mod:`adaptarm.robots.urdf`'s (10 parameters a body, then viscous and Coulomb friction);
 payloads are parameter columns onto the last body's block, so they need nothing here.
 
-Run as Python (``simulation.engine = "python"``, or while the compiled loop builds) the
-same kernels give the compiled loop's record bit for bit (tests/test_tree.py), slowly
-(about 30 ms a UR5 sample: docs/benchmarks.md);
-:class:`adaptarm.plants.pinocchio.PinocchioPlant` stays as the independent reference the
-tests compare with.
+Run as Python (``simulation.engine = "python"``) the same kernels give the compiled
+loop's record bit for bit (tests/test_tree.py), slowly (about 30 ms a UR5 sample:
+docs/benchmarks.md); while the compiled loop builds in the background, a run takes
+:class:`adaptarm.plants.pinocchio.PinocchioPlant` instead
+(:func:`adaptarm.engine.interim_model`), which also stays as the independent reference
+the tests compare with.
 """
 
 from __future__ import annotations
