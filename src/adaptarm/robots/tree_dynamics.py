@@ -29,6 +29,7 @@ from typing import NamedTuple
 import numpy as np
 
 from adaptarm.jit import call_kernel, inline_kernel
+from adaptarm.robots.planar import cholesky_solve_inplace
 
 
 class TreeWorkspace(NamedTuple):
@@ -281,33 +282,6 @@ def mass_matrix(tree, pi, q, ws, out):
     mass_matrix_after_kinematics(pi, ws, out)
 
 
-@inline_kernel
-def cholesky_solve(a, b):
-    """Solve ``a x = b`` in place (``a`` (n, n) positive definite becomes its factor L)."""
-    n = b.shape[0]
-    for j in range(n):
-        d = a[j, j]
-        for k in range(j):
-            d -= a[j, k] * a[j, k]
-        d = np.sqrt(d)
-        a[j, j] = d
-        for i in range(j + 1, n):
-            s = a[i, j]
-            for k in range(j):
-                s -= a[i, k] * a[j, k]
-            a[i, j] = s / d
-    for i in range(n):
-        s = b[i]
-        for k in range(i):
-            s -= a[i, k] * b[k]
-        b[i] = s / a[i, i]
-    for i in range(n - 1, -1, -1):
-        s = b[i]
-        for k in range(i + 1, n):
-            s -= a[k, i] * b[k]
-        b[i] = s / a[i, i]
-
-
 @call_kernel
 def forward_dynamics(tree, pi, q, qd, tau, ws, out):
     """Joint accelerations (n,) of the rigid bodies under ``tau`` (n,): Pinocchio's aba.
@@ -322,6 +296,4 @@ def forward_dynamics(tree, pi, q, qd, tau, ws, out):
     mass_matrix_after_kinematics(pi, ws, ws.mm)
     for i in range(n):
         ws.rhs[i] = tau[i] - out[i]
-    cholesky_solve(ws.mm, ws.rhs)
-    for i in range(n):
-        out[i] = ws.rhs[i]
+    cholesky_solve_inplace(ws.mm, ws.rhs, out, n)  # the planar arms' solve (NaN if not PD)
