@@ -10,7 +10,8 @@ this tree / base. Scenarios: paper-5.2-unsupervised, paper-5.2-fixed-period,
 paper-5.2 (full record) and paper-5.2 lean, each over 1 s. This tree runs with the
 readings that commits before the readings became options hard-wired
 (:data:`OLD_READINGS`, skipped for a base that has the options); each process also
-prints paper-5.2's sample count and ISE, which must agree for the comparison to hold.
+prints paper-5.2's sample count and ISE, which must agree for the comparison to hold
+(the ISE to 1e-9 relative: kernels that round differently move it in the last digits).
 """
 
 import argparse
@@ -94,8 +95,10 @@ def main():
         b = np.median([d["us"][k] for d in res["base"]])
         c = np.median([d["us"][k] for d in res["this"]])
         print(f"{k:28s} base {b:6.3f}  this {c:6.3f}  this/base {c / b:.3f}")
-    same = {(d["samples"], d["ise"]) for side in res.values() for d in side}
-    print("same run on both sides (samples, ISE):", len(same) == 1)
+    runs = [d for side in res.values() for d in side]
+    same = len({d["samples"] for d in runs}) == 1 and np.allclose(
+        [d["ise"] for d in runs], runs[0]["ise"], rtol=1e-9, atol=0)
+    print("same run on both sides (samples equal, ISE to 1e-9 relative):", same)
 
 
 if __name__ == "__main__":
