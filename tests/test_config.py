@@ -78,7 +78,9 @@ def test_planar_robot_config_runs():
         "trajectory": {"start_deg": [0, 0], "goal_deg": [30, -20]},
         "controller": {"kp": [100, 100], "kv": [20, 20]},
         "estimator": {"p0": [1.0, 2.0, 0.05], "c0": 1e2},
-        "simulation": {"duration": 0.3}})
+        # interpreted (bit for bit the compiled loop, tests/test_engine.py): a 2-link
+        # loop compiled only for this test cost 3.5 min of the suite
+        "simulation": {"duration": 0.3, "engine": "python"}})
     # so fast an estimator (c0 = 100) drives M_hat indefinite at once: the run says so
     res = adaptarm.simulate(cfg)
     assert res.status.startswith("diverged: M_hat(q)")
