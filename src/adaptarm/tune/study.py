@@ -203,7 +203,6 @@ class Evaluator:
     def __init__(self, spec, base, out: Path, *, scheduler=None, dask_local=None):
         self.spec, self.base, self.out = spec, base, out
         self.base_toml = base.to_toml()
-        self.lean = True  # every metric a tune names is accumulated in lean runs
         self.client = self.cluster = None
         self.batch_s = 0.0
         if scheduler or dask_local:
@@ -247,12 +246,11 @@ class Evaluator:
             per.append(runs)
         t0 = time.perf_counter()
         if self.client is not None:
-            futures = [self.client.submit(run_configs, self.base_toml, runs, lean=self.lean,
-                                          threads=1, pure=False) for runs in per]
+            futures = [self.client.submit(run_configs, self.base_toml, runs, threads=1,
+                                          pure=False) for runs in per]
             rows = [f.result() for f in futures]
         else:  # one simulate_batch call for the whole batch (each trial's draws in it)
-            flat = run_configs(self.base_toml, [r for runs in per for r in runs],
-                               lean=self.lean)
+            flat = run_configs(self.base_toml, [r for runs in per for r in runs])
             rows = [flat[i * len(ids):(i + 1) * len(ids)] for i in range(len(per))]
         self.batch_s += time.perf_counter() - t0
         return rows
