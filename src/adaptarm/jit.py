@@ -4,11 +4,16 @@ Three decorators:
 
 - :data:`kernel`: compiled, for every caller (entry points such as the loop, and the
   allocating forms users call).
-- :func:`inline_kernel`: the pieces of the loop. Compiled callers inline them at
-  Numba's IR level (no call, no reference counting of the arguments); Python callers
-  run the Python function itself. So the loop's code, run as Python, compiles nothing:
-  that is the interpreted engine (a Python plant, or the first run while the compiled
-  loop builds), and it gives the compiled loop's numbers bit for bit (tested).
+- :func:`inline_kernel`: the pieces of the loop. Each is compiled once (per argument
+  types) as its own function, marked LLVM ``alwaysinline`` (Numba's ``forceinline``),
+  so LLVM inlines it into its compiled callers: no call at run time, and one Numba
+  compilation shared by every caller (the loop, the step API) instead of one copy of
+  its Numba IR per call site, which is what Numba's ``inline="always"`` does (the
+  loop's build took 218 s of CPU that way, 103 s this way, with the same speed:
+  ``docs/benchmarks.md``). Python callers run the Python function itself. So the
+  loop's code, run as Python, compiles nothing: that is the interpreted engine (a
+  Python plant, or the first run while the compiled loop builds), and it gives the
+  compiled loop's numbers bit for bit (tested).
 - :func:`call_kernel`: as :func:`inline_kernel`, but compiled callers call it instead:
   for the loop's cold paths (the comparators), which would make it slower to compile.
 
@@ -26,7 +31,7 @@ from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
 kernel = njit(cache=True, error_model="numpy")
-_inlined = njit(cache=True, error_model="numpy", inline="always")
+_inlined = njit(cache=True, error_model="numpy", forceinline=True)  # LLVM alwaysinline
 
 
 def unowned(x):

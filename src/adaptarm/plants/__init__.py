@@ -112,14 +112,12 @@ def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
     plant.hold_torque(pi, x, tau, period, substeps, ws, stages)
 
 
-#: Inlined at Numba's IR level: a real call costs 7 % of the paper-5.2 loop (measured).
-#: Numba's dead-code elimination after such an inlining needs to know that a tuple's
-#: field is the tuple's memory (:mod:`adaptarm.jit` tells it; without, it dropped
-#: writes into the loop's scratch, which the stored references caught). Not cached on
-#: their own: a kernel's Python function is also a dispatcher's (the family's methods
-#: call it from Python), and the two would share one cache entry; the callers' caches
-#: hold them.
-_OPTIONS = {"inline": "always", "jit_options": {"error_model": "numpy"}}
+#: Inlined by LLVM (``forceinline``: alwaysinline), as the loop's pieces are
+#: (:mod:`adaptarm.jit`): a real call costs 7 % of the paper-5.2 loop (measured).
+#: Not cached on their own: a kernel's Python function is also a dispatcher's (the
+#: family's methods call it from Python), and the two would share one cache entry;
+#: the callers' caches hold them.
+_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True}}
 
 # Inlining a family's kernels makes Numba's SSA pass report some of their variables as
 # "not in scope": an internal pedantic check, not an error (the runs are bit for bit

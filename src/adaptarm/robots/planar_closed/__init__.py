@@ -82,7 +82,7 @@ def _py(fn):
     return getattr(fn, "py_func", fn)
 
 
-_OPTIONS = {"inline": "always", "jit_options": {"error_model": "numpy"}}
+_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True}}
 
 
 @overload(forward_dynamics_ws, **_OPTIONS)
