@@ -49,6 +49,10 @@ class RobotBuild:
         Event instants [s], then inf.
     event_pis : ndarray, shape (E + 1, s)
         The plant's standard vector from each event on (cumulative), then ``standard``.
+    start_deg, goal_deg : ndarray, shape (n,)
+        The derived start and goal poses [deg] (:mod:`adaptarm.robots.defaults`).
+    p0 : ndarray, shape (len(named_unknown),)
+        The derived initial estimate of the named unknowns.
     """
 
     arm: object
@@ -64,6 +68,9 @@ class RobotBuild:
     standard: np.ndarray
     event_times: np.ndarray
     event_pis: np.ndarray
+    start_deg: np.ndarray
+    goal_deg: np.ndarray
+    p0: np.ndarray
 
     @property
     def n_joints(self) -> int:
@@ -124,7 +131,7 @@ def _lines(exc: ValueError) -> list[str]:
 
 @lru_cache(maxsize=32)
 def _build(content: _Content) -> RobotBuild:
-    from adaptarm.robots import robot_model
+    from adaptarm.robots import defaults, robot_model
 
     robot = content.section
     try:
@@ -151,14 +158,18 @@ def _build(content: _Content) -> RobotBuild:
     # the truth the estimates are judged against: the plant after its last event
     final_arm = arm.with_values(values) if robot.events else arm
     p_final = final_arm.split(named)[2]
-    for a in (a_unknown, pi_known, p_true, standard):
+    start = defaults.start_pose(base_arm)
+    goal = defaults.goal_pose(base_arm, start)
+    p0 = defaults.initial_estimate(base_arm, named)
+    for a in (a_unknown, pi_known, p_true, standard, start, goal, p0):
         a.setflags(write=False)
     return RobotBuild(
         arm=arm, coulomb=coulomb, eps=eps, named_unknown=named, unknown=tuple(unknown),
         reduction=reduction, a_unknown=a_unknown, pi_known=pi_known, p_true=p_true,
         p_final=reduction.reduce(p_final) if reduction else p_final, standard=standard,
         event_times=np.array([ev.time for ev in robot.events] + [np.inf]),
-        event_pis=np.array(pis + [standard]).reshape(len(pis) + 1, -1))
+        event_pis=np.array(pis + [standard]).reshape(len(pis) + 1, -1), start_deg=start,
+        goal_deg=goal, p0=p0)
 
 
 def _plants(robot, base_arm):

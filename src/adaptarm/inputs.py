@@ -78,9 +78,8 @@ def _capacity(cfg, n: int, r: int) -> int:
     return cap
 
 
-def _supervisor(cfg, f0) -> SupervisorModel:
+def _supervisor(cfg, f0, n: int) -> SupervisorModel:
     sv, e = cfg.supervisor, cfg.estimator
-    n = len(cfg.trajectory.start_deg)
     lam_min, lam_max = sv.bounds()
     return SupervisorModel(
         parameter=Supervised.of(sv.parameter), active=bool(sv.active), n1=int(sv.n1),
@@ -113,7 +112,12 @@ def _sampling(cfg) -> SamplingModel:
 
 
 def build_model(cfg, *, lean: bool = False) -> tuple[Model, object]:
-    """The constant :class:`~adaptarm.structures.Model` of a run, and its robot build."""
+    """The constant :class:`~adaptarm.structures.Model` of a run, and its robot build.
+
+    Derived fields are filled (:meth:`~adaptarm.config.Config.resolved`) and scalars
+    broadcast to every joint.
+    """
+    cfg = cfg.resolved()
     rob = build_robot(cfg.robot)
     n, r = rob.n_joints, len(rob.unknown)
     ctl, e, sim, tr, fl = (cfg.controller, cfg.estimator, cfg.simulation, cfg.trajectory,
@@ -122,19 +126,20 @@ def build_model(cfg, *, lean: bool = False) -> tuple[Model, object]:
     model = Model(
         plant=rob.plant(),
         trajectory=TrajectoryModel(
-            Profile.of(tr.kind), np.deg2rad(np.array(tr.start_deg, float)),
-            np.deg2rad(np.array(tr.goal_deg, float)), float(tr.t_f),
+            Profile.of(tr.kind), np.deg2rad(diagonal(tr.start_deg, n, "trajectory.start_deg")),
+            np.deg2rad(diagonal(tr.goal_deg, n, "trajectory.goal_deg")), float(tr.t_f),
             StartAcceleration.of(tr.start_acceleration)),
         controller=ControllerModel(
             ControllerKind.of(ctl.kind), rob.a_unknown.copy(), rob.pi_known.copy(),
-            np.array(ctl.kp, float), np.array(ctl.kv, float), diagonal(ctl.adapt_gain, r),
+            diagonal(ctl.kp, n, "controller.kp"), diagonal(ctl.kv, n, "controller.kv"),
+            diagonal(ctl.adapt_gain, r),
             diagonal(ctl.psi, n), diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n)),
         estimator=EstimatorModel(
             Norm.of(e.norm), Acceleration.of(e.acceleration), float(e.acceleration_filter_tau),
             float(e.dead_zone), TorqueEstimate.of(e.torque_estimate),
             np.array(e.p_min, float) if e.p_min is not None else np.full(r, -np.inf),
             np.array(e.p_max, float) if e.p_max is not None else np.full(r, np.inf)),
-        supervisor=_supervisor(cfg, f0),
+        supervisor=_supervisor(cfg, f0, n),
         sampling=_sampling(cfg),
         faults=FaultModel(int(fl.seed), float(fl.noise_q), float(fl.noise_qd),
                           2 * np.pi / fl.encoder_counts if fl.encoder_counts else 0.0,
@@ -150,6 +155,7 @@ def build_model(cfg, *, lean: bool = False) -> tuple[Model, object]:
 
 def controller_data(cfg, rob) -> ControllerData:
     """The controller's data at sample 0: initial estimate, gain and supervisor memory."""
+    cfg = cfg.resolved()
     n, r = rob.n_joints, len(rob.unknown)
     e, sv, sim = cfg.estimator, cfg.supervisor, cfg.simulation
     clock = records(CLOCK)
@@ -162,7 +168,8 @@ def controller_data(cfg, rob) -> ControllerData:
     if cfg.controller.kind == "computed-torque" and cfg.controller.fixed == "true":
         p0 = rob.p_true.copy()
     h_len = max(sv.n1, 2) + 1
-    qd_init = np.array(sim.initial_qd if sim.initial_qd is not None else np.zeros(n), float)
+    qd_init = diagonal(sim.initial_qd if sim.initial_qd is not None else 0.0, n,
+                       "simulation.initial_qd")
     return ControllerData(clock=clock, memory=memory, p_hat=p0, f=initial_gain(e.f0, r),
                           tau_prev=np.zeros(n), qd_prev=qd_init, acc=np.zeros(n),
                           hist_e=np.zeros((h_len, n)), hist_t=np.zeros(h_len))
@@ -189,11 +196,12 @@ def prepare(cfg, *, lean: bool = False) -> tuple[Model, Data, Recording, dict]:
         (the base-parameter reduction or None), ``p_true`` (their true values after
         the last event).
     """
+    cfg = cfg.resolved()
     model, rob = build_model(cfg, lean=lean)
     n, r = rob.n_joints, len(rob.unknown)
     sim, tr = cfg.simulation, cfg.trajectory
-    q_init = np.deg2rad(np.array(sim.initial_q_deg if sim.initial_q_deg is not None
-                                 else tr.start_deg, float))
+    q_init = np.deg2rad(diagonal(sim.initial_q_deg if sim.initial_q_deg is not None
+                                 else tr.start_deg, n, "simulation.initial_q_deg"))
     ctl = controller_data(cfg, rob)
     plant = PlantData(x=np.concatenate([q_init, ctl.qd_prev]), qdd=np.zeros(n),
                       pi=rob.standard.copy(), events=records(EVENTS))

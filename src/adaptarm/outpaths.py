@@ -228,9 +228,11 @@ def record_bytes(cfg) -> float:
     ``1 + 6 n + r + 13 (+ r^2 with the covariance)`` float64 values; plus 2 MiB for
     the metrics, the NetCDF header and the plots.
     """
+    from adaptarm.build import build_robot
     from adaptarm.results import SCALAR_VARS
 
-    n, r = len(cfg.controller.kp), len(cfg.estimator.p0)
+    rob = build_robot(cfg.robot)
+    n, r = rob.n_joints, len(rob.unknown)
     samples = cfg.simulation.duration / cfg.sampling.shortest() + 2
     floats = 1 + 6 * n + r + len(SCALAR_VARS) + (r * r if cfg.simulation.record_covariance
                                                  else 0)

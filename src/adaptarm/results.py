@@ -65,7 +65,7 @@ class SimulationResult:
     Attributes
     ----------
     config : Config
-        The configuration that produced it.
+        The configuration that produced it (:meth:`~adaptarm.config.Config.resolved`).
     param_names : tuple of str
         Names of the estimated parameters.
     p_true : ndarray, shape (r,)
@@ -382,7 +382,7 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     status = STATUS_MESSAGES[Status(int(ctl.clock.status[0]))]
     if status != "ok":
         status += f" at t={float(ctl.clock.t[0]):.6g} s"
-    common = dict(config=config, param_names=meta["unknown"], p_true=meta["p_true"],
+    common = dict(config=config.resolved(), param_names=meta["unknown"], p_true=meta["p_true"],
                   status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
                   engine=engine, compile_time=compile_time)
     if lean:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -20,17 +21,34 @@ def scenarios() -> None:
 
 
 def config_show(
-        name: Annotated[str, typer.Argument(metavar="NAME", help="Scenario name.")],
+        name: Annotated[str | None, typer.Argument(
+            metavar="[NAME]", help="Scenario name (or give --config).")] = None,
+        config: Annotated[Path | None, typer.Option(
+            "--config", "-c", help="A TOML config file instead of a scenario.")] = None,
+        set_: SetOption = None,
 ) -> None:
-    """Print a scenario's full TOML (every field), to start a new config from."""
+    """Print a config's full TOML: every field, derived ones filled for its robot.
+
+    What runs: ``trajectory.start_deg``, ``goal_deg`` and ``estimator.p0`` left unset
+    are printed as derived for the robot (docs: the configuration reference), and a
+    relative ``robot.urdf`` as resolved against the config file's folder.
+    """
     import adaptarm
 
+    if (name is None) == (config is None):
+        fail(["give a scenario NAME or --config FILE (one of them)"])
+    if name is not None:
+        try:
+            adaptarm.load_scenario(name)
+        except ValueError as exc:
+            fail([f"NAME: {exc}"])
     try:
-        cfg = adaptarm.load_scenario(name)
+        cfg = load_config(config, name, set_ or [])
     except ValueError as exc:
-        fail([f"NAME: {exc}"])
-    say(f"# adaptarm {adaptarm.__version__}: full configuration of scenario {name!r}")
-    say(cfg.to_toml().rstrip("\n"))
+        fail(exc)
+    what = f"scenario {name!r}" if name is not None else f"config {str(config)!r}"
+    say(f"# adaptarm {adaptarm.__version__}: full configuration of {what}")
+    say(cfg.resolved().to_toml().rstrip("\n"))
 
 
 def config_params(

@@ -16,6 +16,7 @@ import tomli_w
 from pydantic import Field, model_validator
 
 from adaptarm.config.settings import (
+    DERIVED,
     ControllerSettings,
     EstimatorSettings,
     FaultSettings,
@@ -33,7 +34,7 @@ __all__ = ["Config", "ControllerSettings", "EstimatorSettings", "FaultSettings",
            "LinkSettings", "PlantEvent", "RobotSettings", "SamplingSettings",
            "SimulationSettings", "SupervisorSettings", "TrajectorySettings",
            "flat_changes", "format_validation_error", "readable_errors", "reference_markdown",
-           "toml_value", "FREE_DICTS"]
+           "toml_value", "FREE_DICTS", "DERIVED"]
 
 
 class Config(Frozen):
@@ -69,11 +70,17 @@ class Config(Frozen):
         ValueError
             If a name is not a field, or the result does not validate.
         """
+        from adaptarm.config.derive import SIZED, sized_list
+
         data = self.model_dump()
         for dotted, value in changes.items():
             node = data
             parts = dotted.split(".")
-            for part in parts[:-1]:
+            for i, part in enumerate(parts[:-1]):
+                field = ".".join(parts[:i + 1])
+                if field in SIZED and not isinstance(node.get(part), list):
+                    # an entry of a scalar or derived field: of the list that runs
+                    node[part] = sized_list(self, field)
                 node = _child(node, part, dotted)
             last = parts[-1]
             if isinstance(node, list):
@@ -85,8 +92,24 @@ class Config(Frozen):
             node[last] = value
         return Config.model_validate(data)
 
+    def resolved(self) -> Config:
+        """The config with its derived fields filled for its robot: what runs.
+
+        ``trajectory.start_deg``, ``trajectory.goal_deg`` and ``estimator.p0``, when
+        unset, are derived by the rule of :mod:`adaptarm.robots.defaults`; every other
+        field is as given. ``adaptarm config show`` prints this; the loop runs it.
+        """
+        from adaptarm.config.derive import resolve
+
+        return resolve(self)
+
     def to_toml(self) -> str:
-        """The full configuration as TOML text (every field, defaults included)."""
+        """The configuration as TOML text (every field that is set, defaults included).
+
+        Derived fields left unset stay unset (so that the text read back derives them
+        again, for whatever robot a later change gives it): ``resolved().to_toml()``
+        writes what runs.
+        """
         return tomli_w.dumps(self.model_dump(exclude_none=True))
 
     @classmethod

@@ -112,21 +112,22 @@ def _plant_rules(cfg) -> list[str]:
 
 
 def _joint_lengths(cfg, n: int) -> list[str]:
+    """Per-joint fields: a scalar or one value per joint (unset: derived or default)."""
     out = []
-    for field, seq in (("trajectory.start_deg", cfg.trajectory.start_deg),
-                       ("trajectory.goal_deg", cfg.trajectory.goal_deg),
-                       ("controller.kp", cfg.controller.kp),
-                       ("controller.kv", cfg.controller.kv),
-                       ("simulation.initial_q_deg", cfg.simulation.initial_q_deg),
-                       ("simulation.initial_qd", cfg.simulation.initial_qd)):
-        if seq is not None and len(seq) != n:
-            out.append(f"{field}: {len(seq)} values given; the robot has {n} joints")
-        elif seq is not None and not np.all(np.isfinite(seq)):
+    ctl = cfg.controller
+    for field, value in (("trajectory.start_deg", cfg.trajectory.start_deg),
+                         ("trajectory.goal_deg", cfg.trajectory.goal_deg),
+                         ("controller.kp", ctl.kp), ("controller.kv", ctl.kv),
+                         ("simulation.initial_q_deg", cfg.simulation.initial_q_deg),
+                         ("simulation.initial_qd", cfg.simulation.initial_qd)):
+        if isinstance(value, list) and len(value) != n:
+            out.append(f"{field}: {len(value)} values given; allowed: {n} (one per joint: "
+                       f"robot {cfg.robot.model!r} has {n} joints) or a scalar")
+        elif value is not None and not np.all(np.isfinite(value)):
             out.append(f"{field}: values must be finite")
-    for field, seq in (("controller.kp", cfg.controller.kp),
-                       ("controller.kv", cfg.controller.kv)):
-        if seq and min(seq) <= 0:
-            out.append(f"{field}: {seq}; allowed: each > 0")
+    for field, value in (("controller.kp", ctl.kp), ("controller.kv", ctl.kv)):
+        if np.size(value) and np.min(value) <= 0:
+            out.append(f"{field}: {value}; allowed: each > 0")
     return out
 
 
@@ -139,9 +140,9 @@ def _estimator_rules(cfg, unknown, n: int) -> list[str]:
     if e.p_min is not None and e.p_max is not None and len(e.p_min) == len(e.p_max) and any(
             lo > hi for lo, hi in zip(e.p_min, e.p_max, strict=True)):
         out.append("estimator.p_min: must not exceed estimator.p_max")
-    if len(e.p0) != r:
-        out.append(f"estimator.p0: {len(e.p0)} values for {r} unknown parameters "
-                   f"{list(unknown)}")
+    if e.p0 is not None and len(e.p0) != r:
+        out.append(f"estimator.p0: {len(e.p0)} values given; allowed: {r} (one per unknown "
+                   f"parameter {list(unknown)}), or unset (derived)")
     if cfg.robot.base_parameters:
         for field, value in (("estimator.f0", e.f0),
                              ("controller.adapt_gain", cfg.controller.adapt_gain)):
@@ -168,8 +169,8 @@ def _controller_rules(cfg, n: int, r: int) -> list[str]:
         if arr is not None and (np.any(arr <= 0) or not np.all(np.isfinite(arr))):
             out.append(f"{field}: {g}; allowed: each > 0")
     psi = _guard([], diagonal, ctl.psi, n, "controller.psi")
-    if ctl.kind == "craig" and psi is not None and len(ctl.kv) == n and np.any(
-            psi >= np.array(ctl.kv)):
+    kv = _guard([], diagonal, ctl.kv, n, "controller.kv")
+    if ctl.kind == "craig" and psi is not None and kv is not None and np.any(psi >= kv):
         out.append(f"controller.psi: {ctl.psi}; allowed: each below kv {ctl.kv} "
                    "(0 < psi_i < kv_i)")
     if ctl.kind != "adaptive-ct" and cfg.supervisor.parameter != "none":

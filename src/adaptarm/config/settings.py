@@ -106,8 +106,15 @@ class TrajectorySettings(Frozen):
     """Point-to-point reference with zero end velocity, held after t_f."""
 
     kind: Profile.literal() = Field("cubic", description="Polynomial profile.")
-    start_deg: list[float] = Field([0.0, 30.0, 20.0], description="Start angles [deg].")
-    goal_deg: list[float] = Field([10.0, -50.0, -20.0], description="Goal angles [deg].")
+    start_deg: float | list[float] | None = Field(
+        None, description="Start angles [deg]: one per joint, or a scalar for every "
+        "joint; derived when unset: the model's documented pose (paper arm: [0, 30, 20]), "
+        "else 0 on every joint (the middle of its limits where 0 is outside them).")
+    goal_deg: float | list[float] | None = Field(
+        None, description="Goal angles [deg]: one per joint, or a scalar; derived when "
+        "unset: the model's documented goal (paper arm: [10, -50, -20]), else the "
+        "start + 20 on every joint (- 20 where + would pass its upper limit), clipped "
+        "into the joint limits.")
     t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
     start_acceleration: StartAcceleration.literal() = Field(
         "profile", description="Reference acceleration at t = 0: 'profile', the polynomial's "
@@ -119,6 +126,10 @@ class TrajectorySettings(Frozen):
 
 Gains = float | list[float]
 
+#: Fields derived from the robot when unset (rule: :mod:`adaptarm.robots.defaults`);
+#: the configuration reference shows ``derived`` as their default.
+DERIVED = ("trajectory.start_deg", "trajectory.goal_deg", "estimator.p0")
+
 
 class ControllerSettings(Frozen):
     """The control law: the paper's adaptive computed torque, or a comparator (spec 10)."""
@@ -128,8 +139,10 @@ class ControllerSettings(Frozen):
         "paper); 'computed-torque': the same law with fixed parameters; 'craig': Craig, "
         "Hsu & Sastry's adaptive computed torque; 'slotine-li': Slotine and Li's "
         "adaptive law.")
-    kp: list[float] = Field([100.0] * 3, description="Diagonal of Kp [1/s^2], each > 0.")
-    kv: list[float] = Field([100.0] * 3, description="Diagonal of Kv [1/s], each > 0.")
+    kp: Gains = Field(100.0, description="Diagonal of Kp [1/s^2]: a scalar for every "
+                      "joint, or one per joint; each > 0.")
+    kv: Gains = Field(100.0, description="Diagonal of Kv [1/s]: a scalar for every "
+                      "joint, or one per joint; each > 0.")
     fixed: FixedParameters.literal() = Field(
         "initial", description="Parameters of 'computed-torque': estimator.p0 or the "
         "true values.")
@@ -149,8 +162,11 @@ class ControllerSettings(Frozen):
 class EstimatorSettings(Frozen):
     """Estimator (13) and its free parameters when no supervisor drives them."""
 
-    p0: list[float] = Field([10.0, 5.0, 1.0, 1.0], description="Initial estimate, one per "
-                            "unknown parameter, in robot.unknown order [SI].")
+    p0: list[float] | None = Field(
+        None, description="Initial estimate, one per unknown parameter, in robot.unknown "
+        "order [SI]; derived when unset: the model's documented estimate (paper arm: m1 = "
+        "10, m23 = 5, Izz = 1, v1 = 1), else the parameter's nominal value in the model "
+        "before true_values (a payload: 0).")
     f0: float | list[float] | list[list[float]] = Field(
         1e4, description="Initial gain F_0: a scalar (times I), a diagonal, or a full "
         "symmetric positive definite matrix.")
@@ -312,9 +328,11 @@ class SimulationSettings(Frozen):
     duration: float = Field(1.0, gt=0, le=1e4, description="Simulated time [s], in (0, 1e4].")
     substeps: int = Field(4, ge=1, le=10000, description="RK4 steps per sample period, "
                           "in [1, 10000].")
-    initial_q_deg: list[float] | None = Field(
-        None, description="Initial angles [deg]; default: the trajectory start.")
-    initial_qd: list[float] | None = Field(None, description="Initial rates [rad/s]; default 0.")
+    initial_q_deg: float | list[float] | None = Field(
+        None, description="Initial angles [deg], one per joint or a scalar; default: the "
+        "trajectory start.")
+    initial_qd: float | list[float] | None = Field(
+        None, description="Initial rates [rad/s], one per joint or a scalar; default 0.")
     plant: PlantKind.literal() = Field(
         "internal", description="The plant: adaptarm's RK4 integrator, or MuJoCo (its "
         "forward dynamics and RK4: the paper arm's MJCF ships with the package, URDF "

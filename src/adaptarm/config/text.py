@@ -101,9 +101,12 @@ def reference_markdown() -> str:
     """The configuration reference as Markdown tables, generated from the field docs.
 
     Defaults are shown as ``adaptarm config show`` prints them (TOML: ``false``, ``[]``,
-    ``{}`` for a table); "unset" where a field has no value unless given.
+    ``{}`` for a table); "unset" where a field has no value unless given; "derived"
+    for the fields sized by the robot (:data:`~adaptarm.config.settings.DERIVED`), which
+    ``config show`` prints filled for its robot by the rule of
+    :mod:`adaptarm.robots.defaults`.
     """
-    from adaptarm.config import Config, LinkSettings
+    from adaptarm.config import DERIVED, Config, LinkSettings
 
     sections = [("(top level)", Config)] + [
         (name, f.annotation) for name, f in Config.model_fields.items()
@@ -118,6 +121,8 @@ def reference_markdown() -> str:
                 continue
             if f.is_required():
                 default = "required"
+            elif f"{title}.{name}" in DERIVED:
+                default = "derived"
             else:
                 value = f.default_factory() if f.default_factory is not None else f.default
                 default = "unset" if value is None else toml_value(value)

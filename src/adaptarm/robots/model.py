@@ -55,6 +55,15 @@ class ParameterTable:
         Where the values come from.
     default_unknown : tuple of str
         The split used when a config names none.
+    start_deg, goal_deg : tuple of float
+        The model's documented start and goal poses [deg], shape (n,); empty: derived
+        by the rule of :mod:`adaptarm.robots.defaults`.
+    initial : tuple of (str, float)
+        Documented initial estimates of some parameters (the paper's); the others
+        start at their nominal value (:func:`adaptarm.robots.defaults.initial_estimate`).
+    limits : tuple of (float, float)
+        Joint position limits ``(lower, upper)`` [rad, or m for a prismatic joint],
+        shape (n,); empty: none.
     """
 
     name: str
@@ -62,6 +71,10 @@ class ParameterTable:
     gravity: float = 9.81
     source: str = ""
     default_unknown: tuple[str, ...] = field(default=())
+    start_deg: tuple[float, ...] = ()
+    goal_deg: tuple[float, ...] = ()
+    initial: tuple[tuple[str, float], ...] = ()
+    limits: tuple[tuple[float, float], ...] = ()
 
     @property
     def n_joints(self) -> int:

@@ -31,6 +31,13 @@ VALUES = {
 #: The paper's split of the unknown parameters (spec section 3).
 PAPER_UNKNOWN = ("m1", "m23", "Izz", "v1")
 
+#: The paper's move (section 5) [deg]: the model's documented start and goal poses.
+PAPER_START_DEG = (0.0, 30.0, 20.0)
+PAPER_GOAL_DEG = (10.0, -50.0, -20.0)
+
+#: The paper's initial estimates of its unknowns (section 5), SI.
+PAPER_INITIAL = (("m1", 10.0), ("m23", 5.0), ("Izz", 1.0), ("v1", 1.0))
+
 
 @lru_cache(maxsize=1)
 def paper_arm() -> ArmModel:
@@ -61,4 +68,5 @@ def paper_arm() -> ArmModel:
                                 f"Coulomb friction of joint {i + 1}", ck))
     return ArmModel(name="paper-3r", lengths=(v["l1"], v["l2"], v["l3"]),
                     parameters=tuple(params), gravity=9.81, source=SOURCE,
-                    default_unknown=PAPER_UNKNOWN)
+                    default_unknown=PAPER_UNKNOWN, start_deg=PAPER_START_DEG,
+                    goal_deg=PAPER_GOAL_DEG, initial=PAPER_INITIAL)

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import functools
 import importlib.metadata
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +51,8 @@ class ShippedUrdf:
     locked: tuple[str, ...]
     tool_frame: str
     source: str
+    start_deg: tuple[float, ...] = ()
+    goal_deg: tuple[float, ...] = ()
 
 
 SHIPPED = {
@@ -64,7 +66,8 @@ SHIPPED = {
         "locked at 0 (the hand's mass joins link 7): 7 joints"),
     "paper-3r-urdf": ShippedUrdf(
         "adaptarm", "robots/urdfs/paper_3r.urdf", (), "tool",
-        "De la Sen & Almansa (2002), values (18), written as a URDF"),
+        "De la Sen & Almansa (2002), values (18), written as a URDF",
+        start_deg=(0.0, 30.0, 20.0), goal_deg=(10.0, -50.0, -20.0)),
 }
 
 
@@ -250,6 +253,7 @@ def urdf_arm(path: str, *, locked=(), tool_frame: str | None = None, name: str |
     frames = {f.parentJoint: f.name for f in reversed(model.frames)
               if f.type == pin.FrameType.BODY}
     links = tuple(frames.get(i, model.names[i]) for i in range(1, n + 1))
+    limits = tuple(position_limits(model, i) for i in range(1, n + 1))
     for b in range(n):
         values = model.inertias[b + 1].toDynamicParameters()
         for j, (field, unit, col) in enumerate(zip(BODY, UNITS, _body_columns(n, b),
@@ -279,15 +283,30 @@ def urdf_arm(path: str, *, locked=(), tool_frame: str | None = None, name: str |
                    gravity=float(-model.gravity.linear[2]), source=source or str(path),
                    default_unknown=("tool_mass",), path=str(path), locked=tuple(locked),
                    tool_frame=tool_frame, joint_names=tuple(model.names[1:n + 1]),
-                   link_names=links)
+                   link_names=links, limits=limits)
+
+
+def position_limits(model, i: int) -> tuple[float, float]:
+    """``(lower, upper)`` position limits of joint ``i`` (1-based) of a Pinocchio model.
+
+    Continuous joints, and limits that do not bound an interval (a URDF that gives
+    none), are ``(-inf, inf)``.
+    """
+    joint = model.joints[i]
+    if joint.nq != 1:
+        return -np.inf, np.inf
+    lo = float(model.lowerPositionLimit[joint.idx_q])
+    hi = float(model.upperPositionLimit[joint.idx_q])
+    return (lo, hi) if lo < hi else (-np.inf, np.inf)
 
 
 def shipped_arm(name: str, *, tool_frame: str | None = None) -> UrdfArm:
     """A shipped model by name (see :data:`SHIPPED`); ``tool_frame`` overrides its tool."""
     path = shipped_path(name)
     item = SHIPPED[name]
-    return urdf_arm(path, locked=item.locked, tool_frame=tool_frame or item.tool_frame,
-                    name=name, source=item.source)
+    arm = urdf_arm(path, locked=item.locked, tool_frame=tool_frame or item.tool_frame,
+                   name=name, source=item.source)
+    return replace(arm, start_deg=item.start_deg, goal_deg=item.goal_deg)
 
 
 def body_parameters(mass: float, com, inertia_com) -> np.ndarray:

@@ -1,0 +1,69 @@
+"""Defaults sized to the robot: a run's start, goal and initial estimate, by one rule.
+
+The config fields whose length depends on the robot, ``trajectory.start_deg``,
+``trajectory.goal_deg`` and ``estimator.p0``, are *derived* when unset: once the robot
+is built (:func:`adaptarm.build.build_robot`) this module fills them, and
+``adaptarm config show`` prints what it filled. The rule:
+
+- **start** (``start_deg``): the model's documented start pose, if it has one (the
+  paper's arm, ``paper-3r`` and ``paper-3r-urdf``: [0, 30, 20] deg, section 5);
+  otherwise every joint at 0, or at the middle of its limits where 0 lies outside them
+  (a URDF's ``<limit>``; continuous joints and planar arms have none).
+- **goal** (``goal_deg``): the model's documented goal (the paper's [10, -50, -20]
+  deg); otherwise the start plus :data:`GOAL_OFFSET_DEG` on every joint, minus it where
+  plus would pass the joint's upper limit, clipped into the limits.
+- **initial estimate** (``p0``, in ``robot.unknown`` order): the model's documented
+  initial estimate of a parameter (the paper's arm: m1 = 10, m23 = 5, Izz = 1, v1 = 1,
+  section 5), otherwise its nominal value in the model (the URDF's inertias, the
+  links' values, (18)) before ``robot.true_values`` and events: a payload
+  (``tool_mass``, ``payload_*``, ``m_payload``) starts at 0, none.
+
+Angles are in degrees; a prismatic joint's "degrees" are its position [m] times
+180 / pi, as everywhere in the config (the loop takes ``deg2rad`` of them).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: The goal's offset from the start on every joint when the model documents none [deg].
+GOAL_OFFSET_DEG = 20.0
+
+
+def _limits_deg(arm) -> tuple[np.ndarray, np.ndarray]:
+    n = arm.n_joints
+    if not arm.limits:
+        return np.full(n, -np.inf), np.full(n, np.inf)
+    lim = np.rad2deg(np.array(arm.limits, float).reshape(n, 2))
+    return lim[:, 0], lim[:, 1]
+
+
+def start_pose(arm) -> np.ndarray:
+    """The derived start pose [deg], shape (n,) (see the module docstring)."""
+    if arm.start_deg:
+        return np.array(arm.start_deg, float)
+    lo, hi = _limits_deg(arm)
+    bounded = np.isfinite(lo) & np.isfinite(hi)
+    middle = np.where(bounded, 0.5 * (np.where(bounded, lo, 0.0) + np.where(bounded, hi, 0.0)),
+                      np.clip(0.0, lo, hi))
+    return np.where((lo <= 0.0) & (0.0 <= hi), 0.0, middle)
+
+
+def goal_pose(arm, start) -> np.ndarray:
+    """The derived goal pose [deg], shape (n,), for the start ``start`` (n,) [deg]."""
+    if arm.goal_deg:
+        return np.array(arm.goal_deg, float)
+    lo, hi = _limits_deg(arm)
+    start = np.asarray(start, float)
+    up = start + GOAL_OFFSET_DEG
+    return np.clip(np.where(up <= hi, up, start - GOAL_OFFSET_DEG), lo, hi)
+
+
+def initial_estimate(arm, names) -> np.ndarray:
+    """The derived initial estimate of the parameters ``names``, shape (r,) [SI].
+
+    ``arm`` is the model as read (before ``robot.true_values``).
+    """
+    documented = dict(arm.initial)
+    values = arm.values()
+    return np.array([documented.get(name, values[name]) for name in names], float)
