@@ -44,19 +44,23 @@ def parse_assignment(text: str) -> tuple[str, object]:
 def load_config(config_path: Path | None, scenario: str | None, sets: list[str]):
     """Build the run's config from a file or a scenario, then ``--set`` changes.
 
+    A relative ``robot.urdf`` in the file is read from the file's folder; one given by
+    ``--set`` from the working directory.
+
     Raises
     ------
     ValueError
         With a list of readable lines in ``args[0]`` when anything is invalid.
     """
-    from adaptarm.config import Config, readable_errors
+    from adaptarm.config import Config, anchored, readable_errors
     from adaptarm.experiments import scenario_text
 
     if config_path is not None and scenario is not None:
         raise ValueError(["give either CONFIG or --scenario, not both"])
     try:
         if config_path is not None:
-            data = parse_toml(read_text_file(config_path, "CONFIG"), f"CONFIG {config_path}")
+            data = anchored(parse_toml(read_text_file(config_path, "CONFIG"),
+                                       f"CONFIG {config_path}"), Path(config_path).parent)
         else:
             name = scenario or DEFAULT_SCENARIO
             data = parse_toml(scenario_text(name), f"--scenario {name}")

@@ -10,6 +10,7 @@ returns a new validated copy.
 from __future__ import annotations
 
 import tomllib
+from pathlib import Path
 from typing import Any
 
 import tomli_w
@@ -30,7 +31,7 @@ from adaptarm.config.settings import (
     TrajectorySettings,
 )
 
-__all__ = ["Config", "ControllerSettings", "EstimatorSettings", "FaultSettings",
+__all__ = ["Config", "anchored", "ControllerSettings", "EstimatorSettings", "FaultSettings",
            "LinkSettings", "PlantEvent", "RobotSettings", "SamplingSettings",
            "SimulationSettings", "SupervisorSettings", "TrajectorySettings",
            "flat_changes", "format_validation_error", "readable_errors", "reference_markdown",
@@ -114,8 +115,33 @@ class Config(Frozen):
 
     @classmethod
     def from_toml(cls, text: str) -> Config:
-        """Parse and validate TOML text."""
+        """Parse and validate TOML text (a relative ``robot.urdf``: from the cwd)."""
         return cls.model_validate(tomllib.loads(text))
+
+    @classmethod
+    def from_file(cls, path) -> Config:
+        """Read and validate a TOML file; a relative ``robot.urdf`` is its folder's."""
+        path = Path(path)
+        return cls.model_validate(anchored(tomllib.loads(path.read_text()), path.parent))
+
+
+def anchored(data: dict, folder) -> dict:
+    """A config table read from a file in ``folder``, its relative paths made absolute.
+
+    ``robot.urdf``, when a relative path, is resolved against ``folder`` (the config
+    file's, not the working directory); an absolute one is unchanged. A config built
+    in Python, with no file, reads a relative path from the working directory.
+
+    Returns
+    -------
+    dict
+        ``data`` itself when nothing is relative, else a copy.
+    """
+    robot = data.get("robot") if isinstance(data, dict) else None
+    urdf = robot.get("urdf") if isinstance(robot, dict) else None
+    if not isinstance(urdf, str) or not urdf or Path(urdf).is_absolute():
+        return data
+    return {**data, "robot": {**robot, "urdf": str((Path(folder) / urdf).resolve())}}
 
 
 #: Dict fields whose keys are free (``with_changes`` may add one); ``*`` stands for a

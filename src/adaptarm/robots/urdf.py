@@ -102,7 +102,8 @@ def _load(path: str, locked: tuple[str, ...]):
     import pinocchio as pin
 
     if not Path(path).is_file():
-        raise ValueError(f"robot.urdf: {path!r} is not a file")
+        raise ValueError(f"robot.urdf: no file at {str(Path(path).resolve())!r} (a relative "
+                         "path in a config file is read from that file's folder)")
     try:
         model = pin.buildModelFromUrdf(path)
     except (RuntimeError, ValueError) as exc:

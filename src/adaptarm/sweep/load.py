@@ -129,7 +129,7 @@ def load_spec(path) -> tuple:
         With readable lines in ``args[0]``, each naming the sweep file's field (or the
         file) and the reason.
     """
-    from adaptarm.config import Config, readable_errors
+    from adaptarm.config import Config, anchored, readable_errors
     from adaptarm.experiments import scenario_text
     from adaptarm.fileio import parse_toml, read_text_file
     from adaptarm.sweep.spec import SweepSpec
@@ -150,8 +150,8 @@ def load_spec(path) -> tuple:
         origin = f"base {spec.base!r}"
     else:
         cfg_path = path.parent / spec.config
-        base_data = parse_toml(read_text_file(cfg_path, f"SWEEP {path}: config ="),
-                               f"SWEEP {path}: config = {cfg_path}")
+        base_data = anchored(parse_toml(read_text_file(cfg_path, f"SWEEP {path}: config ="),
+                                        f"SWEEP {path}: config = {cfg_path}"), cfg_path.parent)
         origin = f"config {cfg_path}"
     try:
         base = Config.model_validate(base_data)

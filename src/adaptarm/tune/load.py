@@ -27,7 +27,7 @@ def parse_tune(data: dict, where: Path):
         raise ValueError([field_line(line) for line in readable_errors(exc)]) from None
     try:
         base = (load_scenario(spec.base) if spec.base else
-                Config.from_toml((where / spec.config).read_text()))
+                Config.from_file(where / spec.config))
     except (ValueError, OSError) as exc:
         raise ValueError([f"{'base' if spec.base else 'config'}: {line}"
                           for line in readable_errors(exc)]) from None
