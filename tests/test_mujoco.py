@@ -156,3 +156,51 @@ def test_mujoco_plant_config_errors():
             "trajectory": {"start_deg": [0.0], "goal_deg": [10.0]},
             "controller": {"kp": [1.0], "kv": [1.0]}, "estimator": {"p0": [1.0, 0.1]},
             "simulation": {"plant": "mujoco"}})
+
+
+_LOCK_URDF = """<?xml version="1.0"?>
+<robot name="locks"><link name="base"/>
+  <link name="a"><inertial><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <visual><geometry><mesh filename="package://nowhere/a.stl"/></geometry></visual>
+    <collision><geometry><mesh filename="package://nowhere/a.stl"/></geometry></collision>
+  </link>
+  <joint type="revolute" name="j1"><parent link="base"/><child link="a"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <link name="b"><inertial><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <joint   type = 'revolute'
+      name = 'j2' ><parent link="a"/><child link="b"/><origin xyz="0 0 0.2"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <link name="c"><inertial><mass value="1"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <joint name='j3'	type="revolute" ><parent link="b"/><child link="c"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 1 0"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <transmission name="t"><joint name="j2"><hardwareInterface>x</hardwareInterface>
+  </joint></transmission>
+</robot>
+"""
+
+
+@pytest.mark.parametrize("locked", [(), ("j1",), ("j2",), ("j3",), ("j1", "j3")])
+def test_locked_joints_are_fixed_in_mujoco_whatever_the_attribute_order(tmp_path, locked):
+    """A URDF's joints written type-first or name-first, in single or double quotes, with
+    extra whitespace (and a transmission naming a joint): each locked one is fixed in
+    the MuJoCo model (its njnt and joint names are the Pinocchio arm's), and the visual
+    and collision meshes, whose package:// paths do not resolve, are dropped."""
+    from adaptarm.plants.mujoco import load, mjcf_from_urdf
+    from adaptarm.robots.urdf import urdf_arm
+
+    path = tmp_path / "locks.urdf"
+    path.write_text(_LOCK_URDF)
+    arm = urdf_arm(str(path), locked=locked)
+    mj, _ = load("urdf", arm=arm)
+    free = [j for j in ("j1", "j2", "j3") if j not in locked]
+    assert mj.njnt == len(free) == arm.n_joints
+    assert [mj.joint(i).name for i in range(mj.njnt)] == free == list(arm.joint_names)
+    assert mj.ngeom == 0
+    text = mjcf_from_urdf(str(path), locked)
+    assert "<visual" not in text and "<collision" not in text
+    with pytest.raises(ValueError, match="robot.locked_joints"):
+        mjcf_from_urdf(str(path), ("j9",))

@@ -18,9 +18,7 @@ payload event on a URDF arm is added to the MuJoCo body of its joint
 
 from __future__ import annotations
 
-import re
 from importlib import resources
-from pathlib import Path
 
 import numpy as np
 
@@ -30,25 +28,49 @@ from adaptarm.robots.urdf import body_from_parameters, body_parameters
 #: MJCF files shipped with the package, by ``robot.model``.
 MJCF = {"paper-3r": "mjcf/paper_3r.xml"}
 
-#: Added to a URDF's ``<robot>`` so MuJoCo keeps every link and the file's inertias.
-_COMPILER = ('<mujoco><compiler discardvisual="true" fusestatic="false" '
-             'balanceinertia="false" inertiafromgeom="false"/></mujoco>')
+#: Compiler options added to a URDF's ``<robot>`` (as its ``<mujoco>`` element) so MuJoCo
+#: keeps every link and the file's inertias.
+_COMPILER = {"discardvisual": "true", "fusestatic": "false", "balanceinertia": "false",
+             "inertiafromgeom": "false"}
 
 
 def mjcf_from_urdf(path: str, locked=()) -> str:
     """A URDF's text as MuJoCo loads it: no meshes, locked joints fixed, inertias kept.
 
-    Visual and collision geometry are dropped (the dynamics need neither, and mesh
-    paths such as ``package://`` do not resolve), and each joint in ``locked`` becomes
-    ``fixed`` (as Pinocchio's reduced model locks it at 0).
+    The file is read with an XML parser (:mod:`xml.etree.ElementTree`: attribute order,
+    quotes and whitespace are the parser's business). Visual and collision geometry
+    are dropped (the dynamics need neither, and mesh paths such as ``package://`` do
+    not resolve), and each joint in ``locked`` becomes ``fixed`` (as Pinocchio's
+    reduced model locks it at 0).
+
+    Raises
+    ------
+    ValueError
+        Naming ``robot.urdf``, if the file is not XML with a ``<robot>`` root, or a
+        locked joint is not one of its joints.
     """
-    text = Path(path).read_text()
-    text = re.sub(r"<visual\b.*?</visual>", "", text, flags=re.S)
-    text = re.sub(r"<collision\b.*?</collision>", "", text, flags=re.S)
-    for joint in locked:
-        text = re.sub(rf'(<joint\s+name="{re.escape(joint)}"\s+type=")\w+(")', r"\1fixed\2",
-                      text)
-    return re.sub(r"(<robot\b[^>]*>)", r"\1" + _COMPILER, text, count=1)
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise ValueError(f"robot.urdf: {path!r} is not XML: {exc}") from None
+    if root.tag != "robot":
+        raise ValueError(f"robot.urdf: {path!r}: the root element is <{root.tag}>; "
+                         "allowed: <robot>")
+    for link in root.findall("link"):
+        for child in [c for c in link if c.tag in ("visual", "collision")]:
+            link.remove(child)
+    joints = {j.get("name"): j for j in root.findall("joint")}  # not a transmission's
+    missing = [j for j in locked if j not in joints]
+    if missing:
+        raise ValueError(f"robot.locked_joints: {missing} not joints of {path!r}")
+    for name in locked:
+        joints[name].set("type", "fixed")
+    compiler = ET.Element("mujoco")
+    ET.SubElement(compiler, "compiler", _COMPILER)
+    root.insert(0, compiler)
+    return ET.tostring(root, encoding="unicode")
 
 
 def load(model_name: str, *, arm=None):
