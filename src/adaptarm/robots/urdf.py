@@ -104,6 +104,9 @@ def _load(path: str, locked: tuple[str, ...]):
     if not Path(path).is_file():
         raise ValueError(f"robot.urdf: no file at {str(Path(path).resolve())!r} (a relative "
                          "path in a config file is read from that file's folder)")
+    from adaptarm.robots.urdf_check import mass_problem, read_urdf
+
+    links = read_urdf(path, locked)
     try:
         model = pin.buildModelFromUrdf(path)
     except (RuntimeError, ValueError) as exc:
@@ -123,6 +126,9 @@ def _load(path: str, locked: tuple[str, ...]):
             raise ValueError(f"robot.urdf: {path!r}: {problem}")
     if model.nv == 0:
         raise ValueError(f"robot.urdf: {path!r} has no moving joint")
+    problem = mass_problem(model, links, path)
+    if problem:
+        raise ValueError(problem)
     return model
 
 
