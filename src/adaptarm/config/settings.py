@@ -7,9 +7,10 @@ for a whole :class:`~adaptarm.config.Config` at once (:mod:`adaptarm.config.chec
 so that every problem is reported in one go.
 """
 
+from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from adaptarm.enums import (
     Acceleration,
@@ -73,7 +74,10 @@ class RobotSettings(Frozen):
         "'paper-3r-urdf' (the paper's arm as a URDF), or 'urdf' (give robot.urdf).")
     links: list[LinkSettings] | None = Field(
         None, description="Links of a 'planar' model, base first.")
-    urdf: str | None = Field(None, description="URDF file of model 'urdf'.")
+    urdf: str | None = Field(None, description="URDF file of model 'urdf': a relative "
+                             "path is read from the config file's folder (a config "
+                             "built in Python: from the working directory), and kept "
+                             "absolute.")
     locked_joints: list[str] = Field(
         default_factory=list, description="Joints of model 'urdf' locked at their neutral "
         "position (a gripper's, say).")
@@ -100,6 +104,16 @@ class RobotSettings(Frozen):
         "tanh", description="Coulomb friction shape: smooth tanh(qd/coulomb_eps) or the "
         "exact sign function (sign(0) = 0).")
     coulomb_eps: float = Field(0.01, gt=0, description="Velocity scale of tanh [rad/s], > 0.")
+
+    @field_validator("urdf")
+    @classmethod
+    def _absolute(cls, path: str | None) -> str | None:
+        """A relative path made absolute against the working directory, once.
+
+        So that the run (its cached model, a worker elsewhere) does not depend on where
+        it is asked for.
+        """
+        return str(Path(path).resolve()) if path and not Path(path).is_absolute() else path
 
 
 class TrajectorySettings(Frozen):
