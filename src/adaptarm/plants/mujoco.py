@@ -51,13 +51,9 @@ def mjcf_from_urdf(path: str, locked=()) -> str:
     """
     import xml.etree.ElementTree as ET
 
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        raise ValueError(f"robot.urdf: {path!r} is not XML: {exc}") from None
-    if root.tag != "robot":
-        raise ValueError(f"robot.urdf: {path!r}: the root element is <{root.tag}>; "
-                         "allowed: <robot>")
+    from adaptarm.robots.urdf_check import parse_urdf
+
+    root = parse_urdf(path)
     for link in root.findall("link"):
         for child in [c for c in link if c.tag in ("visual", "collision")]:
             link.remove(child)

@@ -78,13 +78,13 @@ def _inertial(link) -> str | None:
     return "has zero mass and inertia" if mass == 0 and not np.any(mat) else None
 
 
-def read_urdf(path: str, locked=()) -> UrdfLinks:
-    """Check a URDF file's XML, joints and inertials (see the module docstring).
+def parse_urdf(path: str):
+    """The ``<robot>`` element of a URDF file (:mod:`xml.etree.ElementTree`).
 
     Raises
     ------
     ValueError
-        One line: ``robot.urdf: '<path>': <element>: what is wrong; allowed: ...``.
+        Naming ``robot.urdf``, if the file is not XML or its root is not ``<robot>``.
     """
     import xml.etree.ElementTree as ET
 
@@ -95,6 +95,18 @@ def read_urdf(path: str, locked=()) -> UrdfLinks:
     if root.tag != "robot":
         raise ValueError(f"robot.urdf: {path!r}: the root element is <{root.tag}>; "
                          "allowed: <robot>")
+    return root
+
+
+def read_urdf(path: str, locked=()) -> UrdfLinks:
+    """Check a URDF file's XML, joints and inertials (see the module docstring).
+
+    Raises
+    ------
+    ValueError
+        One line: ``robot.urdf: '<path>': <element>: what is wrong; allowed: ...``.
+    """
+    root = parse_urdf(path)
     child, massless = {}, {}
     for joint in root.findall("joint"):
         name, kind = joint.get("name"), joint.get("type")
