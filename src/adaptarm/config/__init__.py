@@ -10,12 +10,14 @@ returns a new validated copy.
 from __future__ import annotations
 
 import tomllib
+from pathlib import Path
 from typing import Any
 
 import tomli_w
 from pydantic import Field, model_validator
 
 from adaptarm.config.settings import (
+    DERIVED,
     ControllerSettings,
     EstimatorSettings,
     FaultSettings,
@@ -29,11 +31,11 @@ from adaptarm.config.settings import (
     TrajectorySettings,
 )
 
-__all__ = ["Config", "ControllerSettings", "EstimatorSettings", "FaultSettings",
+__all__ = ["Config", "anchored", "ControllerSettings", "EstimatorSettings", "FaultSettings",
            "LinkSettings", "PlantEvent", "RobotSettings", "SamplingSettings",
            "SimulationSettings", "SupervisorSettings", "TrajectorySettings",
            "flat_changes", "format_validation_error", "readable_errors", "reference_markdown",
-           "toml_value", "FREE_DICTS"]
+           "toml_value", "FREE_DICTS", "DERIVED"]
 
 
 class Config(Frozen):
@@ -69,11 +71,17 @@ class Config(Frozen):
         ValueError
             If a name is not a field, or the result does not validate.
         """
+        from adaptarm.config.derive import SIZED, sized_list
+
         data = self.model_dump()
         for dotted, value in changes.items():
             node = data
             parts = dotted.split(".")
-            for part in parts[:-1]:
+            for i, part in enumerate(parts[:-1]):
+                field = ".".join(parts[:i + 1])
+                if field in SIZED and not isinstance(node.get(part), list):
+                    # an entry of a scalar or derived field: of the list that runs
+                    node[part] = sized_list(self, field)
                 node = _child(node, part, dotted)
             last = parts[-1]
             if isinstance(node, list):
@@ -85,14 +93,55 @@ class Config(Frozen):
             node[last] = value
         return Config.model_validate(data)
 
+    def resolved(self) -> Config:
+        """The config with its derived fields filled for its robot: what runs.
+
+        ``trajectory.start_deg``, ``trajectory.goal_deg`` and ``estimator.p0``, when
+        unset, are derived by the rule of :mod:`adaptarm.robots.defaults`; every other
+        field is as given. ``adaptarm config show`` prints this; the loop runs it.
+        """
+        from adaptarm.config.derive import resolve
+
+        return resolve(self)
+
     def to_toml(self) -> str:
-        """The full configuration as TOML text (every field, defaults included)."""
+        """The configuration as TOML text (every field that is set, defaults included).
+
+        Derived fields left unset stay unset (so that the text read back derives them
+        again, for whatever robot a later change gives it): ``resolved().to_toml()``
+        writes what runs.
+        """
         return tomli_w.dumps(self.model_dump(exclude_none=True))
 
     @classmethod
     def from_toml(cls, text: str) -> Config:
-        """Parse and validate TOML text."""
+        """Parse and validate TOML text (a relative ``robot.urdf``: from the cwd)."""
         return cls.model_validate(tomllib.loads(text))
+
+    @classmethod
+    def from_file(cls, path) -> Config:
+        """Read and validate a TOML file; a relative ``robot.urdf`` is its folder's."""
+        path = Path(path)
+        return cls.model_validate(anchored(tomllib.loads(path.read_text()), path.parent))
+
+
+def anchored(data: dict, folder) -> dict:
+    """A config table read from a file in ``folder``, its relative paths made absolute.
+
+    ``robot.urdf``, when a relative path, is resolved against ``folder`` (the config
+    file's, not the working directory); an absolute one is unchanged. A config built
+    in Python, with no file, reads a relative path from the working directory.
+
+    Returns
+    -------
+    dict
+        ``data`` itself when nothing is relative, else a copy.
+    """
+    robot = data.get("robot") if isinstance(data, dict) else None
+    urdf = robot.get("urdf") if isinstance(robot, dict) else None
+    if not isinstance(urdf, str) or not urdf or Path(urdf).is_absolute():
+        return data
+    return {**data, "robot": {**robot, "urdf": str((Path(folder) / urdf).resolve())}}
 
 
 #: Dict fields whose keys are free (``with_changes`` may add one); ``*`` stands for a
