@@ -31,7 +31,9 @@ from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
 kernel = njit(cache=True, error_model="numpy")
-_inlined = njit(cache=True, error_model="numpy", forceinline=True)  # LLVM alwaysinline
+_inlined = njit(cache=True, error_model="numpy", forceinline=True,  # LLVM alwaysinline
+               no_cpython_wrapper=True, no_cfunc_wrapper=True)  # never called from Python
+_called = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
 
 
 def unowned(x):
@@ -137,4 +139,5 @@ def inline_kernel(fn):
 
 def call_kernel(fn):
     """A cold path of the loop: called (not inlined) by compiled callers, Python for Python."""
-    return _dual(kernel(fn))
+    return _dual(_called(fn))
+
