@@ -1,39 +1,34 @@
-"""Many runs in one call, in parallel over the cores (Numba ``prange``).
+"""Many runs in one call, in parallel over the cores (threads running the compiled loop).
 
 Every run goes through the same compiled loop as :func:`adaptarm.simulate`, on its own
 arrays, so a batch result is bit for bit the result of running that config alone
-(tested). Runs of different compiled types (a planar and a URDF arm) go to separate
-parallel calls. Runs the compiled loop cannot take (``simulation.engine = "python"``,
-the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
+(tested). The compiled loop releases the GIL (``nogil``), so a pool of Python threads
+runs several at once, each thread taking the next run when it finishes one: no
+parallel kernel of its own to compile (a Numba ``prange`` kernel over the runs cost
+80 s of compilation on a cold cache, a second build of the whole loop; measured in
+docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
+"python"``, the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
 """
 
 from __future__ import annotations
 
+import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from numbers import Integral
-
-import numpy as np
-from numba import njit, prange, typeof
 
 from adaptarm.engine import runs_compiled
 from adaptarm.results import result_of_run
 from adaptarm.simulate import compiled_loop, simulate
-from adaptarm.structures import Run
+
+#: Most threads a batch may use: this machine's cores.
+MOST_THREADS = os.cpu_count() or 1
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
-def _run_parallel(runs, t_stops):
-    for i in prange(len(runs)):
-        run = runs[np.int64(i)]  # prange's index is unsigned; the list wants a signed one
-        compiled_loop(run.model, run.data, run.record, t_stops[i])
-
-
-def _same_types(prepared) -> list[list[int]]:
-    """Indices of the prepared runs grouped by their compiled type (one parallel call each)."""
-    groups: dict = {}
-    for j, (model, data, record, _) in enumerate(prepared):
-        groups.setdefault(typeof(Run(model, data, record)), []).append(j)
-    return list(groups.values())
+def _advance(prepared, t_stop):
+    """Run one prepared run to ``t_stop`` through the compiled loop (in a pool's thread)."""
+    model, data, record, _ = prepared
+    return compiled_loop(model, data, record, t_stop)
 
 
 def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
@@ -47,10 +42,10 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     lean : bool
         Keep only each run's metrics (see :func:`adaptarm.simulate`).
     threads : int, optional
-        Numba threads for this call, in [1, ``numba.config.NUMBA_NUM_THREADS``]
-        (default: Numba's, i.e. all cores).
+        Threads running runs at once, in [1, :data:`MOST_THREADS`] (the cores;
+        default: all).
     chunk : int
-        Runs handed to the parallel kernel at once (>= 1; progress granularity).
+        Runs prepared and handed to the threads at once (>= 1; progress granularity).
     progress : callable, optional
         ``progress(done, total)`` in runs, after each chunk.
 
@@ -64,14 +59,10 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         If ``threads`` or ``chunk`` is out of range, or an argument is of the wrong kind
         (:func:`adaptarm.engine.check_arguments`).
     """
-    from numba import config as numba_config
-    from numba import get_num_threads, set_num_threads
-    from numba.typed import List
-
     from adaptarm.engine import check_arguments
     from adaptarm.inputs import prepare
 
-    most = numba_config.NUMBA_NUM_THREADS
+    most = MOST_THREADS
     if threads is not None and not (isinstance(threads, Integral) and 1 <= threads <= most):
         raise ValueError(f"threads: {threads!r}; allowed: an integer in [1, {most}]")
     if not (isinstance(chunk, Integral) and chunk >= 1):
@@ -87,27 +78,20 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     for i, cfg in enumerate(configs):
         if not runs_compiled(cfg):
             results[i] = simulate(cfg, lean=lean)
-    before = get_num_threads()
-    if threads is not None:
-        set_num_threads(int(threads))
-    try:
-        done = len(configs) - len(compiled)
+    done = len(configs) - len(compiled)
+    with ThreadPoolExecutor(max_workers=int(threads or most)) as pool:
         for start in range(0, len(compiled), chunk):
             idx = compiled[start:start + chunk]
             t0 = time.perf_counter()
             prepared = [prepare(configs[i], lean=lean) for i in idx]
-            stops = np.array([configs[i].simulation.duration for i in idx])
-            for members in _same_types(prepared):  # a planar and a URDF arm, say
-                runs = List()
-                for j in members:
-                    runs.append(Run(*prepared[j][:3]))
-                _run_parallel(runs, stops[members])
+            # a loop not yet compiled is compiled once (Numba's compiler lock), whichever
+            # thread asks first; a thread's exception comes out of the list
+            stops = [configs[i].simulation.duration for i in idx]
+            list(pool.map(_advance, prepared, stops))
             wall = (time.perf_counter() - t0) / max(len(idx), 1)
             for i, (_, data, record, meta) in zip(idx, prepared, strict=True):
                 results[i] = result_of_run(configs[i], data, record, meta, wall, lean=lean)
             done += len(idx)
             if progress is not None:
                 progress(done, len(configs))
-    finally:
-        set_num_threads(before)
     return results

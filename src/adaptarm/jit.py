@@ -1,9 +1,9 @@
 """The package's Numba decorators, and the loop's borrowed-array helpers.
 
-Three decorators:
+Four decorators:
 
-- :data:`kernel`: compiled, for every caller (entry points such as the loop, and the
-  allocating forms users call).
+- :data:`kernel`: compiled, for every caller (entry points, and the allocating forms
+  users call); :data:`loop_kernel`, the loop's, also releases the GIL.
 - :func:`inline_kernel`: the pieces of the loop. Each is compiled once (per argument
   types) as its own function, marked LLVM ``alwaysinline`` (Numba's ``forceinline``),
   so LLVM inlines it into its compiled callers: no call at run time, and one Numba
@@ -31,6 +31,9 @@ from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
 kernel = njit(cache=True, error_model="numpy")
+#: The loop's entry point: a :data:`kernel` that releases the GIL while it runs, so that
+#: threads run several loops at once (:func:`adaptarm.batch.simulate_batch`).
+loop_kernel = njit(cache=True, error_model="numpy", nogil=True)
 _inlined = njit(cache=True, error_model="numpy", forceinline=True)  # LLVM alwaysinline
 
 

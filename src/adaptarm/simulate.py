@@ -29,7 +29,7 @@ from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
-from adaptarm.jit import inline_kernel, keep_alive, kernel, unowned
+from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
 from adaptarm.metrics import accumulate_metrics
 from adaptarm.plants import forward_dynamics, hold_torque
 from adaptarm.results import result_of_run
@@ -118,7 +118,9 @@ def store(record, row, t, x, s, ctl, keep_f):
         record.f[row] = ctl.f
 
 
-compiled_loop = kernel(run_loop)
+#: The loop compiled; it releases the GIL, so threads run several at once
+#: (:func:`adaptarm.batch.simulate_batch`).
+compiled_loop = loop_kernel(run_loop)
 
 
 def simulate(config, *, progress=None, lean: bool = False):

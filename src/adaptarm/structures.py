@@ -257,14 +257,6 @@ class Recording(NamedTuple):
     f: np.ndarray           #: (K, r, r), or (0, r, r) when not recorded
 
 
-class Run(NamedTuple):
-    """One run of a batch: its three structures."""
-
-    model: Model
-    data: Data
-    record: Recording
-
-
 class Scratch(NamedTuple):
     """Buffers of one call of the loop or of one controller step (zero-filled)."""
 
