@@ -26,9 +26,6 @@ os.environ["ADAPTARM_BACKGROUND_COMPILE"] = "0"
 
 #: Source text that marks a test module as a user of the loop (single runs) ...
 _LOOP_USERS = ("simulate(", "Controller(", '"-m", "adaptarm"', "CliRunner", "run_sweep")
-#: ... and of the batch kernel (parallel runs, sweeps, the paper's reproduction).
-_BATCH_USERS = ("simulate_batch", "run_sweep", '"sweep"', '"reproduce"')
-
 #: ... and of the URDF arms' compiled family (adaptarm.plants.tree).
 _URDF_USERS = ("ur5", "panda", "urdf")
 _WARMUP = {}
@@ -48,7 +45,7 @@ def _uses(items, needles) -> bool:
 
 @pytest.fixture(scope="session", autouse=True)
 def compiled_loop(request):
-    """Compile or load the paper arm's loop (the URDF arms' and the batch kernel if used) once."""
+    """Compile or load the paper arm's loop (and the URDF arms' if used) once."""
     items = request.session.items
     if os.environ.get("ADAPTARM_TEST_WARMUP", "1") == "0" or not _uses(items, _LOOP_USERS):
         return
@@ -63,10 +60,6 @@ def compiled_loop(request):
         adaptarm.simulate(adaptarm.load_scenario("ur5-payload").with_changes(
             {"simulation.duration": 0.002}))
         _WARMUP["URDF loop"] = time.perf_counter() - start
-    if _uses(items, _BATCH_USERS):
-        start = time.perf_counter()
-        adaptarm.simulate_batch([cfg], lean=True)
-        _WARMUP["batch kernel"] = time.perf_counter() - start
 
 
 def pytest_terminal_summary(terminalreporter):
