@@ -130,7 +130,7 @@ def _batch(runs, threads, duration):
 def part_batch(runs, rounds, duration):
     from bench_batch import _ceiling_kernel, ceiling_seconds
 
-    _batch(4, 2, 0.01)  # compile or load the parallel kernel
+    _batch(4, 2, 0.01)  # compile or load the loop
     _ceiling_kernel(2, 10)
     best, ceiling = {1: 0.0, 2: 0.0}, {1: np.inf, 2: np.inf}
     for k in range(rounds):

@@ -9,7 +9,7 @@ Four decorators:
   so LLVM inlines it into its compiled callers: no call at run time, and one Numba
   compilation shared by every caller (the loop, the step API) instead of one copy of
   its Numba IR per call site, which is what Numba's ``inline="always"`` does (the
-  loop's build took 218 s of CPU that way, 103 s this way, with the same speed:
+  loop's build took 205-218 s of CPU that way, 96 s this way, with the same speed:
   ``docs/benchmarks.md``). Python callers run the Python function itself. So the
   loop's code, run as Python, compiles nothing: that is the interpreted engine (a
   Python plant, or the first run while the compiled loop builds), and it gives the
