@@ -1,7 +1,7 @@
 """The compiled loop's first build: in the background, while the first runs are interpreted.
 
-Compiling the loop for a robot family takes about a minute (once; Numba caches it on
-disk). A run that finds no compiled loop for its structures (:func:`available`) need
+Compiling the loop for a robot family takes one to three minutes on 2 cores (once;
+Numba caches it on disk). A run that finds no compiled loop for its structures (:func:`available`) need
 not wait: :func:`adaptarm.simulate` runs the same code interpreted (the same numbers,
 bit for bit, about 2 ms a sample) and :func:`start` builds the compiled loop in a
 detached process (``python -m adaptarm.precompile``, the run's config on its stdin),
@@ -23,9 +23,10 @@ import tempfile
 import time
 from pathlib import Path
 
-#: How long a first compile of the paper arm's loop took on the project's 2-core
-#: machine (benchmarks/bench_cold.py; docs/benchmarks.md), for the messages.
-TYPICAL_SECONDS = 60
+#: How long a first compile of the paper arm's loop takes on the project's 2-core
+#: machine, for the messages: 96 s of CPU on its AMD EPYC alone, 2026-12-18
+#: (benchmarks/bench_compile.py; docs/benchmarks.md).
+TYPICAL_SECONDS = 100
 
 
 def signature(dispatcher, args) -> tuple:
