@@ -1,11 +1,12 @@
 """The compiled loop's first build: in the background, while the first runs are interpreted.
 
 Compiling the loop for a robot family takes one to three minutes on 2 cores (once;
-Numba caches it on disk). A run that finds no compiled loop for its structures (:func:`available`) need
-not wait: :func:`adaptarm.simulate` runs the same code interpreted (the same numbers,
-bit for bit, about 2 ms a sample) and :func:`start` builds the compiled loop in a
-detached process (``python -m adaptarm.precompile``, the run's config on its stdin),
-which fills the cache; later runs, in this process or another, load it.
+Numba caches it on disk). A run that finds no compiled loop for its structures
+(:func:`available`) need not wait: :func:`adaptarm.simulate` runs the same code
+interpreted (the same numbers, bit for bit, about 2 ms a sample) and :func:`start`
+builds the compiled loop in a detached process (``python -m adaptarm.precompile``,
+the run's config on its stdin), which fills the cache; later runs, in this process or
+another, load it.
 
 One build at a time per loop signature: the process holds a lock file in the system's
 temporary folder (a stale one, whose process is gone, is taken over).
