@@ -143,4 +143,3 @@ def inline_kernel(fn):
 def call_kernel(fn):
     """A cold path of the loop: called (not inlined) by compiled callers, Python for Python."""
     return _dual(_called(fn))
-

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from adaptarm.robots.model import Parameter, ParameterTable
+from adaptarm.robots.paper import PAPER_GOAL_DEG, PAPER_START_DEG
 
 #: Pinocchio's dynamic parameters of one body, in order, and their units.
 BODY = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
@@ -67,7 +68,7 @@ SHIPPED = {
     "paper-3r-urdf": ShippedUrdf(
         "adaptarm", "robots/urdfs/paper_3r.urdf", (), "tool",
         "De la Sen & Almansa (2002), values (18), written as a URDF",
-        start_deg=(0.0, 30.0, 20.0), goal_deg=(10.0, -50.0, -20.0)),
+        start_deg=PAPER_START_DEG, goal_deg=PAPER_GOAL_DEG),
 }
 
 
