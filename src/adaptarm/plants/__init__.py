@@ -21,11 +21,10 @@ This module is the only place that knows the difference (:func:`compiles`).
 
 from __future__ import annotations
 
-import warnings
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
-from numba.core.errors import NumbaIRAssumptionWarning, TypingError
+from numba.core.errors import TypingError
 from numba.extending import overload
 
 from adaptarm.jit import inline_kernel, kernel
@@ -118,13 +117,6 @@ def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
 #: family's methods call it from Python), and the two would share one cache entry;
 #: the callers' caches hold them.
 _OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True}}
-
-# Inlining a family's kernels makes Numba's SSA pass report some of their variables as
-# "not in scope": an internal pedantic check, not an error (the runs are bit for bit
-# those of the kernels inlined by hand). Silenced for these kernels only.
-warnings.filterwarnings(
-    "ignore", category=NumbaIRAssumptionWarning,
-    message=r".*variable '_(workspace|regressor|mass_matrix|forward_dynamics)_v\d+")
 
 
 @overload(workspace, **_OPTIONS)
