@@ -53,7 +53,7 @@ def run_configs(base_toml: str, changes: list[dict], *, lean: bool = True,
         Run in lean mode (every metric, peak torque included, is accumulated in the
         loop); False runs with the full record, which gives the same metrics.
     threads : int, optional
-        Numba threads (Dask workers pass 1).
+        Threads of :func:`adaptarm.simulate_batch` (Dask workers pass 1).
     progress : callable, optional
         ``progress(done, total)`` in runs.
 
