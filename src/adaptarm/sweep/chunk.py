@@ -30,7 +30,7 @@ def run_chunk(spec_text: str, base_toml: str, run_ids, lean: bool = True,
 
     A run whose config is invalid (a combination of valid axis values that is not)
     gets status ``"invalid: <field>: <reason>"`` and no metrics. ``threads`` caps the
-    Threads of :func:`adaptarm.simulate_batch` (Dask workers use 1: Dask gives the
+    threads of :func:`adaptarm.simulate_batch` (Dask workers use 1: Dask gives the
     parallelism).
     """
     import tomllib
