@@ -103,3 +103,34 @@ def test_a_urdf_arm_runs_pinocchio_while_its_loop_builds(monkeypatch):
     assert samples == len(compiled.arrays["t"]) and seconds / samples < 10e-3
     assert np.allclose(interim.arrays["q"], compiled.arrays["q"], rtol=0, atol=1e-9)
     assert np.allclose(interim.final_p_hat, compiled.final_p_hat, rtol=1e-9, atol=1e-12)
+
+
+def test_a_run_under_way_goes_on_compiled_once_the_build_lands(monkeypatch):
+    """A planar run begun interpreted while the loop builds is handed over to the
+    compiled loop between chunks as soon as the build is cached: its record is the
+    compiled run's bit for bit, and it says which engines ran."""
+    import adaptarm
+    from adaptarm import precompile
+    from adaptarm.engine import HANDED_OVER
+
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.3})
+    ref = adaptarm.simulate(cfg.with_changes({"simulation.engine": "compiled"}))
+    asked = []
+
+    def running(sig):  # the build lands after the plan and three chunks' questions
+        asked.append(sig)
+        return len(asked) <= 4
+
+    monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "1")
+    monkeypatch.setattr(precompile, "running", running)
+    monkeypatch.setattr(precompile, "available", lambda dispatcher, args: len(asked) > 4)
+    res = adaptarm.simulate(cfg)
+    assert res.engine == HANDED_OVER and len(asked) == 5
+    assert ref.engine == "compiled"
+    for name, ref_values in ref.arrays.items():
+        if ref_values is None:
+            assert res.arrays[name] is None, name
+            continue
+        assert np.array_equal(res.arrays[name], ref_values,
+                              equal_nan=ref_values.dtype.kind == "f"), name
+    assert np.array_equal(res.final_p_hat, ref.final_p_hat)

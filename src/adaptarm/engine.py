@@ -61,6 +61,33 @@ def plan(config, model, args, *, start_build: bool = True) -> Plan:
     return Plan(compiled_loop, "compiled", False, True)
 
 
+#: :attr:`Plan.engine` of a run that began interpreted and went on compiled (:func:`handover`).
+HANDED_OVER = "python, then compiled"
+
+
+def handover(how: Plan, args):
+    """The compiled loop for the rest of a run, if its background build has just landed.
+
+    A run interpreted while the compiled loop builds (``how.building``) asks between
+    chunks; once the build is done and cached, the rest of the run is compiled: the
+    loop's structures are the same, and the two engines give the same numbers bit for
+    bit, so the record is the one either engine alone would write. Only a run whose
+    interim model is its own (a planar arm: :func:`interim_model`) is handed over.
+
+    Returns
+    -------
+    Plan or None
+        A plan of :data:`compiled_loop` (engine :data:`HANDED_OVER`), or None to go on
+        as before.
+    """
+    if not how.building:
+        return None
+    sig = precompile.signature(compiled_loop, args)
+    if precompile.running(sig) or not precompile.available(compiled_loop, args):
+        return None
+    return Plan(compiled_loop, HANDED_OVER, False, False)
+
+
 def interim_model(model, arm):
     """The model an interim interpreted run uses while the compiled loop builds.
 

@@ -17,6 +17,13 @@ Four decorators:
 - :func:`call_kernel`: as :func:`inline_kernel`, but compiled callers call it instead:
   for the loop's cold paths (the comparators), which would make it slower to compile.
 
+Entry points (:data:`kernel`, :data:`loop_kernel`) are built without LLVM's loop
+vectorizer (``NUMBA_LOOP_VECTORIZE=0`` for that build only; the pieces they compile
+on the way are built the same way): the loops here run over 3 to 10 joints, where
+vectorized copies only cost build time. Measured on paper-5.2's loop: 96 -> 62 s of CPU
+to build, and 0-2 % faster; the ur5-payload loop 155 -> 97 s, 1-2 % faster
+(``docs/benchmarks.md``).
+
 ``cache=True``: a second process loads machine code from ``__pycache__`` instead of
 compiling. ``error_model="numpy"``: division follows IEEE (inf/NaN) instead of
 raising, which removes a branch from every division in the hot path; the loop
@@ -25,15 +32,49 @@ checks for non-finite states itself (the interpreted engine runs under
 bit-reproducible.
 """
 
+import contextlib
+
 from numba import njit, types
-from numba.core import cgutils, ir, ir_utils
+from numba.core import cgutils, config, ir, ir_utils
+from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
-kernel = njit(cache=True, error_model="numpy")
+
+@contextlib.contextmanager
+def _llvm_settings(**settings):
+    """Numba's LLVM settings (``numba.core.config``) changed while a build runs, then restored."""
+    saved = {k: getattr(config, k) for k in settings}
+    try:
+        for k, v in settings.items():
+            setattr(config, k, v)
+        yield
+    finally:
+        for k, v in saved.items():
+            setattr(config, k, v)
+
+
+class _EntryDispatcher(CPUDispatcher):
+    """An entry point's dispatcher: built without LLVM's loop vectorizer."""
+
+    def compile(self, sig):
+        with global_compiler_lock, _llvm_settings(LOOP_VECTORIZE=False):  # one build at a time
+            return super().compile(sig)
+
+
+def _entry(decorator):
+    def make(fn):
+        disp = decorator(fn)
+        if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
+            disp.__class__ = _EntryDispatcher
+        return disp
+    return make
+
+
+kernel = _entry(njit(cache=True, error_model="numpy"))
 #: The loop's entry point: a :data:`kernel` that releases the GIL while it runs, so that
 #: threads run several loops at once (:func:`adaptarm.batch.simulate_batch`).
-loop_kernel = njit(cache=True, error_model="numpy", nogil=True)
+loop_kernel = _entry(njit(cache=True, error_model="numpy", nogil=True))
 _inlined = njit(cache=True, error_model="numpy", forceinline=True,  # LLVM alwaysinline
                no_cpython_wrapper=True, no_cfunc_wrapper=True)  # never called from Python
 _called = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -129,9 +170,9 @@ class _DualDispatcher(CPUDispatcher):
         return self.py_func(*args, **kwargs)
 
 
-def _dual(disp):
+def _dual(disp, cls=_DualDispatcher):
     if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
-        disp.__class__ = _DualDispatcher
+        disp.__class__ = cls
     return disp
 
 

@@ -77,7 +77,9 @@ class SimulationResult:
     final_p_hat : ndarray, shape (r,)
         Estimate after the last update.
     engine : str
-        ``"compiled"`` or ``"python"`` (the same code interpreted; the same numbers).
+        ``"compiled"``, ``"python"`` (the same code interpreted; the same numbers), or
+        ``"python, then compiled"`` (begun interpreted, handed over to the compiled
+        loop when its background build landed: :func:`adaptarm.engine.handover`).
     compile_time : float
         Seconds spent building (or loading from Numba's cache) the compiled loop.
     """

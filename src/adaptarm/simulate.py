@@ -144,7 +144,7 @@ def simulate(config, *, progress=None, lean: bool = False):
         :func:`adaptarm.engine.plan`), ``compile_time`` the seconds spent building or loading the
         compiled loop, ``wall_time`` the rest.
     """
-    from adaptarm.engine import check_arguments, interim_model, plan
+    from adaptarm.engine import check_arguments, handover, interim_model, plan
     from adaptarm.inputs import prepare
 
     check_arguments(config, progress=progress, lean=lean)
@@ -155,7 +155,8 @@ def simulate(config, *, progress=None, lean: bool = False):
 
         model = model._replace(plant=MujocoPlant(model.plant, config.robot.model,
                                                  arm=meta["arm"]))
-    how = plan(config, model, (model, data, record, 0.0))  # compiled, or interpreted
+    args = (model, data, record, 0.0)
+    how = plan(config, model, args)  # compiled, or interpreted
     if how.building:  # interpreted while the compiled loop builds elsewhere
         model = interim_model(model, meta["arm"])
     t_compile = time.perf_counter()
@@ -166,6 +167,11 @@ def simulate(config, *, progress=None, lean: bool = False):
     # the interpreted engine follows the compiled one's IEEE arithmetic (no warnings)
     with np.errstate(all="ignore") if how.engine == "python" else contextlib.nullcontext():
         for i in range(1, CHUNKS + 1):
+            if how.building and model is args[0] and (rest := handover(how, args)):
+                t_load = time.perf_counter()
+                how = rest
+                how.loop(model, data, record, 0.0)  # loads it from the cache
+                compile_time += time.perf_counter() - t_load
             how.loop(model, data, record, duration * i / CHUNKS)
             if progress is not None:
                 progress(min(duration, float(clock.t[0])), duration)

@@ -25,8 +25,8 @@ def announce_engine(cfg) -> None:
     how = plan_for(cfg)
     if how.building:
         say(f"the compiled loop is being built in the background (once for this robot, "
-            f"about {TYPICAL_SECONDS} s); this run uses the interpreted engine: the same "
-            "numbers, about 2 ms a sample", stderr=True)
+            f"about {TYPICAL_SECONDS} s); this run uses the interpreted engine until it is: the "
+            "same numbers, about 2 ms a sample", stderr=True)
     elif how.compiles_here:
         say(f"compiling the loop once for this robot (about {TYPICAL_SECONDS} s on 2 cores; "
             "cached for later runs)", stderr=True)

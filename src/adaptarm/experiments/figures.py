@@ -206,19 +206,63 @@ FIGURES = {"fig05_theta2": fig05_theta2, "fig06_tau1": fig06_tau1, "fig07_tau2":
            "fig_estimates_52": fig_estimates_52, **figures_more.FIGURES}
 
 
-def draw_all(res, out_dir, *, svg: bool = True) -> dict:
-    """Write every figure as ``<name>.png`` (and ``.svg``); returns name -> PNG path.
+def draw_one(res, out_dir, name: str, *, svg: bool = True) -> Path:
+    """Write figure ``name`` of :data:`FIGURES` as ``<name>.png`` (and ``.svg``).
 
     The SVG keeps the layout the PNG was drawn with (computed once: the layout is most
-    of a figure's drawing time).
+    of a figure's drawing time). Returns the PNG's path.
     """
     out = Path(out_dir)
-    paths = {}
-    for name, fn in FIGURES.items():
-        fig = fn(res)
-        save(fig, out / f"{name}.png", dpi=100)
-        if svg:
-            fig.set_layout_engine("none")
-            save(fig, out / f"{name}.svg")
-        paths[name] = out / f"{name}.png"
-    return paths
+    fig = FIGURES[name](res)
+    save(fig, out / f"{name}.png", dpi=100)
+    if svg:
+        fig.set_layout_engine("none")
+        save(fig, out / f"{name}.svg")
+    return out / f"{name}.png"
+
+
+#: A drawing process's runs (:func:`draw_all` with ``workers``); set in that process only.
+_worker_runs: dict = {}
+
+
+def _start_worker(res) -> None:
+    _worker_runs.update(res)
+
+
+def _draw_in_worker(out_dir, name, svg) -> Path:
+    return draw_one(_worker_runs, out_dir, name, svg=svg)
+
+
+def draw_all(res, out_dir, *, svg: bool = True, workers: int = 0, meanwhile=None) -> dict:
+    """Write every figure of :data:`FIGURES`; returns name -> PNG path.
+
+    Parameters
+    ----------
+    res : dict
+        Run id -> :class:`~adaptarm.results.SimulationResult`, every run of the paper.
+    out_dir : path
+        Folder the figures are written into.
+    svg : bool
+        Also write each figure as SVG.
+    workers : int
+        With ``workers >= 1``, that many separate processes draw the figures (each
+        gets the runs once), while this one calls ``meanwhile``; 0 draws them here.
+        The files are the same either way.
+    meanwhile : callable, optional
+        Called with no argument while the workers draw (after the figures, with 0).
+    """
+    if workers < 1:
+        paths = {name: draw_one(res, out_dir, name, svg=svg) for name in FIGURES}
+        if meanwhile is not None:
+            meanwhile()
+        return paths
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=workers, initializer=_start_worker,
+                             initargs=(res,),
+                             mp_context=multiprocessing.get_context("spawn")) as pool:
+        jobs = {name: pool.submit(_draw_in_worker, out_dir, name, svg) for name in FIGURES}
+        if meanwhile is not None:
+            meanwhile()
+        return {name: job.result() for name, job in jobs.items()}

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -60,7 +61,7 @@ def save_runs(results, out: Path) -> None:
 
 
 def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
-              animation: bool = True) -> dict:
+              animation: bool = True, workers: int | None = None) -> dict:
     """Run every experiment and write the reproduction into ``out_dir``.
 
     Writes ``runs/<id>.nc`` (one per run), ``metrics.csv`` (a row per run, units in
@@ -82,6 +83,10 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
         ``progress(done, total)`` in runs, after each run (:mod:`adaptarm.progress`).
     animation : bool
         Also draw the 5.1 animation (supervised vs unsupervised).
+    workers : int, optional
+        Processes that draw the figures while this one writes the runs and the
+        animation (:func:`~adaptarm.experiments.figures.draw_all`); 0 draws them here.
+        Default: one on a machine with more than one core, else 0.
 
     Returns
     -------
@@ -96,17 +101,24 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
     from adaptarm.experiments.report import write_html
     from adaptarm.experiments.verdicts import claims, summarize
 
+    if workers is None:
+        workers = 1 if (os.cpu_count() or 1) > 1 else 0
+    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
+        raise ValueError(f"workers: {workers!r}; allowed: an integer >= 0")
     t0 = time.perf_counter()
     out = check_out_dir(out_dir)
     results = run_all(quick=quick, progress=progress)
-    save_runs(results, out)
-    write_metrics(results, out / "metrics.csv")
+    gif = out / "arm_5.1.gif" if animation else None
+
+    def meanwhile():  # this process's share while the figures are drawn
+        save_runs(results, out)
+        write_metrics(results, out / "metrics.csv")
+        if animation:
+            animate([results["5.1-unsupervised"], results["5.1-supervised-text"]], gif,
+                    frames=QUICK_FRAMES if quick else FRAMES)
+
+    figures = draw_all(results, out, svg=not quick, workers=workers, meanwhile=meanwhile)
     facts = summarize(results)
-    figures = draw_all(results, out, svg=not quick)
-    gif = None
-    if animation:
-        gif = animate([results["5.1-unsupervised"], results["5.1-supervised-text"]],
-                      out / "arm_5.1.gif", frames=QUICK_FRAMES if quick else FRAMES)
     wall = time.perf_counter() - t0
     report = write_html(results, facts, figures, out / "report.html", animation=gif,
                         wall_s=wall, quick=quick)
