@@ -9,6 +9,12 @@ took is printed at the end of the session; ``--durations`` then shows each test'
 cost. It runs only when a collected test module uses the loop, and not at all with
 ``ADAPTARM_TEST_WARMUP=0``.
 
+The default run spreads the tests over the machine's cores (pytest-xdist, ``-n auto``
+in pyproject.toml; ``-n 0`` runs them in this process). Then the warm-up runs once,
+in the controlling process before the workers start, with the paper arm's loop and
+the URDF arms' loop built side by side in two processes (a cold cache: about 100 s
+instead of 160 s one after the other); each worker's fixture below only loads them.
+
 Slow tests (long runs, many processes, the browser, kill -9, anything over about 5 s
 on a warm cache) carry ``@pytest.mark.slow`` and are deselected by default
 (``[tool.pytest.ini_options]`` in pyproject.toml): ``python -m pytest -m slow`` runs
@@ -16,7 +22,10 @@ them alone, ``python -m pytest -m "slow or not slow"`` runs everything (``.ci/ru
 """
 
 import os
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -41,6 +50,47 @@ def _uses(items, needles) -> bool:
         if any(needle in text for needle in needles):
             return True
     return False
+
+
+_WARM_UP_CODE = ("import adaptarm; adaptarm.simulate(adaptarm.load_scenario({name!r})"
+                 ".with_changes({{'simulation.duration': 0.002}}))")
+
+
+def _test_files(args) -> list:
+    files = []
+    for arg in args:
+        path = Path(str(arg).split("::")[0])
+        files += sorted(path.rglob("test_*.py")) if path.is_dir() else [path]
+    return [f for f in files if f.suffix == ".py"]
+
+
+def _file_uses(files, needles) -> bool:
+    for path in files:
+        try:
+            if any(needle in path.read_text() for needle in needles):
+                return True
+        except OSError:
+            continue
+    return False
+
+
+def pytest_configure(config):
+    """With xdist workers: build (or load) the loops here, side by side, before they start."""
+    workers = getattr(config.option, "numprocesses", None)
+    if hasattr(config, "workerinput") or not workers or \
+            os.environ.get("ADAPTARM_TEST_WARMUP", "1") == "0":
+        return
+    files = _test_files(config.args or config.getini("testpaths"))
+    names = [("loop", "paper-5.2")] if _file_uses(files, _LOOP_USERS) else []
+    if names and _file_uses(files, _URDF_USERS):
+        names.append(("URDF loop", "ur5-payload"))
+    start = time.perf_counter()
+    procs = [(label, subprocess.Popen([sys.executable, "-c", _WARM_UP_CODE.format(name=name)]))
+             for label, name in names]
+    for label, proc in procs:
+        if proc.wait() != 0:
+            raise pytest.UsageError(f"the warm-up of the {label} failed (exit {proc.returncode})")
+        _WARMUP[label] = time.perf_counter() - start
 
 
 @pytest.fixture(scope="session", autouse=True)

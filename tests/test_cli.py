@@ -11,6 +11,7 @@ def cli(*args, cwd=None):
                           text=True, cwd=cwd, timeout=300)
 
 
+@pytest.mark.slow
 def test_run_scenario_writes_outputs(tmp_path):
     out = tmp_path / "o"
     r = cli("run", "--scenario", "paper-5.2-unsupervised", "--set", "simulation.duration=0.2",
@@ -26,6 +27,7 @@ def test_run_scenario_writes_outputs(tmp_path):
         assert (out / f).stat().st_size > 1000
 
 
+@pytest.mark.slow
 def test_run_from_config_file(tmp_path):
     r = cli("config", "show", "paper-5.1-unsupervised")
     assert r.returncode == 0
@@ -65,6 +67,7 @@ def test_bad_toml_file(tmp_path):
     assert r.returncode == 2 and "TOML" in r.stderr and "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 def test_diverged_run_exit_3(tmp_path):
     r = cli("run", "--set", "controller.kp=[1e9, 1e9, 1e9]", "--set",
             "controller.kv=[1e9, 1e9, 1e9]", "--set", "simulation.substeps=1", "--out",
@@ -74,6 +77,7 @@ def test_diverged_run_exit_3(tmp_path):
     assert m["status"].startswith("diverged")
 
 
+@pytest.mark.slow
 def test_laws_command(tmp_path):
     csv = tmp_path / "laws.csv"
     r = cli("laws", "--set", "simulation.duration=0.05", "--csv", str(csv))

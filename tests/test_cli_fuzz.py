@@ -28,6 +28,9 @@ import adaptarm
 from adaptarm.cli import app
 from adaptarm.config import Config
 
+#: Every fuzzer here drives the CLI hundreds of times: the slow set (``.ci/run``).
+pytestmark = pytest.mark.slow
+
 SCALE = float(os.environ.get("ADAPTARM_FUZZ_SCALE", "1"))
 # Successful cases must stay short: every run is capped by these (given last, they win).
 CAP = ["--set", "simulation.duration=0.003", "--set", "simulation.substeps=2"]

@@ -110,6 +110,7 @@ def test_visible_escapes_every_control_character():
 
 # ------------------------------------------------------------------ 2. mathtext
 
+@pytest.mark.slow
 def test_mathtext_in_a_name_never_loses_the_run(tmp_path):
     cfg = tmp_path / "m.toml"
     cfg.write_text('name = "$x^$"\n[simulation]\nduration = 0.02\n')

@@ -35,6 +35,7 @@ def line(fig, ax_index, start):
     return found[0]
 
 
+@pytest.mark.slow
 def test_every_figure_has_curves_and_its_texts_inside_the_image(figs):
     for name, fig in figs.items():
         assert any(ax.get_lines() for ax in fig.axes), name

@@ -94,3 +94,13 @@ def test_check_output_file(tmp_path):
         check_output_file("/proc/x.gif", suffixes=(".gif",))
     assert check_output_file(tmp_path / "new" / "x.GIF", suffixes=(".gif",)).parent.is_dir()
     assert check_output_file(tmp_path / "f") == tmp_path / "f"  # replaced when written
+
+
+@pytest.mark.parametrize("check", [check_output_dir, check_output_file])
+def test_a_path_that_is_not_utf8_is_refused_before_the_work(tmp_path, check):
+    """A name with a byte that is not UTF-8 (a lone surrogate in Python) is refused at the
+    check, shown escaped, instead of failing in the NetCDF library after the run."""
+    bad = tmp_path / os.fsdecode(b"out\x80") / "run.nc"
+    with pytest.raises(ValueError, match=r"--out .*out\\udc80.*not UTF-8 text"):
+        check(bad)
+    assert not os.path.lexists(bad.parent)

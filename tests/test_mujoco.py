@@ -52,9 +52,10 @@ def test_model_matches_the_analytic_arm():
         np.testing.assert_allclose(data.qfrc_bias - data.qfrc_passive, bias, atol=1e-12)
 
 
-@pytest.mark.parametrize("sampling", [{}, {"sampling.law": "sequence",
-                                            "sampling.periods": [5e-4, 7e-4, 6.3e-4]}],
-                         ids=["law2", "changing-periods"])
+@pytest.mark.parametrize("sampling", [
+    pytest.param({}, id="law2"),
+    pytest.param({"sampling.law": "sequence", "sampling.periods": [5e-4, 7e-4, 6.3e-4]},
+                 id="changing-periods", marks=pytest.mark.slow)])
 def test_closed_loop_agrees_without_coulomb(sampling):
     cfg = adaptarm.load_scenario("paper-5.2").with_changes({**NO_COULOMB, **sampling})
     ours, mj = _pair(cfg)
@@ -62,6 +63,7 @@ def test_closed_loop_agrees_without_coulomb(sampling):
     np.testing.assert_array_equal(ours["period"], mj["period"])
 
 
+@pytest.mark.slow
 def test_closed_loop_agrees_with_coulomb_to_first_order():
     ours, mj = _pair(adaptarm.load_scenario("paper-5.2"))
     assert np.abs(ours["q"] - mj["q"]).max() < 1e-4
@@ -124,6 +126,7 @@ def test_urdf_arms_in_mujoco_match_pinocchio(name):
             assert np.abs(data.qfrc_bias - bias).max() < 1e-12 * np.abs(bias).max()
 
 
+@pytest.mark.slow
 def test_ur5_payload_on_mujoco_equals_the_pinocchio_plant():
     """The closed loop with the pick-up event at 0.4 s, MuJoCo vs Pinocchio + adaptarm's
     RK4: the same method on two engines, so they agree to rounding (1e-9 allowed,

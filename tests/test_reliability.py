@@ -80,6 +80,7 @@ def test_fuzz_validation_path(keys, values):
         assert isinstance(res.status, str)
 
 
+@pytest.mark.slow  # its cost is the examples drawn: 3 s to 107 s (a long simulation.duration)
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                  HealthCheck.function_scoped_fixture])
 @given(keys=st.lists(KEYS, min_size=1, max_size=2), values=st.lists(TOML_VALUES, min_size=2,

@@ -73,6 +73,7 @@ FLOATS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
                    st.sampled_from([0.0, -0.0, 1e-300, 1e300]))
 
 
+@pytest.mark.slow
 @settings(max_examples=2000, deadline=None)
 @given(law=st.sampled_from(ADAPTIVE), d=FLOATS, dd=FLOATS,
        c=st.floats(1e-12, 1e12), beta=st.floats(0, 1e6),

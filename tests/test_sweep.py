@@ -106,6 +106,7 @@ def test_changed_sweep_file_is_refused(tmp_path):
     assert r.returncode == 2 and "different sweep" in r.stderr and "Traceback" not in r.stderr
 
 
+@pytest.mark.slow
 def test_bad_sweep_files_name_the_problem(tmp_path):
     bad = tmp_path / "bad.toml"
     for text, needle in (('base = "paper-5.2"\n[[grid]]\nfield = "estimator.c0"\n', "values"),

@@ -9,6 +9,7 @@ import time
 import dask
 import distributed  # noqa: F401 - its config defaults loaded before dask.config.set
 import pandas as pd
+import pytest
 from typer.testing import CliRunner
 
 from adaptarm.cli import app
@@ -25,6 +26,7 @@ def write(tmp_path):
     return p
 
 
+@pytest.mark.slow
 def test_a_chunk_that_keeps_killing_workers_is_recorded_and_the_sweep_goes_on(tmp_path):
     def killer(text, base, ids, *a):
         if 2 in ids:
@@ -40,6 +42,7 @@ def test_a_chunk_that_keeps_killing_workers_is_recorded_and_the_sweep_goes_on(tm
     assert (tmp_path / "o" / "parts" / "failed-00002.parquet").is_file()
 
 
+@pytest.mark.slow
 def test_finished_chunks_are_not_recomputed_when_a_worker_dies(tmp_path):
     log, marker = tmp_path / "log.txt", tmp_path / "died-once"
 

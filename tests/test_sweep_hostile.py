@@ -126,6 +126,7 @@ def test_numeric_api_arguments_are_checked():
 
 # ------------------------------------------------------------------ huge sweeps
 
+@pytest.mark.slow
 def test_a_billion_point_grid_is_never_materialized(tmp_path):
     body = "".join(f'[[grid]]\nfield = "{f}"\nrange = [{a}, {a + 999}, 1]\n' for f, a in
                    (("sampling.c", 1), ("faults.seed", 0), ("supervisor.rho0", 0)))

@@ -103,6 +103,7 @@ def test_tiny_tune_end_to_end(tmp_path):
     pd.testing.assert_frame_equal(df, pd.read_parquet(out / "trials.parquet"))
 
 
+@pytest.mark.slow
 def test_resume_after_kill_9_gives_the_same_study(tmp_path):
     spec_file = tiny(tmp_path, trials=14, duration=0.5, train=8, holdout=1)
     out = tmp_path / "killed"
@@ -234,6 +235,7 @@ def test_bad_tune_files_exit_2_naming_the_field(tmp_path, top, tail, needle):
     assert not (tmp_path / "o").exists()  # nothing created for a refused file
 
 
+@pytest.mark.slow
 def test_cli_refuses_a_foreign_output_folder_and_prints_literally(tmp_path):
     (tmp_path / "o").mkdir()
     (tmp_path / "o" / "keep.txt").write_text("mine")
@@ -317,6 +319,7 @@ def test_compare_end_to_end(tmp_path):
     assert r.exit_code == 2 and "family[2] (law4): search[0].field" in r.output
 
 
+@pytest.mark.slow
 def test_trials_in_parallel_on_dask_give_the_same_study(tmp_path):
     p = tiny(tmp_path, trials=5, duration=0.05, train=2, holdout=1, top="batch = 3\n")
     r = subprocess.run([sys.executable, "-m", "adaptarm", "tune", str(p), "--out",
@@ -335,6 +338,7 @@ def _records(storage_url_or_obj):
     return [(t.number, t.params, t.values) for t in st.trials]
 
 
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")  # cmaes on a one-dimensional space
 @pytest.mark.parametrize("sampler", ["cmaes", "nsga2"])
 def test_samplers_resume_to_the_same_study_and_sqlite_matches_journal(tmp_path, sampler):

@@ -276,6 +276,7 @@ def test_step_api_on_a_urdf_arm_equals_the_simulator():
     assert np.array_equal(ctl.p_hat, ref.final_p_hat)
 
 
+@pytest.mark.slow
 def test_ur5_payload_runs_from_the_cli_and_identifies_the_payload(tmp_path):
     """Scenario ur5-payload (lambda supervised): the estimate converges to the 1.5 kg
     payload picked up at t = 0.4 s; the unsupervised estimator is still short of it."""

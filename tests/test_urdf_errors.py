@@ -122,6 +122,7 @@ def test_a_massless_link_with_mass_beyond_it_is_allowed(tmp_path):
     assert cfg.resolved().trajectory.start_deg == [0.0, 0.0, 0.0]
 
 
+@pytest.mark.slow
 def test_a_relative_urdf_is_read_from_the_config_files_folder(tmp_path):
     """`adaptarm run ../sub/dir/x.toml` from another folder finds arm.urdf beside x.toml,
     and the run's record names the absolute path (so it reloads from anywhere)."""

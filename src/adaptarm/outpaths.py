@@ -35,6 +35,20 @@ def _check_need(need_bytes) -> None:
         raise ValueError(f"need_bytes: {need_bytes!r}; allowed: a number of bytes >= 0")
 
 
+def _check_text(path: Path, option: str) -> None:
+    r"""Refuse a path that is not text (a byte the system's encoding could not decode).
+
+    Such a name reaches Python as a lone surrogate (``\udc80``); the NetCDF library
+    and others that take the path as UTF-8 fail on it at the end of the work.
+    """
+    try:
+        str(path).encode("utf-8")
+    except UnicodeEncodeError:
+        shown = str(path).encode("utf-8", "backslashreplace").decode("utf-8")
+        raise ValueError(f"{option} {shown}: the path has bytes that are not UTF-8 text; "
+                         "allowed: a path of UTF-8 characters") from None
+
+
 def _size(n: float) -> str:
     for unit, scale in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
         if n >= scale:
@@ -91,6 +105,7 @@ def check_output_dir(path, *, option: str = "--out", need_bytes: float = 0,
     """
     path = Path(path)
     _check_need(need_bytes)
+    _check_text(path, option)
     try:
         return _check_dir(path, option, need_bytes, what)
     except OSError as exc:  # a name too long, a loop of links: the path itself is unusable
@@ -157,6 +172,7 @@ def check_output_file(path, *, option: str = "--out", need_bytes: float = 0,
     """
     path = Path(path)
     _check_need(need_bytes)
+    _check_text(path, option)
     try:
         return _check_file(path, option, need_bytes, suffixes, what)
     except OSError as exc:

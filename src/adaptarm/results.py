@@ -77,9 +77,7 @@ class SimulationResult:
     final_p_hat : ndarray, shape (r,)
         Estimate after the last update.
     engine : str
-        ``"compiled"``, ``"python"`` (the same code interpreted; the same numbers), or
-        ``"python, then compiled"`` (begun interpreted, handed over to the compiled
-        loop when its background build landed: :func:`adaptarm.engine.handover`).
+        ``"compiled"``, ``"python"`` or ``"python, then compiled"`` (:mod:`adaptarm.engine`).
     compile_time : float
         Seconds spent building (or loading from Numba's cache) the compiled loop.
     """
