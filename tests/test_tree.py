@@ -12,6 +12,7 @@ from adaptarm.plants.pinocchio import PinocchioPlant
 from adaptarm.plants.tree import tree_plant
 from adaptarm.robots import tree_dynamics as td
 from adaptarm.robots.tree import pin_configuration
+from adaptarm.robots.tree_aba import articulated_forward_dynamics
 from adaptarm.robots.tree_regressor import body_regressor
 from adaptarm.robots.urdf import SHIPPED, shipped_arm
 from adaptarm.simulate import compiled_loop, run_loop
@@ -20,7 +21,7 @@ STATES = 200
 
 
 @njit(cache=False)
-def _all_kernels(tree, pi, qs, qds, qdrs, qdds, taus, rnea, mass, fd, y_id, y_sl):
+def _all_kernels(tree, pi, qs, qds, qdrs, qdds, taus, rnea, mass, fd, y_id, y_sl, aba):
     """Every kernel at every state (compiled: the loop's code)."""
     n = qs.shape[1]
     ws = td.tree_workspace(n)
@@ -30,6 +31,7 @@ def _all_kernels(tree, pi, qs, qds, qdrs, qdds, taus, rnea, mass, fd, y_id, y_sl
         td.forward_dynamics(tree, pi, qs[k], qds[k], taus[k], ws, fd[k])
         body_regressor(tree, qs[k], qds[k], qds[k], qdds[k], ws, y_id[k])
         body_regressor(tree, qs[k], qds[k], qdrs[k], qdds[k], ws, y_sl[k])
+        articulated_forward_dynamics(tree, pi, qs[k], qds[k], taus[k], ws, aba[k])
 
 
 def _random_chain(rng, n):
@@ -78,18 +80,20 @@ def _worst(got, ref):
 
 @pytest.mark.parametrize("name,model", MODELS, ids=[m[0] for m in MODELS])
 def test_kernels_equal_pinocchio(name, model):
-    """rnea, crba, aba, computeJointTorqueRegressor and the Slotine-Li regressor with
-    computeCoriolisMatrix, at 200 random states, to 1e-10 relative."""
+    """rnea, crba, aba (by CRBA + Cholesky, and by the articulated-body algorithm; the two
+    also against each other), computeJointTorqueRegressor and the Slotine-Li regressor
+    with computeCoriolisMatrix, at 200 random states, to 1e-10 relative."""
     n, data = model.nv, model.createData()
     tree = tree_plant(model, mode=1, eps=0.01)
     pi = _standard(model)
     rng = np.random.default_rng(len(name))
     qs, qds, qdrs, qdds, taus = (rng.uniform(-3, 3, (STATES, n)) for _ in range(5))
-    rnea, fd = np.zeros((STATES, n)), np.zeros((STATES, n))
+    rnea, fd, aba = np.zeros((STATES, n)), np.zeros((STATES, n)), np.zeros((STATES, n))
     mass = np.zeros((STATES, n, n))
     y_id, y_sl = np.zeros((STATES, n, 12 * n)), np.zeros((STATES, n, 12 * n))
-    _all_kernels(tree, pi, qs, qds, qdrs, qdds, taus, rnea, mass, fd, y_id, y_sl)
-    worst = dict.fromkeys(("rnea", "crba", "aba", "regressor", "slotine-li"), 0.0)
+    _all_kernels(tree, pi, qs, qds, qdrs, qdds, taus, rnea, mass, fd, y_id, y_sl, aba)
+    worst = dict.fromkeys(("rnea", "crba", "aba", "articulated", "articulated-crba",
+                           "regressor", "slotine-li"), 0.0)
     for k in range(STATES):
         q = pin_configuration(model, qs[k])
         m_ref = pin.crba(model, data, q)
@@ -97,7 +101,10 @@ def test_kernels_equal_pinocchio(name, model):
         worst["rnea"] = max(worst["rnea"], _worst(rnea[k], pin.rnea(model, data, q, qds[k],
                                                                     qdds[k])))
         worst["crba"] = max(worst["crba"], _worst(mass[k], m_ref))
-        worst["aba"] = max(worst["aba"], _worst(fd[k], pin.aba(model, data, q, qds[k], taus[k])))
+        a_ref = pin.aba(model, data, q, qds[k], taus[k])
+        worst["aba"] = max(worst["aba"], _worst(fd[k], a_ref))
+        worst["articulated"] = max(worst["articulated"], _worst(aba[k], a_ref))
+        worst["articulated-crba"] = max(worst["articulated-crba"], _worst(aba[k], fd[k]))
         y_ref = pin.computeJointTorqueRegressor(model, data, q, qds[k], qdds[k])
         worst["regressor"] = max(worst["regressor"], _worst(y_id[k][:, :10 * n], y_ref))
         c = pin.computeCoriolisMatrix(model, data, q, qds[k])
@@ -116,12 +123,27 @@ def test_python_kernels_equal_the_compiled_ones_bit_for_bit(name, model):
     rng = np.random.default_rng(5)
     qs, qds, qdrs, qdds, taus = (rng.uniform(-3, 3, (3, n)) for _ in range(5))
     outs = [np.zeros((3, n)), np.zeros((3, n, n)), np.zeros((3, n)),
-            np.zeros((3, n, 12 * n)), np.zeros((3, n, 12 * n))]
+            np.zeros((3, n, 12 * n)), np.zeros((3, n, 12 * n)), np.zeros((3, n))]
     _all_kernels(tree, pi, qs, qds, qdrs, qdds, taus, *outs)
     py = [np.zeros_like(o) for o in outs]
     _all_kernels.py_func(tree, pi, qs, qds, qdrs, qdds, taus, *py)
     for a, b in zip(outs, py, strict=True):
         assert np.array_equal(a, b)
+
+
+def test_forward_dynamics_of_a_negative_definite_mass_matrix_is_nan():
+    """Both forward dynamics (Cholesky, ABA) give NaN, not numbers, when M(q) is not
+    positive definite (every body's parameters negated: M negative definite)."""
+    model = MODELS[-1][1]
+    n = model.nv
+    tree = tree_plant(model, mode=1, eps=0.01)
+    rng = np.random.default_rng(3)
+    states = [rng.uniform(-3, 3, (2, n)) for _ in range(5)]
+    outs = [np.zeros((2, n)), np.zeros((2, n, n)), np.zeros((2, n)),
+            np.zeros((2, n, 12 * n)), np.zeros((2, n, 12 * n)), np.zeros((2, n))]
+    _all_kernels(tree, -_standard(model), *states, *outs)
+    assert np.isnan(outs[2]).all() and np.isnan(outs[5]).all()
+    assert np.isfinite(outs[0]).all()
 
 
 @pytest.mark.parametrize("unknown", [["tool_mass"], ["m6", "mx6", "Izz3", "v2", "k5"],
