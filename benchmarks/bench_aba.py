@@ -15,7 +15,8 @@ for the UR5 (6 joints), the Panda (7) and random chains of 3 to 7 joints (mixed
 revolute, prismatic and continuous joints about random axes). ``--calls`` calls at a
 state that changes every call, the three alternated within each of ``--rounds``
 rounds, best of rounds. The kernels are compiled in this process into a fresh Numba
-cache (both the same way), not loaded.
+cache (both the same way), not loaded. Whether the loop gains is ``bench_urdf.py --part
+loop``'s to say (the plant's forward dynamics built each way).
 """
 
 import argparse

@@ -1,8 +1,5 @@
 """URDF serial arms as a compiled plant: :mod:`adaptarm.robots.tree_dynamics`' kernels.
 
-Forward dynamics is the articulated-body algorithm (:mod:`adaptarm.robots.tree_aba`),
-measured faster than CRBA + Cholesky for 3 to 7 joints (``benchmarks/bench_aba.py``).
-
 :class:`TreePlant` carries the chain as arrays (:class:`~adaptarm.robots.tree.ChainArrays`'
 fields), so one compiled loop serves every URDF arm whatever its joint count (the
 joint loops run to the arrays' length). The standard vector is
@@ -28,8 +25,7 @@ import numpy as np
 from adaptarm.jit import inline_kernel
 from adaptarm.plants import register_compiled, rk4_hold
 from adaptarm.robots import planar
-from adaptarm.robots.tree_aba import articulated_forward_dynamics
-from adaptarm.robots.tree_dynamics import mass_matrix, tree_workspace
+from adaptarm.robots.tree_dynamics import forward_dynamics, mass_matrix, tree_workspace
 from adaptarm.robots.tree_regressor import body_regressor
 
 
@@ -61,7 +57,7 @@ def _forward_dynamics(plant, pi, q, qd, tau, ws, out):
     for i in range(n):
         ws.net[i] = tau[i] - (pi[10 * n + i] * qd[i] + pi[11 * n + i]
                               * planar.coulomb(qd[i], plant.coulomb, plant.eps))
-    articulated_forward_dynamics(plant, pi, q, qd, ws.net, ws, out)  # ABA: bench_aba.py
+    forward_dynamics(plant, pi, q, qd, ws.net, ws, out)
 
 
 class TreePlant(NamedTuple):

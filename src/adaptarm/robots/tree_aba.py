@@ -1,7 +1,8 @@
 """The articulated-body algorithm (Featherstone's ABA) on :mod:`adaptarm.robots.tree`'s chains.
 
 Forward dynamics in O(n), the alternative to :func:`~adaptarm.robots.tree_dynamics.forward_dynamics`
-(mass matrix + RNEA bias + Cholesky, O(n^3)); same signature, same workspace
+(mass matrix + RNEA bias + Cholesky, O(n^3), the plant's: see its module docstring for
+the measurements); same signature, same workspace
 (:class:`~adaptarm.robots.tree_dynamics.TreeWorkspace`), same conventions
 (:mod:`adaptarm.robots.tree_dynamics`' module docstring: Pinocchio's, a motion (linear,
 angular), a force (force, moment), each body's quantities in its own frame). Three

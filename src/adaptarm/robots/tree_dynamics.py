@@ -12,10 +12,11 @@ columns ``jac[i, j]``, joint j's motion axis seen from body i (j <= i); then
 - the mass matrix: ``M_jk = sum_{i >= j, k} jac[i, j] . (I_i jac[i, k])``, linear in
   ``pi`` (an estimate need not be a physical body);
 - forward dynamics: that M, RNEA at zero acceleration as the bias, and a Cholesky
-  solve, sharing the kinematics pass. The articulated-body algorithm
-  (:mod:`adaptarm.robots.tree_aba`, O(n)) is the plant's: measured 8-12 % faster for
-  3 to 7 joints (``benchmarks/bench_aba.py``, docs/benchmarks.md); this one stays
-  as its tested equal.
+  solve, sharing the kinematics pass: the plant's. The articulated-body algorithm
+  (:mod:`adaptarm.robots.tree_aba`, O(n)) is tested equal; one call of it measured
+  8-12 % faster for 3 to 7 joints (``benchmarks/bench_aba.py``), but in the compiled
+  loop the UR5's sample 4 % slower and the Panda's 1 % faster (docs/benchmarks.md),
+  so the plant keeps this one.
 
 ``tree`` is any named tuple with :class:`~adaptarm.robots.tree.ChainArrays`' fields
 (the plant :class:`adaptarm.plants.tree.TreePlant` is one). The kernels are Python
