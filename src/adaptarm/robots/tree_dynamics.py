@@ -14,7 +14,7 @@ columns ``jac[i, j]``, joint j's motion axis seen from body i (j <= i); then
 - forward dynamics: that M, RNEA at zero acceleration as the bias, and a Cholesky
   solve, sharing the kinematics pass: the plant's. The articulated-body algorithm
   (:mod:`adaptarm.robots.tree_aba`, O(n)) is tested equal; one call of it measured
-  8-12 % faster for 3 to 7 joints (``benchmarks/bench_aba.py``), but in the compiled
+  6-12 % faster for 3 to 7 joints (``benchmarks/bench_aba.py``), but in the compiled
   loop the UR5's sample 4 % slower and the Panda's 1 % faster (docs/benchmarks.md),
   so the plant keeps this one.
 
