@@ -12,8 +12,11 @@ columns ``jac[i, j]``, joint j's motion axis seen from body i (j <= i); then
 - the mass matrix: ``M_jk = sum_{i >= j, k} jac[i, j] . (I_i jac[i, k])``, linear in
   ``pi`` (an estimate need not be a physical body);
 - forward dynamics: that M, RNEA at zero acceleration as the bias, and a Cholesky
-  solve, sharing the kinematics pass (the articulated-body algorithm is not
-  implemented; docs/benchmarks.md compares this one with Pinocchio's aba).
+  solve, sharing the kinematics pass: the plant's. The articulated-body algorithm
+  (:mod:`adaptarm.robots.tree_aba`, O(n)) is tested equal; one call of it measured
+  6-12 % faster for 3 to 7 joints (``benchmarks/bench_aba.py``), but in the compiled
+  loop the UR5's sample 4 % slower and the Panda's 1 % faster (docs/benchmarks.md),
+  so the plant keeps this one.
 
 ``tree`` is any named tuple with :class:`~adaptarm.robots.tree.ChainArrays`' fields
 (the plant :class:`adaptarm.plants.tree.TreePlant` is one). The kernels are Python
@@ -46,6 +49,13 @@ class TreeWorkspace(NamedTuple):
     mm: np.ndarray     #: (n, n) the mass matrix of forward dynamics (its Cholesky factor)
     rhs: np.ndarray    #: (n,) its right-hand side
     net: np.ndarray    #: (n,) the torque net of friction (the plant's)
+    ia: np.ndarray     #: (n, 6, 6) ABA's articulated inertias (:mod:`~adaptarm.robots.tree_aba`)
+    pa: np.ndarray     #: (n, 6) its articulated bias forces
+    ua: np.ndarray     #: (n, 6) its ``U_i = IA_i S_i``
+    cb: np.ndarray     #: (n, 6) its velocity-product accelerations ``c_i``
+    dinv: np.ndarray   #: (n,) its ``1 / D_i``
+    uu: np.ndarray     #: (n,) its ``u_i``
+    blk: np.ndarray    #: (2, 6, 6) its scratch
 
 
 @inline_kernel
@@ -54,7 +64,9 @@ def tree_workspace(n):
     return TreeWorkspace(np.zeros((n, 3, 3)), np.zeros((n, 3)), np.zeros((n, n, 6)),
                          np.zeros((n, 6)), np.zeros((n, 6)), np.zeros((n, 6)),
                          np.zeros((2, 6, 10)), np.zeros((2, 6)), np.zeros((n, n)),
-                         np.zeros(n), np.zeros(n))
+                         np.zeros(n), np.zeros(n), np.zeros((n, 6, 6)), np.zeros((n, 6)),
+                         np.zeros((n, 6)), np.zeros((n, 6)), np.zeros(n), np.zeros(n),
+                         np.zeros((2, 6, 6)))
 
 
 @inline_kernel
