@@ -31,7 +31,6 @@ def test_ruff_lint_and_docstrings():
     assert r.returncode == 0, r.stdout + r.stderr
 
 
-@pytest.mark.slow
 def test_documentation_site_builds_strict(tmp_path):
     """`mkdocs build --strict` (mkdocs.yml): every page in the nav exists, no broken link
     or anchor, and mkdocstrings renders the API pages from the numpydoc docstrings with
