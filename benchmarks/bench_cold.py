@@ -13,6 +13,10 @@ outputs), makes a fresh virtual environment, and times, each in its own process:
 4. ``adaptarm reproduce --out ...`` with another empty Numba cache (cold);
 5. ``adaptarm reproduce`` again on that cache (warm).
 
+After each step it waits until the background build that step started (if any) has
+finished, so that no build runs beside the next step (their lock files go into the
+work folder's own ``TMPDIR``).
+
 It prints the wall time of each step, the CPU time its processes used, and the load
 average before and after (the figures mean something only on a quiet machine: 2 cores
 are easily shared). ``--system-site-packages`` lets the environment see this
@@ -56,6 +60,15 @@ def timed(label, cmd, *, env, cwd, rows):
     return r
 
 
+def wait_for_builds(tmp: Path, timeout: float = 900) -> None:
+    """Wait until no background build of the loop (a lock file in ``tmp``) is running."""
+    end = time.monotonic() + timeout
+    while list(tmp.glob("adaptarm-compile-*.lock")):
+        if time.monotonic() > end:
+            sys.exit("a background build did not finish")
+        time.sleep(1)
+
+
 def run_steps(work: Path, *, system_site: bool) -> list:
     """Copy, install and run in ``work``; returns the timed rows."""
     src, venv = work / "adaptarm", work / "venv"
@@ -67,6 +80,9 @@ def run_steps(work: Path, *, system_site: bool) -> list:
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "NUMBA_CACHE_DIR")}
     env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
     env["VIRTUAL_ENV"] = str(venv)
+    tmp = work / "tmp"  # the background builds' lock files (adaptarm.precompile) go here
+    tmp.mkdir()
+    env["TMPDIR"] = str(tmp)
     rows = []
     timed("install: pip install .", [venv / "bin" / "python", "-m", "pip", "install",
                                      "--quiet", "."], env=env, cwd=src, rows=rows)
@@ -80,6 +96,7 @@ def run_steps(work: Path, *, system_site: bool) -> list:
             out = work / f"{name.split()[0]}-{state}"
             timed(f"{name}, {state} cache", [adaptarm, *args, out], env=step_env, cwd=work,
                   rows=rows)
+            wait_for_builds(tmp)  # a background build left running would share the cores
             if name.startswith("run"):
                 metrics = json.loads((out / "metrics.json").read_text())
                 rows.append((f"  its wall_time_s ({state})", metrics["wall_time_s"], None))

@@ -20,9 +20,9 @@ Four decorators:
 Entry points (:data:`kernel`, :data:`loop_kernel`) are built without LLVM's loop
 vectorizer (``NUMBA_LOOP_VECTORIZE=0`` for that build only; the pieces they compile
 on the way are built the same way): the loops here run over 3 to 10 joints, where
-vectorized copies only cost build time. Measured on paper-5.2's loop: 96 -> 62 s of CPU
-to build, and 0-2 % faster; the ur5-payload loop 155 -> 97 s, 1-2 % faster
-(``docs/benchmarks.md``).
+vectorized copies only cost build time. Measured on paper-5.2's loop: 96 -> 60 s of CPU
+to build, and 0-2 % faster; the ur5-payload loop 155 -> 97 s, 1-2 % faster (112 s
+in a later measurement, after ABA's scratch joined its workspace; ``docs/benchmarks.md``).
 
 ``cache=True``: a second process loads machine code from ``__pycache__`` instead of
 compiling. ``error_model="numpy"``: division follows IEEE (inf/NaN) instead of

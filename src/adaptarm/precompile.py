@@ -24,10 +24,17 @@ import tempfile
 import time
 from pathlib import Path
 
-#: How long a first compile of the paper arm's loop takes on the project's 2-core
-#: machine, for the messages: 96 s of CPU on its AMD EPYC alone, 2026-12-18
-#: (benchmarks/bench_compile.py; docs/benchmarks.md).
-TYPICAL_SECONDS = 100
+#: How long a first compile of the loop takes on the project's 2-core machine, for the
+#: messages: the planar arms' 60 s and the URDF chains' 112 s of CPU on its AMD EPYC
+#: alone, 2026-12-18 evening (benchmarks/bench_compile.py; docs/benchmarks.md).
+TYPICAL_SECONDS = {"planar": 60, "urdf": 110}
+
+
+def typical_seconds(config) -> int:
+    """:data:`TYPICAL_SECONDS` for the robot family of ``config``."""
+    from adaptarm.robots import is_urdf
+
+    return TYPICAL_SECONDS["urdf" if is_urdf(config.robot.model) else "planar"]
 
 
 def signature(dispatcher, args) -> tuple:
@@ -64,7 +71,8 @@ def _lock_path(sig) -> Path:
 
     import adaptarm
 
-    key = f"{adaptarm.__file__}|{numba.__version__}|{sig!r}"
+    # one build per cache: a build into another NUMBA_CACHE_DIR does not fill this one
+    key = f"{adaptarm.__file__}|{numba.__version__}|{numba.config.CACHE_DIR}|{sig!r}"
     return Path(tempfile.gettempdir()) / (
         f"adaptarm-compile-{hashlib.sha256(key.encode()).hexdigest()[:16]}.lock")
 

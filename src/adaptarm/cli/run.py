@@ -20,15 +20,16 @@ UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
 def announce_engine(cfg) -> None:
     """Say, before a run, if the compiled loop is not built yet and what happens instead."""
     from adaptarm.engine import plan_for
-    from adaptarm.precompile import TYPICAL_SECONDS
+    from adaptarm.precompile import typical_seconds
 
     how = plan_for(cfg)
+    seconds = typical_seconds(cfg)
     if how.building:
         say(f"the compiled loop is being built in the background (once for this robot, "
-            f"about {TYPICAL_SECONDS} s); this run uses the interpreted engine until it is: the "
+            f"about {seconds} s); this run uses the interpreted engine until it is: the "
             "same numbers, about 2 ms a sample", stderr=True)
     elif how.compiles_here:
-        say(f"compiling the loop once for this robot (about {TYPICAL_SECONDS} s on 2 cores; "
+        say(f"compiling the loop once for this robot (about {seconds} s on 2 cores; "
             "cached for later runs)", stderr=True)
 
 
