@@ -37,12 +37,16 @@ os.environ["ADAPTARM_BACKGROUND_COMPILE"] = "0"
 _LOOP_USERS = ("simulate(", "Controller(", '"-m", "adaptarm"', "CliRunner", "run_sweep")
 #: ... and of the URDF arms' compiled family (adaptarm.plants.tree).
 _URDF_USERS = ("ur5", "panda", "urdf")
+#: The warm-ups: (label, a scenario whose 2 ms run builds or loads that loop); the
+#: URDF loop's only where the paper arm's is wanted too.
+_WARM_UPS = (("loop", "paper-5.2"), ("URDF loop", "ur5-payload"))
+_WARM_UP_CHANGES = {"simulation.duration": 0.002}
 _WARMUP = {}
 
 
-def _uses(items, needles) -> bool:
-    texts = {item.path: None for item in items if item.path is not None}
-    for path in texts:
+def _uses(paths, needles) -> bool:
+    """Whether any of the files ``paths`` contains one of ``needles``."""
+    for path in dict.fromkeys(paths):
         try:
             text = path.read_text()
         except OSError:
@@ -52,8 +56,12 @@ def _uses(items, needles) -> bool:
     return False
 
 
-_WARM_UP_CODE = ("import adaptarm; adaptarm.simulate(adaptarm.load_scenario({name!r})"
-                 ".with_changes({{'simulation.duration': 0.002}}))")
+def _warm_ups(paths) -> tuple:
+    """The :data:`_WARM_UPS` the test files ``paths`` need."""
+    paths = list(paths)
+    if not _uses(paths, _LOOP_USERS):
+        return ()
+    return _WARM_UPS if _uses(paths, _URDF_USERS) else _WARM_UPS[:1]
 
 
 def _test_files(args) -> list:
@@ -64,29 +72,17 @@ def _test_files(args) -> list:
     return [f for f in files if f.suffix == ".py"]
 
 
-def _file_uses(files, needles) -> bool:
-    for path in files:
-        try:
-            if any(needle in path.read_text() for needle in needles):
-                return True
-        except OSError:
-            continue
-    return False
-
-
 def pytest_configure(config):
     """With xdist workers: build (or load) the loops here, side by side, before they start."""
     workers = getattr(config.option, "numprocesses", None)
     if hasattr(config, "workerinput") or not workers or \
             os.environ.get("ADAPTARM_TEST_WARMUP", "1") == "0":
         return
-    files = _test_files(config.args or config.getini("testpaths"))
-    names = [("loop", "paper-5.2")] if _file_uses(files, _LOOP_USERS) else []
-    if names and _file_uses(files, _URDF_USERS):
-        names.append(("URDF loop", "ur5-payload"))
+    wanted = _warm_ups(_test_files(config.args or config.getini("testpaths")))
     start = time.perf_counter()
-    procs = [(label, subprocess.Popen([sys.executable, "-c", _WARM_UP_CODE.format(name=name)]))
-             for label, name in names]
+    procs = [(label, subprocess.Popen([sys.executable, "-c", (
+        f"import adaptarm; adaptarm.simulate(adaptarm.load_scenario({name!r})"
+        f".with_changes({_WARM_UP_CHANGES!r}))")])) for label, name in wanted]
     for label, proc in procs:
         if proc.wait() != 0:
             raise pytest.UsageError(f"the warm-up of the {label} failed (exit {proc.returncode})")
@@ -96,20 +92,15 @@ def pytest_configure(config):
 @pytest.fixture(scope="session", autouse=True)
 def compiled_loop(request):
     """Compile or load the paper arm's loop (and the URDF arms' if used) once."""
-    items = request.session.items
-    if os.environ.get("ADAPTARM_TEST_WARMUP", "1") == "0" or not _uses(items, _LOOP_USERS):
+    if os.environ.get("ADAPTARM_TEST_WARMUP", "1") == "0":
         return
     import adaptarm
 
-    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.002})
-    start = time.perf_counter()
-    adaptarm.simulate(cfg)
-    _WARMUP["loop"] = time.perf_counter() - start
-    if _uses(items, _URDF_USERS):  # the URDF arms' loop: one compile for every chain
+    for label, name in _warm_ups(item.path for item in request.session.items
+                                 if item.path is not None):
         start = time.perf_counter()
-        adaptarm.simulate(adaptarm.load_scenario("ur5-payload").with_changes(
-            {"simulation.duration": 0.002}))
-        _WARMUP["URDF loop"] = time.perf_counter() - start
+        adaptarm.simulate(adaptarm.load_scenario(name).with_changes(_WARM_UP_CHANGES))
+        _WARMUP[label] = time.perf_counter() - start
 
 
 def pytest_terminal_summary(terminalreporter):

@@ -41,6 +41,13 @@ from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
 
+def _as(disp, cls):
+    """``disp``, a Numba dispatcher, made a ``cls`` (a subclass of its own class)."""
+    if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
+        disp.__class__ = cls
+    return disp
+
+
 @contextlib.contextmanager
 def _llvm_settings(**settings):
     """Numba's LLVM settings (``numba.core.config``) changed while a build runs, then restored."""
@@ -63,12 +70,7 @@ class _EntryDispatcher(CPUDispatcher):
 
 
 def _entry(decorator):
-    def make(fn):
-        disp = decorator(fn)
-        if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
-            disp.__class__ = _EntryDispatcher
-        return disp
-    return make
+    return lambda fn: _as(decorator(fn), _EntryDispatcher)
 
 
 kernel = _entry(njit(cache=True, error_model="numpy"))
@@ -170,17 +172,13 @@ class _DualDispatcher(CPUDispatcher):
         return self.py_func(*args, **kwargs)
 
 
-def _dual(disp, cls=_DualDispatcher):
-    if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
-        disp.__class__ = cls
-    return disp
 
 
 def inline_kernel(fn):
     """A piece of the loop: inlined into compiled callers, Python for Python callers."""
-    return _dual(_inlined(fn))
+    return _as(_inlined(fn), _DualDispatcher)
 
 
 def call_kernel(fn):
     """A cold path of the loop: called (not inlined) by compiled callers, Python for Python."""
-    return _dual(_called(fn))
+    return _as(_called(fn), _DualDispatcher)

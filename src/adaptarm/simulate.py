@@ -167,7 +167,7 @@ def simulate(config, *, progress=None, lean: bool = False):
     # the interpreted engine follows the compiled one's IEEE arithmetic (no warnings)
     with np.errstate(all="ignore") if how.engine == "python" else contextlib.nullcontext():
         for i in range(1, CHUNKS + 1):
-            if how.building and model is args[0] and (rest := handover(how, args)):
+            if model is args[0] and (rest := handover(how, args)):  # the build landed
                 t_load = time.perf_counter()
                 how = rest
                 how.loop(model, data, record, 0.0)  # loads it from the cache
