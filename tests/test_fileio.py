@@ -2,6 +2,7 @@
 
 import os
 import stat
+from pathlib import Path
 
 import pytest
 
@@ -104,3 +105,21 @@ def test_a_path_that_is_not_utf8_is_refused_before_the_work(tmp_path, check):
     with pytest.raises(ValueError, match=r"--out .*out\\udc80.*not UTF-8 text"):
         check(bad)
     assert not os.path.lexists(bad.parent)
+
+
+def test_the_write_probe_survives_a_sweep_cleaning_the_folder(tmp_path, monkeypatch):
+    # A sweep holding the folder's lock removes temporary names (the probe's is one)
+    # while another process checks the same folder: that check must still pass.
+    import tempfile
+    import types
+
+    from adaptarm import outpaths
+
+    def mkstemp(**kw):
+        fd, name = tempfile.mkstemp(**kw)
+        assert remove_temps(kw["dir"]) == [Path(name)]  # the other sweep's clean()
+        return fd, name
+
+    monkeypatch.setattr(outpaths, "tempfile", types.SimpleNamespace(mkstemp=mkstemp))
+    assert check_output_dir(tmp_path / "shared") == tmp_path / "shared"
+    assert list((tmp_path / "shared").iterdir()) == []

@@ -57,10 +57,15 @@ def _size(n: float) -> str:
 
 
 def _probe(folder: Path) -> None:
-    """Create and remove a temporary file in ``folder`` (raises OSError if it cannot)."""
+    """Create and remove a temporary file in ``folder`` (raises OSError if it cannot).
+
+    The name is one of :func:`adaptarm.fileio.is_temp`'s, so a sweep cleaning the
+    folder at that moment may remove it first: that is no failure.
+    """
     fd, name = tempfile.mkstemp(prefix=".adaptarm-probe.", suffix=".tmp", dir=folder)
     os.close(fd)
-    os.unlink(name)
+    with contextlib.suppress(FileNotFoundError):
+        os.unlink(name)
 
 
 def _check_space(option: str, path: Path, folder: Path, need_bytes: float,
