@@ -39,7 +39,7 @@ def main():
     ap.add_argument("--frames", type=int, default=40)
     args = ap.parse_args()
     from adaptarm.animate import animate, differences, frame_times
-    from adaptarm.experiments.figures import draw_all
+    from adaptarm.experiments.figures import FIGURES, draw_one
     from adaptarm.experiments.paper import run_all
     from adaptarm.experiments.report import write_html
     from adaptarm.experiments.reproduce import save_runs, write_metrics
@@ -59,7 +59,7 @@ def main():
         rows.append(("records and metrics.csv", time.perf_counter() - t))
         t = time.perf_counter()
         facts = summarize(res)
-        figures = draw_all(res, out)
+        figures = {name: draw_one(res, out, name) for name in FIGURES}
         rows.append(("verdicts and figures (PNG + SVG)", time.perf_counter() - t))
         pair = [res["5.1-unsupervised"], res["5.1-supervised-text"]]
         t = time.perf_counter()

@@ -204,3 +204,32 @@ def test_laws_table_units():
     assert header("max_abs_error_j3") == metric_header("max_abs_error_j3")
     assert header("mean_period") == "mean_period [s]" and header("frac_t_max") == "frac_t_max"
     assert UNITS["max_abs_error"] == "rad"  # one unit per quantity, as in metrics.csv
+
+
+def test_figures_drawn_by_the_pool_are_the_bytes_drawn_here(res, tmp_path):
+    from adaptarm.experiments.drawing import FigurePool
+
+    names = ["fig09_m1", "fig_v1", "fig_periods", "fig_estimates_52"]
+    paths = {}
+    for workers in (0, 1):
+        out = tmp_path / f"w{workers}"
+        out.mkdir()
+        with FigurePool(workers, names=names) as pool:
+            pool.submit(res, out, svg=False)
+            paths[workers] = pool.finish()
+        assert list(paths[workers]) == names
+        assert sorted(p.name for p in out.iterdir()) == sorted(f"{n}.png" for n in names)
+    for name in names:
+        assert paths[0][name].read_bytes() == paths[1][name].read_bytes(), name
+
+
+def test_figure_pool_refuses_bad_arguments():
+    from adaptarm.experiments.drawing import FigurePool
+
+    for bad in (-1, 1.5, True):
+        with pytest.raises(ValueError, match="workers"):
+            FigurePool(bad)
+    with pytest.raises(ValueError, match="names"):
+        FigurePool(0, names=["fig99"])
+    with pytest.raises(ValueError, match="submit"):
+        FigurePool(0).finish()

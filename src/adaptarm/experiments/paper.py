@@ -254,11 +254,12 @@ def configs(quick: bool = False):
     return out
 
 
-def run_all(*, quick: bool = False, progress=None) -> dict:
+def run_all(*, quick: bool = False, progress=None, each=None) -> dict:
     """Run every :data:`RUNS` entry; returns ``{run id: SimulationResult}``.
 
     ``progress(done, total)`` (runs) is called after each run (:mod:`adaptarm.progress`);
-    run ``done`` was ``RUNS[done - 1]``.
+    run ``done`` was ``RUNS[done - 1]``. ``each(results)`` is called after each run
+    too, with the runs so far (run id -> SimulationResult, in :data:`RUNS` order).
     """
     from adaptarm.simulate import simulate
 
@@ -268,4 +269,6 @@ def run_all(*, quick: bool = False, progress=None) -> dict:
         results[rid] = simulate(cfg)
         if progress is not None:
             progress(i + 1, len(cfgs))
+        if each is not None:
+            each(results)
     return results

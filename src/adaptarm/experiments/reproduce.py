@@ -51,13 +51,52 @@ def write_metrics(results, path) -> Path:
     return write_text(path, pd.DataFrame(rows).to_csv(index=False))
 
 
-def save_runs(results, out: Path) -> None:
-    """Every run's full record as ``out/runs/<id>.nc`` (NetCDF), each written atomically."""
+def save_runs(results, out: Path, *, skip=()) -> list:
+    """Each run's full record as ``out/runs/<id>.nc`` (NetCDF), each written atomically.
+
+    Runs whose id is in ``skip`` are left out; returns the ids written.
+    """
     from adaptarm.fileio import atomic_path
 
+    written = []
     for rid, res in results.items():
+        if rid in skip:
+            continue
         with atomic_path(out / "runs" / f"{rid}.nc") as tmp:
             res.to_dataset().to_netcdf(tmp, engine="netcdf4")
+        written.append(rid)
+    return written
+
+
+#: The two runs the animation shows, side by side.
+ANIMATED = ("5.1-unsupervised", "5.1-supervised-text")
+
+
+class _OwnShare:
+    """What this process writes itself: the records, then the animation once its runs exist.
+
+    While the runs are interpreted (the compiled loop is still building, and a run
+    takes seconds), :meth:`after_run` does the share of the runs so far, so that it
+    overlaps the build; otherwise it waits for :meth:`rest`, after the figures are
+    handed to the drawing processes.
+    """
+
+    def __init__(self, out: Path, gif, frames: int):
+        self.out, self.gif, self.frames = out, gif, frames
+        self.written: set = set()
+        self.animated = gif is None
+
+    def after_run(self, results) -> None:
+        if next(reversed(results.values())).engine != "compiled":
+            self.rest(results)
+
+    def rest(self, results) -> None:
+        from adaptarm.animate import animate
+
+        self.written.update(save_runs(results, self.out, skip=self.written))
+        if not self.animated and all(rid in results for rid in ANIMATED):
+            animate([results[rid] for rid in ANIMATED], self.gif, frames=self.frames)
+            self.animated = True
 
 
 def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
@@ -85,8 +124,11 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
         Also draw the 5.1 animation (supervised vs unsupervised).
     workers : int, optional
         Processes that draw the figures while this one writes the runs and the
-        animation (:func:`~adaptarm.experiments.figures.draw_all`); 0 draws them here.
-        Default: one on a machine with more than one core, else 0.
+        animation, then draws what they have not begun
+        (:class:`~adaptarm.experiments.drawing.FigurePool`); 0 draws them all here.
+        Default: one on a machine with more than one core, else 0. While the compiled
+        loop is still building (a cold cache), this process writes each record, and the
+        animation once its two runs exist, between the runs.
 
     Returns
     -------
@@ -95,8 +137,7 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
         :func:`~adaptarm.experiments.verdicts.summarize`), ``claims``, ``figures``
         (name -> PNG path), ``report`` (path), ``wall_s``.
     """
-    from adaptarm.animate import animate
-    from adaptarm.experiments.figures import draw_all
+    from adaptarm.experiments.drawing import FigurePool
     from adaptarm.experiments.paper import run_all
     from adaptarm.experiments.report import write_html
     from adaptarm.experiments.verdicts import claims, summarize
@@ -107,17 +148,14 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
         raise ValueError(f"workers: {workers!r}; allowed: an integer >= 0")
     t0 = time.perf_counter()
     out = check_out_dir(out_dir)
-    results = run_all(quick=quick, progress=progress)
     gif = out / "arm_5.1.gif" if animation else None
-
-    def meanwhile():  # this process's share while the figures are drawn
-        save_runs(results, out)
+    own = _OwnShare(out, gif, QUICK_FRAMES if quick else FRAMES)
+    with FigurePool(workers) as pool:  # started now: its imports overlap the runs
+        results = run_all(quick=quick, progress=progress, each=own.after_run)
+        pool.submit(results, out, svg=not quick)
+        own.rest(results)
         write_metrics(results, out / "metrics.csv")
-        if animation:
-            animate([results["5.1-unsupervised"], results["5.1-supervised-text"]], gif,
-                    frames=QUICK_FRAMES if quick else FRAMES)
-
-    figures = draw_all(results, out, svg=not quick, workers=workers, meanwhile=meanwhile)
+        figures = pool.finish()
     facts = summarize(results)
     wall = time.perf_counter() - t0
     report = write_html(results, facts, figures, out / "report.html", animation=gif,

@@ -1,0 +1,112 @@
+"""The reproduction's figures, drawn by spawned processes and by this one, as work allows.
+
+:class:`FigurePool` starts its processes first, so their imports overlap the runs (on a
+cold cache, the loop's build). Once the runs exist, :meth:`FigurePool.submit` hands
+every figure to the pool; this process then does its own share (the records, the
+animation) and :meth:`FigurePool.finish` draws here every figure no process has begun,
+latest first, while the processes take them from the front. Each figure is drawn by
+:func:`~adaptarm.experiments.figures.draw_one` wherever it is drawn: the files are the
+same bytes.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import pickle
+import tempfile
+from pathlib import Path
+
+from adaptarm.experiments.figures import FIGURES, draw_one
+
+#: The runs a drawing process holds: (pickle path, runs) once loaded; that process only.
+_loaded: dict = {}
+
+
+def _warm() -> None:
+    """A drawing process's start: the imports its first figure would pay."""
+    import matplotlib.pyplot  # noqa: F401
+
+
+def _draw(runs_file: str, out_dir, name: str, svg: bool) -> Path:
+    if _loaded.get("path") != runs_file:
+        with open(runs_file, "rb") as f:
+            _loaded.update(path=runs_file, runs=pickle.load(f))
+    return draw_one(_loaded["runs"], out_dir, name, svg=svg)
+
+
+class FigurePool:
+    """``workers`` drawing processes (0: every figure drawn here); a context manager.
+
+    Parameters
+    ----------
+    workers : int
+        Processes to start (spawned: no state of this one is shared).
+    names : sequence of str, optional
+        The figures of :data:`~adaptarm.experiments.figures.FIGURES` to draw (default:
+        all of them, in its order).
+    """
+
+    def __init__(self, workers: int, *, names=None):
+        if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
+            raise ValueError(f"workers: {workers!r}; allowed: an integer >= 0")
+        self.names = list(FIGURES if names is None else names)
+        unknown = [n for n in self.names if n not in FIGURES]
+        if unknown:
+            raise ValueError(f"names: {unknown}; allowed: names of FIGURES")
+        self._pool = None
+        self._jobs: dict = {}
+        self._runs_file = None
+        self._args = None
+        if workers:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            self._pool = ProcessPoolExecutor(
+                max_workers=workers, initializer=_warm,
+                mp_context=multiprocessing.get_context("spawn"))
+            for _ in range(workers):  # start them now, not at the first figure
+                self._pool.submit(_warm)
+
+    def submit(self, res, out_dir, *, svg: bool = True) -> None:
+        """Hand every figure of ``res`` (run id -> SimulationResult) to the pool."""
+        self._args = (res, Path(out_dir), svg)
+        if self._pool is None:
+            return
+        fd, self._runs_file = tempfile.mkstemp(prefix="adaptarm-runs-", suffix=".pickle")
+        with os.fdopen(fd, "wb") as f:
+            pickle.dump(res, f, protocol=pickle.HIGHEST_PROTOCOL)
+        self._jobs = {name: self._pool.submit(_draw, self._runs_file, out_dir, name, svg)
+                      for name in self.names}
+
+    def finish(self) -> dict:
+        """Draw here what no process has begun (latest first); returns name -> PNG path."""
+        if self._args is None:
+            raise ValueError("FigurePool.finish: submit the runs first")
+        res, out, svg = self._args
+        paths = {}
+        if self._pool is None:
+            paths = {name: draw_one(res, out, name, svg=svg) for name in self.names}
+        else:
+            for name in reversed(self.names):
+                if self._jobs[name].cancel():
+                    paths[name] = draw_one(res, out, name, svg=svg)
+            paths.update({name: job.result() for name, job in self._jobs.items()
+                          if name not in paths})
+        return {name: paths[name] for name in self.names}
+
+    def close(self) -> None:
+        """Stop the processes (pending figures are dropped) and remove the runs' file."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+        if self._runs_file is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(self._runs_file)
+            self._runs_file = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
