@@ -150,6 +150,19 @@ def test_run_plot_panels_backend_and_literal_names(tmp_path):
     assert truth[0].get_ydata()[0] == 0.0  # no payload before the pick-up
     assert truth[1].get_xdata()[0] == t_event
     assert truth[1].get_ydata()[0] == cfg.robot.events[0].true_values["m_payload"]
+    for key, fig in figs.items():  # the fixed margins hold every label and tick label
+        renderer = FigureCanvasAgg(fig).get_renderer()
+        fig.draw(renderer)
+        for ax in fig.axes:
+            box = ax.get_tightbbox(renderer)  # what is drawn: labels, tick labels, title
+            assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1, (key, ax.get_ylabel())
+            assert fig.bbox.y0 <= box.y0 and box.y1 <= fig.bbox.y1, (key, ax.get_ylabel())
+            label = ax.yaxis.label.get_window_extent(renderer)
+            lo, hi = sorted(ax.get_ylim())
+            ticks = [tick.label1.get_window_extent(renderer)
+                     for tick in ax.yaxis.get_major_ticks()
+                     if lo <= tick.get_loc() <= hi and tick.label1.get_text()]
+            assert not any(label.overlaps(t) for t in ticks), (key, ax.get_ylabel())
 
 
 def test_animation_one_clock_titles_and_refused_suffix(res, tmp_path):

@@ -312,7 +312,12 @@ class SimulationResult:
         name = str(self.config.name).replace("$", r"\$")
 
         def panels(rows, height):
-            fig = Figure(figsize=(7, height * rows + 1), layout="constrained")
+            # margins fixed in inches (the width of 7-character tick labels and a label):
+            # a constrained layout measured every text and was half of the plots' time
+            w, h = 7.0, height * rows + 1
+            fig = Figure(figsize=(w, h))
+            fig.subplots_adjust(left=0.95 / w, right=1 - 0.2 / w, top=1 - 0.4 / h,
+                                bottom=0.5 / h, hspace=0.12)
             return fig, fig.subplots(rows, 1, sharex=True, squeeze=False)
 
         figs = {}
