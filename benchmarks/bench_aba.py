@@ -49,13 +49,13 @@ def random_chain(rng, n):
 
 def _timers():
     from adaptarm.jit import kernel, unowned
-    from adaptarm.robots.tree_aba import articulated_forward_dynamics
+    from adaptarm.robots.tree_aba import aba_workspace, articulated_forward_dynamics
     from adaptarm.robots.tree_dynamics import forward_dynamics, tree_workspace
 
-    def make(fd):
+    def make(fd, workspace):
         @kernel
         def calls(tree, pi, q, qd, tau, out, reps):
-            ws = tree_workspace(q.shape[0])
+            ws = workspace(q.shape[0])
             tree, pi, q, qd, tau, ws, out = unowned((tree, pi, q, qd, tau, ws, out))
             n = q.shape[0]
             acc = 0.0
@@ -68,7 +68,8 @@ def _timers():
 
         return calls
 
-    return {"crba+cholesky": make(forward_dynamics), "aba": make(articulated_forward_dynamics)}
+    return {"crba+cholesky": make(forward_dynamics, tree_workspace),
+            "aba": make(articulated_forward_dynamics, aba_workspace)}
 
 
 def _pin_seconds(model, data, q, qd, tau, calls):

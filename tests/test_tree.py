@@ -12,7 +12,7 @@ from adaptarm.plants.pinocchio import PinocchioPlant
 from adaptarm.plants.tree import tree_plant
 from adaptarm.robots import tree_dynamics as td
 from adaptarm.robots.tree import pin_configuration
-from adaptarm.robots.tree_aba import articulated_forward_dynamics
+from adaptarm.robots.tree_aba import aba_workspace, articulated_forward_dynamics
 from adaptarm.robots.tree_regressor import body_regressor
 from adaptarm.robots.urdf import SHIPPED, shipped_arm
 from adaptarm.simulate import compiled_loop, run_loop
@@ -25,13 +25,14 @@ def _all_kernels(tree, pi, qs, qds, qdrs, qdds, taus, rnea, mass, fd, y_id, y_sl
     """Every kernel at every state (compiled: the loop's code)."""
     n = qs.shape[1]
     ws = td.tree_workspace(n)
+    aws = aba_workspace(n)
     for k in range(qs.shape[0]):
         td.rnea(tree, pi, qs[k], qds[k], qdds[k], ws, rnea[k])
         td.mass_matrix(tree, pi, qs[k], ws, mass[k])
         td.forward_dynamics(tree, pi, qs[k], qds[k], taus[k], ws, fd[k])
         body_regressor(tree, qs[k], qds[k], qds[k], qdds[k], ws, y_id[k])
         body_regressor(tree, qs[k], qds[k], qdrs[k], qdds[k], ws, y_sl[k])
-        articulated_forward_dynamics(tree, pi, qs[k], qds[k], taus[k], ws, aba[k])
+        articulated_forward_dynamics(tree, pi, qs[k], qds[k], taus[k], aws, aba[k])
 
 
 def _random_chain(rng, n):

@@ -2,8 +2,9 @@
 
 Forward dynamics in O(n), the alternative to :func:`~adaptarm.robots.tree_dynamics.forward_dynamics`
 (mass matrix + RNEA bias + Cholesky, O(n^3), the plant's: see its module docstring for
-the measurements); same signature, same workspace
-(:class:`~adaptarm.robots.tree_dynamics.TreeWorkspace`), same conventions
+the measurements); same signature, its own workspace (:class:`AbaWorkspace`, kept out
+of the plant's :class:`~adaptarm.robots.tree_dynamics.TreeWorkspace`, which the loop
+carries through every call), same conventions
 (:mod:`adaptarm.robots.tree_dynamics`' module docstring: Pinocchio's, a motion (linear,
 angular), a force (force, moment), each body's quantities in its own frame). Three
 passes over the bodies, after the placements of the kinematics pass:
@@ -25,6 +26,9 @@ so the Python and compiled versions round alike.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
+
+import numpy as np
 
 from adaptarm.jit import call_kernel, inline_kernel
 from adaptarm.robots.tree_dynamics import (
@@ -35,6 +39,32 @@ from adaptarm.robots.tree_dynamics import (
     motion_to_child,
     placements,
 )
+
+
+class AbaWorkspace(NamedTuple):
+    """Scratch of :func:`articulated_forward_dynamics` (n joints), overwritten by each call."""
+
+    rot: np.ndarray    #: (n, 3, 3) body i's axes in body i-1's frame, at q
+    pos: np.ndarray    #: (n, 3) body i's origin in body i-1's frame [m]
+    vel: np.ndarray    #: (n, 6) body velocities
+    acc: np.ndarray    #: (n, 6) accelerations (gravity as a base acceleration)
+    force: np.ndarray  #: (2, 6) scratch motions and forces
+    ia: np.ndarray     #: (n, 6, 6) articulated inertias
+    pa: np.ndarray     #: (n, 6) articulated bias forces
+    ua: np.ndarray     #: (n, 6) ``U_i = IA_i S_i``
+    cb: np.ndarray     #: (n, 6) velocity-product accelerations ``c_i``
+    dinv: np.ndarray   #: (n,) ``1 / D_i``
+    uu: np.ndarray     #: (n,) ``u_i``
+    blk: np.ndarray    #: (2, 6, 6) scratch
+
+
+@inline_kernel
+def aba_workspace(n):
+    """A zero-filled :class:`AbaWorkspace` for n joints."""
+    return AbaWorkspace(np.zeros((n, 3, 3)), np.zeros((n, 3)), np.zeros((n, 6)),
+                        np.zeros((n, 6)), np.zeros((2, 6)), np.zeros((n, 6, 6)),
+                        np.zeros((n, 6)), np.zeros((n, 6)), np.zeros((n, 6)), np.zeros(n),
+                        np.zeros(n), np.zeros((2, 6, 6)))
 
 
 @inline_kernel
@@ -178,9 +208,8 @@ def articulated_forward_dynamics(tree, pi, q, qd, tau, ws, out):
         Standard parameters (bodies first; friction is the caller's).
     q, qd, tau : ndarray, shape (n,)
         The state and the joint torques [N m or N].
-    ws : TreeWorkspace
-        Scratch (``rot``, ``pos``, ``vel``, ``acc``, ``force`` and ABA's ``ia``, ``pa``,
-        ``ua``, ``cb``, ``dinv``, ``uu``, ``blk``).
+    ws : AbaWorkspace
+        Scratch (:func:`aba_workspace`).
     out : ndarray, shape (n,)
         The accelerations; NaN if M(q) is not positive definite (a ``D_i <= 0``).
     """

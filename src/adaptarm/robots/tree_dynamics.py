@@ -49,13 +49,6 @@ class TreeWorkspace(NamedTuple):
     mm: np.ndarray     #: (n, n) the mass matrix of forward dynamics (its Cholesky factor)
     rhs: np.ndarray    #: (n,) its right-hand side
     net: np.ndarray    #: (n,) the torque net of friction (the plant's)
-    ia: np.ndarray     #: (n, 6, 6) ABA's articulated inertias (:mod:`~adaptarm.robots.tree_aba`)
-    pa: np.ndarray     #: (n, 6) its articulated bias forces
-    ua: np.ndarray     #: (n, 6) its ``U_i = IA_i S_i``
-    cb: np.ndarray     #: (n, 6) its velocity-product accelerations ``c_i``
-    dinv: np.ndarray   #: (n,) its ``1 / D_i``
-    uu: np.ndarray     #: (n,) its ``u_i``
-    blk: np.ndarray    #: (2, 6, 6) its scratch
 
 
 @inline_kernel
@@ -64,9 +57,7 @@ def tree_workspace(n):
     return TreeWorkspace(np.zeros((n, 3, 3)), np.zeros((n, 3)), np.zeros((n, n, 6)),
                          np.zeros((n, 6)), np.zeros((n, 6)), np.zeros((n, 6)),
                          np.zeros((2, 6, 10)), np.zeros((2, 6)), np.zeros((n, n)),
-                         np.zeros(n), np.zeros(n), np.zeros((n, 6, 6)), np.zeros((n, 6)),
-                         np.zeros((n, 6)), np.zeros((n, 6)), np.zeros(n), np.zeros(n),
-                         np.zeros((2, 6, 6)))
+                         np.zeros(n), np.zeros(n))
 
 
 @inline_kernel
