@@ -11,23 +11,16 @@ FRAMES, QUICK_FRAMES = 40, 6
 
 
 def check_out_dir(out_dir) -> Path:
-    """The output folder, created; a ``ValueError`` naming ``--out`` if it cannot be used.
+    """The output folder and its ``runs/``, created; a ``ValueError`` naming ``--out``.
 
-    Checked before any run, so a bad path costs nothing.
+    :func:`adaptarm.outpaths.check_output_dir`'s checks (a file in the way, no rights,
+    a path that is not text), before any run, so a bad path costs nothing.
     """
-    import tempfile
+    from adaptarm.outpaths import check_output_dir
 
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"--out: {out} exists and is not a folder; allowed: a folder "
-                         "(created if missing)")
-    try:
-        (out / "runs").mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=out):
-            pass
-    except OSError as exc:
-        raise ValueError(f"--out: cannot write into {out}: {exc.strerror or exc}") from None
-    return out
+    out = check_output_dir(out_dir, option="--out", what="the reproduction")
+    runs = check_output_dir(out / "runs", option="--out")
+    return runs.parent
 
 
 def write_metrics(results, path) -> Path:
