@@ -70,7 +70,29 @@ def test_closed_forms_equal_the_generic_kernels(n, mode):
             a, a_ref, rtol=RTOL * np.linalg.cond(m_ref))
 
 
-@pytest.mark.parametrize("n", [2, 3, 6])
+@pytest.mark.parametrize("n", sorted(MODULES))
+def test_forward_dynamics_of_a_mass_matrix_not_positive_definite_is_nan(n):
+    """As the generic kernel's Cholesky: NaN when a link's inertia J_k makes M indefinite
+    (the first, a middle or the last pivot fails), or when the state is NaN."""
+    rng = np.random.default_rng(200 + n)
+    lengths, pi = _arm(n, rng)
+    q, qd, tau = rng.uniform(-3, 3, (3, n))
+    cases = []
+    for k in range(n):
+        bad = pi.copy()
+        bad[4 * k + 3] = -100.0
+        cases.append((bad, q))
+    cases.append((pi, np.full(n, np.nan)))
+    for p, qq in cases:
+        a_ref = pl.forward_dynamics(np.array(lengths), 9.81, Coulomb.TANH, EPS, p, qq, qd, tau)
+        assert np.isnan(a_ref).all()
+        a = np.zeros(n)
+        MODULES[n].forward_dynamics_ws(lengths, 9.81, Coulomb.TANH, EPS, p, qq, qd, tau,
+                                       pl.workspace(n), a)
+        assert np.isnan(a).all(), (p, qq, a)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 6])
 def test_dispatch_compiled_equals_python(n):
     """The dispatching kernels pick the same code compiled (tuple lengths) as in Python."""
     from numba import njit

@@ -144,12 +144,18 @@ class Printer(PythonCodePrinter):
         return repr(float(expr))
 
 
-def _body(arm: Arm, outputs, lines, from_ws):
-    """CSE over ``outputs`` (list of (target, expr)); append the statements to ``lines``."""
+def _body(arm: Arm, outputs, lines, from_ws, every_angle=False):
+    """CSE over ``outputs`` (list of (target, expr)); append the statements to ``lines``.
+
+    ``every_angle``: the cos and sin of every absolute angle, used or not (the code
+    that follows reads them).
+    """
     pr = Printer()
     exprs = [e for _, e in outputs]
     subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), optimizations="basic")
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in subs))
+    if every_angle:
+        used |= set(arm.ca)
     _trig_lines(arm, used, lines, from_ws)
     for s, e in subs:
         lines.append(_statement(str(s), pr.doprint(e)))
@@ -201,6 +207,125 @@ def _trig_lines(arm: Arm, used, lines, from_ws):
             lines.append(f"    s{a}_{b} = s{b}*c{a} - c{b}*s{a}")
 
 
+def _newton_euler_lines(n):
+    """Friction and the bias torques ``V + G`` by Newton-Euler, unrolled into scalars.
+
+    The recursion of ``planar.inverse_dynamics_ws`` at zero acceleration, term for term
+    (the same roundings), with every link quantity a local variable instead of a
+    workspace entry: the residual ``r_k = tau_k - (V + G + F)_k``. Needs ``c<k>``,
+    ``s<k>``, ``l<k>``, ``g``, ``pi<j>`` and ``qd<k>`` defined.
+    """
+    lines = []
+    for k in range(n):
+        lines.append(f"    fv{k} = pi[{4 * n + k}]*qd{k}")
+        lines.append(f"    fc{k} = pi[{5 * n + k}]*coulomb(qd{k}, mode, eps)")
+    for k in range(n):
+        m, hx, hy = 4 * k, 4 * k + 1, 4 * k + 2
+        if k or n > 1:  # one link: its rates move no joint's torque
+            lines.append(f"    w{k} = " + (f"w{k - 1} + qd{k}" if k else "qd0"))
+            lines.append(f"    v{k} = w{k}*w{k}")
+        lines.append(f"    rx{k} = pi{hx}*c{k} - pi{hy}*s{k}")
+        if k == 0:  # the base: no acceleration but gravity's (ay = g); its force acts on no joint
+            lines.append("    nn0 = rx0*g")
+        else:
+            lines += [f"    ry{k} = pi{hx}*s{k} + pi{hy}*c{k}",
+                      f"    fx{k} = pi{m}*ax{k} - v{k}*rx{k}",
+                      f"    fy{k} = pi{m}*ay{k} - v{k}*ry{k}",
+                      f"    nn{k} = rx{k}*ay{k} - ry{k}*ax{k}"]
+        if k < n - 1:
+            lines.append(f"    ax{k + 1} = " + (f"ax{k} - " if k else "-(") + f"l{k}*(v{k}*c{k})"
+                         + ("" if k else ")"))
+            lines.append(f"    ay{k + 1} = " + (f"ay{k}" if k else "g") + f" - l{k}*(v{k}*s{k})")
+    last = n - 1
+    lines.append(f"    b{last} = nn{last}")
+    if last:
+        lines += [f"    gx{last} = fx{last}", f"    gy{last} = fy{last}"]
+    for k in range(n - 2, -1, -1):
+        lines.append(f"    b{k} = nn{k} + b{k + 1} + l{k}*(c{k}*gy{k + 1} - s{k}*gx{k + 1})")
+        if k:
+            lines += [f"    gx{k} = gx{k + 1} + fx{k}", f"    gy{k} = gy{k + 1} + fy{k}"]
+    for k in range(n):
+        lines.append(f"    r{k} = tau[{k}] - (b{k} + fv{k} + fc{k})")
+    return lines
+
+
+NAN = ["        out[:] = math.nan", "        return"]
+
+
+def _solve_lines(n):
+    """``out = M^-1 r`` from the scalars ``m<i>_<j>`` (i <= j) and ``r<k>``.
+
+    Up to 3 joints the adjugate over the determinant (one division); from 4 on
+    LDL^T without square roots (a division a pivot). A matrix that is not positive
+    definite (a leading minor, or a pivot, not > 0; NaN included) gives NaN, as the
+    generic kernel's Cholesky does.
+    """
+    def m(i, j):
+        return f"m{min(i, j)}_{max(i, j)}"
+
+    if n == 1:
+        return ["    if not m0_0 > 0.0:", *NAN, "    out[0] = r0/m0_0"]
+    if n == 2:
+        return ["    det = m0_0*m1_1 - m0_1*m0_1", "    if not (m0_0 > 0.0 and det > 0.0):",
+                *NAN, "    inv = 1.0/det", "    out[0] = (m1_1*r0 - m0_1*r1)*inv",
+                "    out[1] = (m0_0*r1 - m0_1*r0)*inv"]
+    if n == 3:
+        return ["    a0_0 = m1_1*m2_2 - m1_2*m1_2", "    a0_1 = m0_2*m1_2 - m0_1*m2_2",
+                "    a0_2 = m0_1*m1_2 - m0_2*m1_1", "    a1_1 = m0_0*m2_2 - m0_2*m0_2",
+                "    a1_2 = m0_1*m0_2 - m0_0*m1_2", "    a2_2 = m0_0*m1_1 - m0_1*m0_1",
+                "    det = m0_0*a0_0 + m0_1*a0_1 + m0_2*a0_2",
+                "    if not (m0_0 > 0.0 and a2_2 > 0.0 and det > 0.0):", *NAN,
+                "    inv = 1.0/det", "    out[0] = (a0_0*r0 + a0_1*r1 + a0_2*r2)*inv",
+                "    out[1] = (a0_1*r0 + a1_1*r1 + a1_2*r2)*inv",
+                "    out[2] = (a0_2*r0 + a1_2*r1 + a2_2*r2)*inv"]
+    lines = []
+    for j in range(n):  # e<i>_<j> = L_ij d_j, L<i>_<j> = L_ij, d<j>, u<j> = 1/d_j
+        lines.append(f"    d{j} = {m(j, j)}" + "".join(f" - L{j}_{k}*e{j}_{k}" for k in range(j)))
+        lines += [f"    if not d{j} > 0.0:", *NAN, f"    u{j} = 1.0/d{j}"]
+        for i in range(j + 1, n):
+            lines.append(f"    e{i}_{j} = {m(i, j)}"
+                         + "".join(f" - L{i}_{k}*e{j}_{k}" for k in range(j)))
+            lines.append(f"    L{i}_{j} = e{i}_{j}*u{j}")
+    for i in range(n):
+        lines.append(f"    y{i} = r{i}" + "".join(f" - L{i}_{k}*y{k}" for k in range(i)))
+    for i in range(n - 1, -1, -1):
+        lines.append(f"    z{i} = y{i}*u{i}"
+                     + "".join(f" - L{k}_{i}*z{k}" for k in range(i + 1, n)))
+    lines += [f"    out[{i}] = z{i}" for i in range(n)]
+    return lines
+
+
+def _forward_dynamics(arm: Arm, m):
+    """The source of ``forward_dynamics_ws``: straight-line code on scalars."""
+    n = arm.n
+    lines = ["@inline_kernel\ndef forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, "
+             "ws, out):",
+             f'    """Fill ``out`` ({n},) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).', "",
+             textwrap.fill(FD_DOC.format(solve=SOLVES[n <= 3]), width=88, initial_indent="    ",
+                           subsequent_indent="    "), '    """']
+    outputs = [(f"m{i}_{j}", m[i][j]) for i in range(n) for j in range(i, n)]
+    free = set().union(*(e.free_symbols for _, e in outputs), arm.lengths[:n - 1], arm.qd,
+                       *(arm.pi[4 * k + 1:4 * k + 3] for k in range(n)),
+                       arm.pi[4:4 * n:4])
+    _unpack(free, arm.lengths, "lengths", lines)
+    lines.append("    g = gravity")
+    _unpack(free, arm.pi, "pi", lines)
+    _unpack(free, arm.qd, "qd", lines)
+    fric = _newton_euler_lines(n)
+    lines += fric[:2 * n]  # the Coulomb terms first: no trigonometry live across their calls
+    _body(arm, outputs, lines, False, every_angle=True)
+    lines += fric[2 * n:] + _solve_lines(n)
+    return "\n".join(lines) + "\n"
+
+
+FD_DOC = """Straight-line code on scalars, no workspace round-trips: each link angle's cos
+and sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+(``planar.inverse_dynamics_ws``'s roundings), then {solve}. M not positive definite
+(NaN included) gives NaN, as the generic kernel's Cholesky does."""
+SOLVES = {True: "the adjugate over the determinant (one division; Sylvester's criterion)",
+          False: "LDL^T without square roots"}
+
+
 def _unpack(names, symbols, source, lines):
     for i, s in enumerate(symbols):
         if s in names:
@@ -245,6 +370,7 @@ def generate(n: int) -> str:
              f"Columns 0 .. {4 * n - 1} of the regressor ``Y(q, qd, qd_r, qdd)``, "
              f"into ``out`` ({n}, {6 * n}).", rows)
     out.append(WRAPPERS.format(n=n, s=6 * n, f=4 * n))
+    out.append(_forward_dynamics(arm, m))
     return "\n\n".join(out)
 
 
@@ -253,23 +379,6 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
     """Fill ``out`` ({n}, {n}) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
     frames(lengths, q, ws)
     mass_matrix_frames(lengths, pi, ws, out)
-
-
-@inline_kernel
-def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
-    """Fill ``out`` ({n},) with ``M^-1 (tau - V - G - F)``; ``ws`` from ``planar.workspace``.
-
-    M(q) in closed form, the bias torques by Newton-Euler (cheaper than their closed
-    form, :func:`bias`: ``benchmarks/bench_kernels.py``).
-    """
-    frames(lengths, q, ws)
-    first_moments(lengths, pi, ws)
-    m = ws[9:9 + {n}]
-    mass_matrix_frames(lengths, pi, ws, m)
-    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
-    for i in range({n}):
-        out[i] = tau[i] - out[i]
-    cholesky_solve_inplace(m, out, out, {n})
 
 
 @inline_kernel
@@ -293,13 +402,7 @@ Regenerate with ``{command}`` (SymPy); the generic kernels of
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import (
-    cholesky_solve_inplace,
-    coulomb,
-    first_moments,
-    frames,
-    inverse_dynamics_ws,
-)
+from adaptarm.robots.planar import coulomb, frames
 '''
 
 

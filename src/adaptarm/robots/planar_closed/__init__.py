@@ -5,8 +5,9 @@ M(q) as the Hessian of the kinetic energy, C(q, qd) qd_r from its Christoffel
 symbols, G(q) as the gradient of the potential, the regressor as their coefficients
 in the standard parameters; common subexpressions shared). Each ``n<N>`` module has
 the generic kernels' interface (:mod:`adaptarm.robots.planar`): ``mass_matrix_ws``,
-``forward_dynamics_ws`` (M in closed form, the bias torques by Newton-Euler, which is
-cheaper than their closed form ``bias``), ``regressor_ws``;
+``forward_dynamics_ws`` (straight-line scalar code: M in closed form, the bias torques
+by Newton-Euler unrolled, which is cheaper than their closed form ``bias``, and the
+solve by the adjugate up to 3 joints, LDL^T beyond), ``regressor_ws``;
 ``tests/test_planar_closed.py`` checks them against the generic kernels (1e-12
 relative at random states) and that regenerating gives the committed files.
 
@@ -30,7 +31,7 @@ MODULES = {1: n1, 2: n2, 3: n3, 4: n4, 5: n5, 6: n6}
 #: Operation -> the joint counts whose closed form the planar family uses: those
 #: measured faster than the generic kernel (``benchmarks/bench_kernels.py``, and the
 #: loop itself for n = 3: docs/benchmarks.md).
-FASTER = {"forward_dynamics": frozenset({3}), "mass_matrix": frozenset({3}),
+FASTER = {"forward_dynamics": frozenset(MODULES), "mass_matrix": frozenset({3}),
           "regressor": frozenset()}
 
 

@@ -7,13 +7,7 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import (
-    cholesky_solve_inplace,
-    coulomb,
-    first_moments,
-    frames,
-    inverse_dynamics_ws,
-)
+from adaptarm.robots.planar import coulomb, frames
 
 
 @inline_kernel
@@ -59,23 +53,6 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
 
 
 @inline_kernel
-def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
-    """Fill ``out`` (1,) with ``M^-1 (tau - V - G - F)``; ``ws`` from ``planar.workspace``.
-
-    M(q) in closed form, the bias torques by Newton-Euler (cheaper than their closed
-    form, :func:`bias`: ``benchmarks/bench_kernels.py``).
-    """
-    frames(lengths, q, ws)
-    first_moments(lengths, pi, ws)
-    m = ws[9:9 + 1]
-    mass_matrix_frames(lengths, pi, ws, m)
-    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
-    for i in range(1):
-        out[i] = tau[i] - out[i]
-    cholesky_solve_inplace(m, out, out, 1)
-
-
-@inline_kernel
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
     """Fill ``out`` (1, 6) with ``Y(q, qd, qd_r, qdd)`` (``ws`` unused)."""
     regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out)
@@ -84,3 +61,35 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
             out[i, j] = 0.0
         out[i, 4 + i] = qd[i]
         out[i, 4 + 1 + i] = coulomb(qd[i], mode, eps)
+
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (1,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
+
+    Straight-line code on scalars, no workspace round-trips: each link angle's cos and
+    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+    (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the determinant
+    (one division; Sylvester's criterion). M not positive definite (NaN included) gives
+    NaN, as the generic kernel's Cholesky does.
+    """
+    g = gravity
+    pi1 = pi[1]
+    pi2 = pi[2]
+    pi3 = pi[3]
+    qd0 = qd[0]
+    fv0 = pi[4]*qd0
+    fc0 = pi[5]*coulomb(qd0, mode, eps)
+    phi = 0.0
+    phi += q[0]
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
+    m0_0 = pi3
+    rx0 = pi1*c0 - pi2*s0
+    nn0 = rx0*g
+    b0 = nn0
+    r0 = tau[0] - (b0 + fv0 + fc0)
+    if not m0_0 > 0.0:
+        out[:] = math.nan
+        return
+    out[0] = r0/m0_0

@@ -7,13 +7,7 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import (
-    cholesky_solve_inplace,
-    coulomb,
-    first_moments,
-    frames,
-    inverse_dynamics_ws,
-)
+from adaptarm.robots.planar import coulomb, frames
 
 
 @inline_kernel
@@ -129,23 +123,6 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
 
 
 @inline_kernel
-def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
-    """Fill ``out`` (2,) with ``M^-1 (tau - V - G - F)``; ``ws`` from ``planar.workspace``.
-
-    M(q) in closed form, the bias torques by Newton-Euler (cheaper than their closed
-    form, :func:`bias`: ``benchmarks/bench_kernels.py``).
-    """
-    frames(lengths, q, ws)
-    first_moments(lengths, pi, ws)
-    m = ws[9:9 + 2]
-    mass_matrix_frames(lengths, pi, ws, m)
-    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
-    for i in range(2):
-        out[i] = tau[i] - out[i]
-    cholesky_solve_inplace(m, out, out, 2)
-
-
-@inline_kernel
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
     """Fill ``out`` (2, 12) with ``Y(q, qd, qd_r, qdd)`` (``ws`` unused)."""
     regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out)
@@ -154,3 +131,70 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
             out[i, j] = 0.0
         out[i, 8 + i] = qd[i]
         out[i, 8 + 2 + i] = coulomb(qd[i], mode, eps)
+
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (2,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
+
+    Straight-line code on scalars, no workspace round-trips: each link angle's cos and
+    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+    (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the determinant
+    (one division; Sylvester's criterion). M not positive definite (NaN included) gives
+    NaN, as the generic kernel's Cholesky does.
+    """
+    l0 = lengths[0]
+    g = gravity
+    pi1 = pi[1]
+    pi2 = pi[2]
+    pi3 = pi[3]
+    pi4 = pi[4]
+    pi5 = pi[5]
+    pi6 = pi[6]
+    pi7 = pi[7]
+    qd0 = qd[0]
+    qd1 = qd[1]
+    fv0 = pi[8]*qd0
+    fc0 = pi[10]*coulomb(qd0, mode, eps)
+    fv1 = pi[9]*qd1
+    fc1 = pi[11]*coulomb(qd1, mode, eps)
+    phi = 0.0
+    phi += q[0]
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
+    phi += q[1]
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
+    c0_1 = c0*c1 + s0*s1
+    s0_1 = s1*c0 - c1*s0
+    x0 = c0_1*l0*pi5
+    x1 = l0*pi6*s0_1
+    m0_0 = (l0*l0)*pi4 + pi3 + pi7 + 2.0*x0 - 2.0*x1
+    m0_1 = pi7 + x0 - x1
+    m1_1 = pi7
+    w0 = qd0
+    v0 = w0*w0
+    rx0 = pi1*c0 - pi2*s0
+    nn0 = rx0*g
+    ax1 = -(l0*(v0*c0))
+    ay1 = g - l0*(v0*s0)
+    w1 = w0 + qd1
+    v1 = w1*w1
+    rx1 = pi5*c1 - pi6*s1
+    ry1 = pi5*s1 + pi6*c1
+    fx1 = pi4*ax1 - v1*rx1
+    fy1 = pi4*ay1 - v1*ry1
+    nn1 = rx1*ay1 - ry1*ax1
+    b1 = nn1
+    gx1 = fx1
+    gy1 = fy1
+    b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
+    r0 = tau[0] - (b0 + fv0 + fc0)
+    r1 = tau[1] - (b1 + fv1 + fc1)
+    det = m0_0*m1_1 - m0_1*m0_1
+    if not (m0_0 > 0.0 and det > 0.0):
+        out[:] = math.nan
+        return
+    inv = 1.0/det
+    out[0] = (m1_1*r0 - m0_1*r1)*inv
+    out[1] = (m0_0*r1 - m0_1*r0)*inv

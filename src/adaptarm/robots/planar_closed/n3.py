@@ -7,13 +7,7 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import (
-    cholesky_solve_inplace,
-    coulomb,
-    first_moments,
-    frames,
-    inverse_dynamics_ws,
-)
+from adaptarm.robots.planar import coulomb, frames
 
 
 @inline_kernel
@@ -278,23 +272,6 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
 
 
 @inline_kernel
-def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
-    """Fill ``out`` (3,) with ``M^-1 (tau - V - G - F)``; ``ws`` from ``planar.workspace``.
-
-    M(q) in closed form, the bias torques by Newton-Euler (cheaper than their closed
-    form, :func:`bias`: ``benchmarks/bench_kernels.py``).
-    """
-    frames(lengths, q, ws)
-    first_moments(lengths, pi, ws)
-    m = ws[9:9 + 3]
-    mass_matrix_frames(lengths, pi, ws, m)
-    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
-    for i in range(3):
-        out[i] = tau[i] - out[i]
-    cholesky_solve_inplace(m, out, out, 3)
-
-
-@inline_kernel
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
     """Fill ``out`` (3, 18) with ``Y(q, qd, qd_r, qdd)`` (``ws`` unused)."""
     regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out)
@@ -303,3 +280,118 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
             out[i, j] = 0.0
         out[i, 12 + i] = qd[i]
         out[i, 12 + 3 + i] = coulomb(qd[i], mode, eps)
+
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (3,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
+
+    Straight-line code on scalars, no workspace round-trips: each link angle's cos and
+    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+    (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the determinant
+    (one division; Sylvester's criterion). M not positive definite (NaN included) gives
+    NaN, as the generic kernel's Cholesky does.
+    """
+    l0 = lengths[0]
+    l1 = lengths[1]
+    g = gravity
+    pi1 = pi[1]
+    pi2 = pi[2]
+    pi3 = pi[3]
+    pi4 = pi[4]
+    pi5 = pi[5]
+    pi6 = pi[6]
+    pi7 = pi[7]
+    pi8 = pi[8]
+    pi9 = pi[9]
+    pi10 = pi[10]
+    pi11 = pi[11]
+    qd0 = qd[0]
+    qd1 = qd[1]
+    qd2 = qd[2]
+    fv0 = pi[12]*qd0
+    fc0 = pi[15]*coulomb(qd0, mode, eps)
+    fv1 = pi[13]*qd1
+    fc1 = pi[16]*coulomb(qd1, mode, eps)
+    fv2 = pi[14]*qd2
+    fc2 = pi[17]*coulomb(qd2, mode, eps)
+    phi = 0.0
+    phi += q[0]
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
+    phi += q[1]
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
+    phi += q[2]
+    c2 = math.cos(phi)
+    s2 = math.sin(phi)
+    c0_1 = c0*c1 + s0*s1
+    s0_1 = s1*c0 - c1*s0
+    c0_2 = c0*c2 + s0*s2
+    s0_2 = s2*c0 - c2*s0
+    c1_2 = c1*c2 + s1*s2
+    s1_2 = s2*c1 - c2*s1
+    x0 = (l0*l0)
+    x1 = l0*pi10*s0_2
+    x2 = l0*pi6*s0_1
+    x3 = c0_1*l0
+    x4 = pi5*x3
+    x5 = c0_2*l0*pi9
+    x6 = l1*pi8*x3
+    x7 = c1_2*l1*pi9
+    x8 = l1*pi10*s1_2
+    x9 = (l1*l1)*pi8 + pi11 + pi7 + 2.0*x7 - 2.0*x8
+    x10 = -x1 + x5
+    x11 = pi11 + x7 - x8
+    m0_0 = pi3 + pi4*x0 + pi8*x0 - 2.0*x1 - 2.0*x2 + 2.0*x4 + 2.0*x5 + 2.0*x6 + x9
+    m0_1 = x10 - x2 + x4 + x6 + x9
+    m0_2 = x10 + x11
+    m1_1 = x9
+    m1_2 = x11
+    m2_2 = pi11
+    w0 = qd0
+    v0 = w0*w0
+    rx0 = pi1*c0 - pi2*s0
+    nn0 = rx0*g
+    ax1 = -(l0*(v0*c0))
+    ay1 = g - l0*(v0*s0)
+    w1 = w0 + qd1
+    v1 = w1*w1
+    rx1 = pi5*c1 - pi6*s1
+    ry1 = pi5*s1 + pi6*c1
+    fx1 = pi4*ax1 - v1*rx1
+    fy1 = pi4*ay1 - v1*ry1
+    nn1 = rx1*ay1 - ry1*ax1
+    ax2 = ax1 - l1*(v1*c1)
+    ay2 = ay1 - l1*(v1*s1)
+    w2 = w1 + qd2
+    v2 = w2*w2
+    rx2 = pi9*c2 - pi10*s2
+    ry2 = pi9*s2 + pi10*c2
+    fx2 = pi8*ax2 - v2*rx2
+    fy2 = pi8*ay2 - v2*ry2
+    nn2 = rx2*ay2 - ry2*ax2
+    b2 = nn2
+    gx2 = fx2
+    gy2 = fy2
+    b1 = nn1 + b2 + l1*(c1*gy2 - s1*gx2)
+    gx1 = gx2 + fx1
+    gy1 = gy2 + fy1
+    b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
+    r0 = tau[0] - (b0 + fv0 + fc0)
+    r1 = tau[1] - (b1 + fv1 + fc1)
+    r2 = tau[2] - (b2 + fv2 + fc2)
+    a0_0 = m1_1*m2_2 - m1_2*m1_2
+    a0_1 = m0_2*m1_2 - m0_1*m2_2
+    a0_2 = m0_1*m1_2 - m0_2*m1_1
+    a1_1 = m0_0*m2_2 - m0_2*m0_2
+    a1_2 = m0_1*m0_2 - m0_0*m1_2
+    a2_2 = m0_0*m1_1 - m0_1*m0_1
+    det = m0_0*a0_0 + m0_1*a0_1 + m0_2*a0_2
+    if not (m0_0 > 0.0 and a2_2 > 0.0 and det > 0.0):
+        out[:] = math.nan
+        return
+    inv = 1.0/det
+    out[0] = (a0_0*r0 + a0_1*r1 + a0_2*r2)*inv
+    out[1] = (a0_1*r0 + a1_1*r1 + a1_2*r2)*inv
+    out[2] = (a0_2*r0 + a1_2*r1 + a2_2*r2)*inv

@@ -7,13 +7,7 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import (
-    cholesky_solve_inplace,
-    coulomb,
-    first_moments,
-    frames,
-    inverse_dynamics_ws,
-)
+from adaptarm.robots.planar import coulomb, frames
 
 
 @inline_kernel
@@ -519,23 +513,6 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
 
 
 @inline_kernel
-def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
-    """Fill ``out`` (4,) with ``M^-1 (tau - V - G - F)``; ``ws`` from ``planar.workspace``.
-
-    M(q) in closed form, the bias torques by Newton-Euler (cheaper than their closed
-    form, :func:`bias`: ``benchmarks/bench_kernels.py``).
-    """
-    frames(lengths, q, ws)
-    first_moments(lengths, pi, ws)
-    m = ws[9:9 + 4]
-    mass_matrix_frames(lengths, pi, ws, m)
-    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
-    for i in range(4):
-        out[i] = tau[i] - out[i]
-    cholesky_solve_inplace(m, out, out, 4)
-
-
-@inline_kernel
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
     """Fill ``out`` (4, 24) with ``Y(q, qd, qd_r, qdd)`` (``ws`` unused)."""
     regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out)
@@ -544,3 +521,201 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
             out[i, j] = 0.0
         out[i, 16 + i] = qd[i]
         out[i, 16 + 4 + i] = coulomb(qd[i], mode, eps)
+
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (4,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
+
+    Straight-line code on scalars, no workspace round-trips: each link angle's cos and
+    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+    (``planar.inverse_dynamics_ws``'s roundings), then LDL^T without square roots. M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    """
+    l0 = lengths[0]
+    l1 = lengths[1]
+    l2 = lengths[2]
+    g = gravity
+    pi1 = pi[1]
+    pi2 = pi[2]
+    pi3 = pi[3]
+    pi4 = pi[4]
+    pi5 = pi[5]
+    pi6 = pi[6]
+    pi7 = pi[7]
+    pi8 = pi[8]
+    pi9 = pi[9]
+    pi10 = pi[10]
+    pi11 = pi[11]
+    pi12 = pi[12]
+    pi13 = pi[13]
+    pi14 = pi[14]
+    pi15 = pi[15]
+    qd0 = qd[0]
+    qd1 = qd[1]
+    qd2 = qd[2]
+    qd3 = qd[3]
+    fv0 = pi[16]*qd0
+    fc0 = pi[20]*coulomb(qd0, mode, eps)
+    fv1 = pi[17]*qd1
+    fc1 = pi[21]*coulomb(qd1, mode, eps)
+    fv2 = pi[18]*qd2
+    fc2 = pi[22]*coulomb(qd2, mode, eps)
+    fv3 = pi[19]*qd3
+    fc3 = pi[23]*coulomb(qd3, mode, eps)
+    phi = 0.0
+    phi += q[0]
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
+    phi += q[1]
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
+    phi += q[2]
+    c2 = math.cos(phi)
+    s2 = math.sin(phi)
+    phi += q[3]
+    c3 = math.cos(phi)
+    s3 = math.sin(phi)
+    c0_1 = c0*c1 + s0*s1
+    s0_1 = s1*c0 - c1*s0
+    c0_2 = c0*c2 + s0*s2
+    s0_2 = s2*c0 - c2*s0
+    c0_3 = c0*c3 + s0*s3
+    s0_3 = s3*c0 - c3*s0
+    c1_2 = c1*c2 + s1*s2
+    s1_2 = s2*c1 - c2*s1
+    c1_3 = c1*c3 + s1*s3
+    s1_3 = s3*c1 - c3*s1
+    c2_3 = c2*c3 + s2*s3
+    s2_3 = s3*c2 - c3*s2
+    x0 = (l0*l0)
+    x1 = l0*pi10*s0_2
+    x2 = l0*pi14*s0_3
+    x3 = l0*pi6*s0_1
+    x4 = c0_1*l0
+    x5 = pi5*x4
+    x6 = c0_2*l0
+    x7 = pi9*x6
+    x8 = c0_3*l0*pi13
+    x9 = l1*x4
+    x10 = pi12*x9
+    x11 = pi8*x9
+    x12 = l2*pi12
+    x13 = x12*x6
+    x14 = (l1*l1)
+    x15 = l1*pi10*s1_2
+    x16 = l1*pi14*s1_3
+    x17 = c1_2*l1
+    x18 = pi9*x17
+    x19 = c1_3*l1*pi13
+    x20 = x12*x17
+    x21 = c2_3*l2*pi13
+    x22 = l2*pi14*s2_3
+    x23 = (l2*l2)*pi12 + pi11 + pi15 + 2.0*x21 - 2.0*x22
+    x24 = pi12*x14 + pi7 + pi8*x14 - 2.0*x15 - 2.0*x16 + 2.0*x18 + 2.0*x19 + 2.0*x20 + x23
+    x25 = -x2 + x8
+    x26 = -x1 + x13 + x25 + x7
+    x27 = -x16 + x19
+    x28 = -x15 + x18 + x20 + x23 + x27
+    x29 = pi15 + x21 - x22
+    x30 = x27 + x29
+    m0_0 = (pi12*x0 + pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x10 + 2.0*x11 + 2.0*x13 - 2.0*x2 + x24 -
+        2.0*x3 + 2.0*x5 + 2.0*x7 + 2.0*x8)
+    m0_1 = x10 + x11 + x24 + x26 - x3 + x5
+    m0_2 = x26 + x28
+    m0_3 = x25 + x30
+    m1_1 = x24
+    m1_2 = x28
+    m1_3 = x30
+    m2_2 = x23
+    m2_3 = x29
+    m3_3 = pi15
+    w0 = qd0
+    v0 = w0*w0
+    rx0 = pi1*c0 - pi2*s0
+    nn0 = rx0*g
+    ax1 = -(l0*(v0*c0))
+    ay1 = g - l0*(v0*s0)
+    w1 = w0 + qd1
+    v1 = w1*w1
+    rx1 = pi5*c1 - pi6*s1
+    ry1 = pi5*s1 + pi6*c1
+    fx1 = pi4*ax1 - v1*rx1
+    fy1 = pi4*ay1 - v1*ry1
+    nn1 = rx1*ay1 - ry1*ax1
+    ax2 = ax1 - l1*(v1*c1)
+    ay2 = ay1 - l1*(v1*s1)
+    w2 = w1 + qd2
+    v2 = w2*w2
+    rx2 = pi9*c2 - pi10*s2
+    ry2 = pi9*s2 + pi10*c2
+    fx2 = pi8*ax2 - v2*rx2
+    fy2 = pi8*ay2 - v2*ry2
+    nn2 = rx2*ay2 - ry2*ax2
+    ax3 = ax2 - l2*(v2*c2)
+    ay3 = ay2 - l2*(v2*s2)
+    w3 = w2 + qd3
+    v3 = w3*w3
+    rx3 = pi13*c3 - pi14*s3
+    ry3 = pi13*s3 + pi14*c3
+    fx3 = pi12*ax3 - v3*rx3
+    fy3 = pi12*ay3 - v3*ry3
+    nn3 = rx3*ay3 - ry3*ax3
+    b3 = nn3
+    gx3 = fx3
+    gy3 = fy3
+    b2 = nn2 + b3 + l2*(c2*gy3 - s2*gx3)
+    gx2 = gx3 + fx2
+    gy2 = gy3 + fy2
+    b1 = nn1 + b2 + l1*(c1*gy2 - s1*gx2)
+    gx1 = gx2 + fx1
+    gy1 = gy2 + fy1
+    b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
+    r0 = tau[0] - (b0 + fv0 + fc0)
+    r1 = tau[1] - (b1 + fv1 + fc1)
+    r2 = tau[2] - (b2 + fv2 + fc2)
+    r3 = tau[3] - (b3 + fv3 + fc3)
+    d0 = m0_0
+    if not d0 > 0.0:
+        out[:] = math.nan
+        return
+    u0 = 1.0/d0
+    e1_0 = m0_1
+    L1_0 = e1_0*u0
+    e2_0 = m0_2
+    L2_0 = e2_0*u0
+    e3_0 = m0_3
+    L3_0 = e3_0*u0
+    d1 = m1_1 - L1_0*e1_0
+    if not d1 > 0.0:
+        out[:] = math.nan
+        return
+    u1 = 1.0/d1
+    e2_1 = m1_2 - L2_0*e1_0
+    L2_1 = e2_1*u1
+    e3_1 = m1_3 - L3_0*e1_0
+    L3_1 = e3_1*u1
+    d2 = m2_2 - L2_0*e2_0 - L2_1*e2_1
+    if not d2 > 0.0:
+        out[:] = math.nan
+        return
+    u2 = 1.0/d2
+    e3_2 = m2_3 - L3_0*e2_0 - L3_1*e2_1
+    L3_2 = e3_2*u2
+    d3 = m3_3 - L3_0*e3_0 - L3_1*e3_1 - L3_2*e3_2
+    if not d3 > 0.0:
+        out[:] = math.nan
+        return
+    u3 = 1.0/d3
+    y0 = r0
+    y1 = r1 - L1_0*y0
+    y2 = r2 - L2_0*y0 - L2_1*y1
+    y3 = r3 - L3_0*y0 - L3_1*y1 - L3_2*y2
+    z3 = y3*u3
+    z2 = y2*u2 - L3_2*z3
+    z1 = y1*u1 - L2_1*z2 - L3_1*z3
+    z0 = y0*u0 - L1_0*z1 - L2_0*z2 - L3_0*z3
+    out[0] = z0
+    out[1] = z1
+    out[2] = z2
+    out[3] = z3

@@ -7,13 +7,7 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import (
-    cholesky_solve_inplace,
-    coulomb,
-    first_moments,
-    frames,
-    inverse_dynamics_ws,
-)
+from adaptarm.robots.planar import coulomb, frames
 
 
 @inline_kernel
@@ -1685,23 +1679,6 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
 
 
 @inline_kernel
-def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
-    """Fill ``out`` (6,) with ``M^-1 (tau - V - G - F)``; ``ws`` from ``planar.workspace``.
-
-    M(q) in closed form, the bias torques by Newton-Euler (cheaper than their closed
-    form, :func:`bias`: ``benchmarks/bench_kernels.py``).
-    """
-    frames(lengths, q, ws)
-    first_moments(lengths, pi, ws)
-    m = ws[9:9 + 6]
-    mass_matrix_frames(lengths, pi, ws, m)
-    inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, None, ws, out)
-    for i in range(6):
-        out[i] = tau[i] - out[i]
-    cholesky_solve_inplace(m, out, out, 6)
-
-
-@inline_kernel
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
     """Fill ``out`` (6, 36) with ``Y(q, qd, qd_r, qdd)`` (``ws`` unused)."""
     regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out)
@@ -1710,3 +1687,380 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
             out[i, j] = 0.0
         out[i, 24 + i] = qd[i]
         out[i, 24 + 6 + i] = coulomb(qd[i], mode, eps)
+
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (6,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
+
+    Straight-line code on scalars, no workspace round-trips: each link angle's cos and
+    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+    (``planar.inverse_dynamics_ws``'s roundings), then LDL^T without square roots. M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    """
+    l0 = lengths[0]
+    l1 = lengths[1]
+    l2 = lengths[2]
+    l3 = lengths[3]
+    l4 = lengths[4]
+    g = gravity
+    pi1 = pi[1]
+    pi2 = pi[2]
+    pi3 = pi[3]
+    pi4 = pi[4]
+    pi5 = pi[5]
+    pi6 = pi[6]
+    pi7 = pi[7]
+    pi8 = pi[8]
+    pi9 = pi[9]
+    pi10 = pi[10]
+    pi11 = pi[11]
+    pi12 = pi[12]
+    pi13 = pi[13]
+    pi14 = pi[14]
+    pi15 = pi[15]
+    pi16 = pi[16]
+    pi17 = pi[17]
+    pi18 = pi[18]
+    pi19 = pi[19]
+    pi20 = pi[20]
+    pi21 = pi[21]
+    pi22 = pi[22]
+    pi23 = pi[23]
+    qd0 = qd[0]
+    qd1 = qd[1]
+    qd2 = qd[2]
+    qd3 = qd[3]
+    qd4 = qd[4]
+    qd5 = qd[5]
+    fv0 = pi[24]*qd0
+    fc0 = pi[30]*coulomb(qd0, mode, eps)
+    fv1 = pi[25]*qd1
+    fc1 = pi[31]*coulomb(qd1, mode, eps)
+    fv2 = pi[26]*qd2
+    fc2 = pi[32]*coulomb(qd2, mode, eps)
+    fv3 = pi[27]*qd3
+    fc3 = pi[33]*coulomb(qd3, mode, eps)
+    fv4 = pi[28]*qd4
+    fc4 = pi[34]*coulomb(qd4, mode, eps)
+    fv5 = pi[29]*qd5
+    fc5 = pi[35]*coulomb(qd5, mode, eps)
+    phi = 0.0
+    phi += q[0]
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
+    phi += q[1]
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
+    phi += q[2]
+    c2 = math.cos(phi)
+    s2 = math.sin(phi)
+    phi += q[3]
+    c3 = math.cos(phi)
+    s3 = math.sin(phi)
+    phi += q[4]
+    c4 = math.cos(phi)
+    s4 = math.sin(phi)
+    phi += q[5]
+    c5 = math.cos(phi)
+    s5 = math.sin(phi)
+    c0_1 = c0*c1 + s0*s1
+    s0_1 = s1*c0 - c1*s0
+    c0_2 = c0*c2 + s0*s2
+    s0_2 = s2*c0 - c2*s0
+    c0_3 = c0*c3 + s0*s3
+    s0_3 = s3*c0 - c3*s0
+    c0_4 = c0*c4 + s0*s4
+    s0_4 = s4*c0 - c4*s0
+    c0_5 = c0*c5 + s0*s5
+    s0_5 = s5*c0 - c5*s0
+    c1_2 = c1*c2 + s1*s2
+    s1_2 = s2*c1 - c2*s1
+    c1_3 = c1*c3 + s1*s3
+    s1_3 = s3*c1 - c3*s1
+    c1_4 = c1*c4 + s1*s4
+    s1_4 = s4*c1 - c4*s1
+    c1_5 = c1*c5 + s1*s5
+    s1_5 = s5*c1 - c5*s1
+    c2_3 = c2*c3 + s2*s3
+    s2_3 = s3*c2 - c3*s2
+    c2_4 = c2*c4 + s2*s4
+    s2_4 = s4*c2 - c4*s2
+    c2_5 = c2*c5 + s2*s5
+    s2_5 = s5*c2 - c5*s2
+    c3_4 = c3*c4 + s3*s4
+    s3_4 = s4*c3 - c4*s3
+    c3_5 = c3*c5 + s3*s5
+    s3_5 = s5*c3 - c5*s3
+    c4_5 = c4*c5 + s4*s5
+    s4_5 = s5*c4 - c5*s4
+    x0 = (l0*l0)
+    x1 = l0*pi10*s0_2
+    x2 = l0*pi14*s0_3
+    x3 = l0*pi18*s0_4
+    x4 = l0*pi22*s0_5
+    x5 = l0*pi6*s0_1
+    x6 = c0_1*l0
+    x7 = pi5*x6
+    x8 = c0_2*l0
+    x9 = pi9*x8
+    x10 = c0_3*l0
+    x11 = pi13*x10
+    x12 = c0_4*l0
+    x13 = pi17*x12
+    x14 = c0_5*l0*pi21
+    x15 = l1*x6
+    x16 = pi12*x15
+    x17 = pi16*x15
+    x18 = pi20*x15
+    x19 = pi8*x15
+    x20 = l2*x8
+    x21 = pi12*x20
+    x22 = pi16*x20
+    x23 = pi20*x20
+    x24 = l3*x10
+    x25 = pi16*x24
+    x26 = pi20*x24
+    x27 = l4*pi20
+    x28 = x12*x27
+    x29 = (l1*l1)
+    x30 = l1*pi10*s1_2
+    x31 = l1*pi14*s1_3
+    x32 = l1*pi18*s1_4
+    x33 = l1*pi22*s1_5
+    x34 = c1_2*l1
+    x35 = pi9*x34
+    x36 = c1_3*l1
+    x37 = pi13*x36
+    x38 = c1_4*l1
+    x39 = pi17*x38
+    x40 = c1_5*l1*pi21
+    x41 = l2*x34
+    x42 = pi12*x41
+    x43 = pi16*x41
+    x44 = pi20*x41
+    x45 = l3*x36
+    x46 = pi16*x45
+    x47 = pi20*x45
+    x48 = x27*x38
+    x49 = (l2*l2)
+    x50 = l2*pi14*s2_3
+    x51 = l2*pi18*s2_4
+    x52 = l2*pi22*s2_5
+    x53 = c2_3*l2
+    x54 = pi13*x53
+    x55 = c2_4*l2
+    x56 = pi17*x55
+    x57 = c2_5*l2*pi21
+    x58 = l3*x53
+    x59 = pi16*x58
+    x60 = pi20*x58
+    x61 = x27*x55
+    x62 = (l3*l3)
+    x63 = l3*pi18*s3_4
+    x64 = l3*pi22*s3_5
+    x65 = c3_4*l3
+    x66 = pi17*x65
+    x67 = c3_5*l3*pi21
+    x68 = x27*x65
+    x69 = c4_5*l4*pi21
+    x70 = l4*pi22*s4_5
+    x71 = (l4*l4)*pi20 + pi19 + pi23 + 2.0*x69 - 2.0*x70
+    x72 = pi15 + pi16*x62 + pi20*x62 - 2.0*x63 - 2.0*x64 + 2.0*x66 + 2.0*x67 + 2.0*x68 + x71
+    x73 = (pi11 + pi12*x49 + pi16*x49 + pi20*x49 - 2.0*x50 - 2.0*x51 - 2.0*x52 + 2.0*x54 + 2.0*x56
+        + 2.0*x57 + 2.0*x59 + 2.0*x60 + 2.0*x61 + x72)
+    x74 = (pi12*x29 + pi16*x29 + pi20*x29 + pi7 + pi8*x29 - 2.0*x30 - 2.0*x31 - 2.0*x32 - 2.0*x33 +
+        2.0*x35 + 2.0*x37 + 2.0*x39 + 2.0*x40 + 2.0*x42 + 2.0*x43 + 2.0*x44 + 2.0*x46 + 2.0*x47 +
+        2.0*x48 + x73)
+    x75 = x14 - x4
+    x76 = x13 + x28 - x3 + x75
+    x77 = x11 - x2 + x25 + x26 + x76
+    x78 = -x1 + x21 + x22 + x23 + x77 + x9
+    x79 = -x33 + x40
+    x80 = -x32 + x39 + x48 + x79
+    x81 = -x31 + x37 + x46 + x47 + x80
+    x82 = -x30 + x35 + x42 + x43 + x44 + x73 + x81
+    x83 = -x52 + x57
+    x84 = -x51 + x56 + x61 + x83
+    x85 = -x50 + x54 + x59 + x60 + x72 + x84
+    x86 = x81 + x85
+    x87 = -x64 + x67
+    x88 = -x63 + x66 + x68 + x71 + x87
+    x89 = x84 + x88
+    x90 = x80 + x89
+    x91 = pi23 + x69 - x70
+    x92 = x87 + x91
+    x93 = x83 + x92
+    x94 = x79 + x93
+    m0_0 = (pi12*x0 + pi16*x0 + pi20*x0 + pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x11 + 2.0*x13 +
+        2.0*x14 + 2.0*x16 + 2.0*x17 + 2.0*x18 + 2.0*x19 - 2.0*x2 + 2.0*x21 + 2.0*x22 + 2.0*x23 +
+        2.0*x25 + 2.0*x26 + 2.0*x28 - 2.0*x3 - 2.0*x4 - 2.0*x5 + 2.0*x7 + x74 + 2.0*x9)
+    m0_1 = x16 + x17 + x18 + x19 - x5 + x7 + x74 + x78
+    m0_2 = x78 + x82
+    m0_3 = x77 + x86
+    m0_4 = x76 + x90
+    m0_5 = x75 + x94
+    m1_1 = x74
+    m1_2 = x82
+    m1_3 = x86
+    m1_4 = x90
+    m1_5 = x94
+    m2_2 = x73
+    m2_3 = x85
+    m2_4 = x89
+    m2_5 = x93
+    m3_3 = x72
+    m3_4 = x88
+    m3_5 = x92
+    m4_4 = x71
+    m4_5 = x91
+    m5_5 = pi23
+    w0 = qd0
+    v0 = w0*w0
+    rx0 = pi1*c0 - pi2*s0
+    nn0 = rx0*g
+    ax1 = -(l0*(v0*c0))
+    ay1 = g - l0*(v0*s0)
+    w1 = w0 + qd1
+    v1 = w1*w1
+    rx1 = pi5*c1 - pi6*s1
+    ry1 = pi5*s1 + pi6*c1
+    fx1 = pi4*ax1 - v1*rx1
+    fy1 = pi4*ay1 - v1*ry1
+    nn1 = rx1*ay1 - ry1*ax1
+    ax2 = ax1 - l1*(v1*c1)
+    ay2 = ay1 - l1*(v1*s1)
+    w2 = w1 + qd2
+    v2 = w2*w2
+    rx2 = pi9*c2 - pi10*s2
+    ry2 = pi9*s2 + pi10*c2
+    fx2 = pi8*ax2 - v2*rx2
+    fy2 = pi8*ay2 - v2*ry2
+    nn2 = rx2*ay2 - ry2*ax2
+    ax3 = ax2 - l2*(v2*c2)
+    ay3 = ay2 - l2*(v2*s2)
+    w3 = w2 + qd3
+    v3 = w3*w3
+    rx3 = pi13*c3 - pi14*s3
+    ry3 = pi13*s3 + pi14*c3
+    fx3 = pi12*ax3 - v3*rx3
+    fy3 = pi12*ay3 - v3*ry3
+    nn3 = rx3*ay3 - ry3*ax3
+    ax4 = ax3 - l3*(v3*c3)
+    ay4 = ay3 - l3*(v3*s3)
+    w4 = w3 + qd4
+    v4 = w4*w4
+    rx4 = pi17*c4 - pi18*s4
+    ry4 = pi17*s4 + pi18*c4
+    fx4 = pi16*ax4 - v4*rx4
+    fy4 = pi16*ay4 - v4*ry4
+    nn4 = rx4*ay4 - ry4*ax4
+    ax5 = ax4 - l4*(v4*c4)
+    ay5 = ay4 - l4*(v4*s4)
+    w5 = w4 + qd5
+    v5 = w5*w5
+    rx5 = pi21*c5 - pi22*s5
+    ry5 = pi21*s5 + pi22*c5
+    fx5 = pi20*ax5 - v5*rx5
+    fy5 = pi20*ay5 - v5*ry5
+    nn5 = rx5*ay5 - ry5*ax5
+    b5 = nn5
+    gx5 = fx5
+    gy5 = fy5
+    b4 = nn4 + b5 + l4*(c4*gy5 - s4*gx5)
+    gx4 = gx5 + fx4
+    gy4 = gy5 + fy4
+    b3 = nn3 + b4 + l3*(c3*gy4 - s3*gx4)
+    gx3 = gx4 + fx3
+    gy3 = gy4 + fy3
+    b2 = nn2 + b3 + l2*(c2*gy3 - s2*gx3)
+    gx2 = gx3 + fx2
+    gy2 = gy3 + fy2
+    b1 = nn1 + b2 + l1*(c1*gy2 - s1*gx2)
+    gx1 = gx2 + fx1
+    gy1 = gy2 + fy1
+    b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
+    r0 = tau[0] - (b0 + fv0 + fc0)
+    r1 = tau[1] - (b1 + fv1 + fc1)
+    r2 = tau[2] - (b2 + fv2 + fc2)
+    r3 = tau[3] - (b3 + fv3 + fc3)
+    r4 = tau[4] - (b4 + fv4 + fc4)
+    r5 = tau[5] - (b5 + fv5 + fc5)
+    d0 = m0_0
+    if not d0 > 0.0:
+        out[:] = math.nan
+        return
+    u0 = 1.0/d0
+    e1_0 = m0_1
+    L1_0 = e1_0*u0
+    e2_0 = m0_2
+    L2_0 = e2_0*u0
+    e3_0 = m0_3
+    L3_0 = e3_0*u0
+    e4_0 = m0_4
+    L4_0 = e4_0*u0
+    e5_0 = m0_5
+    L5_0 = e5_0*u0
+    d1 = m1_1 - L1_0*e1_0
+    if not d1 > 0.0:
+        out[:] = math.nan
+        return
+    u1 = 1.0/d1
+    e2_1 = m1_2 - L2_0*e1_0
+    L2_1 = e2_1*u1
+    e3_1 = m1_3 - L3_0*e1_0
+    L3_1 = e3_1*u1
+    e4_1 = m1_4 - L4_0*e1_0
+    L4_1 = e4_1*u1
+    e5_1 = m1_5 - L5_0*e1_0
+    L5_1 = e5_1*u1
+    d2 = m2_2 - L2_0*e2_0 - L2_1*e2_1
+    if not d2 > 0.0:
+        out[:] = math.nan
+        return
+    u2 = 1.0/d2
+    e3_2 = m2_3 - L3_0*e2_0 - L3_1*e2_1
+    L3_2 = e3_2*u2
+    e4_2 = m2_4 - L4_0*e2_0 - L4_1*e2_1
+    L4_2 = e4_2*u2
+    e5_2 = m2_5 - L5_0*e2_0 - L5_1*e2_1
+    L5_2 = e5_2*u2
+    d3 = m3_3 - L3_0*e3_0 - L3_1*e3_1 - L3_2*e3_2
+    if not d3 > 0.0:
+        out[:] = math.nan
+        return
+    u3 = 1.0/d3
+    e4_3 = m3_4 - L4_0*e3_0 - L4_1*e3_1 - L4_2*e3_2
+    L4_3 = e4_3*u3
+    e5_3 = m3_5 - L5_0*e3_0 - L5_1*e3_1 - L5_2*e3_2
+    L5_3 = e5_3*u3
+    d4 = m4_4 - L4_0*e4_0 - L4_1*e4_1 - L4_2*e4_2 - L4_3*e4_3
+    if not d4 > 0.0:
+        out[:] = math.nan
+        return
+    u4 = 1.0/d4
+    e5_4 = m4_5 - L5_0*e4_0 - L5_1*e4_1 - L5_2*e4_2 - L5_3*e4_3
+    L5_4 = e5_4*u4
+    d5 = m5_5 - L5_0*e5_0 - L5_1*e5_1 - L5_2*e5_2 - L5_3*e5_3 - L5_4*e5_4
+    if not d5 > 0.0:
+        out[:] = math.nan
+        return
+    u5 = 1.0/d5
+    y0 = r0
+    y1 = r1 - L1_0*y0
+    y2 = r2 - L2_0*y0 - L2_1*y1
+    y3 = r3 - L3_0*y0 - L3_1*y1 - L3_2*y2
+    y4 = r4 - L4_0*y0 - L4_1*y1 - L4_2*y2 - L4_3*y3
+    y5 = r5 - L5_0*y0 - L5_1*y1 - L5_2*y2 - L5_3*y3 - L5_4*y4
+    z5 = y5*u5
+    z4 = y4*u4 - L5_4*z5
+    z3 = y3*u3 - L4_3*z4 - L5_3*z5
+    z2 = y2*u2 - L3_2*z3 - L4_2*z4 - L5_2*z5
+    z1 = y1*u1 - L2_1*z2 - L3_1*z3 - L4_1*z4 - L5_1*z5
+    z0 = y0*u0 - L1_0*z1 - L2_0*z2 - L3_0*z3 - L4_0*z4 - L5_0*z5
+    out[0] = z0
+    out[1] = z1
+    out[2] = z2
+    out[3] = z3
+    out[4] = z4
+    out[5] = z5
