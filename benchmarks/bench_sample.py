@@ -152,7 +152,7 @@ def metrics_and_reading(model, data, s, calls):
     for k in range(calls):
         x[0] += 1e-9
         acc += measure(x, k, model.faults, s.q, s.qd)
-        accumulate_metrics(data.metrics, s.q_ref, x, 6e-4, False)
+        accumulate_metrics(data.metrics, s.q_ref, x, s.tau, 6e-4, False)
     return acc
 
 
