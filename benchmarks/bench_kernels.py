@@ -4,8 +4,9 @@ Usage: ``python benchmarks/bench_kernels.py [--calls N]``
 
 For n = 1 .. 6 joints (random arm, lengths a tuple as the loop has them) times
 forward dynamics (closed form: straight-line scalar code, M in closed form, bias by
-Newton-Euler unrolled, ``trig.cos_sin``), the regressor, the mass matrix and the bias torques (closed form: Christoffel, without
-friction; generic: Newton-Euler with friction) of :mod:`adaptarm.robots.planar`
+Newton-Euler unrolled, ``trig.cos_sin``), the regressor, the mass matrix and the bias
+torques (closed form: Christoffel, without friction; generic: Newton-Euler with
+friction) of :mod:`adaptarm.robots.planar`
 (generic) and :mod:`adaptarm.robots.planar_closed` (generated), ``--calls`` calls at a
 state that changes every call, best of 5; prints ns a call and the ratio.
 """
