@@ -8,7 +8,7 @@ import pytest
 
 from adaptarm.enums import Coulomb
 from adaptarm.robots import planar as pl
-from adaptarm.robots import planar_closed, trig
+from adaptarm.robots import planar_closed
 from adaptarm.robots.planar_closed import MODULES
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -134,41 +134,3 @@ def test_every_committed_module_is_what_the_generator_writes():
     gen = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(gen)
     assert gen.main(["--check"]) == 0
-
-
-def _angles():
-    """Random, near multiples of pi/4, tiny, at and beyond the limit, NaN (no inf: math.cos
-    raises on it in Python, in the generic kernels too)."""
-    rng = np.random.default_rng(7)
-    quarter = np.arange(-400, 401) * (np.pi / 4)
-    return np.concatenate([rng.uniform(-7, 7, 20000), rng.uniform(-1e5, 1e5, 20000), quarter,
-                           np.nextafter(quarter, np.inf), np.nextafter(quarter, -np.inf),
-                           [0.0, -0.0, 5e-324, 1e-300, 99999.99, -99999.99, 1e5, -1e5, 3e5,
-                            1e300, np.nan]])
-
-
-def test_cos_sin_agrees_with_math_to_half_an_ulp_of_one():
-    """The forward dynamics' cos and sin: within 2^-53 of math's below 1e5, math's beyond."""
-    import math
-
-    for x in _angles():
-        c, s = trig.cos_sin(float(x))
-        if not abs(x) < trig.LIMIT:  # math's own, NaN included
-            np.testing.assert_array_equal([c, s], [math.cos(x), math.sin(x)])
-            continue
-        assert abs(c - math.cos(x)) <= 2.0 ** -53 and abs(s - math.sin(x)) <= 2.0 ** -53, x
-
-
-def test_cos_sin_compiled_equals_python():
-    from numba import njit
-
-    @njit(error_model="numpy")
-    def many(xs, out):
-        for i in range(xs.shape[0]):
-            out[i, 0], out[i, 1] = trig.cos_sin(xs[i])
-
-    xs = _angles()
-    compiled, python = np.empty((len(xs), 2)), np.empty((len(xs), 2))
-    many(xs, compiled)
-    many.py_func(xs, python)
-    np.testing.assert_array_equal(compiled, python)

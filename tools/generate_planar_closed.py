@@ -148,7 +148,7 @@ def _body(arm: Arm, outputs, lines, from_ws, every_angle=False):
     """CSE over ``outputs`` (list of (target, expr)); append the statements to ``lines``.
 
     ``every_angle``: the cos and sin of every absolute angle, used or not (the code
-    that follows reads them), by ``trig.cos_sin`` instead of ``math``.
+    that follows reads them).
     """
     pr = Printer()
     exprs = [e for _, e in outputs]
@@ -156,7 +156,7 @@ def _body(arm: Arm, outputs, lines, from_ws, every_angle=False):
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in subs))
     if every_angle:
         used |= set(arm.ca)
-    _trig_lines(arm, used, lines, from_ws, every_angle)
+    _trig_lines(arm, used, lines, from_ws)
     for s, e in subs:
         lines.append(_statement(str(s), pr.doprint(e)))
     for (target, _), e in zip(outputs, reduced, strict=True):
@@ -173,11 +173,11 @@ def _statement(target, expr):
                          break_on_hyphens=False)
 
 
-def _trig_lines(arm: Arm, used, lines, from_ws, fast=False):
+def _trig_lines(arm: Arm, used, lines, from_ws):
     """The cos and sin the expressions use, relative ones from the absolute ones.
 
-    The absolute ones by ``math`` (``fast``: ``trig.cos_sin``) or (``from_ws``) read
-    from rows 0 and 1 of ``ws`` (``planar.frames``).
+    The absolute ones by ``math`` or (``from_ws``) read from rows 0 and 1 of ``ws``
+    (``planar.frames``).
     """
     n = arm.n
     need_abs = set()
@@ -195,9 +195,7 @@ def _trig_lines(arm: Arm, used, lines, from_ws, fast=False):
         lines.append("    phi = 0.0")
     for k in range(n if need_abs and not from_ws else 0):
         lines.append(f"    phi += q[{k}]")
-        if k in need_abs and fast:
-            lines.append(f"    c{k}, s{k} = cos_sin(phi)")
-        elif k in need_abs:
+        if k in need_abs:
             lines.append(f"    c{k} = math.cos(phi)")
             lines.append(f"    s{k} = math.sin(phi)")
         if k == max(need_abs, default=-1):
@@ -321,7 +319,7 @@ def _forward_dynamics(arm: Arm, m):
 
 
 FD_DOC = """Straight-line code on scalars, no workspace round-trips: each link angle's cos
-and sin once (``trig.cos_sin``), M(q) in closed form, the bias torques by Newton-Euler unrolled
+and sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
 (``planar.inverse_dynamics_ws``'s roundings), then {solve}. M not positive definite
 (NaN included) gives NaN, as the generic kernel's Cholesky does."""
 SOLVES = {True: "the adjugate over the determinant (one division; Sylvester's criterion)",
@@ -405,7 +403,6 @@ import math
 
 from adaptarm.jit import inline_kernel
 from adaptarm.robots.planar import coulomb, frames
-from adaptarm.robots.trig import cos_sin
 '''
 
 

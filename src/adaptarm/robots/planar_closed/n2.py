@@ -8,7 +8,6 @@ import math
 
 from adaptarm.jit import inline_kernel
 from adaptarm.robots.planar import coulomb, frames
-from adaptarm.robots.trig import cos_sin
 
 
 @inline_kernel
@@ -139,10 +138,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     """Fill ``out`` (2,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
 
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
-    sin once (``trig.cos_sin``), M(q) in closed form, the bias torques by Newton-Euler
-    unrolled (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the
-    determinant (one division; Sylvester's criterion). M not positive definite (NaN
-    included) gives NaN, as the generic kernel's Cholesky does.
+    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+    (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the determinant
+    (one division; Sylvester's criterion). M not positive definite (NaN included) gives
+    NaN, as the generic kernel's Cholesky does.
     """
     l0 = lengths[0]
     g = gravity
@@ -161,9 +160,11 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     fc1 = pi[11]*coulomb(qd1, mode, eps)
     phi = 0.0
     phi += q[0]
-    c0, s0 = cos_sin(phi)
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
     phi += q[1]
-    c1, s1 = cos_sin(phi)
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
     c0_1 = c0*c1 + s0*s1
     s0_1 = s1*c0 - c1*s0
     x0 = c0_1*l0*pi5

@@ -8,7 +8,6 @@ import math
 
 from adaptarm.jit import inline_kernel
 from adaptarm.robots.planar import coulomb, frames
-from adaptarm.robots.trig import cos_sin
 
 
 @inline_kernel
@@ -1695,10 +1694,9 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     """Fill ``out`` (6,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
 
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
-    sin once (``trig.cos_sin``), M(q) in closed form, the bias torques by Newton-Euler
-    unrolled (``planar.inverse_dynamics_ws``'s roundings), then LDL^T without square
-    roots. M not positive definite (NaN included) gives NaN, as the generic kernel's
-    Cholesky does.
+    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
+    (``planar.inverse_dynamics_ws``'s roundings), then LDL^T without square roots. M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
     """
     l0 = lengths[0]
     l1 = lengths[1]
@@ -1749,17 +1747,23 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     fc5 = pi[35]*coulomb(qd5, mode, eps)
     phi = 0.0
     phi += q[0]
-    c0, s0 = cos_sin(phi)
+    c0 = math.cos(phi)
+    s0 = math.sin(phi)
     phi += q[1]
-    c1, s1 = cos_sin(phi)
+    c1 = math.cos(phi)
+    s1 = math.sin(phi)
     phi += q[2]
-    c2, s2 = cos_sin(phi)
+    c2 = math.cos(phi)
+    s2 = math.sin(phi)
     phi += q[3]
-    c3, s3 = cos_sin(phi)
+    c3 = math.cos(phi)
+    s3 = math.sin(phi)
     phi += q[4]
-    c4, s4 = cos_sin(phi)
+    c4 = math.cos(phi)
+    s4 = math.sin(phi)
     phi += q[5]
-    c5, s5 = cos_sin(phi)
+    c5 = math.cos(phi)
+    s5 = math.sin(phi)
     c0_1 = c0*c1 + s0*s1
     s0_1 = s1*c0 - c1*s0
     c0_2 = c0*c2 + s0*s2
