@@ -78,8 +78,9 @@ def test_plan_without_a_cache_interprets_and_builds(monkeypatch):
 
 def test_a_urdf_arm_runs_pinocchio_while_its_loop_builds(monkeypatch):
     """While the compiled loop builds, a URDF run takes Pinocchio's dynamics (the tree
-    kernels interpreted cost ~30 ms a sample); its record is the compiled one's to 1e-9.
-    A planar arm keeps its own plant (bit for bit, above)."""
+    kernels interpreted cost ~30 ms a sample): every held interval is integrated by
+    Pinocchio; its record is the compiled one's to 1e-9. A planar arm keeps its own
+    plant (bit for bit, above)."""
     import adaptarm
     from adaptarm import precompile
     from adaptarm.engine import interim_model
@@ -95,12 +96,17 @@ def test_a_urdf_arm_runs_pinocchio_while_its_loop_builds(monkeypatch):
     monkeypatch.setenv("ADAPTARM_BACKGROUND_COMPILE", "1")
     monkeypatch.setattr(precompile, "available", lambda dispatcher, args: False)
     monkeypatch.setattr(precompile, "running", lambda sig: True)  # a build is under way
-    start = time.perf_counter()
+    held, hold = [], PinocchioPlant.hold_torque
+
+    def counted(self, *args):
+        held.append(1)
+        hold(self, *args)
+
+    monkeypatch.setattr(PinocchioPlant, "hold_torque", counted)
     interim = adaptarm.simulate(cfg)
-    seconds = time.perf_counter() - start
     assert (interim.engine, compiled.engine) == ("python", "compiled")
     samples = len(interim.arrays["t"])
-    assert samples == len(compiled.arrays["t"]) and seconds / samples < 10e-3
+    assert samples == len(compiled.arrays["t"]) and len(held) == samples
     assert np.allclose(interim.arrays["q"], compiled.arrays["q"], rtol=0, atol=1e-9)
     assert np.allclose(interim.final_p_hat, compiled.final_p_hat, rtol=1e-9, atol=1e-12)
 
