@@ -123,3 +123,27 @@ def test_the_write_probe_survives_a_sweep_cleaning_the_folder(tmp_path, monkeypa
     monkeypatch.setattr(outpaths, "tempfile", types.SimpleNamespace(mkstemp=mkstemp))
     assert check_output_dir(tmp_path / "shared") == tmp_path / "shared"
     assert list((tmp_path / "shared").iterdir()) == []
+
+
+def test_a_ctrl_c_during_a_held_write_is_raised_after_it(tmp_path):
+    # xarray's NetCDF writer interrupted half-way deadlocks in its own clean-up: the
+    # record's write holds a Ctrl-C until the file is complete, then raises it.
+    import signal
+
+    import xarray as xr
+
+    from adaptarm.fileio import write_netcdf
+
+    class Interrupting(xr.Dataset):
+        __slots__ = ()
+
+        def to_netcdf(self, path, **kw):
+            signal.raise_signal(signal.SIGINT)  # arrives inside the write
+            return super().to_netcdf(path, **kw)
+
+    ds = Interrupting({"x": ("t", [1.0, 2.0])})
+    with pytest.raises(KeyboardInterrupt):
+        write_netcdf(ds, tmp_path / "r.nc")
+    assert xr.load_dataset(tmp_path / "r.nc")["x"].values.tolist() == [1.0, 2.0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.nc"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

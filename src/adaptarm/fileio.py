@@ -31,7 +31,9 @@ import errno
 import json
 import os
 import re
+import signal
 import tempfile
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -242,3 +244,33 @@ def save_figures(figures: dict, folder, *, dpi: int = 110, formats=("png",)) -> 
         for fig in figures.values():
             plt.close(fig)
     return written
+
+
+@contextlib.contextmanager
+def interrupts_held() -> Iterator[None]:
+    """Hold a Ctrl-C (SIGINT) until the block has finished, then raise it.
+
+    For a library's write that an interrupt half-way would leave holding its lock
+    (xarray's NetCDF writer then deadlocks in its own clean-up). Outside the main
+    thread, or where SIGINT has another handler than Python's, the block runs as is.
+    """
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield
+        return
+    caught = []
+    signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if caught:
+        raise KeyboardInterrupt
+
+
+def write_netcdf(dataset, target) -> Path:
+    """Write an xarray Dataset as NetCDF (netCDF4) atomically, a Ctrl-C held until done."""
+    with interrupts_held(), atomic_path(target) as tmp:
+        dataset.to_netcdf(tmp, engine="netcdf4")
+    return Path(target)
+

@@ -213,12 +213,11 @@ class SimulationResult:
         sees the old file or the new one, never a part; the record comes first, so a
         failure drawing the plots leaves it written.
         """
-        from adaptarm.fileio import atomic_path, save_figures, write_json
+        from adaptarm.fileio import save_figures, write_json, write_netcdf
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        with atomic_path(out / "run.nc") as tmp:
-            self.to_dataset().to_netcdf(tmp, engine="netcdf4")
+        write_netcdf(self.to_dataset(), out / "run.nc")
         write_json(out / "metrics.json", self.metrics)
         if plots:
             save_figures(self.plot(), out, dpi=110)

@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import os
 import pickle
+import signal
 import tempfile
 from pathlib import Path
 
@@ -24,7 +25,7 @@ _loaded: dict = {}
 
 
 def _warm() -> None:
-    """A drawing process's start: the imports its first figure would pay."""
+    """A drawing process's first job: the imports its first figure would pay."""
     import matplotlib.pyplot  # noqa: F401
 
 
@@ -62,8 +63,10 @@ class FigurePool:
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
 
+            # the processes ignore Ctrl-C: this one stops them (close), with no traceback
             self._pool = ProcessPoolExecutor(
-                max_workers=workers, initializer=_warm,
+                max_workers=workers, initializer=signal.signal,
+                initargs=(signal.SIGINT, signal.SIG_IGN),
                 mp_context=multiprocessing.get_context("spawn"))
             for _ in range(workers):  # start them now, not at the first figure
                 self._pool.submit(_warm)

@@ -49,14 +49,13 @@ def save_runs(results, out: Path, *, skip=()) -> list:
 
     Runs whose id is in ``skip`` are left out; returns the ids written.
     """
-    from adaptarm.fileio import atomic_path
+    from adaptarm.fileio import write_netcdf
 
     written = []
     for rid, res in results.items():
         if rid in skip:
             continue
-        with atomic_path(out / "runs" / f"{rid}.nc") as tmp:
-            res.to_dataset().to_netcdf(tmp, engine="netcdf4")
+        write_netcdf(res.to_dataset(), out / "runs" / f"{rid}.nc")
         written.append(rid)
     return written
 
@@ -119,7 +118,9 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
         Processes that draw the figures while this one writes the runs and the
         animation, then draws what they have not begun
         (:class:`~adaptarm.experiments.drawing.FigurePool`); 0 draws them all here.
-        Default: one on a machine with more than one core, else 0. While the compiled
+        Default: one on a machine with more than one core, else 0. The processes
+        are spawned: a script that calls this with ``workers >= 1`` needs the usual
+        ``if __name__ == "__main__":`` guard (``multiprocessing``'s rule). While the compiled
         loop is still building (a cold cache), this process writes each record, and the
         animation once its two runs exist, between the runs.
 

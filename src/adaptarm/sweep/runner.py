@@ -207,7 +207,7 @@ def _keep_bytes(base, k) -> float:
 
 
 def _keep(spec, base, table, out: Path, k: int) -> list[int]:
-    from adaptarm.fileio import atomic_path
+    from adaptarm.fileio import write_netcdf
     from adaptarm.simulate import simulate
     from adaptarm.sweep.spec import run_values
 
@@ -217,9 +217,8 @@ def _keep(spec, base, table, out: Path, k: int) -> list[int]:
     ids = ok.nsmallest(k, "ise")["run_id"].astype(int).tolist()
     (out / "runs").mkdir(exist_ok=True)
     for rid in ids:
-        with atomic_path(out / "runs" / f"run-{rid}.nc") as tmp:
-            simulate(base.with_changes(run_values(spec, rid))).to_dataset().to_netcdf(
-                tmp, engine="netcdf4")
+        write_netcdf(simulate(base.with_changes(run_values(spec, rid))).to_dataset(),
+                     out / "runs" / f"run-{rid}.nc")
     return ids
 
 
