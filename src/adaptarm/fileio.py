@@ -18,10 +18,13 @@ package):
 
 Example, for any library that writes to a path or to a file object::
 
-    with atomic_path(out / "run.nc") as tmp:
-        ds.to_netcdf(tmp)
+    with atomic_path(out / "arm.gif") as tmp:
+        animation.save(tmp)
     with atomic_file(out / "table.csv", "w") as f:
         df.to_csv(f, index=False)
+
+A NetCDF record goes through :func:`write_netcdf`, which is ``atomic_path`` with a
+Ctrl-C held until the file is complete (:func:`interrupts_held`).
 """
 
 from __future__ import annotations

@@ -19,8 +19,8 @@ def check_out_dir(out_dir) -> Path:
     from adaptarm.outpaths import check_output_dir
 
     out = check_output_dir(out_dir, option="--out", what="the reproduction")
-    runs = check_output_dir(out / "runs", option="--out")
-    return runs.parent
+    check_output_dir(out / "runs", option="--out")
+    return out
 
 
 def write_metrics(results, path) -> Path:
