@@ -25,20 +25,109 @@ to build, and 0-2 % faster; the ur5-payload loop 155 -> 97 s, 1-2 % faster (112 
 in a later measurement, after ABA's scratch joined its workspace; ``docs/benchmarks.md``).
 
 ``cache=True``: a second process loads machine code from ``__pycache__`` instead of
-compiling. ``error_model="numpy"``: division follows IEEE (inf/NaN) instead of
-raising, which removes a branch from every division in the hot path; the loop
-checks for non-finite states itself (the interpreted engine runs under
-``numpy.errstate(all="ignore")`` to match). No ``fastmath``: results stay
+compiling. Numba keys a function's cache by its own source file only, but the loop's
+machine code holds every piece inlined into it, from a dozen files: after an upgrade
+that changed only ``robots/planar_closed/n3.py``, Numba would load the old loop (it
+did, on CI: the interpreted engine then disagreed with it). So every cache of this
+package is keyed by the contents of all its compiled core too (:data:`KERNEL_SOURCES`,
+:func:`kernel_sources_digest`): any change there builds everything anew.
+
+``error_model="numpy"``: division follows IEEE (inf/NaN) instead of raising, which
+removes a branch from every division in the hot path; the loop checks for non-finite
+states itself (the interpreted engine runs under ``numpy.errstate(all="ignore")`` to
+match). No ``fastmath``: results stay
 bit-reproducible.
 """
 
 import contextlib
+import functools
+import hashlib
+import os
+from pathlib import Path
 
 from numba import njit, types
 from numba.core import cgutils, config, ir, ir_utils
+from numba.core.caching import CompileResultCacheImpl, FunctionCache
 from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
+
+#: The package's compiled core, relative to the package: every file whose code the
+#: compiled functions hold (the kernels, and the enumerations and structures they use).
+#: Folders stand for every ``.py`` file under them. ``tests/test_jit.py`` checks that
+#: every module with a kernel, and every module of the package such a module imports
+#: (but for the Python-side ones it lists), is covered.
+KERNEL_SOURCES = ("control", "plants", "robots", "enums.py", "jit.py", "metrics.py",
+                  "simulate.py", "structures.py", "trajectories.py")
+
+
+def kernel_source_files(root) -> list:
+    """The files :data:`KERNEL_SOURCES` names under ``root`` (a copy of the package), sorted."""
+    root = Path(root)
+    files = []
+    for name in KERNEL_SOURCES:
+        path = root / name
+        files += sorted(path.rglob("*.py")) if path.is_dir() else [path]
+    return sorted(files)
+
+
+def kernel_sources_digest(root) -> str:
+    """SHA-256 of the compiled core's files under ``root`` (their names and contents).
+
+    A file that cannot be read counts as different each time: no cache is then reused,
+    so nothing stale is loaded.
+    """
+    root = Path(root)
+    digest = hashlib.sha256()
+    for path in kernel_source_files(root):
+        try:
+            body = path.read_bytes()
+        except OSError:
+            body = os.urandom(32)
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(hashlib.sha256(body).digest())
+    return digest.hexdigest()
+
+
+@functools.cache
+def _this_core() -> str:
+    """:func:`kernel_sources_digest` of this package, once a process."""
+    return kernel_sources_digest(Path(__file__).parent)
+
+
+class _CoreStampedLocator:
+    """A Numba cache locator whose source stamp is also the compiled core's digest."""
+
+    def __init__(self, inner):
+        self._inner = inner
+
+    def __getattr__(self, name):
+        return getattr(self._inner, name)
+
+    def get_source_stamp(self):
+        return (self._inner.get_source_stamp(), _this_core())
+
+
+class _CoreStampedImpl(CompileResultCacheImpl):
+    def __init__(self, py_func):
+        super().__init__(py_func)
+        self._locator = _CoreStampedLocator(self._locator)
+
+
+class _CoreStampedCache(FunctionCache):
+    """Numba's function cache, valid only for the compiled core it was built from."""
+
+    _impl_class = _CoreStampedImpl
+
+
+def _core_cached(decorator):
+    """``decorator`` (``njit(cache=True, ...)``) with its cache keyed by the whole core."""
+    def wrap(fn):
+        disp = decorator(fn)
+        if isinstance(disp, CPUDispatcher):  # not under NUMBA_DISABLE_JIT
+            disp._cache = _CoreStampedCache(disp.py_func)
+        return disp
+    return wrap
 
 
 def _as(disp, cls):
@@ -73,13 +162,14 @@ def _entry(decorator):
     return lambda fn: _as(decorator(fn), _EntryDispatcher)
 
 
-kernel = _entry(njit(cache=True, error_model="numpy"))
+kernel = _entry(_core_cached(njit(cache=True, error_model="numpy")))
 #: The loop's entry point: a :data:`kernel` that releases the GIL while it runs, so that
 #: threads run several loops at once (:func:`adaptarm.batch.simulate_batch`).
-loop_kernel = _entry(njit(cache=True, error_model="numpy", nogil=True))
-_inlined = njit(cache=True, error_model="numpy", forceinline=True,  # LLVM alwaysinline
-               no_cpython_wrapper=True, no_cfunc_wrapper=True)  # never called from Python
-_called = njit(cache=True, error_model="numpy", no_cpython_wrapper=True, no_cfunc_wrapper=True)
+loop_kernel = _entry(_core_cached(njit(cache=True, error_model="numpy", nogil=True)))
+_inlined = _core_cached(njit(cache=True, error_model="numpy", forceinline=True,  # alwaysinline
+                             no_cpython_wrapper=True, no_cfunc_wrapper=True))  # no Python
+_called = _core_cached(njit(cache=True, error_model="numpy", no_cpython_wrapper=True,
+                            no_cfunc_wrapper=True))
 
 
 def unowned(x):

@@ -1,0 +1,148 @@
+"""The compiled code's disk cache (:mod:`adaptarm.jit`): valid only for the sources it was
+built from, every file of the compiled core, not only the function's own file.
+
+Numba keys a function's cache by that function's file. The loop inlines pieces from a
+dozen files, so an upgrade that changed one of them (and not ``simulate.py``) loaded the
+old loop: CI's interpreted-equals-compiled test caught it.
+"""
+
+import ast
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+import adaptarm
+from adaptarm import jit
+
+PACKAGE = Path(adaptarm.__file__).parent
+#: Decorators that make compiled code (adaptarm.jit's, and Numba's own extension points).
+COMPILING = {"kernel", "loop_kernel", "inline_kernel", "call_kernel", "overload",
+             "intrinsic", "register_jitable", "njit", "jit"}
+#: Modules of the package that modules of the core import for Python-side work only
+#: (building a run's inputs, its result, the engine choice), never from compiled code.
+PYTHON_SIDE = {"adaptarm.results", "adaptarm.inputs", "adaptarm.engine"}
+
+
+def _module(path: Path) -> str:
+    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _file_of(module: str):
+    base = PACKAGE.parent.joinpath(*module.split("."))
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _imported(path: Path) -> set:
+    """The package's modules that ``path`` imports anywhere (functions included)."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and \
+                (node.module or "").startswith("adaptarm"):
+            found.add(node.module)
+            found |= {f"{node.module}.{a.name}" for a in node.names
+                      if _file_of(f"{node.module}.{a.name}")}
+        elif isinstance(node, ast.Import):
+            found |= {a.name for a in node.names if a.name.startswith("adaptarm")}
+    return found
+
+
+def _compiles(path: Path) -> bool:
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for dec in node.decorator_list:
+                target = dec.func if isinstance(dec, ast.Call) else dec
+                name = target.attr if isinstance(target, ast.Attribute) else \
+                    getattr(target, "id", None)
+                if name in COMPILING:
+                    return True
+    return False
+
+
+def test_every_module_with_compiled_code_and_what_it_imports_is_in_the_core():
+    core = set(jit.kernel_source_files(PACKAGE))
+    holders = [p for p in PACKAGE.rglob("*.py") if _compiles(p)]
+    assert len(holders) >= 20  # the parse found the kernels
+    assert not [str(p) for p in holders if p not in core], \
+        "compiled code outside adaptarm.jit.KERNEL_SOURCES"
+    outside = sorted({(p.relative_to(PACKAGE).as_posix(), m)
+                      for p in core for m in _imported(p)
+                      if m not in PYTHON_SIDE and m != "adaptarm"
+                      and _file_of(m) is not None and _file_of(m) not in core})
+    assert not outside, f"the core imports modules outside KERNEL_SOURCES: {outside}"
+
+
+def _copy_package(dest: Path) -> Path:
+    shutil.copytree(PACKAGE, dest / "adaptarm",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+    return dest / "adaptarm"
+
+
+def test_the_digest_changes_with_every_core_file_and_with_no_other(tmp_path):
+    root = _copy_package(tmp_path)
+    before = jit.kernel_sources_digest(root)
+    core = jit.kernel_source_files(root)
+    assert root / "robots" / "planar_closed" / "n3.py" in core
+    assert root / "enums.py" in core
+    for path in core:
+        text = path.read_bytes()
+        path.write_bytes(text + b"\n")
+        assert jit.kernel_sources_digest(root) != before, path
+        path.write_bytes(text)
+    assert jit.kernel_sources_digest(root) == before
+    (root / "robots" / "new_family.py").write_text("X = 1\n")
+    assert jit.kernel_sources_digest(root) != before
+    (root / "robots" / "new_family.py").unlink()
+    for path in (root / "cli" / "run.py", root / "config" / "settings.py"):
+        path.write_text(path.read_text() + "\n# a comment\n")
+    assert jit.kernel_sources_digest(root) == before
+
+
+_PROBE = textwrap.dedent('''
+    from adaptarm.enums import Coulomb
+    from adaptarm.jit import kernel
+    from adaptarm.robots.planar import coulomb
+
+
+    @kernel
+    def probe(x):
+        return coulomb(x, Coulomb.TANH, 0.5)
+''')
+_CALL = ("from adaptarm.control._probe import probe; v = probe(0.3); "
+         "print(repr(v), probe.stats.cache_hits.get(probe.signatures[0], 0))")
+
+
+@pytest.mark.slow
+def test_a_kernel_is_built_anew_when_a_piece_it_inlines_changes_in_another_file(tmp_path):
+    """The failure CI met, in small: a kernel whose own file did not change, inlining a
+    piece (``coulomb``) from a file that did, run from Numba's disk cache."""
+    root = _copy_package(tmp_path / "src")
+    (root / "control" / "_probe.py").write_text(_PROBE)
+    env = {**os.environ, "PYTHONPATH": str(tmp_path / "src"),
+           "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "PYTHONDONTWRITEBYTECODE": "1"}
+
+    def run():
+        out = subprocess.run([sys.executable, "-c", _CALL], env=env, capture_output=True,
+                             text=True, timeout=300, cwd=tmp_path)
+        assert out.returncode == 0, out.stderr
+        value, hits = out.stdout.split()
+        return float(value), int(hits)
+
+    first = run()
+    assert first[1] == 0 and first[0] == pytest.approx(0.5370495669980353, rel=1e-15)
+    assert run() == (first[0], 1)  # nothing changed: loaded from the cache
+    planar = root / "robots" / "planar.py"
+    text = planar.read_text()
+    assert text.count("return em / (em + 2.0)") == 1
+    planar.write_text(text.replace("return em / (em + 2.0)", "return 0.5 * em / (em + 2.0)"))
+    changed = run()
+    assert changed == (pytest.approx(0.5 * first[0], rel=1e-15), 0)  # built anew
+    assert run() == (changed[0], 1)
