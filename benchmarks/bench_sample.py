@@ -80,8 +80,8 @@ def split(model, data, s, calls):
     acc = 0.0
     for _ in range(calls):
         s.y[0, 0] += 1e-9
-        parameter_regressor(s.y, ctrl.a_unknown, ctrl.pi_known, s.w, s.known)
-        computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.tau)
+        parameter_regressor(s.y, ctrl, s.w, s.known)
+        computed_torque(s.y, ctrl, ctl.p_hat, s.tau)
         acc += s.tau[0] + s.w[0, 0]
     return acc
 

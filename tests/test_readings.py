@@ -13,7 +13,7 @@ def _torques_from_record(cfg, res, shift):
     """tau_k rebuilt from the record with the estimate p_hat[k + shift]."""
     model, *_ = prepare(cfg)
     plant, ctrl = model.plant, model.controller
-    a_unknown, pi_known, kp, kv = ctrl.a_unknown, ctrl.pi_known, ctrl.kp, ctrl.kv
+    a_unknown, kp, kv = ctrl.a_unknown, ctrl.kp, ctrl.kv
     a = res.arrays
     n = a["q"].shape[1]
     ws, y = plant.workspace(), np.zeros((n, a_unknown.shape[0]))
@@ -23,7 +23,7 @@ def _torques_from_record(cfg, res, shift):
         outer_loop(a["qdd_ref"][k], a["q_ref"][k] - a["q"][k], a["qd_ref"][k] - a["qd"][k],
                    kp, kv, acc)
         regressor(plant, a["q"][k], a["qd"][k], a["qd"][k], acc, ws, y)
-        computed_torque(y, a_unknown, pi_known, a["p_hat"][k + shift], tau)
+        computed_torque(y, ctrl, a["p_hat"][k + shift], tau)
         out.append(tau)
     return np.array(out)
 

@@ -12,6 +12,7 @@ import os
 import numpy as np
 
 from adaptarm.build import build_robot
+from adaptarm.control.computed_torque import split_pattern
 from adaptarm.enums import (
     Acceleration,
     ControllerKind,
@@ -131,6 +132,7 @@ def build_model(cfg, *, lean: bool = False) -> tuple[Model, object]:
             StartAcceleration.of(tr.start_acceleration)),
         controller=ControllerModel(
             ControllerKind.of(ctl.kind), rob.a_unknown.copy(), rob.pi_known.copy(),
+            *split_pattern(rob.a_unknown, rob.pi_known),
             diagonal(ctl.kp, n, "controller.kp"), diagonal(ctl.kv, n, "controller.kv"),
             diagonal(ctl.adapt_gain, r),
             diagonal(ctl.psi, n), diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n)),

@@ -20,12 +20,19 @@ from adaptarm.robots.planar import cholesky_solve_inplace
 
 
 @inline_kernel
-def standard_estimate(a_unknown, pi_known, p_hat, out):
-    """``A_U P_hat + pi_K`` into ``out`` (s,): the standard vector the controller believes."""
-    for m in range(out.shape[0]):
-        v = pi_known[m]
+def standard_estimate(ctrl, p_hat, out):
+    """``A_U P_hat + pi_K`` into ``out`` (s,): the standard vector the controller believes.
+
+    ``ctrl`` is the :class:`~adaptarm.structures.ControllerModel`; the parameters
+    outside its ``rows`` are zero.
+    """
+    out[:] = 0.0
+    rows = ctrl.rows
+    for k in range(rows.shape[0]):
+        m = rows[k]
+        v = ctrl.pi_known[m]
         for j in range(p_hat.shape[0]):
-            v += a_unknown[m, j] * p_hat[j]
+            v += ctrl.a_unknown[m, j] * p_hat[j]
         out[m] = v
 
 
@@ -49,14 +56,14 @@ def craig_update(model, ctl, s, period):
     """
     ctrl = model.controller
     n = s.e.shape[0]
-    standard_estimate(ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.pi)
+    standard_estimate(ctrl, ctl.p_hat, s.pi)
     mass_matrix(model.plant, s.pi, s.q, s.ws, s.m)
     for i in range(n):
         s.e1[i] = s.ed[i] + ctrl.psi[i] * s.e[i]
     cholesky_solve_inplace(s.m, s.e1, s.e1, n)
     gradient_step(ctl.p_hat, s.w, s.e1, ctrl.adapt_gain, period, s.p_next)
     # keep the estimate where M_hat(q_k) stays positive definite
-    standard_estimate(ctrl.a_unknown, ctrl.pi_known, s.p_next, s.pi)
+    standard_estimate(ctrl, s.p_next, s.pi)
     mass_matrix(model.plant, s.pi, s.q, s.ws, s.m)
     cholesky_solve_inplace(s.m, s.ed, s.e1, n)
     if not (np.all(np.isfinite(s.p_next)) and np.isfinite(s.e1[0])):
@@ -76,8 +83,8 @@ def slotine_li(model, ctl, s, period):
         s.a_cmd[i] = s.qdd_ref[i] + ctrl.sl_lambda[i] * s.ed[i]
         s.sl_s[i] = s.ed[i] + ctrl.sl_lambda[i] * s.e[i]
     regressor(model.plant, s.q, s.qd, s.qd_r, s.a_cmd, s.ws, s.y)
-    computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.tau)
+    computed_torque(s.y, ctrl, ctl.p_hat, s.tau)
     for i in range(s.e.shape[0]):
         s.tau[i] += ctrl.sl_kd[i] * s.sl_s[i]
-    parameter_regressor(s.y, ctrl.a_unknown, ctrl.pi_known, s.w, s.known)
+    parameter_regressor(s.y, ctrl, s.w, s.known)
     gradient_step(ctl.p_hat, s.w, s.sl_s, ctrl.adapt_gain, period, s.p_next)

@@ -6,6 +6,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from adaptarm.jit import inline_kernel
 
 
@@ -19,48 +21,86 @@ def outer_loop(qdd_ref, e, ed, kp, kv, out):
         out[i] = qdd_ref[i] + kv[i] * ed[i] + kp[i] * e[i]
 
 
+def split_pattern(a_unknown, pi_known) -> tuple:
+    """Where the parameter split ``(A_U, pi_K)`` is not zero, for the kernels below.
+
+    Parameters
+    ----------
+    a_unknown : ndarray, shape (s, r)
+        Columns of the unknown parameters.
+    pi_known : ndarray, shape (s,)
+        Standard vector of the known parameters.
+
+    Returns
+    -------
+    rows : ndarray of int64, shape (u,)
+        The standard parameters (rows) with a non-zero entry in ``A_U`` or ``pi_K``,
+        ascending: the only ones a torque or ``W`` depends on.
+    a_ptr : ndarray of int64, shape (r + 1,)
+        ``A_U`` by columns (compressed sparse columns): column j's non-zero entries are
+        rows ``a_row[a_ptr[j]:a_ptr[j + 1]]`` (ascending) with values ``a_val[...]``.
+    a_row : ndarray of int64, shape (nnz,)
+    a_val : ndarray, shape (nnz,)
+    """
+    a_unknown = np.asarray(a_unknown, float)
+    pi_known = np.asarray(pi_known, float)
+    rows = np.flatnonzero(np.any(a_unknown != 0.0, axis=1) | (pi_known != 0.0))
+    a_row = [np.flatnonzero(a_unknown[:, j]) for j in range(a_unknown.shape[1])]
+    a_ptr = np.concatenate([[0], np.cumsum([len(c) for c in a_row])]).astype(np.int64)
+    a_val = np.array([a_unknown[m, j] for j, c in enumerate(a_row) for m in c], float)
+    return (rows.astype(np.int64), a_ptr,
+            np.concatenate(a_row + [np.zeros(0, np.int64)]).astype(np.int64), a_val)
+
+
 @inline_kernel
-def parameter_regressor(y, a_unknown, pi_known, w_out, known_out):
+def parameter_regressor(y, ctrl, w_out, known_out):
     """Split a standard regressor into ``W = Y A_U`` and the known torque ``Y pi_K``.
 
-    Writes ``w_out`` (n, r) and ``known_out`` (n,). Explicit loops: at these sizes
-    BLAS call overhead dominates.
+    ``ctrl`` is the :class:`~adaptarm.structures.ControllerModel` (its split and
+    :func:`split_pattern`). Writes ``w_out`` (n, r) and ``known_out`` (n,). Explicit
+    loops over the split's non-zero entries only (at these sizes BLAS call overhead
+    dominates, and ``A_U`` is mostly zeros: 8 of 72 entries for the paper arm, 4 of 72
+    for the UR5): the same sums in the same order as the dense products, less terms
+    that are exact zeros for a finite ``Y``.
     """
-    n, s = y.shape
-    r = a_unknown.shape[1]
+    n = y.shape[0]
+    r = w_out.shape[1]
+    rows, a_ptr, a_row, a_val = ctrl.rows, ctrl.a_ptr, ctrl.a_row, ctrl.a_val
     for i in range(n):
         kn = 0.0
-        for m in range(s):
-            kn += y[i, m] * pi_known[m]
+        for k in range(rows.shape[0]):
+            m = rows[k]
+            kn += y[i, m] * ctrl.pi_known[m]
         known_out[i] = kn
         for j in range(r):
             v = 0.0
-            for m in range(s):
-                v += y[i, m] * a_unknown[m, j]
+            for k in range(a_ptr[j], a_ptr[j + 1]):
+                v += y[i, a_row[k]] * a_val[k]
             w_out[i, j] = v
 
 
 @inline_kernel
-def computed_torque(y_cmd, a_unknown, pi_known, p_hat, out):
+def computed_torque(y_cmd, ctrl, p_hat, out):
     """Torque ``Y(q, qd, a) (A_U P_hat + pi_K)`` into ``out`` (n,).
 
     Parameters
     ----------
     y_cmd : ndarray, shape (n, s)
         Standard regressor at the measured state and commanded acceleration.
-    a_unknown : ndarray, shape (s, r)
-        Columns of the unknown parameters.
-    pi_known : ndarray, shape (s,)
-        Standard vector of the known parameters.
+    ctrl : ControllerModel
+        Its ``a_unknown`` (s, r), ``pi_known`` (s,) and ``rows`` (:func:`split_pattern`):
+        the standard parameters outside ``rows`` are zero and are skipped.
     p_hat : ndarray, shape (r,)
         Current estimate.
     """
-    n, s = y_cmd.shape
+    n = y_cmd.shape[0]
+    rows = ctrl.rows
     for i in range(n):
         out[i] = 0.0
-    for m in range(s):
-        pm = pi_known[m]
+    for k in range(rows.shape[0]):
+        m = rows[k]
+        pm = ctrl.pi_known[m]
         for j in range(p_hat.shape[0]):
-            pm += a_unknown[m, j] * p_hat[j]
+            pm += ctrl.a_unknown[m, j] * p_hat[j]
         for i in range(n):
             out[i] += y_cmd[i, m] * pm

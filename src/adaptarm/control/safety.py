@@ -103,7 +103,7 @@ def status_after_sample(model, s, x):
     status = check(x, s.p_next, safety.max_abs_q, safety.max_abs_qd, safety.max_abs_p)
     if status == Status.OK and safety.check_mass:
         n = s.e1.shape[0]
-        standard_estimate(ctrl.a_unknown, ctrl.pi_known, s.p_next, s.pi)
+        standard_estimate(ctrl, s.p_next, s.pi)
         mass_matrix(model.plant, s.pi, x[:n], s.ws, s.m)
         for i in range(n):
             s.e1[i] = 1.0  # any finite right-hand side: the factorization is the test

@@ -75,7 +75,7 @@ def measured_regressor(model, ctl, clock, s, t):
     measured_acceleration(est.acceleration, s.qdd, s.qd, ctl.qd_prev, t - clock.t_reading,
                           est.filter_tau, ctl.acc)
     regressor(model.plant, s.q, s.qd, s.qd, ctl.acc, s.ws, s.y)
-    parameter_regressor(s.y, ctrl.a_unknown, ctrl.pi_known, s.w, s.known)
+    parameter_regressor(s.y, ctrl, s.w, s.known)
 
 
 @inline_kernel
@@ -128,9 +128,9 @@ def control_law(model, ctl, s, valid, period):
         if est.torque_estimate == TorqueEstimate.UPDATED and \
                 ctrl.kind == ControllerKind.ADAPTIVE_CT:
             project(s.p_next, est.p_min, est.p_max)
-            computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, s.p_next, s.tau)
+            computed_torque(s.y, ctrl, s.p_next, s.tau)
         else:
-            computed_torque(s.y, ctrl.a_unknown, ctrl.pi_known, ctl.p_hat, s.tau)
+            computed_torque(s.y, ctrl, ctl.p_hat, s.tau)
 
 
 @inline_kernel
