@@ -146,3 +146,59 @@ def test_a_kernel_is_built_anew_when_a_piece_it_inlines_changes_in_another_file(
     changed = run()
     assert changed == (pytest.approx(0.5 * first[0], rel=1e-15), 0)  # built anew
     assert run() == (changed[0], 1)
+
+
+def test_the_cpu_model_rule_never_overrides_a_users_choice():
+    assert jit.llvm_cpu_model("znver3", None) == "znver2"
+    assert jit.llvm_cpu_model("znver3", "haswell") is None
+    assert jit.llvm_cpu_model("an-unmeasured-cpu", None) is None
+
+
+def _fresh(code, tmp_path, **env):
+    base = {k: v for k, v in os.environ.items() if k != "NUMBA_CPU_NAME"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=300, cwd=tmp_path,
+                         env={**base, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), **env})
+    assert out.returncode == 0, out.stderr
+    return out.stdout.split()
+
+
+def test_importing_adaptarm_sets_numbas_cpu_model_by_the_rule(tmp_path):
+    host, model, tuple_cpu = _fresh(
+        "import adaptarm, numba\n"
+        "from llvmlite import binding\n"
+        "from numba.core.registry import cpu_target\n"
+        "print(binding.get_host_cpu_name(), numba.config.CPU_NAME,"
+        " cpu_target.target_context.codegen().magic_tuple()[1])", tmp_path)
+    assert model == str(jit.llvm_cpu_model(host, None))
+    assert tuple_cpu == (model if model != "None" else host)  # the code generator's model
+    assert _fresh("import adaptarm, numba; print(numba.config.CPU_NAME)", tmp_path,
+                  NUMBA_CPU_NAME="haswell") == ["haswell"]
+
+
+_FD = ("import numpy as np, adaptarm\n"
+       "from adaptarm.robots import planar\n"
+       "from adaptarm.enums import Coulomb\n"
+       "rng = np.random.default_rng(7)\n"
+       "out = []\n"
+       "for _ in range(50):\n"
+       "    q, qd, tau = rng.normal(size=(3, 4))\n"
+       "    pi = np.abs(rng.normal(size=24)) + 0.1\n"
+       "    out.append(planar.forward_dynamics(np.array([1.0, 0.8, 0.6, 0.4]), 9.81,"
+       " Coulomb.TANH, 0.05, pi, q, qd, tau))\n"
+       "print(np.array(out).tobytes().hex())")
+
+
+@pytest.mark.slow
+def test_the_cpu_model_changes_no_number(tmp_path):
+    """Numba's code for the host's own CPU model and for the one the rule picks give the
+    same numbers bit for bit (no fastmath: the model changes scheduling, not arithmetic)."""
+    from llvmlite import binding
+
+    host = binding.get_host_cpu_name()
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    picked = _fresh(_FD, tmp_path / "a", NUMBA_CPU_NAME=jit.llvm_cpu_model(host, None)
+                    or "generic")
+    own = _fresh(_FD, tmp_path / "b", NUMBA_CPU_NAME=host)
+    assert picked == own

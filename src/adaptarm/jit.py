@@ -52,6 +52,46 @@ from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
+#: LLVM CPU models measured to build the same code faster than the host's own model: the
+#: host's name -> the model Numba gives LLVM instead (the host's instruction set is kept:
+#: Numba passes the host's features either way, and without ``fastmath`` the numbers
+#: are the same bit for bit). znver3 -> znver2, on the project's 2-core AMD EPYC
+#: (``docs/benchmarks.md``, 2026-12-22): the paper arm's loop 91 -> 42 s of CPU to
+#: build, the UR5's 140 -> 62 s, and the paper loop 6 % faster a sample. Other hosts keep
+#: LLVM's model for them (not measured).
+LLVM_CPU_MODELS = {"znver3": "znver2"}
+
+
+def llvm_cpu_model(host: str, configured) -> str | None:
+    """The CPU model to give Numba for the CPU ``host`` (LLVM's name), or None to leave it.
+
+    ``configured`` is Numba's ``config.CPU_NAME`` (``NUMBA_CPU_NAME``): a user's choice
+    is never overridden.
+    """
+    if configured is not None:
+        return None
+    return LLVM_CPU_MODELS.get(host)
+
+
+def _choose_cpu_model() -> None:
+    """Set Numba's CPU model per :func:`llvm_cpu_model`, before its CPU target exists.
+
+    Numba reads ``config.CPU_NAME`` when it first builds its code generator; where a
+    Numba function was already compiled in this process, nothing is changed.
+    """
+    from llvmlite import binding
+    from numba.core.registry import cpu_target
+
+    if "_toplevel_target_context" in vars(cpu_target):
+        return
+    model = llvm_cpu_model(binding.get_host_cpu_name(), config.CPU_NAME)
+    if model is not None:
+        config.CPU_NAME = model
+
+
+_choose_cpu_model()
+
+
 #: The package's compiled core, relative to the package: every file whose code the
 #: compiled functions hold (the kernels, and the enumerations and structures they use).
 #: Folders stand for every ``.py`` file under them. ``tests/test_jit.py`` checks that
