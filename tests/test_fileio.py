@@ -142,8 +142,18 @@ def test_a_ctrl_c_during_a_held_write_is_raised_after_it(tmp_path):
             return super().to_netcdf(path, **kw)
 
     ds = Interrupting({"x": ("t", [1.0, 2.0])})
-    with pytest.raises(KeyboardInterrupt):
-        write_netcdf(ds, tmp_path / "r.nc")
-    assert xr.load_dataset(tmp_path / "r.nc")["x"].values.tolist() == [1.0, 2.0]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.nc"]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own handler, as in a terminal: a process started in the background
+    # inherits SIGINT ignored, and then a Ctrl-C interrupts nothing (the case below)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            write_netcdf(ds, tmp_path / "r.nc")
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        write_netcdf(ds, tmp_path / "ignored.nc")  # nothing to hold, nothing raised
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    for name in ("r.nc", "ignored.nc"):
+        assert xr.load_dataset(tmp_path / name)["x"].values.tolist() == [1.0, 2.0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ignored.nc", "r.nc"]
