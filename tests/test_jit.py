@@ -23,6 +23,7 @@ PACKAGE = Path(adaptarm.__file__).parent
 #: Decorators that make compiled code (adaptarm.jit's, and Numba's own extension points).
 COMPILING = {"kernel", "loop_kernel", "inline_kernel", "call_kernel", "overload",
              "intrinsic", "register_jitable", "njit", "jit"}
+ADAPTARM_DECORATORS = {"kernel", "loop_kernel", "inline_kernel", "call_kernel"}
 #: Modules of the package that modules of the core import for Python-side work only
 #: (building a run's inputs, its result, the engine choice), never from compiled code.
 PYTHON_SIDE = {"adaptarm.results", "adaptarm.inputs", "adaptarm.engine"}
@@ -55,15 +56,21 @@ def _imported(path: Path) -> set:
     return found
 
 
+def _name(node):
+    return node.attr if isinstance(node, ast.Attribute) else getattr(node, "id", None)
+
+
 def _compiles(path: Path) -> bool:
+    """Whether ``path`` makes compiled code: a compiling decorator, or a call of one of
+    adaptarm's on a function (``kernel(_step)``)."""
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
             for dec in node.decorator_list:
-                target = dec.func if isinstance(dec, ast.Call) else dec
-                name = target.attr if isinstance(target, ast.Attribute) else \
-                    getattr(target, "id", None)
-                if name in COMPILING:
+                if _name(dec.func if isinstance(dec, ast.Call) else dec) in COMPILING:
                     return True
+        elif isinstance(node, ast.Call) and _name(node.func) in ADAPTARM_DECORATORS and \
+                node.args and isinstance(node.args[0], ast.Name):
+            return True
     return False
 
 
@@ -149,9 +156,10 @@ def test_a_kernel_is_built_anew_when_a_piece_it_inlines_changes_in_another_file(
 
 
 def test_the_cpu_model_rule_never_overrides_a_users_choice():
-    assert jit.llvm_cpu_model("znver3", None) == "znver2"
-    assert jit.llvm_cpu_model("znver3", "haswell") is None
-    assert jit.llvm_cpu_model("an-unmeasured-cpu", None) is None
+    assert jit.llvm_cpu_model("znver3", None, None) == "znver2"
+    assert jit.llvm_cpu_model("znver3", "haswell", None) is None
+    assert jit.llvm_cpu_model("znver3", None, "+avx2,+fma") is None
+    assert jit.llvm_cpu_model("an-unmeasured-cpu", None, None) is None
 
 
 def _fresh(code, tmp_path, **env):
@@ -163,17 +171,43 @@ def _fresh(code, tmp_path, **env):
     return out.stdout.split()
 
 
+_MODELS = ("import os, numba\n"
+           "from numba.core.registry import cpu_target\n"
+           "def models():\n"
+           "    return [str(numba.config.CPU_NAME), os.environ.get('NUMBA_CPU_NAME', '-'),"
+           " cpu_target.target_context.codegen().magic_tuple()[1]]\n")
+
+
 def test_importing_adaptarm_sets_numbas_cpu_model_by_the_rule(tmp_path):
-    host, model, tuple_cpu = _fresh(
-        "import adaptarm, numba\n"
-        "from llvmlite import binding\n"
-        "from numba.core.registry import cpu_target\n"
-        "print(binding.get_host_cpu_name(), numba.config.CPU_NAME,"
-        " cpu_target.target_context.codegen().magic_tuple()[1])", tmp_path)
-    assert model == str(jit.llvm_cpu_model(host, None))
-    assert tuple_cpu == (model if model != "None" else host)  # the code generator's model
-    assert _fresh("import adaptarm, numba; print(numba.config.CPU_NAME)", tmp_path,
-                  NUMBA_CPU_NAME="haswell") == ["haswell"]
+    """The model chosen is Numba's, its code generator's (the cache key), and the one the
+    processes adaptarm starts inherit; it survives Numba reloading its settings."""
+    from llvmlite import binding
+
+    host = binding.get_host_cpu_name()
+    rule = jit.llvm_cpu_model(host, None, None)
+    got = _fresh(_MODELS + "import adaptarm\nprint(*models())\n"
+                 "os.environ['NUMBA_OPT'] = '3'\n"  # a NUMBA_* change: Numba reloads
+                 "numba.njit(lambda x: x + 1)(1)\nprint(*models())", tmp_path)
+    want = [rule, rule, rule] if rule else ["None", "-", host]
+    assert got == want + want
+    assert _fresh(_MODELS + "import adaptarm\nprint(*models())", tmp_path,
+                  NUMBA_CPU_NAME="haswell") == ["haswell", "haswell", "haswell"]
+
+
+def test_after_numba_compiled_first_the_started_processes_get_its_model(tmp_path):
+    """A process that compiled with Numba before importing adaptarm keeps its model, and
+    hands that model to the processes it starts (the background build's cache entries
+    must be the ones it looks up)."""
+    from llvmlite import binding
+
+    host = binding.get_host_cpu_name()
+    got = _fresh(_MODELS + "numba.njit(lambda x: x + 1)(1)\nimport adaptarm\n"
+                 "print(*models())\n"
+                 "import subprocess, sys\n"
+                 "print(subprocess.run([sys.executable, '-c', 'import adaptarm, numba; "
+                 "print(numba.config.CPU_NAME)'], capture_output=True, text=True).stdout)",
+                 tmp_path)
+    assert got == [host, host, host, host]
 
 
 _FD = ("import numpy as np, adaptarm\n"
@@ -198,7 +232,7 @@ def test_the_cpu_model_changes_no_number(tmp_path):
     host = binding.get_host_cpu_name()
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
-    picked = _fresh(_FD, tmp_path / "a", NUMBA_CPU_NAME=jit.llvm_cpu_model(host, None)
-                    or "generic")
+    picked = _fresh(_FD, tmp_path / "a",
+                    NUMBA_CPU_NAME=jit.llvm_cpu_model(host, None, None) or "generic")
     own = _fresh(_FD, tmp_path / "b", NUMBA_CPU_NAME=host)
     assert picked == own

@@ -55,20 +55,22 @@ from numba.extending import intrinsic, overload
 #: LLVM CPU models measured to build the same code faster than the host's own model: the
 #: host's name -> the model Numba gives LLVM instead (the host's instruction set is kept:
 #: Numba passes the host's features either way, and without ``fastmath`` the numbers
-#: are the same bit for bit). znver3 -> znver2, on the project's 2-core AMD EPYC
+#: are the same bit for bit; a ``fastmath`` kernel of the user's may round differently).
+#: The choice is the process's: it applies to every Numba function built in it.
+#: znver3 -> znver2, on the project's 2-core AMD EPYC
 #: (``docs/benchmarks.md``, 2026-12-22): the paper arm's loop 91 -> 42 s of CPU to
 #: build, the UR5's 140 -> 62 s, and the paper loop 6 % faster a sample. Other hosts keep
 #: LLVM's model for them (not measured).
 LLVM_CPU_MODELS = {"znver3": "znver2"}
 
 
-def llvm_cpu_model(host: str, configured) -> str | None:
+def llvm_cpu_model(host: str, name, features) -> str | None:
     """The CPU model to give Numba for the CPU ``host`` (LLVM's name), or None to leave it.
 
-    ``configured`` is Numba's ``config.CPU_NAME`` (``NUMBA_CPU_NAME``): a user's choice
-    is never overridden.
+    ``name`` and ``features`` are Numba's ``config.CPU_NAME`` and ``config.CPU_FEATURES``
+    (``NUMBA_CPU_NAME``, ``NUMBA_CPU_FEATURES``): a user's choice is never overridden.
     """
-    if configured is not None:
+    if name is not None or features is not None:
         return None
     return LLVM_CPU_MODELS.get(host)
 
@@ -76,17 +78,26 @@ def llvm_cpu_model(host: str, configured) -> str | None:
 def _choose_cpu_model() -> None:
     """Set Numba's CPU model per :func:`llvm_cpu_model`, before its CPU target exists.
 
-    Numba reads ``config.CPU_NAME`` when it first builds its code generator; where a
-    Numba function was already compiled in this process, nothing is changed.
+    The model goes into ``NUMBA_CPU_NAME`` (and Numba's config reloaded from it), so that
+    Numba keeps it when it reloads its settings and the processes adaptarm starts (the
+    background build, figure and Dask workers) build and look up the same cache entries
+    as this one. Where Numba has already compiled in this process (with its host
+    model), that model is what goes into ``NUMBA_CPU_NAME``, for the same reason.
     """
     from llvmlite import binding
     from numba.core.registry import cpu_target
 
+    if "NUMBA_CPU_NAME" in os.environ or config.CPU_NAME is not None:
+        return  # the user's
     if "_toplevel_target_context" in vars(cpu_target):
-        return
-    model = llvm_cpu_model(binding.get_host_cpu_name(), config.CPU_NAME)
-    if model is not None:
-        config.CPU_NAME = model
+        model = cpu_target.target_context.codegen()._get_host_cpu_name()
+    else:
+        model = llvm_cpu_model(binding.get_host_cpu_name(), config.CPU_NAME,
+                               config.CPU_FEATURES)
+        if model is None:
+            return
+    os.environ["NUMBA_CPU_NAME"] = model
+    config.reload_config()
 
 
 _choose_cpu_model()
@@ -97,8 +108,8 @@ _choose_cpu_model()
 #: Folders stand for every ``.py`` file under them. ``tests/test_jit.py`` checks that
 #: every module with a kernel, and every module of the package such a module imports
 #: (but for the Python-side ones it lists), is covered.
-KERNEL_SOURCES = ("control", "plants", "robots", "enums.py", "jit.py", "metrics.py",
-                  "simulate.py", "structures.py", "trajectories.py")
+KERNEL_SOURCES = ("control", "plants", "robots", "controller.py", "enums.py", "jit.py",
+                  "metrics.py", "simulate.py", "structures.py", "trajectories.py")
 
 
 def kernel_source_files(root) -> list:
