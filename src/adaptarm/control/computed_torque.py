@@ -42,14 +42,12 @@ def split_pattern(a_unknown, pi_known) -> tuple:
     a_row : ndarray of int64, shape (nnz,)
     a_val : ndarray, shape (nnz,)
     """
-    a_unknown = np.asarray(a_unknown, float)
-    pi_known = np.asarray(pi_known, float)
-    rows = np.flatnonzero(np.any(a_unknown != 0.0, axis=1) | (pi_known != 0.0))
-    a_row = [np.flatnonzero(a_unknown[:, j]) for j in range(a_unknown.shape[1])]
-    a_ptr = np.concatenate([[0], np.cumsum([len(c) for c in a_row])]).astype(np.int64)
-    a_val = np.array([a_unknown[m, j] for j, c in enumerate(a_row) for m in c], float)
-    return (rows.astype(np.int64), a_ptr,
-            np.concatenate(a_row + [np.zeros(0, np.int64)]).astype(np.int64), a_val)
+    by_column = np.asarray(a_unknown, float).T  # (r, s): its non-zeros in CSC order
+    nonzero = by_column != 0.0
+    rows = np.flatnonzero(nonzero.any(axis=0) | (np.asarray(pi_known, float) != 0.0))
+    a_ptr = np.concatenate([[0], np.cumsum(nonzero.sum(axis=1))])
+    return (rows.astype(np.int64), a_ptr.astype(np.int64),
+            np.nonzero(nonzero)[1].astype(np.int64), by_column[nonzero])
 
 
 @inline_kernel
