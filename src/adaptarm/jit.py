@@ -35,8 +35,7 @@ package is keyed by the contents of all its compiled core too (:data:`KERNEL_SOU
 ``error_model="numpy"``: division follows IEEE (inf/NaN) instead of raising, which
 removes a branch from every division in the hot path; the loop checks for non-finite
 states itself (the interpreted engine runs under ``numpy.errstate(all="ignore")`` to
-match). No ``fastmath``: results stay
-bit-reproducible.
+match). No ``fastmath``: results stay bit-reproducible.
 """
 
 import contextlib
