@@ -51,6 +51,8 @@ from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
 
+from adaptarm.codegen import lazy_code
+
 #: LLVM CPU models measured to build the same code faster than the host's own model: the
 #: host's name -> the model Numba gives LLVM instead (the host's instruction set is kept:
 #: Numba passes the host's features either way, and without ``fastmath`` the numbers
@@ -107,8 +109,8 @@ _choose_cpu_model()
 #: Folders stand for every ``.py`` file under them. ``tests/test_jit.py`` checks that
 #: every module with a kernel, and every module of the package such a module imports
 #: (but for the Python-side ones it lists), is covered.
-KERNEL_SOURCES = ("control", "plants", "robots", "controller.py", "enums.py", "jit.py",
-                  "metrics.py", "simulate.py", "structures.py", "trajectories.py")
+KERNEL_SOURCES = ("control", "plants", "robots", "codegen.py", "controller.py", "enums.py",
+                  "jit.py", "metrics.py", "simulate.py", "structures.py", "trajectories.py")
 
 
 def kernel_source_files(root) -> list:
@@ -204,8 +206,8 @@ class _EntryDispatcher(CPUDispatcher):
     """An entry point's dispatcher: built without LLVM's loop vectorizer."""
 
     def compile(self, sig):
-        with global_compiler_lock, _llvm_settings(LOOP_VECTORIZE=False):  # one build at a time
-            return super().compile(sig)
+        with global_compiler_lock, _llvm_settings(LOOP_VECTORIZE=False), lazy_code():
+            return super().compile(sig)  # one build at a time
 
 
 def _entry(decorator):
@@ -310,6 +312,10 @@ class _DualDispatcher(CPUDispatcher):
 
     def __call__(self, *args, **kwargs):
         return self.py_func(*args, **kwargs)
+
+    def compile(self, sig):
+        with global_compiler_lock, lazy_code():
+            return super().compile(sig)
 
 
 

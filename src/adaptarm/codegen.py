@@ -1,0 +1,107 @@
+"""Numba code libraries whose machine code waits until it is needed (the builds' time).
+
+Numba compiles each function into a code library and makes its machine code when the
+library is finalized. The loop's pieces are nested (:func:`adaptarm.jit.inline_kernel`):
+each is linked, as LLVM code, into its callers, and the loop's library holds them all;
+their own machine code is never run, and making it was about a sixth of the loop's
+build (the UR5 loop: 6.4 of 64 s of CPU, ``docs/benchmarks.md``). Inside this package's
+builds (:func:`lazy_code`, entered by :mod:`adaptarm.jit`'s dispatchers) a library
+without a Python or C wrapper makes it only when a pointer into it is asked for. The
+machine code made is the same: only when it is made changes.
+"""
+
+import contextlib
+import threading
+import weakref
+
+from numba.core.codegen import JITCodeLibrary
+
+
+class LazyCodeLibrary(JITCodeLibrary):
+    """A Numba code library whose machine code is made when first needed.
+
+    A function without a Python or C wrapper (every piece of the loop, and the Numba
+    implementations they use) is never called through its own machine code: its LLVM
+    module is linked into each caller's and made into machine code there. Numba makes
+    machine code for every library all the same when it is finalized, which for the
+    pieces, nested inside one another, is each one's whole inlined body once more. This
+    one makes it only when a pointer into it is asked for, and until then is cached as
+    LLVM bitcode (which it is linked from either way).
+    """
+
+    _deferred = False
+
+    def _defines(self, name) -> bool:
+        return any(fn.name == name and not fn.is_declaration for fn in self._final_module.functions)
+
+    def _linked_only(self) -> bool:
+        defined = [fn.name for fn in self._final_module.functions if not fn.is_declaration]
+        return bool(defined) and not any(name.startswith(("cpython.", "cfunc."))
+                                         for name in defined)
+
+    def _optimize_final_module(self):
+        if not self._linked_only():
+            super()._optimize_final_module()
+
+    def _finalize_final_module(self):
+        if not self._linked_only():
+            # callable from Python or C, or machine code loaded from a cache: as Numba does
+            return super()._finalize_final_module()
+        self._finalize_dynamic_globals()
+        self._verify_declare_only_symbols()
+        self._final_module._CPUCodeLibrary__library = weakref.proxy(self)  # Numba's hooks
+        self._finalized = True
+        self._deferred = True
+
+    def _make_code(self):
+        if self._deferred:
+            self._deferred = False
+            self._finalized = False
+            super()._finalize_final_module()
+
+    def get_pointer_to_function(self, name):
+        """The address of ``name``'s machine code (made now if it is not yet), or 0."""
+        self._ensure_finalized()
+        if self._deferred:
+            if not self._defines(name):
+                return 0  # as Numba's answer for a name it does not define
+            self._make_code()
+        return super().get_pointer_to_function(name)
+
+    def serialize_using_object_code(self):
+        """The cache's form of this library: its machine code, or its bitcode until it has some."""
+        self._ensure_finalized()
+        return self.serialize_using_bitcode() if self._deferred else \
+            super().serialize_using_object_code()
+
+
+_depth = threading.local()
+
+
+@contextlib.contextmanager
+def lazy_code():
+    """Libraries created meanwhile (this package's builds) are :class:`LazyCodeLibrary`'s.
+
+    Numba sets the environment pointer of each function it lowers, which has no address
+    in a library whose machine code is not made yet: nothing reads it there (the pieces'
+    callers, which hold their code, have their own), so it is left unset.
+    """
+    from numba.core.registry import cpu_target
+
+    codegen = cpu_target.target_context.codegen()
+    depth = getattr(_depth, "n", 0)
+    if depth == 0:
+        set_env = codegen.set_env
+
+        def lazy_set_env(env_name, env):
+            if codegen._engine.get_global_value_address(env_name):
+                set_env(env_name, env)
+
+        codegen._library_class, codegen.set_env = LazyCodeLibrary, lazy_set_env
+    _depth.n = depth + 1
+    try:
+        yield
+    finally:
+        _depth.n = depth
+        if depth == 0:
+            del codegen._library_class, codegen.set_env

@@ -1,0 +1,132 @@
+"""Machine code made only when needed (:mod:`adaptarm.codegen`): the loop's pieces, which
+only their callers run, get none of their own; what is called still works, from a fresh
+build and from the disk cache."""
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+from numba import njit
+from numba.core.codegen import JITCodeLibrary
+
+from adaptarm.codegen import LazyCodeLibrary
+from adaptarm.jit import inline_kernel, kernel
+
+_MODULE = textwrap.dedent('''
+    import numpy as np
+    from adaptarm.jit import inline_kernel, kernel
+
+    @inline_kernel
+    def inner(x, out):
+        for i in range(x.shape[0]):
+            out[i] = np.sin(x[i]) * x[i]
+
+    @inline_kernel
+    def middle(x, out):
+        inner(x, out)
+        out[0] += 1.0
+
+    @kernel
+    def entry(x):
+        out = np.empty_like(x)
+        middle(x, out)
+        return out
+    ''')
+
+
+def _library(dispatcher):
+    return next(iter(dispatcher.overloads.values())).library
+
+
+def test_pieces_get_no_machine_code_and_the_entry_that_inlines_them_runs(tmp_path):
+    @inline_kernel
+    def inner(x, out):
+        for i in range(x.shape[0]):
+            out[i] = np.sin(x[i]) * x[i]
+
+    @inline_kernel
+    def middle(x, out):
+        inner(x, out)
+        out[0] += 1.0
+
+    @kernel
+    def entry(x):
+        out = np.empty_like(x)
+        middle(x, out)
+        return out
+
+    x = np.linspace(-2.0, 3.0, 7)
+    want = np.empty_like(x)
+    middle(x, want)  # Python callers run the Python function
+    np.testing.assert_array_equal(entry(x), want)
+    for piece in (inner, middle):
+        lib = _library(piece)
+        assert isinstance(lib, LazyCodeLibrary) and lib._deferred, piece
+    lib = _library(entry)
+    assert isinstance(lib, LazyCodeLibrary) and not lib._deferred  # callable: it has code
+
+
+def test_a_deferred_library_makes_its_code_when_a_pointer_is_asked_for():
+    @inline_kernel
+    def piece(a, b):
+        return a * b + 1.0
+
+    @kernel
+    def entry(a):
+        return piece(a, 2.0)
+
+    assert entry(3.0) == 7.0
+    overload = next(iter(piece.overloads.values()))
+    lib = overload.library
+    assert lib._deferred
+    assert lib.get_pointer_to_function("no such function") == 0
+    assert lib._deferred  # a name it does not define makes nothing
+    assert lib.get_pointer_to_function(overload.fndesc.llvm_func_name) != 0
+    assert not lib._deferred
+
+
+def test_outside_the_packages_builds_numba_is_left_as_it_is():
+    @njit
+    def plain(a):
+        return a + 1.0
+
+    assert plain(1.0) == 2.0
+    assert type(_library(plain)) is JITCodeLibrary
+
+
+def test_a_cached_build_loads_and_gives_the_same_numbers(tmp_path):
+    """The pieces cached as bitcode, the entry as machine code: a second process loads
+    the entry; a third, whose entry is new, builds it from the cached pieces."""
+    (tmp_path / "probe.py").write_text(_MODULE)
+    (tmp_path / "probe2.py").write_text(textwrap.dedent('''
+        import numpy as np
+        from adaptarm.jit import kernel
+        from probe import middle
+
+        @kernel
+        def entry2(x):
+            out = np.empty_like(x)
+            middle(x, out)
+            return out
+        '''))
+    env = {**os.environ, "PYTHONPATH": str(tmp_path), "NUMBA_CACHE_DIR": str(tmp_path / "c")}
+    code = ("import numpy as np, probe, {mod}\n"
+            "x = np.linspace(-2.0, 3.0, 7)\n"
+            "f = {mod}.{fn}\n"
+            "print(repr(f(x).tolist()), sum(f.stats.cache_hits.values()),"
+            " sum(probe.middle.stats.cache_hits.values()))")
+
+    def run(mod, fn):
+        out = subprocess.run([sys.executable, "-c", code.format(mod=mod, fn=fn)], env=env,
+                             capture_output=True, text=True, timeout=300, cwd=tmp_path)
+        assert out.returncode == 0, out.stderr
+        return out.stdout.split(" ", 1)[0], out.stdout
+
+    first, text = run("probe", "entry")
+    assert text.split()[-2:] == ["0", "0"]
+    again, text = run("probe", "entry")
+    assert again == first and text.split()[-2:] == ["1", "0"]  # the entry from the cache
+    third, text = run("probe2", "entry2")
+    assert third == first and text.split()[-2:] == ["0", "1"]  # built on the cached pieces
