@@ -1,13 +1,15 @@
-"""Numba code libraries whose machine code waits until it is needed (the builds' time).
+"""Numba code libraries that leave their optimization and machine code to their callers.
 
-Numba compiles each function into a code library and makes its machine code when the
-library is finalized. The loop's pieces are nested (:func:`adaptarm.jit.inline_kernel`):
-each is linked, as LLVM code, into its callers, and the loop's library holds them all;
-their own machine code is never run, and making it was about a sixth of the loop's
-build (the UR5 loop: 6.4 of 64 s of CPU, ``docs/benchmarks.md``). Inside this package's
-builds (:func:`lazy_code`, entered by :mod:`adaptarm.jit`'s dispatchers) a library
-without a Python or C wrapper makes it only when a pointer into it is asked for. The
-machine code made is the same: only when it is made changes.
+Numba compiles each function into a code library, optimizes it as a module and makes
+its machine code when the library is finalized. The loop's pieces are nested
+(:func:`adaptarm.jit.inline_kernel`): each is linked, as LLVM code, into its callers,
+and the loop's library holds them all, optimized again there as one module and made
+into machine code there. A piece's own module optimization and machine code, each its
+whole inlined body once more, were a quarter of the UR5 loop's LLVM time (52 -> 39 s
+of CPU without them), and nothing ran them (``docs/benchmarks.md``, 2026-12-22).
+Inside this package's builds (:func:`lazy_code`, entered by :mod:`adaptarm.jit`'s
+dispatchers) a library without a Python or C wrapper skips both; its machine code is
+made only if a pointer into it is asked for.
 """
 
 import contextlib
@@ -18,15 +20,14 @@ from numba.core.codegen import JITCodeLibrary
 
 
 class LazyCodeLibrary(JITCodeLibrary):
-    """A Numba code library whose machine code is made when first needed.
+    """A Numba code library that, called only from compiled code, leaves its code to them.
 
     A function without a Python or C wrapper (every piece of the loop, and the Numba
     implementations they use) is never called through its own machine code: its LLVM
-    module is linked into each caller's and made into machine code there. Numba makes
-    machine code for every library all the same when it is finalized, which for the
-    pieces, nested inside one another, is each one's whole inlined body once more. This
-    one makes it only when a pointer into it is asked for, and until then is cached as
-    LLVM bitcode (which it is linked from either way).
+    module is linked into each caller's, optimized and made into machine code there.
+    Such a library here keeps its function-level optimization only, makes machine code
+    only when a pointer into it is asked for, and until then is cached as LLVM bitcode
+    (which callers link from either way). Any other library is Numba's own.
     """
 
     _deferred = False
