@@ -3,18 +3,21 @@
 Every run goes through the same compiled loop as :func:`adaptarm.simulate`, on its own
 arrays, so a batch result is bit for bit the result of running that config alone
 (tested). The compiled loop releases the GIL (``nogil``), so a pool of Python threads
-runs several at once, each thread taking the next run when it finishes one: no
-parallel kernel of its own to compile (a Numba ``prange`` kernel over the runs cost
-80 s of compilation on a cold cache, a second build of the whole loop; measured in
-docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
-"python"``, the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
+runs several at once, each thread taking the next run when it finishes one and doing
+all of it: its inputs, the loop, its result. A thread's Python work (about a tenth of
+a short run) then overlaps the other threads' loops instead of stopping them all
+(measured in docs/benchmarks.md). No parallel kernel of its own to compile (a Numba
+``prange`` kernel over the runs cost 80 s of compilation on a cold cache, a second
+build of the whole loop; measured in docs/benchmarks.md). Runs the compiled loop
+cannot take (``simulation.engine = "python"``, the MuJoCo plant) run one after the
+other through :func:`adaptarm.simulate`.
 """
 
 from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from numbers import Integral
 
 from adaptarm.engine import runs_compiled
@@ -25,10 +28,17 @@ from adaptarm.simulate import compiled_loop, simulate
 MOST_THREADS = os.cpu_count() or 1
 
 
-def _advance(prepared, t_stop):
-    """Run one prepared run to ``t_stop`` through the compiled loop (in a pool's thread)."""
-    model, data, record, _ = prepared
-    return compiled_loop(model, data, record, t_stop)
+def _run(config, lean: bool):
+    """One run through the compiled loop, inputs to result (in a pool's thread)."""
+    from adaptarm.inputs import prepare
+
+    t0 = time.perf_counter()
+    model, data, record, meta = prepare(config, lean=lean)
+    # a loop not yet compiled is compiled once (Numba's compiler lock), whichever
+    # thread asks first
+    compiled_loop(model, data, record, config.simulation.duration)
+    wall = time.perf_counter() - t0
+    return result_of_run(config, data, record, meta, wall, lean=lean)
 
 
 def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
@@ -45,9 +55,9 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         Threads running runs at once, in [1, :data:`MOST_THREADS`] (the cores;
         default: all).
     chunk : int
-        Runs prepared and handed to the threads at once (>= 1; progress granularity).
+        Runs between two calls of ``progress`` (>= 1).
     progress : callable, optional
-        ``progress(done, total)`` in runs, after each chunk.
+        ``progress(done, total)`` in runs, every ``chunk`` runs finished and at the end.
 
     Returns
     -------
@@ -60,7 +70,6 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         (:func:`adaptarm.engine.check_arguments`).
     """
     from adaptarm.engine import check_arguments
-    from adaptarm.inputs import prepare
 
     most = MOST_THREADS
     if threads is not None and not (isinstance(threads, Integral) and 1 <= threads <= most):
@@ -80,18 +89,15 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             results[i] = simulate(cfg, lean=lean)
     done = len(configs) - len(compiled)
     with ThreadPoolExecutor(max_workers=int(threads or most)) as pool:
-        for start in range(0, len(compiled), chunk):
-            idx = compiled[start:start + chunk]
-            t0 = time.perf_counter()
-            prepared = [prepare(configs[i], lean=lean) for i in idx]
-            # a loop not yet compiled is compiled once (Numba's compiler lock), whichever
-            # thread asks first; a thread's exception comes out of the list
-            stops = [configs[i].simulation.duration for i in idx]
-            list(pool.map(_advance, prepared, stops))
-            wall = (time.perf_counter() - t0) / max(len(idx), 1)
-            for i, (_, data, record, meta) in zip(idx, prepared, strict=True):
-                results[i] = result_of_run(configs[i], data, record, meta, wall, lean=lean)
-            done += len(idx)
-            if progress is not None:
-                progress(done, len(configs))
+        futures = {pool.submit(_run, configs[i], lean): i for i in compiled}
+        try:
+            for future in as_completed(futures):
+                results[futures[future]] = future.result()  # a run's exception comes out
+                done += 1
+                if progress is not None and (done % chunk == 0 or done == len(configs)):
+                    progress(done, len(configs))
+        except BaseException:
+            for future in futures:  # the runs not begun; those running finish
+                future.cancel()
+            raise
     return results

@@ -10,7 +10,7 @@ section's content, so a sweep over other settings builds the arm once.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -76,6 +76,13 @@ class RobotBuild:
     def n_joints(self) -> int:
         """Number of joints n."""
         return self.arm.n_joints
+
+    @cached_property
+    def split(self) -> tuple:
+        """:func:`~adaptarm.control.computed_torque.split_pattern` of the split (shared)."""
+        from adaptarm.control.computed_torque import split_pattern
+
+        return split_pattern(self.a_unknown, self.pi_known)
 
     def plant(self):
         """A new plant object for the loop (:class:`adaptarm.plants.Plant`)."""

@@ -13,6 +13,7 @@ A member's label is its name in lower case with ``_`` written ``-``
 from __future__ import annotations
 
 import enum
+import functools
 from typing import Literal
 
 
@@ -43,10 +44,16 @@ class Choice(enum.IntEnum):
         ValueError
             If ``label`` is not one of :meth:`labels`.
         """
-        for m in cls:
-            if m.label == label:
-                return int(m)
-        raise ValueError(f"{label!r} is not a {cls.__name__}; allowed: {list(cls.labels())}")
+        value = _values_of(cls).get(label) if isinstance(label, str) else None
+        if value is None:
+            raise ValueError(f"{label!r} is not a {cls.__name__}; allowed: {list(cls.labels())}")
+        return value
+
+
+@functools.cache
+def _values_of(cls) -> dict:
+    """Label -> integer of a :class:`Choice` (every run's inputs look labels up)."""
+    return {m.label: int(m) for m in cls}
 
 
 class Law(Choice):

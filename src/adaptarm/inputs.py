@@ -12,7 +12,6 @@ import os
 import numpy as np
 
 from adaptarm.build import build_robot
-from adaptarm.control.computed_torque import split_pattern
 from adaptarm.enums import (
     Acceleration,
     ControllerKind,
@@ -132,7 +131,7 @@ def build_model(cfg, *, lean: bool = False) -> tuple[Model, object]:
             StartAcceleration.of(tr.start_acceleration)),
         controller=ControllerModel(
             ControllerKind.of(ctl.kind), rob.a_unknown.copy(), rob.pi_known.copy(),
-            *split_pattern(rob.a_unknown, rob.pi_known),
+            *(a.copy() for a in rob.split),
             diagonal(ctl.kp, n, "controller.kp"), diagonal(ctl.kv, n, "controller.kv"),
             diagonal(ctl.adapt_gain, r),
             diagonal(ctl.psi, n), diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n)),
@@ -160,12 +159,10 @@ def controller_data(cfg, rob) -> ControllerData:
     cfg = cfg.resolved()
     n, r = rob.n_joints, len(rob.unknown)
     e, sv, sim = cfg.estimator, cfg.supervisor, cfg.simulation
-    clock = records(CLOCK)
-    clock.period, clock.status = cfg.sampling.t0, Status.OK
-    memory = records(MEMORY)
-    memory.rho1, memory.rho2, memory.direction = sv.rho0, sv.rho0 - sv.delta_rho, 1.0
-    memory.prev = e.lam if sv.parameter == "lambda" else e.gamma
-    memory.c, memory.lam, memory.gamma = e.c0, e.lam, e.gamma
+    clock = records(CLOCK, period=cfg.sampling.t0, status=Status.OK)
+    memory = records(MEMORY, rho1=sv.rho0, rho2=sv.rho0 - sv.delta_rho, direction=1.0,
+                     prev=e.lam if sv.parameter == "lambda" else e.gamma, c=e.c0,
+                     lam=e.lam, gamma=e.gamma)
     p0 = np.array(e.p0, float) if rob.reduction is None else rob.reduction.reduce(e.p0)
     if cfg.controller.kind == "computed-torque" and cfg.controller.fixed == "true":
         p0 = rob.p_true.copy()

@@ -62,22 +62,25 @@ def accumulate_metrics(metrics, q_ref, x, tau, period, after_tf):
 def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names) -> dict:
     """The :func:`compute_metrics` dict from running metrics (lean mode)."""
     out: dict = {}
-    joints, total = metrics.joints, metrics.total[0]
-    after = float(total.n_after)
-    out["ise"] = float(sum(float(j.ise) for j in joints))
-    out["iae"] = float(sum(float(j.iae) for j in joints))
-    out["max_abs_error"] = float(total.peak) if samples else float("nan")
-    out["rms_error_after_tf"] = (float(np.sqrt(total.sq_after / after)) if after
+    # plain fields (a record array's attribute access costs microseconds in Python)
+    joints = {name: np.asarray(metrics.joints[name]).tolist()
+              for name in ("ise", "iae", "peak", "sq_after", "tau_peak")}
+    total = metrics.total.view(np.ndarray)[0]
+    after = float(total["n_after"])
+    out["ise"] = float(sum(joints["ise"]))
+    out["iae"] = float(sum(joints["iae"]))
+    out["max_abs_error"] = float(total["peak"]) if samples else float("nan")
+    out["rms_error_after_tf"] = (float(np.sqrt(total["sq_after"] / after)) if after
                                  else float("nan"))
-    out["peak_torque"] = float(total.tau_peak) if samples else float("nan")
-    for i, joint in enumerate(joints):
+    out["peak_torque"] = float(total["tau_peak"]) if samples else float("nan")
+    for i in range(len(joints["ise"])):
         s = f"_j{i + 1}"
-        out["ise" + s] = float(joint.ise)
-        out["iae" + s] = float(joint.iae)
-        out["max_abs_error" + s] = float(joint.peak) if samples else float("nan")
-        out["rms_error_after_tf" + s] = (float(np.sqrt(joint.sq_after / after)) if after
-                                         else float("nan"))
-        out["peak_torque" + s] = float(joint.tau_peak) if samples else float("nan")
+        out["ise" + s] = joints["ise"][i]
+        out["iae" + s] = joints["iae"][i]
+        out["max_abs_error" + s] = joints["peak"][i] if samples else float("nan")
+        out["rms_error_after_tf" + s] = (float(np.sqrt(joints["sq_after"][i] / after))
+                                         if after else float("nan"))
+        out["peak_torque" + s] = joints["tau_peak"][i] if samples else float("nan")
     out.update(_parameter_metrics(p_final, p_true, param_names))
     out["n_samples"] = int(samples)
     return out

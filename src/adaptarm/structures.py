@@ -67,9 +67,16 @@ def arrays(structure, prefix: str = ""):
             yield from arrays(value, f"{prefix}{name}.")
 
 
-def records(dtype, rows: int = 1) -> np.ndarray:
-    """Zeroed record array of ``rows`` rows whose fields read as attributes."""
-    return np.zeros(rows, dtype).view(np.recarray)
+def records(dtype, rows: int = 1, **values) -> np.ndarray:
+    """Record array of ``rows`` rows whose fields read as attributes: zeros, but ``values``.
+
+    (Fields are set before the array becomes a record array: NumPy's item assignment,
+    not the record array's attribute setter, which costs microseconds in Python.)
+    """
+    out = np.zeros(rows, dtype)
+    for name, value in values.items():
+        out[name] = value
+    return out.view(np.recarray)
 
 
 class TrajectoryModel(NamedTuple):
