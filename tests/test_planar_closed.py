@@ -71,6 +71,25 @@ def test_closed_forms_equal_the_generic_kernels(n, mode):
 
 
 @pytest.mark.parametrize("n", sorted(MODULES))
+@pytest.mark.parametrize("mode", [Coulomb.SIGN, Coulomb.TANH])
+def test_forward_dynamics_without_the_last_links_first_moment(n, mode):
+    """The paper's arm: the last link's centre of mass on its joint. The closed form then
+    skips that link's angle (every term with it is zero); the generic kernel does not."""
+    rng = np.random.default_rng(200 + n)
+    for _ in range(40):
+        lengths, pi = _arm(n, rng)
+        pi[4 * (n - 1) + 1:4 * (n - 1) + 3] = 0.0
+        q, qd, tau = rng.uniform(-3, 3, (3, n))
+        a_ref = pl.forward_dynamics(np.array(lengths), 9.81, mode, EPS, pi, q, qd, tau)
+        a = np.full(n, np.nan)
+        MODULES[n].forward_dynamics_ws(lengths, 9.81, mode, EPS, pi, q, qd, tau,
+                                       pl.workspace(n), a)
+        cond = np.linalg.cond(pl.mass_matrix(np.array(lengths), pi, q))
+        _close(a, a_ref) if cond < 1e3 else np.testing.assert_allclose(a, a_ref,
+                                                                       rtol=RTOL * cond)
+
+
+@pytest.mark.parametrize("n", sorted(MODULES))
 def test_forward_dynamics_of_a_mass_matrix_not_positive_definite_is_nan(n):
     """As the generic kernel's Cholesky: NaN when a link's inertia J_k makes M indefinite
     (the first, a middle or the last pivot fails), or when the state is NaN."""

@@ -148,7 +148,8 @@ def _body(arm: Arm, outputs, lines, from_ws, every_angle=False):
     """CSE over ``outputs`` (list of (target, expr)); append the statements to ``lines``.
 
     ``every_angle``: the cos and sin of every absolute angle, used or not (the code
-    that follows reads them).
+    that follows reads them), the last one only where needed (``_trig_lines``'s
+    ``last_moment``).
     """
     pr = Printer()
     exprs = [e for _, e in outputs]
@@ -156,7 +157,7 @@ def _body(arm: Arm, outputs, lines, from_ws, every_angle=False):
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in subs))
     if every_angle:
         used |= set(arm.ca)
-    _trig_lines(arm, used, lines, from_ws)
+    _trig_lines(arm, used, lines, from_ws, last_moment=every_angle)
     for s, e in subs:
         lines.append(_statement(str(s), pr.doprint(e)))
     for (target, _), e in zip(outputs, reduced, strict=True):
@@ -173,11 +174,14 @@ def _statement(target, expr):
                          break_on_hyphens=False)
 
 
-def _trig_lines(arm: Arm, used, lines, from_ws):
+def _trig_lines(arm: Arm, used, lines, from_ws, last_moment=False):
     """The cos and sin the expressions use, relative ones from the absolute ones.
 
     The absolute ones by ``math`` or (``from_ws``) read from rows 0 and 1 of ``ws``
-    (``planar.frames``).
+    (``planar.frames``). ``last_moment``: the last link's angle only where that link
+    has a first moment (``pi<hx>``, ``pi<hy>`` defined): every term with it is a
+    product with one of the two, so without one (the paper's arm) it is zero either way,
+    and its cos and sin are not computed.
     """
     n = arm.n
     need_abs = set()
@@ -195,7 +199,12 @@ def _trig_lines(arm: Arm, used, lines, from_ws):
         lines.append("    phi = 0.0")
     for k in range(n if need_abs and not from_ws else 0):
         lines.append(f"    phi += q[{k}]")
-        if k in need_abs:
+        if k in need_abs and last_moment and k == n - 1:
+            lines += [f"    if pi{4 * k + 1} != 0.0 or pi{4 * k + 2} != 0.0:",
+                      f"        c{k} = math.cos(phi)", f"        s{k} = math.sin(phi)",
+                      "    else:  # no first moment: its angle multiplies only zeros",
+                      f"        c{k} = 0.0", f"        s{k} = 0.0"]
+        elif k in need_abs:
             lines.append(f"    c{k} = math.cos(phi)")
             lines.append(f"    s{k} = math.sin(phi)")
         if k == max(need_abs, default=-1):
@@ -319,9 +328,9 @@ def _forward_dynamics(arm: Arm, m):
 
 
 FD_DOC = """Straight-line code on scalars, no workspace round-trips: each link angle's cos
-and sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
-(``planar.inverse_dynamics_ws``'s roundings), then {solve}. M not positive definite
-(NaN included) gives NaN, as the generic kernel's Cholesky does."""
+and sin once (the last link's only if it has a first moment), M(q) in closed form, the
+bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings), then
+{solve}. M not positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does."""
 SOLVES = {True: "the adjugate over the determinant (one division; Sylvester's criterion)",
           False: "LDL^T without square roots"}
 

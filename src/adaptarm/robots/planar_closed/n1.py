@@ -68,10 +68,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     """Fill ``out`` (1,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
 
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
-    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
-    (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the determinant
-    (one division; Sylvester's criterion). M not positive definite (NaN included) gives
-    NaN, as the generic kernel's Cholesky does.
+    sin once (the last link's only if it has a first moment), M(q) in closed form, the
+    bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings),
+    then the adjugate over the determinant (one division; Sylvester's criterion). M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
     """
     g = gravity
     pi1 = pi[1]
@@ -82,8 +82,12 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     fc0 = pi[5]*coulomb(qd0, mode, eps)
     phi = 0.0
     phi += q[0]
-    c0 = math.cos(phi)
-    s0 = math.sin(phi)
+    if pi1 != 0.0 or pi2 != 0.0:
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+    else:  # no first moment: its angle multiplies only zeros
+        c0 = 0.0
+        s0 = 0.0
     m0_0 = pi3
     rx0 = pi1*c0 - pi2*s0
     nn0 = rx0*g

@@ -138,10 +138,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     """Fill ``out`` (2,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
 
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
-    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
-    (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the determinant
-    (one division; Sylvester's criterion). M not positive definite (NaN included) gives
-    NaN, as the generic kernel's Cholesky does.
+    sin once (the last link's only if it has a first moment), M(q) in closed form, the
+    bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings),
+    then the adjugate over the determinant (one division; Sylvester's criterion). M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
     """
     l0 = lengths[0]
     g = gravity
@@ -163,8 +163,12 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     c0 = math.cos(phi)
     s0 = math.sin(phi)
     phi += q[1]
-    c1 = math.cos(phi)
-    s1 = math.sin(phi)
+    if pi5 != 0.0 or pi6 != 0.0:
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+    else:  # no first moment: its angle multiplies only zeros
+        c1 = 0.0
+        s1 = 0.0
     c0_1 = c0*c1 + s0*s1
     s0_1 = s1*c0 - c1*s0
     x0 = c0_1*l0*pi5

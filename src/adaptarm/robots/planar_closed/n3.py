@@ -287,10 +287,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     """Fill ``out`` (3,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
 
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
-    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
-    (``planar.inverse_dynamics_ws``'s roundings), then the adjugate over the determinant
-    (one division; Sylvester's criterion). M not positive definite (NaN included) gives
-    NaN, as the generic kernel's Cholesky does.
+    sin once (the last link's only if it has a first moment), M(q) in closed form, the
+    bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings),
+    then the adjugate over the determinant (one division; Sylvester's criterion). M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
     """
     l0 = lengths[0]
     l1 = lengths[1]
@@ -323,8 +323,12 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     c1 = math.cos(phi)
     s1 = math.sin(phi)
     phi += q[2]
-    c2 = math.cos(phi)
-    s2 = math.sin(phi)
+    if pi9 != 0.0 or pi10 != 0.0:
+        c2 = math.cos(phi)
+        s2 = math.sin(phi)
+    else:  # no first moment: its angle multiplies only zeros
+        c2 = 0.0
+        s2 = 0.0
     c0_1 = c0*c1 + s0*s1
     s0_1 = s1*c0 - c1*s0
     c0_2 = c0*c2 + s0*s2

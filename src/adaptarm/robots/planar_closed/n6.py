@@ -1694,9 +1694,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     """Fill ``out`` (6,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
 
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
-    sin once, M(q) in closed form, the bias torques by Newton-Euler unrolled
-    (``planar.inverse_dynamics_ws``'s roundings), then LDL^T without square roots. M not
-    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    sin once (the last link's only if it has a first moment), M(q) in closed form, the
+    bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings),
+    then LDL^T without square roots. M not positive definite (NaN included) gives NaN,
+    as the generic kernel's Cholesky does.
     """
     l0 = lengths[0]
     l1 = lengths[1]
@@ -1762,8 +1763,12 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     c4 = math.cos(phi)
     s4 = math.sin(phi)
     phi += q[5]
-    c5 = math.cos(phi)
-    s5 = math.sin(phi)
+    if pi21 != 0.0 or pi22 != 0.0:
+        c5 = math.cos(phi)
+        s5 = math.sin(phi)
+    else:  # no first moment: its angle multiplies only zeros
+        c5 = 0.0
+        s5 = 0.0
     c0_1 = c0*c1 + s0*s1
     s0_1 = s1*c0 - c1*s0
     c0_2 = c0*c2 + s0*s2
