@@ -224,6 +224,11 @@ _called = _core_cached(njit(cache=True, error_model="numpy", no_cpython_wrapper=
                             no_cfunc_wrapper=True))
 
 
+#: An overload's options: cached, and only linked into compiled callers (no wrapper to
+#: call it from Python, so no machine code of its own: :mod:`adaptarm.codegen`).
+_LINKED = {"cache": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+
+
 def unowned(x):
     """``x`` (an array, or a tuple of arrays and scalars, nested) without its owner.
 
@@ -263,7 +268,7 @@ def _unowned(typingctx, x):
     return x(x), codegen
 
 
-@overload(unowned, jit_options={"cache": True})
+@overload(unowned, jit_options=_LINKED)
 def _unowned_impl(x):
     return lambda x: _unowned(x)
 
@@ -301,7 +306,7 @@ def _tuple_field_aliases(instr, args, typemap, func_ir, alias_map, arg_aliases):
 ir_utils.alias_analysis_extensions[ir.Assign] = _tuple_field_aliases
 
 
-@overload(keep_alive, jit_options={"cache": True})
+@overload(keep_alive, jit_options=_LINKED)
 def _keep_alive_impl(x):
     return lambda x: None
 

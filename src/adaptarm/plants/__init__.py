@@ -115,8 +115,10 @@ def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
 #: (:mod:`adaptarm.jit`): a real call costs 7 % of the paper-5.2 loop (measured).
 #: Not cached on their own: a kernel's Python function is also a dispatcher's (the
 #: family's methods call it from Python), and the two would share one cache entry;
-#: the callers' caches hold them.
-_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True}}
+#: the callers' caches hold them. No Python wrapper: only compiled callers run them
+#: (so no machine code of their own either, :mod:`adaptarm.codegen`).
+_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True,
+                            "no_cpython_wrapper": True, "no_cfunc_wrapper": True}}
 
 
 @overload(workspace, **_OPTIONS)

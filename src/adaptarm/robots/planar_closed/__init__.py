@@ -83,7 +83,10 @@ def _py(fn):
     return getattr(fn, "py_func", fn)
 
 
-_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True}}
+#: Inlined into compiled callers, which alone run them (no Python wrapper, and so no
+#: machine code of their own: :mod:`adaptarm.codegen`).
+_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True,
+                            "no_cpython_wrapper": True, "no_cfunc_wrapper": True}}
 
 
 @overload(forward_dynamics_ws, **_OPTIONS)
