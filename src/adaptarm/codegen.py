@@ -5,11 +5,11 @@ its machine code when the library is finalized. The loop's pieces are nested
 (:func:`adaptarm.jit.inline_kernel`): each is linked, as LLVM code, into its callers,
 and the loop's library holds them all, optimized again there as one module and made
 into machine code there. A piece's own module optimization and machine code, each its
-whole inlined body once more, were a quarter of the UR5 loop's LLVM time (52 -> 39 s
-of CPU without them), and nothing ran them (``docs/benchmarks.md``, 2026-12-22).
+whole inlined body once more, were a third of the UR5 loop's LLVM time, and nothing
+ran them (``docs/benchmarks.md``, 2026-12-22).
 Inside this package's builds (:func:`lazy_code`, entered by :mod:`adaptarm.jit`'s
-dispatchers) a library without a Python or C wrapper skips both; its machine code is
-made only if a pointer into it is asked for.
+dispatchers) a library without a Python or C wrapper skips both (but Numba's cheap
+module pass); its machine code is made only if a pointer into it is asked for.
 """
 
 import contextlib
@@ -25,9 +25,11 @@ class LazyCodeLibrary(JITCodeLibrary):
     A function without a Python or C wrapper (every piece of the loop, and the Numba
     implementations they use) is never called through its own machine code: its LLVM
     module is linked into each caller's, optimized and made into machine code there.
-    Such a library here keeps its function-level optimization only, makes machine code
-    only when a pointer into it is asked for, and until then is cached as LLVM bitcode
-    (which callers link from either way). Any other library is Numba's own.
+    Such a library here gets Numba's function passes and its cheap module pass (the
+    inlining of its own callees, which spares its callers that work), not the full
+    module optimization; it makes machine code only when a pointer into it is asked for,
+    and until then is cached as LLVM bitcode (which callers link from either way). Any
+    other library is Numba's own.
     """
 
     _deferred = False
@@ -42,7 +44,11 @@ class LazyCodeLibrary(JITCodeLibrary):
 
     def _optimize_final_module(self):
         if not self._linked_only():
-            super()._optimize_final_module()
+            return super()._optimize_final_module()
+        cg = self._codegen
+        pm, pb = cg._module_pass_manager(loop_vectorize=cg._loopvect, slp_vectorize=False,
+                                         opt=cg._opt_level, cost="cheap")
+        pm.run(self._final_module, pb)
 
     def _finalize_final_module(self):
         if not self._linked_only():

@@ -1,0 +1,85 @@
+"""simulate_batch's lean throughput against the single run's (issue 21: >= 90 % a core).
+
+Usage: ``python benchmarks/bench_batch_lean.py [--sets N] [--runs R] [BASE_CHECKOUT]``
+
+The same configs (paper-5.2, lean, each with its own fault seed) timed three ways, in
+small sets, alternately, ``--sets`` times (default 40):
+
+- single runs: the compiled loop alone (``compiled_loop`` on prepared structures, its
+  time only), ``R`` runs: 1/(the single run's per-sample cost);
+- ``simulate_batch(..., lean=True, threads=1)`` on ``R`` other runs, and with
+  ``threads=2`` on ``2R`` runs: everything a batch call does (its structures, the loop,
+  the results), wall time.
+
+Prints the best set of each (the host's noise only ever slows a set down) and the
+batch's throughput as a share of the single run's, a core. With ``BASE_CHECKOUT``
+(another checkout's root) it first runs the same in a process on that tree.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def measure(sets: int, runs: int) -> None:
+    import adaptarm
+    from adaptarm.inputs import prepare
+    from adaptarm.simulate import compiled_loop
+
+    base = adaptarm.load_scenario("paper-5.2").with_changes({"faults.noise_q": 1e-9})
+    cfgs = [base.with_changes({"faults.seed": i}) for i in range(2 * runs)]
+
+    def single(cs):
+        spent, samples = 0.0, 0
+        for c in cs:
+            model, data, record, _ = prepare(c, lean=True)
+            t0 = time.perf_counter()
+            samples += compiled_loop(model, data, record, 1.0)
+            spent += time.perf_counter() - t0
+        return samples / spent
+
+    def batch(cs, threads):
+        t0 = time.perf_counter()
+        res = adaptarm.simulate_batch(cs, lean=True, threads=threads)
+        return sum(int(r.metrics["n_samples"]) for r in res) / (time.perf_counter() - t0)
+
+    single(cfgs[:5])
+    adaptarm.simulate_batch(cfgs[:20], lean=True, threads=2)  # warm: loop loaded, threads
+    rates = {"single": [], "1": [], "2": []}
+    for _ in range(sets):
+        rates["single"].append(single(cfgs[:runs]))
+        rates["1"].append(batch(cfgs[runs:], 1))
+        rates["2"].append(batch(cfgs, 2))
+    s, b1, b2 = (max(rates[k]) for k in ("single", "1", "2"))
+    print(f"best of {sets} sets: single run {s:,.0f} samples/s; batch 1 thread {b1:,.0f} "
+          f"({b1 / s:.1%}); 2 threads {b2:,.0f} ({b2 / 2 / s:.1%} a core)", flush=True)
+    p = {k: np.percentile(v, 90) for k, v in rates.items()}
+    print(f"90th percentiles: 1 thread {p['1'] / p['single']:.1%}, 2 threads "
+          f"{p['2'] / 2 / p['single']:.1%} a core", flush=True)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("base", nargs="?", help="another checkout's root, measured first")
+    ap.add_argument("--sets", type=int, default=40)
+    ap.add_argument("--runs", type=int, default=40)
+    args = ap.parse_args()
+    if args.base:
+        root = Path(args.base).resolve()
+        if not (root / "src" / "adaptarm").is_dir():
+            raise SystemExit(f"BASE: {args.base!r} is not a checkout of adaptarm")
+        print("base:", flush=True)
+        subprocess.run([sys.executable, __file__, "--sets", str(args.sets), "--runs",
+                        str(args.runs)], env=dict(os.environ, PYTHONPATH=str(root / "src")),
+                       cwd=root, check=True)
+        print("this:", flush=True)
+    measure(args.sets, args.runs)
+
+
+if __name__ == "__main__":
+    main()
