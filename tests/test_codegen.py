@@ -130,3 +130,46 @@ def test_a_cached_build_loads_and_gives_the_same_numbers(tmp_path):
     assert again == first and text.split()[-2:] == ["1", "0"]  # the entry from the cache
     third, text = run("probe2", "entry2")
     assert third == first and text.split()[-2:] == ["0", "1"]  # built on the cached pieces
+
+
+_RAISING = textwrap.dedent('''
+    import numpy as np
+    from numba import njit
+    from adaptarm.jit import inline_kernel, kernel
+
+    @inline_kernel
+    def piece(x, out):
+        if x.shape[0] != out.shape[0]:
+            raise ValueError("sizes differ:", x.shape[0], out.shape[0])
+        out[:] = x
+
+    @kernel
+    def entry(x, n):
+        out = np.empty(n)
+        piece(x, out)
+        return out
+
+    @njit
+    def users(x, n):  # a user's own function inlining the piece
+        out = np.empty(n)
+        piece(x, out)
+        return out
+
+    for f in (entry, users):
+        try:
+            f(np.ones(3), 4)
+        except ValueError as e:
+            print(repr(e))
+    ''')
+
+
+def test_a_pieces_exception_with_run_time_arguments_reaches_python(tmp_path):
+    """Its arguments are built from the piece's environment, which its callers read: the
+    piece has no machine code of its own, but its environment is set all the same."""
+    (tmp_path / "raising.py").write_text(_RAISING)
+    env = {**os.environ, "PYTHONPATH": str(tmp_path), "NUMBA_CACHE_DIR": str(tmp_path / "c")}
+    for _ in range(2):  # built, then from the cache
+        out = subprocess.run([sys.executable, "-c", "import raising"], env=env,
+                             capture_output=True, text=True, timeout=300, cwd=tmp_path)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.split("\n")[:2] == ["ValueError('sizes differ:', 3, 4)"] * 2

@@ -16,6 +16,8 @@ import contextlib
 import threading
 import weakref
 
+import llvmlite.binding as ll
+import llvmlite.ir as llvmir
 from numba.core.codegen import JITCodeLibrary
 
 
@@ -85,13 +87,32 @@ class LazyCodeLibrary(JITCodeLibrary):
 _depth = threading.local()
 
 
+def _define_env(codegen, env_name) -> None:
+    """Give the JIT engine the global ``env_name``, as the function's own module would.
+
+    Numba points each function's environment global at its environment when it is
+    lowered; the callers that inline the function read that global (its dynamic
+    exceptions' arguments are built from it, for one). Its own module, whose machine
+    code is not made, would have been the global's first definition in the engine: this
+    one-global module is that definition instead.
+    """
+    module = llvmir.Module(name=f"env.{env_name}")
+    module.triple = ll.get_process_triple()
+    gv = llvmir.GlobalVariable(module, llvmir.IntType(8).as_pointer(), name=env_name)
+    gv.linkage = "common"  # as Numba declares it
+    gv.initializer = llvmir.Constant(gv.type.pointee, None)
+    parsed = ll.parse_assembly(str(module))
+    parsed.data_layout = codegen._data_layout
+    codegen._engine.add_module(parsed)
+    codegen._engine.finalize_object()
+
+
 @contextlib.contextmanager
 def lazy_code():
     """Libraries created meanwhile (this package's builds) are :class:`LazyCodeLibrary`'s.
 
-    Numba sets the environment pointer of each function it lowers, which has no address
-    in a library whose machine code is not made yet: nothing reads it there (the pieces'
-    callers, which hold their code, have their own), so it is left unset.
+    Numba sets the environment global of each function it lowers, which has no address
+    in a library whose machine code is not made yet: :func:`_define_env` defines it.
     """
     from numba.core.registry import cpu_target
 
@@ -101,8 +122,9 @@ def lazy_code():
         set_env = codegen.set_env
 
         def lazy_set_env(env_name, env):
-            if codegen._engine.get_global_value_address(env_name):
-                set_env(env_name, env)
+            if not codegen._engine.get_global_value_address(env_name):
+                _define_env(codegen, env_name)
+            set_env(env_name, env)
 
         codegen._library_class, codegen.set_env = LazyCodeLibrary, lazy_set_env
     _depth.n = depth + 1
