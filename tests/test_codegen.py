@@ -8,6 +8,7 @@ import sys
 import textwrap
 
 import numpy as np
+import pytest
 from numba import njit
 from numba.core.codegen import JITCodeLibrary
 
@@ -173,3 +174,39 @@ def test_a_pieces_exception_with_run_time_arguments_reaches_python(tmp_path):
                              capture_output=True, text=True, timeout=300, cwd=tmp_path)
         assert out.returncode == 0, out.stderr
         assert out.stdout.split("\n")[:2] == ["ValueError('sizes differ:', 3, 4)"] * 2
+
+
+_RECURSIVE = textwrap.dedent('''
+    import sys
+    from adaptarm.jit import call_kernel, inline_kernel, kernel
+
+    deco = {"call": call_kernel, "inline": inline_kernel}[sys.argv[1]]
+
+    @deco
+    def outer(n):
+        return 1 if n < 1 else n * inner(n - 1)
+
+    @deco
+    def inner(n):
+        return 1 if n < 1 else n * outer(n - 1)
+
+    @kernel
+    def entry(n):
+        return outer(n)
+
+    print(entry(5))
+    ''')
+
+
+@pytest.mark.parametrize("kind", ["call", "inline"])
+def test_mutually_recursive_pieces_build_and_run(tmp_path, kind):
+    """Their calls go through slots Numba's runtime linker fills as modules reach the
+    engine, so where recursion is involved every module does, as Numba does it (found by
+    a review: the process crashed). Loading such functions from Numba's disk cache
+    crashes with Numba's own libraries too (not adaptarm's to fix; no piece recurses)."""
+    (tmp_path / "recursive.py").write_text(_RECURSIVE)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "c")}
+    out = subprocess.run([sys.executable, str(tmp_path / "recursive.py"), kind], env=env,
+                         capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["120"]

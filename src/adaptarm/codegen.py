@@ -18,7 +18,7 @@ import weakref
 
 import llvmlite.binding as ll
 import llvmlite.ir as llvmir
-from numba.core.codegen import JITCodeLibrary
+from numba.core.codegen import JITCodeLibrary, RuntimeLinker
 
 
 class LazyCodeLibrary(JITCodeLibrary):
@@ -39,7 +39,23 @@ class LazyCodeLibrary(JITCodeLibrary):
     def _defines(self, name) -> bool:
         return any(fn.name == name and not fn.is_declaration for fn in self._final_module.functions)
 
+    def finalize(self):
+        """Numba's; as Numba does it (machine code for all) where recursion is involved."""
+        if any(_recursive(lib._final_module) for lib in self._linking_libraries) or \
+                _recursive(self._final_module):
+            # a recursive call goes through a slot Numba's runtime linker fills when the
+            # modules reach the engine: give it every module, as Numba does
+            self._numba_way = True
+            for lib in self._linking_libraries:
+                if isinstance(lib, LazyCodeLibrary):
+                    lib._make_code()
+        super().finalize()
+
+    _numba_way = False
+
     def _linked_only(self) -> bool:
+        if self._numba_way:
+            return False
         defined = [fn.name for fn in self._final_module.functions if not fn.is_declaration]
         return bool(defined) and not any(name.startswith(("cpython.", "cfunc."))
                                          for name in defined)
@@ -85,6 +101,11 @@ class LazyCodeLibrary(JITCodeLibrary):
 
 
 _depth = threading.local()
+
+
+def _recursive(module) -> bool:
+    """Whether ``module`` calls through one of Numba's slots for recursive calls."""
+    return any(gv.name.startswith(RuntimeLinker.PREFIX) for gv in module.global_variables)
 
 
 def _define_env(codegen, env_name) -> None:
