@@ -34,7 +34,8 @@ class LazyCodeLibrary(JITCodeLibrary):
     other library is Numba's own.
     """
 
-    _deferred = False
+    _deferred = False  # finalized without machine code
+    _numba_way = False  # recursion involved: Numba's own handling
 
     def _defines(self, name) -> bool:
         return any(fn.name == name and not fn.is_declaration for fn in self._final_module.functions)
@@ -50,8 +51,6 @@ class LazyCodeLibrary(JITCodeLibrary):
                 if isinstance(lib, LazyCodeLibrary):
                     lib._make_code()
         super().finalize()
-
-    _numba_way = False
 
     def _linked_only(self) -> bool:
         if self._numba_way:

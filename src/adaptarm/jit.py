@@ -218,15 +218,13 @@ kernel = _entry(_core_cached(njit(cache=True, error_model="numpy")))
 #: The loop's entry point: a :data:`kernel` that releases the GIL while it runs, so that
 #: threads run several loops at once (:func:`adaptarm.batch.simulate_batch`).
 loop_kernel = _entry(_core_cached(njit(cache=True, error_model="numpy", nogil=True)))
+#: Numba options of a function only compiled callers run: no wrapper to call it from
+#: Python or C, so no machine code of its own either (:mod:`adaptarm.codegen`).
+LINKED_ONLY = {"no_cpython_wrapper": True, "no_cfunc_wrapper": True}
 _inlined = _core_cached(njit(cache=True, error_model="numpy", forceinline=True,  # alwaysinline
-                             no_cpython_wrapper=True, no_cfunc_wrapper=True))  # no Python
-_called = _core_cached(njit(cache=True, error_model="numpy", no_cpython_wrapper=True,
-                            no_cfunc_wrapper=True))
-
-
-#: An overload's options: cached, and only linked into compiled callers (no wrapper to
-#: call it from Python, so no machine code of its own: :mod:`adaptarm.codegen`).
-_LINKED = {"cache": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+                             **LINKED_ONLY))
+_called = _core_cached(njit(cache=True, error_model="numpy", **LINKED_ONLY))
+_LINKED = {"cache": True, **LINKED_ONLY}  # the overloads' below
 
 
 def unowned(x):

@@ -27,7 +27,7 @@ import numpy as np
 from numba.core.errors import TypingError
 from numba.extending import overload
 
-from adaptarm.jit import inline_kernel, kernel
+from adaptarm.jit import LINKED_ONLY, inline_kernel, kernel
 
 
 @runtime_checkable
@@ -117,8 +117,7 @@ def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
 #: family's methods call it from Python), and the two would share one cache entry;
 #: the callers' caches hold them. No Python wrapper: only compiled callers run them
 #: (so no machine code of their own either, :mod:`adaptarm.codegen`).
-_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True,
-                            "no_cpython_wrapper": True, "no_cfunc_wrapper": True}}
+_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True, **LINKED_ONLY}}
 
 
 @overload(workspace, **_OPTIONS)

@@ -22,6 +22,7 @@ from __future__ import annotations
 from numba import types
 from numba.extending import overload
 
+from adaptarm.jit import LINKED_ONLY
 from adaptarm.robots import planar
 from adaptarm.robots.planar_closed import n1, n2, n3, n4, n5, n6
 
@@ -85,8 +86,7 @@ def _py(fn):
 
 #: Inlined into compiled callers, which alone run them (no Python wrapper, and so no
 #: machine code of their own: :mod:`adaptarm.codegen`).
-_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True,
-                            "no_cpython_wrapper": True, "no_cfunc_wrapper": True}}
+_OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True, **LINKED_ONLY}}
 
 
 @overload(forward_dynamics_ws, **_OPTIONS)
