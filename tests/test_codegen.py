@@ -2,6 +2,7 @@
 only their callers run, get none of their own; what is called still works, from a fresh
 build and from the disk cache."""
 
+import importlib.util
 import os
 import subprocess
 import sys
@@ -42,21 +43,11 @@ def _library(dispatcher):
 
 
 def test_pieces_get_no_machine_code_and_the_entry_that_inlines_them_runs(tmp_path):
-    @inline_kernel
-    def inner(x, out):
-        for i in range(x.shape[0]):
-            out[i] = np.sin(x[i]) * x[i]
-
-    @inline_kernel
-    def middle(x, out):
-        inner(x, out)
-        out[0] += 1.0
-
-    @kernel
-    def entry(x):
-        out = np.empty_like(x)
-        middle(x, out)
-        return out
+    (tmp_path / "probe_here.py").write_text(_MODULE)
+    spec = importlib.util.spec_from_file_location("probe_here", tmp_path / "probe_here.py")
+    probe = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probe)
+    inner, middle, entry = probe.inner, probe.middle, probe.entry
 
     x = np.linspace(-2.0, 3.0, 7)
     want = np.empty_like(x)
