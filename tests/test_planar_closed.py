@@ -90,6 +90,35 @@ def test_forward_dynamics_without_the_last_links_first_moment(n, mode):
 
 
 @pytest.mark.parametrize("n", sorted(MODULES))
+@pytest.mark.parametrize("mode", [Coulomb.SIGN, Coulomb.TANH])
+def test_forward_dynamics_of_a_last_link_rotor(n, mode):
+    """The paper's arm again: its last link has no mass and no first moment (inertia only).
+
+    The closed form's branch without their terms equals the generic kernel, and it gives
+    the full branch's numbers bit for bit: a mass of the smallest subnormal sends the
+    same state down the full branch, where its terms are too small to change a sum.
+    """
+    rng = np.random.default_rng(300 + n)
+    last = slice(4 * (n - 1), 4 * (n - 1) + 3)
+    for _ in range(40):
+        lengths, pi = _arm(n, rng)
+        pi[last] = 0.0
+        q, qd, tau = rng.uniform(-3, 3, (3, n))
+        a_ref = pl.forward_dynamics(np.array(lengths), 9.81, mode, EPS, pi, q, qd, tau)
+        a, a_full = np.full(n, np.nan), np.full(n, np.nan)
+        MODULES[n].forward_dynamics_ws(lengths, 9.81, mode, EPS, pi, q, qd, tau,
+                                       pl.workspace(n), a)
+        cond = np.linalg.cond(pl.mass_matrix(np.array(lengths), pi, q))
+        _close(a, a_ref) if cond < 1e3 else np.testing.assert_allclose(a, a_ref,
+                                                                       rtol=RTOL * cond)
+        tiny = pi.copy()
+        tiny[last.start] = 5e-324
+        MODULES[n].forward_dynamics_ws(lengths, 9.81, mode, EPS, tiny, q, qd, tau,
+                                       pl.workspace(n), a_full)
+        np.testing.assert_array_equal(a, a_full)
+
+
+@pytest.mark.parametrize("n", sorted(MODULES))
 def test_forward_dynamics_of_a_mass_matrix_not_positive_definite_is_nan(n):
     """As the generic kernel's Cholesky: NaN when a link's inertia J_k makes M indefinite
     (the first, a middle or the last pivot fails), or when the state is NaN."""

@@ -144,33 +144,56 @@ class Printer(PythonCodePrinter):
         return repr(float(expr))
 
 
-def _body(arm: Arm, outputs, lines, from_ws, every_angle=False):
+def _body(arm: Arm, outputs, lines, from_ws, every_angle=False, zero=(), indent="    "):
     """CSE over ``outputs`` (list of (target, expr)); append the statements to ``lines``.
 
     ``every_angle``: the cos and sin of every absolute angle, used or not (the code
     that follows reads them), the last one only where needed (``_trig_lines``'s
-    ``last_moment``).
+    ``last_moment``). ``zero``: symbols taken as zero in the statements CSE made
+    (:func:`_without`), so that what is left rounds as the full statements do.
     """
     pr = Printer()
     exprs = [e for _, e in outputs]
     subs, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), optimizations="basic")
+    if zero:
+        subs, reduced = _without(subs, reduced, zero)
     used = set().union(*(e.free_symbols for e in reduced), *(e.free_symbols for _, e in subs))
     if every_angle:
-        used |= set(arm.ca)
-    _trig_lines(arm, used, lines, from_ws, last_moment=every_angle)
+        used |= set(arm.ca[:arm.n - 1] if zero else arm.ca)
+    trig = []
+    _trig_lines(arm, used, trig, from_ws, last_moment=every_angle and not zero)
+    lines += [indent + line[4:] for line in trig]
     for s, e in subs:
-        lines.append(_statement(str(s), pr.doprint(e)))
+        lines.append(_statement(str(s), pr.doprint(e), indent))
     for (target, _), e in zip(outputs, reduced, strict=True):
-        lines.append(_statement(target, pr.doprint(e)))
+        lines.append(_statement(target, pr.doprint(e), indent))
 
 
-def _statement(target, expr):
+def _without(subs, reduced, zero):
+    """CSE's statements with the symbols ``zero`` set to zero, the zeros propagated.
+
+    A temporary that becomes zero is dropped and taken as zero where it is used. The
+    statements keep CSE's grouping, so each remaining sum is the full one less terms
+    that are exact zeros (for finite inputs): the same numbers.
+    """
+    zeros = {z: sp.Integer(0) for z in zero}
+    kept = []
+    for s, e in subs:
+        e = e.subs(zeros)
+        if e == 0:
+            zeros[s] = sp.Integer(0)
+        else:
+            kept.append((s, e))
+    return kept, [e.subs(zeros) for e in reduced]
+
+
+def _statement(target, expr, indent="    "):
     """``target = expr``, wrapped inside parentheses to the project's line length."""
-    line = f"    {target} = {expr}"
+    line = f"{indent}{target} = {expr}"
     if len(line) <= 99:
         return line
-    return textwrap.fill(f"{target} = ({expr})", width=99, initial_indent="    ",
-                         subsequent_indent="        ", break_long_words=False,
+    return textwrap.fill(f"{target} = ({expr})", width=99, initial_indent=indent,
+                         subsequent_indent=indent + "    ", break_long_words=False,
                          break_on_hyphens=False)
 
 
@@ -216,19 +239,23 @@ def _trig_lines(arm: Arm, used, lines, from_ws, last_moment=False):
             lines.append(f"    s{a}_{b} = s{b}*c{a} - c{b}*s{a}")
 
 
-def _newton_euler_lines(n):
+def _newton_euler_lines(n, rotor=False):
     """Friction and the bias torques ``V + G`` by Newton-Euler, unrolled into scalars.
 
     The recursion of ``planar.inverse_dynamics_ws`` at zero acceleration, term for term
     (the same roundings), with every link quantity a local variable instead of a
     workspace entry: the residual ``r_k = tau_k - (V + G + F)_k``. Needs ``c<k>``,
     ``s<k>``, ``l<k>``, ``g``, ``pi<j>`` and ``qd<k>`` defined.
+
+    ``rotor``: the last link has no mass and no first moment (its inertia only), so its
+    force, moment and acceleration are zero and the terms they enter are left out:
+    sums less exact zeros, so the same numbers for finite inputs.
     """
     lines = []
     for k in range(n):
         lines.append(f"    fv{k} = pi[{4 * n + k}]*qd{k}")
         lines.append(f"    fc{k} = pi[{5 * n + k}]*coulomb(qd{k}, mode, eps)")
-    for k in range(n):
+    for k in range(n - 1 if rotor else n):
         m, hx, hy = 4 * k, 4 * k + 1, 4 * k + 2
         if k or n > 1:  # one link: its rates move no joint's torque
             lines.append(f"    w{k} = " + (f"w{k - 1} + qd{k}" if k else "qd0"))
@@ -241,15 +268,23 @@ def _newton_euler_lines(n):
                       f"    fx{k} = pi{m}*ax{k} - v{k}*rx{k}",
                       f"    fy{k} = pi{m}*ay{k} - v{k}*ry{k}",
                       f"    nn{k} = rx{k}*ay{k} - ry{k}*ax{k}"]
-        if k < n - 1:
+        if k < n - (2 if rotor else 1):
             lines.append(f"    ax{k + 1} = " + (f"ax{k} - " if k else "-(") + f"l{k}*(v{k}*c{k})"
                          + ("" if k else ")"))
             lines.append(f"    ay{k + 1} = " + (f"ay{k}" if k else "g") + f" - l{k}*(v{k}*s{k})")
     last = n - 1
-    lines.append(f"    b{last} = nn{last}")
-    if last:
-        lines += [f"    gx{last} = fx{last}", f"    gy{last} = fy{last}"]
+    if rotor:  # the last link's force and moment are zero
+        lines.append(f"    b{last} = 0.0")
+    else:
+        lines.append(f"    b{last} = nn{last}")
+        if last:
+            lines += [f"    gx{last} = fx{last}", f"    gy{last} = fy{last}"]
     for k in range(n - 2, -1, -1):
+        if rotor and k == n - 2:
+            lines.append(f"    b{k} = nn{k}")
+            if k:
+                lines += [f"    gx{k} = fx{k}", f"    gy{k} = fy{k}"]
+            continue
         lines.append(f"    b{k} = nn{k} + b{k + 1} + l{k}*(c{k}*gy{k + 1} - s{k}*gx{k + 1})")
         if k:
             lines += [f"    gx{k} = gx{k + 1} + fx{k}", f"    gy{k} = gy{k + 1} + fy{k}"]
@@ -315,22 +350,31 @@ def _forward_dynamics(arm: Arm, m):
     outputs = [(f"m{i}_{j}", m[i][j]) for i in range(n) for j in range(i, n)]
     free = set().union(*(e.free_symbols for _, e in outputs), arm.lengths[:n - 1], arm.qd,
                        *(arm.pi[4 * k + 1:4 * k + 3] for k in range(n)),
-                       arm.pi[4:4 * n:4])
+                       arm.pi[4:4 * n:4], arm.pi[4 * (n - 1):4 * (n - 1) + 3])
     _unpack(free, arm.lengths, "lengths", lines)
     lines.append("    g = gravity")
     _unpack(free, arm.pi, "pi", lines)
     _unpack(free, arm.qd, "qd", lines)
     fric = _newton_euler_lines(n)
     lines += fric[:2 * n]  # the Coulomb terms first: no trigonometry live across their calls
-    _body(arm, outputs, lines, False, every_angle=True)
-    lines += fric[2 * n:] + _solve_lines(n)
+    last = arm.pi[4 * (n - 1):4 * (n - 1) + 3]  # the last link's mass and first moment
+    lines.append(f"    if {last[0]} != 0.0 or {last[1]} != 0.0 or {last[2]} != 0.0:")
+    _body(arm, outputs, lines, False, every_angle=True, indent="        ")
+    lines += ["    " + line for line in fric[2 * n:]]
+    lines.append("    else:  # the last link a rotor: the terms of its mass and moment are zeros")
+    _body(arm, outputs, lines, False, every_angle=True, zero=last, indent="        ")
+    lines += ["    " + line for line in _newton_euler_lines(n, rotor=True)[2 * n:]]
+    lines += _solve_lines(n)
     return "\n".join(lines) + "\n"
 
 
 FD_DOC = """Straight-line code on scalars, no workspace round-trips: each link angle's cos
 and sin once (the last link's only if it has a first moment), M(q) in closed form, the
 bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings), then
-{solve}. M not positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does."""
+{solve}. A last link without mass or first moment (a rotor: the paper's arm) takes a
+branch without the terms they multiply: the same sums less exact zeros, so the same
+numbers for finite inputs, and that link's angle is not needed. M not positive definite
+(NaN included) gives NaN, as the generic kernel's Cholesky does."""
 SOLVES = {True: "the adjugate over the determinant (one division; Sylvester's criterion)",
           False: "LDL^T without square roots"}
 

@@ -70,29 +70,38 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
     sin once (the last link's only if it has a first moment), M(q) in closed form, the
     bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings),
-    then the adjugate over the determinant (one division; Sylvester's criterion). M not
-    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    then the adjugate over the determinant (one division; Sylvester's criterion). A last
+    link without mass or first moment (a rotor: the paper's arm) takes a branch without
+    the terms they multiply: the same sums less exact zeros, so the same numbers for
+    finite inputs, and that link's angle is not needed. M not positive definite (NaN
+    included) gives NaN, as the generic kernel's Cholesky does.
     """
     g = gravity
+    pi0 = pi[0]
     pi1 = pi[1]
     pi2 = pi[2]
     pi3 = pi[3]
     qd0 = qd[0]
     fv0 = pi[4]*qd0
     fc0 = pi[5]*coulomb(qd0, mode, eps)
-    phi = 0.0
-    phi += q[0]
-    if pi1 != 0.0 or pi2 != 0.0:
-        c0 = math.cos(phi)
-        s0 = math.sin(phi)
-    else:  # no first moment: its angle multiplies only zeros
-        c0 = 0.0
-        s0 = 0.0
-    m0_0 = pi3
-    rx0 = pi1*c0 - pi2*s0
-    nn0 = rx0*g
-    b0 = nn0
-    r0 = tau[0] - (b0 + fv0 + fc0)
+    if pi0 != 0.0 or pi1 != 0.0 or pi2 != 0.0:
+        phi = 0.0
+        phi += q[0]
+        if pi1 != 0.0 or pi2 != 0.0:
+            c0 = math.cos(phi)
+            s0 = math.sin(phi)
+        else:  # no first moment: its angle multiplies only zeros
+            c0 = 0.0
+            s0 = 0.0
+        m0_0 = pi3
+        rx0 = pi1*c0 - pi2*s0
+        nn0 = rx0*g
+        b0 = nn0
+        r0 = tau[0] - (b0 + fv0 + fc0)
+    else:  # the last link a rotor: the terms of its mass and moment are zeros
+        m0_0 = pi3
+        b0 = 0.0
+        r0 = tau[0] - (b0 + fv0 + fc0)
     if not m0_0 > 0.0:
         out[:] = math.nan
         return

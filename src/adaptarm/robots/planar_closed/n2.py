@@ -140,8 +140,11 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
     sin once (the last link's only if it has a first moment), M(q) in closed form, the
     bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings),
-    then the adjugate over the determinant (one division; Sylvester's criterion). M not
-    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    then the adjugate over the determinant (one division; Sylvester's criterion). A last
+    link without mass or first moment (a rotor: the paper's arm) takes a branch without
+    the terms they multiply: the same sums less exact zeros, so the same numbers for
+    finite inputs, and that link's angle is not needed. M not positive definite (NaN
+    included) gives NaN, as the generic kernel's Cholesky does.
     """
     l0 = lengths[0]
     g = gravity
@@ -158,43 +161,60 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     fc0 = pi[10]*coulomb(qd0, mode, eps)
     fv1 = pi[9]*qd1
     fc1 = pi[11]*coulomb(qd1, mode, eps)
-    phi = 0.0
-    phi += q[0]
-    c0 = math.cos(phi)
-    s0 = math.sin(phi)
-    phi += q[1]
-    if pi5 != 0.0 or pi6 != 0.0:
-        c1 = math.cos(phi)
-        s1 = math.sin(phi)
-    else:  # no first moment: its angle multiplies only zeros
-        c1 = 0.0
-        s1 = 0.0
-    c0_1 = c0*c1 + s0*s1
-    s0_1 = s1*c0 - c1*s0
-    x0 = c0_1*l0*pi5
-    x1 = l0*pi6*s0_1
-    m0_0 = (l0*l0)*pi4 + pi3 + pi7 + 2.0*x0 - 2.0*x1
-    m0_1 = pi7 + x0 - x1
-    m1_1 = pi7
-    w0 = qd0
-    v0 = w0*w0
-    rx0 = pi1*c0 - pi2*s0
-    nn0 = rx0*g
-    ax1 = -(l0*(v0*c0))
-    ay1 = g - l0*(v0*s0)
-    w1 = w0 + qd1
-    v1 = w1*w1
-    rx1 = pi5*c1 - pi6*s1
-    ry1 = pi5*s1 + pi6*c1
-    fx1 = pi4*ax1 - v1*rx1
-    fy1 = pi4*ay1 - v1*ry1
-    nn1 = rx1*ay1 - ry1*ax1
-    b1 = nn1
-    gx1 = fx1
-    gy1 = fy1
-    b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
-    r0 = tau[0] - (b0 + fv0 + fc0)
-    r1 = tau[1] - (b1 + fv1 + fc1)
+    if pi4 != 0.0 or pi5 != 0.0 or pi6 != 0.0:
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        if pi5 != 0.0 or pi6 != 0.0:
+            c1 = math.cos(phi)
+            s1 = math.sin(phi)
+        else:  # no first moment: its angle multiplies only zeros
+            c1 = 0.0
+            s1 = 0.0
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        x0 = c0_1*l0*pi5
+        x1 = l0*pi6*s0_1
+        m0_0 = (l0*l0)*pi4 + pi3 + pi7 + 2.0*x0 - 2.0*x1
+        m0_1 = pi7 + x0 - x1
+        m1_1 = pi7
+        w0 = qd0
+        v0 = w0*w0
+        rx0 = pi1*c0 - pi2*s0
+        nn0 = rx0*g
+        ax1 = -(l0*(v0*c0))
+        ay1 = g - l0*(v0*s0)
+        w1 = w0 + qd1
+        v1 = w1*w1
+        rx1 = pi5*c1 - pi6*s1
+        ry1 = pi5*s1 + pi6*c1
+        fx1 = pi4*ax1 - v1*rx1
+        fy1 = pi4*ay1 - v1*ry1
+        nn1 = rx1*ay1 - ry1*ax1
+        b1 = nn1
+        gx1 = fx1
+        gy1 = fy1
+        b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
+        r0 = tau[0] - (b0 + fv0 + fc0)
+        r1 = tau[1] - (b1 + fv1 + fc1)
+    else:  # the last link a rotor: the terms of its mass and moment are zeros
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        m0_0 = pi3 + pi7
+        m0_1 = pi7
+        m1_1 = pi7
+        w0 = qd0
+        v0 = w0*w0
+        rx0 = pi1*c0 - pi2*s0
+        nn0 = rx0*g
+        b1 = 0.0
+        b0 = nn0
+        r0 = tau[0] - (b0 + fv0 + fc0)
+        r1 = tau[1] - (b1 + fv1 + fc1)
     det = m0_0*m1_1 - m0_1*m0_1
     if not (m0_0 > 0.0 and det > 0.0):
         out[:] = math.nan
