@@ -194,6 +194,29 @@ def test_cholesky_solve_matches_numpy():
     assert np.all(np.isnan(out))  # not positive definite
 
 
+def test_positive_definite_test_agrees_with_numpy():
+    """Random symmetric matrices, eigenvalues kept away from zero (rounding decides only
+    there): PD exactly where numpy's Cholesky succeeds; NaN, inf and zero pivots fail."""
+    rng = np.random.default_rng(1)
+    for n in (1, 2, 3, 4, 6, 7):
+        for _ in range(200):
+            u, _ = np.linalg.qr(rng.normal(size=(n, n)))
+            lam = rng.choice([-1.0, 1.0], n, p=[0.3, 0.7]) * rng.uniform(0.05, 20.0, n)
+            a = (u * lam) @ u.T
+            a = (a + a.T) / 2
+            try:
+                np.linalg.cholesky(a)
+                pd = True
+            except np.linalg.LinAlgError:
+                pd = False
+            assert pd == (lam.min() > 0)
+            assert pl.positive_definite_inplace(a.copy(), n) is pd, (a, lam)
+    for bad in ([[np.nan, 0.0], [0.0, 1.0]], [[1.0, 0.0], [0.0, np.inf]],
+                [[1.0, np.inf], [np.inf, 2.0]], [[0.0, 0.0], [0.0, 1.0]],
+                [[1.0, 1.0], [1.0, 1.0]]):
+        assert not pl.positive_definite_inplace(np.array(bad), 2), bad
+
+
 def test_tanh_shape_matches_numpy():
     x = np.concatenate([np.linspace(-25, 25, 20001), [0.0, 1e-12, -1e-300, 5e-3]])
     got = np.array([pl.coulomb(v * EPS, Coulomb.TANH, EPS) for v in x])

@@ -8,7 +8,7 @@ from adaptarm.control.comparators import standard_estimate
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel
 from adaptarm.plants import mass_matrix
-from adaptarm.robots.planar import cholesky_solve_inplace
+from adaptarm.robots.planar import positive_definite_inplace
 
 
 @inline_kernel
@@ -97,7 +97,7 @@ def status_after_sample(model, s, x):
 
     :func:`check` of the plant state ``x`` (2n,) and of the next estimate ``s.p_next``,
     then (``safety.check_mass``) whether M_hat(q) of that estimate is positive definite:
-    its Cholesky factorization is the test.
+    its LDL^T pivots are the test (:func:`~adaptarm.robots.planar.positive_definite_inplace`).
     """
     safety, ctrl = model.safety, model.controller
     status = check(x, s.p_next, safety.max_abs_q, safety.max_abs_qd, safety.max_abs_p)
@@ -105,9 +105,6 @@ def status_after_sample(model, s, x):
         n = s.e1.shape[0]
         standard_estimate(ctrl, s.p_next, s.pi)
         mass_matrix(model.plant, s.pi, x[:n], s.ws, s.m)
-        for i in range(n):
-            s.e1[i] = 1.0  # any finite right-hand side: the factorization is the test
-        cholesky_solve_inplace(s.m, s.e1, s.e1, n)
-        if not np.isfinite(s.e1[0]):
+        if not positive_definite_inplace(s.m, n):
             status = Status.MASS.value
     return status

@@ -270,6 +270,31 @@ def cholesky_solve_inplace(a, b, out, n):
 
 
 @inline_kernel
+def positive_definite_inplace(a, n):
+    """Whether the small symmetric ``a`` (n, n) is positive definite (and finite).
+
+    Its LDL^T factorization (no square roots, no solve: the test only): every pivot
+    finite and > 0. ``a`` is overwritten (L below the diagonal, L D above it). The
+    pivots are Cholesky's squared, so this and :func:`cholesky_solve_inplace`'s NaN
+    agree but within rounding of a zero pivot; about a third of its cost at n = 3.
+    NaN or inf in ``a`` gives False.
+    """
+    for j in range(n):
+        d = a[j, j]
+        for k in range(j):
+            d -= a[j, k] * a[k, j]
+        if not (0.0 < d < np.inf):
+            return False
+        for i in range(j + 1, n):
+            e = a[i, j]
+            for k in range(j):
+                e -= a[i, k] * a[k, j]
+            a[j, i] = e
+            a[i, j] = e / d
+    return True
+
+
+@inline_kernel
 def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     """Fill ``out`` (n,) with ``M^-1 (tau - V - G - F)``; ``ws`` from :func:`workspace`."""
     n = len(lengths)
