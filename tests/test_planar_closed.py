@@ -91,12 +91,13 @@ def test_forward_dynamics_without_the_last_links_first_moment(n, mode):
 
 @pytest.mark.parametrize("n", sorted(MODULES))
 @pytest.mark.parametrize("mode", [Coulomb.SIGN, Coulomb.TANH])
-def test_forward_dynamics_of_a_last_link_rotor(n, mode):
+def test_a_last_link_rotor(n, mode):
     """The paper's arm again: its last link has no mass and no first moment (inertia only).
 
-    The closed form's branch without their terms equals the generic kernel, and it gives
-    the full branch's numbers bit for bit: a mass of the smallest subnormal sends the
-    same state down the full branch, where its terms are too small to change a sum.
+    The closed forms' branches without their terms (forward dynamics, M) equal the
+    generic kernels, and give the full branches' numbers bit for bit: a mass of the
+    smallest subnormal sends the same state down the full branch, where its terms are
+    too small to change a sum.
     """
     rng = np.random.default_rng(300 + n)
     last = slice(4 * (n - 1), 4 * (n - 1) + 3)
@@ -116,6 +117,11 @@ def test_forward_dynamics_of_a_last_link_rotor(n, mode):
         MODULES[n].forward_dynamics_ws(lengths, 9.81, mode, EPS, tiny, q, qd, tau,
                                        pl.workspace(n), a_full)
         np.testing.assert_array_equal(a, a_full)
+        m, m_full = np.full((n, n), np.nan), np.full((n, n), np.nan)
+        MODULES[n].mass_matrix_ws(lengths, pi, q, pl.workspace(n), m)
+        _close(m, pl.mass_matrix(np.array(lengths), pi, q))
+        MODULES[n].mass_matrix_ws(lengths, tiny, q, pl.workspace(n), m_full)
+        np.testing.assert_array_equal(m, m_full)
 
 
 @pytest.mark.parametrize("n", sorted(MODULES))

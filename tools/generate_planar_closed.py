@@ -368,6 +368,30 @@ def _forward_dynamics(arm: Arm, m):
     return "\n".join(lines) + "\n"
 
 
+def _mass_matrix(arm: Arm, m):
+    """The source of ``mass_matrix_ws``: its own angles, a branch for a last-link rotor."""
+    n = arm.n
+    lines = ["@inline_kernel\ndef mass_matrix_ws(lengths, pi, q, ws, out):",
+             f'    """Fill ``out`` ({n}, {n}) with M(q) of ``pi`` (``ws`` unused).', "",
+             textwrap.fill(MM_DOC, width=88, initial_indent="    ", subsequent_indent="    "),
+             '    """']
+    upper = [(f"out[{i}, {j}]", m[i][j]) for i in range(n) for j in range(i, n)]
+    last = arm.pi[4 * (n - 1):4 * (n - 1) + 3]
+    free = set().union(*(e.free_symbols for _, e in upper), last)
+    _unpack(free, arm.lengths, "lengths", lines)
+    _unpack(free, arm.pi, "pi", lines)
+    lines.append(f"    if {last[0]} != 0.0 or {last[1]} != 0.0 or {last[2]} != 0.0:")
+    _body(arm, upper, lines, False, indent="        ")
+    lines.append("    else:  # the last link a rotor: the terms of its mass and moment are zeros")
+    _body(arm, upper, lines, False, zero=last, indent="        ")
+    lines += [f"    out[{j}, {i}] = out[{i}, {j}]" for i in range(n) for j in range(i + 1, n)]
+    return "\n".join(lines) + "\n"
+
+
+MM_DOC = """Each link angle's cos and sin once (those M needs), M's upper triangle in closed
+form, mirrored. A last link without mass or first moment (a rotor: the paper's arm, and
+its estimate) takes a branch without the terms they multiply: the same sums less exact
+zeros, so the same numbers for finite inputs."""
 FD_DOC = """Straight-line code on scalars, no workspace round-trips: each link angle's cos
 and sin once (the last link's only if it has a first moment), M(q) in closed form, the
 bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings), then
@@ -407,11 +431,7 @@ def generate(n: int) -> str:
         lines.extend(extra)
         out.append("\n".join(lines) + "\n")
 
-    upper = [(f"out[{i}, {j}]", m[i][j]) for i in range(n) for j in range(i, n)]
-    mirror = [f"    out[{j}, {i}] = out[{i}, {j}]" for i in range(n) for j in range(i + 1, n)]
-    function("mass_matrix_frames(lengths, pi, ws, out)",
-             f"Fill ``out`` ({n}, {n}) with M(q) of ``pi``; ``ws`` holds ``planar.frames`` of q.",
-             upper, mirror, from_ws=True)
+    out.append(_mass_matrix(arm, m))
     function("bias(lengths, gravity, pi, q, qd, out)",
              f"Fill ``out`` ({n},) with ``C(q, qd) qd + G(q)`` of ``pi`` (no friction).",
              [(f"out[{i}]", bias[i]) for i in range(n)])
@@ -428,13 +448,6 @@ def generate(n: int) -> str:
 
 
 WRAPPERS = '''@inline_kernel
-def mass_matrix_ws(lengths, pi, q, ws, out):
-    """Fill ``out`` ({n}, {n}) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
-    frames(lengths, q, ws)
-    mass_matrix_frames(lengths, pi, ws, out)
-
-
-@inline_kernel
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
     """Fill ``out`` ({n}, {s}) with ``Y(q, qd, qd_r, qdd)`` (``ws`` unused)."""
     regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out)
@@ -455,7 +468,7 @@ Regenerate with ``{command}`` (SymPy); the generic kernels of
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb, frames
+from adaptarm.robots.planar import coulomb
 '''
 
 

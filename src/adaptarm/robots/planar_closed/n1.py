@@ -7,14 +7,26 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb, frames
+from adaptarm.robots.planar import coulomb
 
 
 @inline_kernel
-def mass_matrix_frames(lengths, pi, ws, out):
-    """Fill ``out`` (1, 1) with M(q) of ``pi``; ``ws`` holds ``planar.frames`` of q."""
+def mass_matrix_ws(lengths, pi, q, ws, out):
+    """Fill ``out`` (1, 1) with M(q) of ``pi`` (``ws`` unused).
+
+    Each link angle's cos and sin once (those M needs), M's upper triangle in closed
+    form, mirrored. A last link without mass or first moment (a rotor: the paper's arm,
+    and its estimate) takes a branch without the terms they multiply: the same sums less
+    exact zeros, so the same numbers for finite inputs.
+    """
+    pi0 = pi[0]
+    pi1 = pi[1]
+    pi2 = pi[2]
     pi3 = pi[3]
-    out[0, 0] = pi3
+    if pi0 != 0.0 or pi1 != 0.0 or pi2 != 0.0:
+        out[0, 0] = pi3
+    else:  # the last link a rotor: the terms of its mass and moment are zeros
+        out[0, 0] = pi3
 
 
 @inline_kernel
@@ -43,13 +55,6 @@ def regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out):
     out[0, 1] = c0*g
     out[0, 2] = -g*s0
     out[0, 3] = qdd0
-
-
-@inline_kernel
-def mass_matrix_ws(lengths, pi, q, ws, out):
-    """Fill ``out`` (1, 1) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
-    frames(lengths, q, ws)
-    mass_matrix_frames(lengths, pi, ws, out)
 
 
 @inline_kernel

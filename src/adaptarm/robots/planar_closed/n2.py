@@ -7,29 +7,43 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb, frames
+from adaptarm.robots.planar import coulomb
 
 
 @inline_kernel
-def mass_matrix_frames(lengths, pi, ws, out):
-    """Fill ``out`` (2, 2) with M(q) of ``pi``; ``ws`` holds ``planar.frames`` of q."""
+def mass_matrix_ws(lengths, pi, q, ws, out):
+    """Fill ``out`` (2, 2) with M(q) of ``pi`` (``ws`` unused).
+
+    Each link angle's cos and sin once (those M needs), M's upper triangle in closed
+    form, mirrored. A last link without mass or first moment (a rotor: the paper's arm,
+    and its estimate) takes a branch without the terms they multiply: the same sums less
+    exact zeros, so the same numbers for finite inputs.
+    """
     l0 = lengths[0]
     pi3 = pi[3]
     pi4 = pi[4]
     pi5 = pi[5]
     pi6 = pi[6]
     pi7 = pi[7]
-    c0 = ws[0, 0]
-    s0 = ws[1, 0]
-    c1 = ws[0, 1]
-    s1 = ws[1, 1]
-    c0_1 = c0*c1 + s0*s1
-    s0_1 = s1*c0 - c1*s0
-    x0 = c0_1*l0*pi5
-    x1 = l0*pi6*s0_1
-    out[0, 0] = (l0*l0)*pi4 + pi3 + pi7 + 2.0*x0 - 2.0*x1
-    out[0, 1] = pi7 + x0 - x1
-    out[1, 1] = pi7
+    if pi4 != 0.0 or pi5 != 0.0 or pi6 != 0.0:
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        x0 = c0_1*l0*pi5
+        x1 = l0*pi6*s0_1
+        out[0, 0] = (l0*l0)*pi4 + pi3 + pi7 + 2.0*x0 - 2.0*x1
+        out[0, 1] = pi7 + x0 - x1
+        out[1, 1] = pi7
+    else:  # the last link a rotor: the terms of its mass and moment are zeros
+        out[0, 0] = pi3 + pi7
+        out[0, 1] = pi7
+        out[1, 1] = pi7
     out[1, 0] = out[0, 1]
 
 
@@ -113,13 +127,6 @@ def regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out):
     out[1, 5] = qd0*qdr0*x5 + x2 + x4
     out[1, 6] = c0_1*l0*qd0*qdr0 - x8 - x9
     out[1, 7] = x12
-
-
-@inline_kernel
-def mass_matrix_ws(lengths, pi, q, ws, out):
-    """Fill ``out`` (2, 2) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
-    frames(lengths, q, ws)
-    mass_matrix_frames(lengths, pi, ws, out)
 
 
 @inline_kernel

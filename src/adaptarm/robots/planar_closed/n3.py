@@ -7,12 +7,18 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb, frames
+from adaptarm.robots.planar import coulomb
 
 
 @inline_kernel
-def mass_matrix_frames(lengths, pi, ws, out):
-    """Fill ``out`` (3, 3) with M(q) of ``pi``; ``ws`` holds ``planar.frames`` of q."""
+def mass_matrix_ws(lengths, pi, q, ws, out):
+    """Fill ``out`` (3, 3) with M(q) of ``pi`` (``ws`` unused).
+
+    Each link angle's cos and sin once (those M needs), M's upper triangle in closed
+    form, mirrored. A last link without mass or first moment (a rotor: the paper's arm,
+    and its estimate) takes a branch without the terms they multiply: the same sums less
+    exact zeros, so the same numbers for finite inputs.
+    """
     l0 = lengths[0]
     l1 = lengths[1]
     pi3 = pi[3]
@@ -24,36 +30,63 @@ def mass_matrix_frames(lengths, pi, ws, out):
     pi9 = pi[9]
     pi10 = pi[10]
     pi11 = pi[11]
-    c0 = ws[0, 0]
-    s0 = ws[1, 0]
-    c1 = ws[0, 1]
-    s1 = ws[1, 1]
-    c2 = ws[0, 2]
-    s2 = ws[1, 2]
-    c0_1 = c0*c1 + s0*s1
-    s0_1 = s1*c0 - c1*s0
-    c0_2 = c0*c2 + s0*s2
-    s0_2 = s2*c0 - c2*s0
-    c1_2 = c1*c2 + s1*s2
-    s1_2 = s2*c1 - c2*s1
-    x0 = (l0*l0)
-    x1 = l0*pi10*s0_2
-    x2 = l0*pi6*s0_1
-    x3 = c0_1*l0
-    x4 = pi5*x3
-    x5 = c0_2*l0*pi9
-    x6 = l1*pi8*x3
-    x7 = c1_2*l1*pi9
-    x8 = l1*pi10*s1_2
-    x9 = (l1*l1)*pi8 + pi11 + pi7 + 2.0*x7 - 2.0*x8
-    x10 = -x1 + x5
-    x11 = pi11 + x7 - x8
-    out[0, 0] = pi3 + pi4*x0 + pi8*x0 - 2.0*x1 - 2.0*x2 + 2.0*x4 + 2.0*x5 + 2.0*x6 + x9
-    out[0, 1] = x10 - x2 + x4 + x6 + x9
-    out[0, 2] = x10 + x11
-    out[1, 1] = x9
-    out[1, 2] = x11
-    out[2, 2] = pi11
+    if pi8 != 0.0 or pi9 != 0.0 or pi10 != 0.0:
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        phi += q[2]
+        c2 = math.cos(phi)
+        s2 = math.sin(phi)
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        c0_2 = c0*c2 + s0*s2
+        s0_2 = s2*c0 - c2*s0
+        c1_2 = c1*c2 + s1*s2
+        s1_2 = s2*c1 - c2*s1
+        x0 = (l0*l0)
+        x1 = l0*pi10*s0_2
+        x2 = l0*pi6*s0_1
+        x3 = c0_1*l0
+        x4 = pi5*x3
+        x5 = c0_2*l0*pi9
+        x6 = l1*pi8*x3
+        x7 = c1_2*l1*pi9
+        x8 = l1*pi10*s1_2
+        x9 = (l1*l1)*pi8 + pi11 + pi7 + 2.0*x7 - 2.0*x8
+        x10 = -x1 + x5
+        x11 = pi11 + x7 - x8
+        out[0, 0] = pi3 + pi4*x0 + pi8*x0 - 2.0*x1 - 2.0*x2 + 2.0*x4 + 2.0*x5 + 2.0*x6 + x9
+        out[0, 1] = x10 - x2 + x4 + x6 + x9
+        out[0, 2] = x10 + x11
+        out[1, 1] = x9
+        out[1, 2] = x11
+        out[2, 2] = pi11
+    else:  # the last link a rotor: the terms of its mass and moment are zeros
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        x0 = (l0*l0)
+        x2 = l0*pi6*s0_1
+        x3 = c0_1*l0
+        x4 = pi5*x3
+        x9 = pi11 + pi7
+        x11 = pi11
+        out[0, 0] = pi3 + pi4*x0 - 2.0*x2 + 2.0*x4 + x9
+        out[0, 1] = -x2 + x4 + x9
+        out[0, 2] = x11
+        out[1, 1] = x9
+        out[1, 2] = x11
+        out[2, 2] = pi11
     out[1, 0] = out[0, 1]
     out[2, 0] = out[0, 2]
     out[2, 1] = out[1, 2]
@@ -262,13 +295,6 @@ def regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out):
     out[2, 9] = qdr0*x51 + qdr1*x51 + x23*x46 + x23*x7 + x48 + x49 + x50
     out[2, 10] = qdr0*x52 + qdr1*x52 - x32 + x33*x46 - x36 - x39 - x40 + x41*x46 + x41*x7
     out[2, 11] = x45
-
-
-@inline_kernel
-def mass_matrix_ws(lengths, pi, q, ws, out):
-    """Fill ``out`` (3, 3) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
-    frames(lengths, q, ws)
-    mass_matrix_frames(lengths, pi, ws, out)
 
 
 @inline_kernel

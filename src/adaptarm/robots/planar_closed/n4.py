@@ -7,12 +7,18 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb, frames
+from adaptarm.robots.planar import coulomb
 
 
 @inline_kernel
-def mass_matrix_frames(lengths, pi, ws, out):
-    """Fill ``out`` (4, 4) with M(q) of ``pi``; ``ws`` holds ``planar.frames`` of q."""
+def mass_matrix_ws(lengths, pi, q, ws, out):
+    """Fill ``out`` (4, 4) with M(q) of ``pi`` (``ws`` unused).
+
+    Each link angle's cos and sin once (those M needs), M's upper triangle in closed
+    form, mirrored. A last link without mass or first moment (a rotor: the paper's arm,
+    and its estimate) takes a branch without the terms they multiply: the same sums less
+    exact zeros, so the same numbers for finite inputs.
+    """
     l0 = lengths[0]
     l1 = lengths[1]
     l2 = lengths[2]
@@ -29,68 +35,120 @@ def mass_matrix_frames(lengths, pi, ws, out):
     pi13 = pi[13]
     pi14 = pi[14]
     pi15 = pi[15]
-    c0 = ws[0, 0]
-    s0 = ws[1, 0]
-    c1 = ws[0, 1]
-    s1 = ws[1, 1]
-    c2 = ws[0, 2]
-    s2 = ws[1, 2]
-    c3 = ws[0, 3]
-    s3 = ws[1, 3]
-    c0_1 = c0*c1 + s0*s1
-    s0_1 = s1*c0 - c1*s0
-    c0_2 = c0*c2 + s0*s2
-    s0_2 = s2*c0 - c2*s0
-    c0_3 = c0*c3 + s0*s3
-    s0_3 = s3*c0 - c3*s0
-    c1_2 = c1*c2 + s1*s2
-    s1_2 = s2*c1 - c2*s1
-    c1_3 = c1*c3 + s1*s3
-    s1_3 = s3*c1 - c3*s1
-    c2_3 = c2*c3 + s2*s3
-    s2_3 = s3*c2 - c3*s2
-    x0 = (l0*l0)
-    x1 = l0*pi10*s0_2
-    x2 = l0*pi14*s0_3
-    x3 = l0*pi6*s0_1
-    x4 = c0_1*l0
-    x5 = pi5*x4
-    x6 = c0_2*l0
-    x7 = pi9*x6
-    x8 = c0_3*l0*pi13
-    x9 = l1*x4
-    x10 = pi12*x9
-    x11 = pi8*x9
-    x12 = l2*pi12
-    x13 = x12*x6
-    x14 = (l1*l1)
-    x15 = l1*pi10*s1_2
-    x16 = l1*pi14*s1_3
-    x17 = c1_2*l1
-    x18 = pi9*x17
-    x19 = c1_3*l1*pi13
-    x20 = x12*x17
-    x21 = c2_3*l2*pi13
-    x22 = l2*pi14*s2_3
-    x23 = (l2*l2)*pi12 + pi11 + pi15 + 2.0*x21 - 2.0*x22
-    x24 = pi12*x14 + pi7 + pi8*x14 - 2.0*x15 - 2.0*x16 + 2.0*x18 + 2.0*x19 + 2.0*x20 + x23
-    x25 = -x2 + x8
-    x26 = -x1 + x13 + x25 + x7
-    x27 = -x16 + x19
-    x28 = -x15 + x18 + x20 + x23 + x27
-    x29 = pi15 + x21 - x22
-    x30 = x27 + x29
-    out[0, 0] = (pi12*x0 + pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x10 + 2.0*x11 + 2.0*x13 - 2.0*x2 +
-        x24 - 2.0*x3 + 2.0*x5 + 2.0*x7 + 2.0*x8)
-    out[0, 1] = x10 + x11 + x24 + x26 - x3 + x5
-    out[0, 2] = x26 + x28
-    out[0, 3] = x25 + x30
-    out[1, 1] = x24
-    out[1, 2] = x28
-    out[1, 3] = x30
-    out[2, 2] = x23
-    out[2, 3] = x29
-    out[3, 3] = pi15
+    if pi12 != 0.0 or pi13 != 0.0 or pi14 != 0.0:
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        phi += q[2]
+        c2 = math.cos(phi)
+        s2 = math.sin(phi)
+        phi += q[3]
+        c3 = math.cos(phi)
+        s3 = math.sin(phi)
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        c0_2 = c0*c2 + s0*s2
+        s0_2 = s2*c0 - c2*s0
+        c0_3 = c0*c3 + s0*s3
+        s0_3 = s3*c0 - c3*s0
+        c1_2 = c1*c2 + s1*s2
+        s1_2 = s2*c1 - c2*s1
+        c1_3 = c1*c3 + s1*s3
+        s1_3 = s3*c1 - c3*s1
+        c2_3 = c2*c3 + s2*s3
+        s2_3 = s3*c2 - c3*s2
+        x0 = (l0*l0)
+        x1 = l0*pi10*s0_2
+        x2 = l0*pi14*s0_3
+        x3 = l0*pi6*s0_1
+        x4 = c0_1*l0
+        x5 = pi5*x4
+        x6 = c0_2*l0
+        x7 = pi9*x6
+        x8 = c0_3*l0*pi13
+        x9 = l1*x4
+        x10 = pi12*x9
+        x11 = pi8*x9
+        x12 = l2*pi12
+        x13 = x12*x6
+        x14 = (l1*l1)
+        x15 = l1*pi10*s1_2
+        x16 = l1*pi14*s1_3
+        x17 = c1_2*l1
+        x18 = pi9*x17
+        x19 = c1_3*l1*pi13
+        x20 = x12*x17
+        x21 = c2_3*l2*pi13
+        x22 = l2*pi14*s2_3
+        x23 = (l2*l2)*pi12 + pi11 + pi15 + 2.0*x21 - 2.0*x22
+        x24 = pi12*x14 + pi7 + pi8*x14 - 2.0*x15 - 2.0*x16 + 2.0*x18 + 2.0*x19 + 2.0*x20 + x23
+        x25 = -x2 + x8
+        x26 = -x1 + x13 + x25 + x7
+        x27 = -x16 + x19
+        x28 = -x15 + x18 + x20 + x23 + x27
+        x29 = pi15 + x21 - x22
+        x30 = x27 + x29
+        out[0, 0] = (pi12*x0 + pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x10 + 2.0*x11 + 2.0*x13 -
+            2.0*x2 + x24 - 2.0*x3 + 2.0*x5 + 2.0*x7 + 2.0*x8)
+        out[0, 1] = x10 + x11 + x24 + x26 - x3 + x5
+        out[0, 2] = x26 + x28
+        out[0, 3] = x25 + x30
+        out[1, 1] = x24
+        out[1, 2] = x28
+        out[1, 3] = x30
+        out[2, 2] = x23
+        out[2, 3] = x29
+        out[3, 3] = pi15
+    else:  # the last link a rotor: the terms of its mass and moment are zeros
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        phi += q[2]
+        c2 = math.cos(phi)
+        s2 = math.sin(phi)
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        c0_2 = c0*c2 + s0*s2
+        s0_2 = s2*c0 - c2*s0
+        c1_2 = c1*c2 + s1*s2
+        s1_2 = s2*c1 - c2*s1
+        x0 = (l0*l0)
+        x1 = l0*pi10*s0_2
+        x3 = l0*pi6*s0_1
+        x4 = c0_1*l0
+        x5 = pi5*x4
+        x6 = c0_2*l0
+        x7 = pi9*x6
+        x9 = l1*x4
+        x11 = pi8*x9
+        x14 = (l1*l1)
+        x15 = l1*pi10*s1_2
+        x17 = c1_2*l1
+        x18 = pi9*x17
+        x23 = pi11 + pi15
+        x24 = pi7 + pi8*x14 - 2.0*x15 + 2.0*x18 + x23
+        x26 = -x1 + x7
+        x28 = -x15 + x18 + x23
+        x29 = pi15
+        x30 = x29
+        out[0, 0] = pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x11 + x24 - 2.0*x3 + 2.0*x5 + 2.0*x7
+        out[0, 1] = x11 + x24 + x26 - x3 + x5
+        out[0, 2] = x26 + x28
+        out[0, 3] = x30
+        out[1, 1] = x24
+        out[1, 2] = x28
+        out[1, 3] = x30
+        out[2, 2] = x23
+        out[2, 3] = x29
+        out[3, 3] = pi15
     out[1, 0] = out[0, 1]
     out[2, 0] = out[0, 2]
     out[3, 0] = out[0, 3]
@@ -503,13 +561,6 @@ def regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out):
         + qdr2*x129 + x100*x112 + x100*x34 + x100*x7 - x104 - x105 + x106*x112 + x106*x7 + x112*x90
         - x89 - x94 - x97 - x98 - x99)
     out[3, 15] = x111
-
-
-@inline_kernel
-def mass_matrix_ws(lengths, pi, q, ws, out):
-    """Fill ``out`` (4, 4) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
-    frames(lengths, q, ws)
-    mass_matrix_frames(lengths, pi, ws, out)
 
 
 @inline_kernel

@@ -7,12 +7,18 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb, frames
+from adaptarm.robots.planar import coulomb
 
 
 @inline_kernel
-def mass_matrix_frames(lengths, pi, ws, out):
-    """Fill ``out`` (5, 5) with M(q) of ``pi``; ``ws`` holds ``planar.frames`` of q."""
+def mass_matrix_ws(lengths, pi, q, ws, out):
+    """Fill ``out`` (5, 5) with M(q) of ``pi`` (``ws`` unused).
+
+    Each link angle's cos and sin once (those M needs), M's upper triangle in closed
+    form, mirrored. A last link without mass or first moment (a rotor: the paper's arm,
+    and its estimate) takes a branch without the terms they multiply: the same sums less
+    exact zeros, so the same numbers for finite inputs.
+    """
     l0 = lengths[0]
     l1 = lengths[1]
     l2 = lengths[2]
@@ -34,112 +40,201 @@ def mass_matrix_frames(lengths, pi, ws, out):
     pi17 = pi[17]
     pi18 = pi[18]
     pi19 = pi[19]
-    c0 = ws[0, 0]
-    s0 = ws[1, 0]
-    c1 = ws[0, 1]
-    s1 = ws[1, 1]
-    c2 = ws[0, 2]
-    s2 = ws[1, 2]
-    c3 = ws[0, 3]
-    s3 = ws[1, 3]
-    c4 = ws[0, 4]
-    s4 = ws[1, 4]
-    c0_1 = c0*c1 + s0*s1
-    s0_1 = s1*c0 - c1*s0
-    c0_2 = c0*c2 + s0*s2
-    s0_2 = s2*c0 - c2*s0
-    c0_3 = c0*c3 + s0*s3
-    s0_3 = s3*c0 - c3*s0
-    c0_4 = c0*c4 + s0*s4
-    s0_4 = s4*c0 - c4*s0
-    c1_2 = c1*c2 + s1*s2
-    s1_2 = s2*c1 - c2*s1
-    c1_3 = c1*c3 + s1*s3
-    s1_3 = s3*c1 - c3*s1
-    c1_4 = c1*c4 + s1*s4
-    s1_4 = s4*c1 - c4*s1
-    c2_3 = c2*c3 + s2*s3
-    s2_3 = s3*c2 - c3*s2
-    c2_4 = c2*c4 + s2*s4
-    s2_4 = s4*c2 - c4*s2
-    c3_4 = c3*c4 + s3*s4
-    s3_4 = s4*c3 - c4*s3
-    x0 = (l0*l0)
-    x1 = l0*pi10*s0_2
-    x2 = l0*pi14*s0_3
-    x3 = l0*pi18*s0_4
-    x4 = l0*pi6*s0_1
-    x5 = c0_1*l0
-    x6 = pi5*x5
-    x7 = c0_2*l0
-    x8 = pi9*x7
-    x9 = c0_3*l0
-    x10 = pi13*x9
-    x11 = c0_4*l0*pi17
-    x12 = l1*x5
-    x13 = pi12*x12
-    x14 = pi16*x12
-    x15 = pi8*x12
-    x16 = l2*x7
-    x17 = pi12*x16
-    x18 = pi16*x16
-    x19 = l3*pi16
-    x20 = x19*x9
-    x21 = (l1*l1)
-    x22 = l1*pi10*s1_2
-    x23 = l1*pi14*s1_3
-    x24 = l1*pi18*s1_4
-    x25 = c1_2*l1
-    x26 = pi9*x25
-    x27 = c1_3*l1
-    x28 = pi13*x27
-    x29 = c1_4*l1*pi17
-    x30 = l2*x25
-    x31 = pi12*x30
-    x32 = pi16*x30
-    x33 = x19*x27
-    x34 = (l2*l2)
-    x35 = l2*pi14*s2_3
-    x36 = l2*pi18*s2_4
-    x37 = c2_3*l2
-    x38 = pi13*x37
-    x39 = c2_4*l2*pi17
-    x40 = x19*x37
-    x41 = c3_4*l3*pi17
-    x42 = l3*pi18*s3_4
-    x43 = (l3*l3)*pi16 + pi15 + pi19 + 2.0*x41 - 2.0*x42
-    x44 = pi11 + pi12*x34 + pi16*x34 - 2.0*x35 - 2.0*x36 + 2.0*x38 + 2.0*x39 + 2.0*x40 + x43
-    x45 = (pi12*x21 + pi16*x21 + pi7 + pi8*x21 - 2.0*x22 - 2.0*x23 - 2.0*x24 + 2.0*x26 + 2.0*x28 +
-        2.0*x29 + 2.0*x31 + 2.0*x32 + 2.0*x33 + x44)
-    x46 = x11 - x3
-    x47 = x10 - x2 + x20 + x46
-    x48 = -x1 + x17 + x18 + x47 + x8
-    x49 = -x24 + x29
-    x50 = -x23 + x28 + x33 + x49
-    x51 = -x22 + x26 + x31 + x32 + x44 + x50
-    x52 = -x36 + x39
-    x53 = -x35 + x38 + x40 + x43 + x52
-    x54 = x50 + x53
-    x55 = pi19 + x41 - x42
-    x56 = x52 + x55
-    x57 = x49 + x56
-    out[0, 0] = (pi12*x0 + pi16*x0 + pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x10 + 2.0*x11 + 2.0*x13 +
-        2.0*x14 + 2.0*x15 + 2.0*x17 + 2.0*x18 - 2.0*x2 + 2.0*x20 - 2.0*x3 - 2.0*x4 + x45 + 2.0*x6 +
-        2.0*x8)
-    out[0, 1] = x13 + x14 + x15 - x4 + x45 + x48 + x6
-    out[0, 2] = x48 + x51
-    out[0, 3] = x47 + x54
-    out[0, 4] = x46 + x57
-    out[1, 1] = x45
-    out[1, 2] = x51
-    out[1, 3] = x54
-    out[1, 4] = x57
-    out[2, 2] = x44
-    out[2, 3] = x53
-    out[2, 4] = x56
-    out[3, 3] = x43
-    out[3, 4] = x55
-    out[4, 4] = pi19
+    if pi16 != 0.0 or pi17 != 0.0 or pi18 != 0.0:
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        phi += q[2]
+        c2 = math.cos(phi)
+        s2 = math.sin(phi)
+        phi += q[3]
+        c3 = math.cos(phi)
+        s3 = math.sin(phi)
+        phi += q[4]
+        c4 = math.cos(phi)
+        s4 = math.sin(phi)
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        c0_2 = c0*c2 + s0*s2
+        s0_2 = s2*c0 - c2*s0
+        c0_3 = c0*c3 + s0*s3
+        s0_3 = s3*c0 - c3*s0
+        c0_4 = c0*c4 + s0*s4
+        s0_4 = s4*c0 - c4*s0
+        c1_2 = c1*c2 + s1*s2
+        s1_2 = s2*c1 - c2*s1
+        c1_3 = c1*c3 + s1*s3
+        s1_3 = s3*c1 - c3*s1
+        c1_4 = c1*c4 + s1*s4
+        s1_4 = s4*c1 - c4*s1
+        c2_3 = c2*c3 + s2*s3
+        s2_3 = s3*c2 - c3*s2
+        c2_4 = c2*c4 + s2*s4
+        s2_4 = s4*c2 - c4*s2
+        c3_4 = c3*c4 + s3*s4
+        s3_4 = s4*c3 - c4*s3
+        x0 = (l0*l0)
+        x1 = l0*pi10*s0_2
+        x2 = l0*pi14*s0_3
+        x3 = l0*pi18*s0_4
+        x4 = l0*pi6*s0_1
+        x5 = c0_1*l0
+        x6 = pi5*x5
+        x7 = c0_2*l0
+        x8 = pi9*x7
+        x9 = c0_3*l0
+        x10 = pi13*x9
+        x11 = c0_4*l0*pi17
+        x12 = l1*x5
+        x13 = pi12*x12
+        x14 = pi16*x12
+        x15 = pi8*x12
+        x16 = l2*x7
+        x17 = pi12*x16
+        x18 = pi16*x16
+        x19 = l3*pi16
+        x20 = x19*x9
+        x21 = (l1*l1)
+        x22 = l1*pi10*s1_2
+        x23 = l1*pi14*s1_3
+        x24 = l1*pi18*s1_4
+        x25 = c1_2*l1
+        x26 = pi9*x25
+        x27 = c1_3*l1
+        x28 = pi13*x27
+        x29 = c1_4*l1*pi17
+        x30 = l2*x25
+        x31 = pi12*x30
+        x32 = pi16*x30
+        x33 = x19*x27
+        x34 = (l2*l2)
+        x35 = l2*pi14*s2_3
+        x36 = l2*pi18*s2_4
+        x37 = c2_3*l2
+        x38 = pi13*x37
+        x39 = c2_4*l2*pi17
+        x40 = x19*x37
+        x41 = c3_4*l3*pi17
+        x42 = l3*pi18*s3_4
+        x43 = (l3*l3)*pi16 + pi15 + pi19 + 2.0*x41 - 2.0*x42
+        x44 = pi11 + pi12*x34 + pi16*x34 - 2.0*x35 - 2.0*x36 + 2.0*x38 + 2.0*x39 + 2.0*x40 + x43
+        x45 = (pi12*x21 + pi16*x21 + pi7 + pi8*x21 - 2.0*x22 - 2.0*x23 - 2.0*x24 + 2.0*x26 +
+            2.0*x28 + 2.0*x29 + 2.0*x31 + 2.0*x32 + 2.0*x33 + x44)
+        x46 = x11 - x3
+        x47 = x10 - x2 + x20 + x46
+        x48 = -x1 + x17 + x18 + x47 + x8
+        x49 = -x24 + x29
+        x50 = -x23 + x28 + x33 + x49
+        x51 = -x22 + x26 + x31 + x32 + x44 + x50
+        x52 = -x36 + x39
+        x53 = -x35 + x38 + x40 + x43 + x52
+        x54 = x50 + x53
+        x55 = pi19 + x41 - x42
+        x56 = x52 + x55
+        x57 = x49 + x56
+        out[0, 0] = (pi12*x0 + pi16*x0 + pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x10 + 2.0*x11 +
+            2.0*x13 + 2.0*x14 + 2.0*x15 + 2.0*x17 + 2.0*x18 - 2.0*x2 + 2.0*x20 - 2.0*x3 - 2.0*x4 +
+            x45 + 2.0*x6 + 2.0*x8)
+        out[0, 1] = x13 + x14 + x15 - x4 + x45 + x48 + x6
+        out[0, 2] = x48 + x51
+        out[0, 3] = x47 + x54
+        out[0, 4] = x46 + x57
+        out[1, 1] = x45
+        out[1, 2] = x51
+        out[1, 3] = x54
+        out[1, 4] = x57
+        out[2, 2] = x44
+        out[2, 3] = x53
+        out[2, 4] = x56
+        out[3, 3] = x43
+        out[3, 4] = x55
+        out[4, 4] = pi19
+    else:  # the last link a rotor: the terms of its mass and moment are zeros
+        phi = 0.0
+        phi += q[0]
+        c0 = math.cos(phi)
+        s0 = math.sin(phi)
+        phi += q[1]
+        c1 = math.cos(phi)
+        s1 = math.sin(phi)
+        phi += q[2]
+        c2 = math.cos(phi)
+        s2 = math.sin(phi)
+        phi += q[3]
+        c3 = math.cos(phi)
+        s3 = math.sin(phi)
+        c0_1 = c0*c1 + s0*s1
+        s0_1 = s1*c0 - c1*s0
+        c0_2 = c0*c2 + s0*s2
+        s0_2 = s2*c0 - c2*s0
+        c0_3 = c0*c3 + s0*s3
+        s0_3 = s3*c0 - c3*s0
+        c1_2 = c1*c2 + s1*s2
+        s1_2 = s2*c1 - c2*s1
+        c1_3 = c1*c3 + s1*s3
+        s1_3 = s3*c1 - c3*s1
+        c2_3 = c2*c3 + s2*s3
+        s2_3 = s3*c2 - c3*s2
+        x0 = (l0*l0)
+        x1 = l0*pi10*s0_2
+        x2 = l0*pi14*s0_3
+        x4 = l0*pi6*s0_1
+        x5 = c0_1*l0
+        x6 = pi5*x5
+        x7 = c0_2*l0
+        x8 = pi9*x7
+        x9 = c0_3*l0
+        x10 = pi13*x9
+        x12 = l1*x5
+        x13 = pi12*x12
+        x15 = pi8*x12
+        x16 = l2*x7
+        x17 = pi12*x16
+        x21 = (l1*l1)
+        x22 = l1*pi10*s1_2
+        x23 = l1*pi14*s1_3
+        x25 = c1_2*l1
+        x26 = pi9*x25
+        x27 = c1_3*l1
+        x28 = pi13*x27
+        x30 = l2*x25
+        x31 = pi12*x30
+        x34 = (l2*l2)
+        x35 = l2*pi14*s2_3
+        x37 = c2_3*l2
+        x38 = pi13*x37
+        x43 = pi15 + pi19
+        x44 = pi11 + pi12*x34 - 2.0*x35 + 2.0*x38 + x43
+        x45 = pi12*x21 + pi7 + pi8*x21 - 2.0*x22 - 2.0*x23 + 2.0*x26 + 2.0*x28 + 2.0*x31 + x44
+        x47 = x10 - x2
+        x48 = -x1 + x17 + x47 + x8
+        x50 = -x23 + x28
+        x51 = -x22 + x26 + x31 + x44 + x50
+        x53 = -x35 + x38 + x43
+        x54 = x50 + x53
+        x55 = pi19
+        x56 = x55
+        x57 = x56
+        out[0, 0] = (pi12*x0 + pi3 + pi4*x0 + pi8*x0 - 2.0*x1 + 2.0*x10 + 2.0*x13 + 2.0*x15 +
+            2.0*x17 - 2.0*x2 - 2.0*x4 + x45 + 2.0*x6 + 2.0*x8)
+        out[0, 1] = x13 + x15 - x4 + x45 + x48 + x6
+        out[0, 2] = x48 + x51
+        out[0, 3] = x47 + x54
+        out[0, 4] = x57
+        out[1, 1] = x45
+        out[1, 2] = x51
+        out[1, 3] = x54
+        out[1, 4] = x57
+        out[2, 2] = x44
+        out[2, 3] = x53
+        out[2, 4] = x56
+        out[3, 3] = x43
+        out[3, 4] = x55
+        out[4, 4] = pi19
     out[1, 0] = out[0, 1]
     out[2, 0] = out[0, 2]
     out[3, 0] = out[0, 3]
@@ -935,13 +1030,6 @@ def regressor_rigid(lengths, gravity, q, qd, qd_r, qdd, out):
         x215*x252 - x220 - x223 - x225 - x227 - x229 + x230*x252 + x230*x38 + x230*x7 - x234 - x235
         + x236*x252 + x236*x7 - x241 - x242 - x243 + x244*x252 + x244*x38 + x244*x7)
     out[4, 19] = x251
-
-
-@inline_kernel
-def mass_matrix_ws(lengths, pi, q, ws, out):
-    """Fill ``out`` (5, 5) with M(q) of ``pi``; ``ws`` from ``planar.workspace``."""
-    frames(lengths, q, ws)
-    mass_matrix_frames(lengths, pi, ws, out)
 
 
 @inline_kernel
