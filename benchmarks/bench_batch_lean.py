@@ -9,11 +9,16 @@ small sets, alternately, ``--sets`` times (default 40):
   time only), ``R`` runs: 1/(the single run's per-sample cost);
 - ``simulate_batch(..., lean=True, threads=1)`` on ``R`` other runs, and with
   ``threads=2`` on ``2R`` runs: everything a batch call does (its structures, the loop,
-  the results), wall time.
+  the results), wall time;
+- the machine's own ceiling: the compiled loop alone on two threads at once, ``2R``
+  runs whose structures were prepared beforehand (no Python work but the loop's
+  dispatch), wall time. Two loops at once share the machine (caches, memory, the
+  host's other tenants), so this is the most two threads of anything can give.
 
 Prints the best set of each (the host's noise only ever slows a set down) and the
-batch's throughput as a share of the single run's, a core. With ``BASE_CHECKOUT``
-(another checkout's root) it first runs the same in a process on that tree.
+batch's throughput as a share of the single run's, a core, and of the ceiling's. With
+``BASE_CHECKOUT`` (another checkout's root) it first runs the same in a process on that
+tree.
 """
 
 import argparse
@@ -21,6 +26,7 @@ import os
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +49,13 @@ def measure(sets: int, runs: int) -> None:
             spent += time.perf_counter() - t0
         return samples / spent
 
+    def loops_only(cs):
+        runs = [prepare(c, lean=True)[:3] for c in cs]
+        t0 = time.perf_counter()
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            samples = sum(pool.map(lambda a: compiled_loop(*a, 1.0), runs))
+        return samples / (time.perf_counter() - t0)
+
     def batch(cs, threads):
         t0 = time.perf_counter()
         res = adaptarm.simulate_batch(cs, lean=True, threads=threads)
@@ -50,17 +63,21 @@ def measure(sets: int, runs: int) -> None:
 
     single(cfgs[:5])
     adaptarm.simulate_batch(cfgs[:20], lean=True, threads=2)  # warm: loop loaded, threads
-    rates = {"single": [], "1": [], "2": []}
+    rates = {"single": [], "1": [], "2": [], "ceiling": []}
     for _ in range(sets):
         rates["single"].append(single(cfgs[:runs]))
         rates["1"].append(batch(cfgs[runs:], 1))
         rates["2"].append(batch(cfgs, 2))
-    s, b1, b2 = (max(rates[k]) for k in ("single", "1", "2"))
+        rates["ceiling"].append(loops_only(cfgs))
+    s, b1, b2, top = (max(rates[k]) for k in ("single", "1", "2", "ceiling"))
     print(f"best of {sets} sets: single run {s:,.0f} samples/s; batch 1 thread {b1:,.0f} "
-          f"({b1 / s:.1%}); 2 threads {b2:,.0f} ({b2 / 2 / s:.1%} a core)", flush=True)
+          f"({b1 / s:.1%}); 2 threads {b2:,.0f} ({b2 / 2 / s:.1%} a core); the loops alone "
+          f"on 2 threads {top:,.0f} ({top / 2 / s:.1%} a core: the batch on 2 threads is "
+          f"{b2 / top:.1%} of it)", flush=True)
     p = {k: np.percentile(v, 90) for k, v in rates.items()}
     print(f"90th percentiles: 1 thread {p['1'] / p['single']:.1%}, 2 threads "
-          f"{p['2'] / 2 / p['single']:.1%} a core", flush=True)
+          f"{p['2'] / 2 / p['single']:.1%} a core, the loops alone "
+          f"{p['ceiling'] / 2 / p['single']:.1%} a core", flush=True)
 
 
 def main() -> None:

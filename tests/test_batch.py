@@ -125,3 +125,34 @@ def test_batch_arguments_of_the_wrong_kind_name_the_argument(configs):
         adaptarm.simulate_batch(5)
     with pytest.raises(ValueError, match="^lean: "):
         adaptarm.simulate_batch(configs[:1], lean=1)
+
+
+def test_memo_gives_the_structures_prepare_makes(configs):
+    """A batch's Memo: each run's structures equal fresh ones array for array (names,
+    types, dtypes, values); the model's pieces of equal sections are shared, the data
+    never; a section that differs only by the sign of a zero is not the same section."""
+    from adaptarm.inputs import Memo, prepare
+    from adaptarm.structures import arrays
+
+    seeds = [configs[2].with_changes({"faults.seed": s}) for s in (4, 5)]
+    signed = configs[0].with_changes({"trajectory.start_deg": [-0.0, 30.0, 20.0]})
+    runs = [*configs, *seeds, configs[0], signed, configs[0]]
+    memo, before = Memo(), None
+    for cfg in runs:
+        for lean in (False, True):
+            fresh, kept = prepare(cfg, lean=lean), prepare(cfg, lean=lean, memo=memo)
+            for a, b in zip(fresh[:3], kept[:3], strict=True):
+                pairs = list(zip(arrays(a), arrays(b), strict=True))
+                for (name_a, va), (name_b, vb) in pairs:
+                    assert name_a == name_b and type(va) is type(vb) and va.dtype == vb.dtype
+                    assert va.tobytes() == vb.tobytes(), (cfg.name, name_a)  # -0.0 too
+                assert [v for v in a if not hasattr(v, "_fields")
+                        and not isinstance(v, np.ndarray)] == \
+                    [v for v in b if not hasattr(v, "_fields") and not isinstance(v, np.ndarray)]
+            if before is not None:
+                for (_, v1), (_, v2) in zip(arrays(before[1]), arrays(kept[1]), strict=True):
+                    assert not np.shares_memory(v1, v2)
+            before = kept
+    model_a = prepare(seeds[0], lean=True, memo=memo)[0]
+    model_b = prepare(seeds[1], lean=True, memo=memo)[0]
+    assert model_a.controller is model_b.controller and model_a.faults is not model_b.faults

@@ -6,11 +6,12 @@ arrays, so a batch result is bit for bit the result of running that config alone
 runs several at once, each thread taking the next run when it finishes one and doing
 all of it: its inputs, the loop, its result. A thread's Python work (about a tenth of
 a short run) then overlaps the other threads' loops instead of stopping them all
-(measured in docs/benchmarks.md). No parallel kernel of its own to compile (a Numba
-``prange`` kernel over the runs cost 80 s of compilation on a cold cache, a second
-build of the whole loop; measured in docs/benchmarks.md). Runs the compiled loop
-cannot take (``simulation.engine = "python"``, the MuJoCo plant) run one after the
-other through :func:`adaptarm.simulate`.
+(measured in docs/benchmarks.md); the inputs' pieces that the runs share (made of the
+same settings sections) are made once (:class:`adaptarm.inputs.Memo`). No parallel
+kernel of its own to compile (a Numba ``prange`` kernel over the runs cost 80 s of
+compilation on a cold cache, a second build of the whole loop; measured in
+docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
+"python"``, the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from numbers import Integral
 
 from adaptarm.engine import runs_compiled
+from adaptarm.inputs import Memo
 from adaptarm.results import result_of_run
 from adaptarm.simulate import compiled_loop, simulate
 
@@ -28,12 +30,12 @@ from adaptarm.simulate import compiled_loop, simulate
 MOST_THREADS = os.cpu_count() or 1
 
 
-def _run(config, lean: bool):
+def _run(config, lean: bool, memo):
     """One run through the compiled loop, inputs to result (in a pool's thread)."""
     from adaptarm.inputs import prepare
 
     t0 = time.perf_counter()
-    model, data, record, meta = prepare(config, lean=lean)
+    model, data, record, meta = prepare(config, lean=lean, memo=memo)
     # a loop not yet compiled is compiled once (Numba's compiler lock), whichever
     # thread asks first
     compiled_loop(model, data, record, config.simulation.duration)
@@ -88,8 +90,9 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         if not runs_compiled(cfg):
             results[i] = simulate(cfg, lean=lean)
     done = len(configs) - len(compiled)
+    memo = Memo()  # the runs' structures made of the same sections, made once
     with ThreadPoolExecutor(max_workers=int(threads or most)) as pool:
-        futures = {pool.submit(_run, configs[i], lean): i for i in compiled}
+        futures = {pool.submit(_run, configs[i], lean, memo): i for i in compiled}
         try:
             for future in as_completed(futures):
                 results[futures[future]] = future.result()  # a run's exception comes out

@@ -101,7 +101,7 @@ def is_urdf_arm(arm) -> bool:
     return hasattr(arm, "path")
 
 
-class _Content:
+class Content:
     """A settings section, hashed and compared by its content (a cache key).
 
     The content is the section's JSON: exact for floats (shortest round-trip form, so
@@ -117,7 +117,7 @@ class _Content:
         return hash(self.key)
 
     def __eq__(self, other):
-        return isinstance(other, _Content) and self.key == other.key
+        return isinstance(other, Content) and self.key == other.key
 
 
 def build_robot(robot) -> RobotBuild:
@@ -128,7 +128,7 @@ def build_robot(robot) -> RobotBuild:
     ValueError
         With one line per problem in ``args[0]`` (a list), each naming the field.
     """
-    return _build(_Content(robot))
+    return _build(Content(robot))
 
 
 def _lines(exc: ValueError) -> list[str]:
@@ -137,7 +137,7 @@ def _lines(exc: ValueError) -> list[str]:
 
 
 @lru_cache(maxsize=32)
-def _build(content: _Content) -> RobotBuild:
+def _build(content: Content) -> RobotBuild:
     from adaptarm.robots import defaults, robot_model
 
     robot = content.section

@@ -2,7 +2,9 @@
 
 The robot comes from :func:`adaptarm.build.build_robot` (cached: shared by every run
 with the same robot section, so the arrays taken from it are copied); everything else
-is built per run. The structures are documented in :mod:`adaptarm.structures`.
+is built per run, or, given a :class:`Memo` (:func:`adaptarm.simulate_batch` keeps one
+a batch), taken from the run before where the sections it is made of are the same.
+The structures are documented in :mod:`adaptarm.structures`.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ import os
 
 import numpy as np
 
-from adaptarm.build import build_robot
+from adaptarm.build import Content, build_robot
 from adaptarm.enums import (
     Acceleration,
     ControllerKind,
@@ -78,6 +80,37 @@ def _capacity(cfg, n: int, r: int) -> int:
     return cap
 
 
+class Memo:
+    """The last structures :func:`prepare` made, for the next run to share or copy.
+
+    Each piece of a run's structures is keyed by the robot build and the content of
+    the settings sections it is made of (:class:`~adaptarm.build.Content`, exact): a
+    run whose sections are the same as the run before's takes that run's piece: the
+    model's (constant: the loop never writes it) as it is, the data's (mutable) as a
+    copy. A batch's runs typically differ in a field or two (a seed, a gain), so most
+    pieces are shared. One entry a piece, so its memory is that of one run. Threads
+    may share one: a race only builds a piece again.
+    """
+
+    def __init__(self):
+        self._last = {}
+
+    def get(self, name: str, rob, key: tuple, make):
+        """The piece ``name`` for ``(rob, *key)``: the last one made if its key is the same."""
+        hit = self._last.get(name)
+        if hit is not None and hit[0] is rob and hit[1] == key:
+            return hit[2]
+        value = make()
+        self._last[name] = (rob, key, value)
+        return value
+
+
+def _fresh(structure):
+    """A copy of a structure of arrays (named tuples, nested), for mutable data."""
+    return type(structure)(*(v.copy() if isinstance(v, np.ndarray) else
+                             _fresh(v) if hasattr(v, "_fields") else v for v in structure))
+
+
 def _supervisor(cfg, f0, n: int) -> SupervisorModel:
     sv, e = cfg.supervisor, cfg.estimator
     lam_min, lam_max = sv.bounds()
@@ -111,47 +144,69 @@ def _sampling(cfg) -> SamplingModel:
         stop_time=float(smp.stop_time))
 
 
-def build_model(cfg, *, lean: bool = False) -> tuple[Model, object]:
+def build_model(cfg, *, lean: bool = False, memo: Memo | None = None) -> tuple[Model, object]:
     """The constant :class:`~adaptarm.structures.Model` of a run, and its robot build.
 
     Derived fields are filled (:meth:`~adaptarm.config.Config.resolved`) and scalars
-    broadcast to every joint.
+    broadcast to every joint. ``memo``: see :class:`Memo`.
     """
     cfg = cfg.resolved()
     rob = build_robot(cfg.robot)
+    return _model(cfg, rob, lean, memo, _keys(cfg, memo)), rob
+
+
+def _keys(cfg, memo) -> dict | None:
+    """The content of each of :data:`SECTIONS` (a resolved ``cfg``), where there is a memo."""
+    return None if memo is None else {name: Content(getattr(cfg, name)) for name in SECTIONS}
+
+
+#: The settings sections the structures are made of, besides the robot's.
+SECTIONS = ("trajectory", "controller", "estimator", "supervisor", "sampling", "faults",
+            "simulation")
+
+
+def _model(cfg, rob, lean, memo, keys) -> Model:
+    """:func:`build_model`'s model, each piece from ``memo`` where its sections are the same."""
     n, r = rob.n_joints, len(rob.unknown)
     ctl, e, sim, tr, fl = (cfg.controller, cfg.estimator, cfg.simulation, cfg.trajectory,
                            cfg.faults)
-    f0 = initial_gain(e.f0, r)
-    model = Model(
-        plant=rob.plant(),
-        trajectory=TrajectoryModel(
+
+    def piece(name, sections, make):
+        if memo is None:
+            return make()
+        return memo.get(name, rob, tuple(keys[s] for s in sections) + (lean,), make)
+
+    return Model(
+        plant=piece("plant", (), rob.plant),
+        trajectory=piece("trajectory", ("trajectory",), lambda: TrajectoryModel(
             Profile.of(tr.kind), np.deg2rad(diagonal(tr.start_deg, n, "trajectory.start_deg")),
             np.deg2rad(diagonal(tr.goal_deg, n, "trajectory.goal_deg")), float(tr.t_f),
-            StartAcceleration.of(tr.start_acceleration)),
-        controller=ControllerModel(
+            StartAcceleration.of(tr.start_acceleration))),
+        controller=piece("controller", ("controller",), lambda: ControllerModel(
             ControllerKind.of(ctl.kind), rob.a_unknown.copy(), rob.pi_known.copy(),
             *(a.copy() for a in rob.split),
             diagonal(ctl.kp, n, "controller.kp"), diagonal(ctl.kv, n, "controller.kv"),
             diagonal(ctl.adapt_gain, r),
-            diagonal(ctl.psi, n), diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n)),
-        estimator=EstimatorModel(
+            diagonal(ctl.psi, n), diagonal(ctl.sl_lambda, n), diagonal(ctl.sl_kd, n))),
+        estimator=piece("estimator", ("estimator",), lambda: EstimatorModel(
             Norm.of(e.norm), Acceleration.of(e.acceleration), float(e.acceleration_filter_tau),
             float(e.dead_zone), TorqueEstimate.of(e.torque_estimate),
             np.array(e.p_min, float) if e.p_min is not None else np.full(r, -np.inf),
-            np.array(e.p_max, float) if e.p_max is not None else np.full(r, np.inf)),
-        supervisor=_supervisor(cfg, f0, n),
-        sampling=_sampling(cfg),
-        faults=FaultModel(int(fl.seed), float(fl.noise_q), float(fl.noise_qd),
-                          2 * np.pi / fl.encoder_counts if fl.encoder_counts else 0.0,
-                          float(fl.drop_rate), float(fl.nonfinite_rate)),
-        safety=SafetyModel(
+            np.array(e.p_max, float) if e.p_max is not None else np.full(r, np.inf))),
+        supervisor=piece("supervisor", ("supervisor", "estimator"),
+                         lambda: _supervisor(cfg, initial_gain(e.f0, r), n)),
+        sampling=piece("sampling", ("sampling",), lambda: _sampling(cfg)),
+        faults=piece("faults", ("faults",), lambda: FaultModel(
+            int(fl.seed), float(fl.noise_q), float(fl.noise_qd),
+            2 * np.pi / fl.encoder_counts if fl.encoder_counts else 0.0,
+            float(fl.drop_rate), float(fl.nonfinite_rate))),
+        safety=piece("safety", ("controller", "simulation"), lambda: SafetyModel(
             diagonal(ctl.tau_max, n) if ctl.tau_max is not None else np.full(n, np.inf),
             float(sim.max_abs_q), float(sim.max_abs_qd), float(sim.max_abs_p),
-            bool(sim.check_mass_matrix)),
-        simulation=SimulationModel(float(sim.duration), int(sim.substeps), bool(lean),
-                                   rob.event_times.copy(), rob.event_pis.copy()))
-    return model, rob
+            bool(sim.check_mass_matrix))),
+        simulation=piece("simulation", ("simulation",), lambda: SimulationModel(
+            float(sim.duration), int(sim.substeps), bool(lean), rob.event_times.copy(),
+            rob.event_pis.copy())))
 
 
 def controller_data(cfg, rob) -> ControllerData:
@@ -174,7 +229,8 @@ def controller_data(cfg, rob) -> ControllerData:
                           hist_e=np.zeros((h_len, n)), hist_t=np.zeros(h_len))
 
 
-def prepare(cfg, *, lean: bool = False) -> tuple[Model, Data, Recording, dict]:
+def prepare(cfg, *, lean: bool = False,
+            memo: Memo | None = None) -> tuple[Model, Data, Recording, dict]:
     """The loop's structures for ``cfg``.
 
     Parameters
@@ -184,6 +240,10 @@ def prepare(cfg, *, lean: bool = False) -> tuple[Model, Data, Recording, dict]:
     lean : bool
         Record nothing per sample (a ring of two samples) and keep only the running
         metrics: memory constant in the run's length.
+    memo : Memo, optional
+        Structures of the run before, shared (the model's) or copied (the data and the
+        record) where they are made of the same sections: the same structures, made in
+        a fraction of the time (:func:`adaptarm.simulate_batch`).
 
     Returns
     -------
@@ -196,7 +256,26 @@ def prepare(cfg, *, lean: bool = False) -> tuple[Model, Data, Recording, dict]:
         the last event).
     """
     cfg = cfg.resolved()
-    model, rob = build_model(cfg, lean=lean)
+    rob = build_robot(cfg.robot)
+    keys = _keys(cfg, memo)
+    model = _model(cfg, rob, lean, memo, keys)
+
+    def make():
+        return _data_and_record(cfg, rob, lean)
+
+    if memo is None:
+        data, record = make()
+    else:  # the data are the controller's, the plant's and the record's sections'
+        key = tuple(keys[name] for name in ("estimator", "supervisor", "sampling",
+                                             "controller", "simulation", "trajectory"))
+        data, record = (_fresh(v) for v in memo.get("data", rob, key + (lean,), make))
+    meta = {"arm": rob.arm, "unknown": rob.unknown, "base": rob.reduction,
+            "p_true": rob.p_final.copy()}
+    return model, data, record, meta
+
+
+def _data_and_record(cfg, rob, lean) -> tuple[Data, Recording]:
+    """:func:`prepare`'s data and record at sample 0."""
     n, r = rob.n_joints, len(rob.unknown)
     sim, tr = cfg.simulation, cfg.trajectory
     q_init = np.deg2rad(diagonal(sim.initial_q_deg if sim.initial_q_deg is not None
@@ -209,6 +288,4 @@ def prepare(cfg, *, lean: bool = False) -> tuple[Model, Data, Recording, dict]:
     record = Recording(np.zeros(cap), *(np.zeros((cap, n)) for _ in range(6)), np.zeros((cap, r)),
                     records(SCALARS, cap),
                     np.zeros((cap if (sim.record_covariance and not lean) else 0, r, r)))
-    meta = {"arm": rob.arm, "unknown": rob.unknown, "base": rob.reduction,
-            "p_true": rob.p_final.copy()}
-    return model, data, record, meta
+    return data, record

@@ -63,7 +63,8 @@ def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names)
     """The :func:`compute_metrics` dict from running metrics (lean mode)."""
     out: dict = {}
     # plain fields (a record array's attribute access costs microseconds in Python)
-    joints = {name: np.asarray(metrics.joints[name]).tolist()
+    by_joint = metrics.joints.view(np.ndarray)
+    joints = {name: by_joint[name].tolist()
               for name in ("ise", "iae", "peak", "sq_after", "tau_peak")}
     total = metrics.total.view(np.ndarray)[0]
     after = float(total["n_after"])

@@ -320,10 +320,11 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     ``engine`` the engine that ran it.
     """
     ctl = data.controller
-    count = int(ctl.clock.k[0])
-    status = STATUS_MESSAGES[Status(int(ctl.clock.status[0]))]
+    clock = ctl.clock.view(np.ndarray)[0]  # plain fields: a record array's cost microseconds
+    count = int(clock["k"])
+    status = STATUS_MESSAGES[Status(int(clock["status"]))]
     if status != "ok":
-        status += f" at t={float(ctl.clock.t[0]):.6g} s"
+        status += f" at t={float(clock['t']):.6g} s"
     common = dict(config=config.resolved(), param_names=meta["unknown"], p_true=meta["p_true"],
                   status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
                   engine=engine, compile_time=compile_time)
