@@ -235,6 +235,60 @@ def test_max_eigenvalue_matches_lapack():
                                                           rel=1e-13, abs=1e-12)
 
 
+def _sym3(rng, kind):
+    """A random symmetric PSD 3x3 with chosen eigenvalues: spread, top two close, bottom
+    two close, singular, diagonal."""
+    u, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    if kind == 0:
+        lam = rng.uniform(0, 1, 3) * 10 ** rng.uniform(-3, 6)
+    elif kind == 1:
+        top = rng.uniform(1, 2)
+        lam = np.array([top, top * (1 - 10 ** rng.uniform(-14, -1)), rng.uniform(0, 1)])
+    elif kind == 2:
+        lam = np.array([rng.uniform(1, 2), 1e-3 * (1 + 1e-9 * rng.normal()), 1e-3])
+    elif kind == 3:
+        lam = np.array([rng.uniform(0, 5), rng.uniform(0, 5), 0.0])
+    else:
+        return np.diag(rng.uniform(0, 5, 3))
+    a = (u * lam) @ u.T
+    return (a + a.T) / 2
+
+
+def test_largest_eigenvalue_of_3x3_in_closed_form():
+    """The closed form: as accurate as Jacobi's rotations where it accepts (10,000
+    matrices of five kinds; against an extended-precision reference where mpmath is
+    installed, and LAPACK); it declines where the two largest nearly meet, and then
+    max_eig_sym gives Jacobi's result exactly."""
+    from adaptarm.control.estimator import jacobi_max_eig, largest_eig_3
+
+    try:
+        import mpmath
+    except ImportError:  # the dev extra's (SymPy's)
+        mpmath = None
+    rng = np.random.default_rng(5)
+    declined = {k: 0 for k in range(5)}
+    for i in range(10_000):
+        a = _sym3(rng, i % 5)
+        got = largest_eig_3(a)
+        if np.isnan(got):
+            declined[i % 5] += 1
+            assert max_eig_sym(a.copy()) == jacobi_max_eig(a.copy())
+            continue
+        if mpmath is not None and i % 7 == 0:
+            ref = float(max(mpmath.eigsy(mpmath.matrix(a.tolist()))[0]))
+            # as Jacobi: its worst here is 8 eps of the eigenvalue, the closed form's 8.2
+            eps = np.finfo(float).eps
+            assert abs(got - ref) <= 16 * eps * ref, (a, got, ref)
+            assert abs(jacobi_max_eig(a.copy()) - ref) <= 16 * eps * ref
+        assert abs(got - np.linalg.eigvalsh(a).max()) <= 1e-14 * np.abs(a).max(), a
+        if i % 5 == 4:
+            assert got == a.diagonal().max()  # diagonal: exact
+    assert declined[2] == declined[4] == 0  # the bottom two close, diagonal: never
+    assert declined[0] + declined[3] <= 10  # spread at random: two close by chance only
+    assert 0 < declined[1] < 2000  # the top two within 1e-3 of the spread: 2 of 13 decades
+    assert np.isnan(largest_eig_3(np.full((3, 3), np.nan)))
+
+
 def test_split_validation():
     arm = paper_arm()
     with pytest.raises(ValueError, match="not parameters"):

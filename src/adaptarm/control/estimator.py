@@ -16,18 +16,87 @@ import numpy as np
 from adaptarm.enums import Acceleration, Norm
 from adaptarm.jit import inline_kernel, kernel
 
+#: The closed form's smallest accepted gap between the two largest eigenvalues, relative
+#: to their spread ``p`` (:func:`largest_eig_3`): below it the trigonometric estimate
+#: loses digits (``acos`` is steep near -1, where they meet) and the eigenvector with it.
+EIG_GAP = 1e-3
+
+
+@inline_kernel
+def largest_eig_3(a):
+    """Largest eigenvalue of a symmetric 3x3 ``a`` in closed form, or NaN to decline.
+
+    The trigonometric solution of the characteristic cubic (Smith's) gives an estimate
+    and the eigenvector (the largest cross product of two rows of ``a - l I``); their
+    Rayleigh quotient is the result: accurate to rounding of ``a`` (as Jacobi), since
+    the quotient's error is the square of the vector's. Declines (NaN) where the two
+    largest eigenvalues are within :data:`EIG_GAP` of the spread (the vector is then
+    ill-determined) and for a non-finite ``a``; :func:`max_eig_sym` then rotates.
+    A diagonal ``a`` gives its largest entry, exactly. ``a`` is only read.
+    """
+    a00, a01, a02, a11, a12, a22 = a[0, 0], a[0, 1], a[0, 2], a[1, 1], a[1, 2], a[2, 2]
+    p1 = a01 * a01 + a02 * a02 + a12 * a12
+    if p1 == 0.0:
+        return max(a00, max(a11, a22))
+    q = (a00 + a11 + a22) / 3.0
+    b00, b11, b22 = a00 - q, a11 - q, a22 - q
+    p = math.sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * p1) / 6.0)
+    det = (b00 * (b11 * b22 - a12 * a12) - a01 * (a01 * b22 - a12 * a02)
+           + a02 * (a01 * a12 - b11 * a02))
+    r = min(max(det / (2.0 * p * p * p), -1.0), 1.0)
+    c = math.cos(math.acos(r) / 3.0)  # the angle in [0, pi/3]
+    sn = math.sqrt(max(1.0 - c * c, 0.0))
+    l1 = q + 2.0 * p * c
+    l2 = q + p * (1.7320508075688772 * sn - c)  # q + 2p cos(angle - 2 pi / 3)
+    if not (l1 - l2 > EIG_GAP * p):  # NaN too
+        return np.nan
+    x0, x1, x2 = a00 - l1, a11 - l1, a22 - l1  # rows of a - l1 I, cross products
+    u0, u1, u2 = a01 * a12 - a02 * x1, a02 * a01 - x0 * a12, x0 * x1 - a01 * a01
+    v0, v1, v2 = a01 * x2 - a02 * a12, a02 * a02 - x0 * x2, x0 * a12 - a01 * a02
+    w0, w1, w2 = x1 * x2 - a12 * a12, a12 * a02 - a01 * x2, a01 * a12 - x1 * a02
+    nu = u0 * u0 + u1 * u1 + u2 * u2
+    nv = v0 * v0 + v1 * v1 + v2 * v2
+    nw = w0 * w0 + w1 * w1 + w2 * w2
+    if nv > nu and nv >= nw:
+        u0, u1, u2, nu = v0, v1, v2, nv
+    elif nw > nu:
+        u0, u1, u2, nu = w0, w1, w2, nw
+    if not nu > 0.0:
+        return np.nan
+    y0 = a00 * u0 + a01 * u1 + a02 * u2
+    y1 = a01 * u0 + a11 * u1 + a12 * u2
+    y2 = a02 * u0 + a12 * u1 + a22 * u2
+    return (u0 * y0 + u1 * y1 + u2 * y2) / nu
+
 
 @inline_kernel
 def max_eig_sym(a):
-    """Largest eigenvalue of a small symmetric matrix by cyclic Jacobi rotations.
+    """Largest eigenvalue of a small symmetric matrix.
 
-    ``a`` is overwritten (it ends nearly diagonal). Converges quadratically; at
-    n <= 7 it is several times cheaper than a LAPACK call from compiled code.
-    ``tests/test_control.py`` checks it against ``numpy.linalg.eigvalsh``.
+    3x3 (the planar arms' W F W^T): :func:`largest_eig_3`, where it accepts; otherwise
+    (and for other sizes) cyclic Jacobi rotations, which overwrite ``a`` (it ends
+    nearly diagonal) and converge quadratically; at n <= 7 several times cheaper than a
+    LAPACK call from compiled code, and the closed form about four times cheaper again
+    (``docs/benchmarks.md``). ``tests/test_robots.py`` checks both against
+    ``numpy.linalg.eigvalsh`` and an extended-precision reference.
     """
     n = a.shape[0]
     if n == 1:
         return a[0, 0]
+    if n == 3:
+        lam = largest_eig_3(a)
+        if lam == lam:
+            return lam
+    return jacobi_max_eig(a)
+
+
+@inline_kernel
+def jacobi_max_eig(a):
+    """Largest eigenvalue of a small symmetric ``a`` (n, n) by cyclic Jacobi rotations.
+
+    ``a`` is overwritten (it ends nearly diagonal).
+    """
+    n = a.shape[0]
     b = a
     for _ in range(50):
         off = 0.0
