@@ -144,13 +144,16 @@ class Printer(PythonCodePrinter):
         return repr(float(expr))
 
 
-def _body(arm: Arm, outputs, lines, from_ws, every_angle=False, zero=(), indent="    "):
+def _body(arm: Arm, outputs, lines, from_ws, every_angle=False, zero=(), indent="    ",
+          prelude=()):
     """CSE over ``outputs`` (list of (target, expr)); append the statements to ``lines``.
 
     ``every_angle``: the cos and sin of every absolute angle, used or not (the code
     that follows reads them), the last one only where needed (``_trig_lines``'s
     ``last_moment``). ``zero``: symbols taken as zero in the statements CSE made
     (:func:`_without`), so that what is left rounds as the full statements do.
+    ``prelude``: lines between the angles and the statements (the parameters' reads:
+    read after the calls to ``math``, they are not live across them, so not spilled).
     """
     pr = Printer()
     exprs = [e for _, e in outputs]
@@ -163,6 +166,7 @@ def _body(arm: Arm, outputs, lines, from_ws, every_angle=False, zero=(), indent=
     trig = []
     _trig_lines(arm, used, trig, from_ws, last_moment=every_angle and not zero)
     lines += [indent + line[4:] for line in trig]
+    lines += list(prelude)
     for s, e in subs:
         lines.append(_statement(str(s), pr.doprint(e), indent))
     for (target, _), e in zip(outputs, reduced, strict=True):
@@ -351,18 +355,22 @@ def _forward_dynamics(arm: Arm, m):
     free = set().union(*(e.free_symbols for _, e in outputs), arm.lengths[:n - 1], arm.qd,
                        *(arm.pi[4 * k + 1:4 * k + 3] for k in range(n)),
                        arm.pi[4:4 * n:4], arm.pi[4 * (n - 1):4 * (n - 1) + 3])
-    _unpack(free, arm.lengths, "lengths", lines)
+    last = arm.pi[4 * (n - 1):4 * (n - 1) + 3]  # the last link's mass and first moment
     lines.append("    g = gravity")
-    _unpack(free, arm.pi, "pi", lines)
+    _unpack(set(last), arm.pi, "pi", lines)
     _unpack(free, arm.qd, "qd", lines)
     fric = _newton_euler_lines(n)
     lines += fric[:2 * n]  # the Coulomb terms first: no trigonometry live across their calls
-    last = arm.pi[4 * (n - 1):4 * (n - 1) + 3]  # the last link's mass and first moment
+    values = []  # read after the calls to math (see _body)
+    _unpack(free, arm.lengths, "lengths", values)
+    _unpack(free - set(last), arm.pi, "pi", values)
+    values = ["    " + line for line in values]
     lines.append(f"    if {last[0]} != 0.0 or {last[1]} != 0.0 or {last[2]} != 0.0:")
-    _body(arm, outputs, lines, False, every_angle=True, indent="        ")
+    _body(arm, outputs, lines, False, every_angle=True, indent="        ", prelude=values)
     lines += ["    " + line for line in fric[2 * n:]]
     lines.append("    else:  # the last link a rotor: the terms of its mass and moment are zeros")
-    _body(arm, outputs, lines, False, every_angle=True, zero=last, indent="        ")
+    _body(arm, outputs, lines, False, every_angle=True, zero=last, indent="        ",
+          prelude=values)
     lines += ["    " + line for line in _newton_euler_lines(n, rotor=True)[2 * n:]]
     lines += _solve_lines(n)
     return "\n".join(lines) + "\n"
@@ -378,12 +386,15 @@ def _mass_matrix(arm: Arm, m):
     upper = [(f"out[{i}, {j}]", m[i][j]) for i in range(n) for j in range(i, n)]
     last = arm.pi[4 * (n - 1):4 * (n - 1) + 3]
     free = set().union(*(e.free_symbols for _, e in upper), last)
-    _unpack(free, arm.lengths, "lengths", lines)
-    _unpack(free, arm.pi, "pi", lines)
+    _unpack(set(last), arm.pi, "pi", lines)
+    values = []  # read after the calls to math (see _body)
+    _unpack(free, arm.lengths, "lengths", values)
+    _unpack(free - set(last), arm.pi, "pi", values)
+    values = ["    " + line for line in values]
     lines.append(f"    if {last[0]} != 0.0 or {last[1]} != 0.0 or {last[2]} != 0.0:")
-    _body(arm, upper, lines, False, indent="        ")
+    _body(arm, upper, lines, False, indent="        ", prelude=values)
     lines.append("    else:  # the last link a rotor: the terms of its mass and moment are zeros")
-    _body(arm, upper, lines, False, zero=last, indent="        ")
+    _body(arm, upper, lines, False, zero=last, indent="        ", prelude=values)
     lines += [f"    out[{j}, {i}] = out[{i}, {j}]" for i in range(n) for j in range(i + 1, n)]
     return "\n".join(lines) + "\n"
 

@@ -22,10 +22,11 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
     pi0 = pi[0]
     pi1 = pi[1]
     pi2 = pi[2]
-    pi3 = pi[3]
     if pi0 != 0.0 or pi1 != 0.0 or pi2 != 0.0:
+        pi3 = pi[3]
         out[0, 0] = pi3
     else:  # the last link a rotor: the terms of its mass and moment are zeros
+        pi3 = pi[3]
         out[0, 0] = pi3
 
 
@@ -85,7 +86,6 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     pi0 = pi[0]
     pi1 = pi[1]
     pi2 = pi[2]
-    pi3 = pi[3]
     qd0 = qd[0]
     fv0 = pi[4]*qd0
     fc0 = pi[5]*coulomb(qd0, mode, eps)
@@ -98,12 +98,14 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         else:  # no first moment: its angle multiplies only zeros
             c0 = 0.0
             s0 = 0.0
+        pi3 = pi[3]
         m0_0 = pi3
         rx0 = pi1*c0 - pi2*s0
         nn0 = rx0*g
         b0 = nn0
         r0 = tau[0] - (b0 + fv0 + fc0)
     else:  # the last link a rotor: the terms of its mass and moment are zeros
+        pi3 = pi[3]
         m0_0 = pi3
         b0 = 0.0
         r0 = tau[0] - (b0 + fv0 + fc0)

@@ -19,12 +19,9 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
     and its estimate) takes a branch without the terms they multiply: the same sums less
     exact zeros, so the same numbers for finite inputs.
     """
-    l0 = lengths[0]
-    pi3 = pi[3]
     pi4 = pi[4]
     pi5 = pi[5]
     pi6 = pi[6]
-    pi7 = pi[7]
     if pi4 != 0.0 or pi5 != 0.0 or pi6 != 0.0:
         phi = 0.0
         phi += q[0]
@@ -35,12 +32,18 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
         s1 = math.sin(phi)
         c0_1 = c0*c1 + s0*s1
         s0_1 = s1*c0 - c1*s0
+        l0 = lengths[0]
+        pi3 = pi[3]
+        pi7 = pi[7]
         x0 = c0_1*l0*pi5
         x1 = l0*pi6*s0_1
         out[0, 0] = (l0*l0)*pi4 + pi3 + pi7 + 2.0*x0 - 2.0*x1
         out[0, 1] = pi7 + x0 - x1
         out[1, 1] = pi7
     else:  # the last link a rotor: the terms of its mass and moment are zeros
+        l0 = lengths[0]
+        pi3 = pi[3]
+        pi7 = pi[7]
         out[0, 0] = pi3 + pi7
         out[0, 1] = pi7
         out[1, 1] = pi7
@@ -153,15 +156,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     finite inputs, and that link's angle is not needed. M not positive definite (NaN
     included) gives NaN, as the generic kernel's Cholesky does.
     """
-    l0 = lengths[0]
     g = gravity
-    pi1 = pi[1]
-    pi2 = pi[2]
-    pi3 = pi[3]
     pi4 = pi[4]
     pi5 = pi[5]
     pi6 = pi[6]
-    pi7 = pi[7]
     qd0 = qd[0]
     qd1 = qd[1]
     fv0 = pi[8]*qd0
@@ -182,6 +180,11 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
             s1 = 0.0
         c0_1 = c0*c1 + s0*s1
         s0_1 = s1*c0 - c1*s0
+        l0 = lengths[0]
+        pi1 = pi[1]
+        pi2 = pi[2]
+        pi3 = pi[3]
+        pi7 = pi[7]
         x0 = c0_1*l0*pi5
         x1 = l0*pi6*s0_1
         m0_0 = (l0*l0)*pi4 + pi3 + pi7 + 2.0*x0 - 2.0*x1
@@ -211,6 +214,11 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         phi += q[0]
         c0 = math.cos(phi)
         s0 = math.sin(phi)
+        l0 = lengths[0]
+        pi1 = pi[1]
+        pi2 = pi[2]
+        pi3 = pi[3]
+        pi7 = pi[7]
         m0_0 = pi3 + pi7
         m0_1 = pi7
         m1_1 = pi7

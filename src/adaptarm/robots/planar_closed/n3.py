@@ -19,17 +19,9 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
     and its estimate) takes a branch without the terms they multiply: the same sums less
     exact zeros, so the same numbers for finite inputs.
     """
-    l0 = lengths[0]
-    l1 = lengths[1]
-    pi3 = pi[3]
-    pi4 = pi[4]
-    pi5 = pi[5]
-    pi6 = pi[6]
-    pi7 = pi[7]
     pi8 = pi[8]
     pi9 = pi[9]
     pi10 = pi[10]
-    pi11 = pi[11]
     if pi8 != 0.0 or pi9 != 0.0 or pi10 != 0.0:
         phi = 0.0
         phi += q[0]
@@ -47,6 +39,14 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
         s0_2 = s2*c0 - c2*s0
         c1_2 = c1*c2 + s1*s2
         s1_2 = s2*c1 - c2*s1
+        l0 = lengths[0]
+        l1 = lengths[1]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi11 = pi[11]
         x0 = (l0*l0)
         x1 = l0*pi10*s0_2
         x2 = l0*pi6*s0_1
@@ -75,6 +75,14 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
         s1 = math.sin(phi)
         c0_1 = c0*c1 + s0*s1
         s0_1 = s1*c0 - c1*s0
+        l0 = lengths[0]
+        l1 = lengths[1]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi11 = pi[11]
         x0 = (l0*l0)
         x2 = l0*pi6*s0_1
         x3 = c0_1*l0
@@ -321,20 +329,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     finite inputs, and that link's angle is not needed. M not positive definite (NaN
     included) gives NaN, as the generic kernel's Cholesky does.
     """
-    l0 = lengths[0]
-    l1 = lengths[1]
     g = gravity
-    pi1 = pi[1]
-    pi2 = pi[2]
-    pi3 = pi[3]
-    pi4 = pi[4]
-    pi5 = pi[5]
-    pi6 = pi[6]
-    pi7 = pi[7]
     pi8 = pi[8]
     pi9 = pi[9]
     pi10 = pi[10]
-    pi11 = pi[11]
     qd0 = qd[0]
     qd1 = qd[1]
     qd2 = qd[2]
@@ -365,6 +363,16 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         s0_2 = s2*c0 - c2*s0
         c1_2 = c1*c2 + s1*s2
         s1_2 = s2*c1 - c2*s1
+        l0 = lengths[0]
+        l1 = lengths[1]
+        pi1 = pi[1]
+        pi2 = pi[2]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi11 = pi[11]
         x0 = (l0*l0)
         x1 = l0*pi10*s0_2
         x2 = l0*pi6*s0_1
@@ -425,6 +433,16 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         s1 = math.sin(phi)
         c0_1 = c0*c1 + s0*s1
         s0_1 = s1*c0 - c1*s0
+        l0 = lengths[0]
+        l1 = lengths[1]
+        pi1 = pi[1]
+        pi2 = pi[2]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi11 = pi[11]
         x0 = (l0*l0)
         x2 = l0*pi6*s0_1
         x3 = c0_1*l0

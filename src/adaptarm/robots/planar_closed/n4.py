@@ -19,22 +19,9 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
     and its estimate) takes a branch without the terms they multiply: the same sums less
     exact zeros, so the same numbers for finite inputs.
     """
-    l0 = lengths[0]
-    l1 = lengths[1]
-    l2 = lengths[2]
-    pi3 = pi[3]
-    pi4 = pi[4]
-    pi5 = pi[5]
-    pi6 = pi[6]
-    pi7 = pi[7]
-    pi8 = pi[8]
-    pi9 = pi[9]
-    pi10 = pi[10]
-    pi11 = pi[11]
     pi12 = pi[12]
     pi13 = pi[13]
     pi14 = pi[14]
-    pi15 = pi[15]
     if pi12 != 0.0 or pi13 != 0.0 or pi14 != 0.0:
         phi = 0.0
         phi += q[0]
@@ -61,6 +48,19 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
         s1_3 = s3*c1 - c3*s1
         c2_3 = c2*c3 + s2*s3
         s2_3 = s3*c2 - c3*s2
+        l0 = lengths[0]
+        l1 = lengths[1]
+        l2 = lengths[2]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi8 = pi[8]
+        pi9 = pi[9]
+        pi10 = pi[10]
+        pi11 = pi[11]
+        pi15 = pi[15]
         x0 = (l0*l0)
         x1 = l0*pi10*s0_2
         x2 = l0*pi14*s0_3
@@ -120,6 +120,19 @@ def mass_matrix_ws(lengths, pi, q, ws, out):
         s0_2 = s2*c0 - c2*s0
         c1_2 = c1*c2 + s1*s2
         s1_2 = s2*c1 - c2*s1
+        l0 = lengths[0]
+        l1 = lengths[1]
+        l2 = lengths[2]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi8 = pi[8]
+        pi9 = pi[9]
+        pi10 = pi[10]
+        pi11 = pi[11]
+        pi15 = pi[15]
         x0 = (l0*l0)
         x1 = l0*pi10*s0_2
         x3 = l0*pi6*s0_1
@@ -587,25 +600,10 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     needed. M not positive definite (NaN included) gives NaN, as the generic kernel's
     Cholesky does.
     """
-    l0 = lengths[0]
-    l1 = lengths[1]
-    l2 = lengths[2]
     g = gravity
-    pi1 = pi[1]
-    pi2 = pi[2]
-    pi3 = pi[3]
-    pi4 = pi[4]
-    pi5 = pi[5]
-    pi6 = pi[6]
-    pi7 = pi[7]
-    pi8 = pi[8]
-    pi9 = pi[9]
-    pi10 = pi[10]
-    pi11 = pi[11]
     pi12 = pi[12]
     pi13 = pi[13]
     pi14 = pi[14]
-    pi15 = pi[15]
     qd0 = qd[0]
     qd1 = qd[1]
     qd2 = qd[2]
@@ -648,6 +646,21 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         s1_3 = s3*c1 - c3*s1
         c2_3 = c2*c3 + s2*s3
         s2_3 = s3*c2 - c3*s2
+        l0 = lengths[0]
+        l1 = lengths[1]
+        l2 = lengths[2]
+        pi1 = pi[1]
+        pi2 = pi[2]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi8 = pi[8]
+        pi9 = pi[9]
+        pi10 = pi[10]
+        pi11 = pi[11]
+        pi15 = pi[15]
         x0 = (l0*l0)
         x1 = l0*pi10*s0_2
         x2 = l0*pi14*s0_3
@@ -752,6 +765,21 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         s0_2 = s2*c0 - c2*s0
         c1_2 = c1*c2 + s1*s2
         s1_2 = s2*c1 - c2*s1
+        l0 = lengths[0]
+        l1 = lengths[1]
+        l2 = lengths[2]
+        pi1 = pi[1]
+        pi2 = pi[2]
+        pi3 = pi[3]
+        pi4 = pi[4]
+        pi5 = pi[5]
+        pi6 = pi[6]
+        pi7 = pi[7]
+        pi8 = pi[8]
+        pi9 = pi[9]
+        pi10 = pi[10]
+        pi11 = pi[11]
+        pi15 = pi[15]
         x0 = (l0*l0)
         x1 = l0*pi10*s0_2
         x3 = l0*pi6*s0_1
