@@ -81,7 +81,7 @@ def split(model, data, s, calls):
     for _ in range(calls):
         s.y[0, 0] += 1e-9
         parameter_regressor(s.y, ctrl, s.w, s.known)
-        computed_torque(s.y, ctrl, ctl.p_hat, s.tau)
+        computed_torque(s.y, ctrl, ctl.p_hat, s.pm, s.tau)
         acc += s.tau[0] + s.w[0, 0]
     return acc
 
@@ -184,15 +184,18 @@ def main():
     cfg = adaptarm.load_scenario(args.scenario)
     model, data, record, _ = prepare(cfg)
     s = _scratch(model)
+    # a W like the loop's (all entries non-zero; a zero-filled one makes W F W^T diagonal)
+    s.w[:] = np.random.default_rng(0).normal(size=s.w.shape)
+    s.p_next[:] = data.controller.p_hat  # an estimate whose M_hat is positive definite
     pieces = [
         ("forward dynamics (true arm)", fd, (model, data, s), 17),
         ("regressor", reg, (model, data, s), 2),
         ("W = Y A_U, tau_known, tau = Y pi_hat", split, (model, data, s), 1),
-        ("F W^T, W F W^T, spectral norm (Jacobi)", norm, (model, data, s), 1),
+        ("F W^T, W F W^T, spectral norm", norm, (model, data, s), 1),
         ("estimator (13) update of P, F", update, (model, data, s), 1),
         ("reference and errors", reference, (model, data, s), 1),
         ("recording (full record)", recording, (model, data, record, s), 1),
-        ("status checks incl. M_hat Cholesky", checks, (model, data, s), 1),
+        ("status checks incl. M_hat LDL^T test", checks, (model, data, s), 1),
         ("M_hat(q) alone (in the checks)", mass, (model, data, s), 0),
         ("reading and metrics", metrics_and_reading, (model, data, s), 1),
     ]

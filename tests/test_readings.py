@@ -23,7 +23,7 @@ def _torques_from_record(cfg, res, shift):
         outer_loop(a["qdd_ref"][k], a["q_ref"][k] - a["q"][k], a["qd_ref"][k] - a["qd"][k],
                    kp, kv, acc)
         regressor(plant, a["q"][k], a["qd"][k], a["qd"][k], acc, ws, y)
-        computed_torque(y, ctrl, a["p_hat"][k + shift], tau)
+        computed_torque(y, ctrl, a["p_hat"][k + shift], np.zeros(a_unknown.shape[0]), tau)
         out.append(tau)
     return np.array(out)
 

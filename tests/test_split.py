@@ -61,7 +61,7 @@ def test_the_sparse_products_equal_the_dense_loops_bit_for_bit(seed):
     w, known, tau, pi = np.full((n, r), np.nan), np.full(n, np.nan), np.full(n, np.nan), \
         np.full(6 * n, np.nan)
     parameter_regressor(y, ctrl, w, known)
-    computed_torque(y, ctrl, p, tau)
+    computed_torque(y, ctrl, p, np.full(6 * n, np.nan), tau)
     standard_estimate(ctrl, p, pi)
     ref = _dense(y, a, pk, p)
     for got, want in zip((w, known, tau, pi), ref, strict=True):

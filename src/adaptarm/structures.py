@@ -300,6 +300,7 @@ class Scratch(NamedTuple):
     sl_s: np.ndarray        #: (n,) Slotine-Li's s
     a_cmd: np.ndarray       #: (n,) the commanded acceleration
     tau: np.ndarray         #: (n,) the torque of this sample
+    pm: np.ndarray          #: (s,) the estimate's standard parameters that a torque uses
 
 
 @inline_kernel
@@ -313,4 +314,4 @@ def make_scratch(plant, n, s, r):
                    np.zeros((n, r)), np.zeros(n), np.zeros(n), np.zeros(r), np.zeros((r, r)),
                    np.zeros((r, n)), np.zeros((n, n)), np.zeros((9, n)), np.zeros((4, n)),
                    np.zeros(s), np.zeros((n, n)), np.zeros(n), np.zeros(n), np.zeros(n),
-                   np.zeros(n), np.zeros(n))
+                   np.zeros(n), np.zeros(n), np.zeros(s))

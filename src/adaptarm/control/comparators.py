@@ -83,7 +83,7 @@ def slotine_li(model, ctl, s, period):
         s.a_cmd[i] = s.qdd_ref[i] + ctrl.sl_lambda[i] * s.ed[i]
         s.sl_s[i] = s.ed[i] + ctrl.sl_lambda[i] * s.e[i]
     regressor(model.plant, s.q, s.qd, s.qd_r, s.a_cmd, s.ws, s.y)
-    computed_torque(s.y, ctrl, ctl.p_hat, s.tau)
+    computed_torque(s.y, ctrl, ctl.p_hat, s.pm, s.tau)
     for i in range(s.e.shape[0]):
         s.tau[i] += ctrl.sl_kd[i] * s.sl_s[i]
     parameter_regressor(s.y, ctrl, s.w, s.known)

@@ -78,7 +78,7 @@ def parameter_regressor(y, ctrl, w_out, known_out):
 
 
 @inline_kernel
-def computed_torque(y_cmd, ctrl, p_hat, out):
+def computed_torque(y_cmd, ctrl, p_hat, pm, out):
     """Torque ``Y(q, qd, a) (A_U P_hat + pi_K)`` into ``out`` (n,).
 
     Parameters
@@ -90,15 +90,20 @@ def computed_torque(y_cmd, ctrl, p_hat, out):
         the standard parameters outside ``rows`` are zero and are skipped.
     p_hat : ndarray, shape (r,)
         Current estimate.
+    pm : ndarray, shape (>= len(rows),)
+        Scratch: the standard parameters in ``rows``, first; then each torque is summed
+        in a register over them (in the same order as row by row into ``out``: the same
+        numbers, without a store and a load an addition).
     """
-    n = y_cmd.shape[0]
     rows = ctrl.rows
-    for i in range(n):
-        out[i] = 0.0
     for k in range(rows.shape[0]):
         m = rows[k]
-        pm = ctrl.pi_known[m]
+        v = ctrl.pi_known[m]
         for j in range(p_hat.shape[0]):
-            pm += ctrl.a_unknown[m, j] * p_hat[j]
-        for i in range(n):
-            out[i] += y_cmd[i, m] * pm
+            v += ctrl.a_unknown[m, j] * p_hat[j]
+        pm[k] = v
+    for i in range(y_cmd.shape[0]):
+        acc = 0.0
+        for k in range(rows.shape[0]):
+            acc += y_cmd[i, rows[k]] * pm[k]
+        out[i] = acc

@@ -128,9 +128,9 @@ def control_law(model, ctl, s, valid, period):
         if est.torque_estimate == TorqueEstimate.UPDATED and \
                 ctrl.kind == ControllerKind.ADAPTIVE_CT:
             project(s.p_next, est.p_min, est.p_max)
-            computed_torque(s.y, ctrl, s.p_next, s.tau)
+            computed_torque(s.y, ctrl, s.p_next, s.pm, s.tau)
         else:
-            computed_torque(s.y, ctrl, ctl.p_hat, s.tau)
+            computed_torque(s.y, ctrl, ctl.p_hat, s.pm, s.tau)
 
 
 @inline_kernel
