@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm.control.computed_torque import computed_torque, parameter_regressor
+from adaptarm.control.computed_torque import computed_torque, parameter_regressor, standard_rows
 from adaptarm.jit import call_kernel, inline_kernel
 from adaptarm.plants import mass_matrix, regressor
 from adaptarm.robots.planar import cholesky_solve_inplace
@@ -27,13 +27,7 @@ def standard_estimate(ctrl, p_hat, out):
     outside its ``rows`` are zero.
     """
     out[:] = 0.0
-    rows = ctrl.rows
-    for k in range(rows.shape[0]):
-        m = rows[k]
-        v = ctrl.pi_known[m]
-        for j in range(p_hat.shape[0]):
-            v += ctrl.a_unknown[m, j] * p_hat[j]
-        out[m] = v
+    standard_rows(ctrl, p_hat, out)
 
 
 @inline_kernel

@@ -78,6 +78,25 @@ def parameter_regressor(y, ctrl, w_out, known_out):
 
 
 @inline_kernel
+def standard_rows(ctrl, p_hat, out):
+    """``A_U P_hat + pi_K`` into ``out`` (s,) at the split's ``rows`` (others untouched).
+
+    By the split's columns (:func:`split_pattern`): each row's ``pi_K`` entry, then its
+    non-zero terms of ``A_U P_hat`` in column order: the dense row's sum in the same
+    order less terms that are exact zeros for a finite ``P_hat``, so the same numbers.
+    """
+    rows = ctrl.rows
+    for k in range(rows.shape[0]):
+        m = rows[k]
+        out[m] = ctrl.pi_known[m]
+    a_ptr, a_row, a_val = ctrl.a_ptr, ctrl.a_row, ctrl.a_val
+    for j in range(p_hat.shape[0]):
+        pj = p_hat[j]
+        for k in range(a_ptr[j], a_ptr[j + 1]):
+            out[a_row[k]] += a_val[k] * pj
+
+
+@inline_kernel
 def computed_torque(y_cmd, ctrl, p_hat, pm, out):
     """Torque ``Y(q, qd, a) (A_U P_hat + pi_K)`` into ``out`` (n,).
 
@@ -86,24 +105,20 @@ def computed_torque(y_cmd, ctrl, p_hat, pm, out):
     y_cmd : ndarray, shape (n, s)
         Standard regressor at the measured state and commanded acceleration.
     ctrl : ControllerModel
-        Its ``a_unknown`` (s, r), ``pi_known`` (s,) and ``rows`` (:func:`split_pattern`):
-        the standard parameters outside ``rows`` are zero and are skipped.
+        Its split and :func:`split_pattern`: the standard parameters outside ``rows``
+        are zero and are skipped.
     p_hat : ndarray, shape (r,)
         Current estimate.
-    pm : ndarray, shape (>= len(rows),)
-        Scratch: the standard parameters in ``rows``, first; then each torque is summed
-        in a register over them (in the same order as row by row into ``out``: the same
-        numbers, without a store and a load an addition).
+    pm : ndarray, shape (s,)
+        Scratch: the standard parameters (:func:`standard_rows`, only ``rows`` written
+        and read); then each torque is summed in a register over them, in ``rows``
+        order.
     """
+    standard_rows(ctrl, p_hat, pm)
     rows = ctrl.rows
-    for k in range(rows.shape[0]):
-        m = rows[k]
-        v = ctrl.pi_known[m]
-        for j in range(p_hat.shape[0]):
-            v += ctrl.a_unknown[m, j] * p_hat[j]
-        pm[k] = v
     for i in range(y_cmd.shape[0]):
         acc = 0.0
         for k in range(rows.shape[0]):
-            acc += y_cmd[i, rows[k]] * pm[k]
+            m = rows[k]
+            acc += y_cmd[i, m] * pm[m]
         out[i] = acc

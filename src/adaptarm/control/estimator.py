@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from adaptarm.enums import Acceleration, Norm
-from adaptarm.jit import inline_kernel, kernel
+from adaptarm.jit import UNROLLED_N, UNROLLED_R, inline_kernel, kernel
 
 #: The closed form's smallest accepted gap between the two largest eigenvalues, relative
 #: to their spread ``p`` (:func:`largest_eig_3`): below it the trigonometric estimate
@@ -157,6 +157,16 @@ def gain_norm_into(f, w, norm, fw, wfw):
     """
     r = f.shape[0]
     n = w.shape[0]
+    if n == UNROLLED_N and r == UNROLLED_R:
+        gain_into(f, w, fw, wfw, UNROLLED_N, UNROLLED_R)
+    else:
+        gain_into(f, w, fw, wfw, n, r)
+    return sym_norm(wfw, norm)
+
+
+@inline_kernel
+def gain_into(f, w, fw, wfw, n, r):
+    """``fw = F W^T`` and ``wfw = W F W^T`` for sizes ``n``, ``r`` (see ``UNROLLED_N``)."""
     for i in range(r):
         for j in range(n):
             v = 0.0
@@ -170,7 +180,6 @@ def gain_norm_into(f, w, norm, fw, wfw):
                 v += w[i, m] * fw[m, j]
             wfw[i, j] = v
             wfw[j, i] = v
-    return sym_norm(wfw, norm)
 
 
 @inline_kernel
@@ -184,6 +193,16 @@ def apply_into(p_hat, f, fw, e_tau, c, lam, gamma, nrm, p_out, f_out):
     """
     r = p_hat.shape[0]
     n = e_tau.shape[0]
+    if n == UNROLLED_N and r == UNROLLED_R:
+        apply_sized(p_hat, f, fw, e_tau, c, lam, gamma, nrm, p_out, f_out, UNROLLED_N,
+                    UNROLLED_R)
+    else:
+        apply_sized(p_hat, f, fw, e_tau, c, lam, gamma, nrm, p_out, f_out, n, r)
+
+
+@inline_kernel
+def apply_sized(p_hat, f, fw, e_tau, c, lam, gamma, nrm, p_out, f_out, n, r):
+    """:func:`apply_into` for sizes ``n``, ``r``."""
     den = c + nrm
     for i in range(r):
         v = 0.0
