@@ -7,6 +7,7 @@ from adaptarm.control.estimator import max_eig_sym
 from adaptarm.enums import Coulomb, Norm
 from adaptarm.robots import paper_arm, planar_arm
 from adaptarm.robots import planar as pl
+from adaptarm.robots import small_linalg as la
 from adaptarm.robots.planar_closed import FASTER
 
 EPS = 0.01
@@ -133,6 +134,60 @@ def test_lengths_tuple_gives_the_array_kernels_numbers_bit_for_bit(n):
             assert np.array_equal(fast, general)
 
 
+@pytest.mark.parametrize("n", [1, 3, 7])
+def test_the_regressor_memo_gives_a_fresh_workspace_numbers(n):
+    """regressor_ws on one workspace (its memo of angles and Coulomb shapes) over a
+    sequence of states that repeat, change one joint, flip a zero's sign or hold NaN:
+    each Y equals the one computed on a fresh workspace, bit for bit, compiled and not;
+    the frames rows hold the last q's."""
+    from numba import njit
+
+    from adaptarm.plants import regressor
+    from adaptarm.plants.planar import PlanarPlant
+
+    _, lengths, _ = arm_of(n)
+    plant = PlanarPlant(tuple(float(v) for v in lengths), 9.81, Coulomb.TANH, EPS)
+
+    def sequence(plant, states, shared):
+        n = states.shape[2]
+        out = np.empty((states.shape[0], n, 6 * n))
+        ws = pl.workspace(n)
+        for k in range(states.shape[0]):
+            w = ws if shared else pl.workspace(n)
+            q, qd, qdd = states[k, 0], states[k, 1], states[k, 2]
+            regressor(plant, q, qd, qd, qdd, w, out[k])
+        return out, ws
+
+    rng = np.random.default_rng(5)
+    states = []
+    q, qd, qdd = rng.uniform(-2, 2, (3, n))
+    for step in range(60):
+        move = step % 6
+        q, qd, qdd = q.copy(), qd.copy(), rng.uniform(-2, 2, n)  # a new acceleration
+        if move == 1:
+            q[rng.integers(n)] += 1e-9
+        elif move == 2:
+            qd[rng.integers(n)] *= -1.0
+        elif move == 3:  # a zero, then the zero of the other sign
+            q[0], qd[0] = 0.0, -0.0
+            states.append(np.stack([q, qd, qdd]))
+            q, qd = q.copy(), qd.copy()
+            q[0], qd[0] = -0.0, 0.0
+        elif move == 4:
+            qd[n - 1] = np.nan if step % 12 == 4 else 0.5
+        elif move == 5:
+            q, qd = rng.uniform(-2, 2, (2, n))
+        states.append(np.stack([q, qd, qdd]))
+    states = np.array(states)
+    compiled = njit(cache=False)(sequence)
+    for run in (compiled, sequence):
+        shared, ws = run(plant, states, True)
+        fresh, _ = run(plant, states, False)
+        assert np.array_equal(shared, fresh, equal_nan=True)
+        assert np.array_equal(np.signbit(shared), np.signbit(fresh))
+        assert np.array_equal(ws[9 + n], states[-1, 0])
+
+
 @pytest.mark.parametrize("n", [2, 3, 4, 6])
 def test_mass_matrix_symmetric_positive_definite(n):
     model, lengths, pi = arm_of(n)
@@ -187,10 +242,10 @@ def test_cholesky_solve_matches_numpy():
         a = a @ a.T + n * np.eye(n)
         b = rng.normal(size=n)
         out = np.empty(n)
-        pl.cholesky_solve_inplace(a.copy(), b, out, len(b))
+        la.cholesky_solve_inplace(a.copy(), b, out, len(b))
         np.testing.assert_allclose(out, np.linalg.solve(a, b), rtol=1e-12, atol=1e-13)
     out = np.empty(2)
-    pl.cholesky_solve_inplace(np.array([[1.0, 2.0], [2.0, 1.0]]), np.ones(2), out, 2)
+    la.cholesky_solve_inplace(np.array([[1.0, 2.0], [2.0, 1.0]]), np.ones(2), out, 2)
     assert np.all(np.isnan(out))  # not positive definite
 
 
@@ -210,11 +265,11 @@ def test_positive_definite_test_agrees_with_numpy():
             except np.linalg.LinAlgError:
                 pd = False
             assert pd == (lam.min() > 0)
-            assert pl.positive_definite_inplace(a.copy(), n) is pd, (a, lam)
+            assert la.positive_definite_inplace(a.copy(), n) is pd, (a, lam)
     for bad in ([[np.nan, 0.0], [0.0, 1.0]], [[1.0, 0.0], [0.0, np.inf]],
                 [[1.0, np.inf], [np.inf, 2.0]], [[0.0, 0.0], [0.0, 1.0]],
                 [[1.0, 1.0], [1.0, 1.0]]):
-        assert not pl.positive_definite_inplace(np.array(bad), 2), bad
+        assert not la.positive_definite_inplace(np.array(bad), 2), bad
 
 
 def test_tanh_shape_matches_numpy():

@@ -16,7 +16,7 @@ import numpy as np
 from adaptarm.control.computed_torque import computed_torque, parameter_regressor, standard_rows
 from adaptarm.jit import call_kernel, inline_kernel
 from adaptarm.plants import mass_matrix, regressor
-from adaptarm.robots.planar import cholesky_solve_inplace
+from adaptarm.robots.small_linalg import cholesky_solve_inplace
 
 
 @inline_kernel

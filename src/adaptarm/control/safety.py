@@ -8,7 +8,7 @@ from adaptarm.control.comparators import standard_estimate
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel
 from adaptarm.plants import mass_matrix
-from adaptarm.robots.planar import positive_definite_inplace
+from adaptarm.robots.small_linalg import positive_definite_inplace
 
 
 @inline_kernel
@@ -97,7 +97,7 @@ def status_after_sample(model, s, x):
 
     :func:`check` of the plant state ``x`` (2n,) and of the next estimate ``s.p_next``,
     then (``safety.check_mass``) whether M_hat(q) of that estimate is positive definite:
-    its LDL^T pivots are the test (:func:`~adaptarm.robots.planar.positive_definite_inplace`).
+    its LDL^T pivots are the test (:func:`~adaptarm.robots.small_linalg.positive_definite_inplace`).
     """
     safety, ctrl = model.safety, model.controller
     status = check(x, s.p_next, safety.max_abs_q, safety.max_abs_qd, safety.max_abs_p)

@@ -62,7 +62,7 @@ class PlanarPlant(NamedTuple):
 
     # the Plant protocol for Python callers: the same compiled kernels
     def workspace(self):
-        """Scratch of the planar kernels, (9 + n, n)."""
+        """Scratch of the planar kernels, (12 + n, n)."""
         return _workspace(self)
 
     def regressor(self, q, qd, qd_r, qdd, ws, out):

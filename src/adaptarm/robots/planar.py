@@ -40,6 +40,7 @@ import numpy as np
 
 from adaptarm.enums import Coulomb
 from adaptarm.jit import inline_kernel, kernel
+from adaptarm.robots.small_linalg import cholesky_solve_inplace
 
 
 def n_standard(n_joints: int) -> int:
@@ -74,17 +75,31 @@ def coulomb(qd, mode, eps):
 
 @inline_kernel
 def workspace(n):
-    """Scratch memory for the ``*_ws`` kernels of an ``n``-joint arm, shape (9 + n, n).
+    """Scratch memory for the ``*_ws`` kernels of an ``n``-joint arm, shape (12 + n, n).
 
     Rows 0-3 :func:`frames`, 4-5 :func:`first_moments`, 6-8 Newton-Euler's link
-    wrenches, 9 to 9 + n the mass matrix of :func:`forward_dynamics_ws`.
+    wrenches, 9 to 9 + n the mass matrix of :func:`forward_dynamics_ws`; then the
+    memo of :func:`regressor_ws` (NaN: nothing yet): row 9 + n the angles ``q`` that
+    rows 0-3 hold the frames of, 10 + n the velocities whose Coulomb shapes row
+    11 + n holds.
     """
-    return np.empty((9 + n, n))
+    ws = np.empty((12 + n, n))
+    ws[9 + n:] = np.nan
+    return ws
+
+
+@inline_kernel
+def same_number(a, b):
+    """``a`` and ``b`` are the same number: equal, and zeros of the same sign (not NaN)."""
+    return a == b and (a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b))
 
 
 @inline_kernel
 def frames(lengths, q, ws):
-    """Forward kinematics into ``ws``: rows 0-3 = cos(phi), sin(phi), joint x, joint y."""
+    """Forward kinematics into ``ws``: rows 0-3 = cos(phi), sin(phi), joint x, joint y.
+
+    Row ``9 + n`` keeps ``q`` (:func:`frames_memo`).
+    """
     n = len(lengths)
     phi = 0.0
     x = 0.0
@@ -97,8 +112,23 @@ def frames(lengths, q, ws):
         ws[1, k] = s
         ws[2, k] = x
         ws[3, k] = y
+        ws[9 + n, k] = q[k]
         x += lengths[k] * c
         y += lengths[k] * s
+
+
+@inline_kernel
+def frames_memo(lengths, q, ws):
+    """:func:`frames` unless ``ws`` holds those of this very ``q`` already.
+
+    The controller's two regressors of a sample (the update's, the torque's) are at
+    the same reading: the second reuses the first's angles.
+    """
+    n = len(lengths)
+    for k in range(n):
+        if not same_number(ws[9 + n, k], q[k]):
+            frames(lengths, q, ws)
+            return
 
 
 @inline_kernel
@@ -127,10 +157,12 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
 
     Each column is the torque produced by one unit standard parameter: the wrench
     that parameter puts on its link, carried back to every joint at or before it.
-    ``ws`` is scratch from :func:`workspace`.
+    ``ws`` is scratch from :func:`workspace`; its memo (:func:`frames_memo`, and the
+    Coulomb shapes of the last ``qd``) spares a second call at the same reading the
+    angles and the friction shapes: the same numbers, computed once.
     """
     n = len(lengths)
-    frames(lengths, q, ws)
+    frames_memo(lengths, q, ws)
     out[:, :] = 0.0
     om = 0.0
     omr = 0.0
@@ -165,8 +197,15 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
         ax += lk * fxx
         ay += lk * fxy
     for i in range(n):
-        out[i, 4 * n + i] = qd[i]
-        out[i, 5 * n + i] = coulomb(qd[i], mode, eps)
+        v = qd[i]
+        out[i, 4 * n + i] = v
+        if same_number(ws[10 + n, i], v):
+            f = ws[11 + n, i]
+        else:
+            f = coulomb(v, mode, eps)
+            ws[10 + n, i] = v
+            ws[11 + n, i] = f
+        out[i, 5 * n + i] = f
 
 
 @inline_kernel
@@ -230,68 +269,6 @@ def inverse_dynamics_ws(lengths, gravity, mode, eps, pi, qd, qdd, ws, out):
         gx += ws[6, k]
         gy += ws[7, k]
         out[k] = nz + pi[4 * n + k] * qd[k] + pi[5 * n + k] * coulomb(qd[k], mode, eps)
-
-
-@inline_kernel
-def cholesky_solve_inplace(a, b, out, n):
-    """Solve ``a x = b`` into ``out`` for a small symmetric positive definite ``a``.
-
-    ``b`` and ``out`` may be the same array (the solves read each entry of ``b``
-    before writing it). ``a`` (n, n) is overwritten by its Cholesky factor; one not
-    positive definite gives NaN. ``n`` is given rather than read from the shapes so
-    that a compile-time one (``len`` of a model's length tuple) unrolls the loops.
-    Hand-written because LAPACK's call overhead dominates at n <= 7 in the hot path;
-    tests check it against ``numpy.linalg``.
-    """
-    for j in range(n):
-        d = a[j, j]
-        for k in range(j):
-            d -= a[j, k] * a[j, k]
-        if not d > 0.0:
-            out[:] = np.nan
-            return
-        ljj = np.sqrt(d)
-        a[j, j] = ljj
-        for i in range(j + 1, n):
-            v = a[i, j]
-            for k in range(j):
-                v -= a[i, k] * a[j, k]
-            a[i, j] = v / ljj
-    for i in range(n):
-        v = b[i]
-        for k in range(i):
-            v -= a[i, k] * out[k]
-        out[i] = v / a[i, i]
-    for i in range(n - 1, -1, -1):
-        v = out[i]
-        for k in range(i + 1, n):
-            v -= a[k, i] * out[k]
-        out[i] = v / a[i, i]
-
-
-@inline_kernel
-def positive_definite_inplace(a, n):
-    """Whether the small symmetric ``a`` (n, n) is positive definite (and finite).
-
-    Its LDL^T factorization (no square roots, no solve: the test only): every pivot
-    finite and > 0. ``a`` is overwritten (L below the diagonal, L D above it). The
-    pivots are Cholesky's squared, so this and :func:`cholesky_solve_inplace`'s NaN
-    agree but within rounding of a zero pivot; about a third of its cost at n = 3.
-    NaN or inf in ``a`` gives False.
-    """
-    for j in range(n):
-        d = a[j, j]
-        for k in range(j):
-            d -= a[j, k] * a[k, j]
-        if not (0.0 < d < np.inf):
-            return False
-        for i in range(j + 1, n):
-            e = a[i, j]
-            for k in range(j):
-                e -= a[i, k] * a[k, j]
-            a[j, i] = e
-            a[i, j] = e / d
-    return True
 
 
 @inline_kernel

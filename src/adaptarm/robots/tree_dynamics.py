@@ -32,7 +32,7 @@ from typing import NamedTuple
 import numpy as np
 
 from adaptarm.jit import call_kernel, inline_kernel
-from adaptarm.robots.planar import cholesky_solve_inplace
+from adaptarm.robots.small_linalg import cholesky_solve_inplace
 
 
 class TreeWorkspace(NamedTuple):
