@@ -302,3 +302,24 @@ def test_bounds_hold_while_the_loss_oscillates(parameter):
     if parameter == "lambda":
         assert np.all((a["lam"] >= lo) & (a["lam"] <= hi))
         assert a["trace_f"].max() <= 4e4 * (1 + 1e-12)
+
+
+def test_the_diagonal_quadratic_form_equals_the_full_sum_bit_for_bit():
+    """A diagonal weight's e^T Q e skips the off-diagonal zeros: the full (i, j) sum's
+    number for finite errors (zeros, signs, tiny and huge ones included)."""
+    from adaptarm.control.supervisor import is_diagonal, quad_form
+
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        n = int(rng.integers(1, 8))
+        q = np.diag(rng.normal(size=n) * 10.0 ** rng.integers(-3, 4, n))
+        e = rng.normal(size=n) * 10.0 ** rng.integers(-150, 150, n)
+        e[rng.random(n) < 0.2] = rng.choice([0.0, -0.0])
+        assert is_diagonal(q)
+        full = quad_form(e, q, False)
+        got = quad_form(e, q, True)
+        assert got == full or (np.isnan(got) and np.isnan(full))
+        assert np.signbit(got) == np.signbit(full)
+        if n > 1:
+            q[0, n - 1] = 1e-300
+            assert not is_diagonal(q)

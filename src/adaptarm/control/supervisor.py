@@ -63,10 +63,30 @@ def extrapolate(mode, t0, t1, t2, f0, f1, f2, count, t3, out):
 
 
 @inline_kernel
-def quad_form(e, q):
-    """``e^T Q e`` for e (n,), Q (n, n)."""
+def is_diagonal(q):
+    """Whether the off-diagonal entries of the square ``q`` are all zeros."""
+    n = q.shape[0]
+    for i in range(n):
+        for j in range(n):
+            if i != j and q[i, j] != 0.0:
+                return False
+    return True
+
+
+@inline_kernel
+def quad_form(e, q, diagonal):
+    """``e^T Q e`` for e (n,), Q (n, n), summed over (i, j) in order.
+
+    ``diagonal`` (:func:`is_diagonal`): the off-diagonal terms are skipped, exact zeros
+    for a finite ``e`` (so the same sum, in a third of the time at n = 3: one short
+    chain of additions instead of n^2).
+    """
     n = e.shape[0]
     acc = 0.0
+    if diagonal:
+        for i in range(n):
+            acc += e[i] * q[i, i] * e[i]
+        return acc
     for i in range(n):
         for j in range(n):
             acc += e[i] * q[i, j] * e[j]
@@ -104,13 +124,14 @@ def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
     """
     h = hist_e.shape[0]
     last = h - 1
-    j = quad_form(hist_e[last], qp)
+    dc, dp = is_diagonal(qc), is_diagonal(qp)
+    j = quad_form(hist_e[last], qp, dp)
     w = 1.0
     for i in range(1, n1 + 1):
         w *= sigma
         if i >= count:
             break
-        j += w * quad_form(hist_e[last - i], qc)
+        j += w * quad_form(hist_e[last - i], qc, dc)
     jp = 0.0
     if n2 > 0:
         # points (t0, f0), (t1, f1), (t2, f2) slide forward over the predictions
@@ -130,7 +151,7 @@ def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
             nxt = scratch[3]
             extrapolate(pred, t0, t1, t2, p0, p1, p2, valid, t3, nxt)
             w *= sigma
-            jp += w * quad_form(nxt, qp)
+            jp += w * quad_form(nxt, qp, dp)
             p0[:] = p1
             p1[:] = p2
             p2[:] = nxt  # copies: nxt's row is reused at the next step
