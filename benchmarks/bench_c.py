@@ -1,6 +1,6 @@
 """The machine's limit: paper-5.2's loops in plain C (gcc -O3) against adaptarm's.
 
-Usage: ``python benchmarks/bench_c.py [--repeats N]``
+Usage: ``python benchmarks/bench_c.py [--repeats N] [--rounds N]``
 
 Builds, in a temporary folder, with ``gcc -O3``:
 
@@ -12,7 +12,9 @@ Builds, in a temporary folder, with ``gcc -O3``:
 
 Each C loop is checked against adaptarm's run of its scenario (same number of
 samples, same final estimates to 1e-6); then everything is timed in the same run on
-the same machine (best of ``--repeats``) and the ratios printed. adaptarm is timed as
+the same machine (best of ``--repeats`` a round; ``--rounds`` rounds alternate which of
+C and adaptarm goes first, and the best of each over the rounds is compared, since
+this host's speed drifts from minute to minute) and the ratios printed. adaptarm is timed as
 it runs by default (full record, divergence and M_hat checks) and lean with the M_hat
 check off, which is the closest to the C loops' work.
 """
@@ -64,31 +66,62 @@ def time_adaptarm(cfg, repeats, lean):
     return best / samples, int(samples), data.controller.p_hat.copy()
 
 
+def _round(exes, repeats, adaptarm, c_first):
+    """One round: every C loop and adaptarm's scenarios, in the order ``c_first`` says."""
+    c_res, ours = {}, {}
+
+    def c_part():
+        for name, exe in exes.items():
+            c_res[name] = run_c(exe, repeats)
+
+    def ours_part():
+        for scenario in sorted({sc for _, _, sc in LOOPS.values()}):
+            cfg = adaptarm.load_scenario(scenario)
+            full, n, p = time_adaptarm(cfg, repeats, lean=False)
+            lean, _, _ = time_adaptarm(cfg.with_changes(
+                {"simulation.check_mass_matrix": False}), repeats, lean=True)
+            ours[scenario] = (full, lean, n, p)
+
+    for part in ((c_part, ours_part) if c_first else (ours_part, c_part)):
+        part()
+    return c_res, ours
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="rounds of (C, adaptarm), alternating which goes first; the best "
+                         "of each over the rounds is compared")
     args = ap.parse_args()
     if shutil.which("gcc") is None:
         raise SystemExit("gcc not found")
     import adaptarm
 
-    c_res = {}
+    best_c, best_ours = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
-        for i, (name, (source, flags, _)) in enumerate(LOOPS.items()):
-            c_res[name] = run_c(build_c(Path(tmp), source, flags, f"loop{i}"), args.repeats)
-    ours = {}
-    for scenario in sorted({sc for _, _, sc in LOOPS.values()}):
-        cfg = adaptarm.load_scenario(scenario)
-        full, n, p = time_adaptarm(cfg, args.repeats, lean=False)
-        lean, _, _ = time_adaptarm(cfg.with_changes({"simulation.check_mass_matrix": False}),
-                                   args.repeats, lean=True)
-        ours[scenario] = (full, lean, n, p)
-    print(f"1 s runs, best of {args.repeats}; us per sample")
-    for scenario, (full, lean, n, _) in ours.items():
+        exes = {name: build_c(Path(tmp), source, flags, f"loop{i}")
+                for i, (name, (source, flags, _)) in enumerate(LOOPS.items())}
+        for k in range(args.rounds):
+            c_res, ours = _round(exes, args.repeats, adaptarm, c_first=k % 2 == 0)
+            print(f"round {k + 1}: " + ", ".join(
+                f"{name.removeprefix('C ')} {t / n * 1e6:.2f}" for name, (n, t, _) in
+                c_res.items()) + "; adaptarm full " + ", ".join(
+                f"{sc} {v[0] * 1e6:.2f}" for sc, v in ours.items()))
+            for name, res in c_res.items():
+                if name not in best_c or res[1] < best_c[name][1]:
+                    best_c[name] = res
+            for sc, res in ours.items():
+                old = best_ours.get(sc)
+                best_ours[sc] = res if old is None else \
+                    (min(old[0], res[0]), min(old[1], res[1]), res[2], res[3])
+    print(f"1 s runs, best of {args.repeats} a round, best of {args.rounds} rounds; "
+          "us per sample")
+    for scenario, (full, lean, n, _) in best_ours.items():
         print(f"adaptarm {scenario} ({n} samples): full {full * 1e6:.2f}, "
               f"lean without the M_hat check {lean * 1e6:.2f}")
-    for name, (c_n, c_time, c_p) in c_res.items():
-        full, lean, n, p = ours[LOOPS[name][2]]
+    for name, (c_n, c_time, c_p) in best_c.items():
+        full, lean, n, p = best_ours[LOOPS[name][2]]
         per = c_time / c_n
         same = n == c_n and np.allclose(p, c_p, rtol=1e-6, atol=0.0)
         print(f"{name:40s}: {per * 1e6:5.2f}  adaptarm/C: full {full / per:.2f}x, "

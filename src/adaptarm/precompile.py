@@ -25,9 +25,9 @@ import time
 from pathlib import Path
 
 #: How long a first compile of the loop takes on the project's 2-core machine, for the
-#: messages: the planar arms' 60 s and the URDF chains' 112 s of CPU on its AMD EPYC
-#: alone, 2026-12-18 evening (benchmarks/bench_compile.py; docs/benchmarks.md).
-TYPICAL_SECONDS = {"planar": 60, "urdf": 110}
+#: messages, rounded up: the planar arms' 36 s and the URDF chains' 44 s of CPU on its
+#: AMD EPYC alone, 2026-12-22 (benchmarks/bench_compile.py; docs/benchmarks.md).
+TYPICAL_SECONDS = {"planar": 40, "urdf": 50}
 
 
 def typical_seconds(config) -> int:
