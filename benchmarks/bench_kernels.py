@@ -31,8 +31,9 @@ def _bench(body):
         out = np.zeros(n)
         acc = 0.0
         for _ in range(calls):
-            q[0] += 1e-9
-            qd[n - 1] += 1e-9
+            for i in range(n):  # every angle and rate moves: the regressor's memo misses
+                q[i] += 1e-9
+                qd[i] += 1e-9
             acc += body(lengths, pi, q, qd, tau, ws, y, m, out)
         return acc
 

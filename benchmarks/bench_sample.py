@@ -6,7 +6,8 @@ Each piece of :func:`adaptarm.simulate.run_loop` is compiled alone, on the loop'
 structures (``prepare`` of the scenario, borrowed as the loop borrows them), and
 called ``--calls`` times at a state that changes every call, best of 5: ns a call and
 its count a sample (17 forward dynamics: 4 RK4 stages x 4 substeps and the plant's
-acceleration; 2 regressors: the update's and the control law's). The whole loop is
+acceleration; 2 regressors: the update's, and the control law's at the same reading,
+which reuses the first's angles and friction shapes). The whole loop is
 timed the same way (1 s run, lean and full) for the sum to be compared with.
 """
 
@@ -57,6 +58,19 @@ def reg(model, data, s, calls):
     acc = 0.0
     for _ in range(calls):
         s.q[0] += 1e-9
+        for i in range(s.qd.shape[0]):  # every rate moves: the memo's Coulomb shapes miss
+            s.qd[i] += 1e-9
+        regressor(model.plant, s.q, s.qd, s.qd, s.a_cmd, s.ws, s.y)
+        acc += s.y[0, 0]
+    return acc
+
+
+@njit(**JIT)
+def reg_again(model, data, s, calls):
+    model, data, s = unowned(model), unowned(data), unowned(s)
+    acc = 0.0
+    for _ in range(calls):
+        s.a_cmd[0] += 1e-9  # the same reading, another acceleration: the memo hits
         regressor(model.plant, s.q, s.qd, s.qd, s.a_cmd, s.ws, s.y)
         acc += s.y[0, 0]
     return acc
@@ -189,7 +203,8 @@ def main():
     s.p_next[:] = data.controller.p_hat  # an estimate whose M_hat is positive definite
     pieces = [
         ("forward dynamics (true arm)", fd, (model, data, s), 17),
-        ("regressor", reg, (model, data, s), 2),
+        ("regressor", reg, (model, data, s), 1),
+        ("regressor at the same reading (memo)", reg_again, (model, data, s), 1),
         ("W = Y A_U, tau_known, tau = Y pi_hat", split, (model, data, s), 1),
         ("F W^T, W F W^T, spectral norm", norm, (model, data, s), 1),
         ("estimator (13) update of P, F", update, (model, data, s), 1),

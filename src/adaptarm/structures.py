@@ -290,7 +290,7 @@ class Scratch(NamedTuple):
     p_next: np.ndarray      #: (r,) P_{k+1}
     f_next: np.ndarray      #: (r, r) F_{k+1}
     fw: np.ndarray          #: (r, n) F W^T
-    wfw: np.ndarray         #: (n, n) W F W^T (the spectral norm overwrites it)
+    wfw: np.ndarray         #: (n, n) W F W^T (Jacobi's rotations, where they run, overwrite it)
     stages: np.ndarray      #: (9, n) RK4 stages
     loss: np.ndarray        #: (4, n) the loss's extrapolation points
     pi: np.ndarray          #: (s,) a standard vector (of an estimate)

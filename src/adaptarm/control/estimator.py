@@ -137,7 +137,7 @@ def jacobi_max_eig(a):
 def sym_norm(a, norm):
     """Spectral (largest eigenvalue) or Frobenius norm of a symmetric PSD matrix.
 
-    ``a`` is used as scratch by the spectral norm (overwritten); ``norm`` is a
+    ``a`` is scratch of the spectral norm (Jacobi's rotations overwrite it); ``norm`` is a
     :class:`~adaptarm.enums.Norm`.
     """
     if norm == Norm.FROBENIUS:
@@ -153,7 +153,7 @@ def sym_norm(a, norm):
 def gain_norm_into(f, w, norm, fw, wfw):
     """``||W F W^T||`` for eq. (13); fills ``fw = F W^T`` (r, n) for :func:`apply_into`.
 
-    ``wfw`` (n, n) is scratch (overwritten by the spectral norm).
+    ``wfw`` (n, n) is scratch (Jacobi's rotations, where they run, overwrite it).
     """
     r = f.shape[0]
     n = w.shape[0]

@@ -36,11 +36,18 @@ class Plant(Protocol):
 
     ``pi`` is a standard parameter vector (s,): the estimate's, for the controller's
     mass matrix, or the true one, for the plant's motion (events change it, so it is
-    passed rather than stored). ``ws`` is the object :meth:`workspace` returns.
+    passed rather than stored). ``ws`` is the object :meth:`workspace` returns, and it
+    belongs to that plant: a family may keep a memo in it (the planar one keeps the
+    angles and Coulomb shapes of its last regressor), so a workspace made by hand or
+    shared with another plant (other lengths, friction shape or ``eps``) can give stale
+    numbers.
     """
 
     def workspace(self) -> Any:
-        """Scratch memory for the other methods (None if the family needs none)."""
+        """Scratch memory for the other methods (None if the family needs none).
+
+        A new one for each plant that uses it, from this method only (see above).
+        """
 
     def regressor(self, q, qd, qd_r, qdd, ws, out) -> None:
         """Fill ``out`` (n, s): ``Y pi = M(q) qdd + C(q, qd) qd_r + G(q) + F(qd)``.

@@ -78,10 +78,11 @@ def workspace(n):
     """Scratch memory for the ``*_ws`` kernels of an ``n``-joint arm, shape (12 + n, n).
 
     Rows 0-3 :func:`frames`, 4-5 :func:`first_moments`, 6-8 Newton-Euler's link
-    wrenches, 9 to 9 + n the mass matrix of :func:`forward_dynamics_ws`; then the
+    wrenches, 9 to 8 + n the mass matrix of :func:`forward_dynamics_ws`; then the
     memo of :func:`regressor_ws` (NaN: nothing yet): row 9 + n the angles ``q`` that
     rows 0-3 hold the frames of, 10 + n the velocities whose Coulomb shapes row
-    11 + n holds.
+    11 + n holds. The memo is keyed by ``q`` and ``qd`` only: a workspace serves one
+    arm (its lengths, friction shape and ``eps``).
     """
     ws = np.empty((12 + n, n))
     ws[9 + n:] = np.nan
