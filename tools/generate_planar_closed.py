@@ -352,28 +352,49 @@ def _forward_dynamics(arm: Arm, m):
              textwrap.fill(FD_DOC.format(solve=SOLVES[n <= 3]), width=88, initial_indent="    ",
                            subsequent_indent="    "), '    """']
     outputs = [(f"m{i}_{j}", m[i][j]) for i in range(n) for j in range(i, n)]
+    last = _last_link(arm)
     free = set().union(*(e.free_symbols for _, e in outputs), arm.lengths[:n - 1], arm.qd,
                        *(arm.pi[4 * k + 1:4 * k + 3] for k in range(n)),
-                       arm.pi[4:4 * n:4], arm.pi[4 * (n - 1):4 * (n - 1) + 3])
-    last = arm.pi[4 * (n - 1):4 * (n - 1) + 3]  # the last link's mass and first moment
+                       arm.pi[4:4 * n:4], last)
     lines.append("    g = gravity")
     _unpack(set(last), arm.pi, "pi", lines)
     _unpack(free, arm.qd, "qd", lines)
     fric = _newton_euler_lines(n)
     lines += fric[:2 * n]  # the Coulomb terms first: no trigonometry live across their calls
+    _rotor_branches(arm, outputs, lines, free, every_angle=True, full_tail=fric[2 * n:],
+                    rotor_tail=_newton_euler_lines(n, rotor=True)[2 * n:])
+    lines += _solve_lines(n)
+    return "\n".join(lines) + "\n"
+
+
+def _last_link(arm: Arm):
+    """The last link's mass and first moment (their symbols)."""
+    n = arm.n
+    return arm.pi[4 * (n - 1):4 * (n - 1) + 3]
+
+
+def _rotor_branches(arm: Arm, outputs, lines, free, every_angle=False, full_tail=(),
+                    rotor_tail=()):
+    """A kernel's two branches on its last link's mass and first moment (read already).
+
+    The full statements where the link has either, else the same statements without
+    them (a rotor: :func:`_body`'s ``zero``). ``free``: the symbols the statements use;
+    the lengths and parameters among them are read after the angles' calls to math.
+    ``full_tail``, ``rotor_tail``: lines after each branch's statements.
+    """
+    last = _last_link(arm)
     values = []  # read after the calls to math (see _body)
     _unpack(free, arm.lengths, "lengths", values)
     _unpack(free - set(last), arm.pi, "pi", values)
     values = ["    " + line for line in values]
     lines.append(f"    if {last[0]} != 0.0 or {last[1]} != 0.0 or {last[2]} != 0.0:")
-    _body(arm, outputs, lines, False, every_angle=True, indent="        ", prelude=values)
-    lines += ["    " + line for line in fric[2 * n:]]
-    lines.append("    else:  # the last link a rotor: the terms of its mass and moment are zeros")
-    _body(arm, outputs, lines, False, every_angle=True, zero=last, indent="        ",
+    _body(arm, outputs, lines, False, every_angle=every_angle, indent="        ",
           prelude=values)
-    lines += ["    " + line for line in _newton_euler_lines(n, rotor=True)[2 * n:]]
-    lines += _solve_lines(n)
-    return "\n".join(lines) + "\n"
+    lines += ["    " + line for line in full_tail]
+    lines.append("    else:  # the last link a rotor: the terms of its mass and moment are zeros")
+    _body(arm, outputs, lines, False, every_angle=every_angle, zero=last, indent="        ",
+          prelude=values)
+    lines += ["    " + line for line in rotor_tail]
 
 
 def _mass_matrix(arm: Arm, m):
@@ -384,17 +405,10 @@ def _mass_matrix(arm: Arm, m):
              textwrap.fill(MM_DOC, width=88, initial_indent="    ", subsequent_indent="    "),
              '    """']
     upper = [(f"out[{i}, {j}]", m[i][j]) for i in range(n) for j in range(i, n)]
-    last = arm.pi[4 * (n - 1):4 * (n - 1) + 3]
+    last = _last_link(arm)
     free = set().union(*(e.free_symbols for _, e in upper), last)
     _unpack(set(last), arm.pi, "pi", lines)
-    values = []  # read after the calls to math (see _body)
-    _unpack(free, arm.lengths, "lengths", values)
-    _unpack(free - set(last), arm.pi, "pi", values)
-    values = ["    " + line for line in values]
-    lines.append(f"    if {last[0]} != 0.0 or {last[1]} != 0.0 or {last[2]} != 0.0:")
-    _body(arm, upper, lines, False, indent="        ", prelude=values)
-    lines.append("    else:  # the last link a rotor: the terms of its mass and moment are zeros")
-    _body(arm, upper, lines, False, zero=last, indent="        ", prelude=values)
+    _rotor_branches(arm, upper, lines, free)
     lines += [f"    out[{j}, {i}] = out[{i}, {j}]" for i in range(n) for j in range(i + 1, n)]
     return "\n".join(lines) + "\n"
 
