@@ -221,10 +221,9 @@ loop_kernel = _entry(_core_cached(njit(cache=True, error_model="numpy", nogil=Tr
 #: The sizes that run unrolled: the paper arm's joint count (n = 3) and its estimate's
 #: (r = 4, P = [m1, m23, Izz, v1]). The estimator's matrix kernels test for them and
 #: run a copy of their loops with these as constants (inlined, so LLVM unrolls the
-#: loops); other sizes run the same code with the sizes
-#: read at run time: the same operations in the same order, so the same numbers
-#: (``tests/test_sized.py``). Measured on paper-5.2-unsupervised in
-#: ``docs/benchmarks.md``.
+#: loops); other sizes run the same code with the sizes read at run time: the same
+#: operations in the same order, so the same numbers (``tests/test_sized.py``).
+#: Measured on paper-5.2-unsupervised in ``docs/benchmarks.md``.
 UNROLLED_N = 3
 UNROLLED_R = 4
 #: Numba options of a function only compiled callers run: no wrapper to call it from

@@ -19,10 +19,7 @@ def cholesky_solve_inplace(a, b, out, n):
 
     ``b`` and ``out`` may be the same array (the solves read each entry of ``b``
     before writing it). ``a`` (n, n) is overwritten by its Cholesky factor; one not
-    positive definite gives NaN. ``n`` is given rather than read from the shapes so
-    that a compile-time one (``len`` of a model's length tuple) unrolls the loops.
-    Hand-written because LAPACK's call overhead dominates at n <= 7 in the hot path;
-    tests check it against ``numpy.linalg``.
+    positive definite gives NaN.
     """
     for j in range(n):
         d = a[j, j]
