@@ -109,8 +109,9 @@ _choose_cpu_model()
 #: Folders stand for every ``.py`` file under them. ``tests/test_jit.py`` checks that
 #: every module with a kernel, and every module of the package such a module imports
 #: (but for the Python-side ones it lists), is covered.
-KERNEL_SOURCES = ("control", "plants", "robots", "codegen.py", "controller.py", "enums.py",
-                  "jit.py", "metrics.py", "simulate.py", "structures.py", "trajectories.py")
+KERNEL_SOURCES = ("control", "plants", "robots", "arrays.py", "codegen.py", "controller.py",
+                  "enums.py", "jit.py", "metrics.py", "simulate.py", "structures.py",
+                  "trajectories.py")
 
 
 def kernel_source_files(root) -> list:

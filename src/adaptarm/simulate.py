@@ -25,6 +25,7 @@ import time
 
 import numpy as np
 
+from adaptarm.arrays import copy_into, copy_matrix_into
 from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import commit, controller_sample
@@ -76,10 +77,10 @@ def run_loop(model, data, record, t_stop):
         row = k % capacity if sim.lean else k  # lean: the record is a ring
         t = clock.t
         while t >= sim.event_times[events.next]:  # plant events (a payload...)
-            plant.pi[:] = sim.event_pis[events.next]
+            copy_into(sim.event_pis[events.next], plant.pi)
             events.next += 1
         fault = measure(plant.x, k, model.faults, s.q, s.qd)  # the controller's reading
-        s.qdd[:] = plant.qdd
+        copy_into(plant.qdd, s.qdd)
         out = record.scalars[row]
         fault = controller_sample(model, ctl, s, t, fault, out)
         store(record, row, t, plant.x, s, ctl, keep_f)
@@ -103,19 +104,20 @@ def store(record, row, t, x, s, ctl, keep_f):
     """Record sample k in ``row``: the true plant state, the torque applied, P_k, trace(F_k)."""
     n = s.q.shape[0]
     record.t[row] = t
-    record.q[row] = x[:n]
-    record.qd[row] = x[n:]
-    record.q_ref[row] = s.q_ref
-    record.qd_ref[row] = s.qd_ref
-    record.qdd_ref[row] = s.qdd_ref
-    record.tau[row] = s.tau
-    record.p_hat[row] = ctl.p_hat
+    for i in range(n):
+        record.q[row, i] = x[i]
+        record.qd[row, i] = x[n + i]
+        record.q_ref[row, i] = s.q_ref[i]
+        record.qd_ref[row, i] = s.qd_ref[i]
+        record.qdd_ref[row, i] = s.qdd_ref[i]
+        record.tau[row, i] = s.tau[i]
+    copy_into(ctl.p_hat, record.p_hat[row])
     tr = 0.0
     for i in range(ctl.f.shape[0]):
         tr += ctl.f[i, i]
     record.scalars[row].trace_f = tr
     if keep_f:
-        record.f[row] = ctl.f
+        copy_matrix_into(ctl.f, record.f[row])
 
 
 #: The loop compiled; it releases the GIL, so threads run several at once

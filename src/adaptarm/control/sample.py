@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptarm.arrays import copy_into, copy_matrix_into
 from adaptarm.control.comparators import craig_update, slotine_li
 from adaptarm.control.computed_torque import computed_torque, outer_loop, parameter_regressor
 from adaptarm.control.estimator import apply_into, gain_norm_into, measured_acceleration
@@ -54,9 +55,9 @@ def remember_error(sup, ctl, clock, e, t, period, scratch, out):
     """Push E_k (at t_k) into the error history and evaluate J_k into ``out.loss``."""
     h_len = ctl.hist_e.shape[0]
     for row in range(h_len - 1):
-        ctl.hist_e[row] = ctl.hist_e[row + 1]
+        copy_into(ctl.hist_e[row + 1], ctl.hist_e[row])
         ctl.hist_t[row] = ctl.hist_t[row + 1]
-    ctl.hist_e[h_len - 1] = e
+    copy_into(e, ctl.hist_e[h_len - 1])
     ctl.hist_t[h_len - 1] = t
     clock.n_hist = min(clock.n_hist + 1, h_len)
     out.loss, out.loss_pred = loss(ctl.hist_e, ctl.hist_t, clock.n_hist, sup.n1, sup.n2,
@@ -186,8 +187,8 @@ def controller_sample(model, ctl, s, t, fault, out):
     out.supervisor_action = 0.0
     out.trace_guard = 0.0
     out.wfw_norm = np.nan
-    s.p_next[:] = ctl.p_hat
-    s.f_next[:, :] = ctl.f
+    copy_into(ctl.p_hat, s.p_next)
+    copy_matrix_into(ctl.f, s.f_next)
     if valid and k >= 1 and clock.have_reading == 1:
         measured_regressor(model, ctl, clock, s, t)
         if model.controller.kind == ControllerKind.ADAPTIVE_CT:
@@ -208,11 +209,11 @@ def controller_sample(model, ctl, s, t, fault, out):
 def commit(ctl, s, t, period, valid):
     """End sample k: the next estimate and gain become current, time moves to t + T_k."""
     clock = ctl.clock[0]
-    ctl.p_hat[:] = s.p_next
-    ctl.f[:, :] = s.f_next
-    ctl.tau_prev[:] = s.tau
+    copy_into(s.p_next, ctl.p_hat)
+    copy_matrix_into(s.f_next, ctl.f)
+    copy_into(s.tau, ctl.tau_prev)
     if valid:
-        ctl.qd_prev[:] = s.qd
+        copy_into(s.qd, ctl.qd_prev)
         clock.t_reading = t
         clock.have_reading = 1
     clock.period = period

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from adaptarm.arrays import copy_into
 from adaptarm.enums import Prediction, Rule, Supervised
 from adaptarm.jit import inline_kernel
 
@@ -141,9 +142,9 @@ def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
         t2 = hist_t[last]
         t1 = hist_t[last - 1] if count >= 2 else t2
         t0 = hist_t[last - 2] if count >= 3 else t1
-        p2[:] = hist_e[last]
-        p1[:] = hist_e[last - 1] if count >= 2 else hist_e[last]
-        p0[:] = hist_e[last - 2] if count >= 3 else p1
+        copy_into(hist_e[last], p2)
+        copy_into(hist_e[last - 1] if count >= 2 else hist_e[last], p1)
+        copy_into(hist_e[last - 2] if count >= 3 else p1, p0)
         valid = min(count, 3)
         w = 1.0
         for _ in range(n2):
@@ -152,9 +153,9 @@ def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
             extrapolate(pred, t0, t1, t2, p0, p1, p2, valid, t3, nxt)
             w *= sigma
             jp += w * quad_form(nxt, qp, dp)
-            p0[:] = p1
-            p1[:] = p2
-            p2[:] = nxt  # copies: nxt's row is reused at the next step
+            copy_into(p1, p0)
+            copy_into(p2, p1)
+            copy_into(nxt, p2)  # copies: nxt's row is reused at the next step
             t0, t1, t2 = t1, t2, t3
             valid = min(valid + 1, 3)
     return j + jp, jp
