@@ -16,7 +16,8 @@ class _Ctrl:
 
     def __init__(self, a_unknown, pi_known):
         self.a_unknown, self.pi_known = a_unknown, pi_known
-        self.rows, self.a_ptr, self.a_row, self.a_val = split_pattern(a_unknown, pi_known)
+        (self.rows, self.a_ptr, self.a_row, self.a_val, self.k_row,
+         self.k_val) = split_pattern(a_unknown, pi_known)
 
 
 def _dense(y, a, pk, p):
@@ -73,19 +74,23 @@ def test_the_sparse_products_equal_the_dense_loops_bit_for_bit(seed):
 def test_the_pattern_of_an_all_known_or_all_zero_split():
     a, pk = np.zeros((6, 2)), np.zeros(6)
     a[3, 0], a[5, 1] = 2.0, -1.0
-    rows, ptr, row, val = split_pattern(a, pk)
+    rows, ptr, row, val, k_row, k_val = split_pattern(a, pk)
     assert rows.tolist() == [3, 5] and ptr.tolist() == [0, 1, 2]
     assert row.tolist() == [3, 5] and val.tolist() == [2.0, -1.0]
-    rows, ptr, row, val = split_pattern(np.zeros((6, 0)), np.arange(6.0))
+    assert len(k_row) == len(k_val) == 0
+    rows, ptr, row, val, k_row, k_val = split_pattern(np.zeros((6, 0)), np.arange(6.0))
     assert rows.tolist() == [1, 2, 3, 4, 5] and ptr.tolist() == [0] and len(row) == 0
-    assert rows.dtype == ptr.dtype == row.dtype == np.int64
+    assert k_row.tolist() == [1, 2, 3, 4, 5] and k_val.tolist() == [1.0, 2.0, 3.0, 4.0, 5.0]
+    # unsigned: Numba indexes with them without a run-time wraparound test
+    assert rows.dtype == ptr.dtype == row.dtype == k_row.dtype == np.uintp
 
 
 @pytest.mark.parametrize("scenario", ["paper-5.2", "ur5-payload"])
 def test_a_scenario_model_carries_its_split_pattern(scenario):
     model, *_ = prepare(adaptarm.load_scenario(scenario))
     c = model.controller
-    rows, ptr, row, val = split_pattern(c.a_unknown, c.pi_known)
+    rows, ptr, row, val, k_row, k_val = split_pattern(c.a_unknown, c.pi_known)
     assert np.array_equal(c.rows, rows) and np.array_equal(c.a_ptr, ptr)
     assert np.array_equal(c.a_row, row) and np.array_equal(c.a_val, val)
+    assert np.array_equal(c.k_row, k_row) and np.array_equal(c.k_val, k_val)
     assert len(c.a_row) == np.count_nonzero(c.a_unknown)

@@ -95,13 +95,15 @@ class ControllerModel(NamedTuple):
     kind: int               #: :class:`~adaptarm.enums.ControllerKind`
     a_unknown: np.ndarray   #: (s, r) columns of the unknowns: W = Y A_U
     pi_known: np.ndarray    #: (s,) standard vector of the known part
-    #: (u,) int64: the standard parameters not zero in A_U or pi_K (ascending); the
+    #: (u,) uintp: the standard parameters not zero in A_U or pi_K (ascending); the
     #: controller's kernels skip the others
     #: (:func:`adaptarm.control.computed_torque.split_pattern`)
     rows: np.ndarray
-    a_ptr: np.ndarray       #: (r + 1,) int64: A_U's columns, compressed: column j's
-    a_row: np.ndarray       #: (nnz,) int64: ... non-zero rows a_row[a_ptr[j]:a_ptr[j + 1]]
+    a_ptr: np.ndarray       #: (r + 1,) uintp: A_U's columns, compressed: column j's
+    a_row: np.ndarray       #: (nnz,) uintp: ... non-zero rows a_row[a_ptr[j]:a_ptr[j + 1]]
     a_val: np.ndarray       #: (nnz,) ... and their values
+    k_row: np.ndarray       #: (nk,) uintp: the rows where pi_K is not zero (ascending)
+    k_val: np.ndarray       #: (nk,) ... and pi_K there
     kp: np.ndarray          #: (n,) diagonal of Kp [1/s^2]
     kv: np.ndarray          #: (n,) diagonal of Kv [1/s]
     adapt_gain: np.ndarray  #: (r,) Gamma of Craig and Slotine-Li

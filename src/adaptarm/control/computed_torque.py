@@ -24,6 +24,10 @@ def outer_loop(qdd_ref, e, ed, kp, kv, out):
 def split_pattern(a_unknown, pi_known) -> tuple:
     """Where the parameter split ``(A_U, pi_K)`` is not zero, for the kernels below.
 
+    The index arrays are unsigned (``numpy.uintp``): Numba indexes with a signed
+    integer through a run-time test for a negative index (Python's wraparound), at
+    every access of these gathers; with an unsigned one it does not.
+
     Parameters
     ----------
     a_unknown : ndarray, shape (s, r)
@@ -33,21 +37,28 @@ def split_pattern(a_unknown, pi_known) -> tuple:
 
     Returns
     -------
-    rows : ndarray of int64, shape (u,)
+    rows : ndarray of uintp, shape (u,)
         The standard parameters (rows) with a non-zero entry in ``A_U`` or ``pi_K``,
         ascending: the only ones a torque or ``W`` depends on.
-    a_ptr : ndarray of int64, shape (r + 1,)
+    a_ptr : ndarray of uintp, shape (r + 1,)
         ``A_U`` by columns (compressed sparse columns): column j's non-zero entries are
         rows ``a_row[a_ptr[j]:a_ptr[j + 1]]`` (ascending) with values ``a_val[...]``.
-    a_row : ndarray of int64, shape (nnz,)
+    a_row : ndarray of uintp, shape (nnz,)
     a_val : ndarray, shape (nnz,)
+    k_row : ndarray of uintp, shape (nk,)
+        The rows where ``pi_K`` is not zero (ascending) ...
+    k_val : ndarray, shape (nk,)
+        ... and its values there.
     """
     by_column = np.asarray(a_unknown, float).T  # (r, s): its non-zeros in CSC order
+    pk = np.asarray(pi_known, float)
     nonzero = by_column != 0.0
-    rows = np.flatnonzero(nonzero.any(axis=0) | (np.asarray(pi_known, float) != 0.0))
+    rows = np.flatnonzero(nonzero.any(axis=0) | (pk != 0.0))
     a_ptr = np.concatenate([[0], np.cumsum(nonzero.sum(axis=1))])
-    return (rows.astype(np.int64), a_ptr.astype(np.int64),
-            np.nonzero(nonzero)[1].astype(np.int64), by_column[nonzero])
+    k_row = np.flatnonzero(pk != 0.0)
+    return (rows.astype(np.uintp), a_ptr.astype(np.uintp),
+            np.nonzero(nonzero)[1].astype(np.uintp), by_column[nonzero],
+            k_row.astype(np.uintp), pk[k_row])
 
 
 @inline_kernel
@@ -57,18 +68,19 @@ def parameter_regressor(y, ctrl, w_out, known_out):
     ``ctrl`` is the :class:`~adaptarm.structures.ControllerModel` (its split and
     :func:`split_pattern`). Writes ``w_out`` (n, r) and ``known_out`` (n,). Explicit
     loops over the split's non-zero entries only (at these sizes BLAS call overhead
-    dominates, and ``A_U`` is mostly zeros: 8 of 72 entries for the paper arm, 4 of 72
-    for the UR5): the same sums in the same order as the dense products, less terms
-    that are exact zeros for a finite ``Y``.
+    dominates, and the split is mostly zeros: ``A_U`` has 8 of 72 entries for the paper
+    arm, 4 of 72 for the UR5, and ``pi_K`` 5 of 18 for the paper arm): the same sums in
+    the same order as the dense products, less terms that are exact zeros for a finite
+    ``Y``.
     """
     n = y.shape[0]
     r = w_out.shape[1]
-    rows, a_ptr, a_row, a_val = ctrl.rows, ctrl.a_ptr, ctrl.a_row, ctrl.a_val
+    a_ptr, a_row, a_val, k_row, k_val = ctrl.a_ptr, ctrl.a_row, ctrl.a_val, ctrl.k_row, \
+        ctrl.k_val
     for i in range(n):
         kn = 0.0
-        for k in range(rows.shape[0]):
-            m = rows[k]
-            kn += y[i, m] * ctrl.pi_known[m]
+        for k in range(k_row.shape[0]):
+            kn += y[i, k_row[k]] * k_val[k]
         known_out[i] = kn
         for j in range(r):
             v = 0.0
