@@ -188,3 +188,96 @@ def test_every_committed_module_is_what_the_generator_writes():
     gen = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(gen)
     assert gen.main(["--check"]) == 0
+
+
+def _keep_reuse_kernel():
+    from numba import njit
+
+    @njit(error_model="numpy")
+    def keep_then_reuse(lengths, pi, q, qd, q2, qd2, tau, tau2, ws, keep, a, b):
+        planar_closed.forward_dynamics_keep_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q, qd, tau,
+                                               ws, a, keep)
+        planar_closed.forward_dynamics_reuse_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q2, qd2,
+                                                tau2, ws, b, keep)
+
+    return keep_then_reuse
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 6, 7])
+def test_kept_terms_give_the_fresh_forward_dynamics_bit_for_bit(n):
+    """forward_dynamics_keep_ws keeps M's triangle and the bias with (q, qd); a reuse at
+    the same state (another torque) solves with them, at another state (one ulp, or a
+    zero of the other sign, NaN) or with the flag cleared it computes them: always the
+    fresh kernel's numbers, compiled and in Python. 7 joints: the generic kernel, nothing
+    kept."""
+    from adaptarm.plants import STAGE_ROWS, stage_rows
+
+    rng = np.random.default_rng(300 + n)
+    lengths, pi = _arm(n, rng)
+    fn = _keep_reuse_kernel()
+    for case in range(6):
+        q, qd, tau, tau2 = rng.uniform(-2, 2, (4, n))
+        qd[0] = 0.0
+        q2, qd2 = q.copy(), qd.copy()
+        if case == 1:
+            q2[-1] += 1e-3
+        elif case == 2:
+            qd2[0] = -0.0
+        elif case == 3:
+            q[0] = q2[0] = np.nan  # never the same number: computed (NaN)
+        elif case == 5:
+            qd2[-1] = np.nextafter(qd2[-1], 9.0)
+        for run in (fn, fn.py_func):
+            keep = np.full((stage_rows(n) - STAGE_ROWS, n), np.nan)
+            a, b = np.zeros(n), np.zeros(n)
+            if case == 4:  # the flag cleared after the keep: computed
+                run(lengths, pi, q, qd, q, qd, tau, tau, pl.workspace(n), keep, a, b)
+                keep[2, 0] = 0.0
+            run(lengths, pi, q, qd, q2, qd2, tau, tau2, pl.workspace(n), keep, a, b)
+            fresh_a, fresh_b = np.zeros(n), np.zeros(n)
+            planar_closed.forward_dynamics_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q, qd, tau,
+                                              pl.workspace(n), fresh_a)
+            planar_closed.forward_dynamics_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q2, qd2, tau2,
+                                              pl.workspace(n), fresh_b)
+            assert np.array_equal(a, fresh_a, equal_nan=True), (case, a, fresh_a)
+            assert np.array_equal(b, fresh_b, equal_nan=True), (case, b, fresh_b)
+            assert keep[2, 0] == (1.0 if n in MODULES else 0.0)
+            if case == 2:  # -0.0 and 0.0 are not the same reading
+                assert not np.array_equal(np.signbit(qd2), np.signbit(qd))
+
+
+def test_a_hold_reuses_the_terms_kept_at_its_start():
+    """rk4_hold's first stage takes the kept terms (one evaluation fewer) and gives the
+    same state as a hold from nothing kept."""
+    import adaptarm
+    from adaptarm import plants
+    from adaptarm.inputs import prepare
+    from adaptarm.robots.planar_closed import n3
+
+    model, data, _, _ = prepare(adaptarm.load_scenario("paper-5.2-unsupervised"))
+    plant, pi = model.plant, data.plant.pi
+    x = np.array([0.1, 0.2, 0.3, 0.4, -0.5, 0.6])
+    tau, tau2 = np.array([1.0, 2.0, 3.0]), np.array([-2.0, 0.5, 1.0])
+    calls = []
+    terms = n3.forward_dynamics_terms
+
+    def counted(*args):
+        calls.append(1)
+        return terms(*args)
+
+    ends = []
+    for kept in (True, False):
+        stages, ws, qdd, xk = np.zeros((plants.stage_rows(3), 3)), plant.workspace(), \
+            np.zeros(3), x.copy()
+        if kept:
+            plants.forward_dynamics_keep(plant, pi, xk[:3], xk[3:], tau, ws, qdd,
+                                         stages[plants.STAGE_ROWS:])
+        n3.forward_dynamics_terms = counted
+        try:
+            calls.clear()
+            plants.rk4_hold(plant, pi, xk, tau2, 6e-4, 4, ws, stages)
+        finally:
+            n3.forward_dynamics_terms = terms
+        assert len(calls) == (15 if kept else 16)
+        ends.append(xk)
+    assert np.array_equal(ends[0], ends[1])

@@ -248,7 +248,7 @@ def _newton_euler_lines(n, rotor=False):
 
     The recursion of ``planar.inverse_dynamics_ws`` at zero acceleration, term for term
     (the same roundings), with every link quantity a local variable instead of a
-    workspace entry: the residual ``r_k = tau_k - (V + G + F)_k``. Needs ``c<k>``,
+    workspace entry: ``h_k = (V + G + F)_k``. Needs ``c<k>``,
     ``s<k>``, ``l<k>``, ``g``, ``pi<j>`` and ``qd<k>`` defined.
 
     ``rotor``: the last link has no mass and no first moment (its inertia only), so its
@@ -293,7 +293,7 @@ def _newton_euler_lines(n, rotor=False):
         if k:
             lines += [f"    gx{k} = gx{k + 1} + fx{k}", f"    gy{k} = gy{k + 1} + fy{k}"]
     for k in range(n):
-        lines.append(f"    r{k} = tau[{k}] - (b{k} + fv{k} + fc{k})")
+        lines.append(f"    h{k} = b{k} + fv{k} + fc{k}")
     return lines
 
 
@@ -343,13 +343,26 @@ def _solve_lines(n):
     return lines
 
 
+def _terms(n):
+    """The names of forward dynamics' terms: M's upper triangle, then the bias ``h``."""
+    return [f"m{i}_{j}" for i in range(n) for j in range(i, n)] + [f"h{k}" for k in range(n)]
+
+
 def _forward_dynamics(arm: Arm, m):
-    """The source of ``forward_dynamics_ws``: straight-line code on scalars."""
+    """The source of the forward dynamics: its terms, their solve, and the entry points.
+
+    ``forward_dynamics_terms``: straight-line code on scalars, M's upper triangle and the
+    bias ``h = V + G + F`` as a tuple; ``forward_dynamics_solve``: ``M^-1 (tau - h)``
+    from them. ``forward_dynamics_ws`` is the two; ``forward_dynamics_keep_ws`` also keeps
+    the terms, with the state they are of, and ``forward_dynamics_reuse_ws`` solves with
+    kept terms of the same state (another torque), else computes them: the same
+    operations either way, so the same numbers.
+    """
     n = arm.n
-    lines = ["@inline_kernel\ndef forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, "
-             "ws, out):",
-             f'    """Fill ``out`` ({n},) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).', "",
-             textwrap.fill(FD_DOC.format(solve=SOLVES[n <= 3]), width=88, initial_indent="    ",
+    lines = ["@inline_kernel\ndef forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd):",
+             f'    """M(q)\'s upper triangle and ``h = V + G + F`` at (q, qd): ``{_terms(n)[0]}, '
+             f'..., h{n - 1}``.', "",
+             textwrap.fill(FD_DOC, width=88, initial_indent="    ",
                            subsequent_indent="    "), '    """']
     outputs = [(f"m{i}_{j}", m[i][j]) for i in range(n) for j in range(i, n)]
     last = _last_link(arm)
@@ -363,8 +376,75 @@ def _forward_dynamics(arm: Arm, m):
     lines += fric[:2 * n]  # the Coulomb terms first: no trigonometry live across their calls
     _rotor_branches(arm, outputs, lines, free, every_angle=True, full_tail=fric[2 * n:],
                     rotor_tail=_newton_euler_lines(n, rotor=True)[2 * n:])
+    lines.append(_wrapped("    return (", ", ".join(_terms(n)) + ")"))
+    lines += ["", "", "@inline_kernel\ndef forward_dynamics_solve(terms, tau, out):",
+              f'    """Fill ``out`` ({n},) with ``M^-1 (tau - h)`` from '
+              f'``forward_dynamics_terms``.', "",
+              textwrap.fill(SOLVE_DOC.format(solve=SOLVES[n <= 3]), width=88,
+                            initial_indent="    ", subsequent_indent="    "), '    """',
+              _wrapped("    (", ", ".join(_terms(n)) + ") = terms")]
+    lines += [f"    r{k} = tau[{k}] - h{k}" for k in range(n)]
     lines += _solve_lines(n)
+    count = len(_terms(n))
+    keep = [f"keep[{3 + e // n}, {e % n}]" for e in range(count)]
+    lines.append(ENTRY_POINTS.format(
+        n=n, rows=3 + -(-count // n),
+        store="\n".join(f"    {k} = terms[{e}]" for e, k in enumerate(keep)),
+        kept=textwrap.fill(", ".join(keep), width=92, initial_indent=" " * 16,
+                           subsequent_indent=" " * 16)))
     return "\n".join(lines) + "\n"
+
+
+def _wrapped(head, text):
+    """``head + text`` in lines of at most 96 characters, continued under the parenthesis."""
+    return textwrap.fill(text, width=96, initial_indent=head,
+                         subsequent_indent=" " * len(head), break_on_hyphens=False)
+
+
+SOLVE_DOC = """By {solve}. M not positive definite (NaN included) gives NaN, as the generic
+kernel's Cholesky does."""
+ENTRY_POINTS = '''
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` ({n},) with ``M^-1 (tau - V - G - F)`` (``ws`` unused)."""
+    forward_dynamics_solve(forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd), tau,
+                           out)
+
+
+@inline_kernel
+def forward_dynamics_keep_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics_ws`, keeping its terms and (q, qd) in ``keep`` ({rows}, {n}).
+
+    Rows 0-1 the state, row 2 a flag (1.0: kept), rows 3 on the terms.
+    """
+    terms = forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd)
+    for i in range({n}):
+        keep[0, i] = q[i]
+        keep[1, i] = qd[i]
+    keep[2, 0] = 1.0
+{store}
+    forward_dynamics_solve(terms, tau, out)
+
+
+@inline_kernel
+def forward_dynamics_reuse_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics_ws`, from the terms in ``keep`` where they are of (q, qd).
+
+    Those of :func:`forward_dynamics_keep_ws`, bit for bit; else computed. The caller
+    keeps them of these parameters ``pi``: it clears the flag when they change.
+    """
+    if keep[2, 0] == 1.0:
+        same = True
+        for i in range({n}):
+            if not (same_number(keep[0, i], q[i]) and same_number(keep[1, i], qd[i])):
+                same = False
+        if same:
+            forward_dynamics_solve((
+{kept}), tau, out)
+            return
+    forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
+'''
 
 
 def _last_link(arm: Arm):
@@ -419,11 +499,10 @@ its estimate) takes a branch without the terms they multiply: the same sums less
 zeros, so the same numbers for finite inputs."""
 FD_DOC = """Straight-line code on scalars, no workspace round-trips: each link angle's cos
 and sin once (the last link's only if it has a first moment), M(q) in closed form, the
-bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings), then
-{solve}. A last link without mass or first moment (a rotor: the paper's arm) takes a
-branch without the terms they multiply: the same sums less exact zeros, so the same
-numbers for finite inputs, and that link's angle is not needed. M not positive definite
-(NaN included) gives NaN, as the generic kernel's Cholesky does."""
+bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings). A
+last link without mass or first moment (a rotor: the paper's arm) takes a branch
+without the terms they multiply: the same sums less exact zeros, so the same numbers
+for finite inputs, and that link's angle is not needed."""
 SOLVES = {True: "the adjugate over the determinant (one division; Sylvester's criterion)",
           False: "LDL^T without square roots"}
 
@@ -493,7 +572,7 @@ Regenerate with ``{command}`` (SymPy); the generic kernels of
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb
+from adaptarm.robots.planar import coulomb, same_number
 '''
 
 

@@ -10,7 +10,8 @@ function runs interpreted (:mod:`adaptarm.plants` explains how). At sample k
     reading = faults(plant state)       (:mod:`adaptarm.control.faults`)
     controller sample                   (:func:`adaptarm.control.sample.controller_sample`)
     record sample k                     true state, reference, torque, estimate, scalars
-    hold tau_k on [t_k, t_k + T_k)      the plant's integrator (RK4 with ``substeps``)
+    hold tau_k on [t_k, t_k + T_k)      the plant's integrator (RK4 with ``substeps``),
+                                        and the acceleration at t_{k+1}
     status                              divergence and M_hat checks
     commit                              P_{k+1}, F_{k+1} current; t_{k+1}
 
@@ -32,7 +33,7 @@ from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
 from adaptarm.metrics import accumulate_metrics
-from adaptarm.plants import forward_dynamics, hold_torque
+from adaptarm.plants import STAGE_ROWS, forward_dynamics_keep, hold_torque
 from adaptarm.results import result_of_run
 from adaptarm.structures import make_scratch
 
@@ -79,6 +80,7 @@ def run_loop(model, data, record, t_stop):
         while t >= sim.event_times[events.next]:  # plant events (a payload...)
             copy_into(sim.event_pis[events.next], plant.pi)
             events.next += 1
+            s.stages[STAGE_ROWS + 2, 0] = 0.0  # the terms kept are of the old parameters
         fault = measure(plant.x, k, model.faults, s.q, s.qd)  # the controller's reading
         copy_into(plant.qdd, s.qdd)
         out = record.scalars[row]
@@ -90,8 +92,10 @@ def run_loop(model, data, record, t_stop):
         # the plant: the torque held over [t_k, t_k + T_k)
         hold_torque(model.plant, plant.pi, plant.x, s.tau, out.period, sim.substeps, s.ws,
                     s.stages)
-        forward_dynamics(model.plant, plant.pi, plant.x[:n], plant.x[n:], s.tau, s.ws,
-                         plant.qdd)
+        # the acceleration at t_{k+1} (the 'ideal' reading); its terms kept for the next
+        # hold's first stage, at the same state (plants.forward_dynamics_keep)
+        forward_dynamics_keep(model.plant, plant.pi, plant.x[:n], plant.x[n:], s.tau, s.ws,
+                              plant.qdd, s.stages[STAGE_ROWS:])
         if clock.status == Status.OK:  # the controller may have diverged already
             clock.status = status_after_sample(model, s, plant.x)
         commit(ctl, s, t, out.period, fault == Fault.OK)

@@ -28,7 +28,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import workspace
+from adaptarm.plants import stage_rows, workspace
 
 F8, I8 = np.float64, np.int64
 
@@ -293,7 +293,7 @@ class Scratch(NamedTuple):
     f_next: np.ndarray      #: (r, r) F_{k+1}
     fw: np.ndarray          #: (r, n) F W^T
     wfw: np.ndarray         #: (n, n) W F W^T (Jacobi's rotations, where they run, overwrite it)
-    stages: np.ndarray      #: (9, n) RK4 stages
+    stages: np.ndarray      #: (stage_rows(n), n) RK4 stages, and the terms kept across
     loss: np.ndarray        #: (4, n) the loss's extrapolation points
     pi: np.ndarray          #: (s,) a standard vector (of an estimate)
     m: np.ndarray           #: (n, n) a mass matrix (its Cholesky factor)
@@ -314,6 +314,6 @@ def make_scratch(plant, n, s, r):
     return Scratch(workspace(plant), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
                    np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, s)),
                    np.zeros((n, r)), np.zeros(n), np.zeros(n), np.zeros(r), np.zeros((r, r)),
-                   np.zeros((r, n)), np.zeros((n, n)), np.zeros((9, n)), np.zeros((4, n)),
-                   np.zeros(s), np.zeros((n, n)), np.zeros(n), np.zeros(n), np.zeros(n),
-                   np.zeros(n), np.zeros(n), np.zeros(s))
+                   np.zeros((r, n)), np.zeros((n, n)), np.zeros((stage_rows(n), n)),
+                   np.zeros((4, n)), np.zeros(s), np.zeros((n, n)), np.zeros(n), np.zeros(n),
+                   np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(s))

@@ -64,7 +64,8 @@ class Plant(Protocol):
     def hold_torque(self, pi, x, tau, period, substeps, ws, stages) -> None:
         """Advance ``x`` = (q, qd) (2n,) in place over ``period`` under ``tau`` held.
 
-        ``stages`` is (9, n) scratch; ``substeps`` the integrator's steps a period.
+        ``stages`` is (:func:`stage_rows`, n) scratch; ``substeps`` the integrator's
+        steps a period.
         """
 
 
@@ -118,6 +119,50 @@ def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
     plant.hold_torque(pi, x, tau, period, substeps, ws, stages)
 
 
+#: Rows of the RK4 scratch ``stages`` before ``keep`` (:func:`forward_dynamics_keep`).
+STAGE_ROWS = 9
+
+
+@inline_kernel
+def stage_rows(n):
+    """Rows of the RK4 scratch ``stages`` of n joints: :data:`STAGE_ROWS`, then ``keep``'s.
+
+    ``keep``: the state (2 rows), a flag, and forward dynamics' terms, M's upper
+    triangle and the bias, ``n (n + 3) / 2`` numbers in rows of n.
+    """
+    return STAGE_ROWS + 3 + (n + 4) // 2
+
+
+def forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics`, keeping what a next call at the same state can reuse.
+
+    ``keep`` is ``stages[STAGE_ROWS:]`` (:func:`stage_rows`). A family with closed-form
+    terms (the planar arms) keeps them there with the state; the next stage at that
+    state, :func:`forward_dynamics_reuse` (another torque: the loop's next sample),
+    solves with them: the same numbers, one evaluation of M and the bias fewer a
+    sample. Other families keep nothing.
+    """
+    fn = getattr(plant, "forward_dynamics_keep", None)
+    if fn is None:
+        keep[2, 0] = 0.0
+        plant.forward_dynamics(pi, q, qd, tau, ws, out)
+    else:
+        fn(pi, q, qd, tau, ws, out, keep)
+
+
+def forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics` from the terms in ``keep`` where they are of (q, qd).
+
+    The caller keeps them of the parameters ``pi``: it clears ``keep[2, 0]`` when they
+    change (the loop's plant events).
+    """
+    fn = getattr(plant, "forward_dynamics_reuse", None)
+    if fn is None:
+        plant.forward_dynamics(pi, q, qd, tau, ws, out)
+    else:
+        fn(pi, q, qd, tau, ws, out, keep)
+
+
 #: Inlined by LLVM (``forceinline``: alwaysinline), as the loop's pieces are
 #: (:mod:`adaptarm.jit`): a real call costs 7 % of the paper-5.2 loop (measured).
 #: Not cached on their own: a kernel's Python function is also a dispatcher's (the
@@ -147,6 +192,32 @@ def _forward_dynamics(plant, pi, q, qd, tau, ws, out):
     return _kernel(plant, "forward_dynamics")
 
 
+def _keep_nothing(plant, pi, q, qd, tau, ws, out, keep):
+    keep[2, 0] = 0.0
+    forward_dynamics(plant, pi, q, qd, tau, ws, out)
+
+
+def _reuse_nothing(plant, pi, q, qd, tau, ws, out, keep):
+    forward_dynamics(plant, pi, q, qd, tau, ws, out)
+
+
+def _kernel_or(plant_type, operation: str, default):
+    cls = getattr(plant_type, "instance_class", None)
+    if cls in COMPILED and not hasattr(COMPILED[cls], operation):
+        return default
+    return _kernel(plant_type, operation)
+
+
+@overload(forward_dynamics_keep, **_OPTIONS)
+def _forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
+    return _kernel_or(plant, "forward_dynamics_keep", _keep_nothing)
+
+
+@overload(forward_dynamics_reuse, **_OPTIONS)
+def _forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
+    return _kernel_or(plant, "forward_dynamics_reuse", _reuse_nothing)
+
+
 @overload(hold_torque, **_OPTIONS)
 def _hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
     return _kernel(plant, "hold_torque")
@@ -157,14 +228,16 @@ def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
     """Classic fourth-order Runge-Kutta under a held torque (zero-order hold).
 
     ``substeps`` equal steps over ``period``, :func:`forward_dynamics` at each stage;
-    ``x`` = (q, qd) (2n,) is advanced in place, ``stages`` is (9, n) scratch. The
-    integrator of every family except MuJoCo (which has its own).
+    ``x`` = (q, qd) (2n,) is advanced in place, ``stages`` is (STAGE_ROWS + keep rows,
+    n) scratch. The first stage is at ``x`` itself: :func:`forward_dynamics_reuse`
+    solves it with terms kept there (by the loop's acceleration after the last hold).
+    The integrator of every family except MuJoCo (which has its own).
     """
     n = tau.shape[0]
     kq = stages[0:4]
     kv = stages[4:8]
     h = period / substeps
-    for _ in range(substeps):
+    for sub in range(substeps):
         for stage in range(4):
             a = 0.0 if stage == 0 else (h if stage == 3 else 0.5 * h)
             qs = stages[8]
@@ -175,7 +248,11 @@ def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
                 else:
                     qs[i] = x[i] + a * kq[stage - 1, i]
                     kq[stage, i] = x[n + i] + a * kv[stage - 1, i]
-            forward_dynamics(plant, pi, qs, kq[stage], tau, ws, kv[stage])
+            if sub == 0 and stage == 0:
+                forward_dynamics_reuse(plant, pi, qs, kq[0], tau, ws, kv[0],
+                                       stages[STAGE_ROWS:])
+            else:
+                forward_dynamics(plant, pi, qs, kq[stage], tau, ws, kv[stage])
         for i in range(n):
             x[i] += h / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
             x[n + i] += h / 6.0 * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
@@ -185,7 +262,7 @@ def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
 def _integrate_compiled(plant, pi, x, tau, period, substeps):
     out = x.copy()
     hold_torque(plant, pi, out, tau, period, substeps, workspace(plant),
-                np.zeros((9, tau.shape[0])))
+                np.zeros((stage_rows(tau.shape[0]), tau.shape[0])))
     return out
 
 
@@ -219,7 +296,7 @@ def integrate(plant, pi, x, tau, period: float, substeps: int) -> np.ndarray:
         return _integrate_compiled(plant, pi, x, tau, float(period), int(substeps))
     out = x.copy()
     plant.hold_torque(pi, out, tau, period, substeps, plant.workspace(),
-                      np.zeros((9, tau.shape[0])))
+                      np.zeros((stage_rows(tau.shape[0]), tau.shape[0])))
     return out
 
 

@@ -40,6 +40,18 @@ def _forward_dynamics(plant, pi, q, qd, tau, ws, out):
                                       pi, q, qd, tau, ws, out)
 
 
+@inline_kernel
+def _forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
+    planar_closed.forward_dynamics_keep_ws(plant.lengths, plant.gravity, plant.coulomb,
+                                           plant.eps, pi, q, qd, tau, ws, out, keep)
+
+
+@inline_kernel
+def _forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
+    planar_closed.forward_dynamics_reuse_ws(plant.lengths, plant.gravity, plant.coulomb,
+                                            plant.eps, pi, q, qd, tau, ws, out, keep)
+
+
 class PlanarPlant(NamedTuple):
     """A planar serial arm with revolute joints, as the loop runs it.
 
@@ -77,6 +89,14 @@ class PlanarPlant(NamedTuple):
         """See :meth:`adaptarm.plants.Plant.forward_dynamics`."""
         _forward_dynamics(self, pi, q, qd, tau, ws, out)
 
+    def forward_dynamics_keep(self, pi, q, qd, tau, ws, out, keep):
+        """See :func:`adaptarm.plants.forward_dynamics_keep`."""
+        _forward_dynamics_keep(self, pi, q, qd, tau, ws, out, keep)
+
+    def forward_dynamics_reuse(self, pi, q, qd, tau, ws, out, keep):
+        """See :func:`adaptarm.plants.forward_dynamics_reuse`."""
+        _forward_dynamics_reuse(self, pi, q, qd, tau, ws, out, keep)
+
     def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
         """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
         rk4_hold(self, pi, x, tau, period, substeps, ws, stages)
@@ -84,4 +104,5 @@ class PlanarPlant(NamedTuple):
 
 register_compiled(PlanarPlant, SimpleNamespace(
     workspace=_workspace, regressor=_regressor, mass_matrix=_mass_matrix,
-    forward_dynamics=_forward_dynamics, hold_torque=rk4_hold))
+    forward_dynamics=_forward_dynamics, forward_dynamics_keep=_forward_dynamics_keep,
+    forward_dynamics_reuse=_forward_dynamics_reuse, hold_torque=rk4_hold))

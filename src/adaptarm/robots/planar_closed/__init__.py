@@ -11,7 +11,8 @@ solve by the adjugate up to 3 joints, LDL^T beyond), ``regressor_ws``;
 ``tests/test_planar_closed.py`` checks them against the generic kernels (1e-12
 relative at random states) and that regenerating gives the committed files.
 
-:func:`forward_dynamics_ws`, :func:`regressor_ws`, :func:`mass_matrix` pick the
+:func:`forward_dynamics_ws` (and its :func:`forward_dynamics_keep_ws`,
+:func:`forward_dynamics_reuse_ws`), :func:`regressor_ws`, :func:`mass_matrix` pick the
 closed form where :data:`FASTER` lists the joint count (the lengths a tuple: the joint
 count is then part of the compiled type, so compiled code chooses when it is
 compiled), the generic kernel otherwise.
@@ -60,6 +61,37 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     fn(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
 
 
+def _keep_generic(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    keep[2, 0] = 0.0  # nothing kept: the generic kernel has no terms to keep
+    planar.forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
+
+
+def _reuse_generic(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    planar.forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
+
+
+def forward_dynamics_keep_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics_ws`, keeping its terms in ``keep`` (rows of n).
+
+    Rows 0-1 the state (q, qd), row 2 a flag (``keep[2, 0]`` 1.0: kept, else not), rows
+    3 on M's upper triangle and the bias (the generated modules'
+    ``forward_dynamics_keep_ws``); the generic kernel keeps nothing.
+    """
+    module = closed_module(lengths, "forward_dynamics")
+    fn = _keep_generic if module is None else module.forward_dynamics_keep_ws
+    fn(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep)
+
+
+def forward_dynamics_reuse_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics_ws`, from the terms in ``keep`` where they are of (q, qd).
+
+    The caller clears ``keep[2, 0]`` when the parameters ``pi`` change.
+    """
+    module = closed_module(lengths, "forward_dynamics")
+    fn = _reuse_generic if module is None else module.forward_dynamics_reuse_ws
+    fn(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep)
+
+
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
     """:func:`adaptarm.robots.planar.regressor_ws`, in closed form where generated."""
     module = closed_module(lengths, "regressor")
@@ -93,6 +125,18 @@ _OPTIONS = {"jit_options": {"error_model": "numpy", "forceinline": True, **LINKE
 def _forward_dynamics_impl(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     n = _count(lengths, "forward_dynamics")
     return _py(planar.forward_dynamics_ws if n is None else MODULES[n].forward_dynamics_ws)
+
+
+@overload(forward_dynamics_keep_ws, **_OPTIONS)
+def _keep_impl(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    n = _count(lengths, "forward_dynamics")
+    return _keep_generic if n is None else _py(MODULES[n].forward_dynamics_keep_ws)
+
+
+@overload(forward_dynamics_reuse_ws, **_OPTIONS)
+def _reuse_impl(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    n = _count(lengths, "forward_dynamics")
+    return _reuse_generic if n is None else _py(MODULES[n].forward_dynamics_reuse_ws)
 
 
 @overload(regressor_ws, **_OPTIONS)

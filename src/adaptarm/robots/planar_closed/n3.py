@@ -7,7 +7,7 @@ Regenerate with ``python tools/generate_planar_closed.py`` (SymPy); the generic 
 import math
 
 from adaptarm.jit import inline_kernel
-from adaptarm.robots.planar import coulomb
+from adaptarm.robots.planar import coulomb, same_number
 
 
 @inline_kernel
@@ -317,17 +317,15 @@ def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
 
 
 @inline_kernel
-def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
-    """Fill ``out`` (3,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused).
+def forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd):
+    """M(q)'s upper triangle and ``h = V + G + F`` at (q, qd): ``m0_0, ..., h2``.
 
     Straight-line code on scalars, no workspace round-trips: each link angle's cos and
     sin once (the last link's only if it has a first moment), M(q) in closed form, the
-    bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings),
-    then the adjugate over the determinant (one division; Sylvester's criterion). A last
-    link without mass or first moment (a rotor: the paper's arm) takes a branch without
-    the terms they multiply: the same sums less exact zeros, so the same numbers for
-    finite inputs, and that link's angle is not needed. M not positive definite (NaN
-    included) gives NaN, as the generic kernel's Cholesky does.
+    bias torques by Newton-Euler unrolled (``planar.inverse_dynamics_ws``'s roundings).
+    A last link without mass or first moment (a rotor: the paper's arm) takes a branch
+    without the terms they multiply: the same sums less exact zeros, so the same numbers
+    for finite inputs, and that link's angle is not needed.
     """
     g = gravity
     pi8 = pi[8]
@@ -420,9 +418,9 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         gx1 = gx2 + fx1
         gy1 = gy2 + fy1
         b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
-        r0 = tau[0] - (b0 + fv0 + fc0)
-        r1 = tau[1] - (b1 + fv1 + fc1)
-        r2 = tau[2] - (b2 + fv2 + fc2)
+        h0 = b0 + fv0 + fc0
+        h1 = b1 + fv1 + fc1
+        h2 = b2 + fv2 + fc2
     else:  # the last link a rotor: the terms of its mass and moment are zeros
         phi = 0.0
         phi += q[0]
@@ -473,9 +471,23 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
         gx1 = fx1
         gy1 = fy1
         b0 = nn0 + b1 + l0*(c0*gy1 - s0*gx1)
-        r0 = tau[0] - (b0 + fv0 + fc0)
-        r1 = tau[1] - (b1 + fv1 + fc1)
-        r2 = tau[2] - (b2 + fv2 + fc2)
+        h0 = b0 + fv0 + fc0
+        h1 = b1 + fv1 + fc1
+        h2 = b2 + fv2 + fc2
+    return (m0_0, m0_1, m0_2, m1_1, m1_2, m2_2, h0, h1, h2)
+
+
+@inline_kernel
+def forward_dynamics_solve(terms, tau, out):
+    """Fill ``out`` (3,) with ``M^-1 (tau - h)`` from ``forward_dynamics_terms``.
+
+    By the adjugate over the determinant (one division; Sylvester's criterion). M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    """
+    (m0_0, m0_1, m0_2, m1_1, m1_2, m2_2, h0, h1, h2) = terms
+    r0 = tau[0] - h0
+    r1 = tau[1] - h1
+    r2 = tau[2] - h2
     a0_0 = m1_1*m2_2 - m1_2*m1_2
     a0_1 = m0_2*m1_2 - m0_1*m2_2
     a0_2 = m0_1*m1_2 - m0_2*m1_1
@@ -490,3 +502,54 @@ def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
     out[0] = (a0_0*r0 + a0_1*r1 + a0_2*r2)*inv
     out[1] = (a0_1*r0 + a1_1*r1 + a1_2*r2)*inv
     out[2] = (a0_2*r0 + a1_2*r1 + a2_2*r2)*inv
+
+
+@inline_kernel
+def forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out):
+    """Fill ``out`` (3,) with ``M^-1 (tau - V - G - F)`` (``ws`` unused)."""
+    forward_dynamics_solve(forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd), tau,
+                           out)
+
+
+@inline_kernel
+def forward_dynamics_keep_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics_ws`, keeping its terms and (q, qd) in ``keep`` (6, 3).
+
+    Rows 0-1 the state, row 2 a flag (1.0: kept), rows 3 on the terms.
+    """
+    terms = forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd)
+    for i in range(3):
+        keep[0, i] = q[i]
+        keep[1, i] = qd[i]
+    keep[2, 0] = 1.0
+    keep[3, 0] = terms[0]
+    keep[3, 1] = terms[1]
+    keep[3, 2] = terms[2]
+    keep[4, 0] = terms[3]
+    keep[4, 1] = terms[4]
+    keep[4, 2] = terms[5]
+    keep[5, 0] = terms[6]
+    keep[5, 1] = terms[7]
+    keep[5, 2] = terms[8]
+    forward_dynamics_solve(terms, tau, out)
+
+
+@inline_kernel
+def forward_dynamics_reuse_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+    """:func:`forward_dynamics_ws`, from the terms in ``keep`` where they are of (q, qd).
+
+    Those of :func:`forward_dynamics_keep_ws`, bit for bit; else computed. The caller
+    keeps them of these parameters ``pi``: it clears the flag when they change.
+    """
+    if keep[2, 0] == 1.0:
+        same = True
+        for i in range(3):
+            if not (same_number(keep[0, i], q[i]) and same_number(keep[1, i], qd[i])):
+                same = False
+        if same:
+            forward_dynamics_solve((
+                keep[3, 0], keep[3, 1], keep[3, 2], keep[4, 0], keep[4, 1], keep[4, 2],
+                keep[5, 0], keep[5, 1], keep[5, 2]), tau, out)
+            return
+    forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
+
