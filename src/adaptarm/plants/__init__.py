@@ -16,6 +16,11 @@ and :func:`hold_torque` with the run's ``plant``, an object with the methods of
   loop's code (:func:`adaptarm.simulate.run_loop`, written once) then runs
   interpreted, and each generic function calls the object's method.
 
+Two more are optional: :func:`forward_dynamics_keep` and :func:`forward_dynamics_reuse`
+(the loop's acceleration after a hold keeps forward dynamics' terms, and the next hold's
+first stage, at the same state, reuses them). A family without the methods (or the
+registered kernels) gets :func:`forward_dynamics` for both.
+
 This module is the only place that knows the difference (:func:`compiles`).
 """
 
