@@ -197,8 +197,9 @@ def _keep_reuse_kernel():
     def keep_then_reuse(lengths, pi, q, qd, q2, qd2, tau, tau2, ws, keep, a, b):
         planar_closed.forward_dynamics_keep_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q, qd, tau,
                                                ws, a, keep)
-        planar_closed.forward_dynamics_reuse_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q2, qd2,
-                                                tau2, ws, b, keep)
+        if not planar_closed.forward_dynamics_reuse_ws(lengths, q2, qd2, tau2, b, keep):
+            planar_closed.forward_dynamics_ws(lengths, 9.81, Coulomb.TANH, EPS, pi, q2, qd2, tau2,
+                                              ws, b)
 
     return keep_then_reuse
 

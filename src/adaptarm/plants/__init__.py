@@ -156,16 +156,14 @@ def forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
 
 
 def forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
-    """:func:`forward_dynamics` from the terms in ``keep`` where they are of (q, qd).
+    """``out`` from the terms in ``keep`` where they are of (q, qd): True, else False.
 
-    The caller keeps them of the parameters ``pi``: it clears ``keep[2, 0]`` when they
-    change (the loop's plant events).
+    On False ``out`` is untouched: the caller computes it (:func:`forward_dynamics`).
+    The caller keeps the terms of the parameters ``pi``: it clears ``keep[2, 0]`` when
+    they change (the loop's plant events).
     """
     fn = getattr(plant, "forward_dynamics_reuse", None)
-    if fn is None:
-        plant.forward_dynamics(pi, q, qd, tau, ws, out)
-    else:
-        fn(pi, q, qd, tau, ws, out, keep)
+    return False if fn is None else fn(pi, q, qd, tau, ws, out, keep)
 
 
 #: Inlined by LLVM (``forceinline``: alwaysinline), as the loop's pieces are
@@ -203,7 +201,7 @@ def _keep_nothing(plant, pi, q, qd, tau, ws, out, keep):
 
 
 def _reuse_nothing(plant, pi, q, qd, tau, ws, out, keep):
-    forward_dynamics(plant, pi, q, qd, tau, ws, out)
+    return False
 
 
 def _kernel_or(plant_type, operation: str, default):
@@ -253,10 +251,8 @@ def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
                 else:
                     qs[i] = x[i] + a * kq[stage - 1, i]
                     kq[stage, i] = x[n + i] + a * kv[stage - 1, i]
-            if sub == 0 and stage == 0:
-                forward_dynamics_reuse(plant, pi, qs, kq[0], tau, ws, kv[0],
-                                       stages[STAGE_ROWS:])
-            else:
+            if not (sub == 0 and stage == 0 and forward_dynamics_reuse(
+                    plant, pi, qs, kq[0], tau, ws, kv[0], stages[STAGE_ROWS:])):
                 forward_dynamics(plant, pi, qs, kq[stage], tau, ws, kv[stage])
         for i in range(n):
             x[i] += h / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])

@@ -48,8 +48,7 @@ def _forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
 
 @inline_kernel
 def _forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
-    planar_closed.forward_dynamics_reuse_ws(plant.lengths, plant.gravity, plant.coulomb,
-                                            plant.eps, pi, q, qd, tau, ws, out, keep)
+    return planar_closed.forward_dynamics_reuse_ws(plant.lengths, q, qd, tau, out, keep)
 
 
 class PlanarPlant(NamedTuple):
@@ -95,7 +94,7 @@ class PlanarPlant(NamedTuple):
 
     def forward_dynamics_reuse(self, pi, q, qd, tau, ws, out, keep):
         """See :func:`adaptarm.plants.forward_dynamics_reuse`."""
-        _forward_dynamics_reuse(self, pi, q, qd, tau, ws, out, keep)
+        return _forward_dynamics_reuse(self, pi, q, qd, tau, ws, out, keep)
 
     def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
         """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""

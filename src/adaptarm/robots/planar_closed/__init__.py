@@ -66,8 +66,8 @@ def _keep_generic(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
     planar.forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
 
 
-def _reuse_generic(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
-    planar.forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
+def _reuse_generic(lengths, q, qd, tau, out, keep):
+    return False
 
 
 def forward_dynamics_keep_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
@@ -82,14 +82,16 @@ def forward_dynamics_keep_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, ou
     fn(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep)
 
 
-def forward_dynamics_reuse_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
-    """:func:`forward_dynamics_ws`, from the terms in ``keep`` where they are of (q, qd).
+def forward_dynamics_reuse_ws(lengths, q, qd, tau, out, keep):
+    """``out`` from the terms in ``keep`` where they are of (q, qd): True, else False.
 
-    The caller clears ``keep[2, 0]`` when the parameters ``pi`` change.
+    On False ``out`` is untouched and the caller computes it (:func:`forward_dynamics_ws`).
+    The caller clears ``keep[2, 0]`` when the parameters change.
     """
     module = closed_module(lengths, "forward_dynamics")
-    fn = _reuse_generic if module is None else module.forward_dynamics_reuse_ws
-    fn(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep)
+    if module is None:
+        return _reuse_generic(lengths, q, qd, tau, out, keep)
+    return module.forward_dynamics_reuse_ws(lengths, q, qd, tau, out, keep)
 
 
 def regressor_ws(lengths, gravity, mode, eps, q, qd, qd_r, qdd, ws, out):
@@ -134,7 +136,7 @@ def _keep_impl(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
 
 
 @overload(forward_dynamics_reuse_ws, **_OPTIONS)
-def _reuse_impl(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
+def _reuse_impl(lengths, q, qd, tau, out, keep):
     n = _count(lengths, "forward_dynamics")
     return _reuse_generic if n is None else _py(MODULES[n].forward_dynamics_reuse_ws)
 

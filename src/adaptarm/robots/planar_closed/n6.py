@@ -2519,24 +2519,23 @@ def forward_dynamics_keep_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, ou
 
 
 @inline_kernel
-def forward_dynamics_reuse_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out, keep):
-    """:func:`forward_dynamics_ws`, from the terms in ``keep`` where they are of (q, qd).
+def forward_dynamics_reuse_ws(lengths, q, qd, tau, out, keep):
+    """Fill ``out`` (6,) from the terms in ``keep`` if they are of (q, qd): True if so.
 
-    Those of :func:`forward_dynamics_keep_ws`, bit for bit; else computed. The caller
-    keeps them of these parameters ``pi``: it clears the flag when they change.
+    Those of :func:`forward_dynamics_keep_ws`, bit for bit; else False, ``out``
+    untouched (the caller computes them; ``lengths`` unused). The caller keeps them of
+    the parameters it runs: it clears the flag when they change.
     """
-    if keep[2, 0] == 1.0:
-        same = True
-        for i in range(6):
-            if not (same_number(keep[0, i], q[i]) and same_number(keep[1, i], qd[i])):
-                same = False
-        if same:
-            forward_dynamics_solve((
+    if keep[2, 0] != 1.0:
+        return False
+    for i in range(6):
+        if not (same_number(keep[0, i], q[i]) and same_number(keep[1, i], qd[i])):
+            return False
+    forward_dynamics_solve((
                 keep[3, 0], keep[3, 1], keep[3, 2], keep[3, 3], keep[3, 4], keep[3, 5],
                 keep[4, 0], keep[4, 1], keep[4, 2], keep[4, 3], keep[4, 4], keep[4, 5],
                 keep[5, 0], keep[5, 1], keep[5, 2], keep[5, 3], keep[5, 4], keep[5, 5],
                 keep[6, 0], keep[6, 1], keep[6, 2], keep[6, 3], keep[6, 4], keep[6, 5],
                 keep[7, 0], keep[7, 1], keep[7, 2]), tau, out)
-            return
-    forward_dynamics_ws(lengths, gravity, mode, eps, pi, q, qd, tau, ws, out)
+    return True
 
