@@ -6,7 +6,7 @@ import numpy as np
 
 from adaptarm.control.comparators import standard_estimate
 from adaptarm.enums import Fault, Status
-from adaptarm.jit import inline_kernel
+from adaptarm.jit import UNROLLED_N, inline_kernel
 from adaptarm.plants import mass_matrix
 from adaptarm.robots.small_linalg import positive_definite_inplace
 
@@ -105,6 +105,9 @@ def status_after_sample(model, s, x):
         n = s.e1.shape[0]
         standard_estimate(ctrl, s.p_next, s.pi)
         mass_matrix(model.plant, s.pi, x[:n], s.ws, s.m)
-        if not positive_definite_inplace(s.m, n):
+        # at the paper arm's size the test is unrolled (the same operations)
+        ok = positive_definite_inplace(s.m, UNROLLED_N) if n == UNROLLED_N else \
+            positive_definite_inplace(s.m, n)
+        if not ok:
             status = Status.MASS.value
     return status
