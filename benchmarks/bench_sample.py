@@ -30,7 +30,7 @@ from adaptarm.plants import forward_dynamics, mass_matrix, regressor
 from adaptarm.simulate import compiled_loop, store
 from adaptarm.structures import make_scratch
 
-JIT = {"error_model": "numpy"}
+JIT = {"error_model": "numpy", "cache": True}  # cached: bench_instructions runs them under valgrind
 
 
 def _scratch(model):
