@@ -33,7 +33,7 @@ from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
 from adaptarm.metrics import accumulate_metrics
-from adaptarm.plants import STAGE_ROWS, forward_dynamics_keep, hold_torque
+from adaptarm.plants import STAGE_ROWS, forget_kept, forward_dynamics_keep, hold_torque
 from adaptarm.results import result_of_run
 from adaptarm.structures import make_scratch
 
@@ -80,7 +80,7 @@ def run_loop(model, data, record, t_stop):
         while t >= sim.event_times[events.next]:  # plant events (a payload...)
             copy_into(sim.event_pis[events.next], plant.pi)
             events.next += 1
-            s.stages[STAGE_ROWS + 2, 0] = 0.0  # the terms kept are of the old parameters
+            forget_kept(s.stages[STAGE_ROWS:])  # the terms kept are of the old parameters
         fault = measure(plant.x, k, model.faults, s.q, s.qd)  # the controller's reading
         copy_into(plant.qdd, s.qdd)
         out = record.scalars[row]

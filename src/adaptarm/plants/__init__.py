@@ -138,6 +138,12 @@ def stage_rows(n):
     return STAGE_ROWS + 3 + (n + 4) // 2
 
 
+@inline_kernel
+def forget_kept(keep):
+    """Mark the terms in ``keep`` as not kept (its flag, ``keep[2, 0]``)."""
+    keep[2, 0] = 0.0
+
+
 def forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
     """:func:`forward_dynamics`, keeping what a next call at the same state can reuse.
 
@@ -149,7 +155,7 @@ def forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
     """
     fn = getattr(plant, "forward_dynamics_keep", None)
     if fn is None:
-        keep[2, 0] = 0.0
+        forget_kept(keep)
         plant.forward_dynamics(pi, q, qd, tau, ws, out)
     else:
         fn(pi, q, qd, tau, ws, out, keep)
@@ -159,8 +165,8 @@ def forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
     """``out`` from the terms in ``keep`` where they are of (q, qd): True, else False.
 
     On False ``out`` is untouched: the caller computes it (:func:`forward_dynamics`).
-    The caller keeps the terms of the parameters ``pi``: it clears ``keep[2, 0]`` when
-    they change (the loop's plant events).
+    The caller keeps the terms of the parameters ``pi``: it calls :func:`forget_kept`
+    when they change (the loop's plant events).
     """
     fn = getattr(plant, "forward_dynamics_reuse", None)
     return False if fn is None else fn(pi, q, qd, tau, ws, out, keep)
@@ -196,7 +202,7 @@ def _forward_dynamics(plant, pi, q, qd, tau, ws, out):
 
 
 def _keep_nothing(plant, pi, q, qd, tau, ws, out, keep):
-    keep[2, 0] = 0.0
+    forget_kept(keep)
     forward_dynamics(plant, pi, q, qd, tau, ws, out)
 
 
@@ -231,8 +237,8 @@ def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
     """Classic fourth-order Runge-Kutta under a held torque (zero-order hold).
 
     ``substeps`` equal steps over ``period``, :func:`forward_dynamics` at each stage;
-    ``x`` = (q, qd) (2n,) is advanced in place, ``stages`` is (STAGE_ROWS + keep rows,
-    n) scratch. The first stage is at ``x`` itself: :func:`forward_dynamics_reuse`
+    ``x`` = (q, qd) (2n,) is advanced in place, ``stages`` is (:func:`stage_rows`, n)
+    scratch. The first stage is at ``x`` itself: :func:`forward_dynamics_reuse`
     solves it with terms kept there (by the loop's acceleration after the last hold).
     The integrator of every family except MuJoCo (which has its own).
     """
