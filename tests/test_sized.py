@@ -1,13 +1,14 @@
-"""The estimator's kernels at the unrolled sizes (:data:`adaptarm.jit.UNROLLED_N`, ``_R``)
-give the numbers of the same loops with the sizes read at run time, bit for bit, compiled
-and interpreted."""
+"""The estimator's and the supervisor's loss kernels at the unrolled sizes
+(:data:`adaptarm.jit.UNROLLED_N`, ``_R``) give the numbers of the same loops with the sizes
+read at run time, bit for bit, compiled and interpreted."""
 
 import numpy as np
 import pytest
 from numba import njit
 
 from adaptarm.control.estimator import apply_into, apply_sized, gain_into, gain_norm_into, sym_norm
-from adaptarm.enums import Norm
+from adaptarm.control.supervisor import is_diagonal, loss, loss_sized
+from adaptarm.enums import Norm, Prediction
 from adaptarm.jit import UNROLLED_N, UNROLLED_R
 
 
@@ -50,3 +51,34 @@ def test_the_unrolled_estimator_equals_the_run_time_sized_loops(norm):
         wfw = w @ f @ w.T
         ref = np.linalg.eigvalsh(wfw)[-1] if norm == Norm.SPECTRAL else np.linalg.norm(wfw)
         assert nrm == pytest.approx(ref, rel=1e-12)
+
+
+def _loss_unrolled(he, ht, count, n1, n2, qc, qp, dc, dp, pred, period):
+    return loss(he, ht, count, n1, n2, 0.7, qc, qp, dc, dp, pred, period,
+                np.empty((4, he.shape[1])))
+
+
+def _loss_run_time(he, ht, count, n1, n2, qc, qp, dc, dp, pred, period, n):
+    return loss_sized(he, ht, count, n1, n2, 0.7, qc, qp, dc, dp, pred, period,
+                      np.empty((4, he.shape[1])), n)
+
+
+@pytest.mark.parametrize("pred", [Prediction.PAPER, Prediction.QUADRATIC])
+def test_the_unrolled_loss_equals_the_run_time_sized_loops(pred):
+    unrolled, run_time = njit(cache=False)(_loss_unrolled), njit(cache=False)(_loss_run_time)
+    rng = np.random.default_rng(7 + int(pred.value))
+    n = UNROLLED_N
+    for _ in range(300):
+        he = rng.normal(size=(6, n)) * 10.0 ** rng.integers(-4, 2)
+        ht = np.cumsum(rng.uniform(1e-4, 1e-3, 6))
+        full = rng.normal(size=(n, n))
+        qc = np.diag(rng.uniform(0.1, 2.0, n)) if rng.random() < 0.5 else full @ full.T
+        qp = np.diag(rng.uniform(0.1, 2.0, n))
+        args = (he, ht, int(rng.integers(1, 7)), int(rng.integers(0, 6)),
+                int(rng.integers(0, 4)), qc, qp, bool(is_diagonal(qc)), True, int(pred.value),
+                float(rng.uniform(5e-4, 7e-4)))
+        got = unrolled(*args)
+        for want in (run_time(*args, n), _loss_run_time(*args, n), _loss_unrolled(*args)):
+            assert got == want
+        # the diagonal flag skips exact zeros only: the full sums give the same numbers
+        assert unrolled(*args[:7], False, False, *args[9:]) == got

@@ -17,7 +17,8 @@ LITERAL, MEMORY = Rule.LITERAL, Rule.DIRECTION_MEMORY
 def _predict(mode, times, values, t_next):
     out = np.empty(np.asarray(values[0]).shape[0])
     sv.extrapolate(mode, times[0], times[1], times[2], np.asarray(values[0], float),
-                   np.asarray(values[1], float), np.asarray(values[2], float), 3, t_next, out)
+                   np.asarray(values[1], float), np.asarray(values[2], float), 3, t_next, out,
+                   out.shape[0])
     return out
 
 
@@ -66,7 +67,8 @@ def test_loss_hand_computed():
     t = np.array([0.0, 1.0, 2.0, 3.0])
     qc = np.diag([1.0, 2.0])
     qp = np.diag([3.0, 4.0])
-    j, jp = sv.loss(e, t, 4, 2, 1, 0.5, qc, qp, Prediction.QUADRATIC, 1.0, np.empty((4, 2)))
+    j, jp = sv.loss(e, t, 4, 2, 1, 0.5, qc, qp, True, True, Prediction.QUADRATIC, 1.0,
+                    np.empty((4, 2)))
     e_next = 3 * e[3] - 3 * e[2] + e[1]  # quadratic extrapolation: [4, -1]
     expected_pred = 0.5 * (3 * e_next[0] ** 2 + 4 * e_next[1] ** 2)
     expected = (3 * 9 + 0)  # E_k with Q_p
@@ -79,7 +81,8 @@ def test_loss_horizon_cut_at_start():
     e = np.zeros((4, 1))
     e[-1] = 2.0
     e[-2] = 1.0
-    j, jp = sv.loss(e, np.arange(4.0), 2, 3, 0, 0.5, np.eye(1), np.eye(1), Prediction.PAPER, 1.0,
+    j, jp = sv.loss(e, np.arange(4.0), 2, 3, 0, 0.5, np.eye(1), np.eye(1), True, True,
+                    Prediction.PAPER, 1.0,
                     np.empty((4, 1)))
     assert j == pytest.approx(4.0 + 0.5 * 1.0) and jp == 0.0
 
@@ -147,7 +150,8 @@ def _settings(**kw):
     from adaptarm.structures import SupervisorModel
 
     d = dict(parameter=Supervised.C, active=True, n1=1, n2=0, sigma=0.5, q_c=np.eye(3),
-             q_p=np.eye(3), prediction=Prediction.PAPER, rule=Rule.DIRECTION_MEMORY,
+             q_p=np.eye(3), q_c_diagonal=True, q_p_diagonal=True,
+             prediction=Prediction.PAPER, rule=Rule.DIRECTION_MEMORY,
              rise_tol=1e-6, rho0=2.0, delta_rho=0.1, k_bound=10.0, c_bar=5.0, c_min=5.0,
              c_max=5e7, c0=5e6, lam0=1.0, gamma0=1.0, lam_bar=0.5, lam_min=0.01,
              lam_max=0.99, delta=0.01, trace_bound=4e4, trace_guard=TraceGuard.SCALE,
@@ -316,8 +320,8 @@ def test_the_diagonal_quadratic_form_equals_the_full_sum_bit_for_bit():
         e = rng.normal(size=n) * 10.0 ** rng.integers(-150, 150, n)
         e[rng.random(n) < 0.2] = rng.choice([0.0, -0.0])
         assert is_diagonal(q)
-        full = quad_form(e, q, False)
-        got = quad_form(e, q, True)
+        full = quad_form(e, q, False, n)
+        got = quad_form(e, q, True, n)
         assert got == full or (np.isnan(got) and np.isnan(full))
         assert np.signbit(got) == np.signbit(full)
         if n > 1:

@@ -14,7 +14,13 @@ from adaptarm.jit import inline_kernel
 @inline_kernel
 def copy_into(src, out):
     """``out[:] = src`` for two 1-d arrays of one length that do not overlap."""
-    for i in range(out.shape[0]):
+    copy_sized(src, out, out.shape[0])
+
+
+@inline_kernel
+def copy_sized(src, out, n):
+    """``out[:n] = src[:n]``, ``n`` given (a constant where the caller knows it)."""
+    for i in range(n):
         out[i] = src[i]
 
 

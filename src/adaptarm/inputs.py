@@ -14,6 +14,7 @@ import os
 import numpy as np
 
 from adaptarm.build import Content, build_robot
+from adaptarm.control.supervisor import is_diagonal
 from adaptarm.enums import (
     Acceleration,
     ControllerKind,
@@ -114,11 +115,12 @@ def _fresh(structure):
 def _supervisor(cfg, f0, n: int) -> SupervisorModel:
     sv, e = cfg.supervisor, cfg.estimator
     lam_min, lam_max = sv.bounds()
+    q_c = square_matrix(sv.q_c, n, "supervisor.q_c")
+    q_p = square_matrix(sv.q_p, n, "supervisor.q_p")
     return SupervisorModel(
         parameter=Supervised.of(sv.parameter), active=bool(sv.active), n1=int(sv.n1),
-        n2=int(sv.n2), sigma=float(sv.sigma),
-        q_c=square_matrix(sv.q_c, n, "supervisor.q_c"),
-        q_p=square_matrix(sv.q_p, n, "supervisor.q_p"),
+        n2=int(sv.n2), sigma=float(sv.sigma), q_c=q_c, q_p=q_p,
+        q_c_diagonal=bool(is_diagonal(q_c)), q_p_diagonal=bool(is_diagonal(q_p)),
         prediction=Prediction.of(sv.prediction), rule=Rule.of(sv.rule),
         rise_tol=float(sv.rise_tol), rho0=float(sv.rho0), delta_rho=float(sv.delta_rho),
         k_bound=float(sv.k_bound), c_bar=float(sv.c_bar), c_min=float(sv.c_min),

@@ -134,6 +134,8 @@ class SupervisorModel(NamedTuple):
     sigma: float
     q_c: np.ndarray         #: (n, n)
     q_p: np.ndarray         #: (n, n)
+    q_c_diagonal: bool      #: q_c has no off-diagonal non-zeros (the loss skips those terms)
+    q_p_diagonal: bool      #: the same for q_p
     prediction: int         #: :class:`~adaptarm.enums.Prediction`
     rule: int               #: :class:`~adaptarm.enums.Rule`
     rise_tol: float

@@ -61,7 +61,8 @@ def remember_error(sup, ctl, clock, e, t, period, scratch, out):
     ctl.hist_t[h_len - 1] = t
     clock.n_hist = min(clock.n_hist + 1, h_len)
     out.loss, out.loss_pred = loss(ctl.hist_e, ctl.hist_t, clock.n_hist, sup.n1, sup.n2,
-                                   sup.sigma, sup.q_c, sup.q_p, sup.prediction, period, scratch)
+                                   sup.sigma, sup.q_c, sup.q_p, sup.q_c_diagonal,
+                                   sup.q_p_diagonal, sup.prediction, period, scratch)
 
 
 @inline_kernel

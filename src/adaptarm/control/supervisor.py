@@ -21,13 +21,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm.arrays import copy_into
+from adaptarm.arrays import copy_sized
 from adaptarm.enums import Prediction, Rule, Supervised
-from adaptarm.jit import inline_kernel
+from adaptarm.jit import UNROLLED_N, inline_kernel
 
 
 @inline_kernel
-def extrapolate(mode, t0, t1, t2, f0, f1, f2, count, t3, out):
+def extrapolate(mode, t0, t1, t2, f0, f1, f2, count, t3, out, n):
     """Predict ``f(t3)`` from samples at ``t0 < t1 < t2`` (the last ``count`` are valid).
 
     Parameters
@@ -44,8 +44,9 @@ def extrapolate(mode, t0, t1, t2, f0, f1, f2, count, t3, out):
         1: constant; 2: linear through (t1, f1), (t2, f2); 3: as ``mode`` says.
     out : ndarray, shape (n,)
         The prediction.
+    n : int
+        ``out.shape[0]`` (a constant where the caller knows it: :func:`loss`).
     """
-    n = out.shape[0]
     h = t3 - t2
     for i in range(n):
         if count <= 1:
@@ -75,14 +76,13 @@ def is_diagonal(q):
 
 
 @inline_kernel
-def quad_form(e, q, diagonal):
+def quad_form(e, q, diagonal, n):
     """``e^T Q e`` for e (n,), Q (n, n), summed over (i, j) in order.
 
     ``diagonal`` (:func:`is_diagonal`): the off-diagonal terms are skipped, exact zeros
     for a finite ``e`` (so the same sum, in a third of the time at n = 3: one short
-    chain of additions instead of n^2).
+    chain of additions instead of n^2). ``n``: ``e.shape[0]``.
     """
-    n = e.shape[0]
     acc = 0.0
     if diagonal:
         for i in range(n):
@@ -95,7 +95,8 @@ def quad_form(e, q, diagonal):
 
 
 @inline_kernel
-def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
+def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, qc_diagonal, qp_diagonal, pred, period,
+         scratch):
     """The loss J_k and its predicted part.
 
     Parameters
@@ -111,6 +112,9 @@ def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
         Forgetting factor of the loss, in (0, 1].
     qc, qp : ndarray, shape (n, n)
         Weights of the correction and prediction horizons (E_k has weight ``qp``).
+    qc_diagonal, qp_diagonal : bool
+        :func:`is_diagonal` of each (the supervisor's model holds them:
+        ``SupervisorModel.q_c_diagonal``, ``q_p_diagonal``).
     pred : int
         Prediction mode of :func:`extrapolate`.
     period : float
@@ -122,17 +126,30 @@ def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
     j_total : float
     j_predicted : float
         The sum over the predicted errors E_{k+1..k+N2} alone.
+
+    At n = :data:`~adaptarm.jit.UNROLLED_N` the loops run with their length known when
+    compiled (the same operations in the same order: ``tests/test_sized.py``).
     """
+    n = hist_e.shape[1]
+    if n == UNROLLED_N:
+        return loss_sized(hist_e, hist_t, count, n1, n2, sigma, qc, qp, qc_diagonal,
+                          qp_diagonal, pred, period, scratch, UNROLLED_N)
+    return loss_sized(hist_e, hist_t, count, n1, n2, sigma, qc, qp, qc_diagonal, qp_diagonal,
+                      pred, period, scratch, n)
+
+
+@inline_kernel
+def loss_sized(hist_e, hist_t, count, n1, n2, sigma, qc, qp, dc, dp, pred, period, scratch, n):
+    """:func:`loss` for ``n`` joints (``hist_e.shape[1]``)."""
     h = hist_e.shape[0]
     last = h - 1
-    dc, dp = is_diagonal(qc), is_diagonal(qp)
-    j = quad_form(hist_e[last], qp, dp)
+    j = quad_form(hist_e[last], qp, dp, n)
     w = 1.0
     for i in range(1, n1 + 1):
         w *= sigma
         if i >= count:
             break
-        j += w * quad_form(hist_e[last - i], qc, dc)
+        j += w * quad_form(hist_e[last - i], qc, dc, n)
     jp = 0.0
     if n2 > 0:
         # points (t0, f0), (t1, f1), (t2, f2) slide forward over the predictions
@@ -142,20 +159,20 @@ def loss(hist_e, hist_t, count, n1, n2, sigma, qc, qp, pred, period, scratch):
         t2 = hist_t[last]
         t1 = hist_t[last - 1] if count >= 2 else t2
         t0 = hist_t[last - 2] if count >= 3 else t1
-        copy_into(hist_e[last], p2)
-        copy_into(hist_e[last - 1] if count >= 2 else hist_e[last], p1)
-        copy_into(hist_e[last - 2] if count >= 3 else p1, p0)
+        copy_sized(hist_e[last], p2, n)
+        copy_sized(hist_e[last - 1] if count >= 2 else hist_e[last], p1, n)
+        copy_sized(hist_e[last - 2] if count >= 3 else p1, p0, n)
         valid = min(count, 3)
         w = 1.0
         for _ in range(n2):
             t3 = t2 + period
             nxt = scratch[3]
-            extrapolate(pred, t0, t1, t2, p0, p1, p2, valid, t3, nxt)
+            extrapolate(pred, t0, t1, t2, p0, p1, p2, valid, t3, nxt, n)
             w *= sigma
-            jp += w * quad_form(nxt, qp, dp)
-            copy_into(p1, p0)
-            copy_into(p2, p1)
-            copy_into(nxt, p2)  # copies: nxt's row is reused at the next step
+            jp += w * quad_form(nxt, qp, dp, n)
+            copy_sized(p1, p0, n)
+            copy_sized(p2, p1, n)
+            copy_sized(nxt, p2, n)  # copies: nxt's row is reused at the next step
             t0, t1, t2 = t1, t2, t3
             valid = min(valid + 1, 3)
     return j + jp, jp
