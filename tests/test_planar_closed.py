@@ -124,6 +124,52 @@ def test_a_last_link_rotor(n, mode):
         np.testing.assert_array_equal(m, m_full)
 
 
+def _solve(n, m, h, tau):
+    """``forward_dynamics_solve`` of the terms of M (n, n) and h."""
+    terms = tuple(float(m[i, j]) for i in range(n) for j in range(i, n)) + tuple(map(float, h))
+    out = np.full(n, -1.0)
+    MODULES[n].forward_dynamics_solve(terms, tau, out)
+    return out
+
+
+@pytest.mark.parametrize("n", [k for k in sorted(MODULES) if k > 1])
+def test_the_solve_of_a_constant_last_column(n):
+    """M's last column one number I (a rotor last link): the reduced system of the other
+    joints, (A - I 1 1^T) x = r - r_last, solves M x = r as numpy does (to 1e-12 times
+    M's condition number), and as the general solve does with that column moved by an ulp.
+    Not positive definite (I <= 0, the reduced block indefinite, NaN): NaN."""
+    rng = np.random.default_rng(400 + n)
+    k = n - 1
+    for trial in range(300):
+        g = rng.normal(size=(k, k)) * 10.0 ** rng.uniform(-2, 1)
+        inertia = 10.0 ** rng.uniform(-3, 1)
+        m = np.full((n, n), inertia)
+        m[:k, :k] += g @ g.T + 10.0 ** rng.uniform(-3, 0) * np.eye(k)
+        h, tau = rng.normal(size=(2, n))
+        want = np.linalg.solve(m, tau - h)
+        got = _solve(n, m, h, tau)
+        tol = RTOL * np.linalg.cond(m) * max(np.abs(want).max(), 1e-300)
+        assert np.abs(got - want).max() <= tol, (trial, got, want)
+        moved = m.copy()
+        moved[0, k] = moved[k, 0] = np.nextafter(inertia, np.inf)  # the general solve
+        assert np.abs(_solve(n, moved, h, tau) - got).max() <= 10 * tol
+    m = np.full((n, n), 0.5)
+    m[:k, :k] += np.eye(k)
+    for bad in ("inertia", "zero", "block", "nan"):
+        b = m.copy()
+        if bad == "inertia":
+            b[:, k] = b[k, :] = -0.5
+            b[:k, :k] += -1.0  # A - I 1 1^T stays the identity: only I < 0 is wrong
+        elif bad == "zero":
+            b[:, k] = b[k, :] = 0.0
+            b[:k, :k] -= 0.5
+        elif bad == "block":
+            b[k - 1, k - 1] = 0.5 - 1.0  # a reduced pivot below zero
+        else:
+            b[0, 0] = np.nan
+        assert np.isnan(_solve(n, b, np.zeros(n), np.ones(n))).all(), bad
+
+
 @pytest.mark.parametrize("n", sorted(MODULES))
 def test_forward_dynamics_of_a_mass_matrix_not_positive_definite_is_nan(n):
     """As the generic kernel's Cholesky: NaN when a link's inertia J_k makes M indefinite

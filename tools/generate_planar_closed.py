@@ -297,50 +297,80 @@ def _newton_euler_lines(n, rotor=False):
     return lines
 
 
-NAN = ["        out[:] = math.nan", "        return"]
+NAN = ["out[:] = math.nan", "return"]
 
 
-def _solve_lines(n):
-    """``out = M^-1 r`` from the scalars ``m<i>_<j>`` (i <= j) and ``r<k>``.
+def _solve_lines(n, m="m", r="r", out="out[{}]", indent="    "):
+    """``out = M^-1 r`` from the scalars ``<m><i>_<j>`` (i <= j) and ``<r><k>``.
 
     Up to 3 joints the adjugate over the determinant (one division); from 4 on
     LDL^T without square roots (a division a pivot). A matrix that is not positive
     definite (a leading minor, or a pivot, not > 0; NaN included) gives NaN, as the
-    generic kernel's Cholesky does.
+    generic kernel's Cholesky does. ``out``: where the solution's entries go.
     """
-    def m(i, j):
-        return f"m{min(i, j)}_{max(i, j)}"
+    def mm(i, j):
+        return f"{m}{min(i, j)}_{max(i, j)}"
 
+    def nan(cond):
+        return [f"if not {cond}:", *("    " + x for x in NAN)]
+
+    o = out.format
     if n == 1:
-        return ["    if not m0_0 > 0.0:", *NAN, "    out[0] = r0/m0_0"]
-    if n == 2:
-        return ["    det = m0_0*m1_1 - m0_1*m0_1", "    if not (m0_0 > 0.0 and det > 0.0):",
-                *NAN, "    inv = 1.0/det", "    out[0] = (m1_1*r0 - m0_1*r1)*inv",
-                "    out[1] = (m0_0*r1 - m0_1*r0)*inv"]
-    if n == 3:
-        return ["    a0_0 = m1_1*m2_2 - m1_2*m1_2", "    a0_1 = m0_2*m1_2 - m0_1*m2_2",
-                "    a0_2 = m0_1*m1_2 - m0_2*m1_1", "    a1_1 = m0_0*m2_2 - m0_2*m0_2",
-                "    a1_2 = m0_1*m0_2 - m0_0*m1_2", "    a2_2 = m0_0*m1_1 - m0_1*m0_1",
-                "    det = m0_0*a0_0 + m0_1*a0_1 + m0_2*a0_2",
-                "    if not (m0_0 > 0.0 and a2_2 > 0.0 and det > 0.0):", *NAN,
-                "    inv = 1.0/det", "    out[0] = (a0_0*r0 + a0_1*r1 + a0_2*r2)*inv",
-                "    out[1] = (a0_1*r0 + a1_1*r1 + a1_2*r2)*inv",
-                "    out[2] = (a0_2*r0 + a1_2*r1 + a2_2*r2)*inv"]
-    lines = []
-    for j in range(n):  # e<i>_<j> = L_ij d_j, L<i>_<j> = L_ij, d<j>, u<j> = 1/d_j
-        lines.append(f"    d{j} = {m(j, j)}" + "".join(f" - L{j}_{k}*e{j}_{k}" for k in range(j)))
-        lines += [f"    if not d{j} > 0.0:", *NAN, f"    u{j} = 1.0/d{j}"]
-        for i in range(j + 1, n):
-            lines.append(f"    e{i}_{j} = {m(i, j)}"
-                         + "".join(f" - L{i}_{k}*e{j}_{k}" for k in range(j)))
-            lines.append(f"    L{i}_{j} = e{i}_{j}*u{j}")
-    for i in range(n):
-        lines.append(f"    y{i} = r{i}" + "".join(f" - L{i}_{k}*y{k}" for k in range(i)))
-    for i in range(n - 1, -1, -1):
-        lines.append(f"    z{i} = y{i}*u{i}"
-                     + "".join(f" - L{k}_{i}*z{k}" for k in range(i + 1, n)))
-    lines += [f"    out[{i}] = z{i}" for i in range(n)]
-    return lines
+        lines = [*nan(f"{m}0_0 > 0.0"), f"{o(0)} = {r}0/{m}0_0"]
+    elif n == 2:
+        lines = [f"det = {m}0_0*{m}1_1 - {m}0_1*{m}0_1",
+                 *nan(f"({m}0_0 > 0.0 and det > 0.0)"), "inv = 1.0/det",
+                 f"{o(0)} = ({m}1_1*{r}0 - {m}0_1*{r}1)*inv",
+                 f"{o(1)} = ({m}0_0*{r}1 - {m}0_1*{r}0)*inv"]
+    elif n == 3:
+        lines = [f"a0_0 = {m}1_1*{m}2_2 - {m}1_2*{m}1_2", f"a0_1 = {m}0_2*{m}1_2 - {m}0_1*{m}2_2",
+                 f"a0_2 = {m}0_1*{m}1_2 - {m}0_2*{m}1_1", f"a1_1 = {m}0_0*{m}2_2 - {m}0_2*{m}0_2",
+                 f"a1_2 = {m}0_1*{m}0_2 - {m}0_0*{m}1_2", f"a2_2 = {m}0_0*{m}1_1 - {m}0_1*{m}0_1",
+                 f"det = {m}0_0*a0_0 + {m}0_1*a0_1 + {m}0_2*a0_2",
+                 *nan(f"({m}0_0 > 0.0 and a2_2 > 0.0 and det > 0.0)"), "inv = 1.0/det",
+                 f"{o(0)} = (a0_0*{r}0 + a0_1*{r}1 + a0_2*{r}2)*inv",
+                 f"{o(1)} = (a0_1*{r}0 + a1_1*{r}1 + a1_2*{r}2)*inv",
+                 f"{o(2)} = (a0_2*{r}0 + a1_2*{r}1 + a2_2*{r}2)*inv"]
+    else:
+        lines = []
+        for j in range(n):  # e<i>_<j> = L_ij d_j, L<i>_<j> = L_ij, d<j>, u<j> = 1/d_j
+            lines.append(f"d{j} = {mm(j, j)}" + "".join(f" - L{j}_{k}*e{j}_{k}" for k in range(j)))
+            lines += [*nan(f"d{j} > 0.0"), f"u{j} = 1.0/d{j}"]
+            for i in range(j + 1, n):
+                lines.append(f"e{i}_{j} = {mm(i, j)}"
+                             + "".join(f" - L{i}_{k}*e{j}_{k}" for k in range(j)))
+                lines.append(f"L{i}_{j} = e{i}_{j}*u{j}")
+        for i in range(n):
+            lines.append(f"y{i} = {r}{i}" + "".join(f" - L{i}_{k}*y{k}" for k in range(i)))
+        for i in range(n - 1, -1, -1):
+            lines.append(f"z{i} = y{i}*u{i}"
+                         + "".join(f" - L{k}_{i}*z{k}" for k in range(i + 1, n)))
+        lines += [f"{o(i)} = z{i}" for i in range(n)]
+    return [indent + x for x in lines]
+
+
+def _rotor_solve_lines(n):
+    """The solve, first for an M whose last column is one number ``I`` (a rotor last link).
+
+    Then ``M x = r`` is ``(A - I 1 1^T) x' = r' - r_last 1`` on the first n - 1 joints
+    (A: M's leading block) and ``x_last = r_last / I - sum(x')``; M is positive definite
+    if and only if I > 0 and that reduced matrix is (its Schur complement).
+    """
+    if n == 1:
+        return _solve_lines(1)
+    k, last = n - 1, n - 1
+    big = f"m{last}_{last}"
+    same = " and ".join(f"m{i}_{last} == {big}" for i in range(k))
+    first = "the first joint" if k == 1 else f"the first {k} joints"
+    lines = [f"    # the last link a rotor: reduce to {first}", f"    if {same}:",
+             f"        if not {big} > 0.0:", *("            " + x for x in NAN)]
+    lines += [f"        b{i}_{j} = m{i}_{j} - {big}" for i in range(k) for j in range(i, k)]
+    lines += [f"        s{i} = r{i} - r{last}" for i in range(k)]
+    lines += _solve_lines(k, m="b", r="s", out="x{}", indent="        ")
+    lines += [f"        out[{i}] = x{i}" for i in range(k)]
+    lines.append(f"        out[{last}] = r{last}/{big}" + "".join(f" - x{i}" for i in range(k)))
+    lines.append("        return")
+    return lines + _solve_lines(n)
 
 
 def _terms(n):
@@ -384,7 +414,7 @@ def _forward_dynamics(arm: Arm, m):
                             initial_indent="    ", subsequent_indent="    "), '    """',
               _wrapped("    (", ", ".join(_terms(n)) + ") = terms")]
     lines += [f"    r{k} = tau[{k}] - h{k}" for k in range(n)]
-    lines += _solve_lines(n)
+    lines += _rotor_solve_lines(n)
     count = len(_terms(n))
     keep = [f"keep[{3 + e // n}, {e % n}]" for e in range(count)]
     lines.append(ENTRY_POINTS.format(
@@ -401,8 +431,11 @@ def _wrapped(head, text):
                          subsequent_indent=" " * len(head), break_on_hyphens=False)
 
 
-SOLVE_DOC = """By {solve}. M not positive definite (NaN included) gives NaN, as the generic
-kernel's Cholesky does."""
+SOLVE_DOC = """By {solve}; an M whose last column is one number I (a rotor
+last link: the paper's arm) by the reduced system of the other joints,
+(A - I 1 1^T) x = r - r_last, and x_last = r_last / I - sum(x), its Schur complement.
+M not positive definite (NaN included) gives NaN, as the generic kernel's Cholesky
+does."""
 ENTRY_POINTS = '''
 
 @inline_kernel

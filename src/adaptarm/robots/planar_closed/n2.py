@@ -235,12 +235,29 @@ def forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd):
 def forward_dynamics_solve(terms, tau, out):
     """Fill ``out`` (2,) with ``M^-1 (tau - h)`` from ``forward_dynamics_terms``.
 
-    By the adjugate over the determinant (one division; Sylvester's criterion). M not
-    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    By the adjugate over the determinant (one division; Sylvester's criterion); an M
+    whose last column is one number I (a rotor last link: the paper's arm) by the
+    reduced system of the other joints, (A - I 1 1^T) x = r - r_last, and x_last =
+    r_last / I - sum(x), its Schur complement. M not positive definite (NaN included)
+    gives NaN, as the generic kernel's Cholesky does.
     """
     (m0_0, m0_1, m1_1, h0, h1) = terms
     r0 = tau[0] - h0
     r1 = tau[1] - h1
+    # the last link a rotor: reduce to the first joint
+    if m0_1 == m1_1:
+        if not m1_1 > 0.0:
+            out[:] = math.nan
+            return
+        b0_0 = m0_0 - m1_1
+        s0 = r0 - r1
+        if not b0_0 > 0.0:
+            out[:] = math.nan
+            return
+        x0 = s0/b0_0
+        out[0] = x0
+        out[1] = r1/m1_1 - x0
+        return
     det = m0_0*m1_1 - m0_1*m0_1
     if not (m0_0 > 0.0 and det > 0.0):
         out[:] = math.nan

@@ -481,13 +481,37 @@ def forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd):
 def forward_dynamics_solve(terms, tau, out):
     """Fill ``out`` (3,) with ``M^-1 (tau - h)`` from ``forward_dynamics_terms``.
 
-    By the adjugate over the determinant (one division; Sylvester's criterion). M not
-    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
+    By the adjugate over the determinant (one division; Sylvester's criterion); an M
+    whose last column is one number I (a rotor last link: the paper's arm) by the
+    reduced system of the other joints, (A - I 1 1^T) x = r - r_last, and x_last =
+    r_last / I - sum(x), its Schur complement. M not positive definite (NaN included)
+    gives NaN, as the generic kernel's Cholesky does.
     """
     (m0_0, m0_1, m0_2, m1_1, m1_2, m2_2, h0, h1, h2) = terms
     r0 = tau[0] - h0
     r1 = tau[1] - h1
     r2 = tau[2] - h2
+    # the last link a rotor: reduce to the first 2 joints
+    if m0_2 == m2_2 and m1_2 == m2_2:
+        if not m2_2 > 0.0:
+            out[:] = math.nan
+            return
+        b0_0 = m0_0 - m2_2
+        b0_1 = m0_1 - m2_2
+        b1_1 = m1_1 - m2_2
+        s0 = r0 - r2
+        s1 = r1 - r2
+        det = b0_0*b1_1 - b0_1*b0_1
+        if not (b0_0 > 0.0 and det > 0.0):
+            out[:] = math.nan
+            return
+        inv = 1.0/det
+        x0 = (b1_1*s0 - b0_1*s1)*inv
+        x1 = (b0_0*s1 - b0_1*s0)*inv
+        out[0] = x0
+        out[1] = x1
+        out[2] = r2/m2_2 - x0 - x1
+        return
     a0_0 = m1_1*m2_2 - m1_2*m1_2
     a0_1 = m0_2*m1_2 - m0_1*m2_2
     a0_2 = m0_1*m1_2 - m0_2*m1_1

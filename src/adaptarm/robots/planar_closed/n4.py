@@ -848,14 +848,49 @@ def forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd):
 def forward_dynamics_solve(terms, tau, out):
     """Fill ``out`` (4,) with ``M^-1 (tau - h)`` from ``forward_dynamics_terms``.
 
-    By LDL^T without square roots. M not positive definite (NaN included) gives NaN, as
-    the generic kernel's Cholesky does.
+    By LDL^T without square roots; an M whose last column is one number I (a rotor last
+    link: the paper's arm) by the reduced system of the other joints, (A - I 1 1^T) x =
+    r - r_last, and x_last = r_last / I - sum(x), its Schur complement. M not positive
+    definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
     """
     (m0_0, m0_1, m0_2, m0_3, m1_1, m1_2, m1_3, m2_2, m2_3, m3_3, h0, h1, h2, h3) = terms
     r0 = tau[0] - h0
     r1 = tau[1] - h1
     r2 = tau[2] - h2
     r3 = tau[3] - h3
+    # the last link a rotor: reduce to the first 3 joints
+    if m0_3 == m3_3 and m1_3 == m3_3 and m2_3 == m3_3:
+        if not m3_3 > 0.0:
+            out[:] = math.nan
+            return
+        b0_0 = m0_0 - m3_3
+        b0_1 = m0_1 - m3_3
+        b0_2 = m0_2 - m3_3
+        b1_1 = m1_1 - m3_3
+        b1_2 = m1_2 - m3_3
+        b2_2 = m2_2 - m3_3
+        s0 = r0 - r3
+        s1 = r1 - r3
+        s2 = r2 - r3
+        a0_0 = b1_1*b2_2 - b1_2*b1_2
+        a0_1 = b0_2*b1_2 - b0_1*b2_2
+        a0_2 = b0_1*b1_2 - b0_2*b1_1
+        a1_1 = b0_0*b2_2 - b0_2*b0_2
+        a1_2 = b0_1*b0_2 - b0_0*b1_2
+        a2_2 = b0_0*b1_1 - b0_1*b0_1
+        det = b0_0*a0_0 + b0_1*a0_1 + b0_2*a0_2
+        if not (b0_0 > 0.0 and a2_2 > 0.0 and det > 0.0):
+            out[:] = math.nan
+            return
+        inv = 1.0/det
+        x0 = (a0_0*s0 + a0_1*s1 + a0_2*s2)*inv
+        x1 = (a0_1*s0 + a1_1*s1 + a1_2*s2)*inv
+        x2 = (a0_2*s0 + a1_2*s1 + a2_2*s2)*inv
+        out[0] = x0
+        out[1] = x1
+        out[2] = x2
+        out[3] = r3/m3_3 - x0 - x1 - x2
+        return
     d0 = m0_0
     if not d0 > 0.0:
         out[:] = math.nan

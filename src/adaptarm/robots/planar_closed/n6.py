@@ -2379,8 +2379,10 @@ def forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd):
 def forward_dynamics_solve(terms, tau, out):
     """Fill ``out`` (6,) with ``M^-1 (tau - h)`` from ``forward_dynamics_terms``.
 
-    By LDL^T without square roots. M not positive definite (NaN included) gives NaN, as
-    the generic kernel's Cholesky does.
+    By LDL^T without square roots; an M whose last column is one number I (a rotor last
+    link: the paper's arm) by the reduced system of the other joints, (A - I 1 1^T) x =
+    r - r_last, and x_last = r_last / I - sum(x), its Schur complement. M not positive
+    definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
     """
     (m0_0, m0_1, m0_2, m0_3, m0_4, m0_5, m1_1, m1_2, m1_3, m1_4, m1_5, m2_2, m2_3, m2_4, m2_5,
      m3_3, m3_4, m3_5, m4_4, m4_5, m5_5, h0, h1, h2, h3, h4, h5) = terms
@@ -2390,6 +2392,98 @@ def forward_dynamics_solve(terms, tau, out):
     r3 = tau[3] - h3
     r4 = tau[4] - h4
     r5 = tau[5] - h5
+    # the last link a rotor: reduce to the first 5 joints
+    if m0_5 == m5_5 and m1_5 == m5_5 and m2_5 == m5_5 and m3_5 == m5_5 and m4_5 == m5_5:
+        if not m5_5 > 0.0:
+            out[:] = math.nan
+            return
+        b0_0 = m0_0 - m5_5
+        b0_1 = m0_1 - m5_5
+        b0_2 = m0_2 - m5_5
+        b0_3 = m0_3 - m5_5
+        b0_4 = m0_4 - m5_5
+        b1_1 = m1_1 - m5_5
+        b1_2 = m1_2 - m5_5
+        b1_3 = m1_3 - m5_5
+        b1_4 = m1_4 - m5_5
+        b2_2 = m2_2 - m5_5
+        b2_3 = m2_3 - m5_5
+        b2_4 = m2_4 - m5_5
+        b3_3 = m3_3 - m5_5
+        b3_4 = m3_4 - m5_5
+        b4_4 = m4_4 - m5_5
+        s0 = r0 - r5
+        s1 = r1 - r5
+        s2 = r2 - r5
+        s3 = r3 - r5
+        s4 = r4 - r5
+        d0 = b0_0
+        if not d0 > 0.0:
+            out[:] = math.nan
+            return
+        u0 = 1.0/d0
+        e1_0 = b0_1
+        L1_0 = e1_0*u0
+        e2_0 = b0_2
+        L2_0 = e2_0*u0
+        e3_0 = b0_3
+        L3_0 = e3_0*u0
+        e4_0 = b0_4
+        L4_0 = e4_0*u0
+        d1 = b1_1 - L1_0*e1_0
+        if not d1 > 0.0:
+            out[:] = math.nan
+            return
+        u1 = 1.0/d1
+        e2_1 = b1_2 - L2_0*e1_0
+        L2_1 = e2_1*u1
+        e3_1 = b1_3 - L3_0*e1_0
+        L3_1 = e3_1*u1
+        e4_1 = b1_4 - L4_0*e1_0
+        L4_1 = e4_1*u1
+        d2 = b2_2 - L2_0*e2_0 - L2_1*e2_1
+        if not d2 > 0.0:
+            out[:] = math.nan
+            return
+        u2 = 1.0/d2
+        e3_2 = b2_3 - L3_0*e2_0 - L3_1*e2_1
+        L3_2 = e3_2*u2
+        e4_2 = b2_4 - L4_0*e2_0 - L4_1*e2_1
+        L4_2 = e4_2*u2
+        d3 = b3_3 - L3_0*e3_0 - L3_1*e3_1 - L3_2*e3_2
+        if not d3 > 0.0:
+            out[:] = math.nan
+            return
+        u3 = 1.0/d3
+        e4_3 = b3_4 - L4_0*e3_0 - L4_1*e3_1 - L4_2*e3_2
+        L4_3 = e4_3*u3
+        d4 = b4_4 - L4_0*e4_0 - L4_1*e4_1 - L4_2*e4_2 - L4_3*e4_3
+        if not d4 > 0.0:
+            out[:] = math.nan
+            return
+        u4 = 1.0/d4
+        y0 = s0
+        y1 = s1 - L1_0*y0
+        y2 = s2 - L2_0*y0 - L2_1*y1
+        y3 = s3 - L3_0*y0 - L3_1*y1 - L3_2*y2
+        y4 = s4 - L4_0*y0 - L4_1*y1 - L4_2*y2 - L4_3*y3
+        z4 = y4*u4
+        z3 = y3*u3 - L4_3*z4
+        z2 = y2*u2 - L3_2*z3 - L4_2*z4
+        z1 = y1*u1 - L2_1*z2 - L3_1*z3 - L4_1*z4
+        z0 = y0*u0 - L1_0*z1 - L2_0*z2 - L3_0*z3 - L4_0*z4
+        x0 = z0
+        x1 = z1
+        x2 = z2
+        x3 = z3
+        x4 = z4
+        out[0] = x0
+        out[1] = x1
+        out[2] = x2
+        out[3] = x3
+        out[4] = x4
+        out[5] = r5/m5_5 - x0 - x1 - x2 - x3 - x4
+        return
     d0 = m0_0
     if not d0 > 0.0:
         out[:] = math.nan
