@@ -242,7 +242,17 @@ def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
     solves it with terms kept there (by the loop's acceleration after the last hold).
     The integrator of every family except MuJoCo (which has its own).
     """
-    n = tau.shape[0]
+    rk4_sized(plant, pi, x, tau, period, substeps, ws, stages, tau.shape[0])
+
+
+@inline_kernel
+def rk4_sized(plant, pi, x, tau, period, substeps, ws, stages, n):
+    """:func:`rk4_hold` of ``n = tau.shape[0]`` joints, ``n`` given.
+
+    A family that knows n when the loop compiles passes it as a constant (the planar
+    arms: the length of their ``lengths`` tuple), and the loops over the joints unroll:
+    the same operations in the same order, so the same numbers.
+    """
     kq = stages[0:4]
     kv = stages[4:8]
     h = period / substeps
