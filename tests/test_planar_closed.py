@@ -328,3 +328,27 @@ def test_a_hold_reuses_the_terms_kept_at_its_start():
         assert len(calls) == (15 if kept else 16)
         ends.append(xk)
     assert np.array_equal(ends[0], ends[1])
+
+
+def test_the_number_of_joints_is_a_constant_of_the_planar_loop():
+    """plants.joints: the planar arms' len(lengths), compiled too (the loop sizes its
+    scratch with it, so that its loops unroll); a family without it, the caller's count.
+    The planar hold, sized with it, gives rk4_hold's state (n read at run time) bit for bit."""
+    from numba import njit
+
+    import adaptarm
+    from adaptarm import plants
+    from adaptarm.inputs import prepare
+
+    model, data, _, _ = prepare(adaptarm.load_scenario("paper-5.2-unsupervised"))
+    plant, pi = model.plant, data.plant.pi
+    assert njit(lambda p, n: plants.joints(p, n))(plant, 7) == 3
+    assert plants.joints(plant, 7) == 3
+    assert plants.joints(object(), 7) == 7
+    x = np.array([0.1, 0.2, 0.3, 0.4, -0.5, 0.6])
+    tau = np.array([1.0, 2.0, 3.0])
+    sized = plants.integrate(plant, pi, x, tau, 6e-4, 4)  # compiled: the planar hold
+    run_time = x.copy()
+    plants.rk4_hold(plant, pi, run_time, tau, 6e-4, 4, plant.workspace(),
+                    np.zeros((plants.stage_rows(3), 3)))
+    assert np.array_equal(sized, run_time)

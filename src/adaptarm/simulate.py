@@ -33,7 +33,7 @@ from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
 from adaptarm.metrics import accumulate_metrics
-from adaptarm.plants import STAGE_ROWS, forget_kept, forward_dynamics_keep, hold_torque
+from adaptarm.plants import STAGE_ROWS, forget_kept, forward_dynamics_keep, hold_torque, joints
 from adaptarm.results import result_of_run
 from adaptarm.structures import make_scratch
 
@@ -66,7 +66,9 @@ def run_loop(model, data, record, t_stop):
     sim, ctl, plant = model.simulation, data.controller, data.plant
     clock = ctl.clock[0]
     events = plant.events[0]
-    n = model.trajectory.start.shape[0]
+    # a constant where the plant's type holds it: the scratch's lengths are known when
+    # compiled, and the loops over them unroll (plants.joints)
+    n = joints(model.plant, model.trajectory.start.shape[0])
     scratch = make_scratch(model.plant, n, model.controller.a_unknown.shape[0],
                            model.controller.a_unknown.shape[1])
     s = unowned(scratch)

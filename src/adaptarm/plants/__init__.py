@@ -16,10 +16,12 @@ and :func:`hold_torque` with the run's ``plant``, an object with the methods of
   loop's code (:func:`adaptarm.simulate.run_loop`, written once) then runs
   interpreted, and each generic function calls the object's method.
 
-Two more are optional: :func:`forward_dynamics_keep` and :func:`forward_dynamics_reuse`
+Three more are optional: :func:`forward_dynamics_keep` and :func:`forward_dynamics_reuse`
 (the loop's acceleration after a hold keeps forward dynamics' terms, and the next hold's
-first stage, at the same state, reuses them). A family without the methods (or the
-registered kernels) gets :func:`forward_dynamics` for both.
+first stage, at the same state, reuses them), and :func:`joints` (the number of joints
+as a constant of the compiled loop, where the family's type holds it). A family without
+the methods (or the registered kernels) gets :func:`forward_dynamics` for the first two,
+and the run-time count for the third.
 
 This module is the only place that knows the difference (:func:`compiles`).
 """
@@ -172,6 +174,17 @@ def forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
     return False if fn is None else fn(pi, q, qd, tau, ws, out, keep)
 
 
+def joints(plant, n):
+    """The plant's number of joints, ``n`` (the caller's run-time count) where unknown.
+
+    A compiled family whose type holds it (the planar arms: their ``lengths`` tuple)
+    returns it as a constant of the compiled loop: arrays the loop makes of that size
+    have a length known when compiled, and loops over them unroll.
+    """
+    fn = getattr(plant, "joints", None)
+    return n if fn is None else fn()
+
+
 #: Inlined by LLVM (``forceinline``: alwaysinline), as the loop's pieces are
 #: (:mod:`adaptarm.jit`): a real call costs 7 % of the paper-5.2 loop (measured).
 #: Not cached on their own: a kernel's Python function is also a dispatcher's (the
@@ -225,6 +238,15 @@ def _forward_dynamics_keep(plant, pi, q, qd, tau, ws, out, keep):
 @overload(forward_dynamics_reuse, **_OPTIONS)
 def _forward_dynamics_reuse(plant, pi, q, qd, tau, ws, out, keep):
     return _kernel_or(plant, "forward_dynamics_reuse", _reuse_nothing)
+
+
+def _joints_unknown(plant, n):
+    return n
+
+
+@overload(joints, **_OPTIONS)
+def _joints(plant, n):
+    return _kernel_or(plant, "joints", _joints_unknown)
 
 
 @overload(hold_torque, **_OPTIONS)

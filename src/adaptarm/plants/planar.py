@@ -100,14 +100,25 @@ class PlanarPlant(NamedTuple):
         """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
         _hold_torque(self, pi, x, tau, period, substeps, ws, stages)
 
+    def joints(self):
+        """The number of joints, ``len(lengths)`` (:func:`adaptarm.plants.joints`)."""
+        return len(self.lengths)
+
 
 @inline_kernel
 def _hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
     """:func:`adaptarm.plants.rk4_hold` with n, the lengths tuple's, known when compiled."""
-    rk4_sized(plant, pi, x, tau, period, substeps, ws, stages, len(plant.lengths))
+    rk4_sized(plant, pi, x, tau, period, substeps, ws, stages, _joints(plant, 0))
+
+
+@inline_kernel
+def _joints(plant, n):
+    """``len(plant.lengths)``: a constant of the compiled loop (``n`` unused)."""
+    return len(plant.lengths)
 
 
 register_compiled(PlanarPlant, SimpleNamespace(
     workspace=_workspace, regressor=_regressor, mass_matrix=_mass_matrix,
     forward_dynamics=_forward_dynamics, forward_dynamics_keep=_forward_dynamics_keep,
-    forward_dynamics_reuse=_forward_dynamics_reuse, hold_torque=_hold_torque))
+    forward_dynamics_reuse=_forward_dynamics_reuse, hold_torque=_hold_torque,
+    joints=_joints))
