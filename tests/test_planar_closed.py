@@ -124,11 +124,36 @@ def test_a_last_link_rotor(n, mode):
         np.testing.assert_array_equal(m, m_full)
 
 
-def _solve(n, m, h, tau):
-    """``forward_dynamics_solve`` of the terms of M (n, n) and h."""
+def _solve(n, m, h, tau, reduced=None):
+    """``forward_dynamics_solve`` of the terms of M (n, n) and h (run as Python).
+
+    ``reduced``: True/False asserts that the rotor's reduced solve ran, or did not (the
+    lines executed, traced).
+    """
+    import inspect
+    import sys
+
     terms = tuple(float(m[i, j]) for i in range(n) for j in range(i, n)) + tuple(map(float, h))
     out = np.full(n, -1.0)
-    MODULES[n].forward_dynamics_solve(terms, tau, out)
+    fn = MODULES[n].forward_dynamics_solve
+    code = getattr(fn, "py_func", fn).__code__
+    lines, first = inspect.getsourcelines(code)
+    reduced_line = first + next(i for i, line in enumerate(lines) if "b0_0 = " in line)
+    ran = set()
+
+    def trace(frame, event, arg):
+        if frame.f_code is code:
+            ran.add(frame.f_lineno)
+            return trace
+        return None
+
+    sys.settrace(trace)
+    try:
+        fn(terms, tau, out)
+    finally:
+        sys.settrace(None)
+    if reduced is not None:
+        assert (reduced_line in ran) == reduced, (n, reduced)
     return out
 
 
@@ -147,12 +172,13 @@ def test_the_solve_of_a_constant_last_column(n):
         m[:k, :k] += g @ g.T + 10.0 ** rng.uniform(-3, 0) * np.eye(k)
         h, tau = rng.normal(size=(2, n))
         want = np.linalg.solve(m, tau - h)
-        got = _solve(n, m, h, tau)
+        got = _solve(n, m, h, tau, reduced=True if trial < 5 else None)
         tol = RTOL * np.linalg.cond(m) * max(np.abs(want).max(), 1e-300)
         assert np.abs(got - want).max() <= tol, (trial, got, want)
         moved = m.copy()
         moved[0, k] = moved[k, 0] = np.nextafter(inertia, np.inf)  # the general solve
-        assert np.abs(_solve(n, moved, h, tau) - got).max() <= 10 * tol
+        assert np.abs(_solve(n, moved, h, tau, reduced=False if trial < 5 else None)
+                      - got).max() <= 10 * tol
     m = np.full((n, n), 0.5)
     m[:k, :k] += np.eye(k)
     for bad in ("inertia", "zero", "block", "nan"):

@@ -236,3 +236,16 @@ def test_unowned_views_share_memory_and_are_identity_in_python():
     assert a[0] == 5.0 and np.array_equal(b, [[0.0, 0.0], [7.0, 7.0]])
     x = (a, (b, 1))
     assert unowned(x) is x and keep_alive(x) is None
+
+
+def test_without_a_dead_zone_every_sample_updates_even_at_a_zero_residual():
+    """estimator.dead_zone = 0 is no dead zone: F shrinks at every sample (lambda = 1, the
+    supervisor off), also where the known arm's torque residual rounds to exactly zero
+    (the payload scenario before its pick-up: the payload's estimate is 0, and so is its
+    true value). Skipping those samples made the run hang on the last bit of the
+    arithmetic."""
+    cfg = adaptarm.load_scenario("paper-5.2-payload").with_changes(
+        {"simulation.duration": 0.24, "supervisor.parameter": "none", "estimator.lam": 1.0})
+    a = adaptarm.simulate(cfg).arrays
+    assert np.any(a["p_hat"][1:, 0] == a["p_hat"][:-1, 0])  # E_tau exactly 0 somewhere
+    assert np.all(np.diff(a["trace_f"][1:]) < 0)  # k = 0: no update (no torque before)

@@ -73,10 +73,11 @@ def test_the_unrolled_loss_equals_the_run_time_sized_loops(pred):
         ht = np.cumsum(rng.uniform(1e-4, 1e-3, 6))
         full = rng.normal(size=(n, n))
         qc = np.diag(rng.uniform(0.1, 2.0, n)) if rng.random() < 0.5 else full @ full.T
-        qp = np.diag(rng.uniform(0.1, 2.0, n))
+        full = rng.normal(size=(n, n))
+        qp = np.diag(rng.uniform(0.1, 2.0, n)) if rng.random() < 0.5 else full @ full.T
         args = (he, ht, int(rng.integers(1, 7)), int(rng.integers(0, 6)),
-                int(rng.integers(0, 4)), qc, qp, bool(is_diagonal(qc)), True, int(pred.value),
-                float(rng.uniform(5e-4, 7e-4)))
+                int(rng.integers(0, 4)), qc, qp, bool(is_diagonal(qc)), bool(is_diagonal(qp)),
+                int(pred.value), float(rng.uniform(5e-4, 7e-4)))
         got = unrolled(*args)
         for want in (run_time(*args, n), _loss_run_time(*args, n), _loss_unrolled(*args)):
             assert got == want

@@ -410,8 +410,10 @@ def _forward_dynamics(arm: Arm, m):
     lines += ["", "", "@inline_kernel\ndef forward_dynamics_solve(terms, tau, out):",
               f'    """Fill ``out`` ({n},) with ``M^-1 (tau - h)`` from '
               f'``forward_dynamics_terms``.', "",
-              textwrap.fill(SOLVE_DOC.format(solve=SOLVES[n <= 3]), width=88,
-                            initial_indent="    ", subsequent_indent="    "), '    """',
+              textwrap.fill(SOLVE_DOC.format(solve=SOLVES[n <= 3],
+                                             rotor=ROTOR_DOC if n > 1 else ""),
+                            width=88, initial_indent="    ", subsequent_indent="    "),
+              '    """',
               _wrapped("    (", ", ".join(_terms(n)) + ") = terms")]
     lines += [f"    r{k} = tau[{k}] - h{k}" for k in range(n)]
     lines += _rotor_solve_lines(n)
@@ -431,11 +433,11 @@ def _wrapped(head, text):
                          subsequent_indent=" " * len(head), break_on_hyphens=False)
 
 
-SOLVE_DOC = """By {solve}; an M whose last column is one number I (a rotor
-last link: the paper's arm) by the reduced system of the other joints,
-(A - I 1 1^T) x = r - r_last, and x_last = r_last / I - sum(x), its Schur complement.
-M not positive definite (NaN included) gives NaN, as the generic kernel's Cholesky
-does."""
+SOLVE_DOC = """By {solve}{rotor}. M not positive definite (NaN included) gives NaN, as
+the generic kernel's Cholesky does."""
+ROTOR_DOC = """; an M whose last column is one number I (a rotor last link: the paper's
+arm) by the reduced system of the other joints, (A - I 1 1^T) x = r - r_last, and
+x_last = r_last / I - sum(x), its Schur complement"""
 ENTRY_POINTS = '''
 
 @inline_kernel

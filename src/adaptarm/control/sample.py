@@ -86,8 +86,9 @@ def adaptive_update(model, ctl, s, out, rho, direction):
 
     ``E_tau = tau_{k-1} - (W_k P_k + tau_known)``; ``||W F W^T||`` into
     ``out.wfw_norm``; the supervisor's Step 1 when active (:func:`supervise`); then
-    ``s.p_next``, ``s.f_next`` unless max |E_tau| is inside the dead zone, with the
-    trace guard under lambda supervision. Returns rho_k and its direction.
+    ``s.p_next``, ``s.f_next`` unless max |E_tau| is inside the dead zone (``dead_zone``
+    > 0 and max |E_tau| <= it), with the trace guard under lambda supervision. Returns
+    rho_k and its direction.
     """
     sup = model.supervisor
     n, r = s.w.shape
@@ -102,7 +103,10 @@ def adaptive_update(model, ctl, s, out, rho, direction):
     out.wfw_norm = wfw
     if sup.active:
         rho, direction = supervise(sup, ctl.memory[0], wfw, out.loss, out)
-    if big > model.estimator.dead_zone:
+    dead_zone = model.estimator.dead_zone
+    # 0: no dead zone, every sample updates; an exactly zero E_tau too (a known arm rounds
+    # to it), since F's update does not vanish with E_tau
+    if dead_zone == 0.0 or big > dead_zone:
         apply_into(ctl.p_hat, ctl.f, s.fw, s.e_tau, out.c, out.lam, out.gamma, wfw, s.p_next,
                    s.f_next)
         if sup.active and sup.parameter == Supervised.LAMBDA and \

@@ -77,7 +77,8 @@ class Plant(Protocol):
 
 
 #: Compiled families: named tuple class -> its kernels (a namespace with the five
-#: operations, each a Numba kernel taking the plant first).
+#: operations of :class:`Plant`, and any of the optional ones, each a Numba kernel
+#: taking the plant first).
 COMPILED: dict[type, Any] = {}
 
 

@@ -114,11 +114,8 @@ def forward_dynamics_terms(lengths, gravity, mode, eps, pi, q, qd):
 def forward_dynamics_solve(terms, tau, out):
     """Fill ``out`` (1,) with ``M^-1 (tau - h)`` from ``forward_dynamics_terms``.
 
-    By the adjugate over the determinant (one division; Sylvester's criterion); an M
-    whose last column is one number I (a rotor last link: the paper's arm) by the
-    reduced system of the other joints, (A - I 1 1^T) x = r - r_last, and x_last =
-    r_last / I - sum(x), its Schur complement. M not positive definite (NaN included)
-    gives NaN, as the generic kernel's Cholesky does.
+    By the adjugate over the determinant (one division; Sylvester's criterion). M not
+    positive definite (NaN included) gives NaN, as the generic kernel's Cholesky does.
     """
     (m0_0, h0) = terms
     r0 = tau[0] - h0
