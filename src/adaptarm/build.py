@@ -104,14 +104,16 @@ def is_urdf_arm(arm) -> bool:
 class Content:
     """A settings section, hashed and compared by its content (a cache key).
 
-    The content is the section's JSON: exact for floats (shortest round-trip form, so
-    ``-0.0`` is not ``0.0``), and made by pydantic's compiled serializer.
+    The content is the section's JSON (bytes): exact for floats (shortest round-trip
+    form, so ``-0.0`` is not ``0.0``), made by pydantic's compiled serializer, called
+    directly (``model_dump_json`` is the same bytes decoded, at twice the cost: a batch
+    makes eight of these a run).
     """
 
     __slots__ = ("section", "key")
 
     def __init__(self, section):
-        self.section, self.key = section, section.model_dump_json()
+        self.section, self.key = section, section.__pydantic_serializer__.to_json(section)
 
     def __hash__(self):
         return hash(self.key)

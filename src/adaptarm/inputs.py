@@ -255,7 +255,7 @@ def prepare(cfg, *, lean: bool = False,
     meta : dict
         ``arm`` (the resolved model), ``unknown`` (estimated parameter names), ``base``
         (the base-parameter reduction or None), ``p_true`` (their true values after
-        the last event).
+        the last event), ``config`` (``cfg.resolved()``: what runs).
     """
     cfg = cfg.resolved()
     rob = build_robot(cfg.robot)
@@ -272,7 +272,7 @@ def prepare(cfg, *, lean: bool = False,
                                              "controller", "simulation", "trajectory"))
         data, record = (_fresh(v) for v in memo.get("data", rob, key + (lean,), make))
     meta = {"arm": rob.arm, "unknown": rob.unknown, "base": rob.reduction,
-            "p_true": rob.p_final.copy()}
+            "p_true": rob.p_final.copy(), "config": cfg}
     return model, data, record, meta
 
 
