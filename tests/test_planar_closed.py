@@ -358,8 +358,9 @@ def test_a_hold_reuses_the_terms_kept_at_its_start():
 
 def test_the_number_of_joints_is_a_constant_of_the_planar_loop():
     """plants.joints: the planar arms' len(lengths), compiled too (the loop sizes its
-    scratch with it, so that its loops unroll); a family without it, the caller's count.
-    The planar hold, sized with it, gives rk4_hold's state (n read at run time) bit for bit."""
+    scratch and RK4 with it, so that their loops unroll); a family without it, the
+    caller's count. The compiled hold (n a constant) gives the interpreted one's state
+    bit for bit."""
     from numba import njit
 
     import adaptarm
@@ -373,8 +374,8 @@ def test_the_number_of_joints_is_a_constant_of_the_planar_loop():
     assert plants.joints(object(), 7) == 7
     x = np.array([0.1, 0.2, 0.3, 0.4, -0.5, 0.6])
     tau = np.array([1.0, 2.0, 3.0])
-    sized = plants.integrate(plant, pi, x, tau, 6e-4, 4)  # compiled: the planar hold
-    run_time = x.copy()
-    plants.rk4_hold(plant, pi, run_time, tau, 6e-4, 4, plant.workspace(),
+    compiled = plants.integrate(plant, pi, x, tau, 6e-4, 4)
+    interpreted = x.copy()
+    plants.rk4_hold(plant, pi, interpreted, tau, 6e-4, 4, plant.workspace(),
                     np.zeros((plants.stage_rows(3), 3)))
-    assert np.array_equal(sized, run_time)
+    assert np.array_equal(compiled, interpreted)

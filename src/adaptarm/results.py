@@ -325,8 +325,7 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     status = STATUS_MESSAGES[Status(int(clock["status"]))]
     if status != "ok":
         status += f" at t={float(clock['t']):.6g} s"
-    resolved = meta["config"] if "config" in meta else config.resolved()  # prepare's
-    common = dict(config=resolved, param_names=meta["unknown"], p_true=meta["p_true"],
+    common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],
                   status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
                   engine=engine, compile_time=compile_time)
     if lean:

@@ -263,19 +263,12 @@ def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
     ``x`` = (q, qd) (2n,) is advanced in place, ``stages`` is (:func:`stage_rows`, n)
     scratch. The first stage is at ``x`` itself: :func:`forward_dynamics_reuse`
     solves it with terms kept there (by the loop's acceleration after the last hold).
-    The integrator of every family except MuJoCo (which has its own).
+    The integrator of every family except MuJoCo (which has its own). The joint count
+    comes from :func:`joints`: for a family whose type holds it (the planar arms) a
+    constant of the compiled loop, and the loops over the joints unroll (the same
+    operations in the same order: the same numbers).
     """
-    rk4_sized(plant, pi, x, tau, period, substeps, ws, stages, tau.shape[0])
-
-
-@inline_kernel
-def rk4_sized(plant, pi, x, tau, period, substeps, ws, stages, n):
-    """:func:`rk4_hold` of ``n = tau.shape[0]`` joints, ``n`` given.
-
-    A family that knows n when the loop compiles passes it as a constant (the planar
-    arms: the length of their ``lengths`` tuple), and the loops over the joints unroll:
-    the same operations in the same order, so the same numbers.
-    """
+    n = joints(plant, tau.shape[0])
     kq = stages[0:4]
     kv = stages[4:8]
     h = period / substeps

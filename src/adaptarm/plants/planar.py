@@ -14,7 +14,7 @@ from types import SimpleNamespace
 from typing import NamedTuple
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import register_compiled, rk4_sized
+from adaptarm.plants import register_compiled, rk4_hold
 from adaptarm.robots import planar, planar_closed
 
 
@@ -98,17 +98,11 @@ class PlanarPlant(NamedTuple):
 
     def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
         """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
-        _hold_torque(self, pi, x, tau, period, substeps, ws, stages)
+        rk4_hold(self, pi, x, tau, period, substeps, ws, stages)
 
     def joints(self):
         """The number of joints, ``len(lengths)`` (:func:`adaptarm.plants.joints`)."""
         return len(self.lengths)
-
-
-@inline_kernel
-def _hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
-    """:func:`adaptarm.plants.rk4_hold` with n, the lengths tuple's, known when compiled."""
-    rk4_sized(plant, pi, x, tau, period, substeps, ws, stages, _joints(plant, 0))
 
 
 @inline_kernel
@@ -120,5 +114,5 @@ def _joints(plant, n):
 register_compiled(PlanarPlant, SimpleNamespace(
     workspace=_workspace, regressor=_regressor, mass_matrix=_mass_matrix,
     forward_dynamics=_forward_dynamics, forward_dynamics_keep=_forward_dynamics_keep,
-    forward_dynamics_reuse=_forward_dynamics_reuse, hold_torque=_hold_torque,
+    forward_dynamics_reuse=_forward_dynamics_reuse, hold_torque=rk4_hold,
     joints=_joints))
