@@ -156,3 +156,95 @@ def test_memo_gives_the_structures_prepare_makes(configs):
     model_a = prepare(seeds[0], lean=True, memo=memo)[0]
     model_b = prepare(seeds[1], lean=True, memo=memo)[0]
     assert model_a.controller is model_b.controller and model_a.faults is not model_b.faults
+
+
+def test_a_released_lean_run_s_structures_come_back_equal_to_fresh_ones(configs):
+    """Memo.release: the next lean run of the same sections takes the same buffer, reset:
+    every array equal to a fresh one in bytes, type and Numba type (no second build of
+    the compiled loop), and a run of other sections never gets it."""
+    import numba
+
+    from adaptarm.inputs import Memo, prepare
+    from adaptarm.simulate import compiled_loop
+    from adaptarm.structures import arrays
+
+    memo = Memo()
+    cfg = configs[2]
+    model, data, record, _ = prepare(cfg, lean=True, memo=memo)
+    compiled_loop(model, data, record, cfg.simulation.duration)
+    builds = len(compiled_loop.signatures)
+    memo.release(data)
+    again = prepare(cfg.with_changes({"faults.seed": 9}), lean=True, memo=memo)
+    fresh = prepare(cfg.with_changes({"faults.seed": 9}), lean=True)
+    assert again[1] is data
+    for a, b in zip(fresh[1:3], again[1:3], strict=True):
+        for (name, va), (_, vb) in zip(arrays(a), arrays(b), strict=True):
+            assert type(va) is type(vb) and va.dtype == vb.dtype and va.shape == vb.shape
+            assert va.tobytes() == vb.tobytes(), name
+            assert numba.typeof(va) == numba.typeof(vb), name
+    compiled_loop(*again[:3], cfg.simulation.duration)
+    assert len(compiled_loop.signatures) == builds
+    memo.release(again[1])
+    memo.release(again[1])  # twice: the second is nothing
+    other = prepare(configs[4], lean=True, memo=memo)  # other sections: its own
+    assert other[1] is not data
+    assert prepare(cfg, lean=True, memo=memo)[1] is not prepare(cfg, lean=True, memo=memo)[1]
+
+
+def test_a_lean_batch_reusing_structures_equals_single_runs(configs):
+    """Forty lean runs of few templates on two threads (each run takes the buffer of one
+    before, a diverged one's too): each run's metrics are its single run's, exactly."""
+    base = configs[2]
+    runs = [base.with_changes({"faults.seed": s}) for s in range(16)] + \
+        [configs[5], configs[0]] * 4 + [base.with_changes({"faults.seed": s}) for s in range(16)]
+    batch = adaptarm.simulate_batch(runs, lean=True, threads=2)
+    for cfg, b in zip(runs, batch, strict=True):
+        one = adaptarm.simulate(cfg, lean=True)
+        assert b.status == one.status
+        for key, value in one.metrics.items():
+            if key not in ("wall_time_s", "compile_time_s"):
+                assert b.metrics[key] == value or (np.isnan(value)
+                                                   and np.isnan(b.metrics[key])), key
+        np.testing.assert_array_equal(b.final_p_hat, one.final_p_hat)
+
+
+def test_batch_progress_goes_up_by_chunks_to_the_total(configs):
+    calls = []
+    adaptarm.simulate_batch(configs * 2, lean=True, chunk=5,
+                            progress=lambda d, t: calls.append((d, t)))
+    assert calls == [(5, 12), (10, 12), (12, 12)]
+    python = [c.with_changes({"simulation.engine": "python", "simulation.duration": 0.02})
+              for c in configs[:2]]
+    calls.clear()
+    adaptarm.simulate_batch(python, lean=True, progress=lambda d, t: calls.append((d, t)))
+    assert calls == [(2, 2)]  # runs the compiled loop cannot take report too
+
+
+def test_a_failing_run_or_progress_stops_the_batch_and_comes_out(configs, monkeypatch):
+    """The exception of a run (or of the progress callback, Ctrl-C's KeyboardInterrupt
+    included) comes out of simulate_batch; the runs not begun are not run, and no
+    thread of the batch is left running."""
+    import threading
+
+    import adaptarm.batch as batch
+
+    real, ran = batch._run, []
+
+    def failing(config, lean, memo):
+        ran.append(config)
+        if len(ran) == 3:
+            raise RuntimeError("run 3 failed")
+        return real(config, lean, memo)
+
+    monkeypatch.setattr(batch, "_run", failing)
+    with pytest.raises(RuntimeError, match="run 3 failed"):
+        adaptarm.simulate_batch(configs * 10, lean=True, threads=2)
+    assert len(ran) <= 4
+    monkeypatch.setattr(batch, "_run", real)
+
+    def interrupt(done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        adaptarm.simulate_batch(configs * 10, lean=True, threads=2, chunk=2, progress=interrupt)
+    assert not [t for t in threading.enumerate() if t.name.startswith("adaptarm-batch")]

@@ -4,10 +4,11 @@ Every run goes through the same compiled loop as :func:`adaptarm.simulate`, on i
 arrays, so a batch result is bit for bit the result of running that config alone
 (tested). The compiled loop releases the GIL (``nogil``), so a pool of Python threads
 runs several at once, each thread taking the next run when it finishes one and doing
-all of it: its inputs, the loop, its result. A thread's Python work (about a tenth of
-a short run) then overlaps the other threads' loops instead of stopping them all
+all of it: its inputs, the loop, its result. A thread's Python work (a few percent
+of a short run) then overlaps the other threads' loops instead of stopping them all
 (measured in docs/benchmarks.md); the inputs' pieces that the runs share (made of the
-same settings sections) are made once (:class:`adaptarm.inputs.Memo`). No parallel
+same settings sections) are made once, and a lean run's data are the buffer of a run
+finished before, reset (:class:`adaptarm.inputs.Memo`). No parallel
 kernel of its own to compile (a Numba ``prange`` kernel over the runs cost 80 s of
 compilation on a cold cache, a second build of the whole loop; measured in
 docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
@@ -17,8 +18,9 @@ docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
 from __future__ import annotations
 
 import os
+import queue
+import threading
 import time
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from numbers import Integral
 
 from adaptarm.engine import runs_compiled
@@ -40,7 +42,41 @@ def _run(config, lean: bool, memo):
     # thread asks first
     compiled_loop(model, data, record, config.simulation.duration)
     wall = time.perf_counter() - t0
-    return result_of_run(config, data, record, meta, wall, lean=lean)
+    result = result_of_run(config, data, record, meta, wall, lean=lean)
+    if lean:  # the result keeps copies only: the next run may take the structures
+        memo.release(data)
+    return result
+
+
+class _Pool:
+    """What a batch's threads share: the runs left, the results, the runs done."""
+
+    def __init__(self, configs, todo, results, *, lean, done, chunk):
+        self.configs, self.results, self.lean, self.chunk = configs, results, lean, chunk
+        self.todo = iter(todo)
+        self.done, self.total = done, len(configs)
+        self.lock = threading.Lock()
+        self.memo = Memo()  # the runs' structures made of the same sections, made once
+        self.news = queue.SimpleQueue()  # runs done at each chunk's end; a failure
+        self.stop = False
+
+    def work(self) -> None:
+        """A thread's part: the next run not begun, until none is left or one failed."""
+        while not self.stop:
+            with self.lock:
+                i = next(self.todo, None)
+            if i is None:
+                return
+            try:
+                self.results[i] = _run(self.configs[i], self.lean, self.memo)
+            except BaseException as exc:  # noqa: BLE001 (handed to the caller's thread)
+                self.stop = True
+                self.news.put(exc)
+                return
+            with self.lock:  # in order: progress never goes back
+                self.done += 1
+                if self.done % self.chunk == 0 or self.done == self.total:
+                    self.news.put(self.done)
 
 
 def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
@@ -85,22 +121,36 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
                          "adaptarm.Config") from None
     check_arguments(configs=configs, progress=progress, lean=lean)
     results: list = [None] * len(configs)
-    compiled = [i for i, c in enumerate(configs) if runs_compiled(c)]
+    total, done = len(configs), 0
+    compiled = []
     for i, cfg in enumerate(configs):
-        if not runs_compiled(cfg):
-            results[i] = simulate(cfg, lean=lean)
-    done = len(configs) - len(compiled)
-    memo = Memo()  # the runs' structures made of the same sections, made once
-    with ThreadPoolExecutor(max_workers=int(threads or most)) as pool:
-        futures = {pool.submit(_run, configs[i], lean, memo): i for i in compiled}
-        try:
-            for future in as_completed(futures):
-                results[futures[future]] = future.result()  # a run's exception comes out
-                done += 1
-                if progress is not None and (done % chunk == 0 or done == len(configs)):
-                    progress(done, len(configs))
-        except BaseException:
-            for future in futures:  # the runs not begun; those running finish
-                future.cancel()
-            raise
+        if runs_compiled(cfg):
+            compiled.append(i)
+            continue
+        results[i] = simulate(cfg, lean=lean)  # one after the other (module docstring)
+        done += 1
+        if progress is not None and (done % chunk == 0 or done == total):
+            progress(done, total)
+    if not compiled:
+        return results
+    pool = _Pool(configs, compiled, results, lean=lean, done=done, chunk=chunk)
+    workers = [threading.Thread(target=pool.work, name=f"adaptarm-batch-{k}", daemon=True)
+               for k in range(min(int(threads or MOST_THREADS), len(compiled)))]
+    for worker in workers:
+        worker.start()
+    try:
+        while True:
+            news = pool.news.get()
+            if isinstance(news, BaseException):
+                raise news  # a run's exception comes out
+            if progress is not None:
+                progress(news, total)
+            if news == total:
+                break
+    except BaseException:
+        pool.stop = True  # the runs not begun are not; those running finish
+        raise
+    finally:
+        for worker in workers:
+            worker.join()
     return results

@@ -43,6 +43,7 @@ from adaptarm.structures import (
     EstimatorModel,
     FaultModel,
     Model,
+    Packed,
     PlantData,
     Recording,
     SafetyModel,
@@ -50,7 +51,10 @@ from adaptarm.structures import (
     SimulationModel,
     SupervisorModel,
     TrajectoryModel,
+    clone,
+    pack,
     records,
+    reset,
 )
 from adaptarm.values import diagonal, initial_gain, square_matrix
 
@@ -91,10 +95,40 @@ class Memo:
     copy. A batch's runs typically differ in a field or two (a seed, a gain), so most
     pieces are shared. One entry a piece, so its memory is that of one run. Threads
     may share one: a race only builds a piece again.
+
+    A lean run's data and record are one buffer (:class:`~adaptarm.structures.Packed`):
+    once its result is out (which keeps nothing of them), :meth:`release` hands them
+    back, and the next run with the same template takes them reset to it (one copy of
+    the buffer, instead of a copy of each of its 25 arrays).
     """
 
     def __init__(self):
         self._last = {}
+        self._lent = {}    # id(data) -> (template, packed), while its run runs
+        self._spare = []   # (template, packed) of finished lean runs
+
+    def fresh(self, template: Packed) -> Packed:
+        """A copy of ``template``: a released one reset to it, or a new one."""
+        while True:
+            try:
+                was, packed = self._spare.pop()
+            except IndexError:  # none left (another thread may have taken the last)
+                packed = clone(template)
+                break
+            if was is template:  # else: of a template no longer in use, dropped
+                reset(packed, template)
+                break
+        self._lent[id(packed.parts[0])] = (template, packed)
+        return packed
+
+    def release(self, data) -> None:
+        """Take back the structures of a finished lean run, ``data`` its :class:`Data`.
+
+        Nothing of them may be used afterwards (a lean result keeps copies only).
+        """
+        lent = self._lent.pop(id(data), None)
+        if lent is not None:
+            self._spare.append(lent)
 
     def get(self, name: str, rob, key: tuple, make):
         """The piece ``name`` for ``(rob, *key)``: the last one made if its key is the same."""
@@ -245,7 +279,8 @@ def prepare(cfg, *, lean: bool = False,
     memo : Memo, optional
         Structures of the run before, shared (the model's) or copied (the data and the
         record) where they are made of the same sections: the same structures, made in
-        a fraction of the time (:func:`adaptarm.simulate_batch`).
+        a fraction of the time (:func:`adaptarm.simulate_batch`). A lean run's data and
+        record may be ones :meth:`Memo.release` handed back, reset.
 
     Returns
     -------
@@ -270,7 +305,8 @@ def prepare(cfg, *, lean: bool = False,
     else:  # the data are the controller's, the plant's and the record's sections'
         key = tuple(keys[name] for name in ("estimator", "supervisor", "sampling",
                                              "controller", "simulation", "trajectory"))
-        data, record = (_fresh(v) for v in memo.get("data", rob, key + (lean,), make))
+        made = memo.get("data", rob, key + (lean,), (lambda: pack(make())) if lean else make)
+        data, record = memo.fresh(made).parts if lean else (_fresh(v) for v in made)
     meta = {"arm": rob.arm, "unknown": rob.unknown, "base": rob.reduction,
             "p_true": rob.p_final.copy(), "config": cfg}
     return model, data, record, meta
