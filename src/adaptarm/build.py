@@ -113,13 +113,18 @@ class Content:
     __slots__ = ("section", "key")
 
     def __init__(self, section):
-        self.section, self.key = section, section.__pydantic_serializer__.to_json(section)
+        self.section, self.key = section, content_key(section)
 
     def __hash__(self):
         return hash(self.key)
 
     def __eq__(self, other):
         return isinstance(other, Content) and self.key == other.key
+
+
+def content_key(section) -> bytes:
+    """:attr:`Content.key` of a settings section: its JSON, exact (see :class:`Content`)."""
+    return section.__pydantic_serializer__.to_json(section)
 
 
 def build_robot(robot) -> RobotBuild:

@@ -13,7 +13,7 @@ import os
 
 import numpy as np
 
-from adaptarm.build import Content, build_robot
+from adaptarm.build import build_robot, content_key
 from adaptarm.control.supervisor import is_diagonal
 from adaptarm.enums import (
     Acceleration,
@@ -89,7 +89,7 @@ class Memo:
     """The last structures :func:`prepare` made, for the next run to share or copy.
 
     Each piece of a run's structures is keyed by the robot build and the content of
-    the settings sections it is made of (:class:`~adaptarm.build.Content`, exact): a
+    the settings sections it is made of (:func:`~adaptarm.build.content_key`, exact): a
     run whose sections are the same as the run before's takes that run's piece: the
     model's (constant: the loop never writes it) as it is, the data's (mutable) as a
     copy. A batch's runs typically differ in a field or two (a seed, a gain), so most
@@ -193,7 +193,8 @@ def build_model(cfg, *, lean: bool = False, memo: Memo | None = None) -> tuple[M
 
 def _keys(cfg, memo) -> dict | None:
     """The content of each of :data:`SECTIONS` (a resolved ``cfg``), where there is a memo."""
-    return None if memo is None else {name: Content(getattr(cfg, name)) for name in SECTIONS}
+    return None if memo is None else {name: content_key(getattr(cfg, name))
+                                      for name in SECTIONS}
 
 
 #: The settings sections the structures are made of, besides the robot's.

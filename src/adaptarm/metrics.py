@@ -10,6 +10,8 @@ Errors ``e = q_ref - q`` [rad]; per joint ``j`` (suffix ``_jN``) and in total:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from adaptarm.jit import inline_kernel
@@ -62,26 +64,22 @@ def accumulate_metrics(metrics, q_ref, x, tau, period, after_tf):
 def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names) -> dict:
     """The :func:`compute_metrics` dict from running metrics (lean mode)."""
     out: dict = {}
-    # plain fields (a record array's attribute access costs microseconds in Python)
-    by_joint = metrics.joints.view(np.ndarray)
-    joints = {name: by_joint[name].tolist()
-              for name in ("ise", "iae", "peak", "sq_after", "tau_peak")}
-    total = metrics.total.view(np.ndarray)[0]
-    after = float(total["n_after"])
-    out["ise"] = float(sum(joints["ise"]))
-    out["iae"] = float(sum(joints["iae"]))
-    out["max_abs_error"] = float(total["peak"]) if samples else float("nan")
-    out["rms_error_after_tf"] = (float(np.sqrt(total["sq_after"] / after)) if after
-                                 else float("nan"))
-    out["peak_torque"] = float(total["tau_peak"]) if samples else float("nan")
-    for i in range(len(joints["ise"])):
+    # Python numbers in one call each (a record's field access costs a microsecond)
+    joints = metrics.joints.view(np.ndarray).tolist()  # per joint, METRICS_JOINT's order
+    peak, sq_after, after, tau_peak = metrics.total.view(np.ndarray).tolist()[0]
+    nan = float("nan")
+    out["ise"] = float(sum(j[0] for j in joints))
+    out["iae"] = float(sum(j[1] for j in joints))
+    out["max_abs_error"] = peak if samples else nan
+    out["rms_error_after_tf"] = math.sqrt(sq_after / after) if after else nan
+    out["peak_torque"] = tau_peak if samples else nan
+    for i, (ise, iae, j_peak, j_sq_after, j_tau_peak) in enumerate(joints):
         s = f"_j{i + 1}"
-        out["ise" + s] = joints["ise"][i]
-        out["iae" + s] = joints["iae"][i]
-        out["max_abs_error" + s] = joints["peak"][i] if samples else float("nan")
-        out["rms_error_after_tf" + s] = (float(np.sqrt(joints["sq_after"][i] / after))
-                                         if after else float("nan"))
-        out["peak_torque" + s] = joints["tau_peak"][i] if samples else float("nan")
+        out["ise" + s] = ise
+        out["iae" + s] = iae
+        out["max_abs_error" + s] = j_peak if samples else nan
+        out["rms_error_after_tf" + s] = math.sqrt(j_sq_after / after) if after else nan
+        out["peak_torque" + s] = j_tau_peak if samples else nan
     out.update(_parameter_metrics(p_final, p_true, param_names))
     out["n_samples"] = int(samples)
     return out

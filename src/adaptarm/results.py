@@ -320,11 +320,12 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     ``engine`` the engine that ran it.
     """
     ctl = data.controller
-    clock = ctl.clock.view(np.ndarray)[0]  # plain fields: a record array's cost microseconds
-    count = int(clock["k"])
-    status = STATUS_MESSAGES[Status(int(clock["status"]))]
+    # Python numbers in one call (a record's field access costs a microsecond)
+    clock = dict(zip(ctl.clock.dtype.names, ctl.clock.view(np.ndarray).tolist()[0], strict=True))
+    count = clock["k"]
+    status = STATUS_MESSAGES[Status(clock["status"])]
     if status != "ok":
-        status += f" at t={float(clock['t']):.6g} s"
+        status += f" at t={clock['t']:.6g} s"
     common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],
                   status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
                   engine=engine, compile_time=compile_time)
