@@ -168,7 +168,7 @@ def test_a_released_lean_run_s_structures_come_back_equal_to_fresh_ones(configs)
     from adaptarm.simulate import compiled_loop
     from adaptarm.structures import arrays
 
-    memo = Memo()
+    memo = Memo(lend=True)
     cfg = configs[2]
     model, data, record, _ = prepare(cfg, lean=True, memo=memo)
     compiled_loop(model, data, record, cfg.simulation.duration)
@@ -185,10 +185,15 @@ def test_a_released_lean_run_s_structures_come_back_equal_to_fresh_ones(configs)
     compiled_loop(*again[:3], cfg.simulation.duration)
     assert len(compiled_loop.signatures) == builds
     memo.release(again[1])
-    memo.release(again[1])  # twice: the second is nothing
-    other = prepare(configs[4], lean=True, memo=memo)  # other sections: its own
+    memo.release(again[1])  # twice: the second is nothing (one buffer, one run)
+    first, second = (prepare(cfg, lean=True, memo=memo)[1] for _ in range(2))
+    assert first is data and second is not data
+    memo.release(first)
+    other = prepare(configs[4], lean=True, memo=memo)  # other sections: their own
     assert other[1] is not data
-    assert prepare(cfg, lean=True, memo=memo)[1] is not prepare(cfg, lean=True, memo=memo)[1]
+    keeping = Memo()  # not lending: each run's own copy, nothing held for it
+    made = [prepare(cfg, lean=True, memo=keeping)[1] for _ in range(3)]
+    assert len({id(d) for d in made}) == 3 and not keeping._lent
 
 
 def test_a_lean_batch_reusing_structures_equals_single_runs(configs):
@@ -240,7 +245,23 @@ def test_a_failing_run_or_progress_stops_the_batch_and_comes_out(configs, monkey
     with pytest.raises(RuntimeError, match="run 3 failed"):
         adaptarm.simulate_batch(configs * 10, lean=True, threads=2)
     assert len(ran) <= 4
-    monkeypatch.setattr(batch, "_run", real)
+
+    both = threading.Barrier(2, timeout=10)
+
+    def both_failing(config, lean, memo):
+        both.wait()  # both runs begun, so both fail
+        raise RuntimeError(f"seed {config.faults.seed}")
+
+    monkeypatch.setattr(batch, "_run", both_failing)  # one comes out, the other noted
+    with pytest.raises(RuntimeError, match="seed") as failed:
+        adaptarm.simulate_batch([configs[0].with_changes({"faults.seed": s}) for s in (1, 2)],
+                                lean=True, threads=2)
+    assert len(failed.value.__notes__) == 1
+    assert "another run failed too: RuntimeError: seed" in failed.value.__notes__[0]
+    monkeypatch.setattr(batch, "_Pool", type("Quiet", (batch._Pool,), {"work": lambda self: None}))
+    with pytest.raises(RuntimeError, match="threads ended with runs not done"):
+        adaptarm.simulate_batch(configs[:2], lean=True, threads=2)  # no hang
+    monkeypatch.undo()
 
     def interrupt(done, total):
         raise KeyboardInterrupt

@@ -7,8 +7,8 @@ runs several at once, each thread taking the next run when it finishes one and d
 all of it: its inputs, the loop, its result. A thread's Python work (a few percent
 of a short run) then overlaps the other threads' loops instead of stopping them all
 (measured in docs/benchmarks.md); the inputs' pieces that the runs share (made of the
-same settings sections) are made once, and a lean run's data are the buffer of a run
-finished before, reset (:class:`adaptarm.inputs.Memo`). No parallel
+same settings sections) are made once, and a lean run's data and record are the buffer
+of a run of the same sections finished before, reset (:class:`adaptarm.inputs.Memo`). No parallel
 kernel of its own to compile (a Numba ``prange`` kernel over the runs cost 80 s of
 compilation on a cold cache, a second build of the whole loop; measured in
 docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
@@ -56,7 +56,7 @@ class _Pool:
         self.todo = iter(todo)
         self.done, self.total = done, len(configs)
         self.lock = threading.Lock()
-        self.memo = Memo()  # the runs' structures made of the same sections, made once
+        self.memo = Memo(lend=True)  # pieces of the same sections made once; buffers lent
         self.news = queue.SimpleQueue()  # runs done at each chunk's end; a failure
         self.stop = False
 
@@ -134,23 +134,53 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     if not compiled:
         return results
     pool = _Pool(configs, compiled, results, lean=lean, done=done, chunk=chunk)
-    workers = [threading.Thread(target=pool.work, name=f"adaptarm-batch-{k}", daemon=True)
-               for k in range(min(int(threads or MOST_THREADS), len(compiled)))]
-    for worker in workers:
-        worker.start()
+    workers = []
     try:
-        while True:
-            news = pool.news.get()
-            if isinstance(news, BaseException):
-                raise news  # a run's exception comes out
+        for k in range(min(int(threads or MOST_THREADS), len(compiled))):
+            workers.append(threading.Thread(target=pool.work, name=f"adaptarm-batch-{k}",
+                                            daemon=True))
+            workers[-1].start()
+        while (news := _next_news(pool, workers)) != total:
             if progress is not None:
                 progress(news, total)
-            if news == total:
-                break
-    except BaseException:
+        if progress is not None:
+            progress(total, total)
+    except BaseException as exc:
         pool.stop = True  # the runs not begun are not; those running finish
-        raise
-    finally:
         for worker in workers:
-            worker.join()
+            if worker.ident is not None:
+                worker.join()
+        _note_other_failures(exc, pool)
+        raise
+    for worker in workers:
+        worker.join()
     return results
+
+
+def _next_news(pool, workers):
+    """The next runs-done count the pool posts; a run's exception is raised."""
+    while True:
+        try:
+            news = pool.news.get(timeout=1.0)
+        except queue.Empty:
+            if any(worker.is_alive() for worker in workers):
+                continue
+            try:  # they may have posted just before ending
+                news = pool.news.get_nowait()
+            except queue.Empty:
+                raise RuntimeError("simulate_batch: its threads ended with runs not done "
+                                   f"({pool.done} of {pool.total})") from None
+        if isinstance(news, BaseException):
+            raise news  # a run's exception comes out
+        return news
+
+
+def _note_other_failures(exc: BaseException, pool) -> None:
+    """Add to ``exc`` a note for each other run that failed (their threads have ended)."""
+    while True:
+        try:
+            news = pool.news.get_nowait()
+        except queue.Empty:
+            return
+        if isinstance(news, BaseException) and news is not exc:
+            exc.add_note(f"another run failed too: {type(news).__name__}: {news}")

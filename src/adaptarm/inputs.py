@@ -93,22 +93,28 @@ class Memo:
     run whose sections are the same as the run before's takes that run's piece: the
     model's (constant: the loop never writes it) as it is, the data's (mutable) as a
     copy. A batch's runs typically differ in a field or two (a seed, a gain), so most
-    pieces are shared. One entry a piece, so its memory is that of one run. Threads
-    may share one: a race only builds a piece again.
+    pieces are shared. One entry a piece, so its memory is that of one run (and, when
+    lending, of the runs lent and released). Threads may share one: a race only builds
+    a piece again.
 
-    A lean run's data and record are one buffer (:class:`~adaptarm.structures.Packed`):
-    once its result is out (which keeps nothing of them), :meth:`release` hands them
-    back, and the next run with the same template takes them reset to it (one copy of
-    the buffer, instead of a copy of each of its 25 arrays).
+    A lean run's data and record are one buffer (:class:`~adaptarm.structures.Packed`).
+    With ``lend=True`` (:func:`adaptarm.simulate_batch`'s memo) they are lent: once the
+    run's result is out (a lean result keeps copies only), the caller hands them back
+    with :meth:`release`, and the next run of the same template takes them reset to it
+    (one copy of the buffer, instead of a copy of each of its 25 arrays). Without, each
+    run gets a copy of its own and owes nothing.
     """
 
-    def __init__(self):
+    def __init__(self, *, lend: bool = False):
+        self.lend = bool(lend)
         self._last = {}
         self._lent = {}    # id(data) -> (template, packed), while its run runs
         self._spare = []   # (template, packed) of finished lean runs
 
     def fresh(self, template: Packed) -> Packed:
-        """A copy of ``template``: a released one reset to it, or a new one."""
+        """A copy of ``template``: a released one reset to it, or a new one (lent if lending)."""
+        if not self.lend:
+            return clone(template)
         while True:
             try:
                 was, packed = self._spare.pop()
@@ -122,9 +128,10 @@ class Memo:
         return packed
 
     def release(self, data) -> None:
-        """Take back the structures of a finished lean run, ``data`` its :class:`Data`.
+        """Take back the lent structures of a finished lean run, ``data`` its :class:`Data`.
 
-        Nothing of them may be used afterwards (a lean result keeps copies only).
+        Once, when the run's result is out: nothing of them may be used afterwards, as
+        the next run takes them. Structures not lent (or already released) are ignored.
         """
         lent = self._lent.pop(id(data), None)
         if lent is not None:
@@ -280,8 +287,10 @@ def prepare(cfg, *, lean: bool = False,
     memo : Memo, optional
         Structures of the run before, shared (the model's) or copied (the data and the
         record) where they are made of the same sections: the same structures, made in
-        a fraction of the time (:func:`adaptarm.simulate_batch`). A lean run's data and
-        record may be ones :meth:`Memo.release` handed back, reset.
+        a fraction of the time (:func:`adaptarm.simulate_batch`). A memo that lends
+        (``Memo(lend=True)``) may give a lean run the data and record of a run that
+        :meth:`Memo.release` handed back, reset; the caller then releases these once
+        the run's result is out.
 
     Returns
     -------

@@ -93,7 +93,7 @@ def pack(parts: tuple) -> Packed:
         size = -(-size // PACK_ALIGN) * PACK_ALIGN
         offsets.append(size)
         size += a.nbytes
-    buffer = np.zeros(size, np.uint8)
+    buffer = _aligned(size)
     for a, off in zip(leaves, offsets, strict=True):
         buffer[off:off + a.nbytes] = np.frombuffer(a.tobytes(), np.uint8)
     return _views(parts, buffer, tuple(offsets))
@@ -101,13 +101,22 @@ def pack(parts: tuple) -> Packed:
 
 def clone(packed: Packed) -> Packed:
     """A copy of a :class:`Packed`, in a buffer of its own."""
-    return _views(packed.parts, packed.buffer.copy(), packed.offsets)
+    buffer = _aligned(packed.buffer.size)
+    np.copyto(buffer, packed.buffer)
+    return _views(packed.parts, buffer, packed.offsets)
 
 
 def reset(packed: Packed, template: Packed) -> Packed:
     """``packed`` made equal to ``template`` (a :func:`clone` of it) in place; returns it."""
     np.copyto(packed.buffer, template.buffer)
     return packed
+
+
+def _aligned(size: int) -> np.ndarray:
+    """Zeros, ``size`` bytes, from an address that is a multiple of :data:`PACK_ALIGN`."""
+    raw = np.zeros(size + PACK_ALIGN, np.uint8)
+    start = -raw.__array_interface__["data"][0] % PACK_ALIGN
+    return raw[start:start + size]
 
 
 def _views(parts, buffer, offsets) -> Packed:
