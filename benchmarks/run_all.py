@@ -3,7 +3,8 @@
 Runs bench_loop (compiled vs interpreted, the supervisor's share), bench_c (the plain C
 measuring stick), bench_fd (one forward-dynamics call: specialized C, generic C,
 Numba), bench_batch (1 vs 2 cores, first result, memory per run), bench_batch_lean
-(a batch's throughput against the single run's), bench_sweep (local
+(a batch's throughput against the single run's), bench_batch_parts (where a batch
+run's time goes), bench_sweep (local
 vs Dask) and bench_step (the step API, paper arm and 7-DoF Panda), each in its own
 process, and prints their ratios.
 ``--quick`` runs the batch benchmark on 1,000 runs instead of 10,000.
@@ -21,6 +22,7 @@ def main():
     for script, args in (("bench_loop.py", []), ("bench_c.py", []), ("bench_fd.py", []),
                          ("bench_batch.py", ["--runs", "1000"] if quick else []),
                          ("bench_batch_lean.py", ["--sets", "10"] if quick else []),
+                         ("bench_batch_parts.py", ["--batches", "5"] if quick else []),
                          ("bench_sweep.py", []), ("bench_step.py", [])):
         print(f"== {script} {' '.join(args)}", flush=True)
         subprocess.run([sys.executable, str(HERE / script), *args], check=True)
