@@ -107,7 +107,9 @@ def test_the_robot_inputs_cache_gives_each_run_its_own_arrays():
 
 @pytest.mark.parametrize("kwargs,field", [({"threads": 0}, "threads"),
                                           ({"threads": 10**6}, "threads"),
-                                          ({"chunk": 0}, "chunk")])
+                                          ({"threads": True}, "threads"),
+                                          ({"chunk": 0}, "chunk"),
+                                          ({"chunk": True}, "chunk")])
 def test_batch_arguments_out_of_range_name_the_argument(configs, kwargs, field):
     with pytest.raises(ValueError, match=rf"^{field}: .*allowed"):
         adaptarm.simulate_batch(configs[:1], **kwargs)
@@ -125,6 +127,13 @@ def test_batch_arguments_of_the_wrong_kind_name_the_argument(configs):
         adaptarm.simulate_batch(5)
     with pytest.raises(ValueError, match="^lean: "):
         adaptarm.simulate_batch(configs[:1], lean=1)
+    for one in (configs[0], {"name": "x"}, "paper-5.2"):  # not iterated into nonsense
+        with pytest.raises(ValueError, match=r"^configs: a \w+; allowed: a sequence"):
+            adaptarm.simulate_batch(one)
+    with pytest.raises(ValueError, match=r"^progress: .*progress\(done, total\)"):
+        adaptarm.simulate_batch(configs[:1], progress=lambda done: None)  # before any run
+    (res,) = adaptarm.simulate_batch(configs[:1], lean=np.True_)  # numpy's bool is a bool
+    assert res.arrays is None
 
 
 def test_memo_gives_the_structures_prepare_makes(configs):
@@ -242,9 +251,12 @@ def test_a_failing_run_or_progress_stops_the_batch_and_comes_out(configs, monkey
         return real(config, lean, memo)
 
     monkeypatch.setattr(batch, "_run", failing)
-    with pytest.raises(RuntimeError, match="run 3 failed"):
+    with pytest.raises(RuntimeError, match="run 3 failed") as failed:
         adaptarm.simulate_batch(configs * 10, lean=True, threads=2)
     assert len(ran) <= 4
+    index = next(i for i, c in enumerate(configs * 10) if c is ran[2])
+    assert failed.value.__notes__[0] == (f"in simulate_batch's run configs[{index}] "
+                                         f"(name {ran[2].name!r})")
 
     both = threading.Barrier(2, timeout=10)
 
@@ -256,8 +268,8 @@ def test_a_failing_run_or_progress_stops_the_batch_and_comes_out(configs, monkey
     with pytest.raises(RuntimeError, match="seed") as failed:
         adaptarm.simulate_batch([configs[0].with_changes({"faults.seed": s}) for s in (1, 2)],
                                 lean=True, threads=2)
-    assert len(failed.value.__notes__) == 1
-    assert "another run failed too: RuntimeError: seed" in failed.value.__notes__[0]
+    assert len(failed.value.__notes__) == 2  # its run, and the other failure
+    assert "another run failed too: RuntimeError: seed" in failed.value.__notes__[1]
     monkeypatch.setattr(batch, "_Pool", type("Quiet", (batch._Pool,), {"work": lambda self: None}))
     with pytest.raises(RuntimeError, match="threads ended with runs not done"):
         adaptarm.simulate_batch(configs[:2], lean=True, threads=2)  # no hang

@@ -28,8 +28,9 @@ from adaptarm.inputs import Memo
 from adaptarm.results import result_of_run
 from adaptarm.simulate import compiled_loop, simulate
 
-#: Most threads a batch may use: this machine's cores.
-MOST_THREADS = os.cpu_count() or 1
+#: Most threads a batch may use: the cores this process may run on.
+MOST_THREADS = (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+                else os.cpu_count()) or 1
 
 
 def _run(config, lean: bool, memo):
@@ -71,6 +72,8 @@ class _Pool:
                 self.results[i] = _run(self.configs[i], self.lean, self.memo)
             except BaseException as exc:  # noqa: BLE001 (handed to the caller's thread)
                 self.stop = True
+                exc.add_note(f"in simulate_batch's run configs[{i}] "
+                             f"(name {self.configs[i].name!r})")
                 self.news.put(exc)
                 return
             with self.lock:  # in order: progress never goes back
@@ -95,7 +98,8 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     chunk : int
         Runs between two calls of ``progress`` (>= 1).
     progress : callable, optional
-        ``progress(done, total)`` in runs, every ``chunk`` runs finished and at the end.
+        ``progress(done, total)`` in runs, every ``chunk`` runs finished and at the end,
+        from the caller's thread.
 
     Returns
     -------
@@ -106,20 +110,16 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     ValueError
         If ``threads`` or ``chunk`` is out of range, or an argument is of the wrong kind
         (:func:`adaptarm.engine.check_arguments`).
-    """
-    from adaptarm.engine import check_arguments
 
-    most = MOST_THREADS
-    if threads is not None and not (isinstance(threads, Integral) and 1 <= threads <= most):
-        raise ValueError(f"threads: {threads!r}; allowed: an integer in [1, {most}]")
-    if not (isinstance(chunk, Integral) and chunk >= 1):
-        raise ValueError(f"chunk: {chunk!r}; allowed: an integer >= 1")
-    try:
-        configs = list(configs)
-    except TypeError:
-        raise ValueError(f"configs: a {type(configs).__name__}; allowed: a sequence of "
-                         "adaptarm.Config") from None
-    check_arguments(configs=configs, progress=progress, lean=lean)
+    Notes
+    -----
+    A run's exception (with a note naming its config), or one of ``progress``
+    (Ctrl-C's ``KeyboardInterrupt`` too), stops the batch and comes out: the runs not
+    begun are not run, and the runs in flight finish first, as a compiled run cannot
+    be stopped midway (a second Ctrl-C leaves them to their threads at once).
+    """
+    configs = _checked(configs, threads=threads, chunk=chunk, progress=progress, lean=lean)
+    lean = bool(lean)
     results: list = [None] * len(configs)
     total, done = len(configs), 0
     compiled = []
@@ -147,14 +147,44 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             progress(total, total)
     except BaseException as exc:
         pool.stop = True  # the runs not begun are not; those running finish
-        for worker in workers:
-            if worker.ident is not None:
-                worker.join()
+        try:
+            for worker in workers:
+                if worker.ident is not None:
+                    worker.join()
+        except KeyboardInterrupt:  # a second Ctrl-C: no more waiting (daemon threads)
+            pass
         _note_other_failures(exc, pool)
         raise
     for worker in workers:
         worker.join()
     return results
+
+
+def _checked(configs, *, threads, chunk, progress, lean) -> list:
+    """The configs as a list, once :func:`simulate_batch`'s arguments are checked.
+
+    A ValueError names the first wrong one.
+    """
+    from adaptarm.config import Config
+    from adaptarm.engine import check_arguments
+
+    def integer(x):
+        return isinstance(x, Integral) and not isinstance(x, bool)
+
+    most = MOST_THREADS
+    if threads is not None and not (integer(threads) and 1 <= threads <= most):
+        raise ValueError(f"threads: {threads!r}; allowed: an integer in [1, {most}]")
+    if not (integer(chunk) and chunk >= 1):
+        raise ValueError(f"chunk: {chunk!r}; allowed: an integer >= 1")
+    try:
+        if isinstance(configs, (Config, dict, str, bytes)):
+            raise TypeError
+        configs = list(configs)
+    except TypeError:
+        raise ValueError(f"configs: a {type(configs).__name__}; allowed: a sequence of "
+                         "adaptarm.Config (a list of one for one run)") from None
+    check_arguments(configs=configs, progress=progress, lean=lean)
+    return configs
 
 
 def _next_news(pool, workers):

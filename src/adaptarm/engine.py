@@ -6,7 +6,10 @@ of the compiled loop is :mod:`adaptarm.precompile`.
 
 from __future__ import annotations
 
+import inspect
 from typing import NamedTuple
+
+import numpy as np
 
 from adaptarm import precompile
 from adaptarm.plants import compiles
@@ -132,9 +135,20 @@ def check_arguments(config=None, *, progress=None, lean=False, configs=None) -> 
             raise ValueError(f"{name}: a {type(cfg).__name__}; allowed: an adaptarm.Config "
                              "(adaptarm.load_scenario, Config.from_toml, "
                              "Config.model_validate)")
-    if progress is not None and not callable(progress):
+    if progress is not None and not (callable(progress) and _takes_two(progress)):
         raise ValueError(f"progress: {progress!r}; allowed: None or a callable "
                          "progress(done, total)")
-    if not isinstance(lean, bool):
+    if not isinstance(lean, (bool, np.bool_)):
         raise ValueError(f"lean: {lean!r}; allowed: True or False")
+
+
+def _takes_two(fn) -> bool:
+    """Whether ``fn(done, total)`` binds (True where its signature cannot be read)."""
+    try:
+        inspect.signature(fn).bind(0, 0)
+    except TypeError:
+        return False
+    except ValueError:  # no signature (some builtins)
+        return True
+    return True
 

@@ -156,6 +156,7 @@ def simulate(config, *, progress=None, lean: bool = False):
     from adaptarm.inputs import prepare
 
     check_arguments(config, progress=progress, lean=lean)
+    lean = bool(lean)
     t_start = time.perf_counter()
     model, data, record, meta = prepare(config, lean=lean)
     if config.simulation.plant == "mujoco":
