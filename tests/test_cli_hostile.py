@@ -265,3 +265,21 @@ def test_a_link_inertia_that_is_not_a_rigid_body_is_an_error_line(tmp_path):
         "robot.true_values", "robot.events.0.true_values"]
     assert all("'panda_link1'" in line and "not positive semi-definite" in line
                for line in lines)
+
+
+def test_an_interrupted_sweep_says_what_is_kept_and_how_to_resume(tmp_path, monkeypatch):
+    """Ctrl-C in a sweep: the KeyboardInterrupt goes on (exit 130 from the console), after
+    one line saying the chunks written are kept and the same command resumes."""
+    import adaptarm.sweep.runner as runner
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runner, "run_sweep", interrupted)
+    sweep = tmp_path / "s.toml"
+    sweep.write_text('base = "paper-5.2"\n[[grid]]\nfield = "faults.seed"\nvalues = [1, 2]\n')
+    r = CliRunner().invoke(app, ["sweep", str(sweep), "--out", str(tmp_path / "o[red]x")])
+    assert isinstance(r.exception, KeyboardInterrupt) or r.exit_code in (1, 130)
+    assert r.stderr.strip().splitlines()[-1] == (
+        f"warning: interrupted: the chunks already written to {tmp_path / 'o[red]x'} are "
+        "kept; rerun the same command to resume")

@@ -94,16 +94,21 @@ def sweep(
     if dry_run:
         _dry_run(sweep_file, out, scheduler, dask_local)
         return
-    with progress_bar("sweep", 1, counts=True) as update:
-        try:
-            summary = run_sweep(sweep_file, out, scheduler=scheduler, dask_local=dask_local,
-                                keep=keep, progress=update)
-        except ValueError as exc:
-            fail(exc)
-        except OSError as exc:  # the disk filled up, a folder vanished: what landed stays
-            fail([f"--out {out}: cannot write {exc.filename or 'there'} "
-                  f"({exc.strerror or exc}); the chunks already written are kept: rerun "
-                  "to resume"])
+    try:
+        with progress_bar("sweep", 1, counts=True) as update:
+            try:
+                summary = run_sweep(sweep_file, out, scheduler=scheduler,
+                                    dask_local=dask_local, keep=keep, progress=update)
+            except ValueError as exc:
+                fail(exc)
+            except OSError as exc:  # the disk filled up, a folder vanished: what landed stays
+                fail([f"--out {out}: cannot write {exc.filename or 'there'} "
+                      f"({exc.strerror or exc}); the chunks already written are kept: "
+                      "rerun to resume"])
+    except KeyboardInterrupt:
+        warn(f"interrupted: the chunks already written to {out} are kept; rerun the same "
+             "command to resume")
+        raise
     for note in summary["notes"]:
         warn(note)
     _report(summary, out)
