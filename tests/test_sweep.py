@@ -226,3 +226,79 @@ def test_sweep_over_an_event_on_a_urdf_arm(tmp_path):
     with pytest.raises(ValueError, match="allowed: 0..0"):
         adaptarm.load_scenario("ur5-payload").with_changes(
             {"robot.events.3.true_values.tool_mass": 1.0})
+
+
+@pytest.mark.skipif(adaptarm.batch.MOST_THREADS < 2, reason="one core: nothing side by side")
+def test_a_local_sweep_runs_its_chunks_side_by_side(tmp_path):
+    """chunk = 1 keeps every core busy: a chunk a core at once, each batch one thread;
+    one chunk alone takes all the cores; the table is the chunking's own either way."""
+    from adaptarm.batch import MOST_THREADS
+    from adaptarm.sweep.chunk import run_chunk
+
+    lock, now, most, threads = threading.Lock(), [0], [0], []
+
+    def counted(text, base_toml, ids, lean, n_threads, stop):
+        with lock:
+            now[0] += 1
+            most[0] = max(most[0], now[0])
+            threads.append(n_threads)
+        time.sleep(0.05)  # long enough for the other chunk to begin
+        try:
+            return run_chunk(text, base_toml, ids, lean, n_threads, stop)
+        finally:
+            with lock:
+                now[0] -= 1
+
+    one = run_sweep(write_spec(tmp_path, chunk=1), tmp_path / "ones", task=counted)["table"]
+    assert most[0] == MOST_THREADS and set(threads) == {1}
+    most[0], threads[:] = 0, []
+    whole = run_sweep(write_spec(tmp_path, chunk=18, name="w.toml"), tmp_path / "whole",
+                      task=counted)["table"]
+    assert most[0] == 1 and threads == [MOST_THREADS]
+    pd.testing.assert_frame_equal(one.drop(columns=list(TIMING)),
+                                  whole.drop(columns=list(TIMING)))
+
+
+def test_ctrl_c_in_a_local_sweep_stops_its_chunks_and_keeps_the_landed(tmp_path):
+    """A KeyboardInterrupt in the sweep (here from a chunk's task, as Ctrl-C reaches the
+    caller's thread) comes out after the chunks in flight saw their stop event; the
+    chunks landed before it are kept and a rerun completes the table."""
+    from adaptarm.sweep.chunk import run_chunk
+
+    saw, calls = [], []
+
+    def interrupted(text, base_toml, ids, lean, n_threads, stop):
+        calls.append(ids[0])
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        if len(calls) > 3:  # in flight when it came: stopped
+            saw.append(stop.wait(10))
+        return run_chunk(text, base_toml, ids, lean, n_threads, stop)
+
+    out = tmp_path / "o"
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(write_spec(tmp_path, chunk=2), out, task=interrupted)
+    assert all(saw) and time.perf_counter() - t0 < 8
+    kept = sorted((out / "parts").glob("chunk-*.parquet"))
+    assert 1 <= len(kept) <= 3
+    again = run_sweep(write_spec(tmp_path, chunk=2), out)
+    assert again["computed"] == 9 - len(kept)
+    assert len(again["table"]) == 18 and (again["table"]["status"] == "ok").all()
+
+
+def test_a_batch_stops_when_its_stop_event_is_set():
+    """simulate_batch(stop=event): no run begins after it is set, BatchStopped comes out."""
+    from adaptarm.batch import BatchStopped
+
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.05})
+    stop = threading.Event()
+    stop.set()
+    with pytest.raises(BatchStopped, match="stopped with 0 of 3 runs done"):
+        adaptarm.simulate_batch([cfg] * 3, lean=True, stop=stop)
+    stop.clear()
+    with pytest.raises(BatchStopped, match="stopped with [1-9]"):
+        adaptarm.simulate_batch([cfg] * 40, lean=True, chunk=1, stop=stop,
+                                progress=lambda done, total: stop.set())
+    stop.clear()
+    assert len(adaptarm.simulate_batch([cfg] * 3, lean=True, stop=stop)) == 3

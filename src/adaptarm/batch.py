@@ -28,6 +28,13 @@ from adaptarm.inputs import Memo
 from adaptarm.results import result_of_run
 from adaptarm.simulate import compiled_loop, simulate
 
+
+class BatchStopped(Exception):
+    """:func:`simulate_batch` ended early: its ``stop`` event was set."""
+
+
+_STOPPED = object()  # posted by a thread that saw the stop event
+
 #: Most threads a batch may use: the cores this process may run on.
 MOST_THREADS = (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
                 else os.cpu_count()) or 1
@@ -52,8 +59,9 @@ def _run(config, lean: bool, memo):
 class _Pool:
     """What a batch's threads share: the runs left, the results, the runs done."""
 
-    def __init__(self, configs, todo, results, *, lean, done, chunk):
+    def __init__(self, configs, todo, results, *, lean, done, chunk, stop_event):
         self.configs, self.results, self.lean, self.chunk = configs, results, lean, chunk
+        self.stop_event = stop_event
         self.todo = iter(todo)
         self.done, self.total = done, len(configs)
         self.lock = threading.Lock()
@@ -64,6 +72,9 @@ class _Pool:
     def work(self) -> None:
         """A thread's part: the next run not begun, until none is left or one failed."""
         while not self.stop:
+            if self.stop_event is not None and self.stop_event.is_set():
+                self.news.put(_STOPPED)
+                return
             with self.lock:
                 i = next(self.todo, None)
             if i is None:
@@ -83,7 +94,7 @@ class _Pool:
 
 
 def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
-                   chunk: int = 256, progress=None) -> list:
+                   chunk: int = 256, progress=None, stop=None) -> list:
     """Run many configurations; returns one result per config, in order.
 
     Parameters
@@ -100,6 +111,9 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
     progress : callable, optional
         ``progress(done, total)`` in runs, every ``chunk`` runs finished and at the end,
         from the caller's thread.
+    stop : threading.Event, optional
+        Set from another thread, it stops the batch: no run begins after it, and the
+        call raises :class:`BatchStopped` once the runs in flight end.
 
     Returns
     -------
@@ -127,24 +141,32 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         if runs_compiled(cfg):
             compiled.append(i)
             continue
+        if stop is not None and stop.is_set():
+            raise BatchStopped(f"simulate_batch: stopped with {done} of {total} runs done")
         results[i] = simulate(cfg, lean=lean)  # one after the other (module docstring)
         done += 1
         if progress is not None and (done % chunk == 0 or done == total):
             progress(done, total)
-    if not compiled:
-        return results
-    pool = _Pool(configs, compiled, results, lean=lean, done=done, chunk=chunk)
+    if compiled:
+        pool = _Pool(configs, compiled, results, lean=lean, done=done, chunk=chunk,
+                     stop_event=stop)
+        _run_pool(pool, min(int(threads or MOST_THREADS), len(compiled)), progress)
+    return results
+
+
+def _run_pool(pool, threads: int, progress) -> None:
+    """Run ``pool``'s runs on ``threads`` threads; progress and failures as documented."""
     workers = []
     try:
-        for k in range(min(int(threads or MOST_THREADS), len(compiled))):
+        for k in range(threads):
             workers.append(threading.Thread(target=pool.work, name=f"adaptarm-batch-{k}",
                                             daemon=True))
             workers[-1].start()
-        while (news := _next_news(pool, workers)) != total:
+        while (news := _next_news(pool, workers)) != pool.total:
             if progress is not None:
-                progress(news, total)
+                progress(news, pool.total)
         if progress is not None:
-            progress(total, total)
+            progress(pool.total, pool.total)
     except BaseException as exc:
         pool.stop = True  # the runs not begun are not; those running finish
         try:
@@ -157,7 +179,6 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         raise
     for worker in workers:
         worker.join()
-    return results
 
 
 def _checked(configs, *, threads, chunk, progress, lean) -> list:
@@ -200,6 +221,9 @@ def _next_news(pool, workers):
             except queue.Empty:
                 raise RuntimeError("simulate_batch: its threads ended with runs not done "
                                    f"({pool.done} of {pool.total})") from None
+        if news is _STOPPED:
+            raise BatchStopped(f"simulate_batch: stopped with {pool.done} of {pool.total} "
+                               "runs done")
         if isinstance(news, BaseException):
             raise news  # a run's exception comes out
         return news

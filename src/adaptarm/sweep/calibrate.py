@@ -6,15 +6,17 @@ its axes) through the chunk function the sweep uses, in this process:
 1. one run, twice: the first pays the loading (or compiling) of the compiled loop,
    the second is warm;
 2. up to :data:`MAX_BATCHES` batches of up to one chunk of sampled runs each, as the
-   sweep would run them (all cores for the local path, one thread for a Dask
-   worker), as many as fit the time budget;
+   sweep would run them (one thread: a Dask worker's chunk, or one of the local
+   path's chunks, which run a core each side by side), as many as fit the time
+   budget;
 3. the writing and reading of one chunk's table (the part file, and its share of
    metrics.parquet);
 4. for Dask, one chunk in a fresh Python process: a worker's import and loading of the
    compiled loop, which every worker pays (at once, on the cores they share).
 
 The estimate is then: loading + chunks x (time of a chunk + its files), the chunks
-divided over the Dask workers (at most the cores they share here), plus a cluster's
+divided over this machine's cores (local) or the Dask workers (at most the cores they
+share here), plus a cluster's
 start-up (:data:`CLUSTER_START_S` + :data:`WORKER_START_S` per worker, measured on
 the project's 2-core machine) for ``--dask-local``.
 """
@@ -60,7 +62,7 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     base : Config
         The base config with ``[set]``.
     workers : int, optional
-        Dask workers (one thread each); None: the local path (all cores).
+        Dask workers (one thread each); None: the local path (a chunk a core).
     local_cluster : bool
         The workers are a local cluster started for the sweep (``--dask-local``).
     budget_s : float
@@ -86,16 +88,18 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
         raise ValueError(f"workers: {workers!r}; allowed: an integer >= 1")
     if not (isinstance(budget_s, int | float) and budget_s > 0):
         raise ValueError(f"budget_s: {budget_s!r}; allowed: > 0")
+    from adaptarm.batch import MOST_THREADS
+
     task = task or run_chunk
-    threads = 1 if workers is not None else None
+    threads = 1  # a chunk's batch, locally as on a Dask worker
     base_toml = base.to_toml()
     first = _spread(spec.n_runs, 1)
     _, t_first = _timed(task, text, base_toml, first, True, threads)
     _, t_warm = _timed(task, text, base_toml, first, True, threads)
-    cores = os.cpu_count() or 1
+    cores = MOST_THREADS
     size = min(spec.chunk, spec.n_runs)
     k = int(min(size, max(min(size, cores), budget_s / max(t_warm, 1e-6))))
-    guess = t_warm * k / (1 if workers else min(cores, k))
+    guess = t_warm * k
     batches = int(min(MAX_BATCHES, spec.n_chunks, max(1, budget_s / max(guess, 1e-6))))
     ids = _spread(spec.n_runs, k * batches)
     times, frames = [], []
@@ -106,7 +110,7 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     per_run = float(np.mean(times))
     io = min(_io_seconds(frames[0], size) for _ in range(2))
     chunk_s = per_run * size + (TASK_OVERHEAD_S if workers else 0.0)
-    parallel = min(workers, cores) if workers else 1
+    parallel = min(workers or cores, cores, spec.n_chunks)
     load = max(0.0, t_first - t_warm)
     if workers:  # each worker is a fresh process: it pays the loading whatever we did here
         cold = _cold_start(text, base_toml, first) - t_warm
@@ -159,8 +163,8 @@ def _io_seconds(df, size: int) -> float:
 def estimate_seconds(spec, base, cores: int | None = None, *, text: str | None = None) -> float:
     """The estimated wall time [s] of the local path (see :func:`estimate`).
 
-    ``cores`` is accepted for compatibility; the calibration measures the cores'
-    effect itself. ``text`` is the sweep file's text (default: the spec's JSON form).
+    ``cores`` is accepted for compatibility; the local path uses every core this
+    process may run on. ``text`` is the sweep file's text (default: the spec's JSON form).
     """
     del cores
     if text is None:

@@ -59,8 +59,11 @@ def _landed(out: Path, ci: int, df, digest: str) -> None:
 
 
 def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress,
-             finished) -> dict:
-    """Run the chunks of ``todo`` and write each as it lands; counts of computed, failed."""
+             finished, n_todo) -> dict:
+    """Run the ``n_todo`` chunks of ``todo``, writing each as it lands.
+
+    Returns the counts of chunks computed and failed.
+    """
     from adaptarm.sweep.store import combine, part_path, write_part
 
     counts = {"computed": 0, "failed": 0}
@@ -90,14 +93,61 @@ def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress
         for item in stream(client, task, lambda ci, ids: (text, base_toml, list(ids), True, 1),
                            todo):
             landed(*item)
-    else:
-        for ci, ids in todo:
-            try:
-                df, reason = task(text, base_toml, ids), None
-            except Exception as exc:  # noqa: BLE001 - recorded as the chunk's failure
-                df, reason = None, f"{type(exc).__name__}: {exc}"[:500]
-            landed(ci, ids, df, reason)
+    else:  # closed at once on an exception here too (Ctrl-C): its chunks stop
+        from adaptarm.batch import MOST_THREADS
+
+        side = max(1, min(MOST_THREADS, n_todo))  # chunks at once; their batches' threads:
+        each = max(1, MOST_THREADS // side)       # all the cores when fewer chunks than cores
+        with contextlib.closing(_local(
+                task, lambda ids, stop: (text, base_toml, list(ids), True, each, stop),
+                todo, threads=side)) as items:
+            for item in items:
+                landed(*item)
     return counts
+
+
+def _local(task, args_of, todo, *, threads: int | None = None):
+    """Run ``task(*args_of(ids, stop))`` for each chunk here, side by side; yield as they end.
+
+    ``threads`` chunks at once (default: one a core, each a single-threaded batch), so
+    the cores stay busy across the chunks' ends, whatever the chunk size. Yields
+    ``(ci, ids, DataFrame or None, reason or None)`` in the caller's thread. On an
+    exception there (Ctrl-C), the chunks in flight are stopped (``stop``: no run of
+    theirs begins after it) and their runs in flight end before it comes out.
+    """
+    import threading
+    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+
+    from adaptarm.batch import MOST_THREADS
+
+    threads = threads or MOST_THREADS
+    stop, pending, running = threading.Event(), iter(todo), {}
+    pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="adaptarm-sweep")
+
+    def submit() -> None:
+        item = next(pending, None)
+        if item is not None:
+            running[pool.submit(task, *args_of(item[1], stop))] = item
+
+    try:
+        for _ in range(threads):
+            submit()
+        while running:
+            done, _ = wait(running, timeout=1.0, return_when=FIRST_COMPLETED)
+            for future in done:
+                ci, ids = running.pop(future)
+                try:
+                    df, reason = future.result(), None
+                except Exception as exc:  # noqa: BLE001 - recorded as the chunk's failure
+                    df, reason = None, f"{type(exc).__name__}: {exc}"[:500]
+                yield ci, ids, df, reason
+                submit()
+    finally:
+        stop.set()
+        try:
+            pool.shutdown(wait=True, cancel_futures=True)
+        except KeyboardInterrupt:  # a second Ctrl-C: no more waiting
+            pass
 
 
 def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | None = None,
@@ -156,12 +206,14 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         clean(out)
         done, notes = finished_parts(out, spec, digest)
         todo = ((ci, ids) for ci, ids in chunks(spec) if ci not in done)
+        n_todo = spec.n_chunks - len(done)
         finished = sum(len(spec.chunk_ids(ci)) for ci in done)
         if progress is not None:
             progress(finished, spec.n_runs)
         with _cluster(address, dask_local) as client:
             counts = _compute(spec, text, base.to_toml(), todo, out, digest, client=client,
-                              task=task or run_chunk, progress=progress, finished=finished)
+                              task=task or run_chunk, progress=progress, finished=finished,
+                              n_todo=n_todo)
         table = combine(out)
         kept = _keep(spec, base, table, out, k) if k else []
     return {"runs": spec.n_runs, **counts, "table": table, "kept": kept, "notes": notes,
