@@ -2,7 +2,7 @@
 
 Usage: ``python benchmarks/bench_sweep.py`` (examples/sweep_mc_masses.toml, each into
 a fresh temporary folder). Prints runs/s for both and the Dask overhead
-(1 - dask rate / local rate). The local run uses all cores through the batch engine;
+(1 - dask rate / local rate). The local run uses all cores (its chunks side by side);
 the Dask cluster has 2 single-threaded workers; the cluster's start is not counted.
 """
 
