@@ -230,60 +230,106 @@ def test_sweep_over_an_event_on_a_urdf_arm(tmp_path):
 
 @pytest.mark.skipif(adaptarm.batch.MOST_THREADS < 2, reason="one core: nothing side by side")
 def test_a_local_sweep_runs_its_chunks_side_by_side(tmp_path):
-    """chunk = 1 keeps every core busy: a chunk a core at once, each batch one thread;
-    one chunk alone takes all the cores; the table is the chunking's own either way."""
+    """chunk = 1 keeps every core busy: a chunk a core at once, their batches sharing the
+    cores' slots; one chunk alone takes all the cores; the table is the same either way."""
     from adaptarm.batch import MOST_THREADS
     from adaptarm.sweep.chunk import run_chunk
 
-    lock, now, most, threads = threading.Lock(), [0], [0], []
+    lock, now, most, calls = threading.Lock(), [0], [0], []
 
-    def counted(text, base_toml, ids, lean, n_threads, stop):
+    def counted(text, base_toml, ids, lean, n_threads, stop, slots):
         with lock:
             now[0] += 1
             most[0] = max(most[0], now[0])
-            threads.append(n_threads)
-        time.sleep(0.05)  # long enough for the other chunk to begin
+            calls.append((n_threads, slots))
+        time.sleep(0.05)  # long enough for the other chunks to begin
         try:
-            return run_chunk(text, base_toml, ids, lean, n_threads, stop)
+            return run_chunk(text, base_toml, ids, lean, n_threads, stop=stop, slots=slots)
         finally:
             with lock:
                 now[0] -= 1
 
     one = run_sweep(write_spec(tmp_path, chunk=1), tmp_path / "ones", task=counted)["table"]
-    assert most[0] == MOST_THREADS and set(threads) == {1}
-    most[0], threads[:] = 0, []
+    assert most[0] == min(MOST_THREADS, 18) and {n for n, _ in calls} == {MOST_THREADS}
+    assert len({id(slots) for _, slots in calls}) == 1  # one set of slots for all
+    most[0], calls[:] = 0, []
     whole = run_sweep(write_spec(tmp_path, chunk=18, name="w.toml"), tmp_path / "whole",
                       task=counted)["table"]
-    assert most[0] == 1 and threads == [MOST_THREADS]
+    assert most[0] == 1 and [n for n, _ in calls] == [MOST_THREADS]
     pd.testing.assert_frame_equal(one.drop(columns=list(TIMING)),
                                   whole.drop(columns=list(TIMING)))
 
 
+def test_batches_sharing_slots_run_no_more_runs_at_once_than_slots(monkeypatch):
+    """simulate_batch(slots=...): two batches of two threads each, one slot between them:
+    one run at a time in all, and the results are the single runs'."""
+    import adaptarm.batch as batch
+
+    lock, now, most = threading.Lock(), [0], [0]
+    real = batch._run
+
+    def counted(config, lean, memo):
+        with lock:
+            now[0] += 1
+            most[0] = max(most[0], now[0])
+        try:
+            time.sleep(0.01)
+            return real(config, lean, memo)
+        finally:
+            with lock:
+                now[0] -= 1
+
+    monkeypatch.setattr(batch, "_run", counted)
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.05})
+    cfgs = [cfg.with_changes({"faults.seed": s}) for s in range(6)]
+    slots, out = threading.BoundedSemaphore(1), {}
+
+    def one(name):
+        out[name] = adaptarm.simulate_batch(cfgs, lean=True, threads=2, slots=slots)
+
+    pair = [threading.Thread(target=one, args=(k,)) for k in "ab"]
+    for t in pair:
+        t.start()
+    for t in pair:
+        t.join()
+    assert most[0] == 1
+    for res in (out["a"], out["b"]):
+        assert [r.metrics["ise"] for r in res] == \
+            [adaptarm.simulate(c, lean=True).metrics["ise"] for c in cfgs]
+
+
+@pytest.mark.skipif(adaptarm.batch.MOST_THREADS < 2, reason="one core: no chunk in flight")
 def test_ctrl_c_in_a_local_sweep_stops_its_chunks_and_keeps_the_landed(tmp_path):
-    """A KeyboardInterrupt in the sweep (here from a chunk's task, as Ctrl-C reaches the
-    caller's thread) comes out after the chunks in flight saw their stop event; the
-    chunks landed before it are kept and a rerun completes the table."""
+    """Ctrl-C in the caller's thread (here: from the progress callback, at the first chunk
+    landed): the chunks in flight see their stop event and end without a part file
+    (not even a failed one); the chunk landed is kept; a rerun completes the table."""
+    from adaptarm.batch import BatchStopped
     from adaptarm.sweep.chunk import run_chunk
 
-    saw, calls = [], []
+    saw, ended = [], []
 
-    def interrupted(text, base_toml, ids, lean, n_threads, stop):
-        calls.append(ids[0])
-        if len(calls) == 3:
+    def held(text, base_toml, ids, lean, n_threads, stop, slots):
+        if ids[0] != 0:  # every chunk but the first waits for the stop
+            saw.append(stop.wait(20))
+        try:
+            return run_chunk(text, base_toml, ids, lean, n_threads, stop=stop, slots=slots)
+        except BatchStopped:
+            ended.append(ids[0])
+            raise
+
+    def progress(done, total):
+        if done:
             raise KeyboardInterrupt
-        if len(calls) > 3:  # in flight when it came: stopped
-            saw.append(stop.wait(10))
-        return run_chunk(text, base_toml, ids, lean, n_threads, stop)
 
     out = tmp_path / "o"
     t0 = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
-        run_sweep(write_spec(tmp_path, chunk=2), out, task=interrupted)
-    assert all(saw) and time.perf_counter() - t0 < 8
-    kept = sorted((out / "parts").glob("chunk-*.parquet"))
-    assert 1 <= len(kept) <= 3
+        run_sweep(write_spec(tmp_path, chunk=2), out, task=held, progress=progress)
+    assert time.perf_counter() - t0 < 15
+    assert saw and all(saw) and sorted(ended) == sorted(set(ended)) and ended
+    assert [p.name for p in (out / "parts").glob("*.parquet")] == ["chunk-00000.parquet"]
     again = run_sweep(write_spec(tmp_path, chunk=2), out)
-    assert again["computed"] == 9 - len(kept)
+    assert again["computed"] == 8
     assert len(again["table"]) == 18 and (again["table"]["status"] == "ok").all()
 
 
@@ -302,3 +348,7 @@ def test_a_batch_stops_when_its_stop_event_is_set():
                                 progress=lambda done, total: stop.set())
     stop.clear()
     assert len(adaptarm.simulate_batch([cfg] * 3, lean=True, stop=stop)) == 3
+    stop.set()  # the runs the compiled loop cannot take check it too
+    python = cfg.with_changes({"simulation.engine": "python", "simulation.duration": 0.01})
+    with pytest.raises(BatchStopped, match="stopped with 0 of 2 runs done"):
+        adaptarm.simulate_batch([python, cfg], lean=True, stop=stop)

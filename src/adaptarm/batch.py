@@ -59,9 +59,9 @@ def _run(config, lean: bool, memo):
 class _Pool:
     """What a batch's threads share: the runs left, the results, the runs done."""
 
-    def __init__(self, configs, todo, results, *, lean, done, chunk, stop_event):
+    def __init__(self, configs, todo, results, *, lean, done, chunk, stop_event, slots):
         self.configs, self.results, self.lean, self.chunk = configs, results, lean, chunk
-        self.stop_event = stop_event
+        self.stop_event, self.slots = stop_event, slots
         self.todo = iter(todo)
         self.done, self.total = done, len(configs)
         self.lock = threading.Lock()
@@ -72,29 +72,40 @@ class _Pool:
     def work(self) -> None:
         """A thread's part: the next run not begun, until none is left or one failed."""
         while not self.stop:
-            if self.stop_event is not None and self.stop_event.is_set():
-                self.news.put(_STOPPED)
-                return
-            with self.lock:
-                i = next(self.todo, None)
-            if i is None:
-                return
-            try:
-                self.results[i] = _run(self.configs[i], self.lean, self.memo)
-            except BaseException as exc:  # noqa: BLE001 (handed to the caller's thread)
-                self.stop = True
-                exc.add_note(f"in simulate_batch's run configs[{i}] "
-                             f"(name {self.configs[i].name!r})")
-                self.news.put(exc)
-                return
-            with self.lock:  # in order: progress never goes back
-                self.done += 1
-                if self.done % self.chunk == 0 or self.done == self.total:
-                    self.news.put(self.done)
+            if self.slots is None:
+                if not self._next():
+                    return
+                continue
+            with self.slots:  # shared with other batches: a run a slot
+                if not self._next():
+                    return
+
+    def _next(self) -> bool:
+        """Run the next run not begun; False when there is none or the batch stops."""
+        if self.stop_event is not None and self.stop_event.is_set():
+            self.news.put(_STOPPED)
+            return False
+        with self.lock:
+            i = next(self.todo, None)
+        if i is None or self.stop:
+            return False
+        try:
+            self.results[i] = _run(self.configs[i], self.lean, self.memo)
+        except BaseException as exc:  # noqa: BLE001 (handed to the caller's thread)
+            self.stop = True
+            exc.add_note(f"in simulate_batch's run configs[{i}] "
+                         f"(name {self.configs[i].name!r})")
+            self.news.put(exc)
+            return False
+        with self.lock:  # in order: progress never goes back
+            self.done += 1
+            if self.done % self.chunk == 0 or self.done == self.total:
+                self.news.put(self.done)
+        return True
 
 
 def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
-                   chunk: int = 256, progress=None, stop=None) -> list:
+                   chunk: int = 256, progress=None, stop=None, slots=None) -> list:
     """Run many configurations; returns one result per config, in order.
 
     Parameters
@@ -112,8 +123,12 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
         ``progress(done, total)`` in runs, every ``chunk`` runs finished and at the end,
         from the caller's thread.
     stop : threading.Event, optional
-        Set from another thread, it stops the batch: no run begins after it, and the
-        call raises :class:`BatchStopped` once the runs in flight end.
+        Set from another thread, it stops the batch: a thread takes no run once it
+        sees it, and the call raises :class:`BatchStopped` once the runs in flight end.
+    slots : threading.Semaphore, optional
+        Shared with other batches running at once: each run holds one slot while it
+        runs, so that together they run as many runs at once as it has slots (a local
+        sweep's chunks share the cores this way).
 
     Returns
     -------
@@ -149,7 +164,7 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             progress(done, total)
     if compiled:
         pool = _Pool(configs, compiled, results, lean=lean, done=done, chunk=chunk,
-                     stop_event=stop)
+                     stop_event=stop, slots=slots)
         _run_pool(pool, min(int(threads or MOST_THREADS), len(compiled)), progress)
     return results
 

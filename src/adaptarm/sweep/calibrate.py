@@ -98,7 +98,7 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     _, t_warm = _timed(task, text, base_toml, first, True, threads)
     cores = MOST_THREADS
     size = min(spec.chunk, spec.n_runs)
-    k = int(min(size, max(min(size, cores), budget_s / max(t_warm, 1e-6))))
+    k = int(min(size, max(1, budget_s / max(t_warm, 1e-6))))
     guess = t_warm * k
     batches = int(min(MAX_BATCHES, spec.n_chunks, max(1, budget_s / max(guess, 1e-6))))
     ids = _spread(spec.n_runs, k * batches)
@@ -110,7 +110,9 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     per_run = float(np.mean(times))
     io = min(_io_seconds(frames[0], size) for _ in range(2))
     chunk_s = per_run * size + (TASK_OVERHEAD_S if workers else 0.0)
-    parallel = min(workers or cores, cores, spec.n_chunks)
+    # locally every run takes a free core, whichever chunk it is of; on Dask a chunk a
+    # worker (each worker's chunks one after the other)
+    parallel = min(workers, cores, spec.n_chunks) if workers else min(cores, spec.n_runs)
     load = max(0.0, t_first - t_warm)
     if workers:  # each worker is a fresh process: it pays the loading whatever we did here
         cold = _cold_start(text, base_toml, first) - t_warm

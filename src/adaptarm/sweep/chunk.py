@@ -25,14 +25,14 @@ def _param_row(rid: int, values: dict) -> dict:
 
 
 def run_chunk(spec_text: str, base_toml: str, run_ids, lean: bool = True,
-              threads: int | None = None, stop=None):
+              threads: int | None = None, stop=None, slots=None):
     """Run some of a sweep's runs; returns a DataFrame (a row per run). Pure: a Dask task.
 
     A run whose config is invalid (a combination of valid axis values that is not)
     gets status ``"invalid: <field>: <reason>"`` and no metrics. ``threads`` caps the
-    threads of :func:`adaptarm.simulate_batch` (Dask workers and the local runner's
-    chunks use 1: they run chunks side by side); ``stop``, a ``threading.Event``, is
-    the batch's (:class:`adaptarm.batch.BatchStopped` when it is set).
+    threads of :func:`adaptarm.simulate_batch` (Dask workers use 1: Dask gives the
+    parallelism); ``stop`` and ``slots`` are the batch's (the local runner's chunks,
+    side by side, share one set of slots, and stop together).
     """
     import tomllib
 
@@ -53,7 +53,7 @@ def run_chunk(spec_text: str, base_toml: str, run_ids, lean: bool = True,
             cfgs.append(None)
         rows.append(row)
     results = simulate_batch([c for c in cfgs if c is not None], lean=lean, threads=threads,
-                             stop=stop)
+                             stop=stop, slots=slots)
     it = iter(results)
     for row, cfg in zip(rows, cfgs, strict=True):
         if cfg is not None:

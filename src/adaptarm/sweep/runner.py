@@ -94,58 +94,80 @@ def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress
                            todo):
             landed(*item)
     else:  # closed at once on an exception here too (Ctrl-C): its chunks stop
-        from adaptarm.batch import MOST_THREADS
-
-        side = max(1, min(MOST_THREADS, n_todo))  # chunks at once; their batches' threads:
-        each = max(1, MOST_THREADS // side)       # all the cores when fewer chunks than cores
-        with contextlib.closing(_local(
-                task, lambda ids, stop: (text, base_toml, list(ids), True, each, stop),
-                todo, threads=side)) as items:
+        with contextlib.closing(_local(task, text, base_toml, todo, n_todo)) as items:
             for item in items:
                 landed(*item)
     return counts
 
 
-def _local(task, args_of, todo, *, threads: int | None = None):
-    """Run ``task(*args_of(ids, stop))`` for each chunk here, side by side; yield as they end.
+_DONE = object()  # posted by a chunk thread that found no chunk left
 
-    ``threads`` chunks at once (default: one a core, each a single-threaded batch), so
-    the cores stay busy across the chunks' ends, whatever the chunk size. Yields
-    ``(ci, ids, DataFrame or None, reason or None)`` in the caller's thread. On an
-    exception there (Ctrl-C), the chunks in flight are stopped (``stop``: no run of
-    theirs begins after it) and their runs in flight end before it comes out.
+
+def _local(task, text, base_toml, todo, n_todo: int, *, cores: int | None = None):
+    """Run the chunks of ``todo`` here, side by side; yield each as it ends.
+
+    Up to ``cores`` chunks at once (default: every core this process may run on), each
+    a batch of up to ``cores`` threads, all of them sharing ``cores`` slots, a run a slot
+    (:func:`adaptarm.simulate_batch`'s ``slots``): the cores stay busy across the
+    chunks' ends and in the last chunks, whatever the chunk size. ``task`` is called as
+    ``task(text, base_toml, ids, True, cores, stop, slots)``. Yields ``(ci,
+    ids, DataFrame or None, reason or None)`` in the caller's thread. On an exception
+    there (Ctrl-C), the chunks in flight are stopped (``stop``) and their runs in
+    flight end before it comes out; a second Ctrl-C leaves them to their (daemon)
+    threads.
     """
+    import queue
     import threading
-    from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
     from adaptarm.batch import MOST_THREADS
 
-    threads = threads or MOST_THREADS
-    stop, pending, running = threading.Event(), iter(todo), {}
-    pool = ThreadPoolExecutor(max_workers=threads, thread_name_prefix="adaptarm-sweep")
+    cores = cores or MOST_THREADS
+    side = max(1, min(cores, n_todo))
+    stop, slots = threading.Event(), threading.BoundedSemaphore(cores)
+    pending, lock, news = iter(todo), threading.Lock(), queue.SimpleQueue()
 
-    def submit() -> None:
-        item = next(pending, None)
-        if item is not None:
-            running[pool.submit(task, *args_of(item[1], stop))] = item
+    def work() -> None:
+        while not stop.is_set():
+            with lock:
+                item = next(pending, None)
+            if item is None:
+                break
+            ci, ids = item
+            try:
+                df, reason = task(text, base_toml, list(ids), True, cores, stop, slots), None
+            except Exception as exc:  # noqa: BLE001 - recorded as the chunk's failure
+                df, reason = None, f"{type(exc).__name__}: {exc}"[:500]
+            except BaseException as exc:  # noqa: BLE001 - comes out in the caller's thread
+                news.put(exc)
+                return
+            news.put((ci, ids, df, reason))
+        news.put(_DONE)
 
+    threads = [threading.Thread(target=work, name=f"adaptarm-sweep-{k}", daemon=True)
+               for k in range(side)]
     try:
-        for _ in range(threads):
-            submit()
-        while running:
-            done, _ = wait(running, timeout=1.0, return_when=FIRST_COMPLETED)
-            for future in done:
-                ci, ids = running.pop(future)
-                try:
-                    df, reason = future.result(), None
-                except Exception as exc:  # noqa: BLE001 - recorded as the chunk's failure
-                    df, reason = None, f"{type(exc).__name__}: {exc}"[:500]
-                yield ci, ids, df, reason
-                submit()
+        for thread in threads:
+            thread.start()
+        ended = 0
+        while ended < len(threads):
+            try:
+                item = news.get(timeout=1.0)
+            except queue.Empty:
+                if not any(thread.is_alive() for thread in threads) and news.empty():
+                    raise RuntimeError("sweep: its chunk threads ended early") from None
+                continue
+            if item is _DONE:
+                ended += 1
+            elif isinstance(item, BaseException):
+                raise item
+            else:
+                yield item
     finally:
         stop.set()
         try:
-            pool.shutdown(wait=True, cancel_futures=True)
+            for thread in threads:
+                if thread.ident is not None:
+                    thread.join()
         except KeyboardInterrupt:  # a second Ctrl-C: no more waiting
             pass
 
@@ -175,7 +197,8 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         ``progress(done, total)`` in runs.
     task : callable, optional
         The chunk function (default :func:`~adaptarm.sweep.chunk.run_chunk`; tests
-        and instrumentation wrap it).
+        and instrumentation wrap it): called as ``task(text, base_toml, ids, lean,
+        threads)`` on Dask, with ``stop`` and ``slots`` after them locally.
 
     Returns
     -------
