@@ -23,9 +23,10 @@ A field appears in one place only (one axis, or ``[set]``). The whole file is
 validated when it is read, ``--dry-run`` included (:mod:`adaptarm.sweep.load`): every
 problem is one line naming the file's field (``grid.1.values[3]``) and the reason.
 Runs of the compiled loop (every internal-plant run, URDF arms included) share the
-local cores: the chunks run side by side, one a core, each a single-threaded
-:func:`adaptarm.simulate_batch`, so no core idles at a chunk's end whatever the chunk
-size (Ctrl-C stops them: the chunks written are kept); MuJoCo runs take the Python
+local cores: the chunks run side by side, up to one a core, each a
+:func:`adaptarm.simulate_batch` whose runs share the cores with the others' (a run a
+core at any time), so no core idles at a chunk's end whatever the chunk size (Ctrl-C
+stops them: the chunks written are kept); MuJoCo runs take the Python
 engine, which holds Python's lock, so they gain little from it, unless a Dask cluster
 spreads the chunks over processes.
 
