@@ -8,8 +8,8 @@ all of it: its inputs, the loop, its result. A thread's Python work (a few perce
 of a short run) then overlaps the other threads' loops instead of stopping them all
 (measured in docs/benchmarks.md); the inputs' pieces that the runs share (made of the
 same settings sections) are made once, and a lean run's data and record are the buffer
-of a run of the same sections finished before, reset (:class:`adaptarm.inputs.Memo`). No parallel
-kernel of its own to compile (a Numba ``prange`` kernel over the runs cost 80 s of
+of a run of the same sections finished before, reset (:class:`adaptarm.inputs.Memo`).
+No parallel kernel of its own to compile (a Numba ``prange`` kernel over the runs cost 80 s of
 compilation on a cold cache, a second build of the whole loop; measured in
 docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
 "python"``, the MuJoCo plant) run one after the other through :func:`adaptarm.simulate`.
@@ -17,6 +17,7 @@ docs/benchmarks.md). Runs the compiled loop cannot take (``simulation.engine =
 
 from __future__ import annotations
 
+import contextlib
 import os
 import queue
 import threading
@@ -31,6 +32,11 @@ from adaptarm.simulate import compiled_loop, simulate
 
 class BatchStopped(Exception):
     """:func:`simulate_batch` ended early: its ``stop`` event was set."""
+
+    @classmethod
+    def at(cls, done: int, total: int) -> BatchStopped:
+        """The exception of a batch stopped with ``done`` of its ``total`` runs done."""
+        return cls(f"simulate_batch: stopped with {done} of {total} runs done")
 
 
 _STOPPED = object()  # posted by a thread that saw the stop event
@@ -71,12 +77,9 @@ class _Pool:
 
     def work(self) -> None:
         """A thread's part: the next run not begun, until none is left or one failed."""
+        slot = self.slots or contextlib.nullcontext()  # shared with other batches
         while not self.stop:
-            if self.slots is None:
-                if not self._next():
-                    return
-                continue
-            with self.slots:  # shared with other batches: a run a slot
+            with slot:  # a run a slot
                 if not self._next():
                     return
 
@@ -157,7 +160,7 @@ def simulate_batch(configs, *, lean: bool = False, threads: int | None = None,
             compiled.append(i)
             continue
         if stop is not None and stop.is_set():
-            raise BatchStopped(f"simulate_batch: stopped with {done} of {total} runs done")
+            raise BatchStopped.at(done, total)
         results[i] = simulate(cfg, lean=lean)  # one after the other (module docstring)
         done += 1
         if progress is not None and (done % chunk == 0 or done == total):
@@ -184,15 +187,10 @@ def _run_pool(pool, threads: int, progress) -> None:
             progress(pool.total, pool.total)
     except BaseException as exc:
         pool.stop = True  # the runs not begun are not; those running finish
-        try:
-            for worker in workers:
-                if worker.ident is not None:
-                    worker.join()
-        except KeyboardInterrupt:  # a second Ctrl-C: no more waiting (daemon threads)
-            pass
+        join_started(workers)
         _note_other_failures(exc, pool)
         raise
-    for worker in workers:
+    for worker in workers:  # all done: a Ctrl-C here still comes out
         worker.join()
 
 
@@ -223,25 +221,46 @@ def _checked(configs, *, threads, chunk, progress, lean) -> list:
     return configs
 
 
-def _next_news(pool, workers):
-    """The next runs-done count the pool posts; a run's exception is raised."""
+def next_posted(news: queue.SimpleQueue, threads, gone):
+    """The next item the (daemon) ``threads`` post to ``news``, in the caller's thread.
+
+    Waits a second at a time, so that a Ctrl-C comes through; when every thread has
+    ended with nothing posted, raises ``RuntimeError(gone())``, never hangs.
+    """
     while True:
         try:
-            news = pool.news.get(timeout=1.0)
+            return news.get(timeout=1.0)
         except queue.Empty:
-            if any(worker.is_alive() for worker in workers):
+            if any(thread.is_alive() for thread in threads):
                 continue
             try:  # they may have posted just before ending
-                news = pool.news.get_nowait()
+                return news.get_nowait()
             except queue.Empty:
-                raise RuntimeError("simulate_batch: its threads ended with runs not done "
-                                   f"({pool.done} of {pool.total})") from None
-        if news is _STOPPED:
-            raise BatchStopped(f"simulate_batch: stopped with {pool.done} of {pool.total} "
-                               "runs done")
-        if isinstance(news, BaseException):
-            raise news  # a run's exception comes out
-        return news
+                raise RuntimeError(gone()) from None
+
+
+def join_started(threads) -> None:
+    """Wait for the ``threads`` started, after an exception.
+
+    A (second) Ctrl-C stops the waiting: they are daemon threads.
+    """
+    try:
+        for thread in threads:
+            if thread.ident is not None:
+                thread.join()
+    except KeyboardInterrupt:
+        pass
+
+
+def _next_news(pool, workers):
+    """The next runs-done count the pool posts; a run's exception is raised."""
+    news = next_posted(pool.news, workers, lambda: "simulate_batch: its threads ended "
+                       f"with runs not done ({pool.done} of {pool.total})")
+    if news is _STOPPED:
+        raise BatchStopped.at(pool.done, pool.total)
+    if isinstance(news, BaseException):
+        raise news  # a run's exception comes out
+    return news
 
 
 def _note_other_failures(exc: BaseException, pool) -> None:

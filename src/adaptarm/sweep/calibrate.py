@@ -6,8 +6,8 @@ its axes) through the chunk function the sweep uses, in this process:
 1. one run, twice: the first pays the loading (or compiling) of the compiled loop,
    the second is warm;
 2. up to :data:`MAX_BATCHES` batches of up to one chunk of sampled runs each, as the
-   sweep would run them (one thread: a Dask worker's chunk, or one of the local
-   path's chunks, which run a core each side by side), as many as fit the time
+   sweep would run them one run at a time (a Dask worker's chunk; locally the runs of
+   the chunks side by side share the cores, a run a core), as many as fit the time
    budget;
 3. the writing and reading of one chunk's table (the part file, and its share of
    metrics.parquet);
@@ -62,7 +62,7 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     base : Config
         The base config with ``[set]``.
     workers : int, optional
-        Dask workers (one thread each); None: the local path (a chunk a core).
+        Dask workers (one thread each); None: the local path (a run a core).
     local_cluster : bool
         The workers are a local cluster started for the sweep (``--dask-local``).
     budget_s : float

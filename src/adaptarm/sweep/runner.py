@@ -103,11 +103,11 @@ def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress
 _DONE = object()  # posted by a chunk thread that found no chunk left
 
 
-def _local(task, text, base_toml, todo, n_todo: int, *, cores: int | None = None):
-    """Run the chunks of ``todo`` here, side by side; yield each as it ends.
+def _local(task, text, base_toml, todo, n_todo: int):
+    """Run the ``n_todo`` chunks of ``todo`` here, side by side; yield each as it ends.
 
-    Up to ``cores`` chunks at once (default: every core this process may run on), each
-    a batch of up to ``cores`` threads, all of them sharing ``cores`` slots, a run a slot
+    Up to one chunk a core (of the cores this process may run on) at once, each a
+    batch of up to all the cores' threads, all of them sharing a slot a core, a run a slot
     (:func:`adaptarm.simulate_batch`'s ``slots``): the cores stay busy across the
     chunks' ends and in the last chunks, whatever the chunk size. ``task`` is called as
     ``task(text, base_toml, ids, True, cores, stop, slots)``. Yields ``(ci,
@@ -119,9 +119,9 @@ def _local(task, text, base_toml, todo, n_todo: int, *, cores: int | None = None
     import queue
     import threading
 
-    from adaptarm.batch import MOST_THREADS
+    from adaptarm.batch import MOST_THREADS, join_started, next_posted
 
-    cores = cores or MOST_THREADS
+    cores = MOST_THREADS
     side = max(1, min(cores, n_todo))
     stop, slots = threading.Event(), threading.BoundedSemaphore(cores)
     pending, lock, news = iter(todo), threading.Lock(), queue.SimpleQueue()
@@ -150,12 +150,7 @@ def _local(task, text, base_toml, todo, n_todo: int, *, cores: int | None = None
             thread.start()
         ended = 0
         while ended < len(threads):
-            try:
-                item = news.get(timeout=1.0)
-            except queue.Empty:
-                if not any(thread.is_alive() for thread in threads) and news.empty():
-                    raise RuntimeError("sweep: its chunk threads ended early") from None
-                continue
+            item = next_posted(news, threads, lambda: "sweep: its chunk threads ended early")
             if item is _DONE:
                 ended += 1
             elif isinstance(item, BaseException):
@@ -164,12 +159,7 @@ def _local(task, text, base_toml, todo, n_todo: int, *, cores: int | None = None
                 yield item
     finally:
         stop.set()
-        try:
-            for thread in threads:
-                if thread.ident is not None:
-                    thread.join()
-        except KeyboardInterrupt:  # a second Ctrl-C: no more waiting
-            pass
+        join_started(threads)
 
 
 def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | None = None,
