@@ -5,7 +5,14 @@ import pytest
 
 import adaptarm
 from adaptarm.inputs import prepare
-from adaptarm.plants import acceleration, integrate
+from adaptarm.plants import acceleration, integrate, integrator_state
+
+
+def plant_settings(cfg) -> dict:
+    """``integrate``'s keywords for the run's own plant integration."""
+    sim = cfg.simulation
+    return dict(integrator=sim.integrator, rtol=sim.rtol, atol=sim.atol,
+                max_steps=sim.max_steps)
 
 
 def drive(cfg):
@@ -15,13 +22,15 @@ def drive(cfg):
     plant, pi, x = model.plant, data.plant.pi, data.plant.x.copy()
     n = len(cfg.trajectory.start_deg)
     qdd = np.zeros(n)
+    state = integrator_state(n)
     taus, periods, p_hats, t = [], [], [], 0.0
     while t < cfg.simulation.duration:
         p_hats.append(ctl.p_hat)
         tau, period = ctl.step(t, x[:n], x[n:], qdd)
         taus.append(tau)
         periods.append(period)
-        x = integrate(plant, pi, x, tau, period, cfg.simulation.substeps)
+        x = integrate(plant, pi, x, tau, period, cfg.simulation.substeps, state=state,
+                      **plant_settings(cfg))
         qdd = acceleration(plant, pi, x[:n], x[n:], tau)
         t += period
     return np.array(taus), np.array(periods), np.array(p_hats)

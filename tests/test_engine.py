@@ -100,7 +100,7 @@ def test_a_urdf_arm_runs_pinocchio_while_its_loop_builds(monkeypatch):
 
     def counted(self, *args):
         held.append(1)
-        hold(self, *args)
+        return hold(self, *args)
 
     monkeypatch.setattr(PinocchioPlant, "hold_torque", counted)
     interim = adaptarm.simulate(cfg)

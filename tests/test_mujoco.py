@@ -71,18 +71,23 @@ def test_closed_loop_agrees_with_coulomb_to_first_order():
 
 def test_same_held_torques_same_motion():
     """Replaying adaptarm's held torques through MuJoCo from each recorded state."""
+    from adaptarm.enums import Integrator
     from adaptarm.inputs import prepare
     from adaptarm.plants.mujoco import MujocoPlant
+    from adaptarm.structures import SCALARS, records
 
     cfg = adaptarm.load_scenario("paper-5.2").with_changes(
-        {**NO_COULOMB, "simulation.duration": 0.3})
+        {**NO_COULOMB, "simulation.duration": 0.3, "simulation.integrator": "rk4"})
     a = adaptarm.simulate(cfg).arrays
     model, data, _, meta = prepare(cfg)
     plant = MujocoPlant(model.plant, "paper-3r", arm=meta["arm"])
     worst = 0.0
+    sim = model.simulation._replace(integrator=Integrator.RK4, substeps=4)
     for k in range(len(a["t"]) - 1):
         x = np.concatenate([a["q"][k], a["qd"][k]])
-        plant.hold_torque(data.plant.pi, x, a["tau"][k], a["period"][k], 4, None, None)
+        plant.hold_torque(data.plant.pi, x, np.zeros(3), a["tau"][k], a["period"][k], sim,
+                          None, None, data.plant.ode, data.plant.integrator[0],
+                          records(SCALARS)[0])
         worst = max(worst, np.abs(x[:3] - a["q"][k + 1]).max())
     assert worst < 1e-11
 

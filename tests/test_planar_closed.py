@@ -319,9 +319,19 @@ def test_kept_terms_give_the_fresh_forward_dynamics_bit_for_bit(n):
                 assert not np.array_equal(np.signbit(qd2), np.signbit(qd))
 
 
+def _rk4(plant, pi, x, tau, ws, stages):
+    """RK4's hold of 6e-4 s in 4 steps, in place (its record row and scratch thrown away)."""
+    from adaptarm.plants.integrators import ode_workspace
+    from adaptarm.plants.rk4 import rk4_hold
+    from adaptarm.structures import SCALARS, records
+
+    rk4_hold(plant, pi, x, np.zeros(3), tau, 6e-4, 4, ws, stages, ode_workspace(3), 1e-6,
+             1e-8, records(SCALARS)[0])
+
+
 def test_a_hold_reuses_the_terms_kept_at_its_start():
     """rk4_hold's first stage takes the kept terms (one evaluation fewer) and gives the
-    same state as a hold from nothing kept."""
+    same state as a hold from nothing kept (16 stages, and the end's acceleration)."""
     import adaptarm
     from adaptarm import plants
     from adaptarm.inputs import prepare
@@ -348,10 +358,10 @@ def test_a_hold_reuses_the_terms_kept_at_its_start():
         n3.forward_dynamics_terms = counted
         try:
             calls.clear()
-            plants.rk4_hold(plant, pi, xk, tau2, 6e-4, 4, ws, stages)
+            _rk4(plant, pi, xk, tau2, ws, stages)
         finally:
             n3.forward_dynamics_terms = terms
-        assert len(calls) == (15 if kept else 16)
+        assert len(calls) == (16 if kept else 17)
         ends.append(xk)
     assert np.array_equal(ends[0], ends[1])
 
@@ -376,6 +386,5 @@ def test_the_number_of_joints_is_a_constant_of_the_planar_loop():
     tau = np.array([1.0, 2.0, 3.0])
     compiled = plants.integrate(plant, pi, x, tau, 6e-4, 4)
     interpreted = x.copy()
-    plants.rk4_hold(plant, pi, interpreted, tau, 6e-4, 4, plant.workspace(),
-                    np.zeros((plants.stage_rows(3), 3)))
+    _rk4(plant, pi, interpreted, tau, plant.workspace(), np.zeros((plants.stage_rows(3), 3)))
     assert np.array_equal(compiled, interpreted)

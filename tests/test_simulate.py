@@ -79,11 +79,25 @@ def _replay_error(cfg):
 
 
 def test_whole_run_replay_converges_at_fourth_order(base):
-    """Global error of the torque replay over 1 s: ~7e-8 rad at 4 substeps, /16 per halving."""
-    e4 = _replay_error(base)
-    e8 = _replay_error(base.with_changes({"simulation.substeps": 8}))
+    """RK4: global error of the torque replay over 1 s, ~7e-8 rad at 4 substeps, /16 per
+    halving."""
+    rk4 = base.with_changes({"simulation.integrator": "rk4"})
+    e4 = _replay_error(rk4)
+    e8 = _replay_error(rk4.with_changes({"simulation.substeps": 8}))
     assert e4 < 2e-7
     assert 12 < e4 / e8 < 24, (e4, e8)
+
+
+@pytest.mark.parametrize("tol", [1e-6, 1e-9])
+def test_whole_run_replay_error_follows_the_tolerance(base, tol):
+    """The error-controlled plant (the default): the torque replay over 1 s within 10
+    times the tolerance, and a tighter tolerance a smaller error."""
+    cfg = base.with_changes({"simulation.rtol": tol, "simulation.atol": tol / 100})
+    assert cfg.simulation.integrator == "auto"
+    e = _replay_error(cfg)
+    assert e < 10 * tol, e
+    if tol < 1e-6:
+        assert e < _replay_error(base) / 10
 
 
 @pytest.mark.parametrize("changes", [

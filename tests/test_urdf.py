@@ -248,7 +248,7 @@ def test_step_api_on_a_urdf_arm_equals_the_simulator():
     hand and gets the simulator's record bit for bit (UR5, lambda supervised, payload
     event)."""
     from adaptarm.inputs import prepare
-    from adaptarm.plants import acceleration, integrate
+    from adaptarm.plants import acceleration, integrate, integrator_state
 
     cfg = adaptarm.load_scenario("ur5-payload").with_changes({"simulation.duration": 0.45})
     ref = adaptarm.simulate(cfg)
@@ -259,6 +259,7 @@ def test_step_api_on_a_urdf_arm_equals_the_simulator():
     x = data.plant.x.copy()
     n = 6
     qdd = np.zeros(n)
+    state = integrator_state(n)
     t = 0.0
     taus, periods = [], []
     for k in range(len(ref.arrays["t"])):
@@ -268,7 +269,9 @@ def test_step_api_on_a_urdf_arm_equals_the_simulator():
         tau, period = ctl.step(t, x[:n], x[n:], qdd)
         taus.append(tau)
         periods.append(period)
-        x = integrate(plant, pi, x, tau, period, cfg.simulation.substeps)
+        x = integrate(plant, pi, x, tau, period, cfg.simulation.substeps, state=state,
+                      integrator=cfg.simulation.integrator, rtol=cfg.simulation.rtol,
+                      atol=cfg.simulation.atol, max_steps=cfg.simulation.max_steps)
         qdd = acceleration(plant, pi, x[:n], x[n:], tau)
         t = t + period
     assert np.array_equal(np.array(taus), ref.arrays["tau"])

@@ -198,6 +198,18 @@ class PlantKind(Choice):
     MUJOCO = 1
 
 
+class Integrator(Choice):
+    """The internal plant's integrator over a hold interval (``simulation.integrator``).
+
+    :mod:`adaptarm.plants.integrators` describes each.
+    """
+
+    RK4 = 0
+    DOPRI5 = 1
+    ROSENBROCK = 2
+    AUTO = 3
+
+
 class Engine(Choice):
     """How the loop runs (``simulation.engine``)."""
 
@@ -229,6 +241,7 @@ class Status(Choice):
     ESTIMATE = 3
     MASS = 4
     TORQUE = 5
+    PLANT = 6
 
 
 #: What each :class:`Status` means, as a run's ``status`` string.
@@ -239,4 +252,6 @@ STATUS_MESSAGES = {
     Status.ESTIMATE: "diverged: estimate non-finite or beyond simulation.max_abs_p",
     Status.MASS: "diverged: M_hat(q) of the estimate not positive definite",
     Status.TORQUE: "diverged: the control law gave a non-finite torque",
+    Status.PLANT: "stopped: the plant's integrator could not meet simulation.rtol and "
+                  "simulation.atol within simulation.max_steps steps of one interval",
 }

@@ -18,6 +18,7 @@ from adaptarm.control.supervisor import is_diagonal
 from adaptarm.enums import (
     Acceleration,
     ControllerKind,
+    Integrator,
     Law,
     Norm,
     Prediction,
@@ -31,9 +32,11 @@ from adaptarm.enums import (
     TraceGuard,
 )
 from adaptarm.metrics import metric_accumulators
+from adaptarm.plants.integrators import ode_workspace
 from adaptarm.structures import (
     CLOCK,
     EVENTS,
+    INTEGRATOR,
     MEMORY,
     SCALAR_VARS,
     SCALARS,
@@ -249,8 +252,9 @@ def _model(cfg, rob, lean, memo, keys) -> Model:
             float(sim.max_abs_q), float(sim.max_abs_qd), float(sim.max_abs_p),
             bool(sim.check_mass_matrix))),
         simulation=piece("simulation", ("simulation",), lambda: SimulationModel(
-            float(sim.duration), int(sim.substeps), bool(lean), rob.event_times.copy(),
-            rob.event_pis.copy())))
+            float(sim.duration), Integrator.of(sim.integrator), float(sim.rtol),
+            float(sim.atol), int(sim.max_steps), int(sim.substeps), bool(lean),
+            rob.event_times.copy(), rob.event_pis.copy())))
 
 
 def controller_data(cfg, rob) -> ControllerData:
@@ -330,7 +334,8 @@ def _data_and_record(cfg, rob, lean) -> tuple[Data, Recording]:
                                  else tr.start_deg, n, "simulation.initial_q_deg"))
     ctl = controller_data(cfg, rob)
     plant = PlantData(x=np.concatenate([q_init, ctl.qd_prev]), qdd=np.zeros(n),
-                      pi=rob.standard.copy(), events=records(EVENTS))
+                      pi=rob.standard.copy(), events=records(EVENTS),
+                      integrator=records(INTEGRATOR), ode=ode_workspace(n))
     data = Data(controller=ctl, plant=plant, metrics=metric_accumulators(n))
     cap = 2 if lean else _capacity(cfg, n, r)
     record = Recording(np.zeros(cap), *(np.zeros((cap, n)) for _ in range(6)), np.zeros((cap, r)),

@@ -42,11 +42,12 @@ import contextlib
 import functools
 import hashlib
 import os
+import pickle
 from pathlib import Path
 
 from numba import njit, types
 from numba.core import cgutils, config, ir, ir_utils
-from numba.core.caching import CompileResultCacheImpl, FunctionCache
+from numba.core.caching import CompileResultCacheImpl, FunctionCache, IndexDataCacheFile
 from numba.core.compiler_lock import global_compiler_lock
 from numba.core.registry import CPUDispatcher
 from numba.extending import intrinsic, overload
@@ -167,10 +168,31 @@ class _CoreStampedImpl(CompileResultCacheImpl):
         self._locator = _CoreStampedLocator(self._locator)
 
 
+class _ReadableIndexFile(IndexDataCacheFile):
+    """Numba's cache index, where one that cannot be unpickled is a miss, not an error.
+
+    An index written by another version of the package names the classes of that
+    version (the loop's named tuples): after an upgrade that renamed or moved one,
+    Numba's own ``pickle.loads`` raised ``AttributeError`` from every run instead of
+    building anew (seen when :class:`~adaptarm.plants.integrators.OdeWorkspace` moved).
+    """
+
+    def _load_index(self):
+        try:
+            return super()._load_index()
+        except (AttributeError, ImportError, EOFError, IndexError, TypeError, ValueError,
+                pickle.UnpicklingError):
+            return {}
+
+
 class _CoreStampedCache(FunctionCache):
     """Numba's function cache, valid only for the compiled core it was built from."""
 
     _impl_class = _CoreStampedImpl
+
+    def __init__(self, py_func):
+        super().__init__(py_func)
+        self._cache_file.__class__ = _ReadableIndexFile
 
 
 def _core_cached(decorator):

@@ -14,7 +14,9 @@ import math
 
 import numpy as np
 
+from adaptarm.enums import Integrator
 from adaptarm.jit import inline_kernel
+from adaptarm.plants.integrators import RK4_STABILITY
 from adaptarm.structures import METRICS_JOINT, METRICS_TOTAL, Metrics, records
 
 #: Metrics that time a run (they vary from run to run; every other metric is
@@ -24,7 +26,8 @@ TIMING = ("wall_time_s", "compile_time_s")
 
 def metric_accumulators(n: int) -> Metrics:
     """Zeroed running metrics of an n-joint run, for :func:`accumulate_metrics`."""
-    return Metrics(records(METRICS_JOINT, n), records(METRICS_TOTAL))
+    return Metrics(records(METRICS_JOINT, n), records(METRICS_TOTAL, t_error=np.inf,
+                                                      t_stiff=np.inf))
 
 
 @inline_kernel
@@ -61,12 +64,37 @@ def accumulate_metrics(metrics, q_ref, x, tau, period, after_tf):
         total.n_after += 1.0
 
 
+@inline_kernel
+def accumulate_plant(metrics, out, t, integrator):
+    """Add the plant integrator's work and estimates over [t_k, t_k + T_k) (``out``).
+
+    Sums the steps, evaluations and implicit steps; keeps the largest normalized error
+    estimate and stiffness estimate, and the first ``t`` where the error estimate
+    exceeded 1 (the tolerance) or, for fixed-step RK4, ``h lambda`` exceeded its
+    stability limit (:data:`adaptarm.plants.integrators.RK4_STABILITY`).
+    """
+    total = metrics.total[0]
+    total.plant_steps += out.plant_steps
+    total.plant_evals += out.plant_evals
+    total.plant_implicit += out.plant_implicit
+    if out.plant_error > total.plant_error:
+        total.plant_error = out.plant_error
+    if out.plant_stiffness > total.plant_stiffness:
+        total.plant_stiffness = out.plant_stiffness
+    if out.plant_error > 1.0 and t < total.t_error:
+        total.t_error = t
+    if integrator == Integrator.RK4 and out.plant_stiffness > RK4_STABILITY and \
+            t < total.t_stiff:
+        total.t_stiff = t
+
+
 def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names) -> dict:
     """The :func:`compute_metrics` dict from running metrics (lean mode)."""
     out: dict = {}
     # Python numbers in one call each (a record's field access costs a microsecond)
     joints = metrics.joints.view(np.ndarray).tolist()  # per joint, METRICS_JOINT's order
-    peak, sq_after, after, tau_peak = metrics.total.view(np.ndarray).tolist()[0]
+    (peak, sq_after, after, tau_peak, steps, evals, implicit, error, stiffness, _,
+     _) = metrics.total.view(np.ndarray).tolist()[0]
     nan = float("nan")
     out["ise"] = float(sum(j[0] for j in joints))
     out["iae"] = float(sum(j[1] for j in joints))
@@ -81,8 +109,33 @@ def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names)
         out["rms_error_after_tf" + s] = math.sqrt(j_sq_after / after) if after else nan
         out["peak_torque" + s] = j_tau_peak if samples else nan
     out.update(_parameter_metrics(p_final, p_true, param_names))
+    out.update(plant_metrics(steps, evals, implicit, error, stiffness, samples))
     out["n_samples"] = int(samples)
     return out
+
+
+#: The plant integrator's metrics (:func:`plant_metrics`), in order.
+PLANT_METRICS = ("plant_steps_per_sample", "plant_evals_per_sample",
+                 "plant_implicit_fraction", "plant_error_max", "plant_stiffness_max")
+
+
+def plant_metrics(steps, evals, implicit, error, stiffness, samples) -> dict:
+    """The plant integrator's work and accuracy over a run of ``samples`` intervals.
+
+    ``plant_steps_per_sample`` and ``plant_evals_per_sample`` (forward-dynamics
+    evaluations) on average, ``plant_implicit_fraction`` of the steps taken by the
+    implicit method, ``plant_error_max`` the largest local error estimate of a step
+    over its tolerance (<= 1: within ``simulation.rtol``/``atol``; for ``rk4``, which
+    does not control it, it may be larger) and ``plant_stiffness_max`` the largest
+    stiffness estimate ``h lambda`` of a step (RK4 is unstable above 2.79). NaN
+    without samples.
+    """
+    if not samples:
+        return dict.fromkeys(PLANT_METRICS, float("nan"))
+    return {"plant_steps_per_sample": float(steps) / samples,
+            "plant_evals_per_sample": float(evals) / samples,
+            "plant_implicit_fraction": float(implicit) / float(steps) if steps else 0.0,
+            "plant_error_max": float(error), "plant_stiffness_max": float(stiffness)}
 
 
 def _parameter_metrics(p_final, p_true, param_names) -> dict:
@@ -98,7 +151,7 @@ def _parameter_metrics(p_final, p_true, param_names) -> dict:
 
 
 def compute_metrics(*, t, q, q_ref, tau, period, p_final, p_true, param_names,
-                    t_f) -> dict:
+                    t_f, plant=None) -> dict:
     """Tracking and estimation metrics of a run (flat dict, JSON-ready).
 
     Errors ``e = q_ref - q`` [rad]. Per joint ``j`` (1-based suffix ``_jN``) and in
@@ -109,6 +162,9 @@ def compute_metrics(*, t, q, q_ref, tau, period, p_final, p_true, param_names,
     torques ``tau`` (samples, n) held. ``final_param_error`` is
     ``||P_hat_final - P|| / ||P||`` after the last update (``||P_hat_final||`` when
     P = 0), with per-parameter relative errors (absolute where the truth is 0).
+    ``plant``: the record's ``plant_steps``, ``plant_evals``, ``plant_implicit``,
+    ``plant_error`` and ``plant_stiffness`` arrays, for :func:`plant_metrics` (NaN
+    without them).
     """
     e = q_ref - q
     n = e.shape[1]
@@ -132,5 +188,13 @@ def compute_metrics(*, t, q, q_ref, tau, period, p_final, p_true, param_names,
         out["peak_torque" + s] = (float(np.abs(tau[:, j]).max()) if tau.size
                                   else float("nan"))
     out.update(_parameter_metrics(p_final, p_true, param_names))
+    if plant is None:
+        out.update(dict.fromkeys(PLANT_METRICS, float("nan")))
+    else:
+        out.update(plant_metrics(
+            plant["plant_steps"].sum(), plant["plant_evals"].sum(),
+            plant["plant_implicit"].sum(),
+            plant["plant_error"].max(initial=0.0), plant["plant_stiffness"].max(initial=0.0),
+            len(t)))
     out["n_samples"] = int(len(t))
     return out

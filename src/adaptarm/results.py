@@ -25,11 +25,18 @@ raw``                       (= T_k for the fixed laws)
 action``
 ``trace_guard`` (k)         1 where the trace guard rescaled F_{k+1}, else 0
 ``fault``      (k)          0 reading ok, 1 dropped, 2 non-finite reading rejected
+``plant_steps`` (k)         the plant integrator's steps over [t_k, t_{k+1})
+``plant_evals`` (k)         its forward-dynamics evaluations there
+``plant_implicit`` (k)      how many of the steps were implicit (Rosenbrock)
+``plant_error`` (k)         the largest local error estimate of those steps over
+                            the tolerance (<= 1: within simulation.rtol/atol)
+``plant_stiffness`` (k)     the largest stiffness estimate h lambda of a step
 ``f``          (k, param,   F_k, only with ``simulation.record_covariance``
                param2)
 =============  ===========  ================================================
 
-Attributes: ``config`` (full TOML), ``adaptarm_version``, ``status``, ``p_true``.
+Attributes: ``config`` (full TOML), ``adaptarm_version``, ``status``, ``warnings``,
+``p_true``.
 """
 
 from __future__ import annotations
@@ -39,6 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
+from adaptarm.accuracy import plant_warnings
 from adaptarm.enums import STATUS_MESSAGES, Status
 from adaptarm.metrics import compute_metrics, metrics_from_accumulators
 from adaptarm.structures import SCALAR_VARS
@@ -71,7 +79,13 @@ class SimulationResult:
     p_true : ndarray, shape (r,)
         True values of the estimated parameters (after the plant's last event).
     status : str
-        ``"ok"`` or the reason the run stopped early.
+        ``"ok"``; or why the run stopped early (``"diverged: ..."``, ``"stopped:
+        ..."``); or ``"inaccurate: ..."``, a run that went to its end on a plant whose
+        fixed-step integrator (``simulation.integrator = "rk4"``) was unstable or
+        missed the tolerance (:func:`adaptarm.accuracy.plant_warnings`).
+    warnings : tuple of str
+        What the run's numbers may not be (the plant integrator's problems), one
+        line each.
     wall_time : float
         Seconds the run took in :func:`adaptarm.simulate`, without ``compile_time``.
     final_p_hat : ndarray, shape (r,)
@@ -90,6 +104,7 @@ class SimulationResult:
     final_p_hat: np.ndarray
     engine: str = "compiled"
     compile_time: float = 0.0
+    warnings: tuple = ()
     t: Array = None                 #: (K,) sample instants t_k [s]
     q: Array = None                 #: (K, n) plant angles at t_k [rad]
     qd: Array = None                #: (K, n) plant rates [rad/s]
@@ -111,6 +126,11 @@ class SimulationResult:
     supervisor_action: Array = None  #: (K,) rho's move: -1, 0, +1
     trace_guard: Array = None       #: (K,) 1 where the trace guard acted
     fault: Array = None             #: (K,) the reading's fault code
+    plant_steps: Array = None       #: (K,) the plant integrator's steps on [t_k, t_{k+1})
+    plant_evals: Array = None       #: (K,) its forward-dynamics evaluations
+    plant_implicit: Array = None    #: (K,) its implicit steps
+    plant_error: Array = None       #: (K,) its largest error estimate over the tolerance
+    plant_stiffness: Array = None   #: (K,) its largest stiffness estimate h lambda
     f: Array = None                 #: (K, r, r) F_k, with simulation.record_covariance
     _metrics: dict | None = field(default=None, repr=False)
 
@@ -161,11 +181,12 @@ class SimulationResult:
             m = compute_metrics(t=a["t"], q=a["q"], q_ref=a["q_ref"], tau=a["tau"],
                                 period=a["period"], p_final=self.final_p_hat, p_true=self.p_true,
                                 param_names=self.param_names,
-                                t_f=self.config.trajectory.t_f)
+                                t_f=self.config.trajectory.t_f, plant=a)
             m["wall_time_s"] = float(self.wall_time)
             m["compile_time_s"] = float(self.compile_time)
             m["engine"] = self.engine
             m["status"] = self.status
+            m["warnings"] = list(self.warnings)
             m["name"] = self.config.name
             self._metrics = m
         return self._metrics
@@ -200,7 +221,8 @@ class SimulationResult:
                          ("qdd_ref", "rad/s^2"), ("tau", "N m"), ("period", "s")):
             ds[nm].attrs["units"] = unit
         ds.attrs.update(config=self.config.to_toml(), adaptarm_version=__version__,
-                        status=self.status, p_true=np.asarray(self.p_true, float),
+                        status=self.status, warnings="\n".join(self.warnings),
+                        p_true=np.asarray(self.p_true, float),
                         final_p_hat=np.asarray(self.final_p_hat, float),
                         wall_time_s=float(self.wall_time), engine=self.engine,
                         compile_time_s=float(self.compile_time))
@@ -261,7 +283,8 @@ class SimulationResult:
             wall_time=float(ds.attrs.get("wall_time_s", np.nan)),
             final_p_hat=np.atleast_1d(ds.attrs["final_p_hat"]),
             engine=str(ds.attrs.get("engine", "compiled")),
-            compile_time=float(ds.attrs.get("compile_time_s", 0.0)))
+            compile_time=float(ds.attrs.get("compile_time_s", 0.0)),
+            warnings=tuple(w for w in str(ds.attrs.get("warnings", "")).split("\n") if w))
 
     def truth_steps(self) -> list:
         """The true values of the estimated parameters over time: [(t_from, values)].
@@ -326,15 +349,22 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     status = STATUS_MESSAGES[Status(clock["status"])]
     if status != "ok":
         status += f" at t={clock['t']:.6g} s"
+    total = dict(zip(data.metrics.total.dtype.names,
+                     data.metrics.total.view(np.ndarray).tolist()[0], strict=True))
+    found = plant_warnings(meta["config"].simulation, total)  # the run's own, not a replay
+    warnings = [whole for _, whole in found]
+    if found and status == "ok":
+        status = "inaccurate: " + found[0][0]
     common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],
                   status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
-                  engine=engine, compile_time=compile_time)
+                  engine=engine, compile_time=compile_time, warnings=tuple(warnings))
     if lean:
         metrics = metrics_from_accumulators(
             data.metrics, samples=count, p_final=ctl.p_hat, p_true=meta["p_true"],
             param_names=meta["unknown"])
         metrics.update(wall_time_s=float(wall), compile_time_s=float(compile_time),
-                       engine=engine, status=status, name=config.name)
+                       engine=engine, status=status, warnings=list(warnings),
+                       name=config.name)
         return SimulationResult(_metrics=metrics, **common)
     arrays = {name: getattr(record, name)[:count]
               for name in ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat")}

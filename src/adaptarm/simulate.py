@@ -10,8 +10,9 @@ function runs interpreted (:mod:`adaptarm.plants` explains how). At sample k
     reading = faults(plant state)       (:mod:`adaptarm.control.faults`)
     controller sample                   (:func:`adaptarm.control.sample.controller_sample`)
     record sample k                     true state, reference, torque, estimate, scalars
-    hold tau_k on [t_k, t_k + T_k)      the plant's integrator (RK4 with ``substeps``),
-                                        and the acceleration at t_{k+1}
+    hold tau_k on [t_k, t_k + T_k)      the plant's integrator (:mod:`adaptarm.plants.
+                                        integrators`: error-controlled, or RK4), and the
+                                        acceleration at t_{k+1}; its work and error
     status                              divergence and M_hat checks
     commit                              P_{k+1}, F_{k+1} current; t_{k+1}
 
@@ -32,8 +33,8 @@ from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
-from adaptarm.metrics import accumulate_metrics
-from adaptarm.plants import STAGE_ROWS, forget_kept, forward_dynamics_keep, hold_torque, joints
+from adaptarm.metrics import accumulate_metrics, accumulate_plant
+from adaptarm.plants import STAGE_ROWS, forget_kept, hold_torque, joints
 from adaptarm.results import result_of_run
 from adaptarm.structures import make_scratch
 
@@ -91,15 +92,13 @@ def run_loop(model, data, record, t_stop):
         out.fault = fault
         accumulate_metrics(data.metrics, s.q_ref, plant.x, s.tau, out.period,
                            t >= model.trajectory.t_f)
-        # the plant: the torque held over [t_k, t_k + T_k)
-        hold_torque(model.plant, plant.pi, plant.x, s.tau, out.period, sim.substeps, s.ws,
-                    s.stages)
-        # the acceleration at t_{k+1} (the 'ideal' reading); its terms kept for the next
-        # hold's first stage, at the same state (plants.forward_dynamics_keep)
-        forward_dynamics_keep(model.plant, plant.pi, plant.x[:n], plant.x[n:], s.tau, s.ws,
-                              plant.qdd, s.stages[STAGE_ROWS:])
+        # the plant: the torque held over [t_k, t_k + T_k), and the acceleration at
+        # t_{k+1} (the 'ideal' reading; its terms kept for the next hold's first stage)
+        held = hold_torque(model.plant, plant.pi, plant.x, plant.qdd, s.tau, out.period, sim,
+                           s.ws, s.stages, plant.ode, plant.integrator[0], out)
+        accumulate_plant(data.metrics, out, t, sim.integrator)
         if clock.status == Status.OK:  # the controller may have diverged already
-            clock.status = status_after_sample(model, s, plant.x)
+            clock.status = status_after_sample(model, s, plant.x) if held else Status.PLANT
         commit(ctl, s, t, out.period, fault == Fault.OK)
     keep_alive(scratch)
     return clock.k

@@ -38,23 +38,32 @@ F8, I8 = np.float64, np.int64
 #: history, and whether a reading was ever accepted (0/1).
 CLOCK = np.dtype([("t", F8), ("period", F8), ("t_reading", F8), ("k", I8), ("status", I8),
                   ("n_hist", I8), ("have_reading", I8)])
-#: The supervisor's memory (:attr:`ControllerData.memory`): rho_{k-1}, rho_{k-2},
-#: J_{k-1}, the direction of rho's last move, lambda_{k-1} or gamma_{k-1}, and the free
-#: parameters c, lambda, gamma in force.
+#: The supervisor's memory (:attr:`ControllerData.memory`): rho_{k-1}, rho_{k-2}, J_{k-1},
+#: rho's last move, lambda_{k-1} or gamma_{k-1}, and c, lambda, gamma in force.
 MEMORY = np.dtype([("rho1", F8), ("rho2", F8), ("j_prev", F8), ("direction", F8),
                    ("prev", F8), ("c", F8), ("lam", F8), ("gamma", F8)])
 #: The plant's event cursor (:attr:`PlantData.events`): index of the next event.
 EVENTS = np.dtype([("next", I8)])
+#: The plant integrator's state between intervals (:attr:`PlantData.integrator`): the
+#: step proposal [s] (0: none), the first step of the last interval with implicit
+#: steps [s], ``auto``'s mode (1: implicit) and its counts of explicit steps limited
+#: by stability and of those in a row not (:mod:`adaptarm.plants.integrators`).
+INTEGRATOR = np.dtype([("h", F8), ("h_first", F8), ("implicit", F8), ("stiff_steps", F8),
+                       ("nonstiff_steps", F8)])
 #: Running metrics per joint: sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f, max |tau|.
 METRICS_JOINT = np.dtype([("ise", F8), ("iae", F8), ("peak", F8), ("sq_after", F8),
                           ("tau_peak", F8)])
 #: Running metrics over the joints: max |e|, sum ||e||^2 after t_f, samples after t_f,
-#: max |tau|.
+#: max |tau|; the plant integrator's (:func:`adaptarm.metrics.accumulate_plant`).
 METRICS_TOTAL = np.dtype([("peak", F8), ("sq_after", F8), ("n_after", F8),
-                          ("tau_peak", F8)])
+                          ("tau_peak", F8), ("plant_steps", F8), ("plant_evals", F8),
+                          ("plant_implicit", F8), ("plant_error", F8),
+                          ("plant_stiffness", F8), ("t_error", F8), ("t_stiff", F8)])
 #: Per-sample scalars of the record, in order (``adaptarm.results`` documents each).
 SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f",
-               "loss", "loss_pred", "rho", "supervisor_action", "trace_guard", "fault")
+               "loss", "loss_pred", "rho", "supervisor_action", "trace_guard", "fault",
+               "plant_steps", "plant_evals", "plant_implicit", "plant_error",
+               "plant_stiffness")
 SCALARS = np.dtype([(name, F8) for name in SCALAR_VARS])
 
 
@@ -263,10 +272,14 @@ class SafetyModel(NamedTuple):
 
 
 class SimulationModel(NamedTuple):
-    """The sampled-data simulation: horizon, integrator steps, record kind, events."""
+    """The sampled-data simulation: horizon, the plant's integrator, record kind, events."""
 
     duration: float         #: [s]
-    substeps: int           #: RK4 steps a period
+    integrator: int         #: :class:`~adaptarm.enums.Integrator`
+    rtol: float             #: relative tolerance of a step's local error
+    atol: float             #: absolute tolerance [rad, rad/s]
+    max_steps: int          #: most steps in one interval
+    substeps: int           #: RK4 steps a period (the first step of the others: T_0 / this)
     lean: bool              #: the record is a ring of two rows; metrics accumulate
     event_times: np.ndarray  #: (E + 1,) event instants [s], inf last
     event_pis: np.ndarray   #: (E + 1, s) the plant's standard vector from each event
@@ -307,6 +320,8 @@ class PlantData(NamedTuple):
     qdd: np.ndarray         #: (n,) acceleration just before the current sample
     pi: np.ndarray          #: (s,) true standard parameters (events rewrite them)
     events: np.recarray     #: (1,) :data:`EVENTS`
+    integrator: np.recarray  #: (1,) :data:`INTEGRATOR`
+    ode: Any                #: the integrators' :class:`~adaptarm.plants.integrators.OdeWorkspace`
 
 
 class Metrics(NamedTuple):

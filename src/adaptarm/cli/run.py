@@ -11,10 +11,11 @@ from adaptarm.cli.common import DEFAULT_SCENARIO, ConfigArg, SetOption, load_con
 from adaptarm.cli.output import fail, progress_bar, refusals, say, show, table, warn
 
 METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
-                 "final_param_error", "wall_time_s", "compile_time_s", "engine")
+                 "final_param_error", "plant_steps_per_sample", "plant_error_max",
+                 "wall_time_s", "compile_time_s", "engine")
 UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
          "rms_error_after_tf": "rad", "final_param_error": "rel.", "wall_time_s": "s",
-         "compile_time_s": "s"}
+         "compile_time_s": "s", "plant_error_max": "of tol."}
 
 
 def announce_engine(cfg) -> None:
@@ -73,6 +74,8 @@ def run(
              UNITS.get(key, "")) for key in METRICS_SHOWN]
     show(table(f"{cfg.name}: {m['status']}", ("metric", "value", "unit"), rows,
                right=("value",)))
+    for line in result.warnings:
+        warn(line)
     say(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}{plotted}")
     if result.status != "ok":
         raise typer.Exit(code=3)

@@ -19,6 +19,7 @@ from adaptarm.enums import (
     DrivingError,
     Engine,
     FixedParameters,
+    Integrator,
     LambdaG,
     Law,
     Norm,
@@ -337,11 +338,26 @@ class FaultSettings(Frozen):
 
 
 class SimulationSettings(Frozen):
-    """Sampled-data simulation: ZOH torque, RK4 plant between samples."""
+    """Sampled-data simulation: ZOH torque, the plant integrated between samples."""
 
     duration: float = Field(1.0, gt=0, le=1e4, description="Simulated time [s], in (0, 1e4].")
-    substeps: int = Field(4, ge=1, le=10000, description="RK4 steps per sample period, "
-                          "in [1, 10000].")
+    integrator: Integrator.literal() = Field(
+        "auto", description="The internal plant's integrator over each hold interval: "
+        "'auto' (Dormand-Prince 5(4) with error control, switching to the L-stable "
+        "Rosenbrock-W method ROS34PW2 where its stiffness estimate says the step is "
+        "limited by stability: Coulomb friction near rest on a light link), 'dopri5' or "
+        "'rosenbrock' alone, or 'rk4': fixed steps (substeps a period), its error and "
+        "stability estimated and reported, not controlled. See adaptarm.plants.integrators.")
+    rtol: float = Field(1e-6, gt=0, lt=1, description="Relative tolerance of the plant's "
+                        "local error a step, in (0, 1); 'rk4' is checked against it.")
+    atol: float = Field(1e-8, gt=0, description="Absolute tolerance of the plant's local "
+                        "error a step [rad and rad/s], > 0.")
+    max_steps: int = Field(20000, ge=1, le=10**7, description="Most integrator steps in one "
+                           "hold interval before the run stops (status 'stopped: the "
+                           "plant's integrator ...'), in [1, 1e7].")
+    substeps: int = Field(4, ge=1, le=10000, description="'rk4': steps per sample period; "
+                          "the error-controlled integrators: the first step of the run is "
+                          "t0 / substeps. In [1, 10000].")
     initial_q_deg: float | list[float] | None = Field(
         None, description="Initial angles [deg], one per joint or a scalar; default: the "
         "trajectory start.")

@@ -16,7 +16,9 @@ and :func:`hold_torque` with the run's ``plant``, an object with the methods of
   loop's code (:func:`adaptarm.simulate.run_loop`, written once) then runs
   interpreted, and each generic function calls the object's method.
 
-Three more are optional: :func:`forward_dynamics_keep` and :func:`forward_dynamics_reuse`
+The compiled families' ``hold_torque`` is :func:`adaptarm.plants.integrators.hold`
+(the error-controlled integrators, or RK4). Three more are optional:
+:func:`forward_dynamics_keep` and :func:`forward_dynamics_reuse`
 (the loop's acceleration after a hold keeps forward dynamics' terms, and the next hold's
 first stage, at the same state, reuses them), and :func:`joints` (the number of joints
 as a constant of the compiled loop, where the family's type holds it). A family without
@@ -28,7 +30,7 @@ This module is the only place that knows the difference (:func:`compiles`).
 
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numba.core.errors import TypingError
@@ -68,11 +70,16 @@ class Plant(Protocol):
     def forward_dynamics(self, pi, q, qd, tau, ws, out) -> None:
         """Fill ``out`` (n,) with qdd of the arm ``pi`` under the torque ``tau``."""
 
-    def hold_torque(self, pi, x, tau, period, substeps, ws, stages) -> None:
+    def hold_torque(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out) -> bool:
         """Advance ``x`` = (q, qd) (2n,) in place over ``period`` under ``tau`` held.
 
-        ``stages`` is (:func:`stage_rows`, n) scratch; ``substeps`` the integrator's
-        steps a period.
+        ``qdd`` (n,) receives the acceleration at the end under ``tau``. ``sim`` is the
+        run's :class:`~adaptarm.structures.SimulationModel` (the integrator and its
+        tolerances), ``stages`` (:func:`stage_rows`, n) and ``ode`` scratch, ``state``
+        the integrator's state carried between intervals, ``out`` the sample's record
+        row (its ``plant_*`` fields: steps, evaluations, error and stiffness
+        estimates). False: the integrator could not meet its tolerance. The compiled
+        families' is :func:`adaptarm.plants.integrators.hold`.
         """
 
 
@@ -122,9 +129,9 @@ def forward_dynamics(plant, pi, q, qd, tau, ws, out):
     plant.forward_dynamics(pi, q, qd, tau, ws, out)
 
 
-def hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
+def hold_torque(plant, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out):
     """The plant over one period under a held torque (:meth:`Plant.hold_torque`)."""
-    plant.hold_torque(pi, x, tau, period, substeps, ws, stages)
+    return plant.hold_torque(pi, x, qdd, tau, period, sim, ws, stages, ode, state, out)
 
 
 #: Rows of the RK4 scratch ``stages`` before ``keep`` (:func:`forward_dynamics_keep`).
@@ -251,63 +258,40 @@ def _joints(plant, n):
 
 
 @overload(hold_torque, **_OPTIONS)
-def _hold_torque(plant, pi, x, tau, period, substeps, ws, stages):
+def _hold_torque(plant, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out):
     return _kernel(plant, "hold_torque")
 
 
-@inline_kernel
-def rk4_hold(plant, pi, x, tau, period, substeps, ws, stages):
-    """Classic fourth-order Runge-Kutta under a held torque (zero-order hold).
-
-    ``substeps`` equal steps over ``period``, :func:`forward_dynamics` at each stage;
-    ``x`` = (q, qd) (2n,) is advanced in place, ``stages`` is (:func:`stage_rows`, n)
-    scratch. The first stage is at ``x`` itself: :func:`forward_dynamics_reuse`
-    solves it with terms kept there (by the loop's acceleration after the last hold).
-    The integrator of every family except MuJoCo (which has its own). The joint count
-    comes from :func:`joints`: for a family whose type holds it (the planar arms) a
-    constant of the compiled loop, and the loops over the joints unroll (the same
-    operations in the same order: the same numbers).
-    """
-    n = joints(plant, tau.shape[0])
-    kq = stages[0:4]
-    kv = stages[4:8]
-    h = period / substeps
-    for sub in range(substeps):
-        for stage in range(4):
-            a = 0.0 if stage == 0 else (h if stage == 3 else 0.5 * h)
-            qs = stages[8]
-            for i in range(n):
-                if stage == 0:
-                    qs[i] = x[i]
-                    kq[0, i] = x[n + i]
-                else:
-                    qs[i] = x[i] + a * kq[stage - 1, i]
-                    kq[stage, i] = x[n + i] + a * kv[stage - 1, i]
-            if not (sub == 0 and stage == 0 and forward_dynamics_reuse(
-                    plant, pi, qs, kq[0], tau, ws, kv[0], stages[STAGE_ROWS:])):
-                forward_dynamics(plant, pi, qs, kq[stage], tau, ws, kv[stage])
-        for i in range(n):
-            x[i] += h / 6.0 * (kq[0, i] + 2.0 * kq[1, i] + 2.0 * kq[2, i] + kq[3, i])
-            x[n + i] += h / 6.0 * (kv[0, i] + 2.0 * kv[1, i] + 2.0 * kv[2, i] + kv[3, i])
-
-
 @kernel
-def _integrate_compiled(plant, pi, x, tau, period, substeps):
-    out = x.copy()
-    hold_torque(plant, pi, out, tau, period, substeps, workspace(plant),
-                np.zeros((stage_rows(tau.shape[0]), tau.shape[0])))
-    return out
+def _integrate_compiled(plant, pi, x, qdd, tau, period, sim, stages, ode, state, row):
+    return hold_torque(plant, pi, x, qdd, tau, period, sim, workspace(plant), stages, ode,
+                       state, row)
 
 
-@kernel
-def _acceleration_compiled(plant, pi, q, qd, tau):
-    out = np.empty(tau.shape[0])
-    forward_dynamics(plant, pi, q, qd, tau, workspace(plant), out)
-    return out
+class IntegratorState(NamedTuple):
+    """What :func:`integrate` carries from period to period (the simulator's plant data)."""
+
+    record: np.recarray     #: (1,) ``adaptarm.structures.INTEGRATOR``: step proposal, mode
+    ode: Any                #: :class:`~adaptarm.plants.integrators.OdeWorkspace`
 
 
-def integrate(plant, pi, x, tau, period: float, substeps: int) -> np.ndarray:
+def integrator_state(n: int) -> IntegratorState:
+    """A fresh :class:`IntegratorState` for :func:`integrate`, n joints."""
+    from adaptarm.plants.integrators import ode_workspace
+    from adaptarm.structures import INTEGRATOR, records
+
+    return IntegratorState(records(INTEGRATOR), ode_workspace(n))
+
+
+def integrate(plant, pi, x, tau, period: float, substeps: int = 4, *,
+              integrator: str = "rk4", rtol: float = 1e-6, atol: float = 1e-8,
+              max_steps: int = 20000, state: IntegratorState | None = None) -> np.ndarray:
     """The plant state after one period under a held torque: a copy of ``x`` advanced.
+
+    The simulator's own integration (:mod:`adaptarm.plants.integrators`): with the run's
+    ``simulation.integrator``, ``rtol``, ``atol``, ``max_steps`` and ``substeps``, and
+    one ``state`` (:func:`integrator_state`) carried from period to period, it gives the
+    simulator's plant bit for bit.
 
     Parameters
     ----------
@@ -322,14 +306,50 @@ def integrate(plant, pi, x, tau, period: float, substeps: int) -> np.ndarray:
     period : float
         [s].
     substeps : int
-        Integrator steps over the period.
+        ``"rk4"``: its steps over the period; the others: the first step is
+        ``period / substeps`` (where ``state`` holds no proposal yet).
+    integrator : {"rk4", "dopri5", "rosenbrock", "auto"}
+        :class:`~adaptarm.enums.Integrator`'s label.
+    rtol, atol : float
+        Tolerances of a step's local error (``atol`` in rad and rad/s).
+    max_steps : int
+        Most steps in the period.
+    state : IntegratorState, optional
+        The integrator's state, updated (the next step proposal, ``auto``'s mode, the
+        implicit method's Jacobian); a fresh one when None.
+
+    Raises
+    ------
+    RuntimeError
+        If the integrator could not meet the tolerance within ``max_steps`` steps.
     """
+    from adaptarm.enums import Integrator
+    from adaptarm.structures import SCALARS, SimulationModel, records
+
     x, tau = np.asarray(x, float), np.asarray(tau, float)
+    n = tau.shape[0]
+    sim = SimulationModel(float(period), Integrator.of(integrator), float(rtol), float(atol),
+                          int(max_steps), int(substeps), False, np.array([np.inf]),
+                          np.zeros((1, np.asarray(pi).shape[0])))
+    state = integrator_state(n) if state is None else state
+    out, qdd, row = x.copy(), np.zeros(n), records(SCALARS)[0]
+    stages = np.zeros((stage_rows(n), n))
     if compiles(plant):
-        return _integrate_compiled(plant, pi, x, tau, float(period), int(substeps))
-    out = x.copy()
-    plant.hold_torque(pi, out, tau, period, substeps, plant.workspace(),
-                      np.zeros((stage_rows(tau.shape[0]), tau.shape[0])))
+        ok = _integrate_compiled(plant, pi, out, qdd, tau, float(period), sim, stages,
+                                 state.ode, state.record[0], row)
+    else:
+        ok = plant.hold_torque(pi, out, qdd, tau, period, sim, plant.workspace(), stages,
+                               state.ode, state.record[0], row)
+    if not ok:
+        raise RuntimeError(f"the plant's integrator ({integrator}) could not meet rtol = "
+                           f"{rtol:g}, atol = {atol:g} within {max_steps} steps")
+    return out
+
+
+@kernel
+def _acceleration_compiled(plant, pi, q, qd, tau):
+    out = np.empty(tau.shape[0])
+    forward_dynamics(plant, pi, q, qd, tau, workspace(plant), out)
     return out
 
 

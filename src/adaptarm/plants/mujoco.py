@@ -18,10 +18,12 @@ payload event on a URDF arm is added to the MuJoCo body of its joint
 
 from __future__ import annotations
 
+import contextlib
 from importlib import resources
 
 import numpy as np
 
+from adaptarm.enums import Coulomb, Integrator
 from adaptarm.robots import planar
 from adaptarm.robots.urdf import body_from_parameters, body_parameters
 
@@ -196,25 +198,101 @@ class MujocoPlant:
         return np.array([pi[k + i] * planar.coulomb(qd[i], self.coulomb_mode, self.eps)
                          for i in range(self.n)])
 
+    @contextlib.contextmanager
+    def _friction(self, pi):
+        """The plant's Coulomb torque as MuJoCo's passive force while the block runs.
+
+        A ``mjcb_passive`` callback, so every stage of MuJoCo's RK4 sees the friction of
+        its own velocity (as adaptarm's integrators do); the callback in force before
+        (MuJoCo's is process-wide) is put back after.
+        """
+        n, mode, eps, k = self.n, self.coulomb_mode, self.eps, pi[self.coulomb_at:]
+        shape = getattr(planar.coulomb, "py_func", planar.coulomb)
+
+        def passive(model, data):
+            for i in range(n):
+                data.qfrc_passive[i] -= k[i] * shape(float(data.qvel[i]), mode, eps)
+
+        before = self.mujoco.get_mjcb_passive()
+        self.mujoco.set_mjcb_passive(passive)
+        try:
+            yield
+        finally:
+            self.mujoco.set_mjcb_passive(before)
+
     def forward_dynamics(self, pi, q, qd, tau, ws, out):
         """Plant acceleration from MuJoCo (``mj_forward``) into ``out`` (n,)."""
         self.sync(pi)
         n, data = self.n, self.data
         data.qpos[:n] = q
         data.qvel[:n] = qd
-        data.qfrc_applied[:n] = tau - self._coulomb(pi, qd)
-        self.mujoco.mj_forward(self.mj, data)
+        data.qfrc_applied[:n] = tau
+        with self._friction(pi):
+            self.mujoco.mj_forward(self.mj, data)
         out[:] = data.qacc[:n]
 
-    def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
-        """Hold ``tau`` over one period with MuJoCo's RK4; ``x`` = (q, qd) updated in place."""
-        self.sync(pi)
+    def _advance(self, x, tau, period, steps) -> np.ndarray:
+        """The state (2n,) after ``steps`` MuJoCo RK4 steps over ``period`` from ``x``."""
         n, data = self.n, self.data
         data.qpos[:n] = x[:n]
         data.qvel[:n] = x[n:]
-        self.mj.opt.timestep = period / substeps
-        for _ in range(substeps):
-            data.qfrc_applied[:n] = tau - self._coulomb(pi, data.qvel[:n])
+        data.qfrc_applied[:n] = tau
+        self.mj.opt.timestep = period / steps
+        for _ in range(steps):
             self.mujoco.mj_step(self.mj, data)
-        x[:n] = data.qpos[:n]
-        x[n:] = data.qvel[:n]
+        return np.concatenate([data.qpos[:n], data.qvel[:n]])
+
+    def stiffness(self, pi, x) -> float:
+        """The friction's rate [1/s] at ``x``: max_i (d friction_i / d qd_i) (M^-1)_ii."""
+        n, data = self.n, self.data
+        data.qpos[:n] = x[:n]
+        data.qvel[:n] = x[n:]
+        self.mujoco.mj_forward(self.mj, data)
+        m = np.zeros((self.mj.nv, self.mj.nv))
+        self.mujoco.mj_fullM(self.mj, data, m)
+        inv = np.diag(np.linalg.inv(m[:n, :n]))
+        slope = pi[self.viscous:self.viscous + n].copy()
+        if self.coulomb_mode == Coulomb.TANH:
+            slope += pi[self.coulomb_at:self.coulomb_at + n] / (
+                self.eps * np.cosh(np.clip(x[n:] / self.eps, -350, 350)) ** 2)
+        return float(np.max(slope * inv))
+
+    def hold_torque(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out):
+        """Hold ``tau`` over one period with MuJoCo's RK4; ``x`` = (q, qd) updated in place.
+
+        ``simulation.integrator = "rk4"``: ``sim.substeps`` MuJoCo steps, their error
+        estimated by Richardson's extrapolation against twice as many (``(x_N -
+        x_2N) 16 / 15``, RK4 being of order 4). Otherwise the steps are chosen so that
+        that estimate meets ``simulation.rtol`` and ``atol`` (step doubling; the last
+        interval's count first), the finer result kept. ``qdd`` receives MuJoCo's
+        acceleration at the end; ``out`` the work and the estimates, the stiffness as
+        ``h lambda`` of :meth:`stiffness` at the start. False: the tolerance needs more
+        than ``sim.max_steps`` steps.
+        """
+        self.sync(pi)
+        n = self.n
+        lam = self.stiffness(pi, x)
+        fixed = sim.integrator == Integrator.RK4
+        steps = sim.substeps if fixed or state.h <= 0.0 else max(1, round(period / state.h))
+        weight = sim.atol + sim.rtol * np.abs(x)
+        with self._friction(pi):
+            while True:
+                coarse = self._advance(x, tau, period, steps)
+                fine = self._advance(x, tau, period, 2 * steps)
+                weight = np.maximum(weight, sim.atol + sim.rtol * np.abs(fine))
+                err = float(np.max(np.abs(fine - coarse) / weight)) / 15.0
+                if fixed or err <= 1.0 or 2 * steps > sim.max_steps:
+                    break
+                steps *= 2
+        ok = fixed or err <= 1.0
+        out.plant_steps = steps if fixed else 2 * steps
+        out.plant_evals = 4 * 3 * steps + 1
+        out.plant_implicit = 0.0
+        out.plant_error = err * 16.0 if fixed else (err if ok else np.inf)
+        out.plant_stiffness = lam * period / out.plant_steps
+        x[:] = coarse if fixed else fine
+        if not fixed:  # the next interval's first count (the coarse run's step)
+            grow = min(2.0, max(0.5, 0.9 * err ** -0.25)) if err > 0.0 else 2.0
+            state.h = period / max(1, round(steps / grow))
+        self.forward_dynamics(pi, x[:n], x[n:], tau, ws, qdd)
+        return ok

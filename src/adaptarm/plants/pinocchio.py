@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm.plants import rk4_hold
+from adaptarm.plants.integrators import hold
 from adaptarm.robots import planar
 from adaptarm.robots.tree import pin_configuration
 from adaptarm.robots.urdf import body_from_parameters
@@ -131,6 +131,6 @@ class PinocchioPlant:
         out[:] = self.pin.aba(self.plant, self.plant_data, pin_configuration(self.plant, q), qd,
                               tau - net)
 
-    def hold_torque(self, pi, x, tau, period, substeps, ws, stages) -> None:
-        """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
-        rk4_hold(self, pi, x, tau, period, substeps, ws, stages)
+    def hold_torque(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out) -> bool:
+        """The plant over a hold interval (:func:`adaptarm.plants.integrators.hold`)."""
+        return hold(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out)

@@ -14,7 +14,8 @@ from types import SimpleNamespace
 from typing import NamedTuple
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import register_compiled, rk4_hold
+from adaptarm.plants import register_compiled
+from adaptarm.plants.integrators import hold
 from adaptarm.robots import planar, planar_closed
 
 
@@ -96,9 +97,9 @@ class PlanarPlant(NamedTuple):
         """See :func:`adaptarm.plants.forward_dynamics_reuse`."""
         return _forward_dynamics_reuse(self, pi, q, qd, tau, ws, out, keep)
 
-    def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
-        """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
-        rk4_hold(self, pi, x, tau, period, substeps, ws, stages)
+    def hold_torque(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out):
+        """The plant over a hold interval (:func:`adaptarm.plants.integrators.hold`)."""
+        return hold(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out)
 
     def joints(self):
         """The number of joints, ``len(lengths)`` (:func:`adaptarm.plants.joints`)."""
@@ -114,5 +115,5 @@ def _joints(plant, n):
 register_compiled(PlanarPlant, SimpleNamespace(
     workspace=_workspace, regressor=_regressor, mass_matrix=_mass_matrix,
     forward_dynamics=_forward_dynamics, forward_dynamics_keep=_forward_dynamics_keep,
-    forward_dynamics_reuse=_forward_dynamics_reuse, hold_torque=rk4_hold,
+    forward_dynamics_reuse=_forward_dynamics_reuse, hold_torque=hold,
     joints=_joints))

@@ -23,7 +23,8 @@ from typing import NamedTuple
 import numpy as np
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import register_compiled, rk4_hold
+from adaptarm.plants import register_compiled
+from adaptarm.plants.integrators import hold
 from adaptarm.robots import planar
 from adaptarm.robots.tree_dynamics import forward_dynamics, mass_matrix, tree_workspace
 from adaptarm.robots.tree_regressor import body_regressor
@@ -98,14 +99,14 @@ class TreePlant(NamedTuple):
         """See :meth:`adaptarm.plants.Plant.forward_dynamics`."""
         _forward_dynamics(self, pi, q, qd, tau, ws, out)
 
-    def hold_torque(self, pi, x, tau, period, substeps, ws, stages):
-        """RK4 under the held torque (:func:`adaptarm.plants.rk4_hold`)."""
-        rk4_hold(self, pi, x, tau, period, substeps, ws, stages)
+    def hold_torque(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out):
+        """The plant over a hold interval (:func:`adaptarm.plants.integrators.hold`)."""
+        return hold(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out)
 
 
 register_compiled(TreePlant, SimpleNamespace(
     workspace=_workspace, regressor=_regressor, mass_matrix=_mass_matrix,
-    forward_dynamics=_forward_dynamics, hold_torque=rk4_hold))
+    forward_dynamics=_forward_dynamics, hold_torque=hold))
 
 
 @functools.lru_cache(maxsize=16)

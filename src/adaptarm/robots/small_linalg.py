@@ -1,4 +1,4 @@
-"""Small dense linear algebra of the hot path: a Cholesky solve and a positive-definite test.
+"""Small dense linear algebra of the hot path: a Cholesky solve, a positive-definite test, LU.
 
 Hand-written because LAPACK's call overhead dominates at n <= 7 in the loop; ``n`` is
 given rather than read from the shapes so that a compile-time one (``len`` of a
@@ -70,3 +70,52 @@ def positive_definite_inplace(a, n):
             a[j, i] = e
             a[i, j] = e / d
     return True
+
+
+@inline_kernel
+def lu_factor(a, pivot, n):
+    """LU factorization of ``a`` (n, n) in place, partial pivoting; rows swapped in ``pivot``.
+
+    ``pivot[k]`` (floats) is the row exchanged with row k. A zero pivot leaves inf/NaN
+    in the solve (the step is then rejected).
+    """
+    for k in range(n):
+        p = k
+        big = abs(a[k, k])
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > big:
+                big = abs(a[i, k])
+                p = i
+        pivot[k] = p
+        if p != k:
+            for j in range(n):
+                t = a[k, j]
+                a[k, j] = a[p, j]
+                a[p, j] = t
+        d = a[k, k]
+        for i in range(k + 1, n):
+            a[i, k] /= d
+            f = a[i, k]
+            for j in range(k + 1, n):
+                a[i, j] -= f * a[k, j]
+
+
+@inline_kernel
+def lu_solve(lu, pivot, b, n):
+    """Solve ``A x = b`` in place with :func:`lu_factor`'s factors."""
+    for k in range(n):
+        p = int(pivot[k])
+        if p != k:
+            t = b[k]
+            b[k] = b[p]
+            b[p] = t
+    for i in range(n):
+        v = b[i]
+        for j in range(i):
+            v -= lu[i, j] * b[j]
+        b[i] = v
+    for i in range(n - 1, -1, -1):
+        v = b[i]
+        for j in range(i + 1, n):
+            v -= lu[i, j] * b[j]
+        b[i] = v / lu[i, i]
