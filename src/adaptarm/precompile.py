@@ -46,8 +46,9 @@ def available(dispatcher, args) -> bool:
     """Whether ``dispatcher`` has machine code for ``args`` here or in its disk cache.
 
     Numba has no public call for "is it cached": this asks the dispatcher's cache as
-    :meth:`numba.core.dispatcher.Dispatcher.compile` does before compiling, and leaves
-    the loading to the call itself.
+    :meth:`numba.core.dispatcher.Dispatcher.compile` does before compiling, and keeps
+    what it loaded as that method does on a hit, so the call itself does not load the
+    machine code a second time (a URDF loop's load was 0.26 s, paid twice).
     """
     sig = signature(dispatcher, args)
     if sig in dispatcher.overloads:
@@ -56,9 +57,20 @@ def available(dispatcher, args) -> bool:
     if cache is None:
         return False
     try:
-        return cache.load_overload(sig, dispatcher.targetctx) is not None
+        cres = cache.load_overload(sig, dispatcher.targetctx)
     except Exception:  # noqa: BLE001 - an unreadable cache is a miss, never an error
         return False
+    if cres is None:
+        return False
+    from numba.core.compiler_lock import global_compiler_lock
+
+    with global_compiler_lock:
+        if sig not in dispatcher.overloads:  # Dispatcher.compile's cache hit
+            dispatcher._cache_hits[sig] += 1
+            dispatcher.targetctx.insert_user_function(cres.entry_point, cres.fndesc,
+                                                      [cres.library])
+            dispatcher.add_overload(cres)
+    return True
 
 
 def enabled() -> bool:

@@ -164,11 +164,11 @@ def simulate(config, *, progress=None, lean: bool = False):
         model = model._replace(plant=MujocoPlant(model.plant, config.robot.model,
                                                  arm=meta["arm"]))
     args = (model, data, record, 0.0)
-    how = plan(config, model, args)  # compiled, or interpreted
+    t_compile = time.perf_counter()
+    how = plan(config, model, args)  # compiled (loaded from the cache), or interpreted
     if how.building:  # interpreted while the compiled loop builds elsewhere
         model = interim_model(model, meta["arm"])
-    t_compile = time.perf_counter()
-    how.loop(model, data, record, 0.0)  # builds or loads the compiled loop; no sample
+    how.loop(model, data, record, 0.0)  # builds the compiled loop if need be; no sample
     compile_time = time.perf_counter() - t_compile
     duration = config.simulation.duration
     clock = data.controller.clock

@@ -6,8 +6,9 @@ it with the method of ``simulation.integrator`` (:class:`~adaptarm.enums.Integra
 
 - ``auto`` (the default): Dormand-Prince until its own stiffness estimate says its
   step is limited by stability (``h lambda`` above :data:`DOPRI5_STABILITY` for
-  :data:`STIFF_STEPS` accepted steps), then Rosenbrock until, at an interval's end, the
-  Jacobian says an explicit step of the implicit method's size would be stable.
+  :data:`STIFF_STEPS` accepted steps of one interval), then Rosenbrock until, at an
+  interval's end, the Jacobian says an explicit step of the implicit method's size
+  would be stable.
 - ``dopri5``: Dormand & Prince's 5(4) pair alone (the 5th-order solution kept, first
   stage same as last), with step-size control. Right on a stiff plant too, at the cost
   of steps limited by stability.
@@ -61,13 +62,12 @@ __all__ = ["DOPRI5_STABILITY", "RK4_STABILITY", "OdeWorkspace", "hold", "ode_wor
 
 #: Dormand-Prince 5(4)'s stability limit, as its stiffness test uses it (Hairer's DOPRI5).
 DOPRI5_STABILITY = 3.25
-#: Accepted explicit steps above :data:`DOPRI5_STABILITY` that make ``auto`` switch to
-#: the implicit method, unless :data:`NONSTIFF_STEPS` in a row below it come between
-#: (Hairer's test in DOPRI5, which counts 15: an interval here holds a few dozen steps
-#: when stiffness limits them; a step limited by stability swings about the limit, so
-#: the count is not of steps in a row).
+#: Accepted explicit steps of one interval above :data:`DOPRI5_STABILITY` that make
+#: ``auto`` switch to the implicit method (Hairer's test in DOPRI5 counts 15 in a run; a
+#: step limited by stability swings about the limit, so these need not be in a row).
+#: Fewer such steps an interval cost less than the implicit method's Jacobian (2n
+#: evaluations) and its four evaluations a step would.
 STIFF_STEPS = 4
-NONSTIFF_STEPS = 6
 #: Smallest step, as a fraction of the period; below it an interval fails.
 H_MIN = 1e-12
 #: Step-size control: safety factor, and the largest shrink and growth of a step.
@@ -164,6 +164,7 @@ def adaptive_hold(plant, pi, x, qdd, tau, period, sim, ws, stages, ode, state, o
     first = 0.0  # the first accepted step
     done = 0.0
     tries = 0
+    stiff_steps = 0  # explicit steps of this interval limited by stability
     while done < period:
         last = h >= (period - done) * (1.0 - 1e-12)
         step = period - done if last else h
@@ -186,8 +187,10 @@ def adaptive_hold(plant, pi, x, qdd, tau, period, sim, ws, stages, ode, state, o
             # the next proposal; a last step cut short to the interval's end does not
             # shrink it
             h = max(h, step * factor) if last and step < h else step * factor
-            if sim.integrator == Integrator.AUTO and not implicit and _stiff_now(stiff, state):
-                implicit, have_jacobian = True, False  # a Jacobian of where it was found
+            if sim.integrator == Integrator.AUTO and not implicit:
+                stiff_steps = stiff_steps + 1 if stiff > DOPRI5_STABILITY else stiff_steps
+                if stiff_steps >= STIFF_STEPS:
+                    implicit, have_jacobian = True, False  # a Jacobian of where it was found
         else:
             h = step * min(1.0, factor)
             if implicit and not fresh:
@@ -235,23 +238,3 @@ def _accept(plant, pi, x, tau, ws, keep, ode, n, implicit, err, stiff, out):
         for i in range(n):
             ode.k_q[0, i] = ode.k_q[6, i]
             ode.k_v[0, i] = ode.k_v[6, i]
-
-
-@inline_kernel
-def _stiff_now(stiff, state):
-    """Whether ``auto`` turns implicit after an accepted explicit step of stiffness ``stiff``.
-
-    :data:`STIFF_STEPS` steps limited by stability, not parted by :data:`NONSTIFF_STEPS`
-    in a row that were not (the counts carry over from interval to interval).
-    """
-    if stiff > DOPRI5_STABILITY:
-        state.stiff_steps += 1.0
-        state.nonstiff_steps = 0.0
-    else:
-        state.nonstiff_steps += 1.0
-        if state.nonstiff_steps >= NONSTIFF_STEPS:
-            state.stiff_steps = 0.0
-    if state.stiff_steps >= STIFF_STEPS:
-        state.stiff_steps = 0.0
-        return True
-    return False
