@@ -40,3 +40,91 @@ def plant_warnings(sim, total: dict) -> list[tuple[str, str]]:
                     f"{sim.rtol:g}, atol = {sim.atol:g}) from t={total['t_error']:.6g} s; "
                     f"{fix}"))
     return out
+
+
+def replay_intervals(result, *, samples=None, rtol: float = 1e-10, atol: float = 1e-12,
+                     method: str = "DOP853") -> dict:
+    """A run's plant checked interval by interval against an independent integration.
+
+    From each recorded state (q_k, qd_k), the held torque tau_k over T_k is integrated
+    again by SciPy's ``solve_ivp`` (``method``, ``rtol``, ``atol``) on dynamics that
+    share no code with the run's plant: Pinocchio's ABA for URDF arms
+    (:class:`adaptarm.plants.pinocchio.PinocchioPlant`), the general recursive planar
+    kernels (:func:`adaptarm.robots.planar.forward_dynamics`) for planar ones; the true
+    parameters are those in force at t_k (``robot.events`` applied).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run with its record (not lean).
+    samples : sequence of int, optional
+        The intervals k to check (each needs sample k + 1); default: the first 20 and
+        60 spread over the run.
+
+    Returns
+    -------
+    dict
+        ``q`` [rad] and ``qd`` [rad/s]: the largest differences found; ``samples``:
+        those checked; ``q_k``, ``qd_k``: the difference at each.
+
+    Raises
+    ------
+    ValueError
+        For a lean result, or a run of fewer than two samples.
+    """
+    from scipy.integrate import solve_ivp
+
+    if result.t is None:
+        raise ValueError("replay_intervals: a lean result has no record to replay; run "
+                         "without lean=True")
+    last = len(result.t) - 1
+    if last < 1:
+        raise ValueError("replay_intervals: the run has fewer than two samples")
+    if samples is None:
+        samples = sorted(set(range(min(20, last))) | set(
+            np.linspace(0, last - 1, min(60, last)).astype(int).tolist()))
+    accel, pi_at = _independent_dynamics(result.config)
+    n = result.q.shape[1]
+    q_k, qd_k = [], []
+    for k in samples:
+        pi, tau = pi_at(result.t[k]), result.tau[k]
+
+        def rhs(_t, x, pi=pi, tau=tau):
+            return np.concatenate([x[n:], accel(pi, x[:n], x[n:], tau)])
+
+        x0 = np.concatenate([result.q[k], result.qd[k]])
+        ref = solve_ivp(rhs, (0.0, result.period[k]), x0, method=method, rtol=rtol,
+                        atol=atol).y[:, -1]
+        q_k.append(float(np.abs(ref[:n] - result.q[k + 1]).max()))
+        qd_k.append(float(np.abs(ref[n:] - result.qd[k + 1]).max()))
+    return {"q": max(q_k), "qd": max(qd_k), "samples": list(samples), "q_k": q_k,
+            "qd_k": qd_k}
+
+
+def _independent_dynamics(config):
+    """``(accel(pi, q, qd, tau), pi_at(t))`` of a run's plant, by code the plant does not use."""
+    from adaptarm.build import build_robot, is_urdf_arm
+
+    rob = build_robot(config.robot)
+    if is_urdf_arm(rob.arm):
+        from adaptarm.plants.pinocchio import PinocchioPlant
+
+        ref = PinocchioPlant(rob.arm, rob.coulomb, rob.eps)
+
+        def accel(pi, q, qd, tau):
+            out = np.empty(len(q))
+            ref.forward_dynamics(pi, q, qd, tau, None, out)
+            return out
+    else:
+        from adaptarm.robots import planar
+
+        lengths, g = np.array(rob.arm.lengths, float), float(rob.arm.gravity)
+
+        def accel(pi, q, qd, tau):
+            return planar.forward_dynamics(lengths, g, rob.coulomb, rob.eps, pi, q, qd, tau)
+
+    def pi_at(t):
+        i = int(np.searchsorted(rob.event_times, t, side="right"))
+        return rob.standard if i == 0 else rob.event_pis[i - 1]
+
+    return accel, pi_at

@@ -110,8 +110,13 @@ RULE_ALONE = {"supervisor.trace_guard": "none", "supervisor.c_min": 1e-12,
 NOISE = {"faults.noise_qd": 1e-3, "faults.noise_q": 1e-5, "faults.seed": 1,
          "estimator.acceleration": "difference", "simulation.duration": 5.0}
 #: Runs whose record may end early by design (the noise runs show the drift that stops
-#: the plain estimator); every other run must end with status "ok".
-MAY_STOP = ("5.2-noise-plain", "5.2-noise-dead-zone")
+#: the plain estimator), or that may end "inaccurate" (fixed-step RK4 beyond the
+#: tolerance: the plant the runs had before the error-controlled one); every other run
+#: must end with status "ok".
+MAY_STOP = ("5.2-noise-plain", "5.2-noise-dead-zone", "read-rk4-plant-5.1",
+            "read-rk4-plant-5.2")
+#: The fixed-step plant of the runs before 2026-12-24: RK4, 4 steps a period.
+RK4_PLANT = {"simulation.integrator": "rk4", "simulation.substeps": 4}
 
 RUNS: list[RunSpec] = [
     # section 5.1: supervision of c_k (Figs 5-9)
@@ -194,6 +199,10 @@ RUNS: list[RunSpec] = [
             "5.2", {**RULE_ALONE, "simulation.duration": 4.0}),
     RunSpec("read-lambda-g-c-bar", "paper-5.2-lambda", "g_k with c_bar", "5.2",
             {"supervisor.lambda_g": "c_bar"}),
+    RunSpec("read-rk4-plant-5.1", "paper-5.1", "plant by fixed-step RK4 (4 a period)", "5.1",
+            RK4_PLANT),
+    RunSpec("read-rk4-plant-5.2", "paper-5.2", "plant by fixed-step RK4 (4 a period)", "5.2",
+            RK4_PLANT),
 ]
 
 #: Each open reading: (its run, the default run it is compared with, what differs, the
@@ -234,6 +243,10 @@ READINGS = [
      "5.1's horizons: N1 = 5, N2 = 2 (captions) vs N1 = 3, N2 = 1 (text)", ""),
     ("5.1-supervised-m1-9.2", "5.1-supervised-text",
      "5.1's m1_hat(0): 9.2 (Fig. 9's text) vs 10 (the initial vector)", ""),
+    ("read-rk4-plant-5.1", "5.1-supervised-text",
+     "plant between samples: fixed-step RK4, 4 a period, vs error-controlled (5.1)", ""),
+    ("read-rk4-plant-5.2", "5.2-adaptive",
+     "plant between samples: fixed-step RK4, 4 a period, vs error-controlled (5.2)", ""),
 ]
 
 

@@ -219,13 +219,18 @@ def claim_horizons(s, noise=ISE_NOISE) -> dict:
 def claim_domains(s, noise=ISE_NOISE) -> dict:
     """Claim 4: c_k, lambda_k and T_k stay in their domains and the loop stays stable."""
     runs = [rid for rid, f in s.items() if f["supervised"] or f["adaptive"]]
+    # a run whose plant missed its tolerance (fixed-step RK4) is not evidence either way
+    left_out = [rid for rid in runs if str(s[rid]["status"]).startswith("inaccurate")]
+    runs = [rid for rid in runs if rid not in left_out]
     bad = [rid for rid in runs if not s[rid]["in_domain"]]
     return {"claim": "The supervised loop keeps c_k, lambda_k and T_k inside their domains "
                      "and stays stable.", "verdict": HOLDS if not bad else FAILS, "parts": [],
             "numbers": f"{len(runs) - len(bad)} of {len(runs)} supervised or adaptively "
                        "sampled runs kept every free parameter and period inside its "
                        "configured bounds at every sample and ended with status ok"
-                       + (f"; failing: {', '.join(bad)}." if bad else ".")}
+                       + (f"; failing: {', '.join(bad)}" if bad else "")
+                       + (f"; left out, their plant beyond its tolerance (status "
+                          f"'inaccurate'): {', '.join(left_out)}" if left_out else "") + "."}
 
 
 def claim_craig(s, noise=ISE_NOISE) -> dict:
