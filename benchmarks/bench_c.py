@@ -39,6 +39,10 @@ LOOPS = {
 }
 
 
+#: The plant the C loops integrate: fixed-step RK4, 4 steps a period (adaptarm's default
+#: plant is error-controlled since 2026-12-24; this keeps the comparison like with like).
+RK4 = {"simulation.integrator": "rk4", "simulation.substeps": 4}
+
 def build_c(tmp: Path, source: str, flags, name: str) -> Path:
     src = tmp / f"{name}.c"
     src.write_text((HERE / source).read_text())
@@ -76,7 +80,7 @@ def _round(exes, repeats, adaptarm, c_first):
 
     def ours_part():
         for scenario in sorted({sc for _, _, sc in LOOPS.values()}):
-            cfg = adaptarm.load_scenario(scenario)
+            cfg = adaptarm.load_scenario(scenario).with_changes(RK4)  # the C loops' plant
             full, n, p = time_adaptarm(cfg, repeats, lean=False)
             lean, _, _ = time_adaptarm(cfg.with_changes(
                 {"simulation.check_mass_matrix": False}), repeats, lean=True)

@@ -40,7 +40,8 @@ def child(calls, work: Path, instrumented: bool):
     from adaptarm.inputs import prepare
     from adaptarm.simulate import compiled_loop
 
-    cfg = adaptarm.load_scenario("paper-5.2-unsupervised")
+    cfg = adaptarm.load_scenario("paper-5.2-unsupervised").with_changes(
+        {"simulation.integrator": "rk4", "simulation.substeps": 4})  # as its earlier counts
     model, data, record, _ = prepare(cfg)
     s = bs._scratch(model)
     s.w[:] = np.random.default_rng(0).normal(size=s.w.shape)

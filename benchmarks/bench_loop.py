@@ -38,8 +38,9 @@ def _one(cfg, duration):
 def time_loops(names, duration, repeats):
     import adaptarm
 
-    cfgs = [adaptarm.load_scenario(nm).with_changes({"simulation.duration": duration})
-            for nm in names]
+    cfgs = [adaptarm.load_scenario(nm).with_changes(
+        {"simulation.duration": duration, "simulation.integrator": "rk4",
+         "simulation.substeps": 4}) for nm in names]  # the loop as these figures had it
     t0 = time.perf_counter()
     _one(cfgs[0], duration)  # compile or load from cache
     first = time.perf_counter() - t0

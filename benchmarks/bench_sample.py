@@ -195,7 +195,8 @@ def main():
     ap.add_argument("--calls", type=int, default=200_000)
     ap.add_argument("--scenario", default="paper-5.2-unsupervised")
     args = ap.parse_args()
-    cfg = adaptarm.load_scenario(args.scenario)
+    cfg = adaptarm.load_scenario(args.scenario).with_changes(  # 17 evaluations a sample
+        {"simulation.integrator": "rk4", "simulation.substeps": 4})
     model, data, record, _ = prepare(cfg)
     s = _scratch(model)
     # a W like the loop's (all entries non-zero; a zero-filled one makes W F W^T diagonal)

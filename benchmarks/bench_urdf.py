@@ -32,13 +32,16 @@ import time
 
 import numpy as np
 
+#: The plant of this benchmark's figures: fixed-step RK4, 2 steps a period (the URDF
+#: scenarios' until 2026-12-24), the floor's count of ABA calls follows it.
+RK4 = {"simulation.integrator": "rk4", "simulation.substeps": 2}
 
 def compiled_per_sample(name, repeats):
     import adaptarm
     from adaptarm.inputs import prepare
     from adaptarm.simulate import compiled_loop
 
-    cfg = adaptarm.load_scenario(name)
+    cfg = adaptarm.load_scenario(name).with_changes(RK4)
     times = []
     for _ in range(repeats + 1):  # the first compiles or loads
         model, data, record, _ = prepare(cfg)
@@ -98,11 +101,10 @@ def pinocchio_floor(name, record, substeps, repeats):
 
 
 def part_loop(repeats):
-    import adaptarm
 
     for name in ("ur5-payload", "panda-payload"):
         med, low, n, record = compiled_per_sample(name, repeats)
-        substeps = adaptarm.load_scenario(name).simulation.substeps
+        substeps = RK4["simulation.substeps"]
         floor, overhead, calls, per_call = pinocchio_floor(name, record, substeps, 3)
         cpp = floor - calls * overhead
         print(f"{name}: compiled loop {med:.2f} us/sample median ({low:.2f} min) over {n} "
