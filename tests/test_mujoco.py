@@ -3,10 +3,10 @@ URDF arms (UR5, Panda; MuJoCo reads their URDFs itself).
 
 Tolerances and why: the shipped MJCF needs strictly positive link inertias, so links 1
 and 2 carry 1e-9 kg m^2 that the point masses of the paper do not: M(q) differs by
-about 5e-10 relative. Without Coulomb friction that is the only difference, and the
-closed-loop trajectories stay within 1e-8 rad over 1 s (measured 1.3e-10). With it,
-MuJoCo's steps see adaptarm's Coulomb torque once per step instead of once per RK4
-stage: first order in the step, 1e-4 rad allowed (measured 6.2e-6).
+about 5e-10 relative. That is the only difference: MuJoCo's RK4 sees adaptarm's Coulomb
+torque at each of its stages (a passive-force callback), so with friction too the
+closed-loop trajectories stay within 1e-8 rad over 1 s (measured 1.3e-10 without it,
+3.5e-10 with it, 2026-12-24).
 """
 
 import numpy as np
@@ -64,9 +64,9 @@ def test_closed_loop_agrees_without_coulomb(sampling):
 
 
 @pytest.mark.slow
-def test_closed_loop_agrees_with_coulomb_to_first_order():
+def test_closed_loop_agrees_with_coulomb_friction():
     ours, mj = _pair(adaptarm.load_scenario("paper-5.2"))
-    assert np.abs(ours["q"] - mj["q"]).max() < 1e-4
+    assert np.abs(ours["q"] - mj["q"]).max() < 1e-8
 
 
 def test_same_held_torques_same_motion():
