@@ -32,6 +32,7 @@ nav:
   - Design: design.md
   - Results: results.md
   - Paper reproduction: paper-reproduction.md
+  - Robot descriptions: robots.md
   - Benchmarks: benchmarks.md
   - API reference:
       - Overview: api/index.md
