@@ -102,6 +102,33 @@ def test_bad_robots_exit_2_with_one_line_naming_the_element(tmp_path, case, text
     assert element in lines[0], (case, lines[0])
 
 
+MIMIC = GOOD + _link("c", 0.2) + _joint("j3", "revolute", "b", "c").replace(
+    "</joint>", "<mimic joint='j2' multiplier='-1'/></joint>")
+
+
+@pytest.mark.parametrize("case,text,robot,start", [
+    ("tip not a link", _robot(GOOD), 'tip = "bb"',
+     "robot.tip: 'bb' is not a link or joint of {urdf!r}; allowed: near matches: 'b'"),
+    ("mimic of a moving joint", _robot(MIMIC), "",
+     "robot.urdf: {urdf!r}: joint 'j3' mimics joint 'j2' (<mimic multiplier=-1 offset=0>), "
+     "which moves on the arm"),
+    ("link defined twice", _robot(GOOD + _link("b")), "",
+     "robot.urdf: {urdf!r}: link 'b' is defined twice"),
+    ("locked pose beyond the limits", _robot(GOOD), 'tip = "a"\nlocked_pose = { j2 = 200.0 }',
+     "robot.locked_pose: joint 'j2': 200 deg; allowed: within its limits [-114.592, 114.592] "
+     "deg"),
+])
+def test_a_bad_selection_exits_2_with_one_line(tmp_path, case, text, robot, start):
+    cwd, config, urdf = _files(tmp_path, text)
+    path = cwd / config
+    path.write_text(path.read_text().replace("[simulation]", robot + "\n[simulation]"))
+    r = _cli(cwd, "run", config, "--out", "o", "--no-plots")
+    lines = (r.stdout + r.stderr).strip().splitlines()
+    assert r.returncode == 2, (case, r.stdout, r.stderr)
+    assert len(lines) == 1, (case, lines)
+    assert lines[0].startswith("error: " + start.format(urdf=str(urdf))), (case, lines[0])
+
+
 def test_a_missing_urdf_names_its_resolved_path_in_one_line(tmp_path):
     cwd, config, urdf = _files(tmp_path, None, "nothere.urdf")
     r = _cli(cwd, "run", config, "--out", "o", "--no-plots")

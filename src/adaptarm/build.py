@@ -77,6 +77,16 @@ class RobotBuild:
         """Number of joints n."""
         return self.arm.n_joints
 
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """What reading the robot changed, one line each.
+
+        A URDF's: a mimic joint locked with its master, a negligible body's inertia
+        zeroed (:mod:`adaptarm.robots.urdf_select`); results keep them, the CLI prints
+        them.
+        """
+        return tuple(getattr(self.arm, "warnings", ()))
+
     @cached_property
     def split(self) -> tuple:
         """:func:`~adaptarm.control.computed_torque.split_pattern` of the split (shared)."""

@@ -84,8 +84,9 @@ class SimulationResult:
         fixed-step integrator (``simulation.integrator = "rk4"``) was unstable or
         missed the tolerance (:func:`adaptarm.accuracy.plant_warnings`).
     warnings : tuple of str
-        What the run's numbers may not be (the plant integrator's problems), one
-        line each.
+        What the run's numbers may not be, one line each: what reading the robot's URDF
+        changed (:attr:`adaptarm.build.RobotBuild.warnings`), then the plant
+        integrator's problems.
     wall_time : float
         Seconds the run took in :func:`adaptarm.simulate`, without ``compile_time``.
     final_p_hat : ndarray, shape (r,)
@@ -352,7 +353,8 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     total = dict(zip(data.metrics.total.dtype.names,
                      data.metrics.total.view(np.ndarray).tolist()[0], strict=True))
     found = plant_warnings(meta["config"].simulation, total)  # the run's own, not a replay
-    warnings = [whole for _, whole in found]
+    # the robot's (a URDF read with changes: urdf_select), then the plant's integration's
+    warnings = list(getattr(meta["arm"], "warnings", ())) + [whole for _, whole in found]
     if found and status == "ok":
         status = "inaccurate: " + found[0][0]
     common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],

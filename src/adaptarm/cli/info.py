@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from adaptarm.cli.common import ConfigArg, SetOption, load_config
-from adaptarm.cli.output import fail, refusals, say, show, table
+from adaptarm.cli.output import fail, refusals, say, show, table, warn
 
 
 def scenarios() -> None:
@@ -75,6 +75,8 @@ def config_params(
                ("parameter", "true value", "unit", "role", "description"),
                ((p.name, f"{p.value:.6g}", p.unit, "unknown" if p.name in unknown else "known",
                  p.description) for p in arm.parameters), right=("true value",)))
+    for line in getattr(arm, "warnings", ()):
+        warn(line)
     if base is not None:
         say(f"base parameters ({len(base.independent)} of {len(unknown)}; "
             f"torque check {base.residual:.1e}):")

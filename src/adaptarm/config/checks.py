@@ -46,12 +46,13 @@ def _robot_section(cfg) -> list[str]:
     from adaptarm.robots import is_urdf
 
     out, rob = [], cfg.robot
-    if (rob.urdf is not None or rob.locked_joints) and rob.model != "urdf":
+    if rob.urdf is not None and rob.model != "urdf":
         out.append(f"robot.urdf: set for robot.model {rob.model!r}; allowed only with model "
-                   "'urdf' (with locked_joints)")
-    if rob.tool_frame is not None and not is_urdf(rob.model):
-        out.append(f"robot.tool_frame: set for robot.model {rob.model!r}; allowed only with a "
-                   "URDF model")
+                   "'urdf'")
+    for field in ("tool_frame", "tip", "base", "locked_joints", "locked_pose"):
+        if getattr(rob, field) not in (None, [], {}) and not is_urdf(rob.model):
+            out.append(f"robot.{field}: set for robot.model {rob.model!r}; allowed only with "
+                       "a URDF model")
     return out
 
 

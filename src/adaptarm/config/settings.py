@@ -79,13 +79,29 @@ class RobotSettings(Frozen):
                              "path is read from the config file's folder (a config "
                              "built in Python: from the working directory), and kept "
                              "absolute.")
+    tip: str | None = Field(
+        None, description="URDF models: the arm's last link (or a joint: its child link). "
+        "The serial chain from the root (or robot.base) to it is the arm; every other "
+        "moving joint is locked, at 0 or robot.locked_pose (a floating joint off the chain "
+        "welded where the URDF puts it). Unset: every joint not locked moves, and they "
+        "must form one serial chain.")
+    base: str | None = Field(
+        None, description="With robot.tip: the link the arm's chain starts from (the "
+        "joints above it locked: the base fixed where they put it); unset: the URDF's "
+        "root link.")
     locked_joints: list[str] = Field(
-        default_factory=list, description="Joints of model 'urdf' locked at their neutral "
-        "position (a gripper's, say).")
+        default_factory=list, description="URDF models: joints locked (a gripper's, say), "
+        "besides those robot.tip leaves off the chain and a shipped model's own, at 0 or "
+        "robot.locked_pose. A mimic joint is locked with its master.")
+    locked_pose: dict[str, float] = Field(
+        default_factory=dict, description="URDF models: positions of locked joints by "
+        "name [deg; m for a prismatic joint], each within the joint's limits (not a "
+        "mimic's: it follows its master); the other locked joints sit at 0.")
     tool_frame: str | None = Field(
         None, description="URDF models: the frame, fixed to the last link, where the "
-        "parameter tool_mass sits; default: the model's (ur5: tool0, panda: "
-        "panda_hand_tcp, paper-3r-urdf: tool; 'urdf': the last link's origin).")
+        "parameter tool_mass sits; default: robot.tip when set, else the model's (ur5: "
+        "tool0, panda: panda_hand_tcp, paper-3r-urdf: tool; 'urdf': the last link's "
+        "origin).")
     unknown: list[str] | None = Field(
         None, description="Parameters the estimator learns, in order; default: the "
         "model's (paper: m1, m23, Izz, v1; URDF arms: tool_mass). The rest is known "

@@ -110,11 +110,13 @@ register_compiled(TreePlant, SimpleNamespace(
 
 
 @functools.lru_cache(maxsize=16)
-def _chain(path: str, locked: tuple):
-    from adaptarm.robots.tree import chain_arrays
-    from adaptarm.robots.urdf import urdf_arm
+def _chain(path: str, selection):
+    import pinocchio as pin
 
-    return chain_arrays(urdf_arm(path, locked=locked).pin_model())
+    from adaptarm.robots.tree import chain_arrays
+    from adaptarm.robots.urdf import load_model
+
+    return chain_arrays(pin.Model(load_model(path, selection)))
 
 
 def tree_plant(arm, *, mode: int, eps: float) -> TreePlant:
@@ -130,7 +132,7 @@ def tree_plant(arm, *, mode: int, eps: float) -> TreePlant:
         Velocity scale of the tanh shape [rad/s].
     """
     if hasattr(arm, "path"):
-        chain = _chain(arm.path, tuple(arm.locked))
+        chain = _chain(arm.path, arm.selection)
     else:
         from adaptarm.robots.tree import chain_arrays
 

@@ -21,7 +21,8 @@ def is_urdf(name: str) -> bool:
 
 
 def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
-              tool_frame: str | None = None):
+              tool_frame: str | None = None, tip: str | None = None, base: str | None = None,
+              locked_pose=None):
     """Model by config name.
 
     Parameters
@@ -34,9 +35,14 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
     urdf : str, optional
         URDF file of model ``"urdf"``.
     locked : sequence of str
-        Joints of model ``"urdf"`` to lock at their neutral position.
+        Joints of a URDF model to lock (at 0 or ``locked_pose``).
     tool_frame : str, optional
         A URDF model's tool point frame (where ``tool_mass`` sits).
+    tip, base : str, optional
+        A URDF model's arm: the chain from ``base`` (default: the root) to ``tip``; the
+        other joints locked (:mod:`adaptarm.robots.urdf_select`).
+    locked_pose : dict, optional
+        Positions of locked joints [deg, or m for a prismatic joint].
 
     Raises
     ------
@@ -52,20 +58,23 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
             lengths=[lk.length for lk in links], masses=[lk.mass for lk in links],
             coms=[lk.com for lk in links], inertias=[lk.inertia for lk in links],
             viscous=[lk.viscous for lk in links], coulomb=[lk.coulomb for lk in links])
+    chosen = dict(locked=tuple(locked), tool_frame=tool_frame, tip=tip, base=base,
+                  locked_pose=dict(locked_pose or {}))
     if name == "urdf":
         if not urdf:
             raise ValueError("robot.urdf: model 'urdf' needs the path of a URDF file")
         from adaptarm.robots.urdf import urdf_arm
 
-        return urdf_arm(urdf, locked=tuple(locked), tool_frame=tool_frame)
+        return urdf_arm(urdf, **chosen)
     if is_urdf(name):
-        from adaptarm.robots.urdf import shipped_arm
+        from adaptarm.robots.shipped import shipped_arm
 
-        return shipped_arm(name, tool_frame=tool_frame)
+        return shipped_arm(name, **chosen)
     raise ValueError(f"robot.model: {name!r} is not a model; allowed: {list(MODELS)}")
 
 
 def robot_model(robot):
     """The model of a config's ``robot`` section (true values not yet applied)."""
     return get_model(robot.model, robot.links, urdf=robot.urdf, locked=robot.locked_joints,
-                     tool_frame=robot.tool_frame)
+                     tool_frame=robot.tool_frame, tip=robot.tip, base=robot.base,
+                     locked_pose=robot.locked_pose)

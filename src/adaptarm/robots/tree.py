@@ -1,7 +1,7 @@
 """A URDF serial chain as arrays: what the compiled rigid-body kernels need.
 
 Pinocchio reads the URDF (fixed joints merged into their parent body, locked joints
-removed: :mod:`adaptarm.robots.urdf`); :func:`chain_arrays` takes from its model, for
+fixed: :mod:`adaptarm.robots.urdf_select`); :func:`chain_arrays` takes from its model, for
 each of the n joints (base first):
 
 - the joint placement: rotation (3, 3) and translation (3,) of joint i's frame at
@@ -62,7 +62,8 @@ def joint_problem(model, i: int) -> str | None:
     if model.parents[i] != i - 1:
         return (f"joint {model.names[i]!r} hangs from {model.names[model.parents[i]]!r}, "
                 f"not from the previous joint {model.names[i - 1]!r}: the model is a "
-                "branched tree, not a serial chain (lock the branch's joints)")
+                "branched tree, not a serial chain (choose the arm with robot.tip, or lock "
+                "the branch's joints)")
     return None
 
 

@@ -21,113 +21,71 @@ its position known: the paper arm's ``m_payload``). Naming only ``payload_m`` an
 first moments unknown leaves the payload's parallel-axis inertia out of the model: the
 estimate is then not a rigid body and M_hat can lose conditioning (docs/results.md).
 
-Shipped models (:data:`SHIPPED`): ``ur5`` and ``panda`` from the ``example-robot-data``
-package (its URDFs ship inside the wheel), and ``paper-3r-urdf``, the paper's arm
-written as a URDF (equal to :func:`adaptarm.robots.paper.paper_arm`, tested).
+What of a file moves (the chain to ``robot.tip``, the joints locked and their pose,
+mimic joints, negligible bodies) is :mod:`adaptarm.robots.urdf_select`'s: Pinocchio
+reads the URDF text it writes. Shipped models (:data:`SHIPPED`, :mod:`adaptarm.robots.shipped`):
+``ur5`` and ``panda`` from the ``example-robot-data`` package, and ``paper-3r-urdf``,
+the paper's arm written as a URDF.
 """
 
 from __future__ import annotations
 
 import functools
-import importlib.metadata
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from adaptarm.robots.model import Parameter, ParameterTable
-from adaptarm.robots.paper import PAPER_GOAL_DEG, PAPER_START_DEG
+from adaptarm.robots.shipped import SHIPPED, ShippedUrdf, shipped_arm, shipped_path
+from adaptarm.robots.urdf_select import Selection
+
+__all__ = ["SHIPPED", "ShippedUrdf", "shipped_arm", "shipped_path", "Selection", "UrdfArm",
+           "urdf_arm", "load_model", "tool_point", "frame_id", "position_limits",
+           "body_parameters", "body_from_parameters", "point_mass"]
 
 #: Pinocchio's dynamic parameters of one body, in order, and their units.
 BODY = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 UNITS = ("kg", "kg m", "kg m", "kg m") + ("kg m^2",) * 6
 
 
-@dataclass(frozen=True)
-class ShippedUrdf:
-    """A URDF model that comes inside an installed package."""
+@functools.lru_cache(maxsize=16)
+def load_model(path: str, selection):
+    """Pinocchio's model of a URDF arm (the file with ``selection`` applied), checked.
 
-    package: str
-    file: str
-    locked: tuple[str, ...]
-    tool_frame: str
-    source: str
-    start_deg: tuple[float, ...] = ()
-    goal_deg: tuple[float, ...] = ()
-
-
-SHIPPED = {
-    "ur5": ShippedUrdf(
-        "example-robot-data", "robots/ur_description/urdf/ur5_robot.urdf", (), "tool0",
-        "Universal Robots UR5, ur5_robot.urdf of example-robot-data"),
-    "panda": ShippedUrdf(
-        "example-robot-data", "robots/panda_description/urdf/panda.urdf",
-        ("panda_finger_joint1", "panda_finger_joint2"), "panda_hand_tcp",
-        "Franka Emika Panda, panda.urdf of example-robot-data; the two finger joints "
-        "locked at 0 (the hand's mass joins link 7): 7 joints"),
-    "paper-3r-urdf": ShippedUrdf(
-        "adaptarm", "robots/urdfs/paper_3r.urdf", (), "tool",
-        "De la Sen & Almansa (2002), values (18), written as a URDF",
-        start_deg=PAPER_START_DEG, goal_deg=PAPER_GOAL_DEG),
-}
-
-
-@functools.lru_cache(maxsize=8)
-def shipped_path(name: str) -> str:
-    """Path of a shipped model's URDF file.
+    ``selection``: a :class:`~adaptarm.robots.urdf_select.Selection`, or the names of
+    joints to lock. Cached: copy the model before changing it (:meth:`UrdfArm.pin_model`).
 
     Raises
     ------
     ValueError
-        For a name not in :data:`SHIPPED`, or a package that is not installed.
+        One line naming the field and the element (:mod:`adaptarm.robots.urdf_select`,
+        :func:`adaptarm.robots.tree.joint_problem`,
+        :func:`adaptarm.robots.urdf_check.mass_problem`).
     """
-    if name not in SHIPPED:
-        raise ValueError(f"robot.model: {name!r} is not a shipped URDF; allowed: "
-                         f"{sorted(SHIPPED)}")
-    item = SHIPPED[name]
-    if item.package == "adaptarm":
-        return str(Path(__file__).resolve().parent.parent / item.file)
-    try:
-        files = importlib.metadata.files(item.package) or []
-    except importlib.metadata.PackageNotFoundError:
-        raise ValueError(f"robot.model: {name!r} needs the package {item.package!r} "
-                         "(pip install example-robot-data)") from None
-    for f in files:
-        if str(f).endswith(item.file):
-            return str(f.locate())
-    raise ValueError(f"robot.model: {item.file} not found in {item.package!r}")
-
-
-@functools.lru_cache(maxsize=16)
-def _load(path: str, locked: tuple[str, ...]):
     import pinocchio as pin
+
+    from adaptarm.robots.tree import joint_problem
+    from adaptarm.robots.urdf_check import mass_problem
+    from adaptarm.robots.urdf_select import Selection, prepare
 
     if not Path(path).is_file():
         raise ValueError(f"robot.urdf: no file at {str(Path(path).resolve())!r} (a relative "
                          "path in a config file is read from that file's folder)")
-    from adaptarm.robots.urdf_check import mass_problem, read_urdf
-
-    links = read_urdf(path, locked)
+    prepared = prepare(path, Selection.of(selection))
     try:
-        model = pin.buildModelFromUrdf(path)
+        model = pin.buildModelFromXML(prepared.text)
     except (RuntimeError, ValueError) as exc:
-        raise ValueError(f"robot.urdf: Pinocchio cannot read {path!r}: {exc}") from None
-    if locked:
-        missing = [j for j in locked if not model.existJointName(j)]
-        if missing:
-            raise ValueError(f"robot.locked_joints: {missing} not joints of {path!r}; "
-                             f"allowed: {list(model.names)[1:]}")
-        ids = [model.getJointId(j) for j in locked]
-        model = pin.buildReducedModel(model, ids, pin.neutral(model))
-    from adaptarm.robots.tree import joint_problem
-
+        raise ValueError(f"robot.urdf: Pinocchio cannot read {path!r}: "
+                         f"{' '.join(str(exc).split())}") from None
     for i in range(1, model.njoints):
         problem = joint_problem(model, i)
         if problem:
             raise ValueError(f"robot.urdf: {path!r}: {problem}")
     if model.nv == 0:
-        raise ValueError(f"robot.urdf: {path!r} has no moving joint")
-    problem = mass_problem(model, links, path)
+        raise ValueError(f"robot.urdf: {path!r} has no moving joint; allowed: a revolute, "
+                         "continuous or prismatic joint that is not locked")
+    problem = mass_problem(model, prepared.links, path)
     if problem:
         raise ValueError(problem)
     return model
@@ -150,19 +108,29 @@ class UrdfArm(ParameterTable):
     ----------
     path : str
         The URDF file.
-    locked : tuple of str
-        Joints locked at their neutral position (removed from the model).
+    selection : Selection
+        What of the file moves: tip, base, locked joints and their pose
+        (:mod:`adaptarm.robots.urdf_select`).
     tool_frame : str or None
         Frame of the tool point (``tool_mass``); None: the last link's origin.
     joint_names, link_names : tuple of str
         The n joints and their child links, base first.
+    warnings : tuple of str
+        What reading the file changed, one line each (a mimic locked with its master,
+        a negligible body's inertia zeroed).
     """
 
     path: str
-    locked: tuple[str, ...] = ()
+    selection: Selection = Selection()
     tool_frame: str | None = None
     joint_names: tuple[str, ...] = ()
     link_names: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def locked(self) -> tuple[str, ...]:
+        """The joints locked by name (``robot.locked_joints`` and a shipped model's)."""
+        return self.selection.locked
 
     @property
     def n_joints(self) -> int:
@@ -206,7 +174,23 @@ class UrdfArm(ParameterTable):
         """A fresh copy of the Pinocchio model (inertias as in the file)."""
         import pinocchio as pin
 
-        return pin.Model(_load(self.path, self.locked))
+        return pin.Model(load_model(self.path, self.selection))
+
+
+#: Frame types a name is looked up as, in order: a link first (a joint and a link may
+#: share a name, and then Pinocchio has two frames of that name).
+FRAME_ORDER = ("BODY", "FIXED_JOINT", "JOINT", "OP_FRAME", "SENSOR")
+
+
+def frame_id(model, name: str) -> int | None:
+    """The id of the frame ``name`` (a link's, else a joint's, ...), or None."""
+    import pinocchio as pin
+
+    for kind in FRAME_ORDER:
+        ftype = getattr(pin.FrameType, kind)
+        if model.existFrame(name, ftype):
+            return int(model.getFrameId(name, ftype))
+    return None
 
 
 def tool_point(model, frame: str | None) -> np.ndarray:
@@ -217,12 +201,16 @@ def tool_point(model, frame: str | None) -> np.ndarray:
     ValueError
         If the frame does not exist or is not fixed to the last link.
     """
+    from adaptarm.robots.urdf_tree import near
+
     if frame is None:
         return np.zeros(3)
-    if not model.existFrame(frame):
+    fid = frame_id(model, frame)
+    if fid is None:
+        names = list(dict.fromkeys(f.name for f in model.frames))
         raise ValueError(f"robot.tool_frame: {frame!r} is not a frame of the model; allowed: "
-                         f"{[f.name for f in model.frames]}")
-    f = model.frames[model.getFrameId(frame)]
+                         f"{near(frame, names, 'its frames')}")
+    f = model.frames[fid]
     if f.parentJoint != model.njoints - 1:
         raise ValueError(f"robot.tool_frame: {frame!r} is not fixed to the last link "
                          f"{model.names[model.njoints - 1]!r}")
@@ -230,7 +218,8 @@ def tool_point(model, frame: str | None) -> np.ndarray:
 
 
 def urdf_arm(path: str, *, locked=(), tool_frame: str | None = None, name: str | None = None,
-             source: str = "") -> UrdfArm:
+             source: str = "", tip: str | None = None, base: str | None = None,
+             locked_pose=None, selection: Selection | None = None) -> UrdfArm:
     """Read a URDF arm.
 
     Parameters
@@ -238,14 +227,21 @@ def urdf_arm(path: str, *, locked=(), tool_frame: str | None = None, name: str |
     path : str
         URDF file.
     locked : sequence of str
-        Joints to lock at their neutral position (grippers, say).
+        Joints to lock (grippers, say), at 0 or ``locked_pose``.
     tool_frame : str, optional
         Frame of the tool point, fixed to the last link (``tool_mass`` sits there);
-        default: the last link's origin.
+        default: the tip, else the last link's origin.
     name : str, optional
         Model name (default: the file's stem).
     source : str
         Where the model comes from.
+    tip, base : str, optional
+        The arm's last link and the link its chain starts from (default: the root);
+        every joint off that chain is locked (:mod:`adaptarm.robots.urdf_select`).
+    locked_pose : dict, optional
+        Positions of locked joints by name [deg, or m for a prismatic joint].
+    selection : Selection, optional
+        Instead of ``locked``, ``tip``, ``base`` and ``locked_pose``.
 
     Returns
     -------
@@ -255,13 +251,30 @@ def urdf_arm(path: str, *, locked=(), tool_frame: str | None = None, name: str |
     """
     import pinocchio as pin
 
-    model = _load(str(path), tuple(locked))
+    from adaptarm.robots.urdf_select import prepare
+
+    if selection is None:
+        selection = Selection(tip, base, tuple(locked),
+                              tuple(sorted((locked_pose or {}).items())))
+    model = load_model(str(path), selection)
+    tool_frame = tool_frame if tool_frame is not None else selection.tip
     n = model.nv
-    params = []
     frames = {f.parentJoint: f.name for f in reversed(model.frames)
               if f.type == pin.FrameType.BODY}
     links = tuple(frames.get(i, model.names[i]) for i in range(1, n + 1))
-    limits = tuple(position_limits(model, i) for i in range(1, n + 1))
+    params = _parameters(model, links, tool_frame)
+    return UrdfArm(name=name or Path(path).stem, parameters=tuple(params),
+                   gravity=float(-model.gravity.linear[2]), source=source or str(path),
+                   default_unknown=("tool_mass",), path=str(path), selection=selection,
+                   tool_frame=tool_frame, joint_names=tuple(model.names[1:n + 1]),
+                   link_names=links, warnings=prepare(str(path), selection).warnings,
+                   limits=tuple(position_limits(model, i) for i in range(1, n + 1)))
+
+
+def _parameters(model, links, tool_frame) -> list[Parameter]:
+    """The named parameters of a Pinocchio model (see the module docstring)."""
+    n = model.nv
+    params = []
     for b in range(n):
         values = model.inertias[b + 1].toDynamicParameters()
         for j, (field, unit, col) in enumerate(zip(BODY, UNITS, _body_columns(n, b),
@@ -287,11 +300,7 @@ def urdf_arm(path: str, *, locked=(), tool_frame: str | None = None, name: str |
     col[10 * (n - 1):10 * n] = list(point_mass(1.0, point).values())
     params.append(Parameter("tool_mass", 0.0, "kg", f"point mass at the tool point {tool_frame} "
                             f"{point.tolist()} of {links[-1]} (0: none)", tuple(col)))
-    return UrdfArm(name=name or Path(path).stem, parameters=tuple(params),
-                   gravity=float(-model.gravity.linear[2]), source=source or str(path),
-                   default_unknown=("tool_mass",), path=str(path), locked=tuple(locked),
-                   tool_frame=tool_frame, joint_names=tuple(model.names[1:n + 1]),
-                   link_names=links, limits=limits)
+    return params
 
 
 def position_limits(model, i: int) -> tuple[float, float]:
@@ -306,15 +315,6 @@ def position_limits(model, i: int) -> tuple[float, float]:
     lo = float(model.lowerPositionLimit[joint.idx_q])
     hi = float(model.upperPositionLimit[joint.idx_q])
     return (lo, hi) if lo < hi else (-np.inf, np.inf)
-
-
-def shipped_arm(name: str, *, tool_frame: str | None = None) -> UrdfArm:
-    """A shipped model by name (see :data:`SHIPPED`); ``tool_frame`` overrides its tool."""
-    path = shipped_path(name)
-    item = SHIPPED[name]
-    arm = urdf_arm(path, locked=item.locked, tool_frame=tool_frame or item.tool_frame,
-                   name=name, source=item.source)
-    return replace(arm, start_deg=item.start_deg, goal_deg=item.goal_deg)
 
 
 def body_parameters(mass: float, com, inertia_com) -> np.ndarray:

@@ -1,11 +1,15 @@
 """A URDF file checked as a robot adaptarm can run: each problem one line naming its element.
 
-:func:`read_urdf` reads the file with an XML parser before Pinocchio does (a file that
-is not XML gets one line, not Pinocchio's parser output) and refuses, naming the
-element: a floating or planar joint (a floating base: adaptarm runs fixed-base arms;
-unless the joint is locked), a link whose ``<mass>`` is negative or not a number, and a
-link whose ``<inertia>`` is not a symmetric positive semi-definite matrix (a point
-mass, zero inertia with a positive mass, is a valid body: the paper's links are).
+:func:`parse_urdf` reads the file with an XML parser before Pinocchio does (a file that
+is not XML gets one line, not Pinocchio's parser output); :func:`read_inertial` reads a
+link's ``<inertial>`` (numbers or one line) and :func:`inertial_problem` says what is
+wrong with it: a negative ``<mass>``, or an ``<inertia>`` that is not a symmetric
+positive semi-definite matrix (a point mass, zero inertia with a positive mass, is a
+valid body: the paper's links are). Which links must pass is
+:mod:`adaptarm.robots.urdf_select`'s decision: those that move with the arm (a link
+welded to the fixed base cannot change the arm's dynamics), and a *negligible* body
+(mass at most :data:`NEGLIGIBLE_MASS`) with an indefinite inertia is taken as a point
+mass instead, with a warning.
 
 A link with no ``<inertial>`` (a mesh-only link: Pinocchio reads it as massless), or
 with zero mass and inertia, is allowed where something beyond it carries the motion of
@@ -21,14 +25,18 @@ from typing import NamedTuple
 
 import numpy as np
 
-#: URDF joint types of a floating base, refused unless locked.
+#: URDF joint types of a floating base: refused on the arm's chain, welded off it.
 FLOATING = ("floating", "planar")
+
+#: Mass [kg] at or below which a link is negligible: an indefinite inertia is then
+#: zeroed (the link kept as a point mass, with a warning) instead of refused.
+NEGLIGIBLE_MASS = 1e-5
 
 _INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 
 
 class UrdfLinks(NamedTuple):
-    """What :func:`read_urdf` found that Pinocchio's model does not say.
+    """What the URDF says that Pinocchio's model does not.
 
     Attributes
     ----------
@@ -43,6 +51,20 @@ class UrdfLinks(NamedTuple):
     massless: dict
 
 
+class Inertial(NamedTuple):
+    """A link's ``<inertial>``: mass [kg] and inertia about the centre of mass [kg m^2].
+
+    ``element`` is None for a link without one (then both are zero); ``text`` holds
+    the numbers as the file writes them (``mass`` and the six ``<inertia>`` attributes,
+    ``"0"`` where it gives none), so that the URDF written back reads the same doubles.
+    """
+
+    element: object
+    mass: float
+    inertia: np.ndarray
+    text: dict
+
+
 def _number(text, what: str) -> float:
     try:
         value = float(text)
@@ -53,29 +75,56 @@ def _number(text, what: str) -> float:
     return value
 
 
-def _inertial(link) -> str | None:
-    """Why ``link`` has no mass (see :class:`UrdfLinks`); None if it has some."""
+def read_inertial(link) -> Inertial:
+    """``link``'s inertial, its numbers checked (one line naming the link otherwise)."""
     name = link.get("name")
     inertial = link.find("inertial")
     if inertial is None:
-        return "has no <inertial> (a mesh-only link: Pinocchio reads it as massless)"
+        return Inertial(None, 0.0, np.zeros((3, 3)), {})
+    origin = inertial.find("origin")
+    for key in ("xyz", "rpy") if origin is not None else ():
+        values = str(origin.get(key, "0 0 0")).split()
+        if len(values) != 3:
+            raise ValueError(f"link {name!r}: <inertial><origin {key}> is "
+                             f"{origin.get(key)!r}; allowed: 3 finite numbers")
+        for v in values:
+            _number(v, f"link {name!r}: <inertial><origin {key}>")
     mass_el = inertial.find("mass")
-    mass = 0.0 if mass_el is None else _number(mass_el.get("value"),
-                                                f"link {name!r}: <mass value>")
-    if mass < 0:
-        raise ValueError(f"link {name!r}: <mass value={mass:g}>; allowed: >= 0")
+    text = {"mass": "0" if mass_el is None else mass_el.get("value")}
+    mass = _number(text["mass"], f"link {name!r}: <mass value>")
     el = inertial.find("inertia")
-    values = {k: _number(el.get(k, "0"), f"link {name!r}: <inertia {k}>")
-              for k in _INERTIA} if el is not None else dict.fromkeys(_INERTIA, 0.0)
+    text.update({k: el.get(k, "0") if el is not None else "0" for k in _INERTIA})
+    values = {k: _number(text[k], f"link {name!r}: <inertia {k}>") for k in _INERTIA}
     mat = np.array([[values["ixx"], values["ixy"], values["ixz"]],
                     [values["ixy"], values["iyy"], values["iyz"]],
                     [values["ixz"], values["iyz"], values["izz"]]])
-    eig = np.linalg.eigvalsh(mat)
-    if eig[0] < -1e-9 * max(abs(eig[-1]), abs(eig[0])):
-        raise ValueError(f"link {name!r}: <inertia> not positive semi-definite: eigenvalues "
-                         f"{', '.join(f'{e:.3g}' for e in eig)} kg m^2; allowed: a symmetric "
-                         "positive semi-definite matrix (about the centre of mass)")
-    return "has zero mass and inertia" if mass == 0 and not np.any(mat) else None
+    return Inertial(inertial, mass, mat, text)
+
+
+def indefinite(inertia) -> bool:
+    """Whether a symmetric 3x3 inertia is not positive semi-definite (to rounding)."""
+    eig = np.linalg.eigvalsh(inertia)
+    return bool(eig[0] < -1e-9 * max(abs(eig[-1]), abs(eig[0])))
+
+
+def inertial_problem(name: str, body: Inertial) -> str | None:
+    """What is wrong with a link's inertial (see the module docstring), or None."""
+    if body.mass < 0:
+        return f"link {name!r}: <mass value={body.mass:g}>; allowed: >= 0"
+    if indefinite(body.inertia):
+        eig = np.linalg.eigvalsh(body.inertia)
+        return (f"link {name!r}: <inertia> not positive semi-definite: eigenvalues "
+                f"{', '.join(f'{e:.3g}' for e in eig)} kg m^2; allowed: a symmetric "
+                "positive semi-definite matrix (about the centre of mass), or a negligible "
+                f"mass (<= {NEGLIGIBLE_MASS:g} kg: taken as a point mass)")
+    return None
+
+
+def massless_reason(body: Inertial) -> str | None:
+    """Why a link has no mass (see :class:`UrdfLinks`); None if it has some."""
+    if body.element is None:
+        return "has no <inertial> (a mesh-only link: Pinocchio reads it as massless)"
+    return "has zero mass and inertia" if body.mass == 0 and not np.any(body.inertia) else None
 
 
 def parse_urdf(path: str):
@@ -92,38 +141,12 @@ def parse_urdf(path: str):
         root = ET.parse(path).getroot()
     except ET.ParseError as exc:
         raise ValueError(f"robot.urdf: {path!r} is not XML: {exc}") from None
+    except OSError as exc:
+        raise ValueError(f"robot.urdf: cannot read {path!r}: {exc.strerror or exc}") from None
     if root.tag != "robot":
         raise ValueError(f"robot.urdf: {path!r}: the root element is <{root.tag}>; "
                          "allowed: <robot>")
     return root
-
-
-def read_urdf(path: str, locked=()) -> UrdfLinks:
-    """Check a URDF file's XML, joints and inertials (see the module docstring).
-
-    Raises
-    ------
-    ValueError
-        One line: ``robot.urdf: '<path>': <element>: what is wrong; allowed: ...``.
-    """
-    root = parse_urdf(path)
-    child, massless = {}, {}
-    for joint in root.findall("joint"):
-        name, kind = joint.get("name"), joint.get("type")
-        if kind in FLOATING and name not in locked:
-            raise ValueError(f"robot.urdf: {path!r}: joint {name!r} is {kind} (a floating "
-                             "base); allowed: a fixed-base arm of revolute, continuous, "
-                             "prismatic and fixed joints (or lock it: robot.locked_joints)")
-        el = joint.find("child")
-        child[name] = el.get("link") if el is not None else None
-    for link in root.findall("link"):
-        try:
-            why = _inertial(link)
-        except ValueError as exc:
-            raise ValueError(f"robot.urdf: {path!r}: {exc}") from None
-        if why:
-            massless[link.get("name")] = why
-    return UrdfLinks(child, massless)
 
 
 def mass_problem(model, links: UrdfLinks, path: str) -> str | None:
