@@ -92,10 +92,9 @@ def test_same_held_torques_same_motion():
     assert worst < 1e-11
 
 
-@pytest.mark.parametrize("name", ["ur5", "panda"])
-def test_urdf_arms_in_mujoco_match_pinocchio(name):
-    """MuJoCo reads the URDF itself (geometry dropped, Panda's fingers fixed): its M and
-    bias forces equal Pinocchio's to 1e-12, also after a payload is added by sync()."""
+def _match_pinocchio(cfg, name):
+    """MuJoCo's M and bias forces of ``cfg``'s URDF arm against Pinocchio's, to 1e-12 (and
+    2e-15 measured), also after a payload is added by sync()."""
     import mujoco
     import pinocchio as pin
 
@@ -104,7 +103,6 @@ def test_urdf_arms_in_mujoco_match_pinocchio(name):
     from adaptarm.plants.pinocchio import PinocchioPlant
     from adaptarm.robots.urdf import point_mass
 
-    cfg = adaptarm.load_scenario(f"{name}-payload")
     for values in ({}, point_mass(1.2, [0.02, -0.03, 0.05])):
         cfg_v = cfg.with_changes({"robot.true_values": values})
         model, run_data, _, meta = prepare(cfg_v)
@@ -129,6 +127,62 @@ def test_urdf_arms_in_mujoco_match_pinocchio(name):
             assert np.abs(m - m_pin).max() < 1e-12 * np.abs(m_pin).max()
             bias = pin.nonLinearEffects(plant, pdata, q, qd)
             assert np.abs(data.qfrc_bias - bias).max() < 1e-12 * np.abs(bias).max()
+
+
+@pytest.mark.parametrize("name", ["ur5", "panda"])
+def test_urdf_arms_in_mujoco_match_pinocchio(name):
+    """MuJoCo reads the URDF itself (geometry dropped, Panda's fingers fixed)."""
+    _match_pinocchio(adaptarm.load_scenario(f"{name}-payload"), name)
+
+
+@pytest.mark.parametrize("file,tip,pose", [
+    ("tiago_description/robots/tiago.urdf", "arm_tool_link",
+     {"head_1_joint": -30.0, "hand_thumb_joint": 40.0, "wheel_left_joint": 100.0}),
+    ("b1_description/urdf/b1-z1.urdf", "gripperStator",
+     {"jointGripper": -45.0, "FL_calf_joint": -60.0}),
+    ("baxter_description/urdf/baxter.urdf", "left_gripper",
+     {"l_gripper_l_finger_joint": 0.015, "right_s0": 30.0, "head_pan": 20.0}),
+], ids=["tiago", "b1-z1", "baxter"])
+def test_arms_chosen_by_tip_in_mujoco_match_pinocchio(file, tip, pose):
+    """The arm to robot.tip, every other joint fixed at its robot.locked_pose (in MuJoCo a
+    fixed joint sits at its zero: its origin is turned by the pose), mimic fingers with
+    their master (Baxter's), the same bodies in both plants."""
+    from pathlib import Path
+
+    from adaptarm.robots.urdf import shipped_path
+
+    urdf = Path(shipped_path("panda")).parents[2] / file
+    cfg = adaptarm.Config.model_validate({"robot": {
+        "model": "urdf", "urdf": str(urdf), "tip": tip, "locked_pose": pose}})
+    at_zero = adaptarm.Config.model_validate({"robot": {
+        "model": "urdf", "urdf": str(urdf), "tip": tip}})
+    from adaptarm.build import build_robot
+
+    assert not np.array_equal(build_robot(cfg.robot).standard,
+                              build_robot(at_zero.robot).standard)  # the pose matters
+    _match_pinocchio(cfg, "urdf")
+
+
+def test_a_urdf_mujoco_refuses_is_one_line_naming_the_plant(tmp_path):
+    """Principal moments 0.001, 0.001, 0.01 kg m^2: positive definite for Pinocchio, not a
+    rigid body for MuJoCo (A + B < C); the config says so in one line, before any run."""
+    from pydantic import ValidationError
+
+    path = tmp_path / "tri.urdf"
+    path.write_text(
+        "<robot name='r'><link name='base'/><link name='a'><inertial><mass value='1'/>"
+        "<inertia ixx='0.001' ixy='0' ixz='0' iyy='0.001' iyz='0' izz='0.01'/></inertial>"
+        "</link><joint name='j' type='revolute'><parent link='base'/><child link='a'/>"
+        "<axis xyz='0 1 0'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+        "</robot>")
+    robot = {"model": "urdf", "urdf": str(path)}
+    adaptarm.Config.model_validate({"robot": robot})
+    with pytest.raises(ValidationError) as exc:
+        adaptarm.Config.model_validate({"robot": robot, "simulation": {"plant": "mujoco"}})
+    (line,) = [e["msg"] for e in exc.value.errors()]
+    assert "\n" not in line
+    assert f"simulation.plant: MuJoCo refuses robot.urdf {str(path)!r}: Error: inertia must " \
+        "satisfy A + B >= C" in line
 
 
 @pytest.mark.slow

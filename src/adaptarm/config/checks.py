@@ -95,8 +95,14 @@ def _plant_rules(cfg) -> list[str]:
     from adaptarm.robots import is_urdf
 
     out, rob = [], cfg.robot
-    if cfg.simulation.plant != "mujoco" or is_urdf(rob.model):
+    if cfg.simulation.plant != "mujoco":
         return out
+    if is_urdf(rob.model):  # MuJoCo reads the URDF itself: it may refuse what Pinocchio takes
+        from adaptarm.build import build_robot
+        from adaptarm.plants.mujoco import mujoco_problem
+
+        problem = mujoco_problem(build_robot(rob).arm)
+        return [problem] if problem else []
     if rob.model == "planar":
         return ["simulation.plant: 'mujoco' has models for 'paper-3r' and the URDF arms, not "
                 "robot.model 'planar'"]

@@ -9,8 +9,11 @@ constraint (``frictionloss``) rather than adaptarm's tanh or sign, is applied by
 adaptarm as a force evaluated at the start of each MuJoCo step (our integrator
 evaluates it at every RK4 stage: the two agree to first order in the step).
 
-Models: the paper's arm, ``robots/mjcf/paper_3r.xml``, and every URDF arm, which
-MuJoCo reads from its URDF (geometry dropped, locked joints fixed: :func:`mjcf_from_urdf`).
+Models: the paper's arm, ``robots/mjcf/paper_3r.xml``, and every URDF arm, which MuJoCo
+reads from the URDF text Pinocchio reads (the arm selected by ``robot.tip``, every other
+joint fixed at its locked pose, geometry dropped: :func:`mjcf_from_urdf`); a file MuJoCo
+refuses is one line naming ``simulation.plant`` (:func:`mujoco_problem`, checked with
+the config).
 Viscous friction is MuJoCo's joint damping, set from the run's true parameters; a
 payload event on a URDF arm is added to the MuJoCo body of its joint
 (:meth:`MujocoPlant.sync`).
@@ -19,6 +22,8 @@ payload event on a URDF arm is added to the MuJoCo body of its joint
 from __future__ import annotations
 
 import contextlib
+import copy
+import functools
 from importlib import resources
 
 import numpy as np
@@ -36,39 +41,63 @@ _COMPILER = {"discardvisual": "true", "fusestatic": "false", "balanceinertia": "
              "inertiafromgeom": "false"}
 
 
-def mjcf_from_urdf(path: str, locked=()) -> str:
-    """A URDF's text as MuJoCo loads it: no meshes, locked joints fixed, inertias kept.
+def mjcf_from_urdf(path: str, selection=()) -> str:
+    """A URDF's text as MuJoCo loads it: the arm selected, inertias kept, no meshes.
 
-    The file is read with an XML parser (:mod:`xml.etree.ElementTree`: attribute order,
-    quotes and whitespace are the parser's business). Visual and collision geometry
-    are dropped (the dynamics need neither, and mesh paths such as ``package://`` do
-    not resolve), and each joint in ``locked`` becomes ``fixed`` (as Pinocchio's
-    reduced model locks it at 0).
+    The text is the one Pinocchio reads (:func:`adaptarm.robots.urdf_select.prepare`:
+    the chain to ``robot.tip``, every other joint fixed at its locked pose, mimic joints
+    with their masters, negligible bodies as point masses, links and joints only), with
+    compiler options that keep every link and the file's inertias.
+
+    Parameters
+    ----------
+    path : str
+        The URDF file.
+    selection : Selection or sequence of str
+        What moves (:class:`~adaptarm.robots.urdf_select.Selection`), or the joints to lock.
 
     Raises
     ------
     ValueError
-        Naming ``robot.urdf``, if the file is not XML with a ``<robot>`` root, or a
-        locked joint is not one of its joints.
+        One line naming the field, as for Pinocchio's model.
     """
     import xml.etree.ElementTree as ET
 
-    from adaptarm.robots.urdf_check import parse_urdf
+    from adaptarm.robots.urdf_select import Selection, prepare
 
-    root = parse_urdf(path)
-    for link in root.findall("link"):
-        for child in [c for c in link if c.tag in ("visual", "collision")]:
-            link.remove(child)
-    joints = {j.get("name"): j for j in root.findall("joint")}  # not a transmission's
-    missing = [j for j in locked if j not in joints]
-    if missing:
-        raise ValueError(f"robot.locked_joints: {missing} not joints of {path!r}")
-    for name in locked:
-        joints[name].set("type", "fixed")
+    root = ET.fromstring(prepare(path, Selection.of(selection)).text)
     compiler = ET.Element("mujoco")
     ET.SubElement(compiler, "compiler", _COMPILER)
     root.insert(0, compiler)
     return ET.tostring(root, encoding="unicode")
+
+
+@functools.lru_cache(maxsize=16)
+def _urdf_model(path: str, selection, joints: tuple):
+    """MuJoCo's model of a URDF arm, its joints checked against Pinocchio's ``joints``."""
+    import mujoco
+
+    try:
+        mj = mujoco.MjModel.from_xml_string(mjcf_from_urdf(path, selection))
+    except ValueError as exc:  # MuJoCo's compiler: "Error: ...\nElement name 'x', id 3"
+        said = "; ".join(line.strip() for line in str(exc).splitlines() if line.strip())
+        raise ValueError(f"simulation.plant: MuJoCo refuses robot.urdf {path!r}: {said}; "
+                         "allowed: simulation.plant 'internal'") from None
+    names = tuple(mj.joint(i).name for i in range(mj.njnt))
+    if names != joints:
+        raise ValueError(f"simulation.plant: MuJoCo's joints of robot.urdf {path!r} are "
+                         f"{list(names)}, not the arm's {list(joints)}; allowed: "
+                         "simulation.plant 'internal'")
+    return mj
+
+
+def mujoco_problem(arm) -> str | None:
+    """Why MuJoCo cannot be a URDF arm's plant (one line), or None."""
+    try:
+        _urdf_model(arm.path, arm.selection, tuple(arm.joint_names))
+    except ValueError as exc:
+        return str(exc)
+    return None
 
 
 def load(model_name: str, *, arm=None):
@@ -85,7 +114,7 @@ def load(model_name: str, *, arm=None):
     Raises
     ------
     ValueError
-        If there is no MuJoCo model for ``model_name``.
+        If there is no MuJoCo model for ``model_name``, or MuJoCo refuses the URDF.
     """
     import mujoco
 
@@ -93,7 +122,7 @@ def load(model_name: str, *, arm=None):
         path = resources.files("adaptarm.robots").joinpath(MJCF[model_name])
         mj = mujoco.MjModel.from_xml_path(str(path))
     elif arm is not None and hasattr(arm, "path"):
-        mj = mujoco.MjModel.from_xml_string(mjcf_from_urdf(arm.path, arm.locked))
+        mj = copy.copy(_urdf_model(arm.path, arm.selection, tuple(arm.joint_names)))
         mj.dof_frictionloss[:] = 0.0  # Coulomb friction is adaptarm's (see the docstring)
     else:
         raise ValueError(f"simulation.plant: 'mujoco' has a model for {sorted(MJCF)} and "
@@ -148,7 +177,7 @@ class MujocoPlant:
         if hasattr(arm, "path"):
             from adaptarm.robots.urdf import urdf_arm
 
-            self.pi_file = urdf_arm(arm.path, locked=arm.locked,
+            self.pi_file = urdf_arm(arm.path, selection=arm.selection,
                                     tool_frame=arm.tool_frame).standard()
         self._pi = None
 
@@ -192,6 +221,9 @@ class MujocoPlant:
         self.mujoco.mju_mat2Quat(quat, axes.reshape(9))
         self.mj.body_mass[b], self.mj.body_ipos[b] = m, c
         self.mj.body_inertia[b], self.mj.body_iquat[b] = np.maximum(principal, 0.0), quat
+        # MuJoCo's compiler marks a body whose inertial frame has the body's orientation
+        # (or origin) and then skips iquat (ipos) in its kinematics: no longer so
+        self.mj.body_sameframe[b] = self.mujoco.mjtSameFrame.mjSAMEFRAME_NONE
 
     def _coulomb(self, pi, qd):
         k = self.coulomb_at
