@@ -152,6 +152,28 @@ def test_mimic_joints_follow_their_master_or_are_refused(tmp_path):
     refused(path, expected)  # no tip: every joint moves
 
 
+def test_a_mimic_of_a_mimic_follows_its_masters(tmp_path):
+    """f3 mimics f2 mimics f1 (hand fingers, off the arm): f1 at 0.02 m puts f2 at
+    2 * 0.02 + 0.01 and f3 at -0.5 f2 + 0.04, Pinocchio's reduced model there; and a
+    500-deep chain of mimics loads (no recursion)."""
+    f3 = [link("finger_c", 0.05), joint("f3", "prismatic", "hand", "finger_c", axis="1 0 0",
+                                        extra="<mimic joint='f2' multiplier='-0.5' "
+                                              "offset='0.04'/>")]
+    path = write(tmp_path, robot(*ARM[:-2], *f3))
+    arm = urdf_arm(path, tip="hand", locked_pose={"f1": 0.02})
+    ref = reduced(path, arm.joint_names, {"f1": 0.02, "f2": 0.05, "f3": 0.015})
+    assert np.allclose(arm.standard()[:40], standard_of(ref), rtol=0, atol=1e-14)
+    deep, parent = [], "hand"
+    for i in range(500):
+        deep += [link(f"d{i}", 0.01), joint(f"d{i}", "revolute", parent, f"d{i}",
+                                            extra=f"<mimic joint='{f'd{i - 1}' if i else 'a1'}'/>")]
+        parent = f"d{i}"
+    path = write(tmp_path, robot(*ARM[:8], link("hand", 0.3),
+                                 joint("wrist_fixed", "fixed", "l3", "hand"), *deep), "deep.urdf")
+    arm = urdf_arm(path, tip="hand", locked=("a1",))
+    assert arm.joint_names == ("t", "a2", "a3") and arm.warnings == ()
+
+
 def test_a_broken_mimic_is_one_line(tmp_path):
     loop = [link("x", 0.1), joint("m1", "revolute", "base", "x",
                                    extra="<mimic joint='m2'/>"),

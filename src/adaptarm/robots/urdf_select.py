@@ -180,19 +180,22 @@ def _free(tree, sel: Selection, candidates, tip) -> list:
 def _follow_masters(tree, free: list) -> list[str]:
     """Lock (remove from ``free``) each mimic of a locked joint; refuse a moving master.
 
-    Returns the mimics so locked, which would have moved.
+    Returns the mimics so locked, which would have moved (in file order).
     """
     names = {j.name for j in free}
-    followers = []
-    changed = True
-    while changed:
-        changed = False
-        for j in list(free):
-            if j.mimic and j.mimic.joint not in names:
-                free.remove(j)
-                names.discard(j.name)
-                followers.append(j.name)
-                changed = True
+    mimics = {}
+    for j in free:
+        if j.mimic:
+            mimics.setdefault(j.mimic.joint, []).append(j.name)
+    todo = [j.name for j in free if j.mimic and j.mimic.joint not in names]
+    followers = set()
+    while todo:  # a mimic of a locked joint is locked, and so are its own mimics
+        name = todo.pop()
+        if name in names:
+            names.discard(name)
+            followers.add(name)
+            todo += mimics.get(name, [])
+    free[:] = [j for j in free if j.name in names]
     for j in tree.joints.values():
         if j.kind in MOVABLE and j.mimic and j.mimic.joint in names:
             m = j.mimic
@@ -201,7 +204,7 @@ def _follow_masters(tree, free: list) -> list[str]:
                 f" offset={m.offset:g}>), which moves on the arm: adaptarm's chains have "
                 f"independent joints; allowed: lock {m.joint!r} too (robot.locked_joints; "
                 f"{j.name!r} then follows it), or a robot.tip whose chain leaves it out")
-    return followers
+    return [name for name in tree.joints if name in followers]
 
 
 def _unit(joint) -> str:
@@ -255,24 +258,23 @@ def _poses(tree, sel: Selection, free: set) -> dict:
         if problem:
             raise ValueError(f"robot.locked_pose: {problem}")
     poses = {}
-
-    def position(joint, seen: frozenset) -> float:
-        if joint.name in poses:
-            return poses[joint.name]
-        if joint.name in seen:
-            raise tree.refuse(f"joint {joint.name!r}: its <mimic> masters loop "
-                              f"({', '.join(sorted(seen))}); allowed: a master that mimics "
-                              "no joint")
-        if joint.mimic:
-            master = position(tree.joints[joint.mimic.joint], seen | {joint.name})
-            q = joint.mimic.multiplier * master + joint.mimic.offset
-        else:
-            q = _si(joint, given.get(joint.name, 0.0)) if joint.kind in MOVABLE else 0.0
-        poses[joint.name] = q
-        return q
-
     for joint in locked:
-        position(joint, frozenset())
+        chain, seen = [], set()  # the joint, its master, ... up to a known position
+        while joint.name not in poses and joint.mimic:
+            if joint.name in seen:
+                names = ", ".join(sorted(seen))
+                raise tree.refuse(f"joint {chain[0].name!r}: its <mimic> masters loop "
+                                  f"({names}); allowed: a master that mimics no joint")
+            chain.append(joint)
+            seen.add(joint.name)
+            joint = tree.joints[joint.mimic.joint]
+        if joint.name not in poses:
+            poses[joint.name] = (_si(joint, given.get(joint.name, 0.0))
+                                 if joint.kind in MOVABLE else 0.0)
+        q = poses[joint.name]
+        for follower in reversed(chain):
+            q = follower.mimic.multiplier * q + follower.mimic.offset
+            poses[follower.name] = q
     return poses
 
 

@@ -210,8 +210,16 @@ def read_tree(path: str) -> Tree:
     if not roots:
         raise tree.refuse("every link has a parent joint (a loop); allowed: one root link")
     tree = tree._replace(root=roots[0])
-    for link in links:  # every link reaches the root
-        path_joints(tree, tree.root, link)
+    below, reached, todo = {}, {tree.root}, [tree.root]
+    for joint in tree.joints.values():
+        below.setdefault(joint.parent, []).append(joint.child)
+    while todo:  # every link reaches the root (the others hang in a loop)
+        for child in below.get(todo.pop(), ()):
+            reached.add(child)
+            todo.append(child)
+    if len(reached) != len(links):
+        loop = [lk for lk in links if lk not in reached]
+        raise tree.refuse(f"the joints above links {loop[:4]} loop; allowed: a tree")
     for joint in list(tree.joints.values()):
         master = joint.mimic.joint if joint.mimic else None
         if joint.mimic and (master not in tree.joints
@@ -230,7 +238,7 @@ def path_joints(tree: Tree, base: str, tip: str) -> list[Joint]:
     Raises
     ------
     ValueError
-        If ``base`` is not above ``tip`` (naming robot.base), or the links loop.
+        If ``base`` is not above ``tip`` (naming robot.base).
     """
     out, link = [], tip
     while link != base:
@@ -241,8 +249,6 @@ def path_joints(tree: Tree, base: str, tip: str) -> list[Joint]:
                              f"a link between the root {tree.root!r} and the tip: "
                              f"{[tree.root] + [lk for lk in on_path if lk != tip]}")
         out.append(joint)
-        if len(out) > len(tree.joints):
-            raise tree.refuse(f"the joints above link {tip!r} loop; allowed: a tree")
         link = joint.parent
     return out[::-1]
 
