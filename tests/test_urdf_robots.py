@@ -101,11 +101,30 @@ def test_tiago_loads_though_its_antennas_have_indefinite_inertias():
     assert "base_antenna_left_link" in Path(path).read_text()
 
 
-@pytest.mark.parametrize("file,tip", [
-    ("baxter_description/urdf/baxter.urdf", "left_gripper"),
-    pytest.param("tiago_pro_description/robots/tiago_pro.urdf", "gripper_left_base_link",
-                 marks=pytest.mark.slow)])
-def test_an_arm_by_tip_runs_from_the_cli(tmp_path, file, tip):
+def test_the_tutorials_tips_are_the_tested_ones():
+    """docs/tutorials/urdf-arm.md's table names these tips, and its TOML example (TIAGo's
+    arm with a locked pose) validates with the file's real path."""
+    import re
+    import tomllib
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "tutorials" / "urdf-arm.md"
+            ).read_text()
+    table = text.split("## An arm inside a bigger robot")[1].split("## When")[0]
+    for file, tip, _ in ARMS:
+        row = [line for line in table.splitlines() if f"`{Path(file).name}`" in line]
+        assert row and f"`{tip}`" in row[0], (file, tip)
+    (block,) = re.findall(r"^```toml\n(.*?)^```", table, flags=re.S | re.M)
+    robot = tomllib.loads(block)["robot"]
+    robot["urdf"] = str(ROBOTS / "tiago_description/robots" / robot["urdf"])
+    rob = build_robot(Config.model_validate({"robot": robot}).robot)
+    assert rob.arm.joint_names == tuple(ARMS[-1][2])
+
+
+@pytest.mark.parametrize("file,tip,n", [
+    ("baxter_description/urdf/baxter.urdf", "left_gripper", 7),
+    ("tiago_pro_description/robots/tiago_pro.urdf", "gripper_left_base_link", 8)],
+    ids=["baxter", "tiago-pro"])
+def test_an_arm_by_tip_runs_from_the_cli(tmp_path, file, tip, n):
     from typer.testing import CliRunner
 
     from adaptarm.cli import app
@@ -119,5 +138,38 @@ def test_an_arm_by_tip_runs_from_the_cli(tmp_path, file, tip):
     assert result.exit_code == 0, result.output
     res = adaptarm.SimulationResult.load(out / "run.nc")
     assert res.status == "ok" and res.config.robot.tip == tip
-    assert res.arrays["q"].shape[1] == 7 if "baxter" in file else 8
+    assert res.arrays["q"].shape[1] == n
     assert res.metrics["max_abs_error"] < 0.05
+    assert res.warnings == () and "warning" not in result.output
+
+
+def test_a_runs_warnings_name_the_negligible_body(tmp_path):
+    """A 1e-6 kg sensor with an indefinite inertia on the arm: the run goes on, and its
+    result and `adaptarm run` carry the warning."""
+    from typer.testing import CliRunner
+
+    from adaptarm.cli import app
+
+    inertial = ("<inertial><origin xyz='0.05 0 0.1'/><mass value='{}'/><inertia ixx='{}' "
+                "ixy='0' ixz='0' iyy='{}' iyz='0' izz='0.01'/></inertial>")
+    joint = ("<joint name='{}' type='{}'><parent link='{}'/><child link='{}'/><origin "
+             "xyz='0 0 0.2'/><axis xyz='0 1 0'/><limit lower='-2' upper='2' effort='9' "
+             "velocity='9'/></joint>")
+    (tmp_path / "arm.urdf").write_text(
+        "<robot name='r'><link name='base'/>"
+        f"<link name='a'>{inertial.format(1.0, 0.02, 0.03)}</link>"
+        f"{joint.format('j1', 'revolute', 'base', 'a')}"
+        f"<link name='b'>{inertial.format(0.5, 0.02, 0.03)}</link>"
+        f"{joint.format('j2', 'revolute', 'a', 'b')}"
+        f"<link name='sensor'>{inertial.format(1e-6, 1e-8, -4e-8)}</link>"
+        f"{joint.format('s', 'fixed', 'b', 'sensor')}</robot>")
+    (tmp_path / "arm.toml").write_text('[robot]\nmodel = "urdf"\nurdf = "arm.urdf"\n'
+                                       "[simulation]\nduration = 0.05\n")
+    result = CliRunner().invoke(app, ["run", str(tmp_path / "arm.toml"), "--out",
+                                      str(tmp_path / "out"), "--no-plots"])
+    assert result.exit_code == 0, result.output
+    said = [line for line in result.output.splitlines() if line.startswith("warning:")]
+    assert len(said) == 1 and "link 'sensor' (moves with joint 'j2') has a negligible " \
+        "mass, 1e-06 kg <= 1e-05 kg" in said[0], result.output
+    res = adaptarm.SimulationResult.load(tmp_path / "out" / "run.nc")
+    assert len(res.warnings) == 1 and "taken as a point mass" in res.warnings[0]
