@@ -28,9 +28,20 @@ class Arm:
     label: str
     file: str               #: under example-robot-data's ``robots/`` folder
     robot: dict = field(default_factory=dict)  #: more ``robot`` fields (tip, locked joints)
+    #: why the default controller is not expected to track it (its plant still must be
+    #: right); empty: it must track to :data:`TRACKING`
+    stalls: str = ""
 
 
-#: Every serial arm of example-robot-data: the fixed-base ones as their files give them.
+#: TIAGo without its hand: the computed-torque law cannot start its last joint.
+_NO_HAND = ("its last link has next to no inertia about its joint, so the computed-torque "
+            "feedback M(q) (Kp e + Kv de) there is far below the Coulomb friction its URDF "
+            "declares, and the friction compensation k tanh(qd / eps) is nil at rest: the "
+            "joint stays stuck (the plant is right; the control law stalls)")
+
+
+#: Every serial arm of example-robot-data: the fixed-base ones as their files give them,
+#: then arms inside a humanoid, a legged or a mobile base, selected by their tips.
 ARMS = (
     Arm("UR3", "ur_description/urdf/ur3_robot.urdf"),
     Arm("UR3 with gripper", "ur_description/urdf/ur3_gripper.urdf"),
@@ -52,6 +63,35 @@ ARMS = (
         "double_pendulum_description/urdf/double_pendulum_continuous.urdf"),
     Arm("Double pendulum (simple)",
         "double_pendulum_description/urdf/double_pendulum_simple.urdf"),
+    # arms inside a larger robot: the chain to robot.tip, every other joint locked at 0
+    Arm("Panda", "panda_description/urdf/panda.urdf", {"tip": "panda_hand"}),
+    Arm("Baxter left arm", "baxter_description/urdf/baxter.urdf", {"tip": "left_gripper"}),
+    Arm("Baxter right arm", "baxter_description/urdf/baxter.urdf", {"tip": "right_gripper"}),
+    Arm("TIAGo arm", "tiago_description/robots/tiago.urdf", {"tip": "arm_tool_link"}),
+    Arm("TIAGo arm, no hand", "tiago_description/robots/tiago_no_hand.urdf",
+        {"tip": "arm_tool_link"}, stalls=_NO_HAND),
+    Arm("TIAGo dual left arm", "tiago_description/robots/tiago_dual.urdf",
+        {"tip": "arm_left_tool_link"}),
+    Arm("TIAGo Pro left arm", "tiago_pro_description/robots/tiago_pro.urdf",
+        {"tip": "gripper_left_base_link"}),
+    Arm("Talos left arm", "talos_data/robots/talos_full_v2.urdf",
+        {"tip": "gripper_left_base_link"}),
+    Arm("Talos left arm (reduced)", "talos_data/robots/talos_reduced.urdf",
+        {"tip": "arm_left_7_link"}),
+    Arm("B1 + Z1 arm", "b1_description/urdf/b1-z1.urdf", {"tip": "gripperStator"}),
+    Arm("ANYmal + Kinova arm", "anymal_b_simple_description/robots/anymal-kinova.urdf",
+        {"tip": "j2s6s200_end_effector"}),
+    Arm("PR2 left arm", "pr2_description/urdf/pr2.urdf", {"tip": "l_gripper_palm_link"}),
+    Arm("Centauro arm", "centauro_description/urdf/centauro.urdf", {"tip": "arm1_8"}),
+    Arm("G1 left arm", "g1_description/urdf/g1_29dof_rev_1_0.urdf",
+        {"tip": "left_rubber_hand"}),
+    Arm("Romeo left arm", "romeo_description/urdf/romeo.urdf", {"tip": "l_gripper"}),
+    Arm("iCub left arm", "icub_description/robots/icub.urdf", {"tip": "l_hand_dh_frame"}),
+    Arm("Alex left arm", "alex_description/urdf/alex_nub_hands.urdf",
+        {"tip": "LeftWristYawIMULink"}),
+    Arm("Human model, left arm", "human_description/robots/human.urdf", {"tip": "left_hand"}),
+    Arm("Simple humanoid, left arm", "simple_humanoid_description/urdf/simple_humanoid.urdf",
+        {"tip": "l_wrist"}),
 )
 
 

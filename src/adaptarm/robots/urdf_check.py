@@ -101,10 +101,20 @@ def read_inertial(link) -> Inertial:
     return Inertial(inertial, mass, mat, text)
 
 
+#: Inertias [kg m^2] below this are zero as far as the check goes: a file's rounding
+#: noise (iCub's head: eigenvalues -2.4e-35, 0, 2.4e-35) is not an indefinite body. A 1 g
+#: point mass 3 cm from its axis has 1e-6.
+INERTIA_FLOOR = 1e-12
+
+
 def indefinite(inertia) -> bool:
-    """Whether a symmetric 3x3 inertia is not positive semi-definite (to rounding)."""
+    """Whether a symmetric 3x3 inertia is not positive semi-definite (to rounding).
+
+    A negative eigenvalue counts beyond 1e-9 of the largest in magnitude, and beyond
+    :data:`INERTIA_FLOOR`.
+    """
     eig = np.linalg.eigvalsh(inertia)
-    return bool(eig[0] < -1e-9 * max(abs(eig[-1]), abs(eig[0])))
+    return bool(eig[0] < -max(1e-9 * max(abs(eig[-1]), abs(eig[0])), INERTIA_FLOOR))
 
 
 def inertial_problem(name: str, body: Inertial) -> str | None:
