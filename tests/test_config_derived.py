@@ -2,7 +2,8 @@
 
 The rule (adaptarm.robots.defaults): start at the model's documented pose or 0 (the
 middle of the limits where 0 is outside them), goal + 20 deg (- 20 past the upper
-limit, clipped), p0 the model's documented estimates or the nominal values.
+limit, clipped), p0 the model's documented estimates or the nominal values; a
+planar link's unset com and inertia a uniform rod's.
 """
 
 import os
@@ -165,5 +166,25 @@ def test_the_reference_shows_derived_fields_as_derived():
     rows = {line.split("|")[1].strip(" `"): line.split("|")[2].strip(" `")
             for line in reference_markdown().splitlines() if line.startswith("| `")}
     for field in DERIVED:
-        assert rows[field.split(".")[1]] == "derived", field
+        assert rows[field.rsplit(".", 1)[1]] == "derived", field
     assert rows["kp"] == rows["kv"] == "100.0"
+
+
+def test_a_link_given_by_length_and_mass_is_a_uniform_rod():
+    """com and inertia unset: length / 2 and mass * length^2 / 12, filled by resolved()
+    (what config show prints and the loop runs); given, kept, 0 included; a change of
+    the length or mass moves the rod's values with it."""
+    cfg = Config.model_validate({"robot": {"model": "planar", "links": [
+        {"length": 0.4, "mass": 2.0}, {"length": 0.3, "mass": 1.0, "com": 0.0,
+                                       "inertia": 0.01}]}})
+    assert cfg.robot.links[0].com is None and cfg.robot.links[0].inertia is None
+    links = cfg.resolved().robot.links
+    assert (links[0].com, links[0].inertia) == (0.2, 2.0 * 0.4**2 / 12)
+    assert (links[1].com, links[1].inertia) == (0.0, 0.01)
+    values = build_robot(cfg.robot).arm.values()
+    assert (values["m1"], values["I1"], values["I2"]) == (2.0, 2.0 * 0.4**2 / 12, 0.01)
+    assert Config.from_toml(cfg.to_toml()) == cfg  # unset stays unset
+    assert "{ length = 0.4, mass = 2.0, viscous" in cfg.to_toml()
+    assert Config.from_toml(cfg.resolved().to_toml()) == cfg.resolved()
+    longer = cfg.with_changes({"robot.links.0.length": 0.8}).resolved().robot.links[0]
+    assert (longer.com, longer.inertia) == (0.4, 2.0 * 0.8**2 / 12)

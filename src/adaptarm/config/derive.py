@@ -26,15 +26,20 @@ def resolve(cfg):
     """``cfg`` with its unset derived fields filled for its robot (``cfg`` if none is).
 
     The config must be valid (its robot builds); the values filled are the robot
-    build's (:class:`adaptarm.build.RobotBuild` ``start_deg``, ``goal_deg``, ``p0``).
+    build's (:class:`adaptarm.build.RobotBuild` ``start_deg``, ``goal_deg``, ``p0``),
+    and a planar link's unset ``com`` and ``inertia`` a uniform rod's
+    (:func:`adaptarm.robots.defaults.link_com`, ``link_inertia``).
     """
     from adaptarm.build import build_robot
 
     tr, est = cfg.trajectory, cfg.estimator
-    if tr.start_deg is not None and tr.goal_deg is not None and est.p0 is not None:
+    links = cfg.robot.links or []
+    rods = any(lk.com is None or lk.inertia is None for lk in links)
+    if tr.start_deg is not None and tr.goal_deg is not None and est.p0 is not None \
+            and not rods:
         return cfg
     rob = build_robot(cfg.robot)
-    update = {}
+    update = {"robot": _rods(cfg.robot)} if rods else {}
     if tr.start_deg is None or tr.goal_deg is None:
         update["trajectory"] = tr.model_copy(update={
             "start_deg": rob.start_deg.tolist() if tr.start_deg is None else tr.start_deg,
@@ -42,6 +47,15 @@ def resolve(cfg):
     if est.p0 is None:
         update["estimator"] = est.model_copy(update={"p0": rob.p0.tolist()})
     return cfg.model_copy(update=update)
+
+
+def _rods(robot):
+    """``robot`` with its links' unset ``com`` and ``inertia`` filled (uniform rods)."""
+    from adaptarm.robots.defaults import link_com, link_inertia
+
+    return robot.model_copy(update={"links": [
+        lk.model_copy(update={"com": link_com(lk), "inertia": link_inertia(lk)})
+        for lk in robot.links]})
 
 
 def sized_list(cfg, field: str):

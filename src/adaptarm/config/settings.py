@@ -47,13 +47,16 @@ class Frozen(BaseModel):
 
 
 class LinkSettings(Frozen):
-    """One link of a ``planar`` robot."""
+    """One link of a ``planar`` robot; com and inertia, when unset, are a uniform rod's."""
 
     length: float = Field(gt=0, description="Link length [m], > 0.")
     mass: float = Field(ge=0, description="Link mass [kg], >= 0.")
-    com: float = Field(0.0, description="Centre of mass along the link from its joint [m].")
-    inertia: float = Field(0.0, ge=0,
-                           description="Inertia about the centre of mass [kg m^2], >= 0.")
+    com: float | None = Field(None, description="Centre of mass along the link from its "
+                              "joint [m], any real; derived when unset: length / 2 (a "
+                              "uniform rod).")
+    inertia: float | None = Field(None, ge=0, description="Inertia about the centre of mass "
+                                  "[kg m^2], >= 0; derived when unset: mass * length^2 / 12 "
+                                  "(a uniform rod).")
     viscous: float = Field(0.0, ge=0,
                            description="Viscous friction of the joint [N m s/rad], >= 0.")
     coulomb: float = Field(0.0, ge=0, description="Coulomb friction of the joint [N m], >= 0.")
@@ -143,7 +146,8 @@ Gains = float | list[float]
 
 #: Fields derived from the robot when unset (rule: :mod:`adaptarm.robots.defaults`);
 #: the configuration reference shows ``derived`` as their default.
-DERIVED = ("trajectory.start_deg", "trajectory.goal_deg", "estimator.p0")
+DERIVED = ("trajectory.start_deg", "trajectory.goal_deg", "estimator.p0",
+           "robot.links[].com", "robot.links[].inertia")
 
 
 class ControllerSettings(Frozen):

@@ -30,7 +30,8 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
         One of :data:`MODELS`: ``"paper-3r"``, ``"planar"`` (then ``links``), a shipped
         URDF (``"ur5"``, ``"panda"``, ``"paper-3r-urdf"``), or ``"urdf"`` (then ``urdf``).
     links : sequence of LinkSettings, optional
-        A planar model's links.
+        A planar model's links (an unset ``com`` or ``inertia``: a uniform rod's,
+        :mod:`adaptarm.robots.defaults`).
     urdf : str, optional
         URDF file of model ``"urdf"``.
     locked : sequence of str
@@ -48,9 +49,11 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
     if name == "planar":
         if not links:
             raise ValueError("robot.links: a 'planar' model needs at least one link")
+        from adaptarm.robots.defaults import link_com, link_inertia
+
         return planar_arm(
             lengths=[lk.length for lk in links], masses=[lk.mass for lk in links],
-            coms=[lk.com for lk in links], inertias=[lk.inertia for lk in links],
+            coms=[link_com(lk) for lk in links], inertias=[link_inertia(lk) for lk in links],
             viscous=[lk.viscous for lk in links], coulomb=[lk.coulomb for lk in links])
     if name == "urdf":
         if not urdf:

@@ -17,6 +17,10 @@ is built (:func:`adaptarm.build.build_robot`) this module fills them, and
   section 5), otherwise its nominal value in the model (the URDF's inertias, the
   links' values, (18)) before ``robot.true_values`` and events: a payload
   (``tool_mass``, ``payload_*``, ``m_payload``) starts at 0, none.
+- **a planar link's centre of mass and inertia** (``robot.links[].com``,
+  ``inertia``): a uniform rod's, ``length / 2`` and ``mass * length^2 / 12``
+  (:func:`link_com`, :func:`link_inertia`), so that a link given by its length and
+  mass alone is a physical body that its joint moves.
 
 Angles are in degrees; a prismatic joint's "degrees" are its position [m] times
 180 / pi, as everywhere in the config (the loop takes ``deg2rad`` of them).
@@ -28,6 +32,19 @@ import numpy as np
 
 #: The goal's offset from the start on every joint when the model documents none [deg].
 GOAL_OFFSET_DEG = 20.0
+
+
+def link_com(link) -> float:
+    """A planar link's centre of mass from its joint [m]: ``com``, or ``length / 2``."""
+    return link.length / 2 if link.com is None else link.com
+
+
+def link_inertia(link) -> float:
+    """A planar link's inertia about its centre [kg m^2]: ``inertia``, or a rod's.
+
+    A uniform rod's: ``mass * length^2 / 12``.
+    """
+    return link.mass * link.length**2 / 12 if link.inertia is None else link.inertia
 
 
 def _limits_deg(arm) -> tuple[np.ndarray, np.ndarray]:
