@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
 from pydantic import ValidationError
 
 import adaptarm
@@ -90,3 +92,105 @@ def test_planar_robot_config_runs():
     assert np.all(res.arrays["p_hat"] >= [0.1, 0.1, 1e-3])
     assert res.arrays["q"].shape[1] == 2 and res.arrays["p_hat"].shape[1] == 3
     assert np.all(np.isfinite(res.arrays["tau"]))
+
+
+def _links(*links):
+    return {"robot": {"model": "planar", "links": [dict(zip(("length", "mass", "com", "inertia"),
+                                                            lk, strict=False)) for lk in links]}}
+
+
+def _refusal(data) -> list[str]:
+    with pytest.raises(ValidationError) as exc:
+        Config.model_validate(data)
+    return format_validation_error(exc.value)
+
+
+def test_the_issues_arm_with_masses_at_the_joints_is_refused_in_one_line():
+    """Two links with com = 0 and inertia = 0 (the old defaults): link 2 turns moving
+    nothing. One line naming the field, before any work; the paper's point masses at
+    the links' tips, a rotor and uniform rods are physical."""
+    lines = _refusal(_links((0.4, 2.0, 0.0, 0.0), (0.3, 1.0, 0.0, 0.0)))
+    assert len(lines) == 1, lines
+    assert lines[0].startswith("robot.links.1.inertia: 0 with its mass at its joint (com 0)")
+    assert "M(q) is singular at every pose; allowed: inertia > 0" in lines[0]
+    Config.model_validate(_links((0.5, 4.6, 0.5, 0.0), (0.5, 3.3, 0.5, 0.0), (0.3, 0.0, 0.0,
+                                                                             0.1)))
+    Config.model_validate(_links((0.4, 2.0), (0.3, 1.0)))
+
+
+@pytest.mark.parametrize("data,starts", [
+    # massless, inertia-free last link
+    (_links((0.4, 2.0), (0.3, 0.0, 0.0, 0.0)), ["robot.links.1.inertia: 0 on a massless"]),
+    # two such links with no mass between them, a mass after
+    (_links((0.4, 0.0, 0.0, 0.0), (0.4, 0.0, 0.0, 0.0), (0.3, 1.0)),
+     ["robot.links.1.inertia: 0 on a massless link, as link 1 before it"]),
+    # a point mass at its tip reached through a massless link: singular in line
+    (_links((0.4, 0.0, 0.0, 0.0), (0.3, 1.0, 0.3, 0.0)),
+     ["robot.links.1.inertia: 0 makes link 2 a point mass, with the massless"]),
+    # a mass so small that M(0) is singular to working precision
+    (_links((0.4, 2.0), (0.3, 1e-300)), ["robot.links.1.mass: 1e-300 leaves M(q)"]),
+    # the paper's rotor without its inertia; then an event taking it away
+    ({"robot": {"true_values": {"Izz": 0.0}}},
+     ["robot.true_values: they make the plant degenerate: link 3's inertia 0"]),
+    ({"robot": {"events": [{"time": 0.1, "true_values": {"Izz": 0.0}}]}},
+     ["robot.events.0.true_values: they make the plant degenerate"]),
+])
+def test_degenerate_arms_are_refused_naming_the_field(data, starts):
+    lines = _refusal(data)
+    assert len(lines) == len(starts), lines
+    for line, start in zip(lines, starts, strict=True):
+        assert line.startswith(start) and "; allowed: " in line and "\n" not in line, line
+
+
+def test_a_degenerate_arm_and_other_mistakes_are_all_reported():
+    data = _links((0.4, 2.0), (0.3, 1.0, 0.0, 0.0), (0.2, 0.0, 0.0, 0.0))
+    data["controller"] = {"kp": [1.0, 2.0]}
+    lines = _refusal(data)
+    assert [line.split(":")[0] for line in lines] == [
+        "robot.links.2.inertia", "robot.links.1.inertia", "controller.kp"], lines
+
+
+LENGTHS = st.sampled_from([0.2, 0.35, 0.5, 1.0])
+LINK = st.tuples(LENGTHS, st.one_of(st.just(0.0), st.floats(0.5, 3.0)),
+                 st.sampled_from([None, 0.0, 1.0, 0.5, 0.3, -0.4, 1.5]),  # com / length
+                 st.one_of(st.none(), st.just(0.0), st.floats(0.01, 0.2)))
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.lists(LINK, min_size=1, max_size=5))
+def test_an_arm_is_refused_exactly_when_its_mass_matrix_can_be_singular(links):
+    """Over generated link sets (point masses at joints and tips, massless links,
+    rotors, rods): refused iff M(q) of the package's kernel is singular somewhere. A
+    refusal's motion has no kinetic energy at q = 0; an accepted arm's M(q) is positive
+    definite at random poses, near the folded ones too."""
+    from adaptarm.build import build_robot
+    from adaptarm.config import LinkSettings
+    from adaptarm.robots import get_model
+    from adaptarm.robots import planar as pl
+    from adaptarm.robots.degenerate import singular_motions
+
+    data = _links(*[(lg, m, None if c is None else c * lg, i) for lg, m, c, i in links])
+    arm = get_model("planar", [LinkSettings(**lk) for lk in data["robot"]["links"]])
+    lengths, pi, n = np.array(arm.lengths), arm.standard(), arm.n_joints
+    m0 = pl.mass_matrix(lengths, pi, np.zeros(n))
+    eig = np.linalg.eigvalsh(m0)
+    singular = eig[0] <= 1e-9 * max(eig[-1], 1e-300)
+    try:
+        cfg = Config.model_validate(data)
+    except ValidationError as exc:
+        lines = format_validation_error(exc)
+        event("refused")
+        assert singular, (lines, eig)
+        assert all(line.startswith("robot.links.") for line in lines), lines
+        for motion in singular_motions(arm):
+            qd = motion.qd
+            assert np.linalg.norm(m0 @ qd) <= 1e-12 * np.linalg.norm(m0) * np.linalg.norm(qd)
+        return
+    event("accepted")
+    assert not singular, eig
+    assert build_robot(cfg.robot).n_joints == n
+    rng = np.random.default_rng(n)
+    for q in np.concatenate([rng.uniform(-np.pi, np.pi, (20, n)),
+                             rng.choice([0.0, np.pi], (10, n)) + rng.normal(0, 1e-3, (10, n))]):
+        eig = np.linalg.eigvalsh(pl.mass_matrix(lengths, pi, q))
+        assert eig[0] > 1e-9 * eig[-1], (q, eig)

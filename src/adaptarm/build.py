@@ -53,6 +53,8 @@ class RobotBuild:
         The derived start and goal poses [deg] (:mod:`adaptarm.robots.defaults`).
     p0 : ndarray, shape (len(named_unknown),)
         The derived initial estimate of the named unknowns.
+    section : RobotSettings
+        The robot section built (the first of those with its content).
     """
 
     arm: object
@@ -71,6 +73,7 @@ class RobotBuild:
     start_deg: np.ndarray
     goal_deg: np.ndarray
     p0: np.ndarray
+    section: object
 
     @property
     def n_joints(self) -> int:
@@ -183,7 +186,7 @@ def _build(content: Content) -> RobotBuild:
         p_final=reduction.reduce(p_final) if reduction else p_final, standard=standard,
         event_times=np.array([ev.time for ev in robot.events] + [np.inf]),
         event_pis=np.array(pis + [standard]).reshape(len(pis) + 1, -1), start_deg=start,
-        goal_deg=goal, p0=p0)
+        goal_deg=goal, p0=p0, section=robot)
 
 
 def _plants(robot, base_arm):

@@ -9,6 +9,8 @@ be built (its problems are reported instead).
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from adaptarm.values import check_definite, diagonal, initial_gain, square_matrix
@@ -33,7 +35,7 @@ def problems(cfg) -> list[str]:
         robot = build_robot(cfg.robot)
     except ValueError as exc:
         return out + list(exc.args[0])
-    out += _plant_rules(cfg)
+    out += _plant_rules(cfg) + list(degenerate_arm(robot))
     n, r = robot.n_joints, len(robot.named_unknown)
     out += _joint_lengths(cfg, n)
     out += _estimator_rules(cfg, robot.named_unknown, n)
@@ -109,6 +111,55 @@ def _plant_rules(cfg) -> list[str]:
                    "(simulation.plant = 'mujoco'); allowed there: the friction values "
                    "v1..v3, k1..k3")
     return out
+
+
+@lru_cache(maxsize=32)
+def degenerate_arm(robot) -> tuple[str, ...]:
+    """The motions without kinetic energy of a planar build's plants, a line each.
+
+    ``robot`` is a :class:`~adaptarm.build.RobotBuild` (its plants: the arm with
+    ``robot.true_values``, then after each event); the rule is
+    :mod:`adaptarm.robots.degenerate`. A problem the links as given already have names
+    the link's field (``robot.links.1.inertia: ...``); one the true values or an event
+    bring, that field.
+    """
+    from adaptarm.build import is_urdf_arm
+    from adaptarm.robots import robot_model
+
+    if is_urdf_arm(robot.arm):
+        return ()
+    section = robot.section
+    base = robot_model(section)
+    given = {_key(m) for m in _motions(base)} if section.model == "planar" else set()
+    plants, values = [("robot.true_values", robot.arm)], dict(section.true_values)
+    for i, ev in enumerate(section.events):
+        values.update(ev.true_values)
+        plants.append((f"robot.events.{i}.true_values", base.with_values(values)))
+    lines, seen = [], set()
+    for where, arm in plants:
+        for m in _motions(arm):
+            if _key(m) in seen:
+                continue
+            seen.add(_key(m))
+            if _key(m) in given:
+                lines.append(f"robot.links.{m.link}.{m.field}: {m.value:.6g} {m.why}; "
+                             f"allowed: {m.allowed}")
+            else:
+                lines.append(f"{where}: they make the plant degenerate: link {m.link + 1}'s "
+                             f"{m.field} {m.value:.6g} {m.why}; allowed: {m.allowed}")
+    return tuple(lines)
+
+
+def _motions(arm) -> list:
+    from adaptarm.robots.degenerate import ill_conditioned, singular_motions
+
+    found = singular_motions(arm)
+    near = None if found else ill_conditioned(arm)
+    return found + ([near] if near is not None else [])
+
+
+def _key(motion) -> tuple:
+    return motion.link, motion.field, motion.why
 
 
 def _joint_lengths(cfg, n: int) -> list[str]:

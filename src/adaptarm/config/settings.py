@@ -77,7 +77,10 @@ class RobotSettings(Frozen):
         "URDF arm through Pinocchio: 'ur5', 'panda' (7 joints, fingers locked), "
         "'paper-3r-urdf' (the paper's arm as a URDF), or 'urdf' (give robot.urdf).")
     links: list[LinkSettings] | None = Field(
-        None, description="Links of a 'planar' model, base first.")
+        None, description="Links of a 'planar' model, base first. An arm with a motion "
+        "that moves no mass and no inertia (M(q) singular at some pose: a link's mass at "
+        "its joint with no inertia and nothing beyond it, say) is refused, naming the "
+        "link; the rule: adaptarm.robots.degenerate.")
     urdf: str | None = Field(None, description="URDF file of model 'urdf': a relative "
                              "path is read from the config file's folder (a config "
                              "built in Python: from the working directory), and kept "
