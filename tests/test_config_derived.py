@@ -2,8 +2,8 @@
 
 The rule (adaptarm.robots.defaults): start at the model's documented pose or 0 (the
 middle of the limits where 0 is outside them), goal + 20 deg (- 20 past the upper
-limit, clipped), p0 the model's documented estimates or the nominal values; a
-planar link's unset com and inertia a uniform rod's.
+limit, clipped), p0 the model's documented estimates or the nominal values (times
+INITIAL_FACTOR on a planar arm); a planar link's unset com and inertia a uniform rod's.
 """
 
 import os
@@ -18,7 +18,7 @@ import adaptarm
 from adaptarm.build import build_robot
 from adaptarm.config import DERIVED, Config, readable_errors, reference_markdown
 from adaptarm.inputs import prepare
-from adaptarm.robots.defaults import GOAL_OFFSET_DEG
+from adaptarm.robots.defaults import GOAL_OFFSET_DEG, INITIAL_FACTOR
 
 ROOT = Path(__file__).resolve().parents[1]
 TWO_LINK = (ROOT / "docs" / "tutorials" / "urdf-arm.md").read_text().split(
@@ -69,8 +69,10 @@ def test_a_robot_alone_is_a_valid_config_sized_to_it(tmp_path, which):
     if not arm.start_deg:
         assert np.all(np.abs(goal - start) <= GOAL_OFFSET_DEG)
         assert np.all((start == 0.0) | ~((lo <= 0.0) & (0.0 <= hi)))
-    if which.startswith("planar"):  # the nominal values: the links' masses and inertias
-        assert full.estimator.p0 == [v for k in range(n) for v in (1.0 + k, 0.01)]
+    if which.startswith("planar"):  # 0.9 times the links' masses and inertias: not the truth
+        assert full.estimator.p0 == [INITIAL_FACTOR * v for k in range(n)
+                                     for v in (1.0 + k, 0.01)]
+        assert not np.allclose(full.estimator.p0, rob.p_true)
     elif which != "paper-3r-urdf":
         assert full.estimator.p0 == [0.0]  # tool_mass: no payload
     assert Config.from_toml(full.to_toml()) == full  # what config show prints runs
@@ -188,3 +190,5 @@ def test_a_link_given_by_length_and_mass_is_a_uniform_rod():
     assert Config.from_toml(cfg.resolved().to_toml()) == cfg.resolved()
     longer = cfg.with_changes({"robot.links.0.length": 0.8}).resolved().robot.links[0]
     assert (longer.com, longer.inertia) == (0.4, 2.0 * 0.8**2 / 12)
+    assert cfg.resolved().estimator.p0 == [INITIAL_FACTOR * v for v in (
+        2.0, 2.0 * 0.4**2 / 12, 1.0, 0.01)]

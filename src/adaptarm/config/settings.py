@@ -34,6 +34,7 @@ from adaptarm.enums import (
     TraceGuard,
 )
 from adaptarm.robots import MODELS
+from adaptarm.robots.defaults import INITIAL_FACTOR
 
 
 class Frozen(BaseModel):
@@ -187,8 +188,9 @@ class EstimatorSettings(Frozen):
     p0: list[float] | None = Field(
         None, description="Initial estimate, one per unknown parameter, in robot.unknown "
         "order [SI]; derived when unset: the model's documented estimate (paper arm: m1 = "
-        "10, m23 = 5, Izz = 1, v1 = 1), else the parameter's nominal value in the model "
-        "before true_values (a payload: 0).")
+        f"10, m23 = 5, Izz = 1, v1 = 1), else, on planar arms, {INITIAL_FACTOR:g} times the "
+        "parameter's nominal value in the model before true_values (a payload, or another "
+        "value 0: 0), on URDF arms that nominal value itself (tool_mass: 0).")
     f0: float | list[float] | list[list[float]] = Field(
         1e4, description="Initial gain F_0: a scalar (times I), a diagonal, or a full "
         "symmetric positive definite matrix.")

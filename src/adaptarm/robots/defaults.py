@@ -14,9 +14,17 @@ is built (:func:`adaptarm.build.build_robot`) this module fills them, and
   plus would pass the joint's upper limit, clipped into the limits.
 - **initial estimate** (``p0``, in ``robot.unknown`` order): the model's documented
   initial estimate of a parameter (the paper's arm: m1 = 10, m23 = 5, Izz = 1, v1 = 1,
-  section 5), otherwise its nominal value in the model (the URDF's inertias, the
-  links' values, (18)) before ``robot.true_values`` and events: a payload
-  (``tool_mass``, ``payload_*``, ``m_payload``) starts at 0, none.
+  section 5), otherwise, on a planar arm, :data:`INITIAL_FACTOR` times its nominal
+  value in the model (the links' values, (18)) before ``robot.true_values`` and
+  events: 10 % low, so that a planar run has something to learn. Low, because the
+  first corrections of estimator (13) then raise the estimate; with the default
+  F_0 = 1e4 I and c_0 = 5e6 an estimate starting high, or far off, drives a light
+  arm's small inertias negative at once and stops the run (M_hat(q) not positive
+  definite; the measurements are in the commit that chose the factor). On a URDF
+  arm the nominal value itself (the URDF's inertias: a body's parameters scaled one
+  by one need not be a physical body). A payload (``tool_mass``, ``payload_*``,
+  ``m_payload``), or any parameter whose nominal value is 0, starts at 0: its truth
+  once the payload is picked up is not.
 - **a planar link's centre of mass and inertia** (``robot.links[].com``,
   ``inertia``): a uniform rod's, ``length / 2`` and ``mass * length^2 / 12``
   (:func:`link_com`, :func:`link_inertia`), so that a link given by its length and
@@ -32,6 +40,8 @@ import numpy as np
 
 #: The goal's offset from the start on every joint when the model documents none [deg].
 GOAL_OFFSET_DEG = 20.0
+#: A planar arm's undocumented initial estimate: this times the nominal value.
+INITIAL_FACTOR = 0.9
 
 
 def link_com(link) -> float:
@@ -81,6 +91,9 @@ def initial_estimate(arm, names) -> np.ndarray:
 
     ``arm`` is the model as read (before ``robot.true_values``).
     """
+    from adaptarm.robots.model import ArmModel
+
     documented = dict(arm.initial)
     values = arm.values()
-    return np.array([documented.get(name, values[name]) for name in names], float)
+    factor = INITIAL_FACTOR if isinstance(arm, ArmModel) else 1.0
+    return np.array([documented.get(name, factor * values[name]) for name in names], float)
