@@ -60,6 +60,42 @@ def test_bad_input_exit_2_without_traceback(tmp_path, args, needle):
     assert "Traceback" not in r.stderr + r.stdout
 
 
+MINIMAL_2_LINK = """[robot]
+model = "planar"
+[[robot.links]]
+length = 0.4
+mass = 2.0
+[[robot.links]]
+length = 0.3
+mass = 1.0
+"""
+
+
+def test_a_minimal_two_link_arm_runs_and_learns(tmp_path):
+    """Each link given by its length and mass only (the fields the reference marks
+    required): uniform rods, an estimate 10 % low, a run to the end that tracks to
+    centiradians and learns (the issue's arm stopped at its first sample)."""
+    cfg = tmp_path / "two.toml"
+    cfg.write_text(MINIMAL_2_LINK + '[simulation]\nengine = "python"\nduration = 0.7\n')
+    r = cli("run", str(cfg), "--out", str(tmp_path / "o"), "--no-plots")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "warning" not in r.stderr
+    m = json.loads((tmp_path / "o" / "metrics.json").read_text())
+    assert m["status"] == "ok" and m["warnings"] == []
+    assert 1e-5 < m["max_abs_error"] < 0.05 and m["rms_error_after_tf"] < 0.05
+    assert m["final_param_error"] < 0.1  # from 0.1 at the start
+
+
+def test_the_issues_arm_is_refused_in_one_line_exit_2(tmp_path):
+    cfg = tmp_path / "two.toml"
+    cfg.write_text(MINIMAL_2_LINK.replace("mass = 1.0", "mass = 1.0\ncom = 0.0\ninertia = 0.0"))
+    r = cli("run", str(cfg), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and not (tmp_path / "o").exists()
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        "error: robot.links.1.inertia: 0 with its mass at its joint (com 0)"), r.stderr
+
+
 def test_bad_toml_file(tmp_path):
     p = tmp_path / "bad.toml"
     p.write_text("[estimator\nc0 = 1")

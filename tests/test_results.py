@@ -88,3 +88,54 @@ def test_arrays_are_typed_attributes_and_to_pandas_has_one_row_a_sample():
     assert lean.q is None and lean.arrays is None
     with pytest.raises(ValueError, match="lean"):
         lean.to_pandas()
+
+
+def _reject(constant):
+    raise ValueError(f"not strict JSON: {constant}")
+
+
+def test_a_stopped_run_reports_its_metrics_undefined_lean_and_full(tmp_path):
+    """A run that diverged after a few samples has no ISE, no final parameter error:
+    NaN (null in metrics.json, strict JSON), the same in a lean run; it keeps how far
+    it went and the plant integrator's work. A run that ends keeps its numbers."""
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({
+        "controller.kp": [1e9] * 3, "controller.kv": [1e9] * 3, "simulation.substeps": 1,
+        "simulation.duration": 0.05})
+    full, lean = adaptarm.simulate(cfg), adaptarm.simulate(cfg, lean=True)
+    assert full.status.startswith("diverged") and lean.status == full.status
+    for m in (full.metrics, lean.metrics):
+        for key in ("ise", "iae", "max_abs_error", "rms_error_after_tf", "peak_torque",
+                    "ise_j3", "final_param_error", "p_hat_final_m1", "param_error_Izz"):
+            assert np.isnan(m[key]), key
+        assert m["n_samples"] == len(full.t) > 1
+        assert np.isfinite(m["plant_steps_per_sample"])
+    full.save(tmp_path, plots=False)
+    saved = json.loads((tmp_path / "metrics.json").read_text(), parse_constant=_reject)
+    assert saved["ise"] is None and saved["final_param_error"] is None
+    assert saved["n_samples"] == len(full.t) and saved["status"] == full.status
+    back = SimulationResult.load(tmp_path / "run.nc")
+    assert np.isnan(back.metrics["ise"])  # a stopped record read back: still undefined
+    ok = adaptarm.simulate(cfg.with_changes({"controller.kp": 100.0, "controller.kv": 100.0}),
+                           lean=True)
+    assert ok.status == "ok" and ok.metrics["ise"] > 0 and ok.metrics["final_param_error"] > 0
+
+
+def test_an_estimator_with_nothing_to_learn_is_warned():
+    """p0 at the truth, which no event changes: a warning; the paper's estimate, a
+    payload picked up later, or no estimator (computed torque): none."""
+    from adaptarm.accuracy import NOTHING_TO_LEARN
+
+    base = adaptarm.load_scenario("paper-5.2-unsupervised").with_changes(
+        {"simulation.duration": 0.01})
+    truth = adaptarm.simulate(base.with_changes({"estimator.p0": [4.6, 3.3, 0.1, 0.5]}),
+                              lean=True)
+    assert truth.warnings == (NOTHING_TO_LEARN,) and truth.status == "ok"
+    assert truth.metrics["warnings"] == [NOTHING_TO_LEARN]
+    assert adaptarm.simulate(base, lean=True).warnings == ()
+    payload = adaptarm.load_scenario("paper-5.2-payload").with_changes(
+        {"simulation.duration": 0.01})
+    assert payload.resolved().estimator.p0 == [0.0]  # the truth until the pick-up
+    assert adaptarm.simulate(payload, lean=True).warnings == ()
+    fixed = base.with_changes({"estimator.p0": [4.6, 3.3, 0.1, 0.5],
+                               "controller.kind": "computed-torque"})
+    assert adaptarm.simulate(fixed, lean=True).warnings == ()

@@ -230,6 +230,19 @@ def test_refused_inputs_name_the_field():
             "estimator.f0")
 
 
+def test_a_urdf_arm_without_a_payload_says_it_has_nothing_to_learn():
+    """A URDF arm's default unknown, tool_mass, starts at 0, its truth without a payload:
+    the run warns; with the payload scenario's pick-up it has something to learn."""
+    from adaptarm.accuracy import NOTHING_TO_LEARN
+
+    short = {"simulation.duration": 0.01}
+    alone = Config.model_validate({"robot": {"model": "ur5"}}).with_changes(short)
+    assert alone.resolved().estimator.p0 == [0.0]
+    assert adaptarm.simulate(alone, lean=True).warnings == (NOTHING_TO_LEARN,)
+    payload = adaptarm.load_scenario("ur5-payload").with_changes(short)
+    assert adaptarm.simulate(payload, lean=True).warnings == ()
+
+
 def test_urdf_from_a_path_with_locked_joints(tmp_path):
     from adaptarm.robots.urdf import shipped_path
 

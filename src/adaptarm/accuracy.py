@@ -4,12 +4,45 @@ The error-controlled integrators (:mod:`adaptarm.plants.integrators`) stop a run
 cannot meet its tolerance (status ``"stopped: the plant's integrator ..."``); a
 fixed-step one (``simulation.integrator = "rk4"``) goes on, and :func:`plant_warnings`
 reads, from the running metrics it kept, whether its step was stable and its error
-estimate within the tolerance.
+estimate within the tolerance. A run that stopped early has its tracking and
+estimation metrics undefined (:func:`undefined_when_stopped`), and one whose estimator
+started at the truth and kept it says so (:func:`learning_warnings`).
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from adaptarm.metrics import PLANT_METRICS
+
+#: The metrics a run that stopped early keeps: how far it went and the plant
+#: integrator's work over that part. Its tracking and estimation metrics (ise, iae,
+#: max_abs_error, rms_error_after_tf, peak_torque, per joint too, final_param_error,
+#: p_hat_final_*, param_error_*) are undefined: NaN (null in metrics.json), not the
+#: sums over the samples it ran, which read as a run better than any that went on.
+KEPT_WHEN_STOPPED = ("n_samples",) + PLANT_METRICS
+#: The warning of a run whose estimator had nothing to learn.
+NOTHING_TO_LEARN = ("estimator.p0 equals the true values of the unknowns, from t = 0 and "
+                    "after every event: nothing to learn (the run is the controller with "
+                    "its parameters known)")
+
+
+def stopped_early(status: str) -> bool:
+    """Whether a run's ``status`` says it stopped before its end (diverged, stopped)."""
+    return status.startswith(("diverged", "stopped"))
+
+
+def undefined_when_stopped(metrics: dict, status: str) -> dict:
+    """``metrics`` (changed in place) with those of a stopped run made NaN.
+
+    Every number but :data:`KEPT_WHEN_STOPPED`, when :func:`stopped_early`; a run
+    that went to its end (``ok``, ``inaccurate: ...``) keeps them all.
+    """
+    if stopped_early(status):
+        for key, value in metrics.items():
+            if key not in KEPT_WHEN_STOPPED and isinstance(value, float):
+                metrics[key] = float("nan")
+    return metrics
 
 
 def plant_warnings(sim, total: dict) -> list[tuple[str, str]]:
@@ -40,3 +73,18 @@ def plant_warnings(sim, total: dict) -> list[tuple[str, str]]:
                     f"{sim.rtol:g}, atol = {sim.atol:g}) from t={total['t_error']:.6g} s; "
                     f"{fix}"))
     return out
+
+
+def learning_warnings(meta) -> list[str]:
+    """:data:`NOTHING_TO_LEARN` for an adaptive run whose ``p0`` is every truth it meets.
+
+    ``meta`` is :func:`adaptarm.inputs.prepare`'s: the resolved ``config`` and the
+    ``truths`` of the named unknowns from t = 0 and from each event.
+    """
+    config, truths = meta["config"], meta["truths"]
+    if config.controller.kind == "computed-torque":  # no estimator: nothing to learn anyway
+        return []
+    p0 = config.estimator.p0
+    if len(p0) == truths.shape[1] and all(row.tolist() == p0 for row in truths):
+        return [NOTHING_TO_LEARN]
+    return []

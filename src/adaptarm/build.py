@@ -81,6 +81,22 @@ class RobotBuild:
         return self.arm.n_joints
 
     @cached_property
+    def named_truths(self) -> np.ndarray:
+        """True values of the named unknowns from t = 0 and from each event, (E + 1, r).
+
+        Read-only; what :func:`adaptarm.results.result_of_run` compares the initial
+        estimate with (nothing to learn: equal to every row).
+        """
+        values, named = dict(self.section.true_values), self.named_unknown
+        rows = [self.arm.split(named)[2]]
+        for ev in self.section.events:
+            values.update(ev.true_values)
+            rows.append(self.arm.with_values(values).split(named)[2])
+        out = np.array(rows, float)
+        out.setflags(write=False)
+        return out
+
+    @cached_property
     def split(self) -> tuple:
         """:func:`~adaptarm.control.computed_torque.split_pattern` of the split (shared)."""
         from adaptarm.control.computed_torque import split_pattern

@@ -32,6 +32,7 @@ from __future__ import annotations
 import contextlib
 import errno
 import json
+import math
 import os
 import re
 import signal
@@ -139,8 +140,23 @@ def write_text(target, text: str) -> Path:
 
 
 def write_json(target, obj, *, indent: int = 2) -> Path:
-    """Write ``obj`` as JSON to ``target`` atomically; returns the path."""
-    return write_text(target, json.dumps(obj, indent=indent) + "\n")
+    """Write ``obj`` as JSON to ``target`` atomically; returns the path.
+
+    Strict JSON: a NaN or infinite float (an undefined metric) is written as ``null``.
+    """
+    return write_text(target, json.dumps(_strict(obj), indent=indent, allow_nan=False)
+                      + "\n")
+
+
+def _strict(obj):
+    """``obj`` with its non-finite floats as None, in dicts, lists and tuples."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: _strict(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_strict(v) for v in obj]
+    return obj
 
 
 def claim(target, data: bytes) -> bool:

@@ -304,7 +304,9 @@ def prepare(cfg, *, lean: bool = False,
     meta : dict
         ``arm`` (the resolved model), ``unknown`` (estimated parameter names), ``base``
         (the base-parameter reduction or None), ``p_true`` (their true values after
-        the last event), ``config`` (``cfg.resolved()``: what runs).
+        the last event), ``truths`` (the named unknowns' true values from t = 0 and
+        from each event, read-only: :attr:`adaptarm.build.RobotBuild.named_truths`),
+        ``config`` (``cfg.resolved()``: what runs).
     """
     cfg = cfg.resolved()
     rob = build_robot(cfg.robot)
@@ -322,7 +324,7 @@ def prepare(cfg, *, lean: bool = False,
         made = memo.get("data", rob, key + (lean,), (lambda: pack(make())) if lean else make)
         data, record = memo.fresh(made).parts if lean else (_fresh(v) for v in made)
     meta = {"arm": rob.arm, "unknown": rob.unknown, "base": rob.reduction,
-            "p_true": rob.p_final.copy(), "config": cfg}
+            "p_true": rob.p_final.copy(), "truths": rob.named_truths, "config": cfg}
     return model, data, record, meta
 
 

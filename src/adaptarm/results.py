@@ -46,7 +46,7 @@ from pathlib import Path
 
 import numpy as np
 
-from adaptarm.accuracy import plant_warnings
+from adaptarm.accuracy import learning_warnings, plant_warnings, undefined_when_stopped
 from adaptarm.enums import STATUS_MESSAGES, Status
 from adaptarm.metrics import compute_metrics, metrics_from_accumulators
 from adaptarm.structures import SCALAR_VARS
@@ -84,8 +84,9 @@ class SimulationResult:
         fixed-step integrator (``simulation.integrator = "rk4"``) was unstable or
         missed the tolerance (:func:`adaptarm.accuracy.plant_warnings`).
     warnings : tuple of str
-        What the run's numbers may not be (the plant integrator's problems), one
-        line each.
+        What the run's numbers may not be, one line each: the plant integrator's
+        problems, and :data:`adaptarm.accuracy.NOTHING_TO_LEARN` where the estimator
+        starts at the truth and the truth never changes.
     wall_time : float
         Seconds the run took in :func:`adaptarm.simulate`, without ``compile_time``.
     final_p_hat : ndarray, shape (r,)
@@ -175,13 +176,18 @@ class SimulationResult:
 
     @property
     def metrics(self) -> dict:
-        """Metrics dict, as written to ``metrics.json`` (see :func:`compute_metrics`)."""
+        """Metrics dict, as written to ``metrics.json`` (see :func:`compute_metrics`).
+
+        A run that stopped early has its tracking and estimation metrics NaN
+        (:func:`adaptarm.accuracy.undefined_when_stopped`), in a lean run's as in a full one's.
+        """
         if self._metrics is None:
             a = self.arrays
             m = compute_metrics(t=a["t"], q=a["q"], q_ref=a["q_ref"], tau=a["tau"],
                                 period=a["period"], p_final=self.final_p_hat, p_true=self.p_true,
                                 param_names=self.param_names,
                                 t_f=self.config.trajectory.t_f, plant=a)
+            undefined_when_stopped(m, self.status)
             m["wall_time_s"] = float(self.wall_time)
             m["compile_time_s"] = float(self.compile_time)
             m["engine"] = self.engine
@@ -352,7 +358,7 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     total = dict(zip(data.metrics.total.dtype.names,
                      data.metrics.total.view(np.ndarray).tolist()[0], strict=True))
     found = plant_warnings(meta["config"].simulation, total)  # the run's own, not a replay
-    warnings = [whole for _, whole in found]
+    warnings = [whole for _, whole in found] + learning_warnings(meta)
     if found and status == "ok":
         status = "inaccurate: " + found[0][0]
     common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],
@@ -362,6 +368,7 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
         metrics = metrics_from_accumulators(
             data.metrics, samples=count, p_final=ctl.p_hat, p_true=meta["p_true"],
             param_names=meta["unknown"])
+        undefined_when_stopped(metrics, status)
         metrics.update(wall_time_s=float(wall), compile_time_s=float(compile_time),
                        engine=engine, status=status, warnings=list(warnings),
                        name=config.name)
@@ -372,3 +379,4 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
         arrays[name] = np.array(record.scalars[name][:count])
     arrays["f"] = record.f[:count] if record.f.shape[0] else None
     return SimulationResult.from_arrays(arrays, **common)
+

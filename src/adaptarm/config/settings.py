@@ -190,7 +190,9 @@ class EstimatorSettings(Frozen):
         "order [SI]; derived when unset: the model's documented estimate (paper arm: m1 = "
         f"10, m23 = 5, Izz = 1, v1 = 1), else, on planar arms, {INITIAL_FACTOR:g} times the "
         "parameter's nominal value in the model before true_values (a payload, or another "
-        "value 0: 0), on URDF arms that nominal value itself (tool_mass: 0).")
+        "value 0: 0), on URDF arms that nominal value itself (tool_mass: 0). A run whose "
+        "estimate starts at the truth and stays there (no event changes it) warns: "
+        "nothing to learn.")
     f0: float | list[float] | list[list[float]] = Field(
         1e4, description="Initial gain F_0: a scalar (times I), a diagonal, or a full "
         "symmetric positive definite matrix.")

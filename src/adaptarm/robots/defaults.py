@@ -24,7 +24,9 @@ is built (:func:`adaptarm.build.build_robot`) this module fills them, and
   arm the nominal value itself (the URDF's inertias: a body's parameters scaled one
   by one need not be a physical body). A payload (``tool_mass``, ``payload_*``,
   ``m_payload``), or any parameter whose nominal value is 0, starts at 0: its truth
-  once the payload is picked up is not.
+  once the payload is picked up is not. A run that starts at the truth and keeps it
+  (the UR5's ``tool_mass`` without a payload) says so in its warnings
+  (:func:`adaptarm.results.result_of_run`).
 - **a planar link's centre of mass and inertia** (``robot.links[].com``,
   ``inertia``): a uniform rod's, ``length / 2`` and ``mass * length^2 / 12``
   (:func:`link_com`, :func:`link_inertia`), so that a link given by its length and
