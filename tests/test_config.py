@@ -134,6 +134,10 @@ def test_the_issues_arm_with_masses_at_the_joints_is_refused_in_one_line():
      ["robot.true_values: they make the plant degenerate: link 3's inertia 0"]),
     ({"robot": {"events": [{"time": 0.1, "true_values": {"Izz": 0.0}}]}},
      ["robot.events.0.true_values: they make the plant degenerate"]),
+    # a rod's inertia about its centre made negative (about its joint still positive)
+    ({"robot": {**_links((0.4, 2.0), (0.3, 1.0))["robot"], "true_values": {"I2": -0.01}}},
+     ["robot.true_values: the plant would not be a physical arm: inertia of link 2 about "
+      "its centre of mass = -0.01"]),
 ])
 def test_degenerate_arms_are_refused_naming_the_field(data, starts):
     lines = _refusal(data)

@@ -198,6 +198,22 @@ class ArmModel(ParameterTable):
         """Indices of v_1 and k_1 in the standard vector (each followed by the others)."""
         return 4 * self.n_joints, 5 * self.n_joints
 
+    def physical_problems(self) -> list[str]:
+        """:meth:`ParameterTable.physical_problems`, and negative inertias about a centre.
+
+        A link whose inertia about its joint is >= 0 may still have a negative one about
+        its mass centre (``robot.true_values`` of ``I2 = -0.01`` on a rod): its kinetic
+        energy, and M(q), could be negative.
+        """
+        out = super().physical_problems()
+        pi = self.standard()
+        for k in range(self.n_joints):
+            m, hx, hy, j = (float(v) for v in pi[4 * k:4 * k + 4])
+            about = j - (hx * hx + hy * hy) / m if m > 0 else 0.0
+            if j >= 0 and about < -1e-12 * j:
+                out.append(f"inertia of link {k + 1} about its centre of mass = {about:.6g}")
+        return out
+
     def _nonnegative(self) -> list[tuple[str, int]]:
         n = self.n_joints
         out = []
