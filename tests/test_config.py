@@ -127,8 +127,11 @@ def test_the_issues_arm_with_masses_at_the_joints_is_refused_in_one_line():
     # a point mass at its tip reached through a massless link: singular in line
     (_links((0.4, 0.0, 0.0, 0.0), (0.3, 1.0, 0.3, 0.0)),
      ["robot.links.1.inertia: 0 makes link 2 a point mass, with the massless"]),
-    # a mass so small that M(0) is singular to working precision
+    # a mass so small that M(0) is singular to working precision; so large a com or
+    # length that m c^2 overflows (a traceback before)
     (_links((0.4, 2.0), (0.3, 1e-300)), ["robot.links.1.mass: 1e-300 leaves M(q)"]),
+    (_links((0.4, 2.0, 1e200)), ["robot.links.0: length 0.4, mass 2, com 1e+200"]),
+    (_links((1e300, 1e300)), ["robot.links.0: length 1e+300, mass 1e+300"]),
     # the paper's rotor without its inertia; then an event taking it away
     ({"robot": {"true_values": {"Izz": 0.0}}},
      ["robot.true_values: they make the plant degenerate: link 3's inertia 0"]),

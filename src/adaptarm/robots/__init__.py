@@ -51,6 +51,7 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
             raise ValueError("robot.links: a 'planar' model needs at least one link")
         from adaptarm.robots.defaults import link_com, link_inertia
 
+        _finite_links(links)
         return planar_arm(
             lengths=[lk.length for lk in links], masses=[lk.mass for lk in links],
             coms=[link_com(lk) for lk in links], inertias=[link_inertia(lk) for lk in links],
@@ -66,6 +67,31 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
 
         return shipped_arm(name, tool_frame=tool_frame)
     raise ValueError(f"robot.model: {name!r} is not a model; allowed: {list(MODELS)}")
+
+
+def _finite_links(links) -> None:
+    """Refuse links whose inertias about the base would overflow (not finite numbers).
+
+    Raises
+    ------
+    ValueError
+        With one line per such link in ``args[0]``.
+    """
+    import math
+
+    from adaptarm.robots.defaults import link_com, link_inertia
+
+    bad, reach = [], 0.0
+    for k, lk in enumerate(links):
+        far = reach + lk.length + abs(link_com(lk))  # the farthest its mass gets from the base
+        reach += lk.length
+        if not math.isfinite(lk.mass * far * far + link_inertia(lk) + reach * reach):
+            bad.append(f"robot.links.{k}: length {lk.length:g}, mass {lk.mass:g}, com "
+                       f"{link_com(lk):g}, inertia {link_inertia(lk):g}: the arm's inertia "
+                       "about the base is not a finite number; allowed: values whose "
+                       "products mass * distance^2 stay finite (below 1.8e308)")
+    if bad:
+        raise ValueError(bad)
 
 
 def robot_model(robot):

@@ -56,7 +56,7 @@ def link_inertia(link) -> float:
 
     A uniform rod's: ``mass * length^2 / 12``.
     """
-    return link.mass * link.length**2 / 12 if link.inertia is None else link.inertia
+    return link.mass * link.length * link.length / 12 if link.inertia is None else link.inertia
 
 
 def _limits_deg(arm) -> tuple[np.ndarray, np.ndarray]:

@@ -110,7 +110,7 @@ def _kinds(arm):
         if hy != 0.0:
             return None
         if m > 0.0:
-            point = j - hx * hx / m <= ROUNDING * j
+            point = j - hx * (hx / m) <= ROUNDING * j
             out.append(("point" if point else "full", hx / m))
         else:
             out.append(("rotor" if j > 0.0 else "none", np.nan))
@@ -226,16 +226,19 @@ def _run_motion(arm, kinds, massive, rows, lengths, i, j) -> Motion:
 def ill_conditioned(arm) -> Motion | None:
     """The near-null motion of an arm whose ``M(0)`` is singular to working precision.
 
-    None when the condition number of ``M(0)`` is at most :data:`COND_LIMIT`. The link
+    None when the condition number of ``M(0)`` is at most :data:`COND_LIMIT`, or when
+    ``M(0)`` is not finite (the links are refused where they are read). The link
     named is the one turning most in that motion; the field, its smallest relative to
     the arm: the mass to the heaviest link's, the centre's distance from joint or tip
     to the length, the inertia to a rod's of that length and the heaviest mass (the
     mass where a rod's two are alike).
     """
     mat = straight_mass_matrix(arm)
-    vals, vecs = np.linalg.eigh(mat)
-    if vals[-1] <= 0.0 or vals[0] > vals[-1] / COND_LIMIT:
+    if not np.all(np.isfinite(mat)):  # refused as not finite where the links are read
         return None
+    vals, vecs = np.linalg.eigh(mat)
+    if vals[-1] > 0.0 and vals[0] > vals[-1] / COND_LIMIT:
+        return None  # (M(0) = 0: every entry underflowed, a link of 1e-300 m)
     w = np.cumsum(vecs[:, 0])
     k = int(np.flatnonzero(np.abs(w) >= np.abs(w).max() * (1 - 1e-9))[-1])
     pi, length = arm.standard(), float(arm.lengths[k])
@@ -251,7 +254,8 @@ def ill_conditioned(arm) -> Motion | None:
     if sizes["mass"] <= 1.01 * sizes[field]:
         field = "mass"
     value = {"mass": m, "com": com, "inertia": inertia}[field]
-    cond = vals[-1] / vals[0] if vals[0] > 0 else np.inf
+    with np.errstate(over="ignore"):
+        cond = vals[-1] / vals[0] if vals[0] > 0 else np.inf
     return Motion(k, field, value, "leaves M(q) at the straight pose q = 0 singular to "
                   f"working precision (condition number {cond:.3g}): link {k + 1} turns "
                   "moving almost no mass or inertia",

@@ -209,7 +209,7 @@ class ArmModel(ParameterTable):
         pi = self.standard()
         for k in range(self.n_joints):
             m, hx, hy, j = (float(v) for v in pi[4 * k:4 * k + 4])
-            about = j - (hx * hx + hy * hy) / m if m > 0 else 0.0
+            about = j - hx * (hx / m) - hy * (hy / m) if m > 0 else 0.0
             if j >= 0 and about < -1e-12 * j:
                 out.append(f"inertia of link {k + 1} about its centre of mass = {about:.6g}")
         return out
