@@ -53,6 +53,8 @@ class RobotBuild:
         The derived start and goal poses [deg] (:mod:`adaptarm.robots.defaults`).
     p0 : ndarray, shape (len(named_unknown),)
         The derived initial estimate of the named unknowns.
+    section : RobotSettings
+        The robot section built (the first of those with its content).
     """
 
     arm: object
@@ -71,6 +73,7 @@ class RobotBuild:
     start_deg: np.ndarray
     goal_deg: np.ndarray
     p0: np.ndarray
+    section: object
 
     @property
     def n_joints(self) -> int:
@@ -86,6 +89,22 @@ class RobotBuild:
         them.
         """
         return tuple(getattr(self.arm, "warnings", ()))
+
+    @cached_property
+    def named_truths(self) -> np.ndarray:
+        """True values of the named unknowns from t = 0 and from each event, (E + 1, r).
+
+        Read-only; what :func:`adaptarm.results.result_of_run` compares the initial
+        estimate with (nothing to learn: equal to every row).
+        """
+        values, named = dict(self.section.true_values), self.named_unknown
+        rows = [self.arm.split(named)[2]]
+        for ev in self.section.events:
+            values.update(ev.true_values)
+            rows.append(self.arm.with_values(values).split(named)[2])
+        out = np.array(rows, float)
+        out.setflags(write=False)
+        return out
 
     @cached_property
     def split(self) -> tuple:
@@ -193,7 +212,7 @@ def _build(content: Content) -> RobotBuild:
         p_final=reduction.reduce(p_final) if reduction else p_final, standard=standard,
         event_times=np.array([ev.time for ev in robot.events] + [np.inf]),
         event_pis=np.array(pis + [standard]).reshape(len(pis) + 1, -1), start_deg=start,
-        goal_deg=goal, p0=p0)
+        goal_deg=goal, p0=p0, section=robot)
 
 
 def _plants(robot, base_arm):

@@ -34,6 +34,7 @@ from adaptarm.enums import (
     TraceGuard,
 )
 from adaptarm.robots import MODELS
+from adaptarm.robots.defaults import INITIAL_FACTOR
 
 
 class Frozen(BaseModel):
@@ -47,13 +48,16 @@ class Frozen(BaseModel):
 
 
 class LinkSettings(Frozen):
-    """One link of a ``planar`` robot."""
+    """One link of a ``planar`` robot; com and inertia, when unset, are a uniform rod's."""
 
     length: float = Field(gt=0, description="Link length [m], > 0.")
     mass: float = Field(ge=0, description="Link mass [kg], >= 0.")
-    com: float = Field(0.0, description="Centre of mass along the link from its joint [m].")
-    inertia: float = Field(0.0, ge=0,
-                           description="Inertia about the centre of mass [kg m^2], >= 0.")
+    com: float | None = Field(None, description="Centre of mass along the link from its "
+                              "joint [m], any real; derived when unset: length / 2 (a "
+                              "uniform rod).")
+    inertia: float | None = Field(None, ge=0, description="Inertia about the centre of mass "
+                                  "[kg m^2], >= 0; derived when unset: mass * length^2 / 12 "
+                                  "(a uniform rod).")
     viscous: float = Field(0.0, ge=0,
                            description="Viscous friction of the joint [N m s/rad], >= 0.")
     coulomb: float = Field(0.0, ge=0, description="Coulomb friction of the joint [N m], >= 0.")
@@ -74,7 +78,10 @@ class RobotSettings(Frozen):
         "URDF arm through Pinocchio: 'ur5', 'panda' (7 joints, fingers locked), "
         "'paper-3r-urdf' (the paper's arm as a URDF), or 'urdf' (give robot.urdf).")
     links: list[LinkSettings] | None = Field(
-        None, description="Links of a 'planar' model, base first.")
+        None, description="Links of a 'planar' model, base first. An arm with a motion "
+        "that moves no mass and no inertia (M(q) singular at some pose: a link's mass at "
+        "its joint with no inertia and nothing beyond it, say) is refused, naming the "
+        "link; the rule: adaptarm.robots.degenerate.")
     urdf: str | None = Field(None, description="URDF file of model 'urdf': a relative "
                              "path is read from the config file's folder (a config "
                              "built in Python: from the working directory), and kept "
@@ -159,7 +166,8 @@ Gains = float | list[float]
 
 #: Fields derived from the robot when unset (rule: :mod:`adaptarm.robots.defaults`);
 #: the configuration reference shows ``derived`` as their default.
-DERIVED = ("trajectory.start_deg", "trajectory.goal_deg", "estimator.p0")
+DERIVED = ("trajectory.start_deg", "trajectory.goal_deg", "estimator.p0",
+           "robot.links[].com", "robot.links[].inertia")
 
 
 class ControllerSettings(Frozen):
@@ -196,8 +204,11 @@ class EstimatorSettings(Frozen):
     p0: list[float] | None = Field(
         None, description="Initial estimate, one per unknown parameter, in robot.unknown "
         "order [SI]; derived when unset: the model's documented estimate (paper arm: m1 = "
-        "10, m23 = 5, Izz = 1, v1 = 1), else the parameter's nominal value in the model "
-        "before true_values (a payload: 0).")
+        f"10, m23 = 5, Izz = 1, v1 = 1), else, on planar arms, {INITIAL_FACTOR:g} times the "
+        "parameter's nominal value in the model before true_values (a payload, or another "
+        "value 0: 0), on URDF arms that nominal value itself (tool_mass: 0). A run whose "
+        "estimate starts at the truth and stays there (no event changes it) warns: "
+        "nothing to learn.")
     f0: float | list[float] | list[list[float]] = Field(
         1e4, description="Initial gain F_0: a scalar (times I), a diagonal, or a full "
         "symmetric positive definite matrix.")

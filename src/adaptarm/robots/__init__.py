@@ -31,7 +31,8 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
         One of :data:`MODELS`: ``"paper-3r"``, ``"planar"`` (then ``links``), a shipped
         URDF (``"ur5"``, ``"panda"``, ``"paper-3r-urdf"``), or ``"urdf"`` (then ``urdf``).
     links : sequence of LinkSettings, optional
-        A planar model's links.
+        A planar model's links (an unset ``com`` or ``inertia``: a uniform rod's,
+        :mod:`adaptarm.robots.defaults`).
     urdf : str, optional
         URDF file of model ``"urdf"``.
     locked : sequence of str
@@ -54,9 +55,12 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
     if name == "planar":
         if not links:
             raise ValueError("robot.links: a 'planar' model needs at least one link")
+        from adaptarm.robots.defaults import link_com, link_inertia
+
+        _finite_links(links)
         return planar_arm(
             lengths=[lk.length for lk in links], masses=[lk.mass for lk in links],
-            coms=[lk.com for lk in links], inertias=[lk.inertia for lk in links],
+            coms=[link_com(lk) for lk in links], inertias=[link_inertia(lk) for lk in links],
             viscous=[lk.viscous for lk in links], coulomb=[lk.coulomb for lk in links])
     chosen = dict(locked=tuple(locked), tool_frame=tool_frame, tip=tip, base=base,
                   locked_pose=dict(locked_pose or {}))
@@ -71,6 +75,31 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
 
         return shipped_arm(name, **chosen)
     raise ValueError(f"robot.model: {name!r} is not a model; allowed: {list(MODELS)}")
+
+
+def _finite_links(links) -> None:
+    """Refuse links whose inertias about the base would overflow (not finite numbers).
+
+    Raises
+    ------
+    ValueError
+        With one line per such link in ``args[0]``.
+    """
+    import math
+
+    from adaptarm.robots.defaults import link_com, link_inertia
+
+    bad, reach = [], 0.0
+    for k, lk in enumerate(links):
+        far = reach + lk.length + abs(link_com(lk))  # the farthest its mass gets from the base
+        reach += lk.length
+        if not math.isfinite(lk.mass * far * far + link_inertia(lk) + reach * reach):
+            bad.append(f"robot.links.{k}: length {lk.length:g}, mass {lk.mass:g}, com "
+                       f"{link_com(lk):g}, inertia {link_inertia(lk):g}: the arm's inertia "
+                       "about the base is not a finite number; allowed: values whose "
+                       "products mass * distance^2 stay finite (below 1.8e308)")
+    if bad:
+        raise ValueError(bad)
 
 
 def robot_model(robot):
