@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import adaptarm
+from adaptarm.accuracy import NOTHING_TO_LEARN
 from adaptarm.build import build_robot
 from adaptarm.config import Config
 from adaptarm.robots.urdf import shipped_path, urdf_arm
@@ -140,7 +141,9 @@ def test_an_arm_by_tip_runs_from_the_cli(tmp_path, file, tip, n):
     assert res.status == "ok" and res.config.robot.tip == tip
     assert res.arrays["q"].shape[1] == n
     assert res.metrics["max_abs_error"] < 0.05
-    assert res.warnings == () and "warning" not in result.output
+    # the default unknown, tool_mass, starts at its truth (no payload): only that is said
+    assert res.warnings == (NOTHING_TO_LEARN,)
+    assert result.output.count("warning:") == 1
 
 
 def test_a_runs_warnings_name_the_negligible_body(tmp_path):
@@ -169,7 +172,8 @@ def test_a_runs_warnings_name_the_negligible_body(tmp_path):
                                       str(tmp_path / "out"), "--no-plots"])
     assert result.exit_code == 0, result.output
     said = [line for line in result.output.splitlines() if line.startswith("warning:")]
-    assert len(said) == 1 and "link 'sensor' (moves with joint 'j2') has a negligible " \
+    assert len(said) == 2 and "link 'sensor' (moves with joint 'j2') has a negligible " \
         "mass, 1e-06 kg <= 1e-05 kg" in said[0], result.output
     res = adaptarm.SimulationResult.load(tmp_path / "out" / "run.nc")
-    assert len(res.warnings) == 1 and "taken as a point mass" in res.warnings[0]
+    assert len(res.warnings) == 2 and "taken as a point mass" in res.warnings[0]
+    assert res.warnings[1] == NOTHING_TO_LEARN  # tool_mass starts at its truth, 0

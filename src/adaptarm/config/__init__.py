@@ -16,15 +16,13 @@ from typing import Any
 import tomli_w
 from pydantic import Field, model_validator
 
+from adaptarm.config.robot import LinkSettings, PlantEvent, RobotSettings
 from adaptarm.config.settings import (
     DERIVED,
     ControllerSettings,
     EstimatorSettings,
     FaultSettings,
     Frozen,
-    LinkSettings,
-    PlantEvent,
-    RobotSettings,
     SamplingSettings,
     SimulationSettings,
     SupervisorSettings,
