@@ -10,7 +10,10 @@ of each and their ratio (auto / rk4), with the forward-dynamics evaluations a sa
 and whether each run's plant was right: RK4's own status ("inaccurate" where its step
 is unstable or beyond the tolerance) and the largest one-interval difference of each
 from DOP853 on Pinocchio's ABA (:func:`adaptarm.accuracy.replay_intervals`, 30
-intervals).
+intervals). Where RK4's step is unstable, a third run takes RK4 with enough steps a
+period for its stiffness estimate to fall within its stability limit (from the
+4-step run's, with a margin: ``ceil(4 h lambda / 2.5)``): the fixed-step cost of a
+stable plant, and whether it then meets the tolerance.
 """
 
 import argparse
@@ -18,7 +21,7 @@ import time
 
 import numpy as np
 
-ARMS = ("UR5", "Kinova", "xArm 7", "Unitree Z1", "Talos left arm (its own file)",
+ARMS = ("UR5", "Kinova", "Panda", "xArm 7", "Unitree Z1", "Talos left arm (its own file)",
         "Hextilt flying arm (5)")
 RK4 = {"simulation.integrator": "rk4", "simulation.substeps": 4}
 
@@ -50,11 +53,21 @@ def main():
         replay = {key: replay_intervals(res, samples=list(range(0, 1660, 55)))["qd"]
                   for key, res in full.items()}
         med = {key: 1e6 * float(np.median(v)) for key, v in times.items()}
+        stable = ""
+        if full["rk4"].metrics["plant_stiffness_max"] > 2.78:
+            steps = int(np.ceil(4 * full["rk4"].metrics["plant_stiffness_max"] / 2.5))
+            cfg = rk4.with_changes({"simulation.substeps": steps})
+            adaptarm.simulate(cfg, lean=True)
+            t0 = time.perf_counter()
+            r = adaptarm.simulate(cfg, lean=True)
+            per = 1e6 * (time.perf_counter() - t0) / r.metrics["n_samples"]
+            stable = (f" | rk4 at {steps} steps a period: {per:.1f} us/sample "
+                      f"({per / med['auto']:.2f}x auto), {r.status}")
         print(f"{label} | {med['auto']:.1f} | {med['rk4']:.1f} | "
               f"{med['auto'] / med['rk4']:.2f} | "
               f"{full['auto'].metrics['plant_evals_per_sample']:.1f}, "
               f"{full['rk4'].metrics['plant_evals_per_sample']:.1f} | {full['rk4'].status} | "
-              f"{replay['auto']:.1e}, {replay['rk4']:.1e}", flush=True)
+              f"{replay['auto']:.1e}, {replay['rk4']:.1e}{stable}", flush=True)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """URDF arms on the compiled loop (issue 16): per-sample cost, Pinocchio floor, batch, compile.
 
-Usage: ``python benchmarks/bench_urdf.py [--part loop|batch|cold|all] [--repeats N]
+Usage: ``python benchmarks/bench_urdf.py [--part loop|batch|cold|setup|all] [--repeats N]
 [--runs N] [--rounds R] [--duration S]``
 
 - ``loop``: the compiled loop on ``ur5-payload`` and ``panda-payload`` (2.5 s runs, 2,501
@@ -20,6 +20,10 @@ Usage: ``python benchmarks/bench_urdf.py [--part loop|batch|cold|all] [--repeats
 - ``cold``: the first URDF run in a fresh process with an empty ``NUMBA_CACHE_DIR``
   (the compiled loop built there), then a second arm (``panda-payload``) on that cache:
   one compiled loop serves every chain, so a new arm loads it.
+- ``setup``: a 1 s run of a minimal config (``robot.model = "ur5"`` or ``"panda"``) in a
+  fresh process on a warm cache: the import, the config's validation (the robot
+  build), the first ``simulate()`` (the cached loop loaded, then the run) and a second
+  one, median of ``--repeats`` processes.
 """
 
 import argparse
@@ -164,9 +168,47 @@ def part_cold():
                   flush=True)
 
 
+SETUP_CHILD = """
+import time, sys, json
+t0 = time.perf_counter()
+import adaptarm
+t1 = time.perf_counter()
+cfg = adaptarm.Config.model_validate({"robot": {"model": sys.argv[1]},
+                                      "simulation": {"engine": "compiled"}})
+t2 = time.perf_counter()
+first = adaptarm.simulate(cfg)
+t3 = time.perf_counter()
+second = adaptarm.simulate(cfg)
+t4 = time.perf_counter()
+print(json.dumps({"import": t1 - t0, "config": t2 - t1, "first": t3 - t2,
+                  "first_load": first.compile_time, "first_wall": first.wall_time,
+                  "second": t4 - t3, "second_wall": second.wall_time,
+                  "samples": first.metrics["n_samples"]}))
+"""
+
+
+def part_setup(repeats):
+    """A 1 s run of a minimal URDF config in a fresh process (the cache warm): where its
+    time goes, the first run's and a second's in the same process."""
+    for name in ("ur5", "panda"):
+        rows = []
+        for _ in range(repeats):
+            out = subprocess.run([sys.executable, "-c", SETUP_CHILD, name], check=True,
+                                 capture_output=True, text=True).stdout
+            rows.append(json.loads(out.strip().splitlines()[-1]))
+        med = {k: float(np.median([r[k] for r in rows])) for k in rows[0]}
+        print(f"{name} (1 s, {int(med['samples'])} samples), median of {repeats} fresh "
+              f"processes: import {med['import']:.3f} s, config and robot build "
+              f"{med['config']:.3f} s, first simulate() {med['first']:.3f} s (loading the "
+              f"cached loop {med['first_load']:.3f} s, the run itself {med['first_wall']:.4f} "
+              f"s), a second simulate() {med['second']:.4f} s (the run "
+              f"{med['second_wall']:.4f} s)", flush=True)
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--part", choices=("loop", "batch", "cold", "all"), default="all")
+    ap.add_argument("--part", choices=("loop", "batch", "cold", "setup", "all"),
+                    default="all")
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--runs", type=int, default=1000)
     ap.add_argument("--rounds", type=int, default=2)
@@ -179,6 +221,8 @@ def main():
         part_batch(args.runs, args.rounds, args.duration)
     if args.part in ("cold", "all"):
         part_cold()
+    if args.part in ("setup", "all"):
+        part_setup(args.repeats)
     print(f"load average after: {os.getloadavg()}", flush=True)
 
 

@@ -7,7 +7,6 @@ with the line adaptarm refuses it with. Everything on the page comes from this r
 ``tests/test_real_robots.py`` holds the arms to the same tolerances.
 """
 
-import re
 import sys
 from pathlib import Path
 
@@ -31,8 +30,7 @@ def refusal(arm: Arm) -> str | None:
     try:
         minimal_config(arm)
     except ValueError as exc:
-        text = "; ".join(readable_errors(exc))
-        return re.sub(r"'[^']*/robots/", "'", text)
+        return "; ".join(readable_errors(exc)).replace(f"{robots_folder()}/", "")
     return None
 
 
@@ -55,22 +53,28 @@ def main():
         f"and {REPLAY_QD:g} rad/s are asked); forward-dynamics evaluations a sample and "
         "the share of implicit steps (stiff plants: Coulomb friction near rest on light "
         "links); the loop's time a sample on the machine that wrote the page (it varies "
-        "from machine to machine and hour to hour).",
+        "from machine to machine and hour to hour). Arms inside a larger robot are the "
+        "chain from its root to `robot.tip`, every other joint locked at 0.",
         "",
         "| arm | file | selection | joints | status | rms error after t_f [rad] "
         "| replay q [rad] | replay qd [rad/s] | evaluations a sample | implicit "
         "| us a sample |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
+    stalled = []
     for arm in ARMS:
         r = check_arm(arm)
         pick = ", ".join(f"`{k} = {v!r}`" for k, v in arm.robot.items()) or "the file"
+        mark = " (*)" if arm.stalls else ""
         lines.append(
             f"| {arm.label} | `{arm.file}` | {pick} | {r['joints']} | {r['status']} "
-            f"| {r['rms_after_tf']:.3g} | {r['replay_q']:.1e} | {r['replay_qd']:.1e} "
+            f"| {r['rms_after_tf']:.3g}{mark} | {r['replay_q']:.1e} | {r['replay_qd']:.1e} "
             f"| {r['evals_per_sample']:.1f} | {r['implicit_fraction']:.0%} "
             f"| {r['us_per_sample']:.1f} |")
+        if arm.stalls:
+            stalled.append(f"(*) {arm.label}: {arm.stalls}.")
         print(arm.label, r, flush=True)
+    lines += [""] + stalled if stalled else []
     used = {a.file for a in ARMS}
     lines += ["", "## Every other description, as it is", "",
               "A URDF of the package that is not a serial arm by itself (a legged robot, a "

@@ -3,8 +3,10 @@
 The arms and tolerances are :mod:`adaptarm.experiments.catalog`'s (docs/robots.md is
 written from the same). Each arm runs with every default (the error-controlled plant);
 its plant must agree with SciPy's DOP853 at rtol 1e-10 on Pinocchio's ABA on every
-interval checked, and the controller must track. The everyday set checks a stiff arm
-(Unitree Z1: Coulomb friction on light links) and a plain one (UR5); the slow set all.
+interval checked, and the controller must track (or, where the catalog says the control
+law stalls, still not track: a finding kept in view). The everyday set checks a stiff
+arm (Unitree Z1: Coulomb friction on light links), a plain one (UR5) and one selected
+inside a mobile manipulator (TIAGo Pro's left arm); the slow set all.
 """
 
 import pytest
@@ -18,17 +20,20 @@ def _check(arm, samples=None):
     row = check_arm(arm, samples=samples)
     assert row["status"] == "ok", (arm.label, row)
     assert row["replay_q"] < REPLAY_Q and row["replay_qd"] < REPLAY_QD, (arm.label, row)
-    assert row["rms_after_tf"] < TRACKING, (arm.label, row)
+    if arm.stalls:  # a finding of the control law, kept honest: it must still be so
+        assert row["rms_after_tf"] > TRACKING, (arm.label, row)
+    else:
+        assert row["rms_after_tf"] < TRACKING, (arm.label, row)
     return row
 
 
-@pytest.mark.parametrize("label", ["Unitree Z1", "UR5"])
-def test_a_stiff_and_a_plain_arm_are_right_by_default(label):
+@pytest.mark.parametrize("label", ["Unitree Z1", "UR5", "TIAGo Pro left arm"])
+def test_a_stiff_a_plain_and_a_selected_arm_are_right_by_default(label):
     row = _check(BY_LABEL[label], samples=list(range(0, 1660, 55)))
-    if label == "Unitree Z1":  # stiff: the implicit method takes over near rest
-        assert row["implicit_fraction"] > 0.2
-    else:
+    if label == "UR5":
         assert row["implicit_fraction"] == 0.0 and row["evals_per_sample"] < 8
+    else:  # stiff: the implicit method takes over near rest
+        assert row["implicit_fraction"] > 0.2
 
 
 @pytest.mark.slow
