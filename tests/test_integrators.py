@@ -68,8 +68,12 @@ def test_rk4_stability_limit():
     assert abs(1 + z + z**2 / 2 + z**3 / 6 + z**4 / 24) == pytest.approx(1.0, abs=1e-12)
 
 
-def _fixed_steps(kind, plant, pi, x0, tau, period, steps, jacobian_at_start=True):
-    """``steps`` equal steps of a stepper over ``period`` (no error control)."""
+def _fixed_steps(kind, plant, pi, x0, tau, period, steps, jacobian="start"):
+    """``steps`` equal steps of a stepper over ``period`` (no error control).
+
+    ``jacobian``: "start" (one, at x0, for every step), "wrong" (zero: W = I / (h gamma),
+    as far from the truth as a W-method may be) or "each" (a new one every step).
+    """
     n = tau.shape[0]
     ode, x = integrators.ode_workspace(n), x0.copy()
     ws = plant.workspace()
@@ -80,17 +84,22 @@ def _fixed_steps(kind, plant, pi, x0, tau, period, steps, jacobian_at_start=True
         if kind == "dopri5":
             steppers.dopri5_step(plant, pi, x, tau, period / steps, ws, keep, ode, n, 1e-6, 1e-8)
         else:
-            if i == 0 or not jacobian_at_start:
+            if jacobian == "each" or i == 0:
                 steppers.jacobian(plant, pi, x, tau, ws, ode, n)
+            if jacobian == "wrong":
+                ode.a_q[:] = ode.a_v[:] = 0.0
             steppers.rosenbrock_step(plant, pi, x, tau, period / steps, ws, ode, n, 1e-6, 1e-8)
         x = ode.y_new.copy()
     return x
 
 
-@pytest.mark.parametrize("kind,order", [("dopri5", 5), ("rosenbrock", 3)])
-def test_steppers_converge_at_their_order(kind, order):
-    """Global error over 20 ms of the paper's arm, 8 and 16 equal steps: ratio 2^order
-    (the Rosenbrock-W method with one Jacobian for all steps: a W-method keeps its order)."""
+@pytest.mark.parametrize("kind,order,jacobian", [
+    ("dopri5", 5, None), ("rosenbrock", 3, "each"), ("rosenbrock", 3, "start"),
+    ("rosenbrock", 3, "wrong")])
+def test_steppers_converge_at_their_order(kind, order, jacobian):
+    """Global error over 20 ms of the paper's arm, 8 and 16 equal steps: ratio 2^order.
+    The Rosenbrock-W method keeps its order with one Jacobian for every step, and with
+    none at all (W = I / (h gamma)): a W-method's order does not rest on its Jacobian."""
     model, data, _, _ = prepare(adaptarm.load_scenario("paper-5.2-unsupervised"))
     plant, pi = model.plant, data.plant.pi
     x0 = np.array([0.1, 0.5, 0.3, 2.0, -1.0, 0.5])
@@ -101,8 +110,8 @@ def test_steppers_converge_at_their_order(kind, order):
         return np.concatenate([x[3:], plants.acceleration(plant, pi, x[:3], x[3:], tau)])
 
     ref = solve_ivp(rhs, (0, t), x0, method="DOP853", rtol=1e-13, atol=1e-14).y[:, -1]
-    e1 = np.abs(_fixed_steps(kind, plant, pi, x0, tau, t, 8) - ref).max()
-    e2 = np.abs(_fixed_steps(kind, plant, pi, x0, tau, t, 16) - ref).max()
+    e1 = np.abs(_fixed_steps(kind, plant, pi, x0, tau, t, 8, jacobian) - ref).max()
+    e2 = np.abs(_fixed_steps(kind, plant, pi, x0, tau, t, 16, jacobian) - ref).max()
     assert 2**order / 1.6 < e1 / e2 < 2**order * 1.6, (e1, e2)
 
 
@@ -150,6 +159,50 @@ def test_dopri5_alone_is_right_on_the_stiff_plant_at_more_work(stiff):
     assert wq < 1e-6 and wv < 1e-5, (wq, wv)
 
 
+def test_rosenbrock_alone_is_right_and_cheap_on_the_stiff_plant(stiff):
+    """The implicit method alone: a Jacobian kept from the stuck start must not hold its
+    steps small once the arm moves (it is formed again after 2n steps of an interval)."""
+    res = adaptarm.simulate(stiff.with_changes({"simulation.integrator": "rosenbrock"}))
+    assert res.status == "ok"
+    assert res.metrics["plant_implicit_fraction"] == 1.0
+    assert res.metrics["plant_evals_per_sample"] < 20
+    assert res.plant_steps.max() < 60
+    wq, wv = _interval_errors(res, stiff)
+    assert wq < 1e-6 and wv < 1e-5, (wq, wv)
+
+
+def test_auto_goes_implicit_where_its_steps_sit_at_the_stability_limit(stiff):
+    """A short period (40 us): each interval's explicit steps hover at the stability
+    limit, few above 3.25 an interval; the counts carried across intervals find it, and
+    'auto' costs less than Dormand-Prince alone."""
+    cfg = stiff.with_changes({"sampling.t0": 4e-5, "simulation.duration": 0.01})
+    auto = adaptarm.simulate(cfg).metrics
+    alone = adaptarm.simulate(cfg.with_changes({"simulation.integrator": "dopri5"})).metrics
+    assert auto["plant_implicit_fraction"] > 0.0
+    assert auto["plant_evals_per_sample"] < alone["plant_evals_per_sample"]
+
+
+def test_a_step_that_overflows_is_rejected_not_taken():
+    """Rates so large that the Coriolis terms overflow: the step's estimate is inf (so it
+    is retried smaller), never a NaN dropped by max()."""
+    model, data, _, _ = prepare(adaptarm.load_scenario("paper-5.2-unsupervised"))
+    plant, pi, n = model.plant, data.plant.pi, 3
+    x = np.array([0.1, 0.2, 0.3, 1e160, -1e160, 1e160])
+    tau = np.zeros(3)
+    ode, ws = integrators.ode_workspace(n), plant.workspace()
+    keep = np.zeros((plants.stage_rows(n), n))[plants.STAGE_ROWS:]
+    with np.errstate(all="ignore"):  # the interpreted kernels, as the loop runs them
+        ode.k_q[0] = x[n:]
+        plant.forward_dynamics(pi, x[:n], x[n:], tau, ws, ode.k_v[0])
+        err, _ = steppers.dopri5_step(plant, pi, x, tau, 1e-3, ws, keep, ode, n, 1e-6, 1e-8)
+        assert err == np.inf
+        steppers.jacobian(plant, pi, x, tau, ws, ode, n)
+        err, _ = steppers.rosenbrock_step(plant, pi, x, tau, 1e-3, ws, ode, n, 1e-6, 1e-8)
+        assert err == np.inf
+    assert steppers.worse(0.5, np.nan) != steppers.worse(0.5, np.nan)  # NaN kept
+    assert steppers.worse(0.5, 0.2) == 0.5 and steppers.worse(0.2, 0.5) == 0.5
+
+
 def test_a_tolerance_the_steps_cannot_meet_stops_the_run(stiff):
     res = adaptarm.simulate(stiff.with_changes({"simulation.integrator": "dopri5",
                                                 "simulation.max_steps": 3}))
@@ -192,14 +245,19 @@ def test_lean_and_full_plant_metrics_agree(stiff):
 
 def test_integrate_reproduces_the_simulators_plant(stiff):
     """plants.integrate with the run's settings and one state carried along: the
-    simulator's plant, stiff intervals (implicit steps) included."""
-    res = adaptarm.simulate(stiff)
-    model, data, _, _ = prepare(stiff)
+    simulator's plant, stiff intervals (implicit steps) and a change of the plant's
+    parameters (an event: both form a new Jacobian) included."""
+    cfg = stiff.with_changes({"robot.events": [{"time": 0.03, "true_values": {"k3": 0.8}}],
+                              "simulation.integrator": "rosenbrock"})
+    res = adaptarm.simulate(cfg)
+    assert res.plant_implicit[res.t >= 0.03].sum() > 0
+    model, data, _, _ = prepare(cfg)
     state = plants.integrator_state(3)
-    sim = stiff.simulation
+    sim = cfg.simulation
     x = np.concatenate([res.q[0], res.qd[0]])
     for k in range(len(res.t) - 1):
-        x = plants.integrate(model.plant, data.plant.pi, x, res.tau[k], res.period[k],
+        pi = model.simulation.event_pis[0] if res.t[k] >= 0.03 else data.plant.pi
+        x = plants.integrate(model.plant, pi, x, res.tau[k], res.period[k],
                              sim.substeps, integrator=sim.integrator, rtol=sim.rtol,
                              atol=sim.atol, max_steps=sim.max_steps, state=state)
         np.testing.assert_array_equal(x, np.concatenate([res.q[k + 1], res.qd[k + 1]]))

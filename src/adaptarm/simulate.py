@@ -83,7 +83,8 @@ def run_loop(model, data, record, t_stop):
         while t >= sim.event_times[events.next]:  # plant events (a payload...)
             copy_into(sim.event_pis[events.next], plant.pi)
             events.next += 1
-            forget_kept(s.stages[STAGE_ROWS:])  # the terms kept are of the old parameters
+            forget_kept(s.stages[STAGE_ROWS:])  # the terms kept are of the old parameters,
+            plant.ode.jacobian_age[0] = 0.0  # and so is the integrator's Jacobian
         fault = measure(plant.x, k, model.faults, s.q, s.qd)  # the controller's reading
         copy_into(plant.qdd, s.qdd)
         out = record.scalars[row]

@@ -45,9 +45,11 @@ MEMORY = np.dtype([("rho1", F8), ("rho2", F8), ("j_prev", F8), ("direction", F8)
 #: The plant's event cursor (:attr:`PlantData.events`): index of the next event.
 EVENTS = np.dtype([("next", I8)])
 #: The plant integrator's state between intervals (:attr:`PlantData.integrator`): the
-#: step proposal [s] (0: none), the first step of the last interval with implicit
-#: steps [s], and ``auto``'s mode (1: implicit) (:mod:`adaptarm.plants.integrators`).
-INTEGRATOR = np.dtype([("h", F8), ("h_first", F8), ("implicit", F8)])
+#: step proposal [s] (0: none), the proposal after the last interval's first implicit
+#: step [s], ``auto``'s mode (1: implicit) and its counts of explicit steps limited by
+#: stability and of those in a row not (:mod:`adaptarm.plants.integrators`).
+INTEGRATOR = np.dtype([("h", F8), ("h_first", F8), ("implicit", F8), ("stiff_steps", F8),
+                       ("nonstiff_steps", F8)])
 #: Running metrics per joint: sum e^2 T, sum |e| T, max |e|, sum e^2 after t_f, max |tau|.
 METRICS_JOINT = np.dtype([("ise", F8), ("iae", F8), ("peak", F8), ("sq_after", F8),
                           ("tau_peak", F8)])

@@ -30,7 +30,8 @@ This module is the only place that knows the difference (:func:`compiles`).
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple, Protocol, runtime_checkable
+from dataclasses import dataclass
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numba.core.errors import TypingError
@@ -268,11 +269,19 @@ def _integrate_compiled(plant, pi, x, qdd, tau, period, sim, stages, ode, state,
                        state, row)
 
 
-class IntegratorState(NamedTuple):
-    """What :func:`integrate` carries from period to period (the simulator's plant data)."""
+@dataclass
+class IntegratorState:
+    """What :func:`integrate` carries from period to period (the simulator's plant data).
 
-    record: np.recarray     #: (1,) ``adaptarm.structures.INTEGRATOR``: step proposal, mode
-    ode: Any                #: :class:`~adaptarm.plants.integrators.OdeWorkspace`
+    ``record``: (1,) ``adaptarm.structures.INTEGRATOR`` (the step proposal, ``auto``'s
+    mode); ``ode``: :class:`~adaptarm.plants.integrators.OdeWorkspace` (the implicit
+    method's Jacobian); ``pi``: the parameters that Jacobian is of (a change, a payload
+    picked up, makes it form a new one, as the simulator's events do).
+    """
+
+    record: np.recarray
+    ode: Any
+    pi: np.ndarray | None = None
 
 
 def integrator_state(n: int) -> IntegratorState:
@@ -332,6 +341,9 @@ def integrate(plant, pi, x, tau, period: float, substeps: int = 4, *,
                           int(max_steps), int(substeps), False, np.array([np.inf]),
                           np.zeros((1, np.asarray(pi).shape[0])))
     state = integrator_state(n) if state is None else state
+    if state.pi is None or not np.array_equal(state.pi, pi):
+        state.ode.jacobian_age[0] = 0.0  # the Jacobian is of other parameters
+        state.pi = np.array(pi, float)
     out, qdd, row = x.copy(), np.zeros(n), records(SCALARS)[0]
     stages = np.zeros((stage_rows(n), n))
     if compiles(plant):

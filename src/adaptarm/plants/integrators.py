@@ -5,20 +5,20 @@ ODE ``x' = f(x) = (qd, qdd(q, qd, tau))`` of ``x = (q, qd)``. :func:`hold` integ
 it with the method of ``simulation.integrator`` (:class:`~adaptarm.enums.Integrator`):
 
 - ``auto`` (the default): Dormand-Prince until its own stiffness estimate says its
-  step is limited by stability (``h lambda`` above :data:`DOPRI5_STABILITY` for
-  :data:`STIFF_STEPS` accepted steps of one interval), then Rosenbrock until, at an
-  interval's end, the Jacobian says an explicit step of the implicit method's size
-  would be stable.
+  step is limited by stability (:func:`_stiff_now`), then Rosenbrock until, at the end
+  of an interval that formed a Jacobian, that Jacobian says an explicit step of the
+  implicit method's size would be stable.
 - ``dopri5``: Dormand & Prince's 5(4) pair alone (the 5th-order solution kept, first
   stage same as last), with step-size control. Right on a stiff plant too, at the cost
   of steps limited by stability.
 - ``rosenbrock``: the linearly implicit, L-stable Rosenbrock-W method ROS34PW2 of Rang
   & Angermann (2005) alone, order 3 with an embedded order-2 solution. A W-method keeps
   its order with any approximation of the Jacobian, so one forward-difference
-  Jacobian serves step after step, interval after interval, until a step fails with
-  it (or the plant's parameters change: the loop's events). For stiff plants: Coulomb
-  friction ``tanh(qd / eps)`` near rest on a light link, where ``(k / eps) M^-1``
-  reaches 10^5-10^6 /s.
+  Jacobian serves steps and intervals until a step fails with it, or it has served
+  ``JACOBIAN_STEPS n`` steps of one interval, or the plant's parameters change (the
+  loop's events). For stiff
+  plants: Coulomb friction ``tanh(qd / eps)`` near rest on a light link, where
+  ``(k / eps) M^-1`` reaches 10^5-10^6 /s.
 - ``rk4``: classic RK4, ``substeps`` equal steps, its error and stability estimated
   but not controlled (:mod:`adaptarm.plants.rk4`).
 
@@ -62,12 +62,24 @@ __all__ = ["DOPRI5_STABILITY", "RK4_STABILITY", "OdeWorkspace", "hold", "ode_wor
 
 #: Dormand-Prince 5(4)'s stability limit, as its stiffness test uses it (Hairer's DOPRI5).
 DOPRI5_STABILITY = 3.25
-#: Accepted explicit steps of one interval above :data:`DOPRI5_STABILITY` that make
-#: ``auto`` switch to the implicit method (Hairer's test in DOPRI5 counts 15 in a run; a
-#: step limited by stability swings about the limit, so these need not be in a row).
-#: Fewer such steps an interval cost less than the implicit method's Jacobian (2n
-#: evaluations) and its four evaluations a step would.
+#: ``auto``'s switch to the implicit method (:func:`_stiff_now`): explicit steps with
+#: ``h lambda`` above STIFF_LIMIT, STIFF_STEPS of them not parted by NONSTIFF_STEPS in a
+#: row below it (the counts carried from interval to interval), in an interval that has
+#: taken EXPLICIT_STEPS explicit steps at least (fewer cost less than the implicit
+#: method's Jacobian, 2n evaluations, and its four a step).
+STIFF_LIMIT = 0.8 * DOPRI5_STABILITY
 STIFF_STEPS = 4
+NONSTIFF_STEPS = 6
+EXPLICIT_STEPS = 3
+#: Accepted implicit steps of one interval that one Jacobian serves before it is formed
+#: again, a joint (a W-method keeps its order with any, but an old one can hold its
+#: steps small: the arm breaking away from friction leaves a Jacobian that still holds
+#: the friction's stiffness, and its steps shrink without failing). Forming one costs
+#: 2n evaluations, the steps it serves 4 each: at most a fifth of the work goes to them.
+JACOBIAN_STEPS = 2
+#: A remainder of the interval up to this factor times the proposed step is taken in one
+#: step (no sliver left for a step of its own).
+STRETCH = 1.01
 #: Smallest step, as a fraction of the period; below it an interval fails.
 H_MIN = 1e-12
 #: Step-size control: safety factor, and the largest shrink and growth of a step.
@@ -77,7 +89,7 @@ SAFETY, SHRINK, GROW = 0.9, 0.2, 5.0
 class OdeWorkspace(NamedTuple):
     """The plant integrators' arrays, n joints (a run's :class:`~adaptarm.structures.PlantData`).
 
-    Scratch but for the Jacobian (``a_q``, ``a_v``, ``rho``, ``have_jacobian``), which
+    Scratch but for the Jacobian (``a_q``, ``a_v``, ``rho``, ``jacobian_age``), which
     the implicit method carries from interval to interval: so a run is the same
     however it is cut into calls of the loop.
     """
@@ -93,8 +105,9 @@ class OdeWorkspace(NamedTuple):
     a_v: np.ndarray         #: (n, n) d qdd / d qd
     lu: np.ndarray          #: (n, n) an LU factorization
     pivot: np.ndarray       #: (n,) its row exchanges
-    rho: np.ndarray         #: (1,) the Jacobian's spectral radius, estimated [1/s]
-    have_jacobian: np.ndarray  #: (1,) 1 when a_q, a_v hold a Jacobian of these parameters
+    rho: np.ndarray         #: (1,) the Jacobian's spectral radius, an upper bound [1/s]
+    #: (1,) 0: no Jacobian (of these parameters); else 1 + the steps accepted with it
+    jacobian_age: np.ndarray
 
 
 def ode_workspace(n: int) -> OdeWorkspace:
@@ -140,7 +153,7 @@ def adaptive_hold(plant, pi, x, qdd, tau, period, sim, ws, stages, ode, state, o
 
     See the module docstring. ``ode.k_q[0]``, ``ode.k_v[0]`` hold f(x) at the current
     point throughout (the first from the terms kept at x where there are some), and the
-    interval's tallies build up in ``out``.
+    interval's tallies build up in ``out``. On False ``x`` is where the steps stopped.
     """
     n = joints(plant, tau.shape[0])
     keep = stages[STAGE_ROWS:]
@@ -150,56 +163,67 @@ def adaptive_hold(plant, pi, x, qdd, tau, period, sim, ws, stages, ode, state, o
         forward_dynamics(plant, pi, x[:n], x[n:], tau, ws, ode.k_v[0])
     out.plant_steps, out.plant_evals, out.plant_implicit = 0.0, 1.0, 0.0
     out.plant_error, out.plant_stiffness = 0.0, 0.0
-    implicit = sim.integrator == Integrator.ROSENBROCK or (
-        sim.integrator == Integrator.AUTO and state.implicit > 0.0)
+    auto = sim.integrator == Integrator.AUTO
+    implicit = sim.integrator == Integrator.ROSENBROCK or (auto and state.implicit > 0.0)
     h = state.h if state.h > 0.0 else period / sim.substeps
     if implicit and 0.0 < state.h_first < h:
         # the last interval began with a transient (a torque step on a stiff plant):
         # begin as it did, not with the step its end had grown to
         h = state.h_first
-    # a Jacobian from an earlier step (of this interval or one before: a W-method
-    # keeps its order with any), and whether it is of the current point
-    have_jacobian = ode.have_jacobian[0] > 0.0
-    fresh = False
-    first = 0.0  # the first accepted step
+    # the Jacobian's age (a W-method keeps its order with any Jacobian, so one serves
+    # steps and intervals): 0 none, else 1 + the steps accepted with it
+    age = ode.jacobian_age[0]
+    used = 0  # the steps accepted with it in this interval
+    formed = False  # a Jacobian formed in this interval (its rho is of now)
+    first = 0.0  # the proposal after this interval's first implicit step
+    rejected = False  # the last try was rejected: the next accepted one does not grow
+    explicit_steps = 0
     done = 0.0
     tries = 0
-    stiff_steps = 0  # explicit steps of this interval limited by stability
     while done < period:
-        last = h >= (period - done) * (1.0 - 1e-12)
-        step = period - done if last else h
-        if tries >= sim.max_steps or step < H_MIN * period:
+        remaining = period - done
+        last = h * STRETCH >= remaining  # a remainder up to 1 % over the step: one step
+        step = remaining if last else h
+        if tries >= sim.max_steps or (step < H_MIN * period and not last):
             out.plant_error = np.inf
+            ode.jacobian_age[0] = age
             return False
         tries += 1
-        if implicit and not have_jacobian:
+        if implicit and (age == 0.0 or used >= JACOBIAN_STEPS * n):
             jacobian(plant, pi, x, tau, ws, ode, n)
             out.plant_evals += 2 * n
-            have_jacobian = fresh = True
-            ode.have_jacobian[0] = 1.0
+            age, used, formed = 1.0, 0, True
         err, stiff = _try_step(plant, pi, x, tau, step, sim, ws, keep, ode, n, implicit, out)
         factor = _step_factor(err, 3.0 if implicit else 5.0)
         if err <= 1.0:
-            first = step if out.plant_steps == 0.0 else first
             _accept(plant, pi, x, tau, ws, keep, ode, n, implicit, err, stiff, out)
             done = period if last else done + step
-            fresh = False
+            grow = min(1.0, factor) if rejected else factor
+            rejected = False
             # the next proposal; a last step cut short to the interval's end does not
-            # shrink it
-            h = max(h, step * factor) if last and step < h else step * factor
-            if sim.integrator == Integrator.AUTO and not implicit:
-                stiff_steps = stiff_steps + 1 if stiff > DOPRI5_STABILITY else stiff_steps
-                if stiff_steps >= STIFF_STEPS:
-                    implicit, have_jacobian = True, False  # a Jacobian of where it was found
+            # shrink it, unless its own error asks for a smaller one
+            h = max(h, step * grow) if last and step < h and grow >= 1.0 else step * grow
+            if implicit:
+                age += 1.0
+                used += 1
+                # the next interval begins as this one did, or up to twice as big where
+                # its first step let the step grow
+                first = min(h, 2.0 * step) if first == 0.0 else first
+            elif auto:
+                explicit_steps += 1
+                if _stiff_now(stiff, state) and explicit_steps >= EXPLICIT_STEPS:
+                    implicit, age = True, 0.0  # a fresh Jacobian, of where it was found
         else:
             h = step * min(1.0, factor)
-            if implicit and not fresh:
-                have_jacobian = False  # a fresh Jacobian where a step failed with an old one
-    if sim.integrator == Integrator.AUTO and implicit and \
-            ode.rho[0] * h < 0.5 * DOPRI5_STABILITY:
+            rejected = True
+            if implicit and age > 1.0:
+                age = 0.0  # a fresh Jacobian where a step failed with one used before
+    ode.jacobian_age[0] = age
+    if auto and implicit and formed and \
+            ode.rho[0] * min(h, period) < 0.5 * DOPRI5_STABILITY:
         implicit = False  # the Jacobian's stiffness allows explicit steps of this size
     state.h = h
-    state.h_first = first if out.plant_implicit > 0.0 else 0.0
+    state.h_first = first
     state.implicit = 1.0 if implicit else 0.0
     for i in range(n):
         qdd[i] = ode.k_v[0, i]
@@ -238,3 +262,25 @@ def _accept(plant, pi, x, tau, ws, keep, ode, n, implicit, err, stiff, out):
         for i in range(n):
             ode.k_q[0, i] = ode.k_q[6, i]
             ode.k_v[0, i] = ode.k_v[6, i]
+
+
+@inline_kernel
+def _stiff_now(stiff, state):
+    """Whether ``auto``'s explicit steps have been limited by stability (counts carried).
+
+    Hairer's test in DOPRI5, looser: a step counts where ``h lambda`` exceeds
+    :data:`STIFF_LIMIT` (a step the controller holds at the stability limit swings
+    about it), :data:`STIFF_STEPS` of them switch, :data:`NONSTIFF_STEPS` in a row
+    below it start the count again.
+    """
+    if stiff > STIFF_LIMIT:
+        state.stiff_steps += 1.0
+        state.nonstiff_steps = 0.0
+    else:
+        state.nonstiff_steps += 1.0
+        if state.nonstiff_steps >= NONSTIFF_STEPS:
+            state.stiff_steps = 0.0
+    if state.stiff_steps >= STIFF_STEPS:
+        state.stiff_steps = 0.0
+        return True
+    return False

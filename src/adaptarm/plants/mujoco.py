@@ -292,12 +292,14 @@ class MujocoPlant:
     def hold_torque(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out):
         """Hold ``tau`` over one period with MuJoCo's RK4; ``x`` = (q, qd) updated in place.
 
-        ``simulation.integrator = "rk4"``: ``sim.substeps`` MuJoCo steps, their error
-        estimated by Richardson's extrapolation against twice as many (``(x_N -
-        x_2N) 16 / 15``, RK4 being of order 4). Otherwise the steps are chosen so that
-        that estimate meets ``simulation.rtol`` and ``atol`` (step doubling; the last
-        interval's count first), the finer result kept. ``qdd`` receives MuJoCo's
-        acceleration at the end; ``out`` the work and the estimates, the stiffness as
+        The error of N MuJoCo steps over the period is estimated by Richardson's
+        extrapolation against N/2 (``(x_N - x_{N/2}) / 15``, RK4 being of order 4).
+        ``simulation.integrator = "rk4"``: N = ``sim.substeps`` (against 2N where N is
+        odd), the estimate reported, not acted on. Otherwise N is doubled until that
+        estimate of the whole interval meets ``simulation.rtol`` and ``atol`` (the last
+        interval's N first; a per-interval tolerance, where the internal plant's is
+        per step). ``qdd`` receives MuJoCo's acceleration at the end; ``out`` the work
+        (every MuJoCo step, at 4 evaluations each) and the estimates, the stiffness as
         ``h lambda`` of :meth:`stiffness` at the start. False: the tolerance needs more
         than ``sim.max_steps`` steps.
         """
@@ -305,26 +307,35 @@ class MujocoPlant:
         n = self.n
         lam = self.stiffness(pi, x)
         fixed = sim.integrator == Integrator.RK4
-        steps = sim.substeps if fixed or state.h <= 0.0 else max(1, round(period / state.h))
-        weight = sim.atol + sim.rtol * np.abs(x)
+        steps = sim.substeps if fixed or state.h <= 0.0 else max(2, round(period / state.h))
+        steps += steps % 2  # N even: N / 2 is the coarse run
+        work = 0
         with self._friction(pi):
-            while True:
-                coarse = self._advance(x, tau, period, steps)
-                fine = self._advance(x, tau, period, 2 * steps)
-                weight = np.maximum(weight, sim.atol + sim.rtol * np.abs(fine))
-                err = float(np.max(np.abs(fine - coarse) / weight)) / 15.0
-                if fixed or err <= 1.0 or 2 * steps > sim.max_steps:
+            if fixed and sim.substeps % 2:  # N odd: against 2N, N kept
+                kept, other = (self._advance(x, tau, period, sim.substeps),
+                               self._advance(x, tau, period, 2 * sim.substeps))
+                steps, work = sim.substeps, 3 * sim.substeps
+            while not (fixed and sim.substeps % 2):
+                other = self._advance(x, tau, period, steps // 2)
+                kept = self._advance(x, tau, period, steps)
+                work += steps + steps // 2
+                weight = sim.atol + sim.rtol * np.maximum(np.abs(x), np.abs(kept))
+                if fixed or float(np.max(np.abs(kept - other) / weight)) / 15.0 <= 1.0 \
+                        or 2 * steps > sim.max_steps:
                     break
                 steps *= 2
+        weight = sim.atol + sim.rtol * np.maximum(np.abs(x), np.abs(kept))
+        err = float(np.max(np.abs(kept - other) / weight)) / 15.0
+        err *= 16.0 if fixed and sim.substeps % 2 else 1.0  # N's error from N against 2N
         ok = fixed or err <= 1.0
-        out.plant_steps = steps if fixed else 2 * steps
-        out.plant_evals = 4 * 3 * steps + 1
+        out.plant_steps = steps
+        out.plant_evals = 4 * work + 1
         out.plant_implicit = 0.0
-        out.plant_error = err * 16.0 if fixed else (err if ok else np.inf)
-        out.plant_stiffness = lam * period / out.plant_steps
-        x[:] = coarse if fixed else fine
-        if not fixed:  # the next interval's first count (the coarse run's step)
+        out.plant_error = err if ok else np.inf
+        out.plant_stiffness = lam * period / steps
+        x[:] = kept
+        if not fixed:  # the next interval's first count
             grow = min(2.0, max(0.5, 0.9 * err ** -0.25)) if err > 0.0 else 2.0
-            state.h = period / max(1, round(steps / grow))
+            state.h = period / max(2, round(steps / grow))
         self.forward_dynamics(pi, x[:n], x[n:], tau, ws, qdd)
         return ok

@@ -21,7 +21,7 @@ from adaptarm.plants import (
     forward_dynamics_reuse,
     joints,
 )
-from adaptarm.plants.steppers import error_weight
+from adaptarm.plants.steppers import error_weight, worse
 
 #: Classic RK4's stability limit on the negative real axis (|R(z)| = 1 at z = -2.785).
 RK4_STABILITY = 2.785293563405282
@@ -59,8 +59,8 @@ def rk4_hold(plant, pi, x, qdd, tau, period, substeps, ws, stages, ode, rtol, at
                     plant, pi, qs, kq[0], tau, ws, kv[0], stages[STAGE_ROWS:])):
                 forward_dynamics(plant, pi, qs, kq[stage], tau, ws, kv[stage])
             if stage == 0 and sub > 0:  # the last step's error: k5 is this stage
-                err = max(err, _rk4_error(x, prev, kq, kv, ode.k_q[0], ode.k_v[0], n, h,
-                                          rtol, atol))
+                err = worse(err, _rk4_error(x, prev, kq, kv, ode.k_q[0], ode.k_v[0], n, h,
+                                            rtol, atol))
         stiff = max(stiff, _rk4_stiffness(kq, kv, n, h))
         for i in range(n):
             prev[i] = x[i]
@@ -75,7 +75,7 @@ def rk4_hold(plant, pi, x, qdd, tau, period, substeps, ws, stages, ode, rtol, at
     for i in range(n):
         kq[0, i] = x[n + i]
         kv[0, i] = qdd[i]
-    err = max(err, _rk4_error(x, prev, kq, kv, ode.k_q[0], ode.k_v[0], n, h, rtol, atol))
+    err = worse(err, _rk4_error(x, prev, kq, kv, ode.k_q[0], ode.k_v[0], n, h, rtol, atol))
     out.plant_steps = substeps
     out.plant_evals = 4 * substeps + 1
     out.plant_implicit = 0.0
@@ -93,7 +93,7 @@ def _rk4_error(x, prev, kq, kv, k4q, k4v, n, h, rtol, atol):
     for i in range(n):
         eq = abs(h / 6.0 * (k4q[i] - kq[0, i])) / error_weight(x, prev, i, rtol, atol)
         ev = abs(h / 6.0 * (k4v[i] - kv[0, i])) / error_weight(x, prev, n + i, rtol, atol)
-        err = max(err, max(eq, ev))
+        err = worse(worse(err, eq), ev)
     return err
 
 

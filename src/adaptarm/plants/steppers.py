@@ -69,6 +69,25 @@ def error_weight(x, y, i, rtol, atol):
 
 
 @inline_kernel
+def worse(err, v):
+    """The larger of two normalized errors, NaN the largest (``max`` would drop it)."""
+    return err if v <= err else v
+
+
+@inline_kernel
+def finite_step(err, y, n):
+    """``err``, or inf where the step's new point ``y`` (2n,) is not finite.
+
+    A step that overflows has a non-finite error estimate (inf / inf is NaN), so it is
+    rejected and retried smaller, never taken.
+    """
+    total = err
+    for i in range(2 * n):
+        total += y[i]
+    return err if np.isfinite(total) else np.inf
+
+
+@inline_kernel
 def dopri5_step(plant, pi, x, tau, h, ws, keep, ode, n, rtol, atol):
     """One Dormand-Prince step of size ``h`` from ``x``: ``(error, stiffness)``.
 
@@ -114,10 +133,10 @@ def dopri5_step(plant, pi, x, tau, h, ws, keep, ode, n, rtol, atol):
         for j in range(7):
             eq += DP_E[j] * ode.k_q[j, i]
             ev += DP_E[j] * ode.k_v[j, i]
-        err = max(err, abs(h * eq) / error_weight(x, ode.y_new, i, rtol, atol))
-        err = max(err, abs(h * ev) / error_weight(x, ode.y_new, n + i, rtol, atol))
+        err = worse(err, abs(h * eq) / error_weight(x, ode.y_new, i, rtol, atol))
+        err = worse(err, abs(h * ev) / error_weight(x, ode.y_new, n + i, rtol, atol))
     stiff = h * np.sqrt(num / den) if den > 0.0 else 0.0
-    return err, stiff
+    return finite_step(err, ode.y_new, n), stiff
 
 
 @inline_kernel
@@ -125,8 +144,8 @@ def jacobian(plant, pi, x, tau, ws, ode, n):
     """The acceleration's Jacobian at ``x`` by forward differences, into ``ode``.
 
     ``ode.a_q`` (n, n) = d qdd / d q, ``ode.a_v`` = d qdd / d qd (f(x) from
-    ``ode.k_v[0]``); ``ode.rho[0]`` an upper estimate of the spectral radius of the
-    whole Jacobian ``[[0, I], [a_q, a_v]]``: ``max(|a_v|_inf, sqrt(|a_q|_inf))``.
+    ``ode.k_v[0]``); ``ode.rho[0]`` an upper bound of the spectral radius of the whole
+    Jacobian ``[[0, I], [a_q, a_v]]`` from the infinity norms of its blocks.
     """
     ys = ode.y_stage
     col = ode.k_v[1]
@@ -153,7 +172,9 @@ def jacobian(plant, pi, x, tau, ws, ode, n):
             sv += abs(ode.a_v[i, j])
         nq = max(nq, sq)
         nv = max(nv, sv)
-    ode.rho[0] = max(nv, np.sqrt(nq))
+    # |lambda| of [[0, I], [a_q, a_v]]: lambda^2 u = a_q u + lambda a_v u, so
+    # |lambda|^2 <= |a_q| + |lambda| |a_v| (any induced norm)
+    ode.rho[0] = 0.5 * (nv + np.sqrt(nv * nv + 4.0 * nq))
 
 
 @inline_kernel
@@ -165,14 +186,15 @@ def rosenbrock_step(plant, pi, x, tau, h, ws, ode, n, rtol, atol):
     into ``ode.y_new``. ``(I / (h gamma) - J) u = r`` is solved by its blocks: with
     ``s = 1 / (h gamma)``, ``(s I - a_v - a_q / s) u_v = r_v + a_q r_q / s`` (LU with
     partial pivoting, once a step) and ``u_q = (r_q + u_v) / s``. The stiffness is
-    ``h rho`` (:func:`jacobian`'s estimate).
+    ``h rho`` (:func:`jacobian`'s bound).
     """
-    s = 1.0 / (h * ROS_GAMMA)
+    hg = h * ROS_GAMMA  # 1 / s
+    inv_h = 1.0 / h
     lu = ode.lu
     for i in range(n):
         for j in range(n):
-            lu[i, j] = -ode.a_v[i, j] - ode.a_q[i, j] / s
-        lu[i, i] += s
+            lu[i, j] = -ode.a_v[i, j] - ode.a_q[i, j] * hg
+        lu[i, i] += 1.0 / hg
     lu_factor(lu, ode.pivot, n)
     ys = ode.y_stage
     r = ode.r
@@ -194,18 +216,18 @@ def rosenbrock_step(plant, pi, x, tau, h, ws, ode, n, rtol, atol):
         for i in range(2 * n):
             v = r[i]
             for j in range(stage):
-                v += ROS_C[stage, j] / h * ode.u[j, i]
+                v += ROS_C[stage, j] * inv_h * ode.u[j, i]
             r[i] = v
         # u_v = LU \ (r_v + a_q r_q / s); u_q = (r_q + u_v) / s
         u = ode.u[stage]
         for i in range(n):
             v = r[n + i]
             for j in range(n):
-                v += ode.a_q[i, j] * r[j] / s
+                v += ode.a_q[i, j] * r[j] * hg
             u[n + i] = v
         lu_solve(lu, ode.pivot, u[n:2 * n], n)
         for i in range(n):
-            u[i] = (r[i] + u[n + i]) / s
+            u[i] = (r[i] + u[n + i]) * hg
     err = 0.0
     for i in range(2 * n):
         y = x[i]
@@ -216,9 +238,5 @@ def rosenbrock_step(plant, pi, x, tau, h, ws, ode, n, rtol, atol):
         e = 0.0
         for j in range(4):
             e += ROS_E[j] * ode.u[j, i]
-        err = max(err, abs(e) / error_weight(x, ode.y_new, i, rtol, atol))
-    if not np.isfinite(err):
-        err = np.inf
-    return err, h * ode.rho[0]
-
-
+        err = worse(err, abs(e) / error_weight(x, ode.y_new, i, rtol, atol))
+    return finite_step(err, ode.y_new, n), h * ode.rho[0]

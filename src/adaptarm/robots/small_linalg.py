@@ -77,7 +77,7 @@ def lu_factor(a, pivot, n):
     """LU factorization of ``a`` (n, n) in place, partial pivoting; rows swapped in ``pivot``.
 
     ``pivot[k]`` (floats) is the row exchanged with row k. A zero pivot leaves inf/NaN
-    in the solve (the step is then rejected).
+    in the solve (a Rosenbrock step is then rejected: ``steppers.finite_step``).
     """
     for k in range(n):
         p = k
