@@ -16,8 +16,12 @@ from adaptarm.experiments.catalog import ARMS, REPLAY_Q, REPLAY_QD, TRACKING, ch
 BY_LABEL = {arm.label: arm for arm in ARMS}
 
 
-def _check(arm, samples=None):
-    row = check_arm(arm, samples=samples)
+#: The intervals replayed: the first ten, then every 60th (28 in a 1 s run).
+SAMPLES = list(range(10)) + list(range(10, 1660, 60))
+
+
+def _check(arm, samples=SAMPLES):
+    row = check_arm(arm, samples=samples, timing=False)
     assert row["status"] == "ok", (arm.label, row)
     assert row["replay_q"] < REPLAY_Q and row["replay_qd"] < REPLAY_QD, (arm.label, row)
     if arm.stalls:  # a finding of the control law, kept honest: it must still be so
@@ -29,7 +33,7 @@ def _check(arm, samples=None):
 
 @pytest.mark.parametrize("label", ["Unitree Z1", "UR5", "TIAGo Pro left arm"])
 def test_a_stiff_a_plain_and_a_selected_arm_are_right_by_default(label):
-    row = _check(BY_LABEL[label], samples=list(range(0, 1660, 55)))
+    row = _check(BY_LABEL[label])
     if label == "UR5":
         assert row["implicit_fraction"] == 0.0 and row["evals_per_sample"] < 8
     else:  # stiff: the implicit method takes over near rest

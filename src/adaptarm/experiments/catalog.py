@@ -16,6 +16,8 @@ import importlib.metadata
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 #: What a checked arm must meet: one interval of its plant against the independent
 #: replay [rad, rad/s], and the tracking error after t_f [rad].
 REPLAY_Q, REPLAY_QD, TRACKING = 1e-6, 1e-5, 0.05
@@ -129,7 +131,7 @@ def minimal_config(arm: Arm, **simulation):
         "simulation": simulation})
 
 
-def check_arm(arm: Arm, *, samples=None) -> dict:
+def check_arm(arm: Arm, *, samples=None, timing: bool = True) -> dict:
     """Run ``arm``'s minimal config (compiled) and replay its plant: a row of docs/robots.md.
 
     Returns
@@ -138,14 +140,16 @@ def check_arm(arm: Arm, *, samples=None) -> dict:
         ``joints``, ``status``, ``rms_after_tf`` [rad], ``replay_q`` [rad] and
         ``replay_qd`` [rad/s] (:func:`adaptarm.accuracy.replay_intervals`),
         ``evals_per_sample``, ``implicit_fraction``, ``us_per_sample`` (a lean run's
-        wall time a sample, the cached loop loaded before), ``warnings``.
+        wall time a sample, the cached loop loaded before; NaN without ``timing``),
+        ``warnings``.
     """
     from adaptarm.accuracy import replay_intervals
     from adaptarm.simulate import simulate
 
     cfg = minimal_config(arm, engine="compiled")
-    simulate(cfg, lean=True)  # loads (or builds) the compiled loop
-    lean = simulate(cfg, lean=True)
+    if timing:
+        simulate(cfg, lean=True)  # loads (or builds) the compiled loop
+        lean = simulate(cfg, lean=True)
     res = simulate(cfg)
     m = res.metrics
     replay = replay_intervals(res, samples=samples)
@@ -153,5 +157,5 @@ def check_arm(arm: Arm, *, samples=None) -> dict:
             "rms_after_tf": m["rms_error_after_tf"], "replay_q": replay["q"],
             "replay_qd": replay["qd"], "evals_per_sample": m["plant_evals_per_sample"],
             "implicit_fraction": m["plant_implicit_fraction"],
-            "us_per_sample": 1e6 * lean.wall_time / m["n_samples"],
+            "us_per_sample": 1e6 * lean.wall_time / m["n_samples"] if timing else np.nan,
             "warnings": list(res.warnings)}
