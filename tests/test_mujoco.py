@@ -5,8 +5,8 @@ Tolerances and why: the shipped MJCF needs strictly positive link inertias, so l
 and 2 carry 1e-9 kg m^2 that the point masses of the paper do not: M(q) differs by
 about 5e-10 relative. That is the only difference: MuJoCo's RK4 sees adaptarm's Coulomb
 torque at each of its stages (a passive-force callback), so with friction too the
-closed-loop trajectories stay within 1e-8 rad over 1 s (measured 1.3e-10 without it,
-3.5e-10 with it, 2026-12-24).
+closed-loop trajectories stay within 1e-8 rad over 1 s (measured a few 1e-10, with
+friction and without: docs/tutorials/mujoco.md's comparison prints it).
 """
 
 import numpy as np
