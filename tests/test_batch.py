@@ -76,7 +76,8 @@ def test_a_full_record_too_large_for_the_machine_is_refused_naming_the_fields():
     """10^10 samples of record (TiB) cannot be allocated: a ValueError naming the
     duration, the periods and the lean mode, before anything is allocated."""
     cfg = adaptarm.load_scenario("paper-5.2").with_changes(
-        {"simulation.duration": 1e4, "sampling.t0": 1e-6, "sampling.t_min": 1e-6})
+        {"simulation.duration": 1e4, "sampling.t0": 1e-6, "sampling.t_min": 1e-6,
+         "simulation.max_samples": 10**11})  # asked for: past the work's own limit
     with pytest.raises(ValueError, match=r"simulation\.duration.*sampling\.t0.*lean"):
         adaptarm.simulate(cfg)
 

@@ -15,6 +15,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from adaptarm.enums import Coulomb
+from adaptarm.robots.filecache import file_stamp
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,14 +158,34 @@ def content_key(section) -> bytes:
 
 
 def build_robot(robot) -> RobotBuild:
-    """Build a config's ``robot`` section (cached by its content).
+    """Build a config's ``robot`` section (cached by its content, and its URDF file's).
+
+    The cache's key holds the section's JSON and, for a URDF model, the file's stamp
+    (:func:`adaptarm.robots.filecache.file_stamp`): a file edited between two runs is
+    read again.
 
     Raises
     ------
     ValueError
         With one line per problem in ``args[0]`` (a list), each naming the field.
     """
-    return _build(Content(robot))
+    return _build(Content(robot), file_stamp(urdf_file(robot)))
+
+
+def urdf_file(robot) -> str | None:
+    """The URDF file a ``robot`` section reads (a shipped model's too), or None."""
+    from adaptarm.robots import is_urdf
+
+    if not is_urdf(robot.model):
+        return None
+    if robot.model == "urdf":
+        return robot.urdf
+    from adaptarm.robots.shipped import shipped_path
+
+    try:
+        return shipped_path(robot.model)
+    except ValueError:
+        return None  # the build says why, in one line
 
 
 def _lines(exc: ValueError) -> list[str]:
@@ -173,7 +194,7 @@ def _lines(exc: ValueError) -> list[str]:
 
 
 @lru_cache(maxsize=32)
-def _build(content: Content) -> RobotBuild:
+def _build(content: Content, stamp: tuple) -> RobotBuild:
     from adaptarm.robots import defaults, robot_model
 
     robot = content.section

@@ -196,7 +196,7 @@ def build_model(cfg, *, lean: bool = False, memo: Memo | None = None) -> tuple[M
     Derived fields are filled (:meth:`~adaptarm.config.Config.resolved`) and scalars
     broadcast to every joint. ``memo``: see :class:`Memo`.
     """
-    cfg = cfg.resolved()
+    cfg = cfg.checked().resolved()
     rob = build_robot(cfg.robot)
     return _model(cfg, rob, lean, memo, _keys(cfg, memo)), rob
 
@@ -308,7 +308,7 @@ def prepare(cfg, *, lean: bool = False,
         from each event, read-only: :attr:`adaptarm.build.RobotBuild.named_truths`),
         ``config`` (``cfg.resolved()``: what runs).
     """
-    cfg = cfg.resolved()
+    cfg = cfg.checked().resolved()
     rob = build_robot(cfg.robot)
     keys = _keys(cfg, memo)
     model = _model(cfg, rob, lean, memo, keys)
@@ -340,7 +340,13 @@ def _data_and_record(cfg, rob, lean) -> tuple[Data, Recording]:
                       integrator=records(INTEGRATOR), ode=ode_workspace(n))
     data = Data(controller=ctl, plant=plant, metrics=metric_accumulators(n))
     cap = 2 if lean else _capacity(cfg, n, r)
-    record = Recording(np.zeros(cap), *(np.zeros((cap, n)) for _ in range(6)), np.zeros((cap, r)),
-                    records(SCALARS, cap),
-                    np.zeros((cap if (sim.record_covariance and not lean) else 0, r, r)))
+    try:
+        record = Recording(np.zeros(cap), *(np.zeros((cap, n)) for _ in range(6)),
+                           np.zeros((cap, r)), records(SCALARS, cap),
+                           np.zeros((cap if (sim.record_covariance and not lean) else 0, r, r)))
+    except MemoryError:  # fits the machine, not the memory free now
+        raise ValueError(
+            f"simulation.duration: the full record of {cap} samples does not fit in the "
+            "memory free now; allowed: a shorter run, a longer period, or the lean mode "
+            "(metrics only: simulate(..., lean=True))") from None
     return data, record

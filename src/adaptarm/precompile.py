@@ -8,14 +8,16 @@ builds the compiled loop in a detached process (``python -m adaptarm.precompile`
 the run's config on its stdin), which fills the cache; later runs, in this process or
 another, load it.
 
-One build at a time per loop signature: the process holds a lock file in the system's
-temporary folder (a stale one, whose process is gone, is taken over).
+One build at a time per loop signature: the process holds an ``flock`` on a lock file in
+the system's temporary folder for its life; the OS releases it when the process ends,
+killed or not, so a file left behind (or planted, whatever pid it names) stops nothing.
 ``ADAPTARM_BACKGROUND_COMPILE=0`` switches this off (the first run then compiles in its
 own process, as ``simulation.engine = "compiled"`` always does).
 """
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import os
 import subprocess
@@ -50,27 +52,29 @@ def available(dispatcher, args) -> bool:
     what it loaded as that method does on a hit, so the call itself does not load the
     machine code a second time (a URDF loop's load was 0.26 s, paid twice).
     """
-    sig = signature(dispatcher, args)
-    if sig in dispatcher.overloads:
-        return True
-    cache = getattr(dispatcher, "_cache", None)
-    if cache is None:
-        return False
-    try:
-        cres = cache.load_overload(sig, dispatcher.targetctx)
-    except Exception:  # noqa: BLE001 - an unreadable cache is a miss, never an error
-        return False
-    if cres is None:
-        return False
     from numba.core.compiler_lock import global_compiler_lock
 
+    # under Numba's compiler lock, as Dispatcher.compile loads: the cache's load refreshes
+    # the target context, whose first refresh from two threads at once left its typing
+    # registries broken for the process (every later run failed to type the loop)
     with global_compiler_lock:
-        if sig not in dispatcher.overloads:  # Dispatcher.compile's cache hit
-            dispatcher._cache_hits[sig] += 1
-            dispatcher.targetctx.insert_user_function(cres.entry_point, cres.fndesc,
-                                                      [cres.library])
-            dispatcher.add_overload(cres)
-    return True
+        sig = signature(dispatcher, args)
+        if sig in dispatcher.overloads:
+            return True
+        cache = getattr(dispatcher, "_cache", None)
+        if cache is None:
+            return False
+        try:
+            cres = cache.load_overload(sig, dispatcher.targetctx)
+        except Exception:  # noqa: BLE001 - an unreadable cache is a miss, never an error
+            return False
+        if cres is None:
+            return False
+        dispatcher._cache_hits[sig] += 1  # Dispatcher.compile's cache hit
+        dispatcher.targetctx.insert_user_function(cres.entry_point, cres.fndesc,
+                                                  [cres.library])
+        dispatcher.add_overload(cres)
+        return True
 
 
 def enabled() -> bool:
@@ -89,24 +93,38 @@ def _lock_path(sig) -> Path:
         f"adaptarm-compile-{hashlib.sha256(key.encode()).hexdigest()[:16]}.lock")
 
 
-def _alive(pid: int) -> bool:
+def _open_lock(lock: Path) -> int:
+    """A descriptor of the lock file (made if missing, never through a link)."""
+    return os.open(lock, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+
+
+def _held(fd: int) -> bool:
+    """Whether another process holds the lock on ``fd``.
+
+    ``flock``: the OS releases it when its holder exits, killed or not, so a lock file
+    left behind says nothing.
+    """
     try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
         return True
-    return True
+    fcntl.flock(fd, fcntl.LOCK_UN)
+    return False
 
 
 def running(sig) -> bool:
-    """Whether a background build of this signature is under way."""
-    lock = _lock_path(sig)
+    """Whether a background build of this signature is under way.
+
+    Its process holds the lock; the file's contents (a pid, for the curious) are not read.
+    """
     try:
-        pid = int(lock.read_text().strip() or 0)
-    except (OSError, ValueError):
+        fd = _open_lock(_lock_path(sig))
+    except OSError:
         return False
-    return pid > 0 and _alive(pid)
+    try:
+        return _held(fd)
+    finally:
+        os.close(fd)
 
 
 def start(config, sig) -> bool:
@@ -120,7 +138,6 @@ def start(config, sig) -> bool:
     if running(sig):
         return True
     lock = _lock_path(sig)
-    lock.unlink(missing_ok=True)  # stale: its process is gone
     try:
         proc = subprocess.Popen(
             [sys.executable, "-m", "adaptarm.precompile", str(lock)],
@@ -148,12 +165,13 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     lock = Path(argv[0])
     try:
-        fd = os.open(lock, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
-    except FileExistsError:
-        return 0  # another build holds it
+        fd = _open_lock(lock)
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        return 0  # another build holds it (or no lock can be had: no build from here)
     try:
+        os.ftruncate(fd, 0)
         os.write(fd, str(os.getpid()).encode())
-        os.close(fd)
         from adaptarm.config import Config
         from adaptarm.inputs import prepare
         from adaptarm.simulate import compiled_loop
@@ -163,7 +181,7 @@ def main(argv=None) -> int:
         compiled_loop(model, data, record, 0.0)  # compiles (and caches); runs no sample
         return 0
     finally:
-        lock.unlink(missing_ok=True)
+        os.close(fd)  # releases the lock; the file stays, unlocked
 
 
 if __name__ == "__main__":

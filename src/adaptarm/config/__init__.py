@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import tomli_w
-from pydantic import Field, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 
 from adaptarm.config.robot import LinkSettings, PlantEvent, RobotSettings
 from adaptarm.config.settings import (
@@ -49,6 +49,8 @@ class Config(Frozen):
     sampling: SamplingSettings = SamplingSettings()
     faults: FaultSettings = FaultSettings()
     simulation: SimulationSettings = SimulationSettings()
+    #: The content that was validated (its JSON): :meth:`checked` compares it with now.
+    _validated: bytes = PrivateAttr(default=b"")
 
     @model_validator(mode="after")
     def _cross_checks(self):
@@ -57,7 +59,33 @@ class Config(Frozen):
         found = problems(self)
         if found:
             raise ValueError("\n".join(found))
+        self._validated = self.__pydantic_serializer__.to_json(self)
         return self
+
+    def __eq__(self, other):
+        """Equal settings are equal configs, whatever each was validated from."""
+        if not isinstance(other, Config):
+            return NotImplemented
+        return self.__dict__ == other.__dict__
+
+    __hash__ = None  # as before: a config holds lists
+
+    def checked(self) -> Config:
+        """The config, validated as it is now.
+
+        The sections are frozen, but a list or dict inside one is an ordinary Python
+        object (``cfg.controller.kp.append(...)``, ``cfg.robot.true_values["m1"] = ...``
+        change it in place): where the content differs from what was validated, it is
+        validated again (a new config, or the one-line problems as a ``ValueError``).
+        Every run goes through this (:func:`adaptarm.inputs.prepare`).
+        """
+        if self.__pydantic_serializer__.to_json(self) == self._validated:
+            return self
+        try:
+            return Config.model_validate(self.model_dump())
+        except ValueError as exc:
+            raise ValueError("; ".join(readable_errors(exc)) + " (a list or dict of the "
+                             "config was changed in place after it was validated)") from None
 
     def with_changes(self, changes: dict[str, Any]) -> Config:
         """A validated copy with fields replaced by dotted name, e.g. ``{"estimator.c0": 1e6}``.

@@ -30,7 +30,7 @@ def problems(cfg) -> list[str]:
     from adaptarm.build import build_robot
 
     out = _robot_section(cfg) + _supervisor_section(cfg.supervisor) + _sampling_section(
-        cfg.sampling)
+        cfg.sampling) + _work(cfg)
     try:
         robot = build_robot(cfg.robot)
     except ValueError as exc:
@@ -91,6 +91,20 @@ def _sampling_section(smp) -> list[str]:
         out.append(f"sampling.t0: {smp.t0}; allowed with an adaptive law: [t_min, t_max] = "
                    f"[{smp.t_min}, {smp.t_max}]")
     return out
+
+
+def _work(cfg) -> list[str]:
+    """A run over ``simulation.max_samples`` samples, refused before any work."""
+    sim, smp = cfg.simulation, cfg.sampling
+    if smp.law == "sequence" and not smp.periods:
+        return []  # said by _sampling_section
+    samples = sim.duration / smp.shortest()
+    if samples <= sim.max_samples:
+        return []
+    return [f"simulation.duration: {sim.duration:g} s at periods down to {smp.shortest():g} s "
+            f"is up to {samples:.3g} samples, more than simulation.max_samples = "
+            f"{sim.max_samples}; allowed: a shorter run or a longer period, or raise "
+            "simulation.max_samples to ask for it"]
 
 
 def _plant_rules(cfg) -> list[str]:

@@ -300,6 +300,11 @@ class SimulationSettings(Frozen):
         "auto", description="'compiled' Numba loop, 'python' loop (same code, "
         "interpreted kernels), or 'auto' (compiled where the model allows).")
     record_covariance: bool = Field(False, description="Also record F_k at every sample.")
+    max_samples: int = Field(
+        20_000_000, ge=1, description="Most samples a run may take (simulation.duration over "
+        "the shortest period the sampling law can choose); a config over it is refused "
+        "before any work, so that a slip of a unit does not start days of CPU (raise it to "
+        "ask for such a run). >= 1.")
     max_abs_q: float = Field(1e3, gt=0, description="Divergence bound on |q| [rad], > 0.")
     max_abs_qd: float = Field(1e4, gt=0, description="Divergence bound on |qd| [rad/s], > 0.")
     max_abs_p: float = Field(1e12, gt=0, description="Divergence bound on |P_hat|, > 0.")

@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import contextlib
 import copy
-import functools
 from importlib import resources
 
 import numpy as np
 
 from adaptarm.enums import Coulomb, Integrator
 from adaptarm.robots import planar
+from adaptarm.robots.filecache import by_file
 from adaptarm.robots.urdf import body_from_parameters, body_parameters
 
 #: MJCF files shipped with the package, by ``robot.model``.
@@ -72,7 +72,7 @@ def mjcf_from_urdf(path: str, selection=()) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-@functools.lru_cache(maxsize=16)
+@by_file(maxsize=16)
 def _urdf_model(path: str, selection, joints: tuple):
     """MuJoCo's model of a URDF arm, its joints checked against Pinocchio's ``joints``."""
     import mujoco

@@ -16,7 +16,6 @@ the tests compare with.
 
 from __future__ import annotations
 
-import functools
 from types import SimpleNamespace
 from typing import NamedTuple
 
@@ -26,6 +25,7 @@ from adaptarm.jit import inline_kernel
 from adaptarm.plants import register_compiled
 from adaptarm.plants.integrators import hold
 from adaptarm.robots import planar
+from adaptarm.robots.filecache import by_file
 from adaptarm.robots.tree_dynamics import forward_dynamics, mass_matrix, tree_workspace
 from adaptarm.robots.tree_regressor import body_regressor
 
@@ -109,7 +109,7 @@ register_compiled(TreePlant, SimpleNamespace(
     forward_dynamics=_forward_dynamics, hold_torque=hold))
 
 
-@functools.lru_cache(maxsize=16)
+@by_file(maxsize=16)
 def _chain(path: str, selection):
     import pinocchio as pin
 

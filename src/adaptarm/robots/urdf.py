@@ -30,12 +30,12 @@ the paper's arm written as a URDF.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from adaptarm.robots.filecache import by_file
 from adaptarm.robots.model import Parameter, ParameterTable
 from adaptarm.robots.shipped import SHIPPED, ShippedUrdf, shipped_arm, shipped_path
 from adaptarm.robots.urdf_select import Selection
@@ -49,7 +49,7 @@ BODY = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 UNITS = ("kg", "kg m", "kg m", "kg m") + ("kg m^2",) * 6
 
 
-@functools.lru_cache(maxsize=16)
+@by_file(maxsize=16)
 def load_model(path: str, selection):
     """Pinocchio's model of a URDF arm (the file with ``selection`` applied), checked.
 

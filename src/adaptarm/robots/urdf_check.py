@@ -117,10 +117,44 @@ def indefinite(inertia) -> bool:
     return bool(eig[0] < -max(1e-9 * max(abs(eig[-1]), abs(eig[0])), INERTIA_FLOOR))
 
 
+#: The largest link mass read [kg]: above it the parallel-axis terms of the inertia (m
+#: times the centre's distance squared) swamp the inertia's own in double precision,
+#: and the rigid body is lost to rounding (a 1e300 kg link looked indefinite).
+MAX_MASS = 1e6
+
+
+def triangle_note(name: str, body: Inertial) -> str | None:
+    """A line where a link's inertia is no rigid body's (A + B < C), or None.
+
+    Vendors' files have such links (PR2, Allegro, Romeo, HyQ in example-robot-data): the
+    dynamics are still well defined (M stays positive definite), so the arm runs as its
+    file gives it and the run says so; MuJoCo refuses such a body itself.
+    """
+    if indefinite(body.inertia) or not violates_triangle(body.inertia):
+        return None
+    eig = np.linalg.eigvalsh(body.inertia)
+    return (f"link {name!r}: <inertia> principal moments "
+            f"{', '.join(f'{e:.3g}' for e in eig)} kg m^2 break A + B >= C (no rigid body "
+            "has them): simulated as the file gives them")
+
+
+def violates_triangle(inertia) -> bool:
+    """Whether an inertia's principal moments break A + B >= C (no rigid body has them).
+
+    To rounding (1e-9 of the largest, and :data:`INERTIA_FLOOR`); a point mass's zeros
+    and a rod's (0, I, I) pass.
+    """
+    a, b, c = np.linalg.eigvalsh(inertia)
+    return bool(a + b < c - max(1e-9 * abs(c), INERTIA_FLOOR))
+
+
 def inertial_problem(name: str, body: Inertial) -> str | None:
     """What is wrong with a link's inertial (see the module docstring), or None."""
     if body.mass < 0:
         return f"link {name!r}: <mass value={body.mass:g}>; allowed: >= 0"
+    if body.mass > MAX_MASS:
+        return (f"link {name!r}: <mass value={body.mass:g}>; allowed: at most "
+                f"{MAX_MASS:g} kg (beyond it the inertia is lost to rounding)")
     if indefinite(body.inertia):
         eig = np.linalg.eigvalsh(body.inertia)
         return (f"link {name!r}: <inertia> not positive semi-definite: eigenvalues "

@@ -33,13 +33,13 @@ out (the dynamics need none of it; mesh paths such as ``package://`` need not re
 from __future__ import annotations
 
 import copy
-import functools
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
+from adaptarm.robots.filecache import by_file
 from adaptarm.robots.urdf_check import (
     FLOATING,
     NEGLIGIBLE_MASS,
@@ -48,6 +48,7 @@ from adaptarm.robots.urdf_check import (
     inertial_problem,
     massless_reason,
     read_inertial,
+    triangle_note,
 )
 from adaptarm.robots.urdf_tree import MOVABLE, find_link, near, numbers, path_joints, read_tree
 
@@ -107,7 +108,7 @@ class Prepared(NamedTuple):
     tip: str | None
 
 
-@functools.lru_cache(maxsize=32)
+@by_file(maxsize=32)
 def prepare(path: str, selection: Selection) -> Prepared:
     """The URDF at ``path`` with ``selection`` applied (see the module docstring).
 
@@ -339,6 +340,9 @@ def _link(tree, name: str, element, moves: dict, notes: list, massless: dict):
         return out
     if problem:
         raise tree.refuse(problem)
+    note = triangle_note(name, body)
+    if note:
+        notes.append(f"robot.urdf: {tree.path!r}: {note}")
     if body.element is not None:
         out.append(_inertial(body))
     why = massless_reason(body)

@@ -133,6 +133,10 @@ def _limits(element, name: str, kind: str) -> tuple | None:
         return None
     lo = float(numbers(el.get("lower", "0"), 1, f"joint {name!r}: <limit lower>")[0])
     hi = float(numbers(el.get("upper", "0"), 1, f"joint {name!r}: <limit upper>")[0])
+    if lo > hi:
+        raise ValueError(f"joint {name!r}: <limit lower={lo:g} upper={hi:g}>; allowed: "
+                         "lower <= upper (lower = upper, 0 and 0 in many files, reads as no "
+                         "limit, as Pinocchio reads it)")
     return (lo, hi) if lo < hi else None
 
 
