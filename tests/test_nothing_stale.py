@@ -186,11 +186,14 @@ def test_the_compiled_loop_builds_from_several_threads_on_a_cold_cache(tmp_path)
     assert done.stdout.strip().splitlines()[-1] == ",".join(["ok"] * 5), done.stderr[-2000:]
 
 
-def test_replay_reads_the_record_lean_results_cannot_give():
+def test_a_lean_result_says_what_it_cannot_give():
     res = adaptarm.simulate(adaptarm.load_scenario("paper-5.2").with_changes(
         {"simulation.duration": 0.01}), lean=True)
     from adaptarm.accuracy import replay_intervals
 
     with pytest.raises(ValueError, match="lean result has no record"):
         replay_intervals(res)
-    assert np.isfinite(res.metrics["ise"])
+    for method in (res.plot, res.to_dataset, res.to_pandas):  # each says why, in a line
+        with pytest.raises(ValueError, match=r"a lean result .* has no per-sample record"):
+            method()
+    assert np.isfinite(res.metrics["ise"]) and res.arrays is None

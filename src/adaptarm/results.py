@@ -330,9 +330,16 @@ class SimulationResult:
             Keys ``angles``, ``errors``, ``torques``, ``estimates`` and ``supervisor``
             (T_k, c_k, lambda_k and ||W F W^T|| against time); saved as
             ``<key>.png`` in ``out_dir`` when given.
+
+        Raises
+        ------
+        ValueError
+            For a lean result (no per-sample record to draw).
         """
         from adaptarm.plots import run_figures
 
+        if self.t is None:
+            raise ValueError(_LEAN)
         figs = run_figures(self)
         if out_dir is not None:
             for key, fig in figs.items():
