@@ -31,13 +31,39 @@ CONTROLLER_OUTPUTS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm
                       "loss_pred", "rho", "supervisor_action", "trace_guard")
 
 
-def _step(model, ctl, s, t, fault, out_rows):
-    """Sample k at the caller's instant ``t``: the controller's sample, then the commit."""
-    ctl.clock[0].t = t
+def _step(model, ctl, s, t, q, qd, qdd, reading, out_rows, tau):
+    """Sample k at ``t`` from the reading ``q``, ``qd``, ``qdd``: the torque into ``tau``.
+
+    ``reading``: 0 none (a dropped sample), 1 ``q`` and ``qd``, 2 those and ``qdd``. A
+    reading with NaN/Inf is rejected here (the fault NONFINITE). Then the controller's
+    sample and the commit, as the simulator runs them; a diverged controller holds its
+    last torque. Returns the period T_k [s]; the sample's scalars are in ``out_rows[0]``.
+    """
     out = out_rows[0]
+    clock = ctl.clock[0]
+    n = s.q.shape[0]
+    fault = Fault.DROPPED.value if reading == 0 else Fault.OK.value
+    for i in range(n if reading > 0 else 0):
+        s.q[i] = q[i]
+        s.qd[i] = qd[i]
+        if not (np.isfinite(q[i]) and np.isfinite(qd[i])):
+            fault = Fault.NONFINITE.value
+    for i in range(n if reading == 2 else 0):
+        s.qdd[i] = qdd[i]
+        if not np.isfinite(qdd[i]):
+            fault = Fault.NONFINITE.value
+    if clock.status != Status.OK:  # diverged: hold until reset()
+        out.fault = fault
+        for i in range(n):
+            tau[i] = ctl.tau_prev[i]
+        return clock.period
+    clock.t = t
     fault = controller_sample(model, ctl, s, t, fault, out)
     out.fault = fault
     commit(ctl, s, t, out.period, fault == Fault.OK)
+    for i in range(n):
+        tau[i] = s.tau[i]
+    return out.period
 
 
 _compiled_step = kernel(_step)
@@ -83,15 +109,21 @@ class Controller:
         self.compiled = self.config.simulation.engine != "python" and compiles(model.plant)
         self._step_fn = _compiled_step if self.compiled else _step
         self._t_last = -np.inf
-        self.last = {}
+        self._started = False  # a step was taken since reset()
+        self._shape = (self.n_joints,)
+        self._none = np.zeros(self.n_joints)  # a reading's place where none came
+        self._needs_qdd = self.config.estimator.acceleration == "ideal"
 
     def _vector(self, name, value):
+        if type(value) is np.ndarray and value.dtype == np.float64 and \
+                value.shape == self._shape:
+            return value  # as it comes (the kernel only reads it)
         arr = np.asarray(value, dtype=float)
-        if arr.shape != (self.n_joints,):
+        if arr.shape != self._shape:
             raise ValueError(f"{name}: shape {arr.shape}; allowed: ({self.n_joints},)")
         return arr
 
-    def step(self, t: float, q, qd, qdd=None) -> tuple[np.ndarray, float]:
+    def step(self, t: float, q, qd, qdd=None, *, out=None) -> tuple[np.ndarray, float]:
         """One sample: the torque to hold from ``t`` and the period to hold it for.
 
         Parameters
@@ -107,14 +139,16 @@ class Controller:
             Measured acceleration just before ``t`` [rad/s^2]; needed when
             ``estimator.acceleration = "ideal"`` (the other sources use ``qd``); NaN/Inf
             in it rejects the reading too.
+        out : ndarray, shape (n,), float64, optional
+            Where to write the torque (and returned): a call then allocates nothing.
 
         Returns
         -------
         tau : ndarray, shape (n,)
-            Torque [N m], saturated to ``controller.tau_max`` if set. Always finite: if
-            the estimate or the torque would not be (an absurd but finite reading can
-            overflow), the controller is diverged (:attr:`status`) and holds its last
-            torque until :meth:`reset`.
+            Torque [N m] (``out`` if given, else a new array), saturated to
+            ``controller.tau_max`` if set. Always finite: if the estimate or the torque
+            would not be (an absurd but finite reading can overflow), the controller is
+            diverged (:attr:`status`) and holds its last torque until :meth:`reset`.
         period : float
             T_k [s]: the sampling law's choice for the next interval.
 
@@ -124,34 +158,47 @@ class Controller:
             For a shape, a time going backwards, or a missing ``qdd``.
         """
         t = float(t)
-        if not np.isfinite(t) or t < self._t_last:
+        if not t >= self._t_last or t == np.inf:  # NaN fails the first
             raise ValueError(f"t: {t}; allowed: finite and >= the previous step's "
                              f"{self._t_last}")
-        s = self._scratch
         if q is None or qd is None:
-            fault = Fault.DROPPED
+            reading, q, qd = 0, self._none, self._none
         else:
-            s.q[:] = self._vector("q", q)
-            s.qd[:] = self._vector("qd", qd)
-            fault = Fault.OK if (np.all(np.isfinite(s.q)) and np.all(np.isfinite(s.qd))) \
-                else Fault.NONFINITE
+            reading, q, qd = 1, self._vector("q", q), self._vector("qd", qd)
         if qdd is not None:
-            s.qdd[:] = self._vector("qdd", qdd)
-            if fault == Fault.OK and not np.all(np.isfinite(s.qdd)):
-                fault = Fault.NONFINITE
-        elif self.config.estimator.acceleration == "ideal" and self._data.clock.k[0] > 0:
+            qdd = self._vector("qdd", qdd)
+            reading = 2 if reading else 0
+        elif self._needs_qdd and self._started:
             raise ValueError("qdd: estimator.acceleration = 'ideal' needs the measured "
                              "acceleration; pass qdd or choose 'difference' or 'filtered'")
+        else:
+            qdd = self._none
+        if out is None:
+            out = np.empty(self.n_joints)
+        elif not (type(out) is np.ndarray and out.dtype == np.float64 and
+                  out.shape == self._shape and out.flags.c_contiguous):
+            raise ValueError(f"out: allowed: a C-contiguous float64 array of shape "
+                             f"({self.n_joints},)")
         self._t_last = t
-        if self._data.clock.status[0] != Status.OK:  # diverged: hold until reset()
-            self.last = {"fault": int(fault), "status": self.status}
-            return self._data.tau_prev.copy(), float(self._data.clock.period[0])
-        self._step_fn(self._model, self._data, s, t, int(fault), self._out)
-        out = self._out[0]
-        self.last = {name: float(out[name]) for name in CONTROLLER_OUTPUTS}
-        self.last["fault"] = int(out.fault)
-        self.last["status"] = self.status
-        return s.tau.copy(), float(out.period)
+        self._started = True
+        period = self._step_fn(self._model, self._data, self._scratch, t, q, qd, qdd,
+                               reading, self._out, out)
+        return out, period
+
+    @property
+    def last(self) -> dict:
+        """The last step's scalars, read from its record row when asked.
+
+        The record's names (:data:`CONTROLLER_OUTPUTS`), ``fault`` and ``status``; empty
+        before the first step.
+        """
+        if not self._started:
+            return {}
+        row = dict(zip(SCALARS.names, self._out.view(np.ndarray).tolist()[0], strict=True))
+        last = {name: float(row[name]) for name in CONTROLLER_OUTPUTS}
+        last["fault"] = int(row["fault"])
+        last["status"] = self.status
+        return last
 
     @property
     def status(self) -> str:

@@ -26,6 +26,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from numba._dispatcher import compute_fingerprint
+
 #: How long a first compile of the loop takes on the project's 2-core machine, for the
 #: messages, rounded up: the planar arms' 36 s and the URDF chains' 44 s of CPU on its
 #: AMD EPYC alone, 2026-12-22 (benchmarks/bench_compile.py; docs/benchmarks.md).
@@ -39,9 +41,36 @@ def typical_seconds(config) -> int:
     return TYPICAL_SECONDS["urdf" if is_urdf(config.robot.model) else "planar"]
 
 
+#: Signatures already worked out, by the arguments' fingerprints (:func:`signature`),
+#: and the fingerprints whose machine code the dispatcher holds (:func:`available`).
+_SIGNATURES: dict = {}
+_HELD: set = set()
+
+
+def _key(dispatcher, args):
+    """The dispatcher and the arguments' C fingerprints, or None where one has none."""
+    try:
+        return (id(dispatcher), *(compute_fingerprint(a) for a in args))
+    except (TypeError, ValueError, NotImplementedError):
+        return None
+
+
 def signature(dispatcher, args) -> tuple:
-    """The argument types ``dispatcher`` compiles ``args`` for."""
-    return tuple(dispatcher.typeof_pyval(a) for a in args)
+    """The argument types ``dispatcher`` compiles ``args`` for.
+
+    Numba's Python ``typeof`` of the loop's structures (some 60 arrays in nested named
+    tuples) took 2.8 ms, twice a 1 s paper run's loop; the C fingerprint Numba's own
+    dispatch uses takes a few tens of µs, and the signature of a fingerprint seen
+    before is the one worked out then (per dispatcher). Arguments that have no
+    fingerprint (Python objects: the interpreted plants) are typed every time.
+    """
+    key = _key(dispatcher, args)
+    if key is None:
+        return tuple(dispatcher.typeof_pyval(a) for a in args)
+    sig = _SIGNATURES.get(key)
+    if sig is None:
+        sig = _SIGNATURES[key] = tuple(dispatcher.typeof_pyval(a) for a in args)
+    return sig
 
 
 def available(dispatcher, args) -> bool:
@@ -57,9 +86,14 @@ def available(dispatcher, args) -> bool:
     # under Numba's compiler lock, as Dispatcher.compile loads: the cache's load refreshes
     # the target context, whose first refresh from two threads at once left its typing
     # registries broken for the process (every later run failed to type the loop)
+    key = _key(dispatcher, args)
+    if key is not None and key in _HELD:  # hashing the signature's types costs 0.2 ms
+        return True
     with global_compiler_lock:
         sig = signature(dispatcher, args)
         if sig in dispatcher.overloads:
+            if key is not None:
+                _HELD.add(key)
             return True
         cache = getattr(dispatcher, "_cache", None)
         if cache is None:
@@ -74,6 +108,8 @@ def available(dispatcher, args) -> bool:
         dispatcher.targetctx.insert_user_function(cres.entry_point, cres.fndesc,
                                                   [cres.library])
         dispatcher.add_overload(cres)
+        if key is not None:
+            _HELD.add(key)
         return True
 
 

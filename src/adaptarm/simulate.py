@@ -40,6 +40,18 @@ from adaptarm.structures import make_scratch
 
 #: Chunks a run's simulated time is cut into (the progress callback's granularity).
 CHUNKS = 20
+#: Without a progress callback, a compiled run takes a call of the loop per this many
+#: samples (at most :data:`CHUNKS`): each call costs some 20 µs of Numba's dispatch, a
+#: 1 s paper run 20 of them; between two, Ctrl-C stops the run.
+CHUNK_SAMPLES = 100_000
+
+
+def chunks(config, how, progress) -> int:
+    """How many calls of the loop a run is cut into (see :data:`CHUNK_SAMPLES`)."""
+    if progress is not None or how.engine != "compiled":
+        return CHUNKS  # the progress's granularity; an interpreted run's handover
+    samples = config.simulation.duration / config.sampling.shortest()
+    return int(min(CHUNKS, max(1, np.ceil(samples / CHUNK_SAMPLES))))
 
 
 def run_loop(model, data, record, t_stop):
@@ -174,14 +186,15 @@ def simulate(config, *, progress=None, lean: bool = False):
     duration = config.simulation.duration
     clock = data.controller.clock
     # the interpreted engine follows the compiled one's IEEE arithmetic (no warnings)
+    parts = chunks(config, how, progress)
     with np.errstate(all="ignore") if how.engine == "python" else contextlib.nullcontext():
-        for i in range(1, CHUNKS + 1):
+        for i in range(1, parts + 1):
             if model is args[0] and (rest := handover(how, args)):  # the build landed
                 t_load = time.perf_counter()
                 how = rest
                 how.loop(model, data, record, 0.0)  # loads it from the cache
                 compile_time += time.perf_counter() - t_load
-            how.loop(model, data, record, duration * i / CHUNKS)
+            how.loop(model, data, record, duration * i / parts)
             if progress is not None:
                 progress(min(duration, float(clock.t[0])), duration)
             if clock.status[0] != Status.OK:
