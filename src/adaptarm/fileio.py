@@ -13,8 +13,10 @@ package):
   file or the new one, never half of one; a symlink at the target is replaced, not
   followed), and remove it on any failure. :func:`claim` creates a file that must not
   exist yet, complete or not at all. A temporary name is
-  ``.<target name>.<random>.tmp<target suffix>`` (:func:`is_temp`); a process killed
-  mid-write leaves one behind, which :func:`remove_temps` clears.
+  ``.adaptarm-tmp-<target name>.<random><target suffix>`` (:func:`is_temp`, which also
+  knows older versions' ``.<target name>.<random>.tmp<target suffix>``); a process
+  killed mid-write leaves one behind, which :func:`remove_temps` clears (every command
+  does, in its folder, once it holds it: :mod:`adaptarm.ownership`).
 
 Example, for any library that writes to a path or to a file object::
 
@@ -53,7 +55,15 @@ __all__ = ["atomic_file", "atomic_path", "check_output_dir", "check_output_file"
            "is_temp", "parse_toml", "read_text_file", "record_bytes", "remove_temps",
            "save_figures", "write_bytes", "write_json", "write_text"]
 
-_TEMP = re.compile(r"^\..+\.[a-z0-9_]{8}\.tmp(\.[^.]*)?$")
+#: The prefix of every temporary file adaptarm makes.
+TEMP_PREFIX = ".adaptarm-tmp-"
+_OLD_TEMP = re.compile(r"^\..+\.[a-z0-9_]{8}\.tmp(\.[^.]*)?$")  # older versions' names
+
+
+def temp_file(target: Path) -> tuple[int, str]:
+    """An exclusive new temporary file next to ``target``: ``(descriptor, name)``."""
+    return tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{target.name}.", suffix=target.suffix,
+                            dir=target.parent)
 
 
 def _umask() -> int:
@@ -82,8 +92,7 @@ def atomic_path(target, *, mode: int | None = None) -> Iterator[Path]:
     Path
     """
     target = Path(target)
-    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
-                                dir=target.parent)
+    fd, name = temp_file(target)
     os.close(fd)
     tmp = Path(name)
     try:
@@ -172,8 +181,7 @@ def claim(target, data: bytes) -> bool:
         True if this call created ``target``; False if it already existed.
     """
     target = Path(target)
-    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
-                                dir=target.parent)
+    fd, name = temp_file(target)
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
@@ -202,8 +210,9 @@ def claim(target, data: bytes) -> bool:
 
 
 def is_temp(path) -> bool:
-    """Whether a file name is one of :func:`atomic_path`'s temporary names."""
-    return bool(_TEMP.match(Path(path).name))
+    """Whether a file name is one of :func:`atomic_path`'s temporary names (or older)."""
+    name = Path(path).name
+    return name.startswith(TEMP_PREFIX) or bool(_OLD_TEMP.match(name))
 
 
 def remove_temps(folder) -> list[Path]:

@@ -62,7 +62,7 @@ def _probe(folder: Path) -> None:
     The name is one of :func:`adaptarm.fileio.is_temp`'s, so a sweep cleaning the
     folder at that moment may remove it first: that is no failure.
     """
-    fd, name = tempfile.mkstemp(prefix=".adaptarm-probe.", suffix=".tmp", dir=folder)
+    fd, name = tempfile.mkstemp(prefix=".adaptarm-tmp-probe.", dir=folder)
     os.close(fd)
     with contextlib.suppress(FileNotFoundError):
         os.unlink(name)
