@@ -190,7 +190,7 @@ def test_a_corrupt_chunk_is_computed_again(tmp_path):
     pd.testing.assert_frame_equal(again, clean)
 
 
-def test_planted_symlinks_are_replaced_never_followed(tmp_path):
+def test_planted_symlinks_are_refused_never_followed(tmp_path):
     victim = tmp_path / "victim.txt"
     victim.write_text("precious")
     spec = sweep_file(tmp_path, GRID)
@@ -198,16 +198,24 @@ def test_planted_symlinks_are_replaced_never_followed(tmp_path):
     (out / "parts").mkdir(parents=True)
     for name in ("metrics.parquet", "parts/chunk-00000.parquet"):
         (out / name).symlink_to(victim)
-    with pytest.raises(ValueError):  # not a sweep's folder yet: planted files refused
+    with pytest.raises(ValueError, match="a symbolic link"):  # a new folder
         run_sweep(spec, out)
     (out / "metrics.parquet").unlink()
     (out / "parts" / "chunk-00000.parquet").unlink()
     run_sweep(spec, out)
-    for name in ("metrics.parquet", "parts/chunk-00000.parquet"):
+    for name in ("metrics.parquet", "parts/chunk-00000.parquet"):  # a sweep's folder
         (out / name).unlink()
         (out / name).symlink_to(victim)
-    (out / "parts" / ".chunk-00001.parquet.abcdefgh.tmp.parquet").symlink_to(victim)
     r = invoke("sweep", spec, "--out", out)
+    assert r.exit_code == 2, r.output
+    (line,) = [ln for ln in r.stderr.splitlines() if ln.startswith("error:")]
+    assert line == (f"error: --out {out}: metrics.parquet -> {victim}, "
+                    f"parts/chunk-00000.parquet -> {victim}: a symbolic link in an output "
+                    "folder (never followed); allowed: remove it, or another folder")
+    for name in ("metrics.parquet", "parts/chunk-00000.parquet"):
+        (out / name).unlink()
+    (out / "parts" / ".chunk-00001.parquet.abcdefgh.tmp.parquet").symlink_to(victim)
+    r = invoke("sweep", spec, "--out", out)  # a killed writer's temporary name: removed
     assert r.exit_code == 0, r.output
     assert victim.read_text() == "precious"
     assert not (out / "metrics.parquet").is_symlink()
@@ -234,7 +242,8 @@ def test_two_sweeps_started_at_once_cannot_both_claim_a_folder(tmp_path):
     for t in threads:
         t.join()
     assert results.count("ok") == 1, results
-    assert all("another adaptarm sweep is writing" in r or "different sweep file" in r
+    assert all("another adaptarm command is writing into this folder (adaptarm sweep, "
+               f"pid {os.getpid()} " in r or "different sweep file" in r
                for r in results if r != "ok")
     meta = json.loads((out / "sweep.json").read_text())
     winner = [s for s in specs if s.read_text() == meta["sweep"]]
@@ -255,14 +264,15 @@ def test_claim_is_exclusive_under_a_race(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["sweep.json"]
 
 
-def test_a_planted_lock_link_is_refused_not_followed(tmp_path):
+@pytest.mark.parametrize("lock", [".adaptarm.lock", ".adaptarm-sweep.lock"])
+def test_a_planted_lock_link_is_refused_not_followed(tmp_path, lock):
     victim = tmp_path / "victim"
     victim.write_text("precious")
     spec = sweep_file(tmp_path, GRID)
     (tmp_path / "o").mkdir()
-    (tmp_path / "o" / ".adaptarm-sweep.lock").symlink_to(victim)
+    (tmp_path / "o" / lock).symlink_to(victim)
     r = invoke("sweep", spec, "--out", tmp_path / "o")
-    assert r.exit_code == 2 and "cannot open its lock" in r.stderr
+    assert r.exit_code == 2 and f"{lock} -> {victim}: a symbolic link" in r.stderr
     assert victim.read_text() == "precious"
 
 

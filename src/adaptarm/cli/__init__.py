@@ -11,7 +11,8 @@ why; rerun the same command to retry them); 130 interrupted (Ctrl-C).
 Layout: one module per command group, each with ``register(app)``; a new group is one
 more name in :data:`COMMAND_MODULES`. Everything a command prints goes through
 :mod:`adaptarm.cli.output` (literal text, no markup, no terminal escapes), and every
-output path is checked before the work by :mod:`adaptarm.fileio`.
+output path is checked before the work by :mod:`adaptarm.fileio`; every output folder
+is held by one command at a time (:mod:`adaptarm.ownership`).
 """
 
 from __future__ import annotations
@@ -31,7 +32,6 @@ __all__ = ["COMMAND_MODULES", "DEFAULT_SCENARIO", "app", "load_config", "main",
 
 #: Modules of ``adaptarm.cli`` that add commands, in the order ``--help`` lists them.
 COMMAND_MODULES = ("reproduce", "run", "sweep", "tune", "info")
-
 
 
 @contextmanager
@@ -80,6 +80,9 @@ def _main(version: Annotated[bool, typer.Option(
         "--version", callback=_version, is_eager=True,
         help="Print the version and exit.")] = False) -> None:
     """Adaptive computed-torque control with on-line supervision (De la Sen & Almansa)."""
+    from adaptarm.cli.output import route_notes
+
+    route_notes()
 
 
 for _name in COMMAND_MODULES:

@@ -8,11 +8,13 @@ characters (ESC, the other C0 and C1 controls, DEL, bidirectional overrides) sho
 ``\xNN`` / ``\uNNNN`` escapes instead of acting on the terminal.
 
 A command module uses :func:`say`, :func:`warn`, :func:`fail`, :func:`table`,
-:func:`show` and :func:`progress_bar`; nothing else prints.
+:func:`show` and :func:`progress_bar`; nothing else prints (the library's notes, logged
+to ``adaptarm.folders``, reach :func:`warn` through :func:`route_notes`).
 """
 
 from __future__ import annotations
 
+import logging
 import re
 import sys
 from collections.abc import Iterable, Iterator
@@ -82,6 +84,21 @@ def say(*parts, stderr: bool = False) -> None:
 def warn(line) -> None:
     """Print ``warning: line`` on stderr."""
     say(("warning: ", "bold yellow"), visible(line, one_line=True), stderr=True)
+
+
+class _NoteHandler(logging.Handler):
+    """Log records of adaptarm's notes, printed as :func:`warn` lines."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        warn(record.getMessage())
+
+
+def route_notes() -> None:
+    """Print the notes of ``adaptarm.folders`` (a folder taken over...) as warnings."""
+    notes = logging.getLogger("adaptarm.folders")
+    if not any(isinstance(h, _NoteHandler) for h in notes.handlers):
+        notes.addHandler(_NoteHandler())
+        notes.propagate = False
 
 
 def problem_lines(problems) -> list[str]:

@@ -168,7 +168,8 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
 
     Everything is checked before any run: the sweep file in full, ``keep``, the
     cluster options and the scheduler's address, the output folder (writable, free
-    space, not another sweep's).
+    space, not another sweep's, no other writer: :func:`adaptarm.ownership.owned`, held
+    to the end).
 
     Parameters
     ----------
@@ -202,8 +203,9 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
     ValueError
         With readable lines in ``args[0]``: a bad sweep file, option or folder.
     """
+    from adaptarm.ownership import owned
     from adaptarm.sweep.load import load_spec
-    from adaptarm.sweep.store import claim_folder, clean, combine, finished_parts, locked
+    from adaptarm.sweep.store import claim_folder, combine, finished_parts
 
     try:
         k = parse_keep(keep)
@@ -212,11 +214,10 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         raise ValueError([str(exc)]) from None
     spec, text, base = load_spec(path)
     digest = spec_hash(text)
-    out = _checked_out(out_dir, spec, base, k)
     meta = {"hash": digest, "runs": spec.n_runs, "chunk": spec.chunk, "sweep": text}
-    with locked(out):
+    with owned(out_dir, "sweep", need_bytes=2 * ROW_BYTES * spec.n_runs + _keep_bytes(base, k),
+               what="the sweep's tables (and kept records)") as out:
         claim_folder(out, digest, meta)
-        clean(out)
         done, notes = finished_parts(out, spec, digest)
         todo = ((ci, ids) for ci, ids in chunks(spec) if ci not in done)
         n_todo = spec.n_chunks - len(done)
@@ -231,18 +232,6 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         kept = _keep(spec, base, table, out, k) if k else []
     return {"runs": spec.n_runs, **counts, "table": table, "kept": kept, "notes": notes,
             "out": out}
-
-
-def _checked_out(out_dir, spec, base, k) -> Path:
-    """The output folder, checked (and made) before any run."""
-    from adaptarm.fileio import check_output_dir
-
-    try:
-        return check_output_dir(out_dir, option="--out",
-                                need_bytes=2 * ROW_BYTES * spec.n_runs + _keep_bytes(base, k),
-                                what="the sweep's tables (and kept records)")
-    except ValueError as exc:
-        raise ValueError([str(exc)]) from None
 
 
 @contextlib.contextmanager

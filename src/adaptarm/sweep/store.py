@@ -3,7 +3,7 @@
 Layout of ``DIR``::
 
     sweep.json                  the sweep file's text and hash (claims the folder)
-    .adaptarm-sweep.lock        held (flock) by the one process writing here
+    .adaptarm.lock              held by the one process writing here (adaptarm.ownership)
     parts/chunk-NNNNN.parquet   finished chunks (the sweep's hash in their metadata)
     parts/failed-NNNNN.parquet  chunks that failed (rows with the reason; retried on
                                 the next run)
@@ -11,9 +11,9 @@ Layout of ``DIR``::
     runs/run-ID.nc              full records of ``--keep`` runs
 
 Every file is written through :mod:`adaptarm.fileio` (temporary file, ``os.replace``);
-``sweep.json`` is created exclusively, complete or not at all, so two sweeps started
-at once cannot both claim a folder. A process killed mid-write leaves at most a
-temporary file, removed by the next run under the lock.
+``sweep.json`` is created exclusively, complete or not at all. The folder is held by
+:func:`adaptarm.ownership.owned` while a sweep writes: one writer, no planted links,
+and the temporary files a killed writer left removed before anything else.
 """
 
 from __future__ import annotations
@@ -24,42 +24,15 @@ import os
 import re
 from pathlib import Path
 
-from adaptarm.fileio import atomic_file, claim, remove_temps
+from adaptarm.fileio import atomic_file, claim
 
 #: Parquet metadata key holding the sweep's hash in every part.
 HASH_KEY = b"adaptarm.sweep_hash"
-LOCK = ".adaptarm-sweep.lock"
 _PART = re.compile(r"^(chunk|failed)-(\d+)\.parquet$")
 
 
 class SweepFolderError(ValueError):
     """A folder that cannot take this sweep (lines in ``args[0]``)."""
-
-
-@contextlib.contextmanager
-def locked(out: Path):
-    """Hold the folder's lock for the block; refused if another process holds it."""
-    try:
-        import fcntl
-    except ImportError:  # no flock (Windows): the exclusive claim still protects
-        yield
-        return
-    try:
-        fd = os.open(out / LOCK, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o666)
-    except OSError as exc:  # a planted link (no following), or no rights
-        raise SweepFolderError([f"--out {out}: cannot open its lock {out / LOCK} "
-                                f"({exc.strerror or exc}); remove it if it is not a file "
-                                "adaptarm made"]) from None
-    try:
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            raise SweepFolderError([f"--out {out}: another adaptarm sweep is writing into "
-                                    "this folder now; wait for it to finish, or use another "
-                                    "folder"]) from None
-        yield
-    finally:
-        os.close(fd)
 
 
 def read_meta(out: Path) -> dict | None:
@@ -80,40 +53,19 @@ def read_meta(out: Path) -> dict | None:
     return meta
 
 
-def foreign_entries(out: Path) -> list[str]:
-    """Entries of an unclaimed ``out`` that a new sweep must not take over.
-
-    Before ``sweep.json`` exists a sweep has written only its lock (and perhaps a
-    temporary file); anything else, parts included, is someone else's.
-    """
-    from adaptarm.fileio import is_temp
-
-    def ours(name: str) -> bool:
-        path = out / name
-        if name == LOCK or is_temp(name):
-            return True
-        return name == "parts" and path.is_dir() and not path.is_symlink() and \
-            not any(path.iterdir())
-
-    return sorted(e for e in os.listdir(out) if not ours(e))
-
-
 def claim_folder(out: Path, digest: str, meta: dict) -> None:
     """Make ``out`` this sweep's (or check it is): its ``sweep.json`` and ``parts/``.
+
+    Call it holding the folder (:func:`adaptarm.ownership.owned`, which refuses a folder
+    with other files).
 
     Raises
     ------
     SweepFolderError
-        The folder holds another sweep, a corrupt ``sweep.json``, or other files.
+        The folder holds another sweep or a corrupt ``sweep.json``.
     """
     old = read_meta(out)
     if old is None:
-        foreign = foreign_entries(out)
-        if foreign:
-            shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
-            raise SweepFolderError([f"--out {out}: holds files that are not a sweep's "
-                                    f"({shown}); allowed: a new or empty folder, or a "
-                                    "sweep's folder to resume"])
         if not claim(out / "sweep.json", json.dumps(meta, indent=1).encode()):
             old = read_meta(out)  # claimed between our look and our claim
     if old is not None and old.get("hash") != digest:
@@ -121,11 +73,6 @@ def claim_folder(out: Path, digest: str, meta: dict) -> None:
                                 f"(sha256 {old['hash'][:12]} vs {digest[:12]}); use "
                                 "another folder, or delete this one to start over"])
     (out / "parts").mkdir(exist_ok=True)
-
-
-def clean(out: Path) -> list[Path]:
-    """Remove temporary files killed writers left (call under :func:`locked`)."""
-    return [p for sub in (out, out / "parts", out / "runs") for p in remove_temps(sub)]
 
 
 def part_path(out: Path, ci: int, *, failed: bool = False) -> Path:
