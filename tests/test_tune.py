@@ -242,7 +242,7 @@ def test_cli_refuses_a_foreign_output_folder_and_prints_literally(tmp_path):
     p = tiny(tmp_path)
     r = subprocess.run([sys.executable, "-m", "adaptarm", "tune", str(p), "--out",
                         str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 2 and "holds other files" in r.stderr
+    assert r.returncode == 2 and "holds files that are not a tune's (keep.txt)" in r.stderr
     assert "Traceback" not in r.stderr and (tmp_path / "o" / "keep.txt").read_text() == "mine"
     bad = tmp_path / "markup.toml"
     bad.write_text(TINY.replace("TRIALS", "2").replace("DURATION", "0.05").replace(

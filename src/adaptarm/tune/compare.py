@@ -214,29 +214,40 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
         ``table`` (a row per family), ``per_draw`` (held-out rows), ``files``,
         ``spec``.
     """
+    from adaptarm.ownership import owned
     from adaptarm.tune.compare_out import check_compare_dir, summarize
-    from adaptarm.tune.run import tune_spec
 
     spec, fams = load_compare(path, trials=trials)
-    out = Path(out_dir)
-    check_compare_dir(out, fams)
-    totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
-    results = []
-    for k, (fam, tspec, text, base) in enumerate(fams):
-        before = sum(totals[:k])
+    with owned(out_dir, "compare", what="the comparison") as out:
+        check_compare_dir(out, fams)
+        totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
+        results = []
+        for k, fam_spec in enumerate(fams):
+            before = sum(totals[:k])
 
-        def prog(done, total, before=before, name=fam.name):
-            if progress is not None:
-                progress(before + done, sum(totals), name)
+            def prog(done, total, before=before, name=fam_spec[0].name):
+                if progress is not None:
+                    progress(before + done, sum(totals), name)
 
-        res = tune_spec(tspec, text, base, out / "families" / slug(fam.name), progress=prog,
-                        scheduler=scheduler, dask_local=dask_local)
+            results.append(_family(fam_spec, out, prog, scheduler, dask_local))
+        return summarize(spec, results, out)
+
+
+def _family(fam_spec, out: Path, progress, scheduler, dask_local) -> tuple:
+    """Tune one family in ``out/families/<slug>``, holding that folder; its twins too."""
+    from adaptarm.ownership import owned
+    from adaptarm.tune.run import tune_held
+
+    fam, tspec, text, base = fam_spec
+    with owned(out / "families" / slug(fam.name), "tune", option="family folder",
+               what="the family's study") as fdir:
+        res = tune_held(tspec, text, base, fdir, progress=progress, scheduler=scheduler,
+                        dask_local=dask_local)
         twins = None
         if res["best"] is not None and _wants_twin(fam, tspec, base, res["best"]):
-            twins = equal_period_twins(tspec, base, res, out / "families" / slug(fam.name),
-                                       scheduler=scheduler, dask_local=dask_local)
-        results.append((fam, tspec, base, res, twins))
-    return summarize(spec, results, out)
+            twins = equal_period_twins(tspec, base, res, fdir, scheduler=scheduler,
+                                       dask_local=dask_local)
+    return fam, tspec, base, res, twins
 
 
 def _wants_twin(fam, tspec, base, best) -> bool:

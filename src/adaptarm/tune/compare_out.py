@@ -13,31 +13,33 @@ from adaptarm.tune.outputs import header, markdown, write_table
 
 
 def check_compare_dir(out: Path, fams) -> None:
-    """Refuse a folder with other content or another comparison; record this one.
+    """Record this comparison in ``out`` (``compare.json``), or check it is this one.
+
+    Call it holding the folder (:func:`adaptarm.ownership.owned`, which refuses a
+    folder with other files, links, or another writer).
 
     Raises
     ------
     ValueError
-        As :func:`adaptarm.tune.study.check_out_dir`.
+        ``out`` holds a different comparison, or a ``compare.json`` that is not one.
     """
     from adaptarm.tune.study import study_hash
 
     digest = hashlib.sha256("".join(study_hash(t, b) for _, t, _, b in fams).encode()
                             ).hexdigest()
     meta = out / "compare.json"
-    if out.exists() and not out.is_dir():
-        raise ValueError([f"--out {out}: is a file; allowed: a new or a comparison's folder"])
-    if meta.is_file():
-        if json.loads(meta.read_text()).get("hash") != digest:
-            raise ValueError([f"--out {out}: holds a different comparison; use another "
-                              "folder, or delete this one"])
+    if not meta.exists():
+        write_text(meta, json.dumps({"hash": digest,
+                                     "families": [f.name for f, *_ in fams]}, indent=1))
         return
-    if out.is_dir() and any(out.iterdir()):
-        raise ValueError([f"--out {out}: exists and holds other files; allowed: a new or "
-                          "empty folder, or a comparison's folder to resume"])
-    out.mkdir(parents=True, exist_ok=True)
-    write_text(meta, json.dumps({"hash": digest,
-                                        "families": [f.name for f, *_ in fams]}, indent=1))
+    try:
+        old = json.loads(meta.read_bytes().decode("utf-8"))["hash"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError([f"--out {out}: {meta.name} is not a comparison's record ({exc}); "
+                          "allowed: a comparison's folder, or a new one"]) from None
+    if old != digest:
+        raise ValueError([f"--out {out}: holds a different comparison; use another "
+                          "folder, or delete this one"])
 
 
 def _ok_values(rows, metric):

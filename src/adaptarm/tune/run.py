@@ -16,7 +16,14 @@ from adaptarm.tune.outputs import (
     write_best,
     write_table,
 )
-from adaptarm.tune.study import Evaluator, check_out_dir, ranked, search, study_hash
+from adaptarm.tune.study import (
+    Evaluator,
+    check_out_dir,
+    drop_partial_line,
+    ranked,
+    search,
+    study_hash,
+)
 
 
 def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None = None,
@@ -61,6 +68,10 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
               progress=None, on_trial=None) -> dict:
     """Run a validated tune (``spec``, its file ``text``, its ``base`` config) into ``out``.
 
+    The folder is held for the whole tune (:func:`adaptarm.ownership.owned`): a second
+    writer is refused, naming this one; a folder with other files or links is refused;
+    what a killed tune left (its lock, temporary files, a cut last line) is cleared.
+
     Returns
     -------
     dict
@@ -72,8 +83,19 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
         sampler), ``search_s`` (the search loop, from the start) and ``search_batch_s``
         (its part in simulate_batch).
     """
+    from adaptarm.ownership import owned
+
+    with owned(out, "tune", what="the study") as held:
+        return tune_held(spec, text, base, held, scheduler=scheduler, dask_local=dask_local,
+                         progress=progress, on_trial=on_trial)
+
+
+def tune_held(spec, text: str, base, out: Path, *, scheduler=None, dask_local=None,
+              progress=None, on_trial=None) -> dict:
+    """:func:`tune_spec` in a folder this process holds (:func:`adaptarm.ownership.owned`)."""
     t_start = time.perf_counter()
     check_out_dir(out, study_hash(spec, base), text)
+    drop_partial_line(out / "evaluations.jsonl")
     evaluator = Evaluator(spec, base, out, scheduler=scheduler, dask_local=dask_local)
     try:
         found = search(spec, base, out, evaluator, progress=progress, on_trial=on_trial)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import time
 from pathlib import Path
 
@@ -78,33 +79,35 @@ def study_hash(spec, base) -> str:
 
 
 def check_out_dir(out: Path, digest: str, text: str) -> None:
-    """Refuse an output folder that holds something else; create it; record the study.
+    """Record the study in ``out`` (``tune.json``), or check it is this tune's.
+
+    Call it holding the folder (:func:`adaptarm.ownership.owned`, which refuses a
+    folder with other files, links, or another writer).
 
     Raises
     ------
     ValueError
-        When ``out`` is a file, or a folder with other content or another tune's study.
+        When ``out`` holds another tune's study, or a ``tune.json`` that is not one.
     """
-    meta = out / "tune.json"
-    if out.exists() and not out.is_dir():
-        raise ValueError([f"--out {out}: is a file; allowed: a new or a tune's folder"])
-    if meta.is_file():
-        old = json.loads(meta.read_text())
-        if old.get("hash") != digest:
-            raise ValueError([f"--out {out}: holds the study of a different tune file or "
-                              f"base config (sha256 {str(old.get('hash'))[:12]} vs "
-                              f"{digest[:12]}); use another folder, or delete this one"])
-        return
-    if out.is_dir() and any(out.iterdir()):
-        raise ValueError([f"--out {out}: exists and holds other files; allowed: a new or "
-                          "empty folder, or a tune's folder to resume"])
     from adaptarm.fileio import write_text
 
-    out.mkdir(parents=True, exist_ok=True)
-    write_text(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
+    meta = out / "tune.json"
+    if not meta.exists():
+        write_text(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
+        return
+    try:
+        old = json.loads(meta.read_bytes().decode("utf-8"))
+        old_hash = old["hash"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ValueError([f"--out {out}: {meta.name} is not a tune's record ({exc}); "
+                          "allowed: a tune's folder, or a new one"]) from None
+    if old_hash != digest:
+        raise ValueError([f"--out {out}: holds the study of a different tune file or "
+                          f"base config (sha256 {str(old_hash)[:12]} vs "
+                          f"{digest[:12]}); use another folder, or delete this one"])
 
 
-def _repair_journal(path: Path) -> None:
+def drop_partial_line(path: Path) -> None:
     """Drop a partial last line (a write cut by kill -9) so later appends stay readable."""
     if not path.is_file() or path.stat().st_size == 0:
         return
@@ -114,8 +117,25 @@ def _repair_journal(path: Path) -> None:
             f.truncate(data.rfind(b"\n") + 1)
 
 
+class FolderHeldLock:
+    """Optuna's journal lock, a no-op: the folder's lock makes this process its one writer.
+
+    :func:`adaptarm.ownership.owned` holds the tune's folder (an ``flock`` the system
+    drops when the process dies), so no other process appends to its journal. Optuna's
+    own file locks (``study.journal.lock``) outlive a ``kill -9`` and made the resume
+    wait for ever.
+    """
+
+    def acquire(self) -> bool:
+        """Nothing to take; True."""
+        return True
+
+    def release(self) -> None:
+        """Nothing to give back."""
+
+
 def open_study(spec, out: Path):
-    """The stored study in ``out`` (created when new)."""
+    """The stored study in ``out`` (created when new); call it holding the folder."""
     import optuna
 
     quiet_optuna()
@@ -126,8 +146,8 @@ def open_study(spec, out: Path):
         from optuna.storages.journal import JournalFileBackend
 
         path = out / "study.journal"
-        _repair_journal(path)
-        storage = JournalStorage(JournalFileBackend(str(path)))
+        drop_partial_line(path)
+        storage = JournalStorage(JournalFileBackend(str(path), lock_obj=FolderHeldLock()))
     return optuna.create_study(storage=storage, study_name=STUDY_NAME,
                                directions=directions(spec), load_if_exists=True)
 
@@ -224,9 +244,11 @@ class Evaluator:
 
     def log(self, phase: str, trial: int, which: str, draws: list[int]) -> None:
         """Append the record of one evaluation to the log."""
-        with open(self.out / "evaluations.jsonl", "a") as f:
-            f.write(json.dumps({"phase": phase, "trial": trial, "set": which,
-                                "draws": draws}) + "\n")
+        line = json.dumps({"phase": phase, "trial": trial, "set": which, "draws": draws})
+        fd = os.open(self.out / "evaluations.jsonl", os.O_WRONLY | os.O_APPEND | os.O_CREAT
+                     | getattr(os, "O_NOFOLLOW", 0), 0o666)
+        with os.fdopen(fd, "a") as f:
+            f.write(line + "\n")
 
     def run(self, designs: list[tuple[int, dict]], which: str, phase: str,
             extra: list[dict] | None = None) -> list[list[dict]]:
