@@ -301,7 +301,7 @@ def test_compare_end_to_end(tmp_path):
     assert list(table["family"]) == ["floor", "constant c_0", "law4"]
     assert list(table["trials"]) == [1, 3, 3]
     for f in ("compare.md", "holdout_ise.png", "equal_period.png",
-              "families/law4/best.toml", "families/constant-c_0/trials.parquet"):
+              "families/law4/best.toml", "families/constant-c-0/trials.parquet"):
         assert (out / f).is_file(), f
     per = pd.read_parquet(out / "holdout_per_draw.parquet")
     law = per[(per["family"] == "law4") & (per["kind"] == "tuned")].set_index("draw")

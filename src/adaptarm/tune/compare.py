@@ -105,18 +105,43 @@ class CompareSpec(Strict):
 
     @model_validator(mode="after")
     def _check(self):
-        names = [f.name for f in self.family]
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise ValueError(f"family: names {dup} appear twice")
+        folder_names([f.name for f in self.family])
         if self.scenarios.holdout < 1:
             raise ValueError("scenarios.holdout: a comparison needs held-out draws (>= 1)")
         return self
 
 
 def slug(name: str) -> str:
-    """A file-safe folder name for a family."""
-    return re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-").lower() or "family"
+    """A family's folder name: lower case, a-z, 0-9 and '-' only.
+
+    Every run of other characters is one '-', none at the ends: "Slotine-Li" ->
+    ``slotine-li``, "constant c_0" -> ``constant-c-0``, '.' and '..' -> ''.
+    """
+    return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
+
+
+def folder_names(names: list[str]) -> list[str]:
+    """The families' folder names (:func:`slug`), each its own and inside ``families/``.
+
+    Raises
+    ------
+    ValueError
+        One line: a name with no letter or digit (``''``, ``'.'``, ``'..'``), or two
+        names whose folders would be one (``"A B"`` and ``"a-b"``), naming both.
+    """
+    seen: dict[str, int] = {}
+    for i, name in enumerate(names):
+        folder = slug(name)
+        if not folder:
+            raise ValueError(f"family[{i}].name {name!r}: names no folder (its folder name "
+                             "keeps a-z, 0-9 and '-'); allowed: a name with a letter or digit")
+        if folder in seen:
+            j = seen[folder]
+            raise ValueError(f"family[{i}].name {name!r}: its folder families/{folder} is "
+                             f"also family[{j}]'s ({names[j]!r}); allowed: names that differ "
+                             "in their letters or digits")
+        seen[folder] = i
+    return list(seen)
 
 
 def family_specs(spec: CompareSpec, where: Path) -> list[tuple]:
