@@ -37,6 +37,8 @@ def reproduce(
 
         try:
             summary = run_reproduce(out, quick=quick, progress=progress)
+        except ValueError as exc:  # the folder: another writer, other files, a link
+            fail(exc)
         except OSError as exc:
             fail([f"--out {out}: cannot write there ({exc.strerror or exc}: "
                   f"{exc.filename or ''})"])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import Annotated
 
@@ -42,17 +43,29 @@ def run(
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("out"),
     plots: Annotated[bool, typer.Option(help="Write PNG plots.")] = True,
 ) -> None:
-    """Run one simulation; write DIR/run.nc, DIR/metrics.json and PNG plots."""
-    from adaptarm.fileio import check_output_dir, record_bytes, save_figures
+    """Run one simulation; write DIR/run.nc, DIR/metrics.json and PNG plots.
 
-    try:
-        cfg = load_config(config, scenario, set_ or [])
-        check_output_dir(out, option="--out", need_bytes=record_bytes(cfg),
-                         what="the run's full record (simulation.duration over the "
-                              "shortest sampling period)")
-    except ValueError as exc:
-        fail(exc)
+    DIR is held for the run (a second writer is refused); it must be new, empty, or a
+    run's folder (its files are replaced).
+    """
+    from adaptarm.fileio import record_bytes
+    from adaptarm.ownership import owned
+
+    with contextlib.ExitStack() as hold:
+        try:
+            cfg = load_config(config, scenario, set_ or [])
+            hold.enter_context(owned(out, "run", need_bytes=record_bytes(cfg),
+                                     what="the run's full record (simulation.duration over "
+                                          "the shortest sampling period)"))
+        except ValueError as exc:
+            fail(exc)
+        _run_into(cfg, out, plots)
+
+
+def _run_into(cfg, out: Path, plots: bool) -> None:
+    """The run of ``cfg``, its files written into ``out`` (held), its table printed."""
     import adaptarm
+    from adaptarm.fileio import save_figures
 
     with refusals("config"):
         announce_engine(cfg)

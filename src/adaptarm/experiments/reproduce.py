@@ -2,25 +2,30 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 #: Frames of the 5.1 animation, full and quick.
 FRAMES, QUICK_FRAMES = 40, 6
 
 
-def check_out_dir(out_dir) -> Path:
-    """The output folder and its ``runs/``, created; a ``ValueError`` naming ``--out``.
+@contextlib.contextmanager
+def held_out_dir(out_dir) -> Iterator[Path]:
+    """The output folder and its ``runs/``, created and held for the block.
 
-    :func:`adaptarm.outpaths.check_output_dir`'s checks (a file in the way, no rights,
-    a path that is not text), before any run, so a bad path costs nothing.
+    :func:`adaptarm.ownership.owned`'s checks (a file in the way, no rights, a path
+    that is not text, another writer, other files, a link), before any run, so a bad
+    path costs nothing; a ``ValueError`` naming ``--out``.
     """
     from adaptarm.outpaths import check_output_dir
+    from adaptarm.ownership import owned
 
-    out = check_output_dir(out_dir, option="--out", what="the reproduction")
-    check_output_dir(out / "runs", option="--out")
-    return out
+    with owned(out_dir, "reproduce", what="the reproduction") as out:
+        check_output_dir(out / "runs", option="--out")
+        yield out
 
 
 def write_metrics(results, path) -> Path:
@@ -102,8 +107,10 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
     Parameters
     ----------
     out_dir : path
-        Output folder (created). Checked before the first run: a ``ValueError``
-        naming ``--out`` if it is a file or cannot be written.
+        Output folder (created), held for the whole reproduction. Checked before the
+        first run: a ``ValueError`` naming ``--out`` if it is a file, cannot be
+        written, another command writes into it, or it holds a link or files that are
+        not a reproduction's.
     quick : bool
         The same runs and code path, shorter and lighter: every run lasts 0.6 s (just
         past t_f, so every metric is defined; the 4 s and 5 s runs too), no SVG copies
@@ -131,17 +138,23 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
         :func:`~adaptarm.experiments.verdicts.summarize`), ``claims``, ``figures``
         (name -> PNG path), ``report`` (path), ``wall_s``.
     """
-    from adaptarm.experiments.drawing import FigurePool
-    from adaptarm.experiments.paper import run_all
-    from adaptarm.experiments.report import write_html
-    from adaptarm.experiments.verdicts import claims, summarize
-
     if workers is None:
         workers = 1 if (os.cpu_count() or 1) > 1 else 0
     if not isinstance(workers, int) or isinstance(workers, bool) or workers < 0:
         raise ValueError(f"workers: {workers!r}; allowed: an integer >= 0")
     t0 = time.perf_counter()
-    out = check_out_dir(out_dir)
+    with held_out_dir(out_dir) as out:
+        return _reproduce_into(out, quick, progress, animation, workers, t0)
+
+
+def _reproduce_into(out: Path, quick: bool, progress, animation: bool, workers: int,
+                    t0: float) -> dict:
+    """:func:`reproduce`'s work in the folder it holds."""
+    from adaptarm.experiments.drawing import FigurePool
+    from adaptarm.experiments.paper import run_all
+    from adaptarm.experiments.report import write_html
+    from adaptarm.experiments.verdicts import claims, summarize
+
     gif = out / "arm_5.1.gif" if animation else None
     own = _OwnShare(out, gif, QUICK_FRAMES if quick else FRAMES)
     with FigurePool(workers) as pool:  # started now: its imports overlap the runs
