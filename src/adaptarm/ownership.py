@@ -127,7 +127,7 @@ def owned(out, command: str, *, option: str = "--out", need_bytes: float = 0,
     except ValueError as exc:
         raise FolderError([str(exc)]) from None
     where = f"{option} {out}"
-    held = _take(out, where, command)
+    held = lock_folder(out, command, option=option)
     try:
         _clear(out, where, _survey(out, where, kind))
         yield out
@@ -135,20 +135,26 @@ def owned(out, command: str, *, option: str = "--out", need_bytes: float = 0,
         held.release()
 
 
-class _Held:
+def lock_folder(out, command: str, *, option: str = "--out") -> Held:
+    """The lock of the existing folder ``out`` alone, without :func:`owned`'s checks.
+
+    Raises a :class:`FolderError` naming the holder when another process holds it.
+    """
+    return _take(Path(out), f"{option} {out}", command)
+
+
+class Held:
     """A taken lock: its descriptor, released by unlinking the file, then closing."""
 
     def __init__(self, fd: int, path: Path):
         self.fd, self.path = fd, path
 
     def release(self) -> None:
-        try:
+        """Remove the lock file (still ours), then close it: the lock is given back."""
+        with contextlib.suppress(OSError):
             if _same(self.fd, self.path):
                 os.unlink(self.path)
-        except OSError:
-            pass
-        finally:
-            os.close(self.fd)
+        os.close(self.fd)
 
 
 def _same(fd: int, path: Path) -> bool:
@@ -174,7 +180,7 @@ def _open_lock(path: Path, where: str, flags: int) -> int:
                            "to"]) from None
 
 
-def _take(out: Path, where: str, command: str) -> _Held:
+def _take(out: Path, where: str, command: str) -> Held:
     """Lock ``out/LOCK`` (flock), or refuse naming the holder; say when taking it over."""
     path = out / LOCK
     if fcntl is None:
@@ -201,12 +207,12 @@ def _take(out: Path, where: str, command: str) -> _Held:
             continue
         _took_over(where, _read_info(fd))
         _write_info(fd, command)
-        return _Held(fd, path)
+        return Held(fd, path)
     raise FolderError([f"{where}: its lock {LOCK} keeps being replaced; allowed: a folder "
                        "no other program changes"])
 
 
-def _take_exclusive(path: Path, where: str, command: str) -> _Held:
+def _take_exclusive(path: Path, where: str, command: str) -> Held:
     """Create ``path`` exclusively; a holder whose pid is gone from this host is dead."""
     for _ in range(50):
         try:
@@ -220,7 +226,7 @@ def _take_exclusive(path: Path, where: str, command: str) -> _Held:
             _took_over(where, holder)
             continue
         _write_info(fd, command)
-        return _Held(fd, path)
+        return Held(fd, path)
     raise FolderError([f"{where}: its lock {LOCK} keeps being replaced; allowed: a folder "
                        "no other program changes"])
 
