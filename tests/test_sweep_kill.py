@@ -21,8 +21,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from kill_helpers import temps
 
-from adaptarm.fileio import is_temp
 from adaptarm.metrics import TIMING
 from adaptarm.sweep import run_sweep
 
@@ -89,10 +89,6 @@ def _attempt(spec: Path, out: Path, mode: str, rng: random.Random | None):
     return proc.returncode, err
 
 
-def _temps(out: Path) -> list[Path]:
-    return [p for p in out.rglob("*") if is_temp(p)]
-
-
 @pytest.mark.slow
 def test_twenty_kills_at_random_moments_lose_and_duplicate_nothing(tmp_path):
     spec = tmp_path / "s.toml"
@@ -128,4 +124,4 @@ def test_twenty_kills_at_random_moments_lose_and_duplicate_nothing(tmp_path):
         f"chunk-{i:05d}.parquet" for i in range(RUNS)]
     assert sorted(p.name for p in (out / "runs").iterdir()) == sorted(
         f"run-{i}.nc" for i in clean["kept"])
-    assert _temps(out) == []
+    assert temps(out) == []

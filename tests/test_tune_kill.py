@@ -1,0 +1,164 @@
+"""kill -9 of ``adaptarm tune`` at thirty random instants, then the documented resume.
+
+A seeded schedule draws each kill's instant uniformly over an uninterrupted tune's
+time, so the kills land everywhere: taking the folder, the study's journal between and
+inside trials, the held-out runs, the outputs written through temporary files
+(trials.parquet, best.toml, the figures), and resumes of a finished study. The kills
+come in ten chains of three on a new folder each, every chain ended by the resume.
+Each attempt is the README's command with a relative ``--out`` (the case where
+Optuna's lock made the resume spin for ever), started as a fork of a warm process
+(tests/kill_helpers.py) so that thirty kills fit in well under a minute. After every
+kill the same command goes on (never refused, never hanging); after each chain the
+study, trials.parquet, best.toml and summary.md equal an uninterrupted tune's, and
+nothing is left: no temporary file, no lock. Then two tunes on one folder: the second
+is refused naming the first's pid, and the first's study is a lone tune's.
+"""
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from kill_helpers import ForkServer, temps
+from test_tune import study_records
+
+from adaptarm.fileio import is_temp
+from adaptarm.ownership import LOCK
+
+TUNE = """
+base = "paper-5.2-unsupervised"
+seed = 5
+trials = 16
+[set]
+"simulation.duration" = 2.0
+[[search]]
+field = "estimator.c0"
+low = 1.0
+high = 1e8
+log = true
+[[search]]
+field = "sampling.t0"
+type = "choice"
+choices = [0.0005, 0.0006]
+[scenarios]
+train = 6
+holdout = 2
+[[scenarios.random]]
+field = "robot.true_values.m1"
+dist = "uniform"
+low = 3.5
+high = 5.5
+[[objective]]
+metric = "ise"
+"""
+#: Kill instants drawn, in chains of kills on one folder each ended by a resume.
+KILLS, CHAINS = 30, 10
+OUTPUTS = ("trials.parquet", "best.toml", "summary.md")
+
+
+def _stored(out: Path) -> int:
+    if not (out / "study.journal").is_file():  # (Optuna's reader would create it)
+        return 0
+    try:
+        return len(study_records(out))
+    except Exception:  # noqa: BLE001 - no study yet (killed before it was made)
+        return 0
+
+
+def _temp_names(out: Path) -> set[str]:
+    try:
+        return {n for n in os.listdir(out) if is_temp(n)}
+    except OSError:
+        return set()
+
+
+def _writing(out: Path):
+    """True once a new temporary file is in ``out``: a file being written (kill mid-write)."""
+    before = _temp_names(out)  # a killed attempt's, which the next one removes
+    return lambda: bool(_temp_names(out) - before)
+
+
+def _leftovers(out: Path) -> list[str]:
+    return sorted(p.name for p in temps(out)) + sorted(
+        n for n in os.listdir(out) if n == LOCK or n.startswith("study.journal.lock"))
+
+
+def _same_as(out: Path, straight: Path) -> None:
+    a, b = study_records(out), study_records(straight)
+    assert len(a) == 16 and a == b  # numbers, parameters, values, records
+    pd.testing.assert_frame_equal(pd.read_parquet(out / "trials.parquet"),
+                                  pd.read_parquet(straight / "trials.parquet"))
+    for name in OUTPUTS[1:]:
+        assert (out / name).read_text() == (straight / name).read_text(), name
+    assert _leftovers(out) == []
+
+
+@pytest.mark.slow
+def test_kills_at_thirty_random_instants_then_the_resume_equals_a_straight_tune(tmp_path):
+    (tmp_path / "t.toml").write_text(TUNE)
+    server = ForkServer()
+    rng, states = random.Random(11), []
+    try:
+        code, full = server.run(["tune", "t.toml", "--out", "straight"], tmp_path,
+                                tmp_path / "straight.log")
+        assert code == 0, (tmp_path / "straight.log").read_text()
+        for chain in range(CHAINS):  # a new folder, kills on kills, then the resume
+            out, kills = f"killed-{chain}", len(states)
+            for k in range(3 * KILLS // CHAINS):  # until this chain's kills landed
+                log = tmp_path / f"{out}-{k}.log"
+                mid_write = rng.random() < 0.25  # else at a random instant
+                code, _ = server.run(["tune", "t.toml", "--out", out], tmp_path, log,
+                                     kill_after=None if mid_write else rng.uniform(0, full),
+                                     kill_when=_writing(tmp_path / out) if mid_write else None,
+                                     timeout=60)
+                assert code in (0, -signal.SIGKILL), log.read_text()  # never refused
+                assert "Traceback" not in log.read_text()
+                if code == -signal.SIGKILL and (tmp_path / out).is_dir():
+                    states.append((_stored(tmp_path / out), bool(temps(tmp_path / out))))
+                if len(states) - kills == KILLS // CHAINS:
+                    break
+            log = tmp_path / f"{out}-resume.log"
+            code, _ = server.run(["tune", "t.toml", "--out", out], tmp_path, log, timeout=60)
+            assert code == 0 and "It is taking longer" not in log.read_text(), log.read_text()
+            _same_as(tmp_path / out, tmp_path / "straight")
+    finally:
+        server.close()
+    assert len(states) == KILLS, states
+    # the kills landed mid-search, after it, and while files were being written
+    assert any(0 < n < 16 for n, _ in states) and any(n == 16 for n, _ in states), states
+    assert any(left for _, left in states), states
+    assert _leftovers(tmp_path / "straight") == []
+
+
+@pytest.mark.slow
+def test_two_tunes_on_one_folder_the_second_refused_naming_the_first(tmp_path):
+    (tmp_path / "t.toml").write_text(TUNE)
+    server = ForkServer()  # the second starts at once, while the first surely runs
+    try:
+        first = subprocess.Popen([sys.executable, "-m", "adaptarm", "tune", "t.toml", "--out",
+                                  "shared"], cwd=tmp_path, stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.PIPE, text=True)
+        log = tmp_path / "shared" / "evaluations.jsonl"
+        deadline = time.monotonic() + 120
+        while not log.is_file() and time.monotonic() < deadline:  # it holds the folder
+            time.sleep(0.01)
+        code, _ = server.run(["tune", "t.toml", "--out", "shared"], tmp_path,
+                             tmp_path / "second.log")
+        _, err = first.communicate(timeout=300)
+        lone, _ = server.run(["tune", "t.toml", "--out", "lone"], tmp_path, tmp_path / "lone.log")
+    finally:
+        server.close()
+    assert first.returncode == 0 and lone == 0, err
+    assert code == 2, (tmp_path / "second.log").read_text()
+    (line,) = [ln for ln in (tmp_path / "second.log").read_text().splitlines()
+               if ln.startswith("error:")]
+    assert line.startswith("error: --out shared: another adaptarm command is writing into "
+                           f"this folder (adaptarm tune, pid {first.pid} on host ")
+    a, b = study_records(tmp_path / "shared"), study_records(tmp_path / "lone")
+    assert len(a) == 16 and a == b
+    assert _leftovers(tmp_path / "shared") == []
