@@ -10,11 +10,12 @@ Optuna's lock made the resume spin for ever), started as a fork of a warm proces
 (tests/kill_helpers.py) so that thirty kills fit in well under a minute. After every
 kill the same command goes on (never refused, never hanging); after each chain the
 study, trials.parquet, best.toml and summary.md equal an uninterrupted tune's, and
-nothing is left: no temporary file, no lock. Then two tunes on one folder: the second
-is refused naming the first's pid, and the first's study is a lone tune's.
+nothing is left: no temporary file, no lock. The same for twelve kills of ``adaptarm
+compare`` (a root folder and family folders held inside it). Then two tunes on one
+folder: the second is refused naming the first's pid, and the first's study is a lone
+tune's.
 """
 
-import os
 import random
 import signal
 import subprocess
@@ -58,6 +59,39 @@ metric = "ise"
 """
 #: Kill instants drawn, in chains of kills on one folder each ended by a resume.
 KILLS, CHAINS = 30, 10
+COMPARE = """
+base = "paper-5.2-unsupervised"
+seed = 2
+trials = 6
+[set]
+"simulation.duration" = 1.0
+[scenarios]
+train = 3
+holdout = 2
+[[scenarios.random]]
+field = "robot.true_values.m1"
+dist = "uniform"
+low = 4.0
+high = 5.0
+[[objective]]
+metric = "ise"
+[[family]]
+name = "constant c_0"
+[[family.search]]
+field = "estimator.c0"
+low = 1.0
+high = 1e7
+log = true
+[[family]]
+name = "law4"
+base = "paper-5.2"
+set = { "sampling.law" = "law4" }
+[[family.search]]
+field = "sampling.c"
+low = 1e-6
+high = 1.0
+log = true
+"""
 OUTPUTS = ("trials.parquet", "best.toml", "summary.md")
 
 
@@ -70,11 +104,8 @@ def _stored(out: Path) -> int:
         return 0
 
 
-def _temp_names(out: Path) -> set[str]:
-    try:
-        return {n for n in os.listdir(out) if is_temp(n)}
-    except OSError:
-        return set()
+def _temp_names(out: Path) -> set[Path]:
+    return set(temps(out)) if out.is_dir() else set()
 
 
 def _writing(out: Path):
@@ -84,13 +115,42 @@ def _writing(out: Path):
 
 
 def _leftovers(out: Path) -> list[str]:
-    return sorted(p.name for p in temps(out)) + sorted(
-        n for n in os.listdir(out) if n == LOCK or n.startswith("study.journal.lock"))
+    return sorted(str(p.relative_to(out)) for p in out.rglob("*") if is_temp(p.name)
+                  or p.name == LOCK or p.name.startswith("study.journal.lock"))
 
 
-def _same_as(out: Path, straight: Path) -> None:
+def _kill_chain(server, tmp_path: Path, cmd: list[str], out: str, full: float, rng,
+                kills: int, states: list) -> None:
+    """``kills`` kills of ``adaptarm cmd --out out`` on one folder, then the resume.
+
+    Each at a random instant of ``full`` seconds, or (a quarter) the moment a new
+    temporary file appears; every attempt must exit 0 or die by the kill (never be
+    refused, never hang). ``states`` gets, after each kill, the trials stored and
+    whether temporary files were left.
+    """
+    landed = 0
+    for k in range(3 * kills):  # until this chain's kills landed
+        log = tmp_path / f"{out}-{k}.log"
+        mid_write = rng.random() < 0.25
+        code, _ = server.run([*cmd, "--out", out], tmp_path, log,
+                             kill_after=None if mid_write else rng.uniform(0, full),
+                             kill_when=_writing(tmp_path / out) if mid_write else None,
+                             timeout=60)
+        assert code in (0, -signal.SIGKILL), log.read_text()
+        assert "Traceback" not in log.read_text()
+        if code == -signal.SIGKILL and (tmp_path / out).is_dir():
+            states.append((_stored(tmp_path / out), bool(temps(tmp_path / out))))
+            landed += 1
+        if landed == kills:
+            break
+    log = tmp_path / f"{out}-resume.log"
+    code, _ = server.run([*cmd, "--out", out], tmp_path, log, timeout=60)
+    assert code == 0 and "It is taking longer" not in log.read_text(), log.read_text()
+
+
+def _same_as(out: Path, straight: Path, trials: int = 16) -> None:
     a, b = study_records(out), study_records(straight)
-    assert len(a) == 16 and a == b  # numbers, parameters, values, records
+    assert len(a) == trials and a == b  # numbers, parameters, values, records
     pd.testing.assert_frame_equal(pd.read_parquet(out / "trials.parquet"),
                                   pd.read_parquet(straight / "trials.parquet"))
     for name in OUTPUTS[1:]:
@@ -108,24 +168,9 @@ def test_kills_at_thirty_random_instants_then_the_resume_equals_a_straight_tune(
                                 tmp_path / "straight.log")
         assert code == 0, (tmp_path / "straight.log").read_text()
         for chain in range(CHAINS):  # a new folder, kills on kills, then the resume
-            out, kills = f"killed-{chain}", len(states)
-            for k in range(3 * KILLS // CHAINS):  # until this chain's kills landed
-                log = tmp_path / f"{out}-{k}.log"
-                mid_write = rng.random() < 0.25  # else at a random instant
-                code, _ = server.run(["tune", "t.toml", "--out", out], tmp_path, log,
-                                     kill_after=None if mid_write else rng.uniform(0, full),
-                                     kill_when=_writing(tmp_path / out) if mid_write else None,
-                                     timeout=60)
-                assert code in (0, -signal.SIGKILL), log.read_text()  # never refused
-                assert "Traceback" not in log.read_text()
-                if code == -signal.SIGKILL and (tmp_path / out).is_dir():
-                    states.append((_stored(tmp_path / out), bool(temps(tmp_path / out))))
-                if len(states) - kills == KILLS // CHAINS:
-                    break
-            log = tmp_path / f"{out}-resume.log"
-            code, _ = server.run(["tune", "t.toml", "--out", out], tmp_path, log, timeout=60)
-            assert code == 0 and "It is taking longer" not in log.read_text(), log.read_text()
-            _same_as(tmp_path / out, tmp_path / "straight")
+            _kill_chain(server, tmp_path, ["tune", "t.toml"], f"killed-{chain}", full, rng,
+                        KILLS // CHAINS, states)
+            _same_as(tmp_path / f"killed-{chain}", tmp_path / "straight")
     finally:
         server.close()
     assert len(states) == KILLS, states
@@ -133,6 +178,33 @@ def test_kills_at_thirty_random_instants_then_the_resume_equals_a_straight_tune(
     assert any(0 < n < 16 for n, _ in states) and any(n == 16 for n, _ in states), states
     assert any(left for _, left in states), states
     assert _leftovers(tmp_path / "straight") == []
+
+
+@pytest.mark.slow
+def test_kills_of_compare_then_the_resume_equals_a_straight_comparison(tmp_path):
+    """Twelve kills of ``adaptarm compare`` (its root and family folders nested, the
+    equal-period twins), in four chains; each resumed comparison is a straight one's."""
+    (tmp_path / "c.toml").write_text(COMPARE)
+    server = ForkServer()
+    rng, states = random.Random(5), []
+    try:
+        code, full = server.run(["compare", "c.toml", "--out", "straight"], tmp_path,
+                                tmp_path / "straight.log")
+        assert code == 0, (tmp_path / "straight.log").read_text()
+        for chain in range(4):
+            _kill_chain(server, tmp_path, ["compare", "c.toml"], f"killed-{chain}", full, rng,
+                        3, states)
+            out, straight = tmp_path / f"killed-{chain}", tmp_path / "straight"
+            for name in ("compare.parquet", "holdout_per_draw.parquet"):
+                pd.testing.assert_frame_equal(pd.read_parquet(out / name),
+                                              pd.read_parquet(straight / name))
+            assert (out / "compare.md").read_text() == (straight / "compare.md").read_text()
+            for fam in ("constant-c-0", "law4"):
+                _same_as(out / "families" / fam, straight / "families" / fam, trials=6)
+            assert _leftovers(out) == []
+    finally:
+        server.close()
+    assert len(states) == 12, states
 
 
 @pytest.mark.slow
