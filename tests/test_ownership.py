@@ -124,7 +124,7 @@ def test_a_killed_writers_lock_is_taken_over_with_a_note(tmp_path):
     assert r.exit_code == 0, r.output
     assert (f"warning: --out {out}: taken over from adaptarm run, pid {proc.pid} on host "
             f"{socket.gethostname()}, since ") in r.stderr
-    assert "which is no longer running (killed?); resuming from what it left" in r.stderr
+    assert "which is no longer running (killed?)\n" in r.stderr
     assert sorted(os.listdir(out)) == ["metrics.json", "run.nc"]
 
 

@@ -256,7 +256,8 @@ def _info(command: str) -> bytes:
 
 def _write_info(fd: int, command: str) -> None:
     os.ftruncate(fd, 0)
-    os.pwrite(fd, _info(command), 0)
+    os.lseek(fd, 0, os.SEEK_SET)
+    os.write(fd, _info(command))
 
 
 def _parse(data: bytes) -> dict | None:
@@ -270,7 +271,8 @@ def _parse(data: bytes) -> dict | None:
 def _read_info(fd: int, *, wait: bool = False) -> dict | None:
     """The holder recorded in an open lock (waiting up to 0.5 s for one starting)."""
     for _ in range(50 if wait else 1):
-        info = _parse(os.pread(fd, 4096, 0))
+        os.lseek(fd, 0, os.SEEK_SET)
+        info = _parse(os.read(fd, 4096))
         if info is not None or not wait:
             return info
         time.sleep(0.01)
@@ -304,7 +306,7 @@ def _busy_line(where: str, holder: dict | None) -> str:
 def _took_over(where: str, holder: dict | None) -> None:
     if holder is not None:
         log.warning(f"{where}: taken over from {describe(holder)}, which is no longer "
-                    "running (killed?); resuming from what it left")
+                    "running (killed?)")
 
 
 def _link_line(where: str, out: Path, names: list[str]) -> str:
