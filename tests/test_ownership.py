@@ -162,10 +162,12 @@ def test_one_policy_for_a_folder_holding_other_files(tmp_path, name):
     (out / "thesis.tex").unlink()
     other = "sweep.json" if name != "sweep" else "tune.json"
     (out / other).write_text("{}")
+    (out / "runs").mkdir()  # a reproduction's mark, and a sweep's --keep records
+    (out / ownership.KINDS[name].marks[0]).mkdir(exist_ok=True)  # even with its own mark
     r = invoke(*command(tmp_path, name, out))
     assert r.exit_code == 2 and f"--out {out}: holds a {'tune' if name == 'sweep' else 'sweep'}" \
         f"'s results ({other})" in errors(r)[0]
-    assert sorted(os.listdir(out)) == [other]
+    assert other in os.listdir(out) and LOCK not in os.listdir(out)
 
 
 @pytest.mark.parametrize("name,planted", [

@@ -78,13 +78,14 @@ class Kind:
     again: str = "to resume"
 
 
+#: The commands' folders, the most telling marks first (a sweep's has runs/ too).
 KINDS = {
     "run": Kind("a run's", ("run.nc", "metrics.json"), again="to replace its files"),
-    "reproduce": Kind("a reproduction's", ("report.html", "metrics.csv", "runs"), ("runs",),
-                      again="to replace its files"),
     "sweep": Kind("a sweep's", ("sweep.json",), ("parts", "runs")),
     "tune": Kind("a tune's", ("tune.json",), debris=("study.journal.lock*",)),
     "compare": Kind("a comparison's", ("compare.json",), ("families",)),
+    "reproduce": Kind("a reproduction's", ("report.html", "metrics.csv", "runs"), ("runs",),
+                      again="to replace its files"),
 }
 
 
@@ -343,7 +344,8 @@ def _survey(out: Path, where: str, kind: Kind) -> list[str]:
                     links.append(f"{sub}/{entry.name}")
     if links:
         raise FolderError([_link_line(where, out, links)])
-    if foreign and not marked:
+    theirs = [n for n in foreign if n not in kind.subfolders]  # another command's marks
+    if (foreign and not marked) or any(n in k.marks for k in KINDS.values() for n in theirs):
         raise FolderError([_foreign_line(where, kind, foreign)])
     if old_lock:
         _old_sweep_lock(out, where)
@@ -353,7 +355,7 @@ def _survey(out: Path, where: str, kind: Kind) -> list[str]:
 def _foreign_line(where: str, kind: Kind, foreign: list[str]) -> str:
     allowed = f"allowed: a new or empty folder, or {kind.whose} folder ({kind.again})"
     for other in KINDS.values():
-        hit = [n for n in foreign if n in other.marks]
+        hit = [n for n in foreign if n in other.marks and n not in kind.subfolders]
         if other is not kind and hit:
             return f"{where}: holds {other.whose} results ({', '.join(hit)}); {allowed}"
     shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
