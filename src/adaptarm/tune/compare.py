@@ -105,18 +105,43 @@ class CompareSpec(Strict):
 
     @model_validator(mode="after")
     def _check(self):
-        names = [f.name for f in self.family]
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise ValueError(f"family: names {dup} appear twice")
+        folder_names([f.name for f in self.family])
         if self.scenarios.holdout < 1:
             raise ValueError("scenarios.holdout: a comparison needs held-out draws (>= 1)")
         return self
 
 
 def slug(name: str) -> str:
-    """A file-safe folder name for a family."""
-    return re.sub(r"[^A-Za-z0-9._-]+", "-", name).strip("-").lower() or "family"
+    """A family's folder name: lower case, a-z, 0-9 and '-' only.
+
+    Every run of other characters is one '-', none at the ends: "Slotine-Li" ->
+    ``slotine-li``, "constant c_0" -> ``constant-c-0``, '.' and '..' -> ''.
+    """
+    return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
+
+
+def folder_names(names: list[str]) -> list[str]:
+    """The families' folder names (:func:`slug`), each its own and inside ``families/``.
+
+    Raises
+    ------
+    ValueError
+        One line: a name with no letter or digit (``''``, ``'.'``, ``'..'``), or two
+        names whose folders would be one (``"A B"`` and ``"a-b"``), naming both.
+    """
+    seen: dict[str, int] = {}
+    for i, name in enumerate(names):
+        folder = slug(name)
+        if not folder:
+            raise ValueError(f"family[{i}].name {name!r}: names no folder (its folder name "
+                             "keeps a-z, 0-9 and '-'); allowed: a name with a letter or digit")
+        if folder in seen:
+            j = seen[folder]
+            raise ValueError(f"family[{i}].name {name!r}: its folder families/{folder} is "
+                             f"also family[{j}]'s ({names[j]!r}); allowed: names that differ "
+                             "in their letters or digits")
+        seen[folder] = i
+    return list(seen)
 
 
 def family_specs(spec: CompareSpec, where: Path) -> list[tuple]:
@@ -214,29 +239,40 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
         ``table`` (a row per family), ``per_draw`` (held-out rows), ``files``,
         ``spec``.
     """
+    from adaptarm.ownership import owned
     from adaptarm.tune.compare_out import check_compare_dir, summarize
-    from adaptarm.tune.run import tune_spec
 
     spec, fams = load_compare(path, trials=trials)
-    out = Path(out_dir)
-    check_compare_dir(out, fams)
-    totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
-    results = []
-    for k, (fam, tspec, text, base) in enumerate(fams):
-        before = sum(totals[:k])
+    with owned(out_dir, "compare", what="the comparison") as out:
+        check_compare_dir(out, fams)
+        totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
+        results = []
+        for k, fam_spec in enumerate(fams):
+            before = sum(totals[:k])
 
-        def prog(done, total, before=before, name=fam.name):
-            if progress is not None:
-                progress(before + done, sum(totals), name)
+            def prog(done, total, before=before, name=fam_spec[0].name):
+                if progress is not None:
+                    progress(before + done, sum(totals), name)
 
-        res = tune_spec(tspec, text, base, out / "families" / slug(fam.name), progress=prog,
-                        scheduler=scheduler, dask_local=dask_local)
+            results.append(_family(fam_spec, out, prog, scheduler, dask_local))
+        return summarize(spec, results, out)
+
+
+def _family(fam_spec, out: Path, progress, scheduler, dask_local) -> tuple:
+    """Tune one family in ``out/families/<slug>``, holding that folder; its twins too."""
+    from adaptarm.ownership import owned
+    from adaptarm.tune.run import tune_held
+
+    fam, tspec, text, base = fam_spec
+    with owned(out / "families" / slug(fam.name), "tune", option="family folder",
+               what="the family's study") as fdir:
+        res = tune_held(tspec, text, base, fdir, progress=progress, scheduler=scheduler,
+                        dask_local=dask_local)
         twins = None
         if res["best"] is not None and _wants_twin(fam, tspec, base, res["best"]):
-            twins = equal_period_twins(tspec, base, res, out / "families" / slug(fam.name),
-                                       scheduler=scheduler, dask_local=dask_local)
-        results.append((fam, tspec, base, res, twins))
-    return summarize(spec, results, out)
+            twins = equal_period_twins(tspec, base, res, fdir, scheduler=scheduler,
+                                       dask_local=dask_local)
+    return fam, tspec, base, res, twins
 
 
 def _wants_twin(fam, tspec, base, best) -> bool:
