@@ -19,6 +19,26 @@ def _run(out: Path, env: dict) -> subprocess.CompletedProcess:
                           timeout=600)
 
 
+def _built(folder: Path) -> bool:
+    """A build has run to its end: its lock file holds the builder's pid (written once
+    it held the lock) and no process holds the lock now. The file itself stays."""
+    from adaptarm.precompile import _held, _open_lock
+
+    locks = list(folder.glob("adaptarm-compile-*.lock"))
+    if not locks:
+        return False
+    for lock in locks:
+        if lock.stat().st_size == 0:
+            return False
+        fd = _open_lock(lock)
+        try:
+            if _held(fd):
+                return False
+        finally:
+            os.close(fd)
+    return True
+
+
 @pytest.mark.slow
 def test_cold_cache_runs_interpreted_then_compiled(tmp_path):
     """An empty Numba cache: the first run is interpreted (and says why) while a detached
@@ -32,9 +52,9 @@ def test_cold_cache_runs_interpreted_then_compiled(tmp_path):
     m = json.loads((tmp_path / "a" / "metrics.json").read_text())
     assert m["engine"] == "python"
     deadline = time.monotonic() + 500
-    while list(tmp_path.glob("adaptarm-compile-*.lock")):
+    while not _built(tmp_path):
         assert time.monotonic() < deadline, "the background build did not finish"
-        time.sleep(2)
+        time.sleep(1)
     second = _run(tmp_path / "b", env)
     assert second.returncode == 0, second.stderr
     assert "background" not in second.stderr and "compiling" not in second.stderr

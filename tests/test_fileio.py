@@ -157,3 +157,45 @@ def test_a_ctrl_c_during_a_held_write_is_raised_after_it(tmp_path):
     for name in ("r.nc", "ignored.nc"):
         assert xr.load_dataset(tmp_path / name)["x"].values.tolist() == [1.0, 2.0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ignored.nc", "r.nc"]
+
+
+def test_a_netcdf_record_in_a_folder_with_a_backslash_lands_there(tmp_path):
+    """The NetCDF library reads a backslash as a folder separator: ``a\\b/run.nc`` went to
+    ``a/b/run.nc`` (or next to the folder), leaving an empty file behind. Written and read
+    through the file's descriptor, the record is where it was asked for and reads back."""
+    import numpy as np
+    import xarray as xr
+
+    from adaptarm.fileio import netcdf_name, write_netcdf
+
+    folder = tmp_path / "a\\b"
+    folder.mkdir()
+    ds = xr.Dataset({"x": ("t", np.arange(5.0))})
+    write_netcdf(ds, folder / "r\\un.nc")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a\\b"]
+    assert [p.name for p in folder.iterdir()] == ["r\\un.nc"]
+    with netcdf_name(folder / "r\\un.nc") as name, xr.open_dataset(name) as back:
+        assert np.array_equal(back["x"].values, np.arange(5.0))
+
+
+def test_without_descriptor_names_a_backslash_is_refused_naming_the_path(tmp_path,
+                                                                          monkeypatch):
+    import numpy as np
+    import pytest
+    import xarray as xr
+
+    from adaptarm import fileio
+
+    from adaptarm import outpaths
+
+    monkeypatch.setattr(outpaths, "FD_NAMES", tmp_path / "no-such")
+    folder = tmp_path / "a\\b"
+    folder.mkdir()
+    with pytest.raises(OSError, match="backslash") as caught:
+        fileio.write_netcdf(xr.Dataset({"x": ("t", np.arange(2.0))}), folder / "run.nc")
+    assert caught.value.filename == str(folder / "run.nc")
+    assert list(folder.iterdir()) == [] and sorted(tmp_path.iterdir()) == [folder]
+    with pytest.raises(ValueError, match=r"^--out .*c\\d: the NetCDF library reads a "
+                       "backslash"):
+        fileio.check_output_dir(tmp_path / "c\\d")
+    assert sorted(tmp_path.iterdir()) == [folder]

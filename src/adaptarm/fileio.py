@@ -44,8 +44,10 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from adaptarm.outpaths import (
+    FD_NAMES,
     check_output_dir,
     check_output_file,
+    netcdf_refusal,
     parse_toml,
     read_text_file,
     record_bytes,
@@ -298,7 +300,40 @@ def interrupts_held() -> Iterator[None]:
 
 def write_netcdf(dataset, target) -> Path:
     """Write an xarray Dataset as NetCDF (netCDF4) atomically, a Ctrl-C held until done."""
-    with interrupts_held(), atomic_path(target) as tmp:
-        dataset.to_netcdf(tmp, engine="netcdf4")
+    refused = netcdf_refusal(target)
+    if refused:  # before a temporary file is made, naming the file asked for
+        raise OSError(errno.EINVAL, refused, os.fspath(target))
+    with interrupts_held(), atomic_path(target) as tmp, netcdf_name(tmp) as name:
+        dataset.to_netcdf(name, engine="netcdf4")
     return Path(target)
+
+
+@contextlib.contextmanager
+def netcdf_name(path) -> Iterator[str]:
+    """A name of the existing file ``path`` that the NetCDF library reads literally.
+
+    The NetCDF-C library reads a backslash in a path as a folder separator (its Windows
+    path conversion, on every system): ``out\\x/run.nc`` would be written as
+    ``out/x/run.nc``. A path without one is yielded as it is; one with a backslash is
+    named through its open descriptor (``/proc/self/fd/N``), so the library opens this
+    very file.
+
+    Raises
+    ------
+    OSError
+        Naming ``path``: it holds a backslash and the system names no descriptors
+        (:func:`adaptarm.outpaths.netcdf_refusal`).
+    """
+    text = os.fspath(path)
+    if "\\" not in text:
+        yield text
+        return
+    refused = netcdf_refusal(text)
+    if refused:
+        raise OSError(errno.EINVAL, refused, text)
+    fd = os.open(text, os.O_RDONLY)
+    try:
+        yield str(FD_NAMES / str(fd))
+    finally:
+        os.close(fd)
 

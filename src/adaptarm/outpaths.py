@@ -118,7 +118,26 @@ def check_output_dir(path, *, option: str = "--out", need_bytes: float = 0,
                          "a folder you can write to") from None
 
 
+#: Where the system names an open file by its descriptor (Linux).
+FD_NAMES = Path("/proc/self/fd")
+
+
+def netcdf_refusal(path) -> str | None:
+    """Why the NetCDF library cannot be given ``path`` here, or None.
+
+    It reads a backslash as a folder separator; :func:`adaptarm.fileio.netcdf_name`
+    names such a file by its descriptor, which needs :data:`FD_NAMES`.
+    """
+    if "\\" in os.fspath(path) and not FD_NAMES.is_dir():
+        return ("the NetCDF library reads a backslash in a path as a folder separator; "
+                "allowed: a path without one")
+    return None
+
+
 def _check_dir(path: Path, option: str, need_bytes: float, what: str) -> Path:
+    refused = netcdf_refusal(path)
+    if refused:
+        raise ValueError(f"{option} {path}: {refused}")
     if path.exists() and not path.is_dir():
         raise ValueError(f"{option} {path}: is a file; allowed: a folder (created if "
                          "missing), e.g. a new name")

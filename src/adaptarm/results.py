@@ -264,9 +264,10 @@ class SimulationResult:
         import xarray as xr
 
         from adaptarm.config import Config, readable_errors
+        from adaptarm.fileio import netcdf_name
 
         try:
-            with xr.open_dataset(path, engine="netcdf4") as ds:
+            with netcdf_name(path) as name, xr.open_dataset(name, engine="netcdf4") as ds:
                 ds = ds.load()
         except (OSError, ValueError) as exc:
             raise ValueError(f"{path}: not a NetCDF run record ({exc})") from None

@@ -46,6 +46,10 @@ CHUNKS = 20
 CHUNK_SAMPLES = 100_000
 
 
+#: The memo of single lean runs (:class:`adaptarm.inputs.Memo`: threads may share it).
+_MEMO = None
+
+
 def chunks(config, how, progress) -> int:
     """How many calls of the loop a run is cut into (see :data:`CHUNK_SAMPLES`)."""
     if progress is not None or how.engine != "compiled":
@@ -169,8 +173,16 @@ def simulate(config, *, progress=None, lean: bool = False):
 
     check_arguments(config, progress=progress, lean=lean)
     lean = bool(lean)
+    global _MEMO
+    if _MEMO is None:
+        from adaptarm.inputs import Memo
+
+        _MEMO = Memo()
     t_start = time.perf_counter()
-    model, data, record, meta = prepare(config, lean=lean)
+    # a lean run shares the model's pieces of the run before (and copies its data) where
+    # their sections are the same: 0.1 ms of a 1 s paper run's 2 ms; a full record is
+    # made anew (a copy of a long one would cost more than making it)
+    model, data, record, meta = prepare(config, lean=lean, memo=_MEMO if lean else None)
     if config.simulation.plant == "mujoco":
         from adaptarm.plants.mujoco import MujocoPlant
 
