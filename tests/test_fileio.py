@@ -184,9 +184,7 @@ def test_without_descriptor_names_a_backslash_is_refused_naming_the_path(tmp_pat
     import pytest
     import xarray as xr
 
-    from adaptarm import fileio
-
-    from adaptarm import outpaths
+    from adaptarm import fileio, outpaths
 
     monkeypatch.setattr(outpaths, "FD_NAMES", tmp_path / "no-such")
     folder = tmp_path / "a\\b"

@@ -310,10 +310,10 @@ def write_netcdf(dataset, target) -> Path:
 
 @contextlib.contextmanager
 def netcdf_name(path) -> Iterator[str]:
-    """A name of the existing file ``path`` that the NetCDF library reads literally.
+    r"""A name of the existing file ``path`` that the NetCDF library reads literally.
 
     The NetCDF-C library reads a backslash in a path as a folder separator (its Windows
-    path conversion, on every system): ``out\\x/run.nc`` would be written as
+    path conversion, on every system): ``out\x/run.nc`` would be written as
     ``out/x/run.nc``. A path without one is yielded as it is; one with a backslash is
     named through its open descriptor (``/proc/self/fd/N``), so the library opens this
     very file.
