@@ -1,10 +1,12 @@
 """The atomic writer and the output checks (adaptarm.fileio, adaptarm.outpaths)."""
 
+import errno
 import os
 import stat
 from pathlib import Path
 
 import pytest
+from faults import full_disk, read_only, refused
 
 from adaptarm.fileio import (
     atomic_file,
@@ -157,3 +159,78 @@ def test_a_ctrl_c_during_a_held_write_is_raised_after_it(tmp_path):
     for name in ("r.nc", "ignored.nc"):
         assert xr.load_dataset(tmp_path / name)["x"].values.tolist() == [1.0, 2.0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ignored.nc", "r.nc"]
+
+
+# ------------------------------------------------------------------ the system refusing
+
+def test_a_refused_fsync_names_the_target_keeps_the_old_file_and_no_temp(tmp_path,
+                                                                        monkeypatch):
+
+    target = tmp_path / "m.json"
+    target.write_text("old")
+    full_disk(monkeypatch)
+    with pytest.raises(OSError) as exc:
+        write_json(target, {"a": 1})
+    assert exc.value.errno == errno.ENOSPC and exc.value.filename == str(target)
+    assert target.read_text() == "old" and os.listdir(tmp_path) == ["m.json"]
+
+
+def test_a_read_only_folder_names_the_target(tmp_path):
+
+    (tmp_path / "t.txt").write_text("old")
+    with read_only(tmp_path) as ro, pytest.raises(OSError) as exc:
+        write_text(tmp_path / "t.txt", "new")
+    assert ro.how in ("chmod", "stub")
+    assert exc.value.errno in (errno.EROFS, errno.EACCES)
+    assert exc.value.filename == str(tmp_path / "t.txt")  # not the temporary name
+    assert (tmp_path / "t.txt").read_text() == "old" and os.listdir(tmp_path) == ["t.txt"]
+
+
+def test_a_failed_netcdf_write_is_an_oserror_naming_the_record(tmp_path, monkeypatch):
+    """The NetCDF library's ``RuntimeError: NetCDF: HDF error`` on a full disk."""
+    import xarray as xr
+
+    from adaptarm.fileio import describe, write_netcdf
+
+    (tmp_path / "run.nc").write_bytes(b"the earlier record")
+    full_disk(monkeypatch)
+    with pytest.raises(OSError) as exc:
+        write_netcdf(xr.Dataset({"x": ("t", [1.0])}), tmp_path / "run.nc")
+    assert exc.value.filename == str(tmp_path / "run.nc")
+    assert "the NetCDF library could not write it (NetCDF: HDF error; " in describe(exc.value)
+    assert "free there" in str(exc.value)
+    assert (tmp_path / "run.nc").read_bytes() == b"the earlier record"
+    assert os.listdir(tmp_path) == ["run.nc"]
+
+
+def test_describe_says_what_an_errno_means():
+    from adaptarm.fileio import describe
+
+    assert describe(refused(errno.ENOSPC)) == "No space left on device: the disk is full"
+    assert describe(refused(errno.EROFS)) == \
+        "Read-only file system: the file system is read-only"
+    assert describe(refused(errno.EPIPE)) == "Broken pipe: the reader went away"
+    assert describe(OSError("pyarrow: no room")) == "pyarrow: no room"
+
+
+def test_claim_without_hard_links_leaves_nothing_half_written(tmp_path, monkeypatch):
+    from adaptarm.fileio import claim
+
+    def no_links(*a, **k):
+        raise refused(errno.EPERM)
+
+    monkeypatch.setattr(os, "link", no_links)
+    real = os.fsync
+    calls = []
+
+    def fsync(fd):  # the temporary copy syncs; the file made in place does not
+        calls.append(fd)
+        if len(calls) > 1:
+            raise refused(errno.ENOSPC)
+        return real(fd)
+
+    monkeypatch.setattr(os, "fsync", fsync)
+    with pytest.raises(OSError) as exc:
+        claim(tmp_path / "sweep.json", b"{}")
+    assert exc.value.filename == str(tmp_path / "sweep.json")
+    assert os.listdir(tmp_path) == []

@@ -25,6 +25,13 @@ Example, for any library that writes to a path or to a file object::
 
 A NetCDF record goes through :func:`write_netcdf`, which is ``atomic_path`` with a
 Ctrl-C held until the file is complete (:func:`interrupts_held`).
+
+**When the system refuses** (a full disk, a read-only folder, no permission): the
+writers raise :class:`OSError` naming the target (never the temporary name, never no
+name at all: ``os.fsync`` and a buffered ``write`` give none), the temporary file is
+removed and the file there before, if any, is untouched. The NetCDF library's failed
+write (``RuntimeError: NetCDF: HDF error``) is such an ``OSError`` too.
+:func:`describe` says what an errno means, in words.
 """
 
 from __future__ import annotations
@@ -35,6 +42,7 @@ import json
 import math
 import os
 import re
+import shutil
 import signal
 import tempfile
 import threading
@@ -50,8 +58,9 @@ from adaptarm.outpaths import (
 )
 
 __all__ = ["atomic_file", "atomic_path", "check_output_dir", "check_output_file", "claim",
-           "is_temp", "parse_toml", "read_text_file", "record_bytes", "remove_temps",
-           "save_figures", "write_bytes", "write_json", "write_text"]
+           "describe", "is_temp", "parse_toml", "read_text_file", "record_bytes",
+           "remove_temps", "save_figures", "write_bytes", "write_json", "write_netcdf",
+           "write_text"]
 
 _TEMP = re.compile(r"^\..+\.[a-z0-9_]{8}\.tmp(\.[^.]*)?$")
 
@@ -82,17 +91,22 @@ def atomic_path(target, *, mode: int | None = None) -> Iterator[Path]:
     Path
     """
     target = Path(target)
-    fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
-                                dir=target.parent)
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
+                                    dir=target.parent)
+    except OSError as exc:
+        raise naming(exc, target) from exc
     os.close(fd)
     tmp = Path(name)
     try:
         yield tmp
         os.chmod(tmp, 0o666 & ~_umask() if mode is None else mode)
         os.replace(tmp, target)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise naming(exc, target) from exc
         raise
 
 
@@ -125,6 +139,38 @@ def atomic_file(target, mode: str = "wb", *, encoding: str | None = None) -> Ite
             yield f
             f.flush()
             os.fsync(f.fileno())
+
+
+#: What an errno means for the one writing, beyond the system's own words.
+_MEANING = {errno.ENOSPC: "the disk is full", errno.EDQUOT: "the disk quota is used up",
+            errno.EROFS: "the file system is read-only", errno.EACCES: "no permission",
+            errno.EPERM: "no permission", errno.EPIPE: "the reader went away",
+            errno.EFBIG: "over a file size limit", errno.EBADF: "it is closed"}
+
+
+def describe(exc: OSError) -> str:
+    """An ``OSError``'s reason in words: the system's, and what it means (one line).
+
+    ``describe(OSError(errno.ENOSPC, "No space left on device"))`` is ``"No space left
+    on device: the disk is full"``; an error without an errno gives its message.
+    """
+    reason = exc.strerror or (str(exc.args[0]) if exc.args else "") or type(exc).__name__
+    meaning = _MEANING.get(exc.errno)
+    return f"{reason}: {meaning}" if meaning and meaning not in reason else reason
+
+
+def naming(exc: OSError, target) -> OSError:
+    """``exc`` as an ``OSError`` that names ``target``, where it named no file or a temporary one.
+
+    A failure on :func:`atomic_path`'s temporary file (``os.fsync``, a buffered write:
+    no file name; ``mkstemp``: the temporary name) is a failure to write ``target``.
+    The result has ``exc``'s errno (so its subclass: ``PermissionError``, ...).
+    """
+    name = exc.filename
+    if name is not None and not (is_temp(os.fsdecode(name)) or Path(os.fsdecode(name)) ==
+                                 Path(target).parent):
+        return exc
+    return OSError(exc.errno, exc.strerror or str(exc) or type(exc).__name__, str(target))
 
 
 def write_bytes(target, data: bytes) -> Path:
@@ -172,6 +218,13 @@ def claim(target, data: bytes) -> bool:
         True if this call created ``target``; False if it already existed.
     """
     target = Path(target)
+    try:
+        return _claim(target, data)
+    except OSError as exc:
+        raise naming(exc, target) from exc
+
+
+def _claim(target: Path, data: bytes) -> bool:
     fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=f".tmp{target.suffix}",
                                 dir=target.parent)
     try:
@@ -193,8 +246,15 @@ def claim(target, data: bytes) -> bool:
                           | getattr(os, "O_NOFOLLOW", 0), 0o666)
         except FileExistsError:
             return False
-        with os.fdopen(out, "wb") as f:
-            f.write(data)
+        try:
+            with os.fdopen(out, "wb") as f:
+                f.write(data)
+                f.flush()
+                os.fsync(f.fileno())
+        except BaseException:  # complete or not at all: a part is not left there
+            with contextlib.suppress(OSError):
+                os.unlink(target)
+            raise
         return True
     finally:
         with contextlib.suppress(OSError):
@@ -288,8 +348,33 @@ def interrupts_held() -> Iterator[None]:
 
 
 def write_netcdf(dataset, target) -> Path:
-    """Write an xarray Dataset as NetCDF (netCDF4) atomically, a Ctrl-C held until done."""
+    """Write an xarray Dataset as NetCDF (netCDF4) atomically, a Ctrl-C held until done.
+
+    Raises
+    ------
+    OSError
+        Naming ``target``: the system refused, or the NetCDF library failed to write
+        (its ``RuntimeError``, e.g. ``NetCDF: HDF error`` on a full disk: the free space
+        left there is in the message). The file there before, if any, is untouched.
+    """
     with interrupts_held(), atomic_path(target) as tmp:
-        dataset.to_netcdf(tmp, engine="netcdf4")
+        try:
+            dataset.to_netcdf(tmp, engine="netcdf4")
+        except RuntimeError as exc:  # the library's failed write: an OSError of ours
+            raise _library_failure(exc, target) from exc
     return Path(target)
+
+
+def _library_failure(exc: RuntimeError, target) -> OSError:
+    first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+    try:
+        free = shutil.disk_usage(Path(target).parent).free
+    except OSError:
+        return OSError(errno.EIO, f"the NetCDF library could not write it ({first})",
+                       str(target))
+    full = free < 2**20
+    shown = f"{free / 2**10:.0f} KiB" if free < 2**30 else f"{free / 2**30:.3g} GiB"
+    return OSError(errno.ENOSPC if full else errno.EIO,
+                   f"the NetCDF library could not write it ({first}; {shown} free there"
+                   + ("; the disk is full)" if full else ")"), str(target))
 
