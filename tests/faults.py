@@ -39,9 +39,9 @@ class Switch:
         return self.active
 
 
-def full_disk(monkeypatch, switch: Switch | None = None) -> Switch:
-    """``os.fsync`` and NetCDF writes refused with ENOSPC while ``switch`` is on (default:
-    from the start)."""
+def full_disk(monkeypatch, switch: Switch | None = None, *, netcdf: bool = True) -> Switch:
+    """``os.fsync`` (and with ``netcdf`` the NetCDF library's writes) refused with ENOSPC
+    while ``switch`` is on (default: from the start)."""
     import xarray as xr
 
     switch = Switch(active=True) if switch is None else switch
@@ -59,7 +59,8 @@ def full_disk(monkeypatch, switch: Switch | None = None) -> Switch:
         return real_netcdf(self, path, *args, **kwargs)
 
     monkeypatch.setattr(os, "fsync", fsync)
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", to_netcdf)
+    if netcdf:
+        monkeypatch.setattr(xr.Dataset, "to_netcdf", to_netcdf)
     return switch
 
 

@@ -4,9 +4,14 @@ Commands: reproduce, run, laws, animate, sweep, sweep-plot, scenarios, config sh
 config params; ``adaptarm --version``.
 
 Exit status: 0 success; 2 invalid input (one line per problem naming the field, option
-or path; no traceback); 3 the run stopped early (diverged), its record still written;
-4 a sweep finished but some of its chunks failed (their rows in metrics.parquet say
-why; rerun the same command to retry them); 130 interrupted (Ctrl-C).
+or path; no traceback), or the system refused a write (a full disk, a read-only
+folder, no permission: one line naming the file, the reason and what was kept; what
+was written before is untouched), or standard output refused the report (closed,
+full, a reader gone: one line on standard error; the work and its files are done);
+3 the run stopped early (diverged), its record still written; 4 a sweep finished but
+some of its chunks failed (their rows in metrics.parquet say why; rerun the same
+command to retry them); 130 interrupted (Ctrl-C). A closed or full standard error
+changes nothing but what is said (nothing).
 
 Layout: one module per command group, each with ``register(app)``; a new group is one
 more name in :data:`COMMAND_MODULES`. Everything a command prints goes through
@@ -16,6 +21,7 @@ output path is checked before the work by :mod:`adaptarm.fileio`.
 
 from __future__ import annotations
 
+import sys
 from contextlib import contextmanager
 from importlib import import_module
 from typing import Annotated
@@ -58,6 +64,41 @@ class _Group(TyperGroup):
     def invoke(self, ctx):  # noqa: D102 - click's
         with _literal_errors():
             return super().invoke(ctx)
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True,
+             **extra):
+        """Click's ``main`` with the standard streams guarded (:mod:`adaptarm.cli.streams`).
+
+        A closed, full or broken standard stream never crashes a command, and an
+        ``OSError`` no command caught (the last line of defence) is one error line.
+        """
+        from adaptarm.cli.streams import guarded, settle
+
+        with guarded() as pair:
+            try:
+                result = super().main(args, prog_name, complete_var, standalone_mode,
+                                      **extra)
+                if not standalone_mode:
+                    return result
+                code = 0
+            except SystemExit as exc:
+                code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None
+                                                                   else 1)
+            except OSError as exc:
+                code = _unexpected(exc)
+            code = settle(pair, code)
+        sys.exit(code)
+
+
+def _unexpected(exc: OSError) -> int:
+    """One line for an ``OSError`` that reached the command group; exit status 2."""
+    from adaptarm.cli.output import say
+    from adaptarm.fileio import describe
+
+    where = f"{exc.filename}: " if exc.filename else ""
+    say(("error: ", "bold red"), f"{where}{describe(exc)} (the work stopped there; the "
+        "files written before are kept)", stderr=True)
+    return 2
 
 
 app = typer.Typer(cls=_Group, add_completion=False, no_args_is_help=True,

@@ -8,7 +8,9 @@ characters (ESC, the other C0 and C1 controls, DEL, bidirectional overrides) sho
 ``\xNN`` / ``\uNNNN`` escapes instead of acting on the terminal.
 
 A command module uses :func:`say`, :func:`warn`, :func:`fail`, :func:`table`,
-:func:`show` and :func:`progress_bar`; nothing else prints.
+:func:`show` and :func:`progress_bar`; nothing else prints. A write the system refuses
+(a full disk, a read-only folder) is one line by :func:`os_line` (or
+:func:`os_refusals`): the option, the file, the reason in words, what was kept.
 """
 
 from __future__ import annotations
@@ -31,10 +33,22 @@ _CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u200b-\u200f\u2028-\u202e"
                       "\u2060-\u2069\ufeff]")
 _CONTROL_OR_NEWLINE = re.compile(_CONTROL.pattern[:-1] + "\n\t]")
 
+
+
+def _terminal(stream) -> bool:
+    """Whether ``stream`` is a terminal (False when closed: None, or refusing)."""
+    try:
+        return stream is not None and bool(stream.isatty())
+    except (OSError, ValueError):
+        return False
+
+
 # Off a terminal Rich would wrap at 80 columns and cut numbers in tables: use 120.
-out = Console(width=None if sys.stdout.isatty() else 120, emoji=False, markup=False,
+# Both write to sys.stdout and sys.stderr as they are at the time (guarded while a
+# command runs: adaptarm.cli.streams).
+out = Console(width=None if _terminal(sys.stdout) else 120, emoji=False, markup=False,
               highlight=False)
-err = Console(stderr=True, width=None if sys.stderr.isatty() else 120, emoji=False,
+err = Console(stderr=True, width=None if _terminal(sys.stderr) else 120, emoji=False,
               markup=False, highlight=False)
 
 
@@ -106,6 +120,28 @@ def problem_lines(problems) -> list[str]:
     if isinstance(problems, str):
         return [problems]
     return [str(p) for p in problems] or ["invalid input"]
+
+
+def os_line(exc: OSError, where: str, kept: str) -> str:
+    """One line for a write the system refused: where, the file, why, and what was kept.
+
+    ``os_line(exc, "--out o", "the trials already stored are kept")`` reads ``--out o:
+    cannot write o/study.journal (No space left on device: the disk is full); the
+    trials already stored are kept``.
+    """
+    from adaptarm.fileio import describe
+
+    name = f" {exc.filename}" if exc.filename else ""
+    return f"{where}: cannot write{name} ({describe(exc)}); {kept}"
+
+
+@contextmanager
+def os_refusals(where: str, kept: str) -> Iterator[None]:
+    """Turn an ``OSError`` of the block into :func:`os_line`'s one line (exit 2)."""
+    try:
+        yield
+    except OSError as exc:
+        fail([os_line(exc, where, kept)])
 
 
 def fail(problems, *, code: int = 2) -> NoReturn:

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from adaptarm.cli.output import fail, progress_bar, say, show, table
+from adaptarm.cli.output import fail, os_line, progress_bar, say, show, table
 
 KEY_RUNS = ("5.1-unsupervised", "5.1-supervised-text", "5.1-craig", "5.1-slotine-li",
             "5.2-unsupervised", "5.2-fixed-period", "5.2-adaptive", "5.2-lambda")
@@ -38,8 +38,8 @@ def reproduce(
         try:
             summary = run_reproduce(out, quick=quick, progress=progress)
         except OSError as exc:
-            fail([f"--out {out}: cannot write there ({exc.strerror or exc}: "
-                  f"{exc.filename or ''})"])
+            fail([os_line(exc, f"--out {out}", "the files written before it are kept, "
+                          "whole (every file is written atomically)")])
     show(table("The paper's claims (details in report.html)", ("claim", "verdict"),
                ((c["claim"], c["verdict"]) for c in summary["claims"])))
     res = summary["results"]

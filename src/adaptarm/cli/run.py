@@ -8,7 +8,16 @@ from typing import Annotated
 import typer
 
 from adaptarm.cli.common import DEFAULT_SCENARIO, ConfigArg, SetOption, load_config
-from adaptarm.cli.output import fail, progress_bar, refusals, say, show, table, warn
+from adaptarm.cli.output import (
+    fail,
+    os_line,
+    progress_bar,
+    refusals,
+    say,
+    show,
+    table,
+    warn,
+)
 
 METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
                  "final_param_error", "plant_steps_per_sample", "plant_error_max",
@@ -61,13 +70,16 @@ def run(
     try:
         result.save(out, plots=False)
     except OSError as exc:
-        fail([f"--out {out}: cannot write the record ({exc.strerror or exc})"])
-    plotted = ""
+        fail([os_line(exc, f"--out {out}", _kept_of_record(exc, out))])
+    plotted, refused = "", None
     if plots:
         try:
             save_figures(result.plot(), out, dpi=110)
             plotted = " and plots"
-        except (ValueError, RuntimeError, OSError) as exc:  # the record is safe already
+        except OSError as exc:  # the record is safe already: said after the table
+            refused = os_line(exc, f"--out {out}", f"{out / 'run.nc'} and "
+                              f"{out / 'metrics.json'} are written; the plots are not all")
+        except (ValueError, RuntimeError) as exc:
             warn(f"plots not drawn: {type(exc).__name__}: {exc}")
     m = result.metrics
     rows = [(key, f"{m[key]:.6g}" if isinstance(m[key], float) else m[key],
@@ -76,9 +88,20 @@ def run(
                right=("value",)))
     for line in result.warnings:
         warn(line)
+    if refused is not None:
+        fail([refused], code=3 if result.status != "ok" else 2)
     say(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}{plotted}")
     if result.status != "ok":
         raise typer.Exit(code=3)
+
+
+def _kept_of_record(exc: OSError, out: Path) -> str:
+    """What a refused write of the record leaves in ``out`` (the files there were whole)."""
+    if exc.filename is not None and Path(exc.filename).name == "metrics.json":
+        return (f"{out / 'run.nc'} is this run's record; {out / 'metrics.json'} is not "
+                "written (one there is an earlier run's, untouched)")
+    return ("nothing of this run is written; the files there before, if any, are "
+            "untouched")
 
 
 def laws(
@@ -123,7 +146,8 @@ def laws(
             with atomic_file(csv, "w") as f:  # headers with units, as metrics.csv's
                 pd.DataFrame(rows).rename(columns=header).to_csv(f, index=False)
         except OSError as exc:
-            fail([f"--csv {csv}: cannot write it ({exc.strerror or exc})"])
+            fail([os_line(exc, f"--csv {csv}", "the file there before, if any, is "
+                          "untouched")])
         say(f"wrote {csv}")
 
 
@@ -161,7 +185,7 @@ def animate(
         with refusals("RUNS"):
             draw(loaded, out, frames=frames, still=still)  # written atomically
     except OSError as exc:
-        fail([f"--out {out}: cannot write it ({exc.strerror or exc})"])
+        fail([os_line(exc, f"--out {out}", "the file there before, if any, is untouched")])
     say(f"wrote {out}")
 
 

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from adaptarm.cli.output import fail, progress_bar, say, show, table, warn
+from adaptarm.cli.output import fail, os_line, progress_bar, say, show, table, warn
 
 #: Exit status of a sweep that finished with failed chunks.
 EXIT_FAILED_CHUNKS = 4
@@ -102,9 +102,8 @@ def sweep(
             except ValueError as exc:
                 fail(exc)
             except OSError as exc:  # the disk filled up, a folder vanished: what landed stays
-                fail([f"--out {out}: cannot write {exc.filename or 'there'} "
-                      f"({exc.strerror or exc}); the chunks already written are kept: "
-                      "rerun to resume"])
+                fail([os_line(exc, f"--out {out}", "the chunks already written are kept: "
+                              "rerun the same command to resume")])
     except KeyboardInterrupt:
         warn(f"interrupted: the chunks already written to {out} are kept; rerun the same "
              "command to resume")
@@ -160,7 +159,8 @@ def sweep_plot(
     except ValueError as exc:
         fail(exc)
     except OSError as exc:
-        fail([f"DIR {out}: cannot write the figures ({exc.strerror or exc})"])
+        fail([os_line(exc, f"DIR {out}", "the sweep's tables and the figures written "
+                      "before are untouched")])
     for p in paths:
         say(f"wrote {p}")
 

@@ -7,10 +7,12 @@ from typing import Annotated
 
 import typer
 
-from adaptarm.cli.output import fail, progress_bar, say, show, table, warn
+from adaptarm.cli.output import fail, os_line, progress_bar, say, show, table, warn
 
 _SCHEDULER = typer.Option(help="Address of a running Dask scheduler, tcp://HOST:PORT.")
 _LOCAL = typer.Option(min=1, max=256, help="Start a local Dask cluster of N workers.")
+#: What a refused write in a study's folder leaves there.
+KEPT = "the trials already stored there are kept: rerun the same command to resume"
 
 
 def tune(
@@ -45,6 +47,8 @@ def tune(
                             progress=update, on_trial=on_trial)
         except ValueError as exc:
             fail(exc)
+        except OSError as exc:  # a full disk, a folder made read-only: the study stays
+            fail([os_line(exc, f"--out {out}", KEPT)])
     best = res["best"]
     title = (f"best trial {best.number} of {res['n_trials']} ({res['n_feasible']} feasible)"
              if best is not None else f"no feasible trial among {res['n_trials']}")
@@ -85,6 +89,9 @@ def compare(
                               dask_local=dask_local, progress=progress)
         except ValueError as exc:
             fail(exc)
+        except OSError as exc:  # a full disk, a folder made read-only: the studies stay
+            fail([os_line(exc, f"--out {out}", "the families' trials already stored are "
+                          "kept: rerun the same command to resume")])
     o = spec.objective[0]
     titles = [f"families tuned with {spec.trials} trials x {spec.scenarios.train} training "
               f"draws; {o.label} on {spec.scenarios.holdout} held-out draws",

@@ -104,32 +104,37 @@ def check_out_dir(out: Path, digest: str, text: str) -> None:
     write_text(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
 
 
-def _repair_journal(path: Path) -> None:
-    """Drop a partial last line (a write cut by kill -9) so later appends stay readable."""
-    if not path.is_file() or path.stat().st_size == 0:
-        return
-    data = path.read_bytes()
-    if not data.endswith(b"\n"):
-        with open(path, "r+b") as f:
-            f.truncate(data.rfind(b"\n") + 1)
-
-
 def open_study(spec, out: Path):
-    """The stored study in ``out`` (created when new)."""
+    """The stored study in ``out`` (created when new).
+
+    Raises
+    ------
+    ValueError
+        One line naming ``--out`` and the file, when it is not a study Optuna can read
+        (garbage in ``study.journal`` or ``study.db``). An ``OSError`` passes.
+    """
     import optuna
 
     quiet_optuna()
-    if spec.storage == "sqlite":
-        storage = f"sqlite:///{(out / 'study.db').resolve()}"
-    else:
-        from optuna.storages import JournalStorage
-        from optuna.storages.journal import JournalFileBackend
+    path = out / ("study.db" if spec.storage == "sqlite" else "study.journal")
+    try:
+        if spec.storage == "sqlite":
+            storage = f"sqlite:///{path.resolve()}"
+        else:
+            from optuna.storages import JournalStorage
 
-        path = out / "study.journal"
-        _repair_journal(path)
-        storage = JournalStorage(JournalFileBackend(str(path)))
-    return optuna.create_study(storage=storage, study_name=STUDY_NAME,
-                               directions=directions(spec), load_if_exists=True)
+            from adaptarm.tune.folder import journal_backend
+
+            storage = JournalStorage(journal_backend(path))
+        return optuna.create_study(storage=storage, study_name=STUDY_NAME,
+                                   directions=directions(spec), load_if_exists=True)
+    except OSError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - whatever the storage makes of garbage
+        first = (str(exc).strip().splitlines() or [""])[0][:120]
+        raise ValueError([f"--out {out}: {path} is not a study Optuna can read "
+                          f"({type(exc).__name__}: {first}); use another folder, or delete "
+                          "that file to start the study over"]) from None
 
 
 def ask_batch(spec, history: list, start: int, stop: int) -> list[dict]:
@@ -224,9 +229,15 @@ class Evaluator:
 
     def log(self, phase: str, trial: int, which: str, draws: list[int]) -> None:
         """Append the record of one evaluation to the log."""
-        with open(self.out / "evaluations.jsonl", "a") as f:
-            f.write(json.dumps({"phase": phase, "trial": trial, "set": which,
-                                "draws": draws}) + "\n")
+        from adaptarm.fileio import naming
+
+        path = self.out / "evaluations.jsonl"
+        try:
+            with open(path, "a") as f:
+                f.write(json.dumps({"phase": phase, "trial": trial, "set": which,
+                                    "draws": draws}) + "\n")
+        except OSError as exc:
+            raise naming(exc, path) from exc
 
     def run(self, designs: list[tuple[int, dict]], which: str, phase: str,
             extra: list[dict] | None = None) -> list[list[dict]]:

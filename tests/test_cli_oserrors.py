@@ -1,0 +1,350 @@
+"""The system refusing, at the command line: a full disk, a read-only folder, standard
+streams closed, full or broken. Each is one line (exit 2) naming the path, the reason
+and what was kept; nothing written before is damaged; never a traceback."""
+
+import io
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from faults import Switch, full_disk, read_only
+from typer.testing import CliRunner
+
+import adaptarm
+from adaptarm.cli import app
+from adaptarm.fileio import is_temp
+
+SHORT = ["--set", "simulation.duration=0.02"]
+SRC = str(Path(adaptarm.__file__).resolve().parents[1])
+
+
+def invoke(*args):
+    r = CliRunner().invoke(app, [str(a) for a in args])
+    assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
+    assert "Traceback" not in r.output
+    return r
+
+
+def errors(r) -> list[str]:
+    return [line for line in r.stderr.splitlines() if line.startswith("error:")]
+
+
+def no_temps(folder: Path) -> bool:
+    return not any(is_temp(p) for p in folder.rglob("*"))
+
+
+def earlier_run(out: Path) -> dict:
+    """A folder holding an earlier run's files, to see that nothing of them is damaged."""
+    out.mkdir(parents=True, exist_ok=True)
+    files = {"run.nc": b"the earlier record", "metrics.json": b'{"ise": 1.0}'}
+    for name, data in files.items():
+        (out / name).write_bytes(data)
+    return files
+
+
+# ------------------------------------------------------------------ run
+
+def test_run_on_a_full_disk_at_the_record_is_one_line_and_the_folder_intact(tmp_path,
+                                                                         monkeypatch):
+    out = tmp_path / "o"
+    before = earlier_run(out)
+    full_disk(monkeypatch)
+    r = invoke("run", "--scenario", "paper-5.2", *SHORT, "--out", out, "--no-plots")
+    assert r.exit_code == 2, r.output
+    (line,) = errors(r)
+    assert line.startswith(f"error: --out {out}: cannot write {out / 'run.nc'} (the NetCDF "
+                           "library could not write it (NetCDF: HDF error; ")
+    assert line.endswith("); nothing of this run is written; the files there before, if "
+                         "any, are untouched")
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_run_on_a_full_disk_at_the_metrics_says_the_record_is_written(tmp_path, monkeypatch):
+    out = tmp_path / "o"
+    earlier_run(out)
+    switch = Switch()
+    real = adaptarm.SimulationResult.to_dataset
+
+    def then_full(self):  # the record is written, the disk is full after it
+        ds = real(self)
+        switch.on()
+        return ds
+
+    monkeypatch.setattr(adaptarm.SimulationResult, "to_dataset", then_full)
+    full_disk(monkeypatch, switch, netcdf=False)
+    r = invoke("run", "--scenario", "paper-5.2", *SHORT, "--out", out, "--no-plots")
+    assert r.exit_code == 2, r.output
+    assert errors(r) == [f"error: --out {out}: cannot write {out / 'metrics.json'} (No space "
+                         "left on device: the disk is full); "
+                         f"{out / 'run.nc'} is this run's record; {out / 'metrics.json'} is "
+                         "not written (one there is an earlier run's, untouched)"]
+    assert (out / "metrics.json").read_bytes() == b'{"ise": 1.0}'
+    assert adaptarm.SimulationResult.load(out / "run.nc").metrics["n_samples"] > 10
+    assert no_temps(out)
+
+
+def test_run_whose_plots_meet_a_full_disk_shows_its_table_then_one_line(tmp_path,
+                                                                        monkeypatch):
+    out = tmp_path / "o"
+    switch = Switch()
+    import adaptarm.fileio as fileio
+
+    real = fileio.save_figures
+
+    def full_for_plots(*a, **k):
+        switch.on()
+        return real(*a, **k)
+
+    monkeypatch.setattr(fileio, "save_figures", full_for_plots)
+    full_disk(monkeypatch, switch)
+    r = invoke("run", "--scenario", "paper-5.2", *SHORT, "--out", out)
+    assert r.exit_code == 2, r.output
+    assert "paper-5.2: ok" in r.stdout  # the result is shown
+    (line,) = errors(r)
+    assert line.startswith(f"error: --out {out}: cannot write {out}/") and ".png (No space" \
+        in line and line.endswith(f"{out / 'run.nc'} and {out / 'metrics.json'} are written; "
+                                  "the plots are not all")
+    assert json.loads((out / "metrics.json").read_text())["status"] == "ok"
+    assert no_temps(out)
+
+
+def test_laws_csv_into_a_folder_made_read_only_mid_work(tmp_path, monkeypatch):
+    import adaptarm.experiments.laws as laws
+
+    (tmp_path / "ro").mkdir()
+    csv = tmp_path / "ro" / "laws.csv"
+    csv.write_text("the earlier table")
+    real = laws.compare_laws
+    with read_only(tmp_path / "ro", Switch()) as ro:
+        def then_read_only(*a, **k):
+            rows = real(*a, **k)
+            ro.on()
+            return rows
+
+        monkeypatch.setattr(laws, "compare_laws", then_read_only)
+        r = invoke("laws", *SHORT, "--set", "simulation.duration=0.003", "--csv", csv)
+    assert r.exit_code == 2, r.output
+    (line,) = errors(r)
+    reason = "Read-only file system" if ro.how == "stub" else "Permission denied"
+    assert line.startswith(f"error: --csv {csv}: cannot write {csv} ({reason}")
+    assert line.endswith("; the file there before, if any, is untouched")
+    assert csv.read_text() == "the earlier table" and no_temps(tmp_path)
+
+
+# ------------------------------------------------------------------ sweep, tune, compare
+
+def test_a_sweep_on_a_full_disk_keeps_its_chunks_and_resumes(tmp_path, monkeypatch):
+    spec = tmp_path / "s.toml"
+    spec.write_text('base = "paper-5.2"\nchunk = 1\n[set]\n"simulation.duration" = 0.01\n'
+                    '[[grid]]\nfield = "supervisor.n1"\nvalues = [0, 1, 2]\n')
+    out = tmp_path / "o"
+    import adaptarm.sweep.runner as runner
+
+    switch, real = Switch(), runner._landed
+    landed = []
+
+    def land(out_, ci, df, digest):
+        if landed:
+            switch.on()
+        real(out_, ci, df, digest)
+        landed.append(ci)
+
+    monkeypatch.setattr(runner, "_landed", land)
+    full_disk(monkeypatch, switch)
+    r = invoke("sweep", spec, "--out", out)
+    assert r.exit_code == 2, r.output
+    (line,) = errors(r)
+    assert line.startswith(f"error: --out {out}: cannot write {out / 'parts'}/chunk-")
+    assert line.endswith("(No space left on device: the disk is full); the chunks already "
+                         "written are kept: rerun the same command to resume")
+    monkeypatch.undo()
+    assert len(list((out / "parts").glob("chunk-*.parquet"))) == 1 and no_temps(out)
+    r = invoke("sweep", spec, "--out", out)
+    assert r.exit_code == 0, r.output
+    assert len(pd.read_parquet(out / "metrics.parquet")) == 3
+
+
+TUNE = """base = "paper-5.2-unsupervised"
+seed = 3
+trials = 4
+[set]
+"simulation.duration" = 0.02
+[[search]]
+field = "estimator.c0"
+low = 1.0
+high = 1e8
+log = true
+[scenarios]
+train = 2
+holdout = 1
+[[objective]]
+metric = "ise"
+"""
+
+
+def _study(out: Path) -> list:
+    import optuna
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
+    st = optuna.load_study(study_name="adaptarm-tune", storage=JournalStorage(
+        JournalFileBackend(str(out / "study.journal"))))
+    return [(t.number, t.params, t.values) for t in st.trials]
+
+
+def _after_first_trial(monkeypatch, switch: Switch) -> None:
+    """Turn ``switch`` on once the search has stored its first trial."""
+    from adaptarm.tune.study import Evaluator
+
+    real, calls = Evaluator.run, []
+
+    def run(self, *a, **k):
+        rows = real(self, *a, **k)
+        calls.append(1)
+        if len(calls) == 2:
+            switch.on()
+        return rows
+
+    monkeypatch.setattr(Evaluator, "run", run)
+
+
+@pytest.mark.parametrize("fault", ["full disk", "read-only folder"])
+def test_tune_mid_study_is_one_line_the_study_kept_and_resumed(tmp_path, monkeypatch, fault):
+    spec = tmp_path / "t.toml"
+    spec.write_text(TUNE)
+    out = tmp_path / "o"
+    out.mkdir()
+    switch = Switch()
+    _after_first_trial(monkeypatch, switch)
+    if fault == "full disk":
+        full_disk(monkeypatch, switch)
+        r = invoke("tune", spec, "--out", out)
+        reason = "No space left on device: the disk is full"
+    else:
+        with read_only(out, switch) as ro:
+            r = invoke("tune", spec, "--out", out)
+        reason = "Read-only file system" if ro.how == "stub" else "Permission denied"
+    assert r.exit_code == 2, r.output
+    (line,) = errors(r)
+    assert line.startswith(f"error: --out {out}: cannot write {out / 'study.journal'} "
+                           f"({reason}")
+    assert line.endswith("; the trials already stored there are kept: rerun the same "
+                         "command to resume")
+    monkeypatch.undo()
+    kept = _study(out)  # the first trial; on a full disk the second's line too (its
+    assert len(kept) == (1 if fault != "full disk" else 2)  # fsync failed after the write)
+    r = invoke("tune", spec, "--out", out)
+    assert r.exit_code == 0, r.output
+    assert f"{4 - len(kept)} trials computed now" in r.stdout
+    assert invoke("tune", spec, "--out", tmp_path / "straight").exit_code == 0
+    assert _study(out) == _study(tmp_path / "straight")
+
+
+def test_compare_on_a_full_disk_is_one_line(tmp_path, monkeypatch):
+    spec = tmp_path / "c.toml"
+    head, tail = TUNE.split("[[search]]")
+    search, rest = tail.split("[scenarios]")
+    spec.write_text(head + '[scenarios]' + rest + '[[family]]\nname = "adaptive"\n'
+                    '[[family.search]]' + search)
+    out = tmp_path / "o"
+    switch = Switch()
+    _after_first_trial(monkeypatch, switch)
+    full_disk(monkeypatch, switch)
+    r = invoke("compare", spec, "--out", out, "--trials", "2")
+    assert r.exit_code == 2, r.output
+    (line,) = errors(r)
+    assert line.startswith(f"error: --out {out}: cannot write {out}/families/adaptive/")
+    assert line.endswith("the families' trials already stored are kept: rerun the same "
+                         "command to resume")
+
+
+# ------------------------------------------------------------------ standard streams
+
+def _raw(args, stdout, stderr) -> int:
+    """The command line on these standard streams (as the process would have them)."""
+    saved = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = stdout, stderr
+    try:
+        app(args=[str(a) for a in args], prog_name="adaptarm")
+    except SystemExit as exc:
+        return exc.code
+    finally:
+        sys.stdout, sys.stderr = saved
+    raise AssertionError("no exit")
+
+
+def _broken_pipe():
+    read, write = os.pipe()
+    os.close(read)
+    return open(write, "w")  # noqa: SIM115 - closed by the test
+
+
+@pytest.mark.parametrize("stdout,shown", [
+    (None, "error: standard output is closed; "),
+    ("/dev/full", "error: standard output (/dev/full): cannot write (No space left on "
+                  "device: the disk is full); "),
+    ("pipe", "error: standard output (a pipe): cannot write (Broken pipe: the reader went "
+             "away); ")])
+def test_a_refused_standard_output_is_one_line_and_the_work_is_done(tmp_path, stdout, shown):
+    stream = _broken_pipe() if stdout == "pipe" else None if stdout is None else \
+        open(stdout, "w")  # noqa: SIM115 - closed below
+    err = io.StringIO()
+    try:
+        code = _raw(["run", "--scenario", "paper-5.2", *SHORT, "--out", tmp_path / "o",
+                     "--no-plots"], stream, err)
+    finally:
+        if stream is not None:
+            try:
+                stream.close()
+            except OSError:
+                pass
+    assert code == 2
+    lines = [ln for ln in err.getvalue().splitlines() if ln.startswith("error:")]
+    assert lines == [shown + "the command's report was not printed (its files, if any, "
+                             "are written)"]
+    assert adaptarm.SimulationResult.load(tmp_path / "o" / "run.nc").status == "ok"
+
+
+@pytest.mark.parametrize("stderr", [None, "/dev/full"])
+def test_a_refused_standard_error_changes_only_what_is_said(tmp_path, stderr):
+    stream = None if stderr is None else open(stderr, "w")  # noqa: SIM115
+    out = io.StringIO()
+    try:
+        assert _raw(["run", "--scenario", "nope"], out, stream) == 2
+        assert _raw(["config", "show", "paper-5.2"], out, stream) == 0
+    finally:
+        if stream is not None:
+            try:
+                stream.close()
+            except OSError:
+                pass
+    assert out.getvalue().startswith("# adaptarm ")
+
+
+def test_closed_and_full_streams_of_a_real_process():
+    """``adaptarm scenarios >&-``, ``2>&-``, ``>/dev/full``: the descriptors as a shell
+    leaves them (a closed one is opened on /dev/null before anything can take its number)."""
+    env = {**os.environ, "PYTHONPATH": SRC}
+    cmd = [sys.executable, "-m", "adaptarm", "scenarios"]
+
+    def closing(fd):
+        return lambda: os.close(fd)
+
+    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                       env=env, preexec_fn=closing(1), timeout=60)
+    assert r.returncode == 2 and r.stderr.startswith("error: standard output is closed;")
+    assert len(r.stderr.splitlines()) == 1
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, preexec_fn=closing(2),
+                       timeout=60)
+    assert r.returncode == 0 and "paper-5.2" in r.stdout and r.stderr == ""
+    with open("/dev/full", "w") as full:
+        r = subprocess.run(cmd, stdout=full, stderr=subprocess.PIPE, text=True, env=env,
+                           timeout=60)
+    assert r.returncode == 2 and r.stderr.splitlines() == [
+        "error: standard output (/dev/full): cannot write (No space left on device: the "
+        "disk is full); the command's report was not printed (its files, if any, are "
+        "written)"]
