@@ -18,6 +18,37 @@ ConfigArg = Annotated[Path | None, typer.Argument(metavar="CONFIG",
                                                  help="TOML config file.")]
 SetOption = Annotated[list[str] | None, typer.Option(
     "--set", help="Change a field: dotted.key=value (TOML value). Repeatable.")]
+SchedulerOption = Annotated[str | None, typer.Option(
+    "--scheduler", help="Address of a running Dask scheduler, tcp://HOST:PORT or "
+    "tls://HOST:PORT (its workers run the pickled tasks sent them: a cluster you trust).")]
+LocalOption = Annotated[int | None, typer.Option(
+    "--dask-local", min=1, max=256, help="Start a local Dask cluster of N workers.")]
+RequireTlsOption = Annotated[bool, typer.Option(
+    "--require-tls", envvar="ADAPTARM_REQUIRE_TLS",
+    help="Refuse a --scheduler that is not tls:// (Dask's TLS settings give the "
+         "certificates) and have Dask encrypt every connection.")]
+
+
+def cluster_address(scheduler: str | None, dask_local: int | None,
+                    require_tls: bool) -> str | None:
+    """The checked ``--scheduler`` address (None: none given); the remote-code warning once.
+
+    Every problem (both options, a malformed address, plain TCP with ``--require-tls``,
+    nothing listening within 3 s) is one error line, exit 2, before any work.
+    """
+    from adaptarm.cli.output import fail, warn
+    from adaptarm.sweep.cluster import remote_code_notice
+    from adaptarm.sweep.runner import check_cluster_options
+
+    try:
+        address = check_cluster_options(scheduler, dask_local, require_tls)
+    except ValueError as exc:
+        fail(exc)
+    if address is not None:
+        notice = remote_code_notice(address)
+        if notice is not None:
+            warn(notice)
+    return address
 
 
 def parse_assignment(text: str) -> tuple[str, object]:

@@ -8,22 +8,21 @@ from typing import Annotated
 
 import typer
 
+from adaptarm.cli.common import LocalOption, RequireTlsOption, SchedulerOption, cluster_address
 from adaptarm.cli.output import fail, os_line, progress_bar, say, show, table, warn
 
 #: Exit status of a sweep that finished with failed chunks.
 EXIT_FAILED_CHUNKS = 4
 
 
-def _dry_run(sweep_file: Path, out: Path, scheduler, dask_local) -> None:
+def _dry_run(sweep_file: Path, out: Path, address, dask_local, require_tls) -> None:
     from adaptarm.sweep.calibrate import estimate
     from adaptarm.sweep.chunk import spec_hash
     from adaptarm.sweep.load import load_spec
-    from adaptarm.sweep.runner import check_cluster_options
     from adaptarm.sweep.store import read_meta
 
     t0 = time.perf_counter()
     try:
-        address = check_cluster_options(scheduler, dask_local)
         spec, text, base = load_spec(sweep_file)
         if out.exists() and not out.is_dir():
             raise ValueError([f"--out {out}: is a file; allowed: a folder (created if "
@@ -44,7 +43,7 @@ def _dry_run(sweep_file: Path, out: Path, scheduler, dask_local) -> None:
         from adaptarm.sweep.cluster import connect
 
         try:
-            client, _ = connect(scheduler=address, dask_local=None)
+            client, _ = connect(scheduler=address, dask_local=None, require_tls=require_tls)
         except ValueError as exc:
             fail(exc)
         workers = sum(client.nthreads().values())
@@ -74,10 +73,9 @@ def _done(out: Path, spec) -> set[int]:
 def sweep(
     sweep_file: Annotated[Path, typer.Argument(metavar="SWEEP", help="Sweep file (TOML).")],
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("sweep-out"),
-    scheduler: Annotated[str | None, typer.Option(
-        help="Address of a running Dask scheduler, tcp://HOST:PORT.")] = None,
-    dask_local: Annotated[int | None, typer.Option(
-        min=1, max=256, help="Start a local Dask cluster of N workers.")] = None,
+    scheduler: SchedulerOption = None,
+    dask_local: LocalOption = None,
+    require_tls: RequireTlsOption = False,
     keep: Annotated[str | None, typer.Option(
         help="Save the full record of some runs: best:K (lowest ISE).")] = None,
     dry_run: Annotated[bool, typer.Option(
@@ -91,14 +89,16 @@ def sweep(
     """
     from adaptarm.sweep.runner import run_sweep
 
+    address = cluster_address(scheduler, dask_local, require_tls)
     if dry_run:
-        _dry_run(sweep_file, out, scheduler, dask_local)
+        _dry_run(sweep_file, out, address, dask_local, require_tls)
         return
     try:
         with progress_bar("sweep", 1, counts=True) as update:
             try:
-                summary = run_sweep(sweep_file, out, scheduler=scheduler,
-                                    dask_local=dask_local, keep=keep, progress=update)
+                summary = run_sweep(sweep_file, out, scheduler=address,
+                                    dask_local=dask_local, keep=keep, progress=update,
+                                    require_tls=require_tls)
             except ValueError as exc:
                 fail(exc)
             except OSError as exc:  # the disk filled up, a folder vanished: what landed stays

@@ -7,10 +7,9 @@ from typing import Annotated
 
 import typer
 
+from adaptarm.cli.common import LocalOption, RequireTlsOption, SchedulerOption, cluster_address
 from adaptarm.cli.output import fail, os_line, progress_bar, say, show, table, warn
 
-_SCHEDULER = typer.Option(help="Address of a running Dask scheduler, tcp://HOST:PORT.")
-_LOCAL = typer.Option(min=1, max=256, help="Start a local Dask cluster of N workers.")
 #: What a refused write in a study's folder leaves there.
 KEPT = "the trials already stored there are kept: rerun the same command to resume"
 
@@ -21,19 +20,19 @@ def tune(
     trials: Annotated[int | None, typer.Option(
         min=1, help="Trial budget (replaces the file's; a larger one extends the study).")
     ] = None,
-    scheduler: Annotated[str | None, _SCHEDULER] = None,
-    dask_local: Annotated[int | None, _LOCAL] = None,
+    scheduler: SchedulerOption = None,
+    dask_local: LocalOption = None,
+    require_tls: RequireTlsOption = False,
 ) -> None:
     """Tune design parameters on Optuna over uncertain plants; rerun to resume."""
     from adaptarm.tune.load import load_tune
     from adaptarm.tune.run import tune_spec
 
-    if scheduler and dask_local:
-        fail(["give either --scheduler or --dask-local, not both"])
     try:
         spec, text, base = load_tune(tune_file, trials=trials)
     except ValueError as exc:
         fail(exc)
+    address = cluster_address(scheduler, dask_local, require_tls)
     if (scheduler or dask_local) and spec.batch == 1:
         warn("batch = 1 in the tune file: trials run one at a time; set batch = N to run N "
              "trials at once on Dask")
@@ -43,8 +42,8 @@ def tune(
                 update.label(f"tune: best {spec.objective[0].label} = {best:.4g}")
 
         try:
-            res = tune_spec(spec, text, base, out, scheduler=scheduler, dask_local=dask_local,
-                            progress=update, on_trial=on_trial)
+            res = tune_spec(spec, text, base, out, scheduler=address, dask_local=dask_local,
+                            progress=update, on_trial=on_trial, require_tls=require_tls)
         except ValueError as exc:
             fail(exc)
         except OSError as exc:  # a full disk, a folder made read-only: the study stays
@@ -66,18 +65,18 @@ def compare(
         "compare-out"),
     trials: Annotated[int | None, typer.Option(
         min=1, help="Trial budget of every family (replaces the file's).")] = None,
-    scheduler: Annotated[str | None, _SCHEDULER] = None,
-    dask_local: Annotated[int | None, _LOCAL] = None,
+    scheduler: SchedulerOption = None,
+    dask_local: LocalOption = None,
+    require_tls: RequireTlsOption = False,
 ) -> None:
     """Tune every controller family at equal effort; score all on the same held-out plants."""
     from adaptarm.tune.compare import load_compare, run_compare
 
-    if scheduler and dask_local:
-        fail(["give either --scheduler or --dask-local, not both"])
     try:
         spec, fams = load_compare(compare_file, trials=trials)
     except ValueError as exc:
         fail(exc)
+    address = cluster_address(scheduler, dask_local, require_tls)
     total = sum(t.trials if t.search else 1 for _, t, _, _ in fams)
     with progress_bar("compare", total, counts=True) as update:
         def progress(done, of, name):
@@ -85,8 +84,9 @@ def compare(
             update.label(f"compare: {name}")
 
         try:
-            res = run_compare(compare_file, out, trials=trials, scheduler=scheduler,
-                              dask_local=dask_local, progress=progress)
+            res = run_compare(compare_file, out, trials=trials, scheduler=address,
+                              dask_local=dask_local, progress=progress,
+                              require_tls=require_tls)
         except ValueError as exc:
             fail(exc)
         except OSError as exc:  # a full disk, a folder made read-only: the studies stay

@@ -8,6 +8,16 @@ whose task keeps killing workers (Dask's ``KilledWorker``, after
 the culprit gets a second chance) or raises comes back as a failure with its reason;
 the sweep goes on. A local cluster gives each worker one task at a time, so a death
 takes only the chunk it was running.
+
+**A remote scheduler** (``--scheduler``) is checked before any work, within fixed
+times: a TCP connection within :data:`CONNECT_TIMEOUT` (3 s), then the scheduler's
+answer within :data:`HANDSHAKE_TIMEOUT` (10 s); anything else is one line naming the
+address. Its workers run what this process sends them, pickled (Python code and
+data), and anyone who can reach that scheduler can do the same: :func:`remote_code_notice`
+says so once a process. ``tls://`` addresses use Dask's TLS settings
+(``distributed.comm.tls.ca-file``, ``client.cert``, ``client.key``: a Dask config file
+or ``DASK_DISTRIBUTED__COMM__TLS__CA_FILE`` ...); ``require_tls`` (``--require-tls``)
+refuses a plain ``tcp://`` address and has Dask require encryption on every connection.
 """
 
 from __future__ import annotations
@@ -22,8 +32,32 @@ _ADDRESS = re.compile(r"^(?:(tcp|tls)://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+):(
 CONNECT_TIMEOUT, HANDSHAKE_TIMEOUT = 3.0, 10.0
 
 
-def check_address(address: str) -> str:
+_NOTICED: set[str] = set()
+#: Where Dask reads its TLS settings, for the messages.
+TLS_SETTINGS = ("Dask's TLS settings: distributed.comm.tls.ca-file, client.cert and "
+                "client.key (a Dask config file, or DASK_DISTRIBUTED__COMM__TLS__CA_FILE ...)")
+
+
+def remote_code_notice(address: str) -> str | None:
+    """The warning about a remote scheduler, the first time a process asks; else None."""
+    if _NOTICED:
+        return None
+    _NOTICED.add(address)
+    plain = " over unencrypted TCP" if address.startswith("tcp://") else ""
+    return (f"--scheduler {address}: its workers run the code and data this process "
+            f"sends them, pickled{plain}, and so can anyone who reaches that scheduler: "
+            "use only a cluster you trust (--require-tls refuses plain tcp://)")
+
+
+def check_address(address: str, *, require_tls: bool = False) -> str:
     """Check a scheduler address's form and that something listens there.
+
+    Parameters
+    ----------
+    address : str
+        ``tcp://HOST:PORT``, ``tls://HOST:PORT`` or ``HOST:PORT`` (TCP).
+    require_tls : bool
+        Refuse an address that is not ``tls://``.
 
     Returns
     -------
@@ -33,14 +67,18 @@ def check_address(address: str) -> str:
     Raises
     ------
     ValueError
-        One line naming ``--scheduler``: malformed, unknown host, or nothing answering
-        within :data:`CONNECT_TIMEOUT` seconds.
+        One line naming ``--scheduler``: malformed, plain TCP where TLS is required,
+        unknown host, or nothing answering within :data:`CONNECT_TIMEOUT` seconds.
     """
     m = _ADDRESS.match(address.strip()) if isinstance(address, str) else None
     if m is None or not 1 <= int(m.group(3)) <= 65535:
         raise ValueError(f"--scheduler {address!r}: not a scheduler address; allowed: "
                          "tcp://HOST:PORT (or tls://HOST:PORT), port 1-65535")
     scheme, host, port = m.group(1) or "tcp", m.group(2).strip("[]"), int(m.group(3))
+    if require_tls and scheme != "tls":
+        raise ValueError(f"--scheduler {address}: plain TCP (unencrypted, anyone on the "
+                         "way can read or change the pickled tasks), and --require-tls "
+                         f"is given; allowed: tls://{m.group(2)}:{port}, with {TLS_SETTINGS}")
     try:
         with socket.create_connection((host, port), timeout=CONNECT_TIMEOUT):
             pass
@@ -54,7 +92,7 @@ def check_address(address: str) -> str:
     return f"{scheme}://{m.group(2)}:{port}"
 
 
-def _identity(address: str) -> dict:
+def _identity(address: str, connection_args: dict) -> dict:
     """Ask ``address`` who it is, within :data:`HANDSHAKE_TIMEOUT`.
 
     (A Client may wait for ever on a listener that never answers.)
@@ -64,7 +102,7 @@ def _identity(address: str) -> dict:
     from distributed.core import rpc
 
     async def ask():
-        r = rpc(address, timeout=HANDSHAKE_TIMEOUT)
+        r = rpc(address, timeout=HANDSHAKE_TIMEOUT, connection_args=connection_args)
         try:
             return await r.identity()
         finally:
@@ -79,25 +117,68 @@ def _identity(address: str) -> dict:
     return who
 
 
-def connect(*, scheduler: str | None, dask_local: int | None):
-    """``(client, cluster)``: a client of ``scheduler`` or of a new local cluster.
+def _security(address: str, require_tls: bool):
+    """Dask's :class:`~distributed.security.Security` for ``address`` (its config's)."""
+    from distributed.security import Security
+
+    security = Security(require_encryption=True) if require_tls else Security()
+    if address.startswith("tls://") and security.get_connection_args(
+            "client").get("ssl_context") is None:
+        raise ValueError(f"--scheduler {address}: TLS is not configured here; set "
+                         f"{TLS_SETTINGS}")
+    return security
+
+
+def _no_answer(scheduler: str, exc: Exception) -> ValueError:
+    first = (str(exc).strip().splitlines() or [""])[0][:160]
+    return ValueError(f"--scheduler {scheduler}: something listens there but no Dask "
+                      f"scheduler answered within {HANDSHAKE_TIMEOUT:g} s "
+                      f"({type(exc).__name__}{': ' + first if first else ''})")
+
+
+def probe(scheduler: str, *, require_tls: bool = False):
+    """Check that a Dask scheduler answers at ``scheduler``; its Dask ``Security``.
 
     Raises
     ------
     ValueError
-        If the scheduler does not answer as a Dask scheduler in time.
+        As :func:`connect`.
+    """
+    security = _security(scheduler, require_tls)
+    try:
+        _identity(scheduler, security.get_connection_args("client"))
+    except (OSError, TimeoutError, ValueError, TypeError, KeyError) as exc:
+        raise _no_answer(scheduler, exc) from None
+    return security
+
+
+def connect(*, scheduler: str | None, dask_local: int | None, require_tls: bool = False):
+    """``(client, cluster)``: a client of ``scheduler`` or of a new local cluster.
+
+    Give ``scheduler`` as :func:`check_address` returned it. The first remote
+    scheduler of a process warns (:func:`remote_code_notice`, a ``UserWarning``)
+    unless the caller has shown that notice itself.
+
+    Raises
+    ------
+    ValueError
+        One line naming the address: TLS not configured, or no Dask scheduler answering
+        within :data:`HANDSHAKE_TIMEOUT` seconds (a listener that never answers, a TLS
+        handshake refused, another service).
     """
     from dask.distributed import Client, LocalCluster
 
     if scheduler:
+        import warnings
+
+        notice = remote_code_notice(scheduler)
+        if notice is not None:
+            warnings.warn(notice, UserWarning, stacklevel=2)
+        security = probe(scheduler, require_tls=require_tls)
         try:
-            if scheduler.startswith("tcp://"):  # (TLS needs the user's security settings)
-                _identity(scheduler)
-            return Client(scheduler, timeout=HANDSHAKE_TIMEOUT), None
+            return Client(scheduler, timeout=HANDSHAKE_TIMEOUT, security=security), None
         except (OSError, TimeoutError, ValueError, TypeError, KeyError) as exc:
-            raise ValueError(f"--scheduler {scheduler}: something listens there but no Dask "
-                             f"scheduler answered within {HANDSHAKE_TIMEOUT:g} s "
-                             f"({type(exc).__name__})") from None
+            raise _no_answer(scheduler, exc) from None
     import dask
 
     # one task on a worker at a time: a worker that dies takes only its running chunk

@@ -31,14 +31,15 @@ def parse_keep(keep) -> int | None:
     return int(count)
 
 
-def check_cluster_options(scheduler, dask_local) -> str | None:
+def check_cluster_options(scheduler, dask_local, require_tls: bool = False) -> str | None:
     """Check ``scheduler`` and ``dask_local``; returns the scheduler's full address.
 
     Raises
     ------
     ValueError
         Both given, ``dask_local`` not an integer in [1, 256], or a scheduler address
-        that is malformed or does not answer (:func:`~adaptarm.sweep.cluster.check_address`).
+        that is malformed, plain TCP with ``require_tls``, or does not answer
+        (:func:`~adaptarm.sweep.cluster.check_address`).
     """
     from adaptarm.sweep.cluster import check_address
 
@@ -48,7 +49,7 @@ def check_cluster_options(scheduler, dask_local) -> str | None:
                                        and not isinstance(dask_local, bool)
                                        and 1 <= dask_local <= 256):
         raise ValueError(f"dask_local: {dask_local!r}; allowed: an integer in [1, 256]")
-    return None if scheduler is None else check_address(scheduler)
+    return None if scheduler is None else check_address(scheduler, require_tls=require_tls)
 
 
 def _landed(out: Path, ci: int, df, digest: str) -> None:
@@ -163,7 +164,8 @@ def _local(task, text, base_toml, todo, n_todo: int):
 
 
 def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | None = None,
-              keep: str | None = None, progress=None, task=None) -> dict:
+              keep: str | None = None, progress=None, task=None,
+              require_tls: bool = False) -> dict:
     """Run (or resume) a sweep; returns a summary.
 
     Everything is checked before any run: the sweep file in full, ``keep``, the
@@ -178,7 +180,9 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         Output folder; rerunning into the same folder computes only missing (and
         failed) chunks.
     scheduler : str, optional
-        Address of a running Dask scheduler (``tcp://host:port``).
+        Address of a running Dask scheduler (``tcp://host:port`` or ``tls://host:port``):
+        its workers run the pickled chunks this process sends (see
+        :mod:`adaptarm.sweep.cluster`).
     dask_local : int, optional
         Start a local Dask cluster of this many single-threaded worker processes.
     keep : str, optional
@@ -189,6 +193,9 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         The chunk function (default :func:`~adaptarm.sweep.chunk.run_chunk`; tests
         and instrumentation wrap it): called as ``task(text, base_toml, ids, lean,
         threads)`` on Dask, with ``stop`` and ``slots`` after them locally.
+    require_tls : bool
+        Refuse a scheduler address that is not ``tls://`` (and have Dask require
+        encryption on every connection).
 
     Returns
     -------
@@ -207,7 +214,7 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
 
     try:
         k = parse_keep(keep)
-        address = check_cluster_options(scheduler, dask_local)
+        address = check_cluster_options(scheduler, dask_local, require_tls)
     except ValueError as exc:
         raise ValueError([str(exc)]) from None
     spec, text, base = load_spec(path)
@@ -223,7 +230,7 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
         finished = sum(len(spec.chunk_ids(ci)) for ci in done)
         if progress is not None:
             progress(finished, spec.n_runs)
-        with _cluster(address, dask_local) as client:
+        with _cluster(address, dask_local, require_tls) as client:
             counts = _compute(spec, text, base.to_toml(), todo, out, digest, client=client,
                               task=task or run_chunk, progress=progress, finished=finished,
                               n_todo=n_todo)
@@ -246,7 +253,7 @@ def _checked_out(out_dir, spec, base, k) -> Path:
 
 
 @contextlib.contextmanager
-def _cluster(address, dask_local):
+def _cluster(address, dask_local, require_tls: bool = False):
     """A Dask client for the sweep (None for the local path), closed afterwards."""
     if not (address or dask_local):
         yield None
@@ -254,7 +261,8 @@ def _cluster(address, dask_local):
     from adaptarm.sweep.cluster import connect
 
     try:
-        client, cluster = connect(scheduler=address, dask_local=dask_local)
+        client, cluster = connect(scheduler=address, dask_local=dask_local,
+                                  require_tls=require_tls)
     except ValueError as exc:
         raise ValueError([str(exc)]) from None
     try:

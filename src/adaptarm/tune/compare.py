@@ -192,7 +192,7 @@ def load_compare(path, *, trials: int | None = None):
 
 
 def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, dask_local=None,
-                progress=None) -> dict:
+                progress=None, require_tls: bool = False) -> dict:
     """Tune every family of the compare file at ``path`` and score it on held-out draws.
 
     Parameters
@@ -203,7 +203,7 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
         Output folder (new, empty, or this comparison's: rerunning resumes).
     trials : int, optional
         Budget of every family, replacing the file's.
-    scheduler, dask_local : optional
+    scheduler, dask_local, require_tls : optional
         As for :func:`adaptarm.tune.run_tune`.
     progress : callable, optional
         ``progress(done, total, family)``: trials done over all families.
@@ -214,12 +214,21 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
         ``table`` (a row per family), ``per_draw`` (held-out rows), ``files``,
         ``spec``.
     """
+    from adaptarm.sweep.cluster import probe
+    from adaptarm.sweep.runner import check_cluster_options
     from adaptarm.tune.compare_out import check_compare_dir, summarize
     from adaptarm.tune.run import tune_spec
 
     spec, fams = load_compare(path, trials=trials)
+    try:  # the cluster options before the folder: nothing written for a bad address
+        scheduler = check_cluster_options(scheduler, dask_local, require_tls)
+        if scheduler is not None:
+            probe(scheduler, require_tls=require_tls)
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
     out = Path(out_dir)
     check_compare_dir(out, fams)
+    where = {"scheduler": scheduler, "dask_local": dask_local, "require_tls": require_tls}
     totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
     results = []
     for k, (fam, tspec, text, base) in enumerate(fams):
@@ -230,11 +239,11 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
                 progress(before + done, sum(totals), name)
 
         res = tune_spec(tspec, text, base, out / "families" / slug(fam.name), progress=prog,
-                        scheduler=scheduler, dask_local=dask_local)
+                        **where)
         twins = None
         if res["best"] is not None and _wants_twin(fam, tspec, base, res["best"]):
             twins = equal_period_twins(tspec, base, res, out / "families" / slug(fam.name),
-                                       scheduler=scheduler, dask_local=dask_local)
+                                       **where)
         results.append((fam, tspec, base, res, twins))
     return summarize(spec, results, out)
 
@@ -247,7 +256,8 @@ def _wants_twin(fam, tspec, base, best) -> bool:
     return best_config(tspec, base, best).sampling.adaptive
 
 
-def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_local=None):
+def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_local=None,
+                       require_tls: bool = False):
     """Held-out rows of the best config at a constant period = the law's mean, per draw.
 
     Cached in ``fdir/twins.parquet``.
@@ -270,7 +280,8 @@ def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_loc
     extra = [{"sampling.law": "constant", "sampling.schedule": "none",
               "sampling.t0": float(np.clip(duration / r["n_samples"] * (1 + 1e-9), 1e-6, 1.0))
               if r.get("n_samples") else 6e-4} for r in law_rows]
-    ev = Evaluator(tspec, base, fdir, scheduler=scheduler, dask_local=dask_local)
+    ev = Evaluator(tspec, base, fdir, scheduler=scheduler, dask_local=dask_local,
+                   require_tls=require_tls)
     try:
         rows = ev.run([(best.number, param_changes(tspec, best.params))], HOLDOUT,
                       "holdout-equal-period", extra=extra)[0]

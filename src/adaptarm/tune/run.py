@@ -20,7 +20,8 @@ from adaptarm.tune.study import Evaluator, check_out_dir, ranked, search, study_
 
 
 def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None = None,
-             dask_local: int | None = None, progress=None, on_trial=None) -> dict:
+             dask_local: int | None = None, progress=None, on_trial=None,
+             require_tls: bool = False) -> dict:
     """Run (or resume) the tune file at ``path`` into ``out_dir``.
 
     Parameters
@@ -32,13 +33,16 @@ def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None 
     trials : int, optional
         Budget replacing the file's ``trials``.
     scheduler : str, optional
-        Address of a running Dask scheduler (trials of a batch run as tasks there).
+        Address of a running Dask scheduler (trials of a batch run as tasks there; its
+        workers run the pickled tasks: see :mod:`adaptarm.sweep.cluster`).
     dask_local : int, optional
         Start a local Dask cluster of this many single-threaded workers.
     progress : callable, optional
         ``progress(done, total)`` in trials.
     on_trial : callable, optional
         ``on_trial(number, score, best_value)`` after each scored trial.
+    require_tls : bool
+        Refuse a scheduler address that is not ``tls://``.
 
     Returns
     -------
@@ -54,11 +58,12 @@ def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None 
 
     spec, text, base = load_tune(path, trials=trials)
     return tune_spec(spec, text, base, Path(out_dir), scheduler=scheduler,
-                     dask_local=dask_local, progress=progress, on_trial=on_trial)
+                     dask_local=dask_local, progress=progress, on_trial=on_trial,
+                     require_tls=require_tls)
 
 
 def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=None,
-              progress=None, on_trial=None) -> dict:
+              progress=None, on_trial=None, require_tls: bool = False) -> dict:
     """Run a validated tune (``spec``, its file ``text``, its ``base`` config) into ``out``.
 
     Returns
@@ -72,10 +77,17 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
         sampler), ``search_s`` (the search loop, from the start) and ``search_batch_s``
         (its part in simulate_batch).
     """
+    from adaptarm.sweep.runner import check_cluster_options
+
     t_start = time.perf_counter()
-    check_out_dir(out, study_hash(spec, base), text)
-    evaluator = Evaluator(spec, base, out, scheduler=scheduler, dask_local=dask_local)
+    try:  # the cluster options before the folder: nothing written for a bad address
+        address = check_cluster_options(scheduler, dask_local, require_tls)
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
+    evaluator = Evaluator(spec, base, out, scheduler=address, dask_local=dask_local,
+                          require_tls=require_tls)  # connected before the folder is made
     try:
+        check_out_dir(out, study_hash(spec, base), text)
         found = search(spec, base, out, evaluator, progress=progress, on_trial=on_trial)
         search_s, search_batch_s = time.perf_counter() - t_start, evaluator.batch_s
         trials = found["trials"]

@@ -205,20 +205,22 @@ class Evaluator:
     (``search``, ``holdout``), the trial, the draw set and the draw indices it ran.
     """
 
-    def __init__(self, spec, base, out: Path, *, scheduler=None, dask_local=None):
+    def __init__(self, spec, base, out: Path, *, scheduler=None, dask_local=None,
+                 require_tls: bool = False):
         self.spec, self.base, self.out = spec, base, out
         self.base_toml = base.to_toml()
         self.client = self.cluster = None
+        self.scheduler = scheduler
         self.batch_s = 0.0
         if scheduler or dask_local:
-            from dask.distributed import Client, LocalCluster
+            from adaptarm.sweep.cluster import connect
 
-            if scheduler:
-                self.client = Client(scheduler)
-            else:
-                self.cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1,
-                                            processes=True, dashboard_address=None)
-                self.client = Client(self.cluster)
+            try:  # scheduler: as check_address returned it (see tune_spec)
+                self.client, self.cluster = connect(scheduler=scheduler,
+                                                    dask_local=dask_local,
+                                                    require_tls=require_tls)
+            except ValueError as exc:
+                raise ValueError([str(exc)]) from None
 
     def close(self) -> None:
         """Close the Dask client and cluster, if any."""
@@ -257,14 +259,27 @@ class Evaluator:
             per.append(runs)
         t0 = time.perf_counter()
         if self.client is not None:
-            futures = [self.client.submit(run_configs, self.base_toml, runs, threads=1,
-                                          pure=False) for runs in per]
-            rows = [f.result() for f in futures]
+            rows = self._on_dask(per)
         else:  # one simulate_batch call for the whole batch (each trial's draws in it)
             flat = run_configs(self.base_toml, [r for runs in per for r in runs])
             rows = [flat[i * len(ids):(i + 1) * len(ids)] for i in range(len(per))]
         self.batch_s += time.perf_counter() - t0
         return rows
+
+
+    def _on_dask(self, per: list[list[dict]]) -> list[list[dict]]:
+        """Each design's runs as one task; a cluster that went away is one line."""
+        from concurrent.futures import CancelledError
+
+        try:
+            futures = [self.client.submit(run_configs, self.base_toml, runs, threads=1,
+                                          pure=False) for runs in per]
+            return [f.result() for f in futures]
+        except (OSError, TimeoutError, CancelledError) as exc:
+            where = f"--scheduler {self.scheduler}" if self.scheduler else "--dask-local"
+            raise ValueError([f"{where}: the Dask cluster went away ({type(exc).__name__}: "
+                              f"{str(exc)[:160]}); the trials already stored are kept: "
+                              "rerun the same command to resume"]) from None
 
 
 def search(spec, base, out: Path, evaluator: Evaluator, *, progress=None,
