@@ -88,6 +88,53 @@ class GridAxis(_Strict):
         return sorted(set(spread) | {0, 1, n - 2, n - 1})
 
 
+#: Integer bounds beyond this are refused (floats hold integers exactly up to it).
+MAX_INTEGER = 2**53
+
+
+def interval_problem(low, high, *, what: str = "the range", log: bool = False,
+                     integer: bool = False) -> str | None:
+    """Why ``[low, high]`` is no interval to draw from; None when it is one.
+
+    The rules of a sweep's random axis, shared by a tune file's search ranges and
+    drawn fields (:mod:`adaptarm.tune.spec`): both bounds, ``low < high``, ``low > 0``
+    on a log scale, ``high - low`` finite (NumPy and Optuna draw ``low + u (high -
+    low)``: ``[-1e308, 1e308]`` overflows), and integer bounds integral and within
+    :data:`MAX_INTEGER`.
+    """
+    if low is None or high is None:
+        return f"{what} needs low and high"
+    if not low < high:
+        return f"{what} needs low < high (got low = {low!r}, high = {high!r})"
+    if log and low <= 0:
+        return f"{what} needs low > 0 on a log scale (got low = {low!r})"
+    if not math.isfinite(high - low):
+        return (f"{what}: high - low = {high!r} - {low!r} overflows; allowed: a finite "
+                "interval (high - low below 1.8e308)")
+    if integer and not (float(low).is_integer() and float(high).is_integer()):
+        return f"{what} needs integer bounds (got low = {low!r}, high = {high!r})"
+    if integer and max(abs(low), abs(high)) > MAX_INTEGER:
+        return f"{what}: bounds beyond +-2^53; allowed: integers within +-{MAX_INTEGER}"
+    return None
+
+
+def draw_problem(dist: str, low, high, mean, std) -> str | None:
+    """Why a random field's parameters are refused (None: they draw as meant).
+
+    ``uniform`` and ``loguniform``: :func:`interval_problem`; ``normal``: mean and std
+    given, and an optional clip with ``low <= high`` (``low > high`` would give one
+    value, not a distribution).
+    """
+    if dist in ("uniform", "loguniform"):
+        return interval_problem(low, high, what=dist, log=dist == "loguniform")
+    if mean is None or std is None:
+        return "normal needs mean and std"
+    if low is not None and high is not None and low > high:
+        return (f"normal clip low > high (got low = {low!r}, high = {high!r}); allowed: "
+                "low <= high")
+    return None
+
+
 class RandomAxis(_Strict):
     """One random field, drawn independently for every run."""
 
@@ -100,18 +147,9 @@ class RandomAxis(_Strict):
 
     @model_validator(mode="after")
     def _params(self):
-        if self.dist in ("uniform", "loguniform"):
-            if self.low is None or self.high is None or not self.low < self.high:
-                raise ValueError(f"{self.field}: {self.dist} needs low < high")
-            if self.dist == "loguniform" and self.low <= 0:
-                raise ValueError(f"{self.field}: loguniform needs low > 0")
-            if not math.isfinite(self.high - self.low):
-                raise ValueError(f"{self.field}: high - low overflows; allowed: a finite "
-                                 "interval")
-        elif self.mean is None or self.std is None:
-            raise ValueError(f"{self.field}: normal needs mean and std")
-        elif self.low is not None and self.high is not None and self.low > self.high:
-            raise ValueError(f"{self.field}: normal clip low > high; allowed: low <= high")
+        why = draw_problem(self.dist, self.low, self.high, self.mean, self.std)
+        if why is not None:
+            raise ValueError(f"{self.field}: {why}")
         return self
 
     def draw(self, rng) -> float:

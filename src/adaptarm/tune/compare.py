@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import json
 import re
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -165,15 +164,11 @@ def load_compare(path, *, trials: int | None = None):
         With one readable line per problem in ``args[0]``.
     """
     from adaptarm.config import readable_errors
+    from adaptarm.fileio import parse_toml, read_text_file
     from adaptarm.tune.load import field_line
 
     path = Path(path)
-    if not path.is_file():
-        raise ValueError([f"COMPARE: {path} is not a file"])
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError([f"COMPARE: not valid TOML: {exc}"]) from None
+    data = parse_toml(read_text_file(path, "COMPARE"), f"COMPARE {path}")
     if trials is not None:
         if trials < 1:
             raise ValueError([f"--trials {trials}: allowed: >= 1"])
@@ -260,20 +255,22 @@ def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_loc
                        require_tls: bool = False):
     """Held-out rows of the best config at a constant period = the law's mean, per draw.
 
-    Cached in ``fdir/twins.parquet``.
+    Cached in ``fdir/twins.parquet``, keyed to the best trial (its ``trial`` column):
+    when the best changes (a larger ``--trials``), the twins are run again for it.
     """
     import pandas as pd
 
     from adaptarm.tune.evaluate import HOLDOUT, draw_ids, param_changes
-    from adaptarm.tune.outputs import write_table
+    from adaptarm.tune.outputs import read_cache, write_table
     from adaptarm.tune.study import Evaluator
 
     path = fdir / "twins.parquet"
-    if path.is_file():
-        df = pd.read_parquet(path)
-        return [{k: v for k, v in r.items() if not (isinstance(v, float) and v != v)}
-                for r in df.drop(columns=["draw"]).to_dict("records")]
     best = res["best"]
+    df = read_cache(path, ("draw", "trial"))
+    if df is not None and set(df["trial"]) == {best.number} and \
+            list(df["draw"]) == draw_ids(tspec, HOLDOUT):
+        return [{k: v for k, v in r.items() if not (isinstance(v, float) and v != v)}
+                for r in df.drop(columns=["draw", "trial"]).to_dict("records")]
     law_rows = res["holdout_rows"][best.number]
     duration = base.with_changes(param_changes(tspec, best.params)).simulation.duration
     # a hair above duration / n so that the constant loop takes exactly n samples
@@ -287,7 +284,7 @@ def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_loc
                       "holdout-equal-period", extra=extra)[0]
     finally:
         ev.close()
-    df = pd.DataFrame([{"draw": i, **r} for i, r in zip(draw_ids(tspec, HOLDOUT), rows,
-                                                         strict=True)])
+    df = pd.DataFrame([{"draw": i, "trial": best.number, **r}
+                       for i, r in zip(draw_ids(tspec, HOLDOUT), rows, strict=True)])
     write_table(df, path)
     return rows

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,7 @@ def check_compare_dir(out: Path, fams) -> None:
     ValueError
         As :func:`adaptarm.tune.study.check_out_dir`.
     """
+    from adaptarm.tune.folder import read_record
     from adaptarm.tune.study import study_hash
 
     digest = hashlib.sha256("".join(study_hash(t, b) for _, t, _, b in fams).encode()
@@ -27,8 +29,8 @@ def check_compare_dir(out: Path, fams) -> None:
     meta = out / "compare.json"
     if out.exists() and not out.is_dir():
         raise ValueError([f"--out {out}: is a file; allowed: a new or a comparison's folder"])
-    if meta.is_file():
-        if json.loads(meta.read_text()).get("hash") != digest:
+    if os.path.lexists(meta):
+        if read_record(meta, "comparison", out).get("hash") != digest:
             raise ValueError([f"--out {out}: holds a different comparison; use another "
                               "folder, or delete this one"])
         return

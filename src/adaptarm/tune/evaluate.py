@@ -111,13 +111,16 @@ def score(spec, rows: list[dict]) -> dict:
     A failed draw (status not ok) counts as +inf (-inf when maximizing) in each
     objective; constraints are aggregated over the draws that ran ok, and Optuna's
     convention holds: a violation <= 0 is feasible. ``require_ok`` adds the number of
-    failed draws as the first violation.
+    failed draws as the first violation. A constraint whose aggregate is undefined (its
+    metric NaN on a draw that ran ok, or no draw ran ok) cannot hold: it counts as
+    violated for the search (1e300) and is reported as undefined, not violated.
 
     Returns
     -------
     dict
         ``values`` (one per objective), ``violations`` (list), ``feasible`` (bool),
-        ``failed`` (number of draws not ok), ``statuses`` (distinct failure reasons).
+        ``failed`` (number of draws not ok), ``statuses`` (distinct failure reasons),
+        ``undefined`` (per constraint: None, or why its aggregate is undefined).
     """
     ok = np.array([r.get("status") == "ok" for r in rows], bool)
     values = []
@@ -129,13 +132,19 @@ def score(spec, rows: list[dict]) -> dict:
         values.append(_aggregate(v, o.aggregate, o.q,
                                  "max" if o.direction == "minimize" else "min"))
     violations = [float(np.sum(~ok))] if spec.require_ok else []
+    undefined = []
     for c in spec.constraint:
-        v = np.array([r[c.metric] for r, good in zip(rows, ok, strict=True) if good], float)
+        v = np.array([r.get(c.metric, np.nan) for r, good in zip(rows, ok, strict=True)
+                      if good], float)
         agg = _aggregate(v, c.aggregate, c.q, "max" if c.max is not None else "min")
         viol = agg - c.max if c.max is not None else c.min - agg
         violations.append(float(viol) if np.isfinite(viol) else 1e300)
+        undefined.append(None if not np.isnan(agg) else "no draw ran ok" if v.size == 0
+                         else f"{c.metric} is NaN on {int(np.isnan(v).sum())} of {v.size} "
+                              "draws that ran ok")
     return {"values": values, "violations": violations,
             "feasible": all(x <= 0 for x in violations),
             "failed": int(np.sum(~ok)),
             "statuses": sorted({r.get("status", "?") for r, good in zip(rows, ok, strict=True)
-                                if not good})}
+                                if not good}),
+            "undefined": undefined}

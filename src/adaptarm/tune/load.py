@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -18,19 +17,13 @@ def parse_tune(data: dict, where: Path):
     ValueError
         With one readable line per problem in ``args[0]``.
     """
-    from adaptarm.config import Config, readable_errors
-    from adaptarm.experiments import load_scenario
+    from adaptarm.config import readable_errors
 
     try:
         spec = TuneSpec.model_validate(data)
     except ValueError as exc:
         raise ValueError([field_line(line) for line in readable_errors(exc)]) from None
-    try:
-        base = (load_scenario(spec.base) if spec.base else
-                Config.from_file(where / spec.config))
-    except (ValueError, OSError) as exc:
-        raise ValueError([f"{'base' if spec.base else 'config'}: {line}"
-                          for line in readable_errors(exc)]) from None
+    base = _base_config(spec, Path(where))
     problems = []
     try:
         base = base.with_changes(dict(spec.set)) if spec.set else base
@@ -41,6 +34,36 @@ def parse_tune(data: dict, where: Path):
     if problems:
         raise ValueError(problems)
     return spec, base
+
+
+def _base_config(spec, where: Path):
+    """The base config of a tune (a scenario, or a file read from ``where``).
+
+    Raises
+    ------
+    ValueError
+        One line per problem naming ``base`` or ``config = <path>``: no such scenario,
+        the file missing, a folder, unreadable, not UTF-8, not TOML, or refused.
+    """
+    from adaptarm.config import Config, anchored, readable_errors
+    from adaptarm.experiments import scenario_text
+    from adaptarm.fileio import parse_toml, read_text_file
+
+    if spec.base:
+        try:
+            data = parse_toml(scenario_text(spec.base), f"base {spec.base!r}")
+        except ValueError as exc:
+            raise ValueError([f"base: {line}" for line in readable_errors(exc)]) from None
+        origin = f"base {spec.base!r}"
+    else:
+        path = where / spec.config
+        data = anchored(parse_toml(read_text_file(path, "config ="), f"config = {path}"),
+                        path.parent)
+        origin = f"config = {path}"
+    try:
+        return Config.model_validate(data)
+    except ValueError as exc:
+        raise ValueError([f"{origin}: {line}" for line in readable_errors(exc)]) from None
 
 
 def field_line(line: str) -> str:
@@ -115,14 +138,11 @@ def load_tune(path, *, trials: int | None = None):
     ValueError
         With one readable line per problem in ``args[0]``.
     """
+    from adaptarm.fileio import parse_toml, read_text_file
+
     path = Path(path)
-    if not path.is_file():
-        raise ValueError([f"TUNE: {path} is not a file"])
-    text = path.read_text()
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError([f"TUNE: not valid TOML: {exc}"]) from None
+    text = read_text_file(path, "TUNE")
+    data = parse_toml(text, f"TUNE {path}")
     if trials is not None:
         if trials < 1:
             raise ValueError([f"--trials {trials}: allowed: >= 1"])

@@ -70,10 +70,30 @@ def _status(spec, ua) -> str:
         parts.append(f"{ua['failed']}/{len(ua['draws'])} draws failed ("
                      + "; ".join(ua["statuses"])[:200] + ")")
     offset = 1 if spec.require_ok else 0
-    for c, v in zip(spec.constraint, ua["violations"][offset:], strict=True):
-        if v > 0:
+    undefined = ua.get("undefined") or [None] * len(spec.constraint)
+    for c, v, why in zip(spec.constraint, ua["violations"][offset:], undefined, strict=True):
+        if why is not None:
+            parts.append(f"{c.label} undefined ({why})")
+        elif v > 0:
             parts.append(f"{c.label} violated")
     return "infeasible: " + ", ".join(parts)
+
+
+def read_cache(path: Path, columns: tuple[str, ...]):
+    """A cached table (``holdout.parquet``, ``twins.parquet``), or None to compute it again.
+
+    None when the file is absent, unreadable, not Parquet, or lacks ``columns`` (a
+    table of another version): a cache in the wrong shape is recomputed, never trusted.
+    """
+    import pandas as pd
+
+    if not path.is_file():
+        return None
+    try:
+        df = pd.read_parquet(path)
+    except (OSError, ValueError):  # pyarrow's ArrowInvalid is a ValueError
+        return None
+    return df if all(c in df.columns for c in columns) else None
 
 
 def write_table(df, path: Path) -> None:

@@ -11,6 +11,7 @@ from adaptarm.tune.outputs import (
     figures,
     importances,
     markdown,
+    read_cache,
     summary_rows,
     trials_table,
     write_best,
@@ -129,7 +130,7 @@ def holdout_scores(spec, evaluator, chosen, out: Path) -> tuple[dict, dict]:
     if spec.scenarios.holdout == 0 or not chosen:
         return {}, {}
     path = out / "holdout.parquet"
-    cached = pd.read_parquet(path) if path.is_file() else None
+    cached = read_cache(path, ("trial", "draw"))
     have = set(cached["trial"].astype(int)) if cached is not None else set()
     todo = [t for t in chosen if t.number not in have]
     frames = [cached] if cached is not None else []

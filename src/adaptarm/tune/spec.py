@@ -11,6 +11,8 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from adaptarm.sweep.spec import draw_problem, interval_problem
+
 #: The metric adaptarm tune derives from a run besides ``SimulationResult.metrics``:
 #: ``mean_period`` = simulation.duration / n_samples [s] (the computation: samples per
 #: simulated second is its inverse). ``peak_torque`` (max |tau| [N m]) is a run metric.
@@ -72,16 +74,12 @@ class SearchParam(Strict):
             return self
         if self.choices is not None:
             raise ValueError(f"choices: not used by a {self.kind!r} dimension")
-        if self.low is None or self.high is None or not self.low < self.high:
-            raise ValueError(f"low/high: a {self.kind!r} dimension needs low < high "
-                             f"(got {self.low}, {self.high})")
-        if self.log and self.low <= 0:
-            raise ValueError(f"low: {self.low}; allowed with log = true: > 0")
+        why = interval_problem(self.low, self.high, what=f"low/high: a {self.kind!r} "
+                               "dimension", log=self.log, integer=self.kind == "int")
+        if why is not None:
+            raise ValueError(f"{self.label}: {why}")
         if self.log and self.step is not None:
-            raise ValueError("step: not allowed with log = true")
-        if self.kind == "int" and not (float(self.low).is_integer()
-                                       and float(self.high).is_integer()):
-            raise ValueError(f"low/high: {self.low}, {self.high}; allowed for 'int': integers")
+            raise ValueError(f"{self.label}: step: not allowed with log = true")
         return self
 
     def distribution(self):
@@ -118,19 +116,14 @@ class DrawAxis(Strict):
 
     @model_validator(mode="after")
     def _check(self):
-        if self.dist in ("uniform", "loguniform", "integers"):
-            if self.low is None or self.high is None or not self.low < self.high:
-                raise ValueError(f"low/high: {self.dist} needs low < high")
-            if self.dist == "loguniform" and self.low <= 0:
-                raise ValueError("low: loguniform needs low > 0")
-            if self.dist == "integers" and not (float(self.low).is_integer()
-                                                and float(self.high).is_integer()):
-                raise ValueError("low/high: integers needs integer bounds")
-        elif self.dist == "normal":
-            if self.mean is None or self.std is None:
-                raise ValueError("mean/std: normal needs mean and std")
-        elif not self.values:
-            raise ValueError("values: choice needs a non-empty list")
+        if self.dist == "integers":  # the sweep's rules, plus integer bounds
+            why = interval_problem(self.low, self.high, what="integers", integer=True)
+        elif self.dist == "choice":
+            why = None if self.values else "values: choice needs a non-empty list"
+        else:
+            why = draw_problem(self.dist, self.low, self.high, self.mean, self.std)
+        if why is not None:
+            raise ValueError(f"{self.field}: {why}")
         return self
 
     def draw(self, rng):

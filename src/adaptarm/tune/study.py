@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import time
 from pathlib import Path
 
@@ -88,8 +89,10 @@ def check_out_dir(out: Path, digest: str, text: str) -> None:
     meta = out / "tune.json"
     if out.exists() and not out.is_dir():
         raise ValueError([f"--out {out}: is a file; allowed: a new or a tune's folder"])
-    if meta.is_file():
-        old = json.loads(meta.read_text())
+    if os.path.lexists(meta):
+        from adaptarm.tune.folder import read_record
+
+        old = read_record(meta, "tune", out)
         if old.get("hash") != digest:
             raise ValueError([f"--out {out}: holds the study of a different tune file or "
                               f"base config (sha256 {str(old.get('hash'))[:12]} vs "
@@ -193,6 +196,7 @@ def scored_trial(spec, asked: dict, result: dict, draws: list[int]):
         distributions=asked["distributions"],
         user_attrs={"train_values": [float(v) for v in result["values"]],
                     "violations": result["violations"], "feasible": result["feasible"],
+                    "undefined": result["undefined"],
                     "failed": result["failed"], "statuses": result["statuses"],
                     "draw_set": TRAIN, "draws": draws},
         system_attrs={**asked["system_attrs"], _CONSTRAINTS_KEY: result["violations"]})
