@@ -160,16 +160,16 @@ def settle(pair: tuple[Guarded, Guarded], code: int) -> int:
         ``code``, or :data:`EXIT_STREAM` where standard output refused a write and
         ``code`` is 0.
     """
+    from adaptarm.cli.output import say
     from adaptarm.fileio import describe
 
-    out, err = pair
-    if out.failure is not None:
+    out, _ = pair
+    if out.failure is not None:  # said through the output boundary, on pair's stderr
         what = _what(out)
         why = " is closed" if what is None else \
             f"{f' ({what})' if what else ''}: cannot write ({describe(out.failure)})"
-        err.write(f"error: standard output{why}; the command's report was not printed "
-                  "(its files, if any, are written)\n")
-        err.flush()
+        say(("error: ", "bold red"), f"standard output{why}; the command's report was not "
+            "printed (its files, if any, are written)", stderr=True)
         code = code or EXIT_STREAM
     for stream in pair:  # a flush at exit would fail again, loudly: let it reach nothing
         if stream.failure is not None and stream.stream is not None and \
