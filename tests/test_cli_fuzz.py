@@ -6,10 +6,16 @@ and control characters), sweep files, ``--set`` strings, paths (new, files in th
 folders where a file is expected, unwritable, too long) and file contents. Each case
 ends with no traceback and either exit 2 with every error line naming a field, an
 option, an argument or the path, or success (exit 0, or 3 for a diverged run). Nothing
-printed holds a raw control character.
+printed holds a raw control character. And the system refusing (:func:`test_refused`):
+a full disk (ENOSPC, EDQUOT, EIO from ``os.fsync``; the NetCDF library's failed write),
+a folder made read-only, standard output closed, full or broken, standard error closed
+or full, each from a drawn moment of a writing command: exit 2 (or the command's own
+status where only standard error failed), one line naming the path or the stream, every
+file left whole (tests/faults.py).
 
-About 5,200 cases by default (about 90 s on 2 cores); a long run multiplies every
-count: ``ADAPTARM_FUZZ_SCALE=20 python -m pytest tests/test_cli_fuzz.py``.
+About 5,300 cases by default (2.5 min in one process on our shared 2 cores, the 120
+refused ones about 40 s of it); a long run multiplies every count:
+``ADAPTARM_FUZZ_SCALE=20 python -m pytest tests/test_cli_fuzz.py``.
 """
 
 import os
@@ -19,6 +25,7 @@ import tempfile
 from pathlib import Path
 
 import pytest
+from faults import COMMANDS, FAULTS, refused_case
 from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 from pydantic import BaseModel
@@ -342,3 +349,14 @@ def test_reproduce_out(out, quick):
     finally:
         box.close()
 
+
+@fuzz(120)
+@given(which=st.sampled_from(COMMANDS), fault=st.sampled_from(FAULTS),
+       after=st.integers(0, 12))
+def test_refused(which, fault, after):
+    root = Path(tempfile.mkdtemp(prefix="fuzz-refused-"))
+    try:
+        code, _, said = refused_case(app, which, fault, after, root, Sandbox.RUN)
+        event(f"{fault}: exit {code}")
+    finally:
+        shutil.rmtree(root, ignore_errors=True)

@@ -11,7 +11,15 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from faults import Switch, full_disk, read_only
+from faults import (
+    Switch,
+    close_quietly,
+    full_disk,
+    invoke_on,
+    read_only,
+    refused_case,
+    stream_of,
+)
 from typer.testing import CliRunner
 
 import adaptarm
@@ -264,44 +272,20 @@ def test_compare_on_a_full_disk_is_one_line(tmp_path, monkeypatch):
 
 # ------------------------------------------------------------------ standard streams
 
-def _raw(args, stdout, stderr) -> int:
-    """The command line on these standard streams (as the process would have them)."""
-    saved = sys.stdout, sys.stderr
-    sys.stdout, sys.stderr = stdout, stderr
-    try:
-        app(args=[str(a) for a in args], prog_name="adaptarm")
-    except SystemExit as exc:
-        return exc.code
-    finally:
-        sys.stdout, sys.stderr = saved
-    raise AssertionError("no exit")
-
-
-def _broken_pipe():
-    read, write = os.pipe()
-    os.close(read)
-    return open(write, "w")  # noqa: SIM115 - closed by the test
-
-
 @pytest.mark.parametrize("stdout,shown", [
-    (None, "error: standard output is closed; "),
-    ("/dev/full", "error: standard output (/dev/full): cannot write (No space left on "
-                  "device: the disk is full); "),
+    ("closed", "error: standard output is closed; "),
+    ("full", "error: standard output (/dev/full): cannot write (No space left on "
+             "device: the disk is full); "),
     ("pipe", "error: standard output (a pipe): cannot write (Broken pipe: the reader went "
              "away); ")])
 def test_a_refused_standard_output_is_one_line_and_the_work_is_done(tmp_path, stdout, shown):
-    stream = _broken_pipe() if stdout == "pipe" else None if stdout is None else \
-        open(stdout, "w")  # noqa: SIM115 - closed below
+    stream = stream_of(stdout)
     err = io.StringIO()
     try:
-        code = _raw(["run", "--scenario", "paper-5.2", *SHORT, "--out", tmp_path / "o",
-                     "--no-plots"], stream, err)
+        code = invoke_on(app, ["run", "--scenario", "paper-5.2", *SHORT, "--out",
+                               str(tmp_path / "o"), "--no-plots"], stream, err)
     finally:
-        if stream is not None:
-            try:
-                stream.close()
-            except OSError:
-                pass
+        close_quietly(stream)
     assert code == 2
     lines = [ln for ln in err.getvalue().splitlines() if ln.startswith("error:")]
     assert lines == [shown + "the command's report was not printed (its files, if any, "
@@ -309,27 +293,23 @@ def test_a_refused_standard_output_is_one_line_and_the_work_is_done(tmp_path, st
     assert adaptarm.SimulationResult.load(tmp_path / "o" / "run.nc").status == "ok"
 
 
-@pytest.mark.parametrize("stderr", [None, "/dev/full"])
-def test_a_refused_standard_error_changes_only_what_is_said(tmp_path, stderr):
-    stream = None if stderr is None else open(stderr, "w")  # noqa: SIM115
-    out = io.StringIO()
+@pytest.mark.parametrize("stderr", ["closed", "full"])
+def test_a_refused_standard_error_changes_only_what_is_said(stderr):
+    stream, out = stream_of(stderr), io.StringIO()
     try:
-        assert _raw(["run", "--scenario", "nope"], out, stream) == 2
-        assert _raw(["config", "show", "paper-5.2"], out, stream) == 0
+        assert invoke_on(app, ["run", "--scenario", "nope"], out, stream) == 2
+        assert invoke_on(app, ["config", "show", "paper-5.2"], out, stream) == 0
     finally:
-        if stream is not None:
-            try:
-                stream.close()
-            except OSError:
-                pass
+        close_quietly(stream)
     assert out.getvalue().startswith("# adaptarm ")
 
 
 def test_closed_and_full_streams_of_a_real_process():
-    """``adaptarm scenarios >&-``, ``2>&-``, ``>/dev/full``: the descriptors as a shell
-    leaves them (a closed one is opened on /dev/null before anything can take its number)."""
+    """``adaptarm --version >&-``, ``2>&-``, ``>/dev/full``: the descriptors as a shell
+    leaves them (a closed one is opened on /dev/null before anything can take its number),
+    and the interpreter's last flush of a refused stream quiet."""
     env = {**os.environ, "PYTHONPATH": SRC}
-    cmd = [sys.executable, "-m", "adaptarm", "scenarios"]
+    cmd = [sys.executable, "-m", "adaptarm", "--version"]
 
     def closing(fd):
         return lambda: os.close(fd)
@@ -340,7 +320,7 @@ def test_closed_and_full_streams_of_a_real_process():
     assert len(r.stderr.splitlines()) == 1
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, preexec_fn=closing(2),
                        timeout=60)
-    assert r.returncode == 0 and "paper-5.2" in r.stdout and r.stderr == ""
+    assert r.returncode == 0 and r.stdout.startswith("adaptarm ") and r.stderr == ""
     with open("/dev/full", "w") as full:
         r = subprocess.run(cmd, stdout=full, stderr=subprocess.PIPE, text=True, env=env,
                            timeout=60)
@@ -348,3 +328,55 @@ def test_closed_and_full_streams_of_a_real_process():
         "error: standard output (/dev/full): cannot write (No space left on device: the "
         "disk is full); the command's report was not printed (its files, if any, are "
         "written)"]
+
+
+# ------------------------------------------------------------------ every class, once each
+
+@pytest.fixture(scope="module")
+def record(tmp_path_factory):
+    out = tmp_path_factory.mktemp("record")
+    adaptarm.simulate(adaptarm.load_scenario("paper-5.2").with_changes(
+        {"simulation.duration": 0.01})).save(out, plots=False)
+    return out / "run.nc"
+
+
+#: Each fault class and each writing command at least once (tests/test_cli_fuzz.py draws
+#: many more: command, fault and the moment it starts).
+SAMPLE = [("run", "ENOSPC", 0), ("run", "netcdf", 0), ("run", "read-only", 3),
+          ("laws", "read-only", 0), ("laws", "EIO", 0), ("sweep", "ENOSPC", 2),
+          ("sweep", "EDQUOT", 1), ("animate", "read-only", 0), ("tune", "read-only", 6),
+          ("tune", "ENOSPC", 4), ("config", "stdout full", 0),
+          ("scenarios", "stdout closed", 0), ("run", "stdout pipe", 0),
+          ("sweep", "stderr closed", 0), ("tune", "stderr full", 0)]
+
+
+@pytest.mark.parametrize("which,fault,after", SAMPLE)
+def test_every_class_of_refusal_is_a_clear_exit(tmp_path, record, which, fault, after):
+    code, _, said = refused_case(app, which, fault, after, tmp_path / "case", record)
+    if not fault.startswith("stderr"):
+        assert code == 2, said
+
+
+@pytest.mark.slow
+def test_a_real_write_limit_on_the_record_is_one_line(tmp_path):
+    """No stub: the process may write files of 100 kB at most (RLIMIT_FSIZE, as a disk
+    with 100 kB left), so the NetCDF library really fails on the record."""
+    import resource
+    import signal
+
+    def limited():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a refused write, not a kill
+        resource.setrlimit(resource.RLIMIT_FSIZE, (100_000, 100_000))
+
+    out = tmp_path / "o"
+    earlier_run(out)
+    r = subprocess.run([sys.executable, "-m", "adaptarm", "run", "--scenario", "paper-5.2",
+                        "--set", "simulation.duration=1.0", "--no-plots", "--out", str(out)],
+                       capture_output=True, text=True, preexec_fn=limited, timeout=300,
+                       env={**os.environ, "PYTHONPATH": SRC})
+    assert r.returncode == 2, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("error:")]
+    assert len(lines) == 1 and "Traceback" not in r.stderr
+    assert lines[0].startswith(f"error: --out {out}: cannot write {out / 'run.nc'} (the "
+                               "NetCDF library could not write it (NetCDF: HDF error; ")
+    assert (out / "run.nc").read_bytes() == b"the earlier record" and no_temps(out)
