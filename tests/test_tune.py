@@ -242,7 +242,7 @@ def test_cli_refuses_a_foreign_output_folder_and_prints_literally(tmp_path):
     p = tiny(tmp_path)
     r = subprocess.run([sys.executable, "-m", "adaptarm", "tune", str(p), "--out",
                         str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
-    assert r.returncode == 2 and "holds other files" in r.stderr
+    assert r.returncode == 2 and "holds files that are not a tune's (keep.txt)" in r.stderr
     assert "Traceback" not in r.stderr and (tmp_path / "o" / "keep.txt").read_text() == "mine"
     bad = tmp_path / "markup.toml"
     bad.write_text(TINY.replace("TRIALS", "2").replace("DURATION", "0.05").replace(
@@ -301,7 +301,7 @@ def test_compare_end_to_end(tmp_path):
     assert list(table["family"]) == ["floor", "constant c_0", "law4"]
     assert list(table["trials"]) == [1, 3, 3]
     for f in ("compare.md", "holdout_ise.png", "equal_period.png",
-              "families/law4/best.toml", "families/constant-c_0/trials.parquet"):
+              "families/law4/best.toml", "families/constant-c-0/trials.parquet"):
         assert (out / f).is_file(), f
     per = pd.read_parquet(out / "holdout_per_draw.parquet")
     law = per[(per["family"] == "law4") & (per["kind"] == "tuned")].set_index("draw")

@@ -8,13 +8,15 @@ characters (ESC, the other C0 and C1 controls, DEL, bidirectional overrides) sho
 ``\xNN`` / ``\uNNNN`` escapes instead of acting on the terminal.
 
 A command module uses :func:`say`, :func:`warn`, :func:`fail`, :func:`table`,
-:func:`show` and :func:`progress_bar`; nothing else prints. A write the system refuses
-(a full disk, a read-only folder) is one line by :func:`os_line` (or
+:func:`show` and :func:`progress_bar`; nothing else prints (the library's notes, logged
+to ``adaptarm.folders``, reach :func:`warn` through :func:`route_notes`). A write the
+system refuses (a full disk, a read-only folder) is one line by :func:`os_line` (or
 :func:`os_refusals`): the option, the file, the reason in words, what was kept.
 """
 
 from __future__ import annotations
 
+import logging
 import re
 import sys
 from collections.abc import Iterable, Iterator
@@ -96,6 +98,21 @@ def say(*parts, stderr: bool = False) -> None:
 def warn(line) -> None:
     """Print ``warning: line`` on stderr."""
     say(("warning: ", "bold yellow"), visible(line, one_line=True), stderr=True)
+
+
+class _NoteHandler(logging.Handler):
+    """Log records of adaptarm's notes, printed as :func:`warn` lines."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        warn(record.getMessage())
+
+
+def route_notes() -> None:
+    """Print the notes of ``adaptarm.folders`` (a folder taken over...) as warnings."""
+    notes = logging.getLogger("adaptarm.folders")
+    if not any(isinstance(h, _NoteHandler) for h in notes.handlers):
+        notes.addHandler(_NoteHandler())
+        notes.propagate = False
 
 
 def problem_lines(problems) -> list[str]:

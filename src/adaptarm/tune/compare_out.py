@@ -14,12 +14,15 @@ from adaptarm.tune.outputs import header, markdown, write_table
 
 
 def check_compare_dir(out: Path, fams) -> None:
-    """Refuse a folder with other content or another comparison; record this one.
+    """Record this comparison in ``out`` (``compare.json``), or check it is this one.
+
+    Call it holding the folder (:func:`adaptarm.ownership.owned`, which refuses a
+    folder with other files, links, or another writer).
 
     Raises
     ------
     ValueError
-        As :func:`adaptarm.tune.study.check_out_dir`.
+        ``out`` holds a different comparison, or a ``compare.json`` that is not one.
     """
     from adaptarm.tune.folder import read_record
     from adaptarm.tune.study import study_hash
@@ -27,19 +30,13 @@ def check_compare_dir(out: Path, fams) -> None:
     digest = hashlib.sha256("".join(study_hash(t, b) for _, t, _, b in fams).encode()
                             ).hexdigest()
     meta = out / "compare.json"
-    if out.exists() and not out.is_dir():
-        raise ValueError([f"--out {out}: is a file; allowed: a new or a comparison's folder"])
     if os.path.lexists(meta):
         if read_record(meta, "comparison", out).get("hash") != digest:
             raise ValueError([f"--out {out}: holds a different comparison; use another "
                               "folder, or delete this one"])
         return
-    if out.is_dir() and any(out.iterdir()):
-        raise ValueError([f"--out {out}: exists and holds other files; allowed: a new or "
-                          "empty folder, or a comparison's folder to resume"])
-    out.mkdir(parents=True, exist_ok=True)
     write_text(meta, json.dumps({"hash": digest,
-                                        "families": [f.name for f, *_ in fams]}, indent=1))
+                                 "families": [f.name for f, *_ in fams]}, indent=1))
 
 
 def _ok_values(rows, metric):

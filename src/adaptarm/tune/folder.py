@@ -4,8 +4,9 @@
 the folder is new or empty (:func:`adaptarm.tune.study.check_out_dir`); a record in
 the wrong shape (not JSON, not an object, no hash) is refused, naming the file.
 ``DIR/study.journal`` is Optuna's journal, appended a line a scored trial: a line cut
-by a kill is dropped before it is read, and an append the system refuses (a full
-disk, a read-only folder) names the journal.
+by a kill is dropped before it is read, Optuna's own lock is none (the folder is held:
+:mod:`adaptarm.ownership`), and an append the system refuses (a full disk, a read-only
+folder) names the journal.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ def read_record(path: Path, kind: str, out: Path) -> dict:
     return record
 
 
-def _repair_journal(path: Path) -> None:
+def drop_partial_line(path: Path) -> None:
     """Drop a partial last line (a write cut by kill -9) so later appends stay readable."""
     if not path.is_file() or path.stat().st_size == 0:
         return
@@ -52,12 +53,32 @@ def _repair_journal(path: Path) -> None:
             f.truncate(data.rfind(b"\n") + 1)
 
 
+class FolderHeldLock:
+    """Optuna's journal lock, a no-op: the folder's lock makes this process its one writer.
+
+    :func:`adaptarm.ownership.owned` holds the tune's folder (an ``flock`` the system
+    drops when the process dies), so no other process appends to its journal. Optuna's
+    own file locks (``study.journal.lock``) outlive a ``kill -9`` and made the resume
+    wait for ever.
+    """
+
+    def acquire(self) -> bool:
+        """Nothing to take; True."""
+        return True
+
+    def release(self) -> None:
+        """Nothing to give back."""
+
+
 def journal_backend(path: Path):
-    """Optuna's journal file at ``path``: a partial last line dropped, refused appends named.
+    """Optuna's journal file at ``path``, for a process holding its folder.
+
+    A partial last line is dropped, Optuna takes no lock of its own
+    (:class:`FolderHeldLock`), and refused appends are named.
 
     (``os.fsync`` on a full disk names no file.)
     """
-    _repair_journal(path)
+    drop_partial_line(path)
     from optuna.storages.journal import JournalFileBackend
 
     from adaptarm.fileio import naming
@@ -69,4 +90,4 @@ def journal_backend(path: Path):
             except OSError as exc:
                 raise naming(exc, path) from exc
 
-    return Journal(str(path))
+    return Journal(str(path), lock_obj=FolderHeldLock())

@@ -17,7 +17,14 @@ from adaptarm.tune.outputs import (
     write_best,
     write_table,
 )
-from adaptarm.tune.study import Evaluator, check_out_dir, ranked, search, study_hash
+from adaptarm.tune.study import (
+    Evaluator,
+    check_out_dir,
+    drop_partial_line,
+    ranked,
+    search,
+    study_hash,
+)
 
 
 def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None = None,
@@ -67,6 +74,10 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
               progress=None, on_trial=None, require_tls: bool = False) -> dict:
     """Run a validated tune (``spec``, its file ``text``, its ``base`` config) into ``out``.
 
+    The folder is held for the whole tune (:func:`adaptarm.ownership.owned`): a second
+    writer is refused, naming this one; a folder with other files or links is refused;
+    what a killed tune left (its lock, temporary files, a cut last line) is cleared.
+
     Returns
     -------
     dict
@@ -78,17 +89,33 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
         sampler), ``search_s`` (the search loop, from the start) and ``search_batch_s``
         (its part in simulate_batch).
     """
+    from adaptarm.ownership import owned
+    from adaptarm.sweep.cluster import probe
     from adaptarm.sweep.runner import check_cluster_options
 
-    t_start = time.perf_counter()
     try:  # the cluster options before the folder: nothing written for a bad address
         address = check_cluster_options(scheduler, dask_local, require_tls)
+        if address is not None:
+            probe(address, require_tls=require_tls)
     except ValueError as exc:
         raise ValueError([str(exc)]) from None
-    evaluator = Evaluator(spec, base, out, scheduler=address, dask_local=dask_local,
-                          require_tls=require_tls)  # connected before the folder is made
+    with owned(out, "tune", what="the study") as held:
+        return tune_held(spec, text, base, held, scheduler=address, dask_local=dask_local,
+                         require_tls=require_tls, progress=progress, on_trial=on_trial)
+
+
+def tune_held(spec, text: str, base, out: Path, *, scheduler=None, dask_local=None,
+              require_tls: bool = False, progress=None, on_trial=None) -> dict:
+    """:func:`tune_spec` in a folder this process holds (:func:`adaptarm.ownership.owned`).
+
+    The cluster options are checked already (:func:`tune_spec`, :func:`run_compare`).
+    """
+    t_start = time.perf_counter()
+    check_out_dir(out, study_hash(spec, base), text)
+    drop_partial_line(out / "evaluations.jsonl")
+    evaluator = Evaluator(spec, base, out, scheduler=scheduler, dask_local=dask_local,
+                          require_tls=require_tls)
     try:
-        check_out_dir(out, study_hash(spec, base), text)
         found = search(spec, base, out, evaluator, progress=progress, on_trial=on_trial)
         search_s, search_batch_s = time.perf_counter() - t_start, evaluator.batch_s
         trials = found["trials"]

@@ -79,36 +79,32 @@ def study_hash(spec, base) -> str:
 
 
 def check_out_dir(out: Path, digest: str, text: str) -> None:
-    """Refuse an output folder that holds something else; create it; record the study.
+    """Record the study in ``out`` (``tune.json``), or check it is this tune's.
+
+    Call it holding the folder (:func:`adaptarm.ownership.owned`, which refuses a
+    folder with other files, links, or another writer).
 
     Raises
     ------
     ValueError
-        When ``out`` is a file, or a folder with other content or another tune's study.
+        When ``out`` holds another tune's study, or a ``tune.json`` that is not one.
     """
-    meta = out / "tune.json"
-    if out.exists() and not out.is_dir():
-        raise ValueError([f"--out {out}: is a file; allowed: a new or a tune's folder"])
-    if os.path.lexists(meta):
-        from adaptarm.tune.folder import read_record
-
-        old = read_record(meta, "tune", out)
-        if old.get("hash") != digest:
-            raise ValueError([f"--out {out}: holds the study of a different tune file or "
-                              f"base config (sha256 {str(old.get('hash'))[:12]} vs "
-                              f"{digest[:12]}); use another folder, or delete this one"])
-        return
-    if out.is_dir() and any(out.iterdir()):
-        raise ValueError([f"--out {out}: exists and holds other files; allowed: a new or "
-                          "empty folder, or a tune's folder to resume"])
     from adaptarm.fileio import write_text
+    from adaptarm.tune.folder import read_record
 
-    out.mkdir(parents=True, exist_ok=True)
-    write_text(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
+    meta = out / "tune.json"
+    if not os.path.lexists(meta):
+        write_text(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
+        return
+    old_hash = read_record(meta, "tune", out)["hash"]
+    if old_hash != digest:
+        raise ValueError([f"--out {out}: holds the study of a different tune file or "
+                          f"base config (sha256 {old_hash[:12]} vs "
+                          f"{digest[:12]}); use another folder, or delete this one"])
 
 
 def open_study(spec, out: Path):
-    """The stored study in ``out`` (created when new).
+    """The stored study in ``out`` (created when new); call it holding the folder.
 
     Raises
     ------
@@ -238,10 +234,12 @@ class Evaluator:
         from adaptarm.fileio import naming
 
         path = self.out / "evaluations.jsonl"
+        line = json.dumps({"phase": phase, "trial": trial, "set": which, "draws": draws})
         try:
-            with open(path, "a") as f:
-                f.write(json.dumps({"phase": phase, "trial": trial, "set": which,
-                                    "draws": draws}) + "\n")
+            fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT
+                         | getattr(os, "O_NOFOLLOW", 0), 0o666)
+            with os.fdopen(fd, "a") as f:
+                f.write(line + "\n")
         except OSError as exc:
             raise naming(exc, path) from exc
 
