@@ -25,8 +25,15 @@ Example, for any library that writes to a path or to a file object::
     with atomic_file(out / "table.csv", "w") as f:
         df.to_csv(f, index=False)
 
-A NetCDF record goes through :func:`write_netcdf`, which is ``atomic_path`` with a
-Ctrl-C held until the file is complete (:func:`interrupts_held`).
+A NetCDF record goes through :func:`adaptarm.netcdf_io.write_netcdf`, which is
+``atomic_path`` with a Ctrl-C held until the file is complete (:func:`interrupts_held`).
+
+**When the system refuses** (a full disk, a read-only folder, no permission): the
+writers raise :class:`OSError` naming the target (never the temporary name, never no
+name at all: ``os.fsync`` and a buffered ``write`` give none), the temporary file is
+removed and the file there before, if any, is untouched. The NetCDF library's failed
+write (``RuntimeError: NetCDF: HDF error``) is such an ``OSError`` too.
+:func:`describe` says what an errno means, in words.
 """
 
 from __future__ import annotations
@@ -44,18 +51,17 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from adaptarm.outpaths import (
-    FD_NAMES,
     check_output_dir,
     check_output_file,
-    netcdf_refusal,
     parse_toml,
     read_text_file,
     record_bytes,
 )
 
 __all__ = ["atomic_file", "atomic_path", "check_output_dir", "check_output_file", "claim",
-           "is_temp", "parse_toml", "read_text_file", "record_bytes", "remove_temps",
-           "save_figures", "write_bytes", "write_json", "write_text"]
+           "describe", "is_temp", "parse_toml", "read_text_file", "record_bytes",
+           "remove_temps", "save_figures", "write_bytes", "write_json",
+           "write_text"]
 
 #: The prefix of every temporary file adaptarm makes.
 TEMP_PREFIX = ".adaptarm-tmp-"
@@ -63,9 +69,16 @@ _OLD_TEMP = re.compile(r"^\..+\.[a-z0-9_]{8}\.tmp(\.[^.]*)?$")  # older versions
 
 
 def temp_file(target: Path) -> tuple[int, str]:
-    """An exclusive new temporary file next to ``target``: ``(descriptor, name)``."""
-    return tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{target.name}.", suffix=target.suffix,
-                            dir=target.parent)
+    """An exclusive new temporary file next to ``target``: ``(descriptor, name)``.
+
+    A refusal (a full disk, a read-only folder) is an ``OSError`` naming ``target``
+    (:func:`naming`), not the temporary name.
+    """
+    try:
+        return tempfile.mkstemp(prefix=f"{TEMP_PREFIX}{target.name}.", suffix=target.suffix,
+                                dir=target.parent)
+    except OSError as exc:
+        raise naming(exc, target) from exc
 
 
 def _umask() -> int:
@@ -101,9 +114,11 @@ def atomic_path(target, *, mode: int | None = None) -> Iterator[Path]:
         yield tmp
         os.chmod(tmp, 0o666 & ~_umask() if mode is None else mode)
         os.replace(tmp, target)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise naming(exc, target) from exc
         raise
 
 
@@ -136,6 +151,38 @@ def atomic_file(target, mode: str = "wb", *, encoding: str | None = None) -> Ite
             yield f
             f.flush()
             os.fsync(f.fileno())
+
+
+#: What an errno means for the one writing, beyond the system's own words.
+_MEANING = {errno.ENOSPC: "the disk is full", errno.EDQUOT: "the disk quota is used up",
+            errno.EROFS: "the file system is read-only", errno.EACCES: "no permission",
+            errno.EPERM: "no permission", errno.EPIPE: "the reader went away",
+            errno.EFBIG: "over a file size limit", errno.EBADF: "it is closed"}
+
+
+def describe(exc: OSError) -> str:
+    """An ``OSError``'s reason in words: the system's, and what it means (one line).
+
+    ``describe(OSError(errno.ENOSPC, "No space left on device"))`` is ``"No space left
+    on device: the disk is full"``; an error without an errno gives its message.
+    """
+    reason = exc.strerror or (str(exc.args[0]) if exc.args else "") or type(exc).__name__
+    meaning = _MEANING.get(exc.errno)
+    return f"{reason}: {meaning}" if meaning and meaning not in reason else reason
+
+
+def naming(exc: OSError, target) -> OSError:
+    """``exc`` as an ``OSError`` that names ``target``, where it named no file or a temporary one.
+
+    A failure on :func:`atomic_path`'s temporary file (``os.fsync``, a buffered write:
+    no file name; ``mkstemp``: the temporary name) is a failure to write ``target``.
+    The result has ``exc``'s errno (so its subclass: ``PermissionError``, ...).
+    """
+    name = exc.filename
+    if name is not None and not (is_temp(os.fsdecode(name)) or Path(os.fsdecode(name)) ==
+                                 Path(target).parent):
+        return exc
+    return OSError(exc.errno, exc.strerror or str(exc) or type(exc).__name__, str(target))
 
 
 def write_bytes(target, data: bytes) -> Path:
@@ -183,6 +230,13 @@ def claim(target, data: bytes) -> bool:
         True if this call created ``target``; False if it already existed.
     """
     target = Path(target)
+    try:
+        return _claim(target, data)
+    except OSError as exc:
+        raise naming(exc, target) from exc
+
+
+def _claim(target: Path, data: bytes) -> bool:
     fd, name = temp_file(target)
     try:
         with os.fdopen(fd, "wb") as f:
@@ -203,8 +257,15 @@ def claim(target, data: bytes) -> bool:
                           | getattr(os, "O_NOFOLLOW", 0), 0o666)
         except FileExistsError:
             return False
-        with os.fdopen(out, "wb") as f:
-            f.write(data)
+        try:
+            with os.fdopen(out, "wb") as f:
+                f.write(data)
+                f.flush()
+                os.fsync(f.fileno())
+        except BaseException:  # complete or not at all: a part is not left there
+            with contextlib.suppress(OSError):
+                os.unlink(target)
+            raise
         return True
     finally:
         with contextlib.suppress(OSError):
@@ -296,44 +357,3 @@ def interrupts_held() -> Iterator[None]:
         signal.signal(signal.SIGINT, signal.default_int_handler)
     if caught:
         raise KeyboardInterrupt
-
-
-def write_netcdf(dataset, target) -> Path:
-    """Write an xarray Dataset as NetCDF (netCDF4) atomically, a Ctrl-C held until done."""
-    refused = netcdf_refusal(target)
-    if refused:  # before a temporary file is made, naming the file asked for
-        raise OSError(errno.EINVAL, refused, os.fspath(target))
-    with interrupts_held(), atomic_path(target) as tmp, netcdf_name(tmp) as name:
-        dataset.to_netcdf(name, engine="netcdf4")
-    return Path(target)
-
-
-@contextlib.contextmanager
-def netcdf_name(path) -> Iterator[str]:
-    r"""A name of the existing file ``path`` that the NetCDF library reads literally.
-
-    The NetCDF-C library reads a backslash in a path as a folder separator (its Windows
-    path conversion, on every system): ``out\x/run.nc`` would be written as
-    ``out/x/run.nc``. A path without one is yielded as it is; one with a backslash is
-    named through its open descriptor (``/proc/self/fd/N``), so the library opens this
-    very file.
-
-    Raises
-    ------
-    OSError
-        Naming ``path``: it holds a backslash and the system names no descriptors
-        (:func:`adaptarm.outpaths.netcdf_refusal`).
-    """
-    text = os.fspath(path)
-    if "\\" not in text:
-        yield text
-        return
-    refused = netcdf_refusal(text)
-    if refused:
-        raise OSError(errno.EINVAL, refused, text)
-    fd = os.open(text, os.O_RDONLY)
-    try:
-        yield str(FD_NAMES / str(fd))
-    finally:
-        os.close(fd)
-

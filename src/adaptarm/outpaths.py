@@ -125,7 +125,7 @@ FD_NAMES = Path("/proc/self/fd")
 def netcdf_refusal(path) -> str | None:
     """Why the NetCDF library cannot be given ``path`` here, or None.
 
-    It reads a backslash as a folder separator; :func:`adaptarm.fileio.netcdf_name`
+    It reads a backslash as a folder separator; :func:`adaptarm.netcdf_io.netcdf_name`
     names such a file by its descriptor, which needs :data:`FD_NAMES`.
     """
     if "\\" in os.fspath(path) and not FD_NAMES.is_dir():

@@ -242,7 +242,8 @@ class SimulationResult:
         sees the old file or the new one, never a part; the record comes first, so a
         failure drawing the plots leaves it written.
         """
-        from adaptarm.fileio import save_figures, write_json, write_netcdf
+        from adaptarm.fileio import save_figures, write_json
+        from adaptarm.netcdf_io import write_netcdf
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
@@ -264,7 +265,7 @@ class SimulationResult:
         import xarray as xr
 
         from adaptarm.config import Config, readable_errors
-        from adaptarm.fileio import netcdf_name
+        from adaptarm.netcdf_io import netcdf_name
 
         try:
             with netcdf_name(path) as name, xr.open_dataset(name, engine="netcdf4") as ds:

@@ -54,7 +54,7 @@ def save_runs(results, out: Path, *, skip=()) -> list:
 
     Runs whose id is in ``skip`` are left out; returns the ids written.
     """
-    from adaptarm.fileio import write_netcdf
+    from adaptarm.netcdf_io import write_netcdf
 
     written = []
     for rid, res in results.items():

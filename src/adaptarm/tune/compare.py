@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import json
 import re
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -190,15 +189,11 @@ def load_compare(path, *, trials: int | None = None):
         With one readable line per problem in ``args[0]``.
     """
     from adaptarm.config import readable_errors
+    from adaptarm.fileio import parse_toml, read_text_file
     from adaptarm.tune.load import field_line
 
     path = Path(path)
-    if not path.is_file():
-        raise ValueError([f"COMPARE: {path} is not a file"])
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError([f"COMPARE: not valid TOML: {exc}"]) from None
+    data = parse_toml(read_text_file(path, "COMPARE"), f"COMPARE {path}")
     if trials is not None:
         if trials < 1:
             raise ValueError([f"--trials {trials}: allowed: >= 1"])
@@ -217,7 +212,7 @@ def load_compare(path, *, trials: int | None = None):
 
 
 def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, dask_local=None,
-                progress=None) -> dict:
+                progress=None, require_tls: bool = False) -> dict:
     """Tune every family of the compare file at ``path`` and score it on held-out draws.
 
     Parameters
@@ -228,7 +223,7 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
         Output folder (new, empty, or this comparison's: rerunning resumes).
     trials : int, optional
         Budget of every family, replacing the file's.
-    scheduler, dask_local : optional
+    scheduler, dask_local, require_tls : optional
         As for :func:`adaptarm.tune.run_tune`.
     progress : callable, optional
         ``progress(done, total, family)``: trials done over all families.
@@ -240,9 +235,18 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
         ``spec``.
     """
     from adaptarm.ownership import owned
+    from adaptarm.sweep.cluster import probe
+    from adaptarm.sweep.runner import check_cluster_options
     from adaptarm.tune.compare_out import check_compare_dir, summarize
 
     spec, fams = load_compare(path, trials=trials)
+    try:  # the cluster options before the folder: nothing written for a bad address
+        scheduler = check_cluster_options(scheduler, dask_local, require_tls)
+        if scheduler is not None:
+            probe(scheduler, require_tls=require_tls)
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
+    where = {"scheduler": scheduler, "dask_local": dask_local, "require_tls": require_tls}
     with owned(out_dir, "compare", what="the comparison") as out:
         check_compare_dir(out, fams)
         totals = [t.trials if t.search else 1 for _, t, _, _ in fams]
@@ -254,24 +258,26 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
                 if progress is not None:
                     progress(before + done, sum(totals), name)
 
-            results.append(_family(fam_spec, out, prog, scheduler, dask_local))
+            results.append(_family(fam_spec, out, prog, where))
         return summarize(spec, results, out)
 
 
-def _family(fam_spec, out: Path, progress, scheduler, dask_local) -> tuple:
-    """Tune one family in ``out/families/<slug>``, holding that folder; its twins too."""
+def _family(fam_spec, out: Path, progress, where: dict) -> tuple:
+    """Tune one family in ``out/families/<slug>``, holding that folder; its twins too.
+
+    ``where``: the checked cluster options (``scheduler``, ``dask_local``,
+    ``require_tls``).
+    """
     from adaptarm.ownership import owned
     from adaptarm.tune.run import tune_held
 
     fam, tspec, text, base = fam_spec
     with owned(out / "families" / slug(fam.name), "tune", option="family folder",
                what="the family's study") as fdir:
-        res = tune_held(tspec, text, base, fdir, progress=progress, scheduler=scheduler,
-                        dask_local=dask_local)
+        res = tune_held(tspec, text, base, fdir, progress=progress, **where)
         twins = None
         if res["best"] is not None and _wants_twin(fam, tspec, base, res["best"]):
-            twins = equal_period_twins(tspec, base, res, fdir, scheduler=scheduler,
-                                       dask_local=dask_local)
+            twins = equal_period_twins(tspec, base, res, fdir, **where)
     return fam, tspec, base, res, twins
 
 
@@ -283,36 +289,40 @@ def _wants_twin(fam, tspec, base, best) -> bool:
     return best_config(tspec, base, best).sampling.adaptive
 
 
-def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_local=None):
+def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_local=None,
+                       require_tls: bool = False):
     """Held-out rows of the best config at a constant period = the law's mean, per draw.
 
-    Cached in ``fdir/twins.parquet``.
+    Cached in ``fdir/twins.parquet``, keyed to the best trial (its ``trial`` column):
+    when the best changes (a larger ``--trials``), the twins are run again for it.
     """
     import pandas as pd
 
     from adaptarm.tune.evaluate import HOLDOUT, draw_ids, param_changes
-    from adaptarm.tune.outputs import write_table
+    from adaptarm.tune.outputs import read_cache, write_table
     from adaptarm.tune.study import Evaluator
 
     path = fdir / "twins.parquet"
-    if path.is_file():
-        df = pd.read_parquet(path)
-        return [{k: v for k, v in r.items() if not (isinstance(v, float) and v != v)}
-                for r in df.drop(columns=["draw"]).to_dict("records")]
     best = res["best"]
+    df = read_cache(path, ("draw", "trial"))
+    if df is not None and set(df["trial"]) == {best.number} and \
+            list(df["draw"]) == draw_ids(tspec, HOLDOUT):
+        return [{k: v for k, v in r.items() if not (isinstance(v, float) and v != v)}
+                for r in df.drop(columns=["draw", "trial"]).to_dict("records")]
     law_rows = res["holdout_rows"][best.number]
     duration = base.with_changes(param_changes(tspec, best.params)).simulation.duration
     # a hair above duration / n so that the constant loop takes exactly n samples
     extra = [{"sampling.law": "constant", "sampling.schedule": "none",
               "sampling.t0": float(np.clip(duration / r["n_samples"] * (1 + 1e-9), 1e-6, 1.0))
               if r.get("n_samples") else 6e-4} for r in law_rows]
-    ev = Evaluator(tspec, base, fdir, scheduler=scheduler, dask_local=dask_local)
+    ev = Evaluator(tspec, base, fdir, scheduler=scheduler, dask_local=dask_local,
+                   require_tls=require_tls)
     try:
         rows = ev.run([(best.number, param_changes(tspec, best.params))], HOLDOUT,
                       "holdout-equal-period", extra=extra)[0]
     finally:
         ev.close()
-    df = pd.DataFrame([{"draw": i, **r} for i, r in zip(draw_ids(tspec, HOLDOUT), rows,
-                                                         strict=True)])
+    df = pd.DataFrame([{"draw": i, "trial": best.number, **r}
+                       for i, r in zip(draw_ids(tspec, HOLDOUT), rows, strict=True)])
     write_table(df, path)
     return rows

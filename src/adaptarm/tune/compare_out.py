@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -23,23 +24,19 @@ def check_compare_dir(out: Path, fams) -> None:
     ValueError
         ``out`` holds a different comparison, or a ``compare.json`` that is not one.
     """
+    from adaptarm.tune.folder import read_record
     from adaptarm.tune.study import study_hash
 
     digest = hashlib.sha256("".join(study_hash(t, b) for _, t, _, b in fams).encode()
                             ).hexdigest()
     meta = out / "compare.json"
-    if not meta.exists():
-        write_text(meta, json.dumps({"hash": digest,
-                                     "families": [f.name for f, *_ in fams]}, indent=1))
+    if os.path.lexists(meta):
+        if read_record(meta, "comparison", out).get("hash") != digest:
+            raise ValueError([f"--out {out}: holds a different comparison; use another "
+                              "folder, or delete this one"])
         return
-    try:
-        old = json.loads(meta.read_bytes().decode("utf-8"))["hash"]
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise ValueError([f"--out {out}: {meta.name} is not a comparison's record ({exc}); "
-                          "allowed: a comparison's folder, or a new one"]) from None
-    if old != digest:
-        raise ValueError([f"--out {out}: holds a different comparison; use another "
-                          "folder, or delete this one"])
+    write_text(meta, json.dumps({"hash": digest,
+                                 "families": [f.name for f, *_ in fams]}, indent=1))
 
 
 def _ok_values(rows, metric):

@@ -11,6 +11,7 @@ from adaptarm.tune.outputs import (
     figures,
     importances,
     markdown,
+    read_cache,
     summary_rows,
     trials_table,
     write_best,
@@ -27,7 +28,8 @@ from adaptarm.tune.study import (
 
 
 def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None = None,
-             dask_local: int | None = None, progress=None, on_trial=None) -> dict:
+             dask_local: int | None = None, progress=None, on_trial=None,
+             require_tls: bool = False) -> dict:
     """Run (or resume) the tune file at ``path`` into ``out_dir``.
 
     Parameters
@@ -39,13 +41,16 @@ def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None 
     trials : int, optional
         Budget replacing the file's ``trials``.
     scheduler : str, optional
-        Address of a running Dask scheduler (trials of a batch run as tasks there).
+        Address of a running Dask scheduler (trials of a batch run as tasks there; its
+        workers run the pickled tasks: see :mod:`adaptarm.sweep.cluster`).
     dask_local : int, optional
         Start a local Dask cluster of this many single-threaded workers.
     progress : callable, optional
         ``progress(done, total)`` in trials.
     on_trial : callable, optional
         ``on_trial(number, score, best_value)`` after each scored trial.
+    require_tls : bool
+        Refuse a scheduler address that is not ``tls://``.
 
     Returns
     -------
@@ -61,11 +66,12 @@ def run_tune(path, out_dir, *, trials: int | None = None, scheduler: str | None 
 
     spec, text, base = load_tune(path, trials=trials)
     return tune_spec(spec, text, base, Path(out_dir), scheduler=scheduler,
-                     dask_local=dask_local, progress=progress, on_trial=on_trial)
+                     dask_local=dask_local, progress=progress, on_trial=on_trial,
+                     require_tls=require_tls)
 
 
 def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=None,
-              progress=None, on_trial=None) -> dict:
+              progress=None, on_trial=None, require_tls: bool = False) -> dict:
     """Run a validated tune (``spec``, its file ``text``, its ``base`` config) into ``out``.
 
     The folder is held for the whole tune (:func:`adaptarm.ownership.owned`): a second
@@ -84,19 +90,31 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
         (its part in simulate_batch).
     """
     from adaptarm.ownership import owned
+    from adaptarm.sweep.cluster import probe
+    from adaptarm.sweep.runner import check_cluster_options
 
+    try:  # the cluster options before the folder: nothing written for a bad address
+        address = check_cluster_options(scheduler, dask_local, require_tls)
+        if address is not None:
+            probe(address, require_tls=require_tls)
+    except ValueError as exc:
+        raise ValueError([str(exc)]) from None
     with owned(out, "tune", what="the study") as held:
-        return tune_held(spec, text, base, held, scheduler=scheduler, dask_local=dask_local,
-                         progress=progress, on_trial=on_trial)
+        return tune_held(spec, text, base, held, scheduler=address, dask_local=dask_local,
+                         require_tls=require_tls, progress=progress, on_trial=on_trial)
 
 
 def tune_held(spec, text: str, base, out: Path, *, scheduler=None, dask_local=None,
-              progress=None, on_trial=None) -> dict:
-    """:func:`tune_spec` in a folder this process holds (:func:`adaptarm.ownership.owned`)."""
+              require_tls: bool = False, progress=None, on_trial=None) -> dict:
+    """:func:`tune_spec` in a folder this process holds (:func:`adaptarm.ownership.owned`).
+
+    The cluster options are checked already (:func:`tune_spec`, :func:`run_compare`).
+    """
     t_start = time.perf_counter()
     check_out_dir(out, study_hash(spec, base), text)
     drop_partial_line(out / "evaluations.jsonl")
-    evaluator = Evaluator(spec, base, out, scheduler=scheduler, dask_local=dask_local)
+    evaluator = Evaluator(spec, base, out, scheduler=scheduler, dask_local=dask_local,
+                          require_tls=require_tls)
     try:
         found = search(spec, base, out, evaluator, progress=progress, on_trial=on_trial)
         search_s, search_batch_s = time.perf_counter() - t_start, evaluator.batch_s
@@ -139,7 +157,7 @@ def holdout_scores(spec, evaluator, chosen, out: Path) -> tuple[dict, dict]:
     if spec.scenarios.holdout == 0 or not chosen:
         return {}, {}
     path = out / "holdout.parquet"
-    cached = pd.read_parquet(path) if path.is_file() else None
+    cached = read_cache(path, ("trial", "draw"))
     have = set(cached["trial"].astype(int)) if cached is not None else set()
     todo = [t for t in chosen if t.number not in have]
     frames = [cached] if cached is not None else []

@@ -90,66 +90,50 @@ def check_out_dir(out: Path, digest: str, text: str) -> None:
         When ``out`` holds another tune's study, or a ``tune.json`` that is not one.
     """
     from adaptarm.fileio import write_text
+    from adaptarm.tune.folder import read_record
 
     meta = out / "tune.json"
-    if not meta.exists():
+    if not os.path.lexists(meta):
         write_text(meta, json.dumps({"hash": digest, "tune": text}, indent=1))
         return
-    try:
-        old = json.loads(meta.read_bytes().decode("utf-8"))
-        old_hash = old["hash"]
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise ValueError([f"--out {out}: {meta.name} is not a tune's record ({exc}); "
-                          "allowed: a tune's folder, or a new one"]) from None
+    old_hash = read_record(meta, "tune", out)["hash"]
     if old_hash != digest:
         raise ValueError([f"--out {out}: holds the study of a different tune file or "
-                          f"base config (sha256 {str(old_hash)[:12]} vs "
+                          f"base config (sha256 {old_hash[:12]} vs "
                           f"{digest[:12]}); use another folder, or delete this one"])
 
 
-def drop_partial_line(path: Path) -> None:
-    """Drop a partial last line (a write cut by kill -9) so later appends stay readable."""
-    if not path.is_file() or path.stat().st_size == 0:
-        return
-    data = path.read_bytes()
-    if not data.endswith(b"\n"):
-        with open(path, "r+b") as f:
-            f.truncate(data.rfind(b"\n") + 1)
-
-
-class FolderHeldLock:
-    """Optuna's journal lock, a no-op: the folder's lock makes this process its one writer.
-
-    :func:`adaptarm.ownership.owned` holds the tune's folder (an ``flock`` the system
-    drops when the process dies), so no other process appends to its journal. Optuna's
-    own file locks (``study.journal.lock``) outlive a ``kill -9`` and made the resume
-    wait for ever.
-    """
-
-    def acquire(self) -> bool:
-        """Nothing to take; True."""
-        return True
-
-    def release(self) -> None:
-        """Nothing to give back."""
-
-
 def open_study(spec, out: Path):
-    """The stored study in ``out`` (created when new); call it holding the folder."""
+    """The stored study in ``out`` (created when new); call it holding the folder.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``--out`` and the file, when it is not a study Optuna can read
+        (garbage in ``study.journal`` or ``study.db``). An ``OSError`` passes.
+    """
     import optuna
 
     quiet_optuna()
-    if spec.storage == "sqlite":
-        storage = f"sqlite:///{(out / 'study.db').resolve()}"
-    else:
-        from optuna.storages import JournalStorage
-        from optuna.storages.journal import JournalFileBackend
+    path = out / ("study.db" if spec.storage == "sqlite" else "study.journal")
+    try:
+        if spec.storage == "sqlite":
+            storage = f"sqlite:///{path.resolve()}"
+        else:
+            from optuna.storages import JournalStorage
 
-        path = out / "study.journal"
-        drop_partial_line(path)
-        storage = JournalStorage(JournalFileBackend(str(path), lock_obj=FolderHeldLock()))
-    return optuna.create_study(storage=storage, study_name=STUDY_NAME,
-                               directions=directions(spec), load_if_exists=True)
+            from adaptarm.tune.folder import journal_backend
+
+            storage = JournalStorage(journal_backend(path))
+        return optuna.create_study(storage=storage, study_name=STUDY_NAME,
+                                   directions=directions(spec), load_if_exists=True)
+    except OSError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - whatever the storage makes of garbage
+        first = (str(exc).strip().splitlines() or [""])[0][:120]
+        raise ValueError([f"--out {out}: {path} is not a study Optuna can read "
+                          f"({type(exc).__name__}: {first}); use another folder, or delete "
+                          "that file to start the study over"]) from None
 
 
 def ask_batch(spec, history: list, start: int, stop: int) -> list[dict]:
@@ -208,6 +192,7 @@ def scored_trial(spec, asked: dict, result: dict, draws: list[int]):
         distributions=asked["distributions"],
         user_attrs={"train_values": [float(v) for v in result["values"]],
                     "violations": result["violations"], "feasible": result["feasible"],
+                    "undefined": result["undefined"],
                     "failed": result["failed"], "statuses": result["statuses"],
                     "draw_set": TRAIN, "draws": draws},
         system_attrs={**asked["system_attrs"], _CONSTRAINTS_KEY: result["violations"]})
@@ -220,20 +205,22 @@ class Evaluator:
     (``search``, ``holdout``), the trial, the draw set and the draw indices it ran.
     """
 
-    def __init__(self, spec, base, out: Path, *, scheduler=None, dask_local=None):
+    def __init__(self, spec, base, out: Path, *, scheduler=None, dask_local=None,
+                 require_tls: bool = False):
         self.spec, self.base, self.out = spec, base, out
         self.base_toml = base.to_toml()
         self.client = self.cluster = None
+        self.scheduler = scheduler
         self.batch_s = 0.0
         if scheduler or dask_local:
-            from dask.distributed import Client, LocalCluster
+            from adaptarm.sweep.cluster import connect
 
-            if scheduler:
-                self.client = Client(scheduler)
-            else:
-                self.cluster = LocalCluster(n_workers=dask_local, threads_per_worker=1,
-                                            processes=True, dashboard_address=None)
-                self.client = Client(self.cluster)
+            try:  # scheduler: as check_address returned it (see tune_spec)
+                self.client, self.cluster = connect(scheduler=scheduler,
+                                                    dask_local=dask_local,
+                                                    require_tls=require_tls)
+            except ValueError as exc:
+                raise ValueError([str(exc)]) from None
 
     def close(self) -> None:
         """Close the Dask client and cluster, if any."""
@@ -244,11 +231,17 @@ class Evaluator:
 
     def log(self, phase: str, trial: int, which: str, draws: list[int]) -> None:
         """Append the record of one evaluation to the log."""
+        from adaptarm.fileio import naming
+
+        path = self.out / "evaluations.jsonl"
         line = json.dumps({"phase": phase, "trial": trial, "set": which, "draws": draws})
-        fd = os.open(self.out / "evaluations.jsonl", os.O_WRONLY | os.O_APPEND | os.O_CREAT
-                     | getattr(os, "O_NOFOLLOW", 0), 0o666)
-        with os.fdopen(fd, "a") as f:
-            f.write(line + "\n")
+        try:
+            fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT
+                         | getattr(os, "O_NOFOLLOW", 0), 0o666)
+            with os.fdopen(fd, "a") as f:
+                f.write(line + "\n")
+        except OSError as exc:
+            raise naming(exc, path) from exc
 
     def run(self, designs: list[tuple[int, dict]], which: str, phase: str,
             extra: list[dict] | None = None) -> list[list[dict]]:
@@ -268,14 +261,27 @@ class Evaluator:
             per.append(runs)
         t0 = time.perf_counter()
         if self.client is not None:
-            futures = [self.client.submit(run_configs, self.base_toml, runs, threads=1,
-                                          pure=False) for runs in per]
-            rows = [f.result() for f in futures]
+            rows = self._on_dask(per)
         else:  # one simulate_batch call for the whole batch (each trial's draws in it)
             flat = run_configs(self.base_toml, [r for runs in per for r in runs])
             rows = [flat[i * len(ids):(i + 1) * len(ids)] for i in range(len(per))]
         self.batch_s += time.perf_counter() - t0
         return rows
+
+
+    def _on_dask(self, per: list[list[dict]]) -> list[list[dict]]:
+        """Each design's runs as one task; a cluster that went away is one line."""
+        from concurrent.futures import CancelledError
+
+        try:
+            futures = [self.client.submit(run_configs, self.base_toml, runs, threads=1,
+                                          pure=False) for runs in per]
+            return [f.result() for f in futures]
+        except (OSError, TimeoutError, CancelledError) as exc:
+            where = f"--scheduler {self.scheduler}" if self.scheduler else "--dask-local"
+            raise ValueError([f"{where}: the Dask cluster went away ({type(exc).__name__}: "
+                              f"{str(exc)[:160]}); the trials already stored are kept: "
+                              "rerun the same command to resume"]) from None
 
 
 def search(spec, base, out: Path, evaluator: Evaluator, *, progress=None,
