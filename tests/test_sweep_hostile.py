@@ -334,7 +334,10 @@ def test_sweep_plot_of_one_axis_is_a_line(tmp_path):
 
 # ------------------------------------------------------------------ the dry run's estimate
 
+@pytest.mark.slow  # a timing: in the slow set's one process, not beside the other workers
 def test_the_dry_run_estimate_is_within_2x_of_the_real_time(tmp_path):
+    """The estimate is timed at one moment and the sweep at another: under the everyday
+    set's parallel workers the machine's load between the two is not the sweep's own."""
     import re
 
     spec = tmp_path / "e.toml"

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from adaptarm.tune.evaluate import HOLDOUT, draw_ids, param_changes
 from adaptarm.tune.evaluate import score as score_rows
+from adaptarm.tune.folder import drop_partial_line
 from adaptarm.tune.outputs import (
     figures,
     importances,
@@ -20,7 +21,6 @@ from adaptarm.tune.outputs import (
 from adaptarm.tune.study import (
     Evaluator,
     check_out_dir,
-    drop_partial_line,
     ranked,
     search,
     study_hash,
