@@ -1,7 +1,8 @@
 """kill -9 of a sweep at random moments, serial and on a local Dask cluster, on one folder.
 
-Twenty kills of the whole process group (driver and Dask workers), each attempt resuming
-the last; then one run to the end. A kill lands at a random moment: a random delay from
+Twenty kills, each attempt resuming the last; then one run to the end. A serial attempt
+is a fork of a warm process (tests/kill_helpers.py), killed with SIGKILL; a Dask one a
+new interpreter whose whole process group (driver and Dask workers) is killed. A kill lands at a random moment: a random delay from
 the start (start-up, the claim, the first chunks), or a few milliseconds after a random
 number (0-3) of new chunks landed (mid-write), or a long random delay that may reach
 the end (the last chunks, metrics.parquet, the ``--keep`` records) or a resume of a
@@ -21,7 +22,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from kill_helpers import temps
+from kill_helpers import ForkServer, temps
 
 from adaptarm.metrics import TIMING
 from adaptarm.sweep import run_sweep
@@ -48,8 +49,9 @@ high = 1e-5
 """
 KILLS = 20
 RUNS = 96
-#: Start-up of an attempt until its first chunk, about [s] (serial, Dask).
-START = {"serial": 1.3, "dask": 3.6}
+#: Start-up of an attempt until its first chunk, about [s]: serial (a fork of a warm
+#: process, tests/kill_helpers.py), Dask (a new interpreter and its workers).
+START = {"serial": 0.3, "dask": 3.6}
 
 
 def _parts(out: Path) -> int:
@@ -59,7 +61,32 @@ def _parts(out: Path) -> int:
         return 0
 
 
-def _attempt(spec: Path, out: Path, mode: str, rng: random.Random | None):
+def _moment(rng: random.Random, mode: str, out: Path):
+    """When to kill: ``(delay from the start, None)`` or ``(None, kill_when)``."""
+    kind = rng.choices(["early", "chunks", "late"], weights=[3, 6, 1])[0]
+    if kind == "chunks":  # mid-write: just after the n-th new chunk landed
+        before, n, extra = _parts(out), rng.randint(0, 3), rng.uniform(0, 0.03)
+        landed = []
+
+        def when() -> bool:
+            if not landed and _parts(out) > before + n - 1:
+                landed.append(time.perf_counter())
+            return bool(landed) and time.perf_counter() - landed[0] >= extra
+
+        return None, when
+    lo, hi = (0.0, START[mode]) if kind == "early" else (START[mode], 2 * START[mode])
+    return rng.uniform(lo, hi), None
+
+
+def _attempt(spec: Path, out: Path, mode: str, rng: random.Random | None, server=None):
+    if mode == "serial" and server is not None:  # a fork of the warm process
+        log = out.parent / "attempt.log"
+        after, when = (None, None) if rng is None else _moment(rng, mode, out)
+        if when is not None:
+            after = 60.0  # a chunk that never lands: killed all the same
+        code, _ = server.run(["sweep", spec, "--out", out, "--keep", "best:2"], out.parent,
+                             log, kill_after=after, kill_when=when, timeout=300)
+        return code, log.read_text()
     args = [sys.executable, "-m", "adaptarm", "sweep", str(spec), "--out", str(out),
             "--keep", "best:2"] + (["--dask-local", "2"] if mode == "dask" else [])
     before = _parts(out)
@@ -97,22 +124,27 @@ def test_twenty_kills_at_random_moments_lose_and_duplicate_nothing(tmp_path):
     rng = random.Random(17)
     killed = attempts = 0
     counts = {"serial": 0, "dask": 0}
-    while killed < KILLS and attempts < 2 * KILLS:
-        mode = "dask" if attempts % 4 == 1 else "serial"
-        attempts += 1
-        code, err = _attempt(spec, out, mode, rng)
-        assert code in (0, -signal.SIGKILL), err  # never refused: always resumable
-        if code == -signal.SIGKILL:
-            killed += 1
-            counts[mode] += 1
-        if (out / "sweep.json").exists():  # claimed whole or not at all
-            assert json.loads((out / "sweep.json").read_text())["sweep"] == SPEC
-        if (out / "metrics.parquet").exists():
-            ids = pd.read_parquet(out / "metrics.parquet")["run_id"]
-            assert ids.is_unique and ids.is_monotonic_increasing
+    server = ForkServer()
+    try:
+        while killed < KILLS and attempts < 2 * KILLS:
+            mode = "dask" if attempts % 4 == 1 else "serial"
+            attempts += 1
+            code, err = _attempt(spec, out, mode, rng, server)
+            assert code in (0, -signal.SIGKILL), err  # never refused: always resumable
+            assert "Traceback" not in err, err
+            if code == -signal.SIGKILL:
+                killed += 1
+                counts[mode] += 1
+            if (out / "sweep.json").exists():  # claimed whole or not at all
+                assert json.loads((out / "sweep.json").read_text())["sweep"] == SPEC
+            if (out / "metrics.parquet").exists():
+                ids = pd.read_parquet(out / "metrics.parquet")["run_id"]
+                assert ids.is_unique and ids.is_monotonic_increasing
+    finally:
+        server.close()
     assert killed == KILLS and min(counts.values()) >= 5, (killed, counts)
     t0 = time.perf_counter()
-    code, err = _attempt(spec, out, "serial", None)  # the resume, to the end
+    code, err = _attempt(spec, out, "serial", None)  # the resume, to the end (a new process)
     assert code == 0, err
     assert "Traceback" not in err and time.perf_counter() - t0 < 120
     clean = run_sweep(spec, tmp_path / "clean", keep="best:2")
