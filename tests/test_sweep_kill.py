@@ -3,12 +3,12 @@
 Twenty kills, each attempt resuming the last; then one run to the end. A serial attempt
 is a fork of a warm process (tests/kill_helpers.py), killed with SIGKILL; a Dask one a
 new interpreter whose whole process group (driver and Dask workers) is killed. A kill
-lands at a random moment: a random delay from the start (start-up, the claim, the first chunks), or a few milliseconds after a random
-number (0-3) of new chunks landed (mid-write), or a long random delay that may reach
-the end (the last chunks, metrics.parquet, the ``--keep`` records) or a resume of a
-finished sweep. Nothing is lost or duplicated, the table equals a clean run's, no
-temporary file is left, and after every kill the folder is one a rerun can resume (no
-empty or corrupt sweep.json).
+lands at a random moment: a random delay from the start (start-up, the claim, the first
+chunks), or a few milliseconds after a random number (0-3) of new chunks landed (mid-
+write), or a long random delay that may reach the end (the last chunks, metrics.parquet,
+the ``--keep`` records) or a resume of a finished sweep. Nothing is lost or duplicated,
+the table equals a clean run's, no temporary file is left, and after every kill the
+folder is one a rerun can resume (no empty or corrupt sweep.json).
 """
 
 import json
