@@ -15,13 +15,37 @@ import contextlib
 import os
 import pickle
 import signal
-import tempfile
+import sys
 from pathlib import Path
 
 from adaptarm.experiments.figures import FIGURES, draw_one
+from adaptarm.fileio import temp_file
 
 #: The runs a drawing process holds: (pickle path, runs) once loaded; that process only.
 _loaded: dict = {}
+
+
+def _start(parent: int) -> None:
+    """A drawing process's initializer: Ctrl-C ignored, and an end with its command.
+
+    Its command stops it on Ctrl-C (with no traceback). On Linux the system kills it
+    when its parent dies (``PR_SET_PDEATHSIG``), so a
+    ``kill -9`` of the command leaves no process writing into the folder the next
+    command takes; elsewhere it checks its parent before each figure (:func:`_orphan`).
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    _orphan(parent)
+
+
+def _orphan(parent: int) -> None:
+    """End this process if the command that started it is gone."""
+    if os.getppid() != parent:
+        os._exit(0)
 
 
 def _warm() -> None:
@@ -29,7 +53,8 @@ def _warm() -> None:
     import matplotlib.pyplot  # noqa: F401
 
 
-def _draw(runs_file: str, out_dir, name: str, svg: bool) -> Path:
+def _draw(runs_file: str, out_dir, name: str, svg: bool, parent: int) -> Path:
+    _orphan(parent)
     if _loaded.get("path") != runs_file:
         with open(runs_file, "rb") as f:
             _loaded.update(path=runs_file, runs=pickle.load(f))
@@ -63,10 +88,8 @@ class FigurePool:
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
 
-            # the processes ignore Ctrl-C: this one stops them (close), with no traceback
             self._pool = ProcessPoolExecutor(
-                max_workers=workers, initializer=signal.signal,
-                initargs=(signal.SIGINT, signal.SIG_IGN),
+                max_workers=workers, initializer=_start, initargs=(os.getpid(),),
                 mp_context=multiprocessing.get_context("spawn"))
             for _ in range(workers):  # start them now, not at the first figure
                 self._pool.submit(_warm)
@@ -76,10 +99,13 @@ class FigurePool:
         self._args = (res, Path(out_dir), svg)
         if self._pool is None:
             return
-        fd, self._runs_file = tempfile.mkstemp(prefix="adaptarm-runs-", suffix=".pickle")
+        # a temporary file of the output folder: one a kill leaves, the next command
+        # that takes the folder removes (adaptarm.ownership)
+        fd, self._runs_file = temp_file(Path(out_dir) / "runs.pickle")
         with os.fdopen(fd, "wb") as f:
             pickle.dump(res, f, protocol=pickle.HIGHEST_PROTOCOL)
-        self._jobs = {name: self._pool.submit(_draw, self._runs_file, out_dir, name, svg)
+        self._jobs = {name: self._pool.submit(_draw, self._runs_file, out_dir, name, svg,
+                                              os.getpid())
                       for name in self.names}
 
     def finish(self) -> dict:
