@@ -18,7 +18,9 @@ instead of 160 s one after the other); each worker's fixture below only loads th
 Slow tests (long runs, many processes, the browser, kill -9, anything over about 5 s
 on a warm cache) carry ``@pytest.mark.slow`` and are deselected by default
 (``[tool.pytest.ini_options]`` in pyproject.toml): ``python -m pytest -m slow`` runs
-them alone, ``python -m pytest -m "slow or not slow"`` runs everything (``.ci/run``).
+them alone, ``python -m pytest -m "slow or not slow"`` runs everything. Those that time
+themselves (or the moments of their kills) carry ``@pytest.mark.serial`` too:
+``.ci/run`` spreads the others over the cores, then runs these in one process.
 """
 
 import os

@@ -39,11 +39,38 @@ def _built(folder: Path) -> bool:
     return True
 
 
+#: Four threads call simulate() (compiled) at once, then once more (issue 38: the
+#: target's first load from two threads at once broke its typing for the process).
+THREADS = """
+import threading
+import adaptarm
+cfg = adaptarm.load_scenario("paper-5.2").with_changes(
+    {"simulation.duration": 0.05, "simulation.engine": "compiled"})
+out = []
+def go():
+    try:
+        out.append(adaptarm.simulate(cfg).status)
+    except Exception as exc:
+        out.append(type(exc).__name__)
+threads = [threading.Thread(target=go) for _ in range(4)]
+[t.start() for t in threads]
+[t.join() for t in threads]
+out.append(adaptarm.simulate(cfg).status)
+print(",".join(out))
+"""
+
+
 @pytest.mark.slow
+@pytest.mark.serial
 def test_cold_cache_runs_interpreted_then_compiled(tmp_path):
     """An empty Numba cache: the first run is interpreted (and says why) while a detached
     process builds the compiled loop; once it is built a run loads it, and both records
-    are the same bit for bit."""
+    are the same bit for bit.
+
+    Meanwhile, on the same cache, four threads of another process compile the loop at
+    once: every one runs, and so do later runs in that process (one cold build for
+    both checks, and a second process writing the cache beside the background build).
+    """
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), TMPDIR=str(tmp_path),
                ADAPTARM_BACKGROUND_COMPILE="1")
     first = _run(tmp_path / "a", env)
@@ -51,10 +78,14 @@ def test_cold_cache_runs_interpreted_then_compiled(tmp_path):
     assert "built in the background" in first.stderr
     m = json.loads((tmp_path / "a" / "metrics.json").read_text())
     assert m["engine"] == "python"
+    threads = subprocess.Popen([sys.executable, "-c", THREADS], env=env, text=True,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 500
     while not _built(tmp_path):
         assert time.monotonic() < deadline, "the background build did not finish"
         time.sleep(1)
+    said, err = threads.communicate(timeout=600)
+    assert said.strip().splitlines()[-1] == ",".join(["ok"] * 5), err[-2000:]
     second = _run(tmp_path / "b", env)
     assert second.returncode == 0, second.stderr
     assert "background" not in second.stderr and "compiling" not in second.stderr

@@ -158,32 +158,9 @@ def test_a_compile_lock_left_or_planted_stops_no_build(tmp_path):
     os.close(fd)
 
 
-@pytest.mark.slow
-def test_the_compiled_loop_builds_from_several_threads_on_a_cold_cache(tmp_path):
-    """Four threads call simulate() (compiled) on an empty Numba cache at once: every one
-    runs, and so do later runs (the target's first load from two threads at once broke
-    its typing for the process)."""
-    script = textwrap.dedent("""
-        import threading
-        import adaptarm
-        cfg = adaptarm.load_scenario("paper-5.2").with_changes(
-            {"simulation.duration": 0.05, "simulation.engine": "compiled"})
-        out = []
-        def go():
-            try:
-                out.append(adaptarm.simulate(cfg).status)
-            except Exception as exc:
-                out.append(type(exc).__name__)
-        threads = [threading.Thread(target=go) for _ in range(4)]
-        [t.start() for t in threads]
-        [t.join() for t in threads]
-        out.append(adaptarm.simulate(cfg).status)
-        print(",".join(out))
-        """)
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
-    done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
-                          text=True, timeout=600)
-    assert done.stdout.strip().splitlines()[-1] == ",".join(["ok"] * 5), done.stderr[-2000:]
+# The compiled loop's first build from several threads on a cold cache: in
+# tests/test_engine.py (test_cold_cache_runs_interpreted_then_compiled), which shares
+# its cold build.
 
 
 def test_a_lean_result_says_what_it_cannot_give():

@@ -123,6 +123,7 @@ def test_bad_sweep_files_name_the_problem(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.serial
 def test_kill_minus_9_then_resume(tmp_path):
     """kill -9 the driver once chunks have landed; the rerun completes every run once."""
     spec = write_spec(tmp_path, chunk=1, duration=1.0)  # 18 chunks of ~10 ms each

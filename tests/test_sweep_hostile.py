@@ -127,6 +127,7 @@ def test_numeric_api_arguments_are_checked():
 # ------------------------------------------------------------------ huge sweeps
 
 @pytest.mark.slow
+@pytest.mark.serial
 def test_a_billion_point_grid_is_never_materialized(tmp_path):
     body = "".join(f'[[grid]]\nfield = "{f}"\nrange = [{a}, {a + 999}, 1]\n' for f, a in
                    (("sampling.c", 1), ("faults.seed", 0), ("supervisor.rho0", 0)))
@@ -335,6 +336,7 @@ def test_sweep_plot_of_one_axis_is_a_line(tmp_path):
 # ------------------------------------------------------------------ the dry run's estimate
 
 @pytest.mark.slow  # a timing: in the slow set's one process, not beside the other workers
+@pytest.mark.serial
 def test_the_dry_run_estimate_is_within_2x_of_the_real_time(tmp_path):
     """The estimate is timed at one moment and the sweep at another: under the everyday
     set's parallel workers the machine's load between the two is not the sweep's own."""

@@ -117,6 +117,7 @@ def _attempt(spec: Path, out: Path, mode: str, rng: random.Random | None, server
 
 
 @pytest.mark.slow
+@pytest.mark.serial
 def test_twenty_kills_at_random_moments_lose_and_duplicate_nothing(tmp_path):
     spec = tmp_path / "s.toml"
     spec.write_text(SPEC)
