@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
-from faults import Switch, full_disk
+from faults import Switch, _whole, full_disk
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, rule
@@ -124,19 +124,6 @@ def _marked(folder: Path) -> str | None:
         if any((folder / m).exists() for m in kind.marks):
             return cmd
     return None
-
-
-def _parses(folder: Path) -> None:
-    """Every file that is not a killed writer's temporary one is whole."""
-    for path in folder.rglob("*"):
-        if not path.is_file() or is_temp(path):
-            continue
-        if path.suffix == ".nc":
-            xr.open_dataset(path, engine="netcdf4").close()
-        elif path.suffix == ".parquet":
-            pd.read_parquet(path)
-        elif path.suffix == ".json":
-            json.loads(path.read_text())
 
 
 def _frame(path: Path) -> pd.DataFrame:
@@ -281,7 +268,7 @@ class Folders(RuleBasedStateMachine):
             path = self.lab.root / self._dir(folder)
             if not path.is_dir():
                 continue
-            _parses(path)
+            _whole(path, temps=True)  # a killed writer's temporary files aside
             was = self.state.get(folder)
             if was is not None and was[1]:
                 _same_as_reference(was[0], path, self.lab.root / f"ref-{was[0]}")

@@ -235,17 +235,11 @@ def run_compare(path, out_dir, *, trials: int | None = None, scheduler=None, das
         ``spec``.
     """
     from adaptarm.ownership import owned
-    from adaptarm.sweep.cluster import probe
-    from adaptarm.sweep.runner import check_cluster_options
     from adaptarm.tune.compare_out import check_compare_dir, summarize
+    from adaptarm.tune.run import checked_cluster
 
     spec, fams = load_compare(path, trials=trials)
-    try:  # the cluster options before the folder: nothing written for a bad address
-        scheduler = check_cluster_options(scheduler, dask_local, require_tls)
-        if scheduler is not None:
-            probe(scheduler, require_tls=require_tls)
-    except ValueError as exc:
-        raise ValueError([str(exc)]) from None
+    scheduler = checked_cluster(scheduler, dask_local, require_tls)
     where = {"scheduler": scheduler, "dask_local": dask_local, "require_tls": require_tls}
     with owned(out_dir, "compare", what="the comparison") as out:
         check_compare_dir(out, fams)

@@ -90,18 +90,34 @@ def tune_spec(spec, text: str, base, out: Path, *, scheduler=None, dask_local=No
         (its part in simulate_batch).
     """
     from adaptarm.ownership import owned
+
+    address = checked_cluster(scheduler, dask_local, require_tls)
+    with owned(out, "tune", what="the study") as held:
+        return tune_held(spec, text, base, held, scheduler=address, dask_local=dask_local,
+                         require_tls=require_tls, progress=progress, on_trial=on_trial)
+
+
+def checked_cluster(scheduler, dask_local, require_tls: bool) -> str | None:
+    """The checked scheduler address (None: local processes), its scheduler answering.
+
+    Called before the output folder is taken: nothing is written for a bad address.
+
+    Raises
+    ------
+    ValueError
+        One line (in ``args[0]``, as the tune's other refusals) naming the option or
+        the address that does not answer.
+    """
     from adaptarm.sweep.cluster import probe
     from adaptarm.sweep.runner import check_cluster_options
 
-    try:  # the cluster options before the folder: nothing written for a bad address
+    try:
         address = check_cluster_options(scheduler, dask_local, require_tls)
         if address is not None:
             probe(address, require_tls=require_tls)
     except ValueError as exc:
         raise ValueError([str(exc)]) from None
-    with owned(out, "tune", what="the study") as held:
-        return tune_held(spec, text, base, held, scheduler=address, dask_local=dask_local,
-                         require_tls=require_tls, progress=progress, on_trial=on_trial)
+    return address
 
 
 def tune_held(spec, text: str, base, out: Path, *, scheduler=None, dask_local=None,
