@@ -73,6 +73,96 @@ def answers(table: pd.DataFrame, per: pd.DataFrame) -> list[str]:
     return lines
 
 
+def _search_range(family: str, field: str) -> tuple[float, float] | None:
+    """The search range of ``field`` in ``family`` of examples/compare_paper.toml."""
+    import tomllib
+
+    spec = tomllib.loads((ROOT / "examples" / "compare_paper.toml").read_text())
+    for fam in spec.get("family", []):
+        if fam["name"] == family:
+            for x in fam.get("search", []):
+                if x["field"] == field:
+                    return float(x["low"]), float(x["high"])
+    return None
+
+
+def _compared(ratio: float, better: str, worse: str, same: str) -> str:
+    """Words for a ratio a / b of ISEs: below 0.9 ``better``, above 1.1 ``worse``."""
+    return better if ratio < 0.9 else worse if ratio > 1.1 else same
+
+
+def verdicts(table: pd.DataFrame, per: pd.DataFrame, sup_dir: Path) -> list[str]:
+    """What the runs say, each sentence computed from them (no number typed by hand)."""
+    fam = table.set_index("family")
+    med = fam["holdout_ok:median(ise)"]
+    lines = []
+    ratio, wins, n, _, _ = paired(per, "supervised c_k", "constant c_0")
+    c0 = json.loads(fam.loc["constant c_0", "tuned"])["estimator.c0"]
+    bounds = _search_range("constant c_0", "estimator.c0")
+    at_bound = ""
+    if bounds is not None and (c0 <= bounds[0] * 1.05 or c0 >= bounds[1] / 1.05):
+        end = "lower" if c0 <= bounds[0] * 1.05 else "upper"
+        at_bound = (f" The tuned constant, c_0 = {c0:.3g}, sits at the {end} end of its "
+                    f"search range [{bounds[0]:.3g}, {bounds[1]:.3g}]"
+                    + (": the best constant gain is the slowest adaptation the search "
+                       "allowed." if end == "lower" else "."))
+    paper = med["supervised c_k, paper values"]
+    lines.append(
+        f"- **A tuned c_k supervisor "
+        f"{_compared(ratio, 'beats', 'is worse than', 'ties with')} the best constant c_0 "
+        f"on held-out plants** (mean ISE ratio {ratio:.3g}; better on {wins:.0%} of "
+        f"{n} plants). Both are about {paper / med['supervised c_k']:.2g}x (supervisor) "
+        f"and {paper / med['constant c_0']:.2g}x (constant) better than the paper's "
+        f"supervisor values in held-out median ISE." + at_bound)
+    failed = {f: int(fam.loc[f, "holdout_failed_draws"]) for f in fam.index}
+    worst = {f: k for f, k in failed.items() if k}
+    held = pd.read_parquet(sup_dir / "holdout.parquet")
+    scored = held["trial"].nunique()
+    bad = held[held["status"] != "ok"]["trial"].nunique()
+    lines.append(
+        "- **Held-out failures**: "
+        + ("; ".join(f"{f} fails on {k} of the held-out plants" for f, k in worst.items())
+           if worst else "no tuned family fails on any held-out plant")
+        + f"; in the 200-trial supervisor tune, {bad} of its {scored} best designs fail on "
+        "some held-out plant.")
+    laws = table[table["law/twin:median"].notna()].set_index("family")
+    beat = laws[laws["law/twin:median"] < 0.9]
+    rest = laws[laws["law/twin:median"] >= 0.9]
+    if len(beat):
+        lines.append(
+            f"- **Tuned sampling laws against a constant period at equal mean period**: "
+            f"{len(beat)} of {len(laws)} laws beat their equal-period twin, by a median "
+            f"ISE factor of {1 / beat['law/twin:median'].max():.2g}-"
+            f"{1 / beat['law/twin:median'].min():.2g}, winning on "
+            + (f"{beat['law_wins'].min():.0%}" if beat['law_wins'].min() ==
+               beat['law_wins'].max() else
+               f"{beat['law_wins'].min():.0%}-{beat['law_wins'].max():.0%}")
+            + " of the plants"
+            + ("; " + ", ".join(f"{f} does not ({r:.3g})" for f, r in
+                                rest["law/twin:median"].items()) if len(rest) else "")
+            + ". Against the tuned constant c_0 at T_0 (held-out median "
+            f"{med['constant c_0']:.3g}), the best tuned law's median is "
+            f"{laws.index.map(med).min():.3g}: "
+            + ("the laws do not beat tuning c_0 alone (the law families keep the paper's "
+               "supervisor; a law and a supervisor tuned together were not tried)."
+               if laws.index.map(med).min() > med["constant c_0"] else
+               "a tuned law beats tuning c_0 alone."))
+    for comp in ("Craig-Hsu-Sastry", "Slotine-Li"):
+        if comp in med:
+            r = med[comp] / med["constant c_0"]
+            lines.append(
+                f"- **{comp}, tuned**: held-out median ISE {r:.2g}x the tuned constant "
+                f"c_0's ({_compared(r, 'better', 'worse', 'about the same')}), its worst "
+                f"held-out plant {fam.loc[comp, 'holdout_ok:max(ise)']:.3g} against "
+                f"{fam.loc['constant c_0', 'holdout_ok:max(ise)']:.3g}.")
+    lines.append(
+        "- Caveats: Slotine-Li's K_D and Lambda are feedback gains, so tuning them "
+        "stiffens the loop, which the computed-torque families (Kp and Kv fixed) were not "
+        "allowed; a verdict on the adaptation alone needs Kp and Kv searched in every "
+        "family (not done here). One seed, and the budget of the file.")
+    return lines
+
+
 def supervisor_answers(sup_dir: Path) -> list[str]:
     """Importances and held-out failures of the supervisor tune."""
     trials = pd.read_parquet(sup_dir / "trials.parquet")
@@ -91,15 +181,15 @@ def supervisor_answers(sup_dir: Path) -> list[str]:
         + "; the horizons: supervisor.n1 " + f"{imp.get('supervisor.n1', float('nan')):.2f}"
         + ", supervisor.n2 " + f"{imp.get('supervisor.n2', float('nan')):.2f}.",
         f"- Held-out robustness (supervisor tune): of the {len(scored)} best trials scored "
-        f"held-out, {fails['trial'].nunique()} fail on some of the 64 held-out plants "
-        f"(draws {sorted(set(fails['draw'].astype(int)))}; "
-        f"{'; '.join(sorted(set(fails['status'])))}); "
-        f"{int((trials['failed_draws'] > 0).sum())} of {len(trials)} trials failed on a "
+        f"held-out, {fails['trial'].nunique()} fail on some of the 64 held-out plants"
+        + (f" (draws {sorted(set(fails['draw'].astype(int)))}; "
+           f"{'; '.join(sorted(set(fails['status'])))})" if len(fails) else "")
+        + f"; {int((trials['failed_draws'] > 0).sum())} of {len(trials)} trials failed on a "
         "training plant."]
     return lines
 
 
-def section(work: Path) -> str:
+def section(work: Path, timing: str) -> str:
     """The generated part of the results section, between its markers."""
     cmp_dir, sup_dir = work / "compare", work / "supervisor"
     table = pd.read_parquet(cmp_dir / "compare.parquet")
@@ -128,6 +218,12 @@ def section(work: Path) -> str:
         sup_md,
         "",
         *supervisor_answers(sup_dir),
+        "",
+        "**What this says** (each sentence computed from the runs above):",
+        "",
+        *verdicts(table, per, sup_dir),
+        "",
+        f"Both studies took {timing}.",
         END,
     ])
 
@@ -138,13 +234,17 @@ def main() -> None:
     ap.add_argument("--work", type=Path, default=ROOT / "tune-results")
     args = ap.parse_args()
     args.work.mkdir(parents=True, exist_ok=True)
+    took, resumed = [], [d for d in ("compare", "supervisor") if (args.work / d).exists()]
     for args_ in (["compare", "examples/compare_paper.toml", "--out", str(args.work / "compare")],
                   ["tune", "examples/tune_paper52_supervisor.toml", "--out",
                    str(args.work / "supervisor")]):
-        print(f"adaptarm {' '.join(args_[:2])}: {run(args_):.0f} s")
+        took.append(run(args_))
+        print(f"adaptarm {' '.join(args_[:2])}: {took[-1]:.0f} s")
+    timing = (f"{sum(took):.0f} s here ({took[0]:.0f} s the comparison, {took[1]:.0f} s "
+              "the supervisor tune" + (f"; resumed: {', '.join(resumed)})" if resumed else ")"))
     doc = ROOT / "docs" / "results.md"
     text = doc.read_text()
-    new = section(args.work)
+    new = section(args.work, timing)
     if START in text:
         head, _, rest = text.partition(START)
         _, _, tail = rest.partition(END)
