@@ -193,7 +193,8 @@ def simulate(config, *, progress=None, lean: bool = False):
     how = plan(config, model, args)  # compiled (loaded from the cache), or interpreted
     if how.building:  # interpreted while the compiled loop builds elsewhere
         model = interim_model(model, meta["arm"])
-    how.loop(model, data, record, 0.0)  # builds the compiled loop if need be; no sample
+    if how.compiles_here:  # (a loop plan() found built or cached is loaded already)
+        how.loop(model, data, record, 0.0)  # builds the compiled loop here; no sample
     compile_time = time.perf_counter() - t_compile
     duration = config.simulation.duration
     clock = data.controller.clock
