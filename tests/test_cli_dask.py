@@ -98,10 +98,46 @@ def test_a_listener_that_never_answers_is_one_line_after_the_timeout(tmp_path, m
         r = invoke(*command(tmp_path, which), "--scheduler", f"tcp://127.0.0.1:{port}")
         assert time.perf_counter() - t0 < 10  # (was a hang)
     assert r.exit_code == 2, r.output
-    (line,) = errors(r)
-    assert line.startswith(f"error: --scheduler tcp://127.0.0.1:{port}: something listens "
-                           "there but no Dask scheduler answered within 0.5 s (")
+    assert errors(r) == [f"error: --scheduler tcp://127.0.0.1:{port}: something listens "
+                         "there but no Dask scheduler answered within 0.5 s"]
     assert len(warnings_of(r)) == 1  # the remote-code warning, once, before any work
+    assert not (tmp_path / "o").exists()
+
+
+@contextlib.contextmanager
+def http_listener():
+    """A TCP port that answers every connection with an HTTP 400 (a proxy, another
+    service): bytes that Dask's protocol reads as a frame length of exabytes."""
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(16)
+
+    def serve():
+        with contextlib.suppress(OSError):
+            while True:
+                conn = server.accept()[0]
+                with contextlib.suppress(OSError):
+                    conn.sendall(b"HTTP/1.1 400 Bad Request\r\nconnection: close\r\n"
+                                 b"content-length: 0\r\n\r\n")
+                conn.close()
+
+    threading.Thread(target=serve, daemon=True).start()
+    try:
+        yield server.getsockname()[1]
+    finally:
+        server.close()
+
+
+@pytest.mark.parametrize("which", ["sweep", "tune", "compare"])
+def test_a_service_that_is_not_dask_is_one_line_and_nothing_written(tmp_path, which):
+    """(Was a traceback: numpy's MemoryError for 3.07 EiB, and a sweep's folder made.)"""
+    with http_listener() as port:
+        r = invoke(*command(tmp_path, which), "--scheduler", f"tcp://127.0.0.1:{port}")
+    assert r.exit_code == 2, r.output
+    assert errors(r) == [f"error: --scheduler tcp://127.0.0.1:{port}: what answers there "
+                         "is not a Dask scheduler (its answer is not in Dask's protocol); "
+                         "allowed: the address of a running Dask scheduler"]
+    assert "Traceback" not in r.output
     assert not (tmp_path / "o").exists()
 
 

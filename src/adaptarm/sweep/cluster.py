@@ -130,10 +130,19 @@ def _security(address: str, require_tls: bool):
 
 
 def _no_answer(scheduler: str, exc: Exception) -> ValueError:
-    first = (str(exc).strip().splitlines() or [""])[0][:160]
-    return ValueError(f"--scheduler {scheduler}: something listens there but no Dask "
-                      f"scheduler answered within {HANDSHAKE_TIMEOUT:g} s "
-                      f"({type(exc).__name__}{': ' + first if first else ''})")
+    """One line for a handshake that failed: silence, or an answer that is not Dask's."""
+    import asyncio
+
+    if isinstance(exc, (TimeoutError, asyncio.TimeoutError)):
+        return ValueError(f"--scheduler {scheduler}: something listens there but no Dask "
+                          f"scheduler answered within {HANDSHAKE_TIMEOUT:g} s")
+    if isinstance(exc, (MemoryError, OverflowError)):  # a frame length read from garbage
+        why = "its answer is not in Dask's protocol"
+    else:
+        first = (str(exc).strip().splitlines() or [""])[0][:160]
+        why = f"{type(exc).__name__}{': ' + first if first else ''}"
+    return ValueError(f"--scheduler {scheduler}: what answers there is not a Dask "
+                      f"scheduler ({why}); allowed: the address of a running Dask scheduler")
 
 
 def probe(scheduler: str, *, require_tls: bool = False):
@@ -147,7 +156,7 @@ def probe(scheduler: str, *, require_tls: bool = False):
     security = _security(scheduler, require_tls)
     try:
         _identity(scheduler, security.get_connection_args("client"))
-    except (OSError, TimeoutError, ValueError, TypeError, KeyError) as exc:
+    except Exception as exc:  # noqa: BLE001 - whatever another service's bytes make of it
         raise _no_answer(scheduler, exc) from None
     return security
 
@@ -177,7 +186,7 @@ def connect(*, scheduler: str | None, dask_local: int | None, require_tls: bool 
         security = probe(scheduler, require_tls=require_tls)
         try:
             return Client(scheduler, timeout=HANDSHAKE_TIMEOUT, security=security), None
-        except (OSError, TimeoutError, ValueError, TypeError, KeyError) as exc:
+        except Exception as exc:  # noqa: BLE001 - as probe's
             raise _no_answer(scheduler, exc) from None
     import dask
 

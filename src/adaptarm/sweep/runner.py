@@ -217,6 +217,10 @@ def run_sweep(path, out_dir, *, scheduler: str | None = None, dask_local: int | 
     try:
         k = parse_keep(keep)
         address = check_cluster_options(scheduler, dask_local, require_tls)
+        if address is not None:  # it answers, before the folder is taken
+            from adaptarm.sweep.cluster import probe
+
+            probe(address, require_tls=require_tls)
     except ValueError as exc:
         raise ValueError([str(exc)]) from None
     spec, text, base = load_spec(path)
