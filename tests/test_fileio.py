@@ -275,3 +275,36 @@ def test_claim_without_hard_links_leaves_nothing_half_written(tmp_path, monkeypa
         claim(tmp_path / "sweep.json", b"{}")
     assert exc.value.filename == str(tmp_path / "sweep.json")
     assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("free", [0, 2**40])
+def test_the_netcdf_librarys_own_errno_on_a_full_disk_says_the_disk_is_full(tmp_path,
+                                                                            monkeypatch,
+                                                                            free):
+    """On a full disk the NetCDF library raised PermissionError (errno 13): the message
+    said "Permission denied". Where the disk is full the error says so; elsewhere the
+    library's errno stays, naming the record, not the library's name of the temporary."""
+    import collections
+    import shutil
+
+    import xarray as xr
+
+    from adaptarm.netcdf_io import write_netcdf
+
+    def refused(self, path=None, *args, **kwargs):
+        Path(path).write_bytes(b"\x89HDF")
+        raise PermissionError(errno.EACCES, "Permission denied", str(path))
+
+    usage = collections.namedtuple("usage", "total used free")
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", refused)
+    monkeypatch.setattr(shutil, "disk_usage", lambda p: usage(2**41, 2**41 - free, free))
+    (tmp_path / "run.nc").write_bytes(b"the earlier record")
+    with pytest.raises(OSError) as exc:
+        write_netcdf(xr.Dataset({"x": ("t", [1.0])}), tmp_path / "run.nc")
+    assert exc.value.filename == str(tmp_path / "run.nc")
+    if free == 0:
+        assert exc.value.errno == errno.ENOSPC and "the disk is full" in str(exc.value)
+    else:
+        assert exc.value.errno == errno.EACCES and "disk" not in str(exc.value)
+    assert (tmp_path / "run.nc").read_bytes() == b"the earlier record"
+    assert os.listdir(tmp_path) == ["run.nc"]

@@ -28,8 +28,9 @@ def write_netcdf(dataset, target) -> Path:
     ------
     OSError
         Naming ``target``: the system refused, or the NetCDF library failed to write
-        (its ``RuntimeError``, e.g. ``NetCDF: HDF error`` on a full disk: the free space
-        left there is in the message). The file there before, if any, is untouched.
+        (its ``RuntimeError``, e.g. ``NetCDF: HDF error``, or an ``OSError`` whose errno
+        it chose: ``Permission denied`` on a full disk; where the disk is full, the error
+        says so, with the free space left). The file there before, if any, is untouched.
     """
     refused = netcdf_refusal(target)
     if refused:  # before a temporary file is made, naming the file asked for
@@ -39,11 +40,19 @@ def write_netcdf(dataset, target) -> Path:
             dataset.to_netcdf(name, engine="netcdf4")
         except RuntimeError as exc:  # the library's failed write: an OSError of ours
             raise _library_failure(exc, target) from exc
+        except OSError as exc:  # the library's errno: on a full disk, "Permission denied"
+            failure = _library_failure(exc, target)
+            if failure.errno == errno.ENOSPC:
+                raise failure from exc
+            raise OSError(exc.errno, exc.strerror or str(exc), os.fspath(target)) from exc
     return Path(target)
 
 
-def _library_failure(exc: RuntimeError, target) -> OSError:
-    first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+def _library_failure(exc: Exception, target) -> OSError:
+    if isinstance(exc, OSError) and exc.strerror:
+        first = exc.strerror  # (its file name is the library's name of the temporary)
+    else:
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
     try:
         free = shutil.disk_usage(Path(target).parent).free
     except OSError:
