@@ -91,6 +91,31 @@ def test_runaway_work_is_refused_before_it_starts():
     assert asked.simulation.max_samples == 10**10
 
 
+def test_a_full_record_over_its_limit_is_refused_before_any_work(tmp_path):
+    """A 10,000 s run at 0.5 ms: 2e7 samples, within simulation.max_samples, but a
+    6 GiB record (memory peaked at 11.7 GB while its run.nc was written). Refused by
+    simulate() and by adaptarm run before the folder is made; a lean run of it is not a
+    record; the limit raised, it is asked for."""
+    from typer.testing import CliRunner
+
+    from adaptarm.cli import app
+    from adaptarm.outpaths import check_record, record_bytes
+
+    long = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 1e4})
+    size = record_bytes(long)
+    assert size > long.simulation.max_record_bytes
+    with pytest.raises(ValueError, match=r"^simulation\.duration: 10000 s at periods down to "
+                       r"0\.0005 s is a full record of up to 2e\+07 samples, .* GiB in "
+                       r"memory \(and in run\.nc\), more than simulation\.max_record_bytes"):
+        adaptarm.simulate(long)
+    r = CliRunner().invoke(app, ["run", "--scenario", "paper-5.2", "--set",
+                                 "simulation.duration=10000", "--out", str(tmp_path / "o")])
+    assert r.exit_code == 2 and "simulation.max_record_bytes" in r.stderr, r.output
+    assert not (tmp_path / "o").exists()
+    check_record(long.with_changes({"simulation.max_record_bytes": size}))  # asked for
+    check_record(long.with_changes({"simulation.duration": 1.0}))
+
+
 def test_a_record_that_cannot_be_allocated_is_a_line_not_a_numpy_error(monkeypatch):
     import adaptarm.inputs as inputs
 

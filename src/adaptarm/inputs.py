@@ -309,6 +309,10 @@ def prepare(cfg, *, lean: bool = False,
         ``config`` (``cfg.resolved()``: what runs).
     """
     cfg = cfg.checked().resolved()
+    if not lean:  # a record too large for memory, refused before it is allocated
+        from adaptarm.outpaths import check_record
+
+        check_record(cfg)
     rob = build_robot(cfg.robot)
     keys = _keys(cfg, memo)
     model = _model(cfg, rob, lean, memo, keys)

@@ -277,3 +277,25 @@ def record_bytes(cfg) -> float:
     floats = 1 + 6 * n + r + len(SCALAR_VARS) + (r * r if cfg.simulation.record_covariance
                                                  else 0)
     return 8.0 * samples * floats + 2 * 2**20
+
+
+def check_record(cfg) -> None:
+    """Refuse a full-record run over ``simulation.max_record_bytes``, before any work.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``simulation.duration``, the record's size and the limit.
+    """
+    size = record_bytes(cfg) - 2 * 2**20  # the record alone, without the files' margin
+    limit = cfg.simulation.max_record_bytes
+    if size <= limit:
+        return
+    samples = cfg.simulation.duration / cfg.sampling.shortest()
+    raise ValueError(
+        f"simulation.duration: {cfg.simulation.duration:g} s at periods down to "
+        f"{cfg.sampling.shortest():g} s is a full record of up to {samples:.3g} samples, "
+        f"{_size(size)} in memory (and in run.nc), more than simulation.max_record_bytes "
+        f"= {limit:g}; allowed: a shorter run or a longer period, a lean run from Python "
+        "(simulate(config, lean=True): the metrics only), or raise "
+        "simulation.max_record_bytes to ask for it")

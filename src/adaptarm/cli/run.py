@@ -58,11 +58,13 @@ def run(
     run's folder (its files are replaced).
     """
     from adaptarm.fileio import record_bytes
+    from adaptarm.outpaths import check_record
     from adaptarm.ownership import owned
 
     with contextlib.ExitStack() as hold:
         try:
             cfg = load_config(config, scenario, set_ or [])
+            check_record(cfg)  # before the folder: a record that cannot fit in memory
             hold.enter_context(owned(out, "run", need_bytes=record_bytes(cfg),
                                      what="the run's full record (simulation.duration over "
                                           "the shortest sampling period)"))

@@ -305,6 +305,12 @@ class SimulationSettings(Frozen):
         "the shortest period the sampling law can choose); a config over it is refused "
         "before any work, so that a slip of a unit does not start days of CPU (raise it to "
         "ask for such a run). >= 1.")
+    max_record_bytes: float = Field(
+        2e9, gt=0, description="Most bytes a run's full per-sample record may take in "
+        "memory (its run.nc is as large; memory peaks at about twice it while the file is "
+        "written); a full-record run over it is refused before any work. Lean runs "
+        "(sweeps, tunes, simulate(lean=True)) keep no record and are not limited by it. "
+        "[bytes], > 0.")
     max_abs_q: float = Field(1e3, gt=0, description="Divergence bound on |q| [rad], > 0.")
     max_abs_qd: float = Field(1e4, gt=0, description="Divergence bound on |qd| [rad/s], > 0.")
     max_abs_p: float = Field(1e12, gt=0, description="Divergence bound on |P_hat|, > 0.")
