@@ -78,6 +78,24 @@ def test_ranges_and_draws_are_refused_as_a_sweep_refuses_them(tmp_path, old, new
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.parametrize("new,line", [
+    ('field = "estimator.lam"\nlow = 0.5\nhigh = 3.0\n',
+     "search[0].high: 3.0: estimator.lam: Input should be less than or equal to 1"),
+    ('field = "sampling.error_unit"\ntype = "choice"\nchoices = ["rad", "furlong"]\n',
+     "search[0].choices[1]: 'furlong': sampling.error_unit: Input should be 'rad' or 'deg'"),
+    ('field = "supervisor.n1"\ntype = "int"\nlow = -3\nhigh = 4\n',
+     "search[0].low: -3: supervisor.n1: Input should be greater than or equal to 0"),
+])
+def test_search_values_the_field_itself_refuses_are_refused_before_any_trial(tmp_path, new,
+                                                                             line):
+    """(Were trials run and all found infeasible, exit 0, no best.toml.) A value refused
+    only beside the other fields (a cross-field check) still makes an infeasible trial."""
+    r = invoke("tune", tune_file(tmp_path, TUNE.replace(SEARCH, new)), "--out", tmp_path / "o")
+    assert r.exit_code == 2, r.output
+    assert errors(r) == [f"error: {line}"]
+    assert not (tmp_path / "o").exists()
+
+
 def test_a_sweep_and_a_tune_share_the_rules(tmp_path):
     from adaptarm.sweep.spec import RandomAxis
     from adaptarm.tune.spec import DrawAxis

@@ -92,6 +92,8 @@ def _probe_fields(spec: TuneSpec, base) -> list[str]:
         except ValueError as exc:
             if _naming_error(exc):
                 problems.append(f"search[{i}].field: {readable_errors(exc)[0]}")
+                continue
+        problems += _outside_the_field(i, p, base)
     rng = np.random.default_rng(0)
     for i, a in enumerate(spec.scenarios.random):
         try:
@@ -100,6 +102,34 @@ def _probe_fields(spec: TuneSpec, base) -> list[str]:
             if _naming_error(exc):
                 problems.append(f"scenarios.random[{i}].field: {readable_errors(exc)[0]}")
     return problems
+
+
+def _outside_the_field(i: int, p, base) -> list[str]:
+    """Search values the field itself refuses (its own range or type), one line each.
+
+    A value refused only with the other fields (``sampling.t0`` outside the base's
+    ``[t_min, t_max]``, say) is not: the other fields may be searched too, and such a
+    trial is infeasible, as documented.
+    """
+    from pydantic import ValidationError
+
+    if p.kind == "choice":
+        ends = [(f"choices[{k}]", v) for k, v in enumerate(p.choices)]
+    else:
+        cast = int if p.kind == "int" else float
+        ends = [("low", cast(p.low)), ("high", cast(p.high))]
+    out = []
+    for where, value in ends:
+        try:
+            base.with_changes({f: value for f in p.fields})
+        except ValidationError as exc:
+            for err in exc.errors():
+                loc = ".".join(str(x) for x in err["loc"])
+                if loc in p.fields and err["type"] != "value_error":
+                    out.append(f"search[{i}].{where}: {value!r}: {loc}: {err['msg']}")
+        except ValueError:
+            pass  # the config's own cross-field checks: such a trial is infeasible
+    return out
 
 
 def _naming_error(exc: Exception) -> bool:
