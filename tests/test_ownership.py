@@ -243,7 +243,11 @@ def test_family_names_are_slugged_into_their_own_folders():
 
 @pytest.mark.parametrize("names,needle", [
     (["A B", "a-b"], "family[1].name 'a-b': its folder families/a-b is also family[0]'s"),
-    (["ok", ".."], "family[1].name '..': names no folder")])
+    (["ok", ".."], "family[1].name '..': names no folder"),
+    # a label of the figures and compare.md: matplotlib warned with the raw ESC byte
+    (["ok", "x\\u001b[31m"], "family[1].name 'x\\x1b[31m': holds a control character; "
+                              "allowed: printable text"),
+    (["ab\\u0000"], "family[0].name 'ab\\x00': holds a control character")])
 def test_compare_refuses_family_names_sharing_or_leaving_their_folder(tmp_path, names, needle):
     text = COMPARE.split("[[family]]")[0] + "".join(
         f'[[family]]\nname = "{n}"\n' for n in names)

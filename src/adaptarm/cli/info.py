@@ -48,7 +48,8 @@ def config_show(
         fail(exc)
     what = f"scenario {name!r}" if name is not None else f"config {str(config)!r}"
     say(f"# adaptarm {adaptarm.__version__}: full configuration of {what}")
-    say(cfg.resolved().to_toml().rstrip("\n"))
+    for line in cfg.resolved().to_toml().rstrip("\n").split("\n"):  # (TOML escapes its own)
+        say(line)
 
 
 def config_params(

@@ -87,11 +87,14 @@ def literal(obj, *, style: str | None = None, one_line: bool = False) -> Text:
 
 
 def say(*parts, stderr: bool = False) -> None:
-    """Print one line: ``parts`` are strings (literal) or ``(string, style)`` pairs."""
+    """Print one line: ``parts`` are strings (literal) or ``(string, style)`` pairs.
+
+    One line it is: a newline or a tab in a part (a path a user named so) is escaped.
+    """
     line = Text()
     for p in parts:
         text, style = p if isinstance(p, tuple) else (p, None)
-        line.append_text(literal(text, style=style))
+        line.append_text(literal(text, style=style, one_line=True))
     (err if stderr else out).print(line, soft_wrap=True)
 
 

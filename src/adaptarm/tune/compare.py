@@ -125,11 +125,15 @@ def folder_names(names: list[str]) -> list[str]:
     Raises
     ------
     ValueError
-        One line: a name with no letter or digit (``''``, ``'.'``, ``'..'``), or two
-        names whose folders would be one (``"A B"`` and ``"a-b"``), naming both.
+        One line: a name with a control character (ESC, NUL, a newline...), one with no
+        letter or digit (``''``, ``'.'``, ``'..'``), or two names whose folders would be
+        one (``"A B"`` and ``"a-b"``), naming both.
     """
     seen: dict[str, int] = {}
     for i, name in enumerate(names):
+        if not name.isprintable():  # a label of tables and figures, printed as it is
+            raise ValueError(f"family[{i}].name {name!r}: holds a control character; "
+                             "allowed: printable text")
         folder = slug(name)
         if not folder:
             raise ValueError(f"family[{i}].name {name!r}: names no folder (its folder name "
