@@ -105,7 +105,8 @@ def test_a_full_record_over_its_limit_is_refused_before_any_work(tmp_path):
     size = record_bytes(long)
     assert size > long.simulation.max_record_bytes
     with pytest.raises(ValueError, match=r"^simulation\.duration: 10000 s at periods down to "
-                       r"0\.0005 s is a full record of up to 2e\+07 samples, .* GiB in "
+                       r"0\.0005 s \(sampling\.t0, sampling\.t_min\) is a full record of up to "
+                       r"2e\+07 samples, .* GiB in "
                        r"memory \(and in run\.nc\), more than simulation\.max_record_bytes"):
         adaptarm.simulate(long)
     r = CliRunner().invoke(app, ["run", "--scenario", "paper-5.2", "--set",

@@ -294,7 +294,8 @@ def check_record(cfg) -> None:
     samples = cfg.simulation.duration / cfg.sampling.shortest()
     raise ValueError(
         f"simulation.duration: {cfg.simulation.duration:g} s at periods down to "
-        f"{cfg.sampling.shortest():g} s is a full record of up to {samples:.3g} samples, "
+        f"{cfg.sampling.shortest():g} s (sampling.t0, sampling.t_min) is a full record of "
+        f"up to {samples:.3g} samples, "
         f"{_size(size)} in memory (and in run.nc), more than simulation.max_record_bytes "
         f"= {limit:g}; allowed: a shorter run or a longer period, a lean run from Python "
         "(simulate(config, lean=True): the metrics only), or raise "
