@@ -358,3 +358,36 @@ def test_the_dry_run_estimate_is_within_2x_of_the_real_time(tmp_path):
     real = time.perf_counter() - t0
     print(f"estimate {estimate:.2f} s, real {real:.2f} s")
     assert 0.5 <= estimate / real <= 2.0, (estimate, real)
+
+
+def test_a_dry_run_of_long_runs_times_them_cut_short_and_scales(tmp_path):
+    """A dry run of 10,000 s runs ran three of them (66 s) to estimate 55 s. Runs of more
+    than CALIBRATION_SAMPLES samples are timed cut to that many and scaled up; a sweep
+    that sweeps the duration itself is timed as it is."""
+    import tomllib
+
+    from adaptarm.sweep import load_spec
+    from adaptarm.sweep.calibrate import CALIBRATION_SAMPLES, estimate
+    from adaptarm.sweep.chunk import run_chunk
+
+    ran = []
+
+    def task(text, base_toml, ids, lean, threads):
+        ran.append(tomllib.loads(base_toml)["simulation"]["duration"])
+        return run_chunk(text, base_toml, ids, lean, threads)
+
+    spec_file = tmp_path / "long.toml"
+    spec_file.write_text('base = "paper-5.2"\n[set]\n"simulation.duration" = 10000.0\n'
+                         '[[grid]]\nfield = "supervisor.n1"\nvalues = [1, 2]\n')
+    spec, text, base = load_spec(spec_file)
+    est = estimate(spec, text, base, task=task, budget_s=0.5)
+    period = base.sampling.shortest()
+    assert ran and all(d <= CALIBRATION_SAMPLES * period * 1.0001 for d in ran), ran
+    cut = base.simulation.duration / ran[0]
+    assert cut > 50 and est["run_s"] > 0 and est["seconds"] >= est["run_s"]
+    ran.clear()
+    spec_file.write_text('base = "paper-5.2"\n[[grid]]\nfield = "simulation.duration"\n'
+                         'values = [0.01, 0.02]\n')
+    spec, text, base = load_spec(spec_file)
+    estimate(spec, text, base, task=task, budget_s=0.2)
+    assert set(ran) == {base.simulation.duration}  # not cut: the axis sets the duration

@@ -14,6 +14,9 @@ its axes) through the chunk function the sweep uses, in this process:
 4. for Dask, one chunk in a fresh Python process: a worker's import and loading of the
    compiled loop, which every worker pays (at once, on the cores they share).
 
+Runs of more than :data:`CALIBRATION_SAMPLES` samples are timed cut to that many (the
+base's duration shortened, where no axis sweeps it) and their times scaled up.
+
 The estimate is then: loading + chunks x (time of a chunk + its files), the chunks
 divided over this machine's cores (local) or the Dask workers (at most the cores they
 share here), plus a cluster's
@@ -36,6 +39,21 @@ CLUSTER_START_S, WORKER_START_S = 1.2, 0.4
 MAX_BATCHES = 8
 #: Per-task overhead of Dask (scheduling, pickling a chunk's table) [s].
 TASK_OVERHEAD_S = 0.01
+#: Most samples a calibration run takes: longer runs are timed cut to this many
+#: samples and their times scaled up (a sample's cost does not grow with the run).
+CALIBRATION_SAMPLES = 200_000
+
+
+def _cut(spec, base) -> float:
+    """How many times shorter than the sweep's runs the calibration runs are (>= 1).
+
+    Only the base's duration is cut, so only where no axis sweeps it.
+    """
+    fields = {a.field for a in spec.grid} | {a.field for a in spec.random}
+    if "simulation.duration" in fields:
+        return 1.0
+    samples = base.simulation.duration / base.sampling.shortest()
+    return max(1.0, samples / CALIBRATION_SAMPLES)
 
 
 def _spread(n_runs: int, k: int) -> list[int]:
@@ -92,7 +110,9 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
 
     task = task or run_chunk
     threads = 1  # a chunk's batch, locally as on a Dask worker
-    base_toml = base.to_toml()
+    cut = _cut(spec, base)  # long runs timed shorter: a dry run costs seconds, not runs
+    base_toml = (base if cut == 1.0 else base.with_changes(
+        {"simulation.duration": base.simulation.duration / cut})).to_toml()
     first = _spread(spec.n_runs, 1)
     _, t_first = _timed(task, text, base_toml, first, True, threads)
     _, t_warm = _timed(task, text, base_toml, first, True, threads)
@@ -107,7 +127,7 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
         df, t = _timed(task, text, base_toml, ids[b::batches], True, threads)
         times.append(t / len(ids[b::batches]))
         frames.append(df)
-    per_run = float(np.mean(times))
+    per_run = float(np.mean(times)) * cut  # (the loading, t_first - t_warm, is not cut)
     io = min(_io_seconds(frames[0], size) for _ in range(2))
     chunk_s = per_run * size + (TASK_OVERHEAD_S if workers else 0.0)
     # locally every run takes a free core, whichever chunk it is of; on Dask a chunk a
