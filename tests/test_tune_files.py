@@ -3,6 +3,9 @@ an --out holding things of the wrong shape refused in one line (caches recompute
 constraint on a NaN metric undefined, not violated; compare's twins keyed to the best."""
 
 import json
+import sys
+import tomllib
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -271,3 +274,28 @@ def test_compare_twins_follow_the_best_trial_when_the_budget_grows(tmp_path):
                   ).exit_code == 0
     straight = pd.read_parquet(tmp_path / "straight" / "compare.parquet")
     assert table.loc[0, "law/twin:median"] == straight.loc[0, "law/twin:median"]
+
+
+def test_a_long_tune_says_its_work_before_it_starts(monkeypatch):
+    """(A tune of 10,000 s evaluations said nothing for minutes.) The runs are counted
+    from the file, the samples bounded by the base, the time from one timed run here."""
+    import adaptarm
+    from adaptarm.tune import work as w
+    from adaptarm.tune.load import parse_tune
+
+    spec, base = parse_tune(tomllib.loads(TUNE.replace('"simulation.duration" = 0.02',
+                                                       '"simulation.duration" = 1000.0')),
+                            Path("."))
+    # 2 trials x 2 training draws + 2 scored trials (holdout_trials 5, of 2) x 1 held out
+    assert w.runs_of(spec) == 2 * 2 + 2 * 1
+    timed = []
+    real, loop = adaptarm.simulate, sys.modules["adaptarm.simulate"]
+    monkeypatch.setattr(loop, "simulate",
+                        lambda cfg, **k: timed.append(cfg.simulation.duration) or real(cfg, **k))
+    found = w.work(spec, base)
+    period = base.sampling.shortest()
+    assert found["samples"] == pytest.approx(1000.0 / period)
+    assert all(d <= w.TIMED_SAMPLES * period * 1.0001 for d in timed), timed
+    assert found["seconds"] > 0
+    assert w.said(found).startswith(f"6 runs of up to {1000.0 / period:.3g} samples each; "
+                                    "estimated ")

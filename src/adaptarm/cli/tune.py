@@ -36,6 +36,7 @@ def tune(
     if (scheduler or dask_local) and spec.batch == 1:
         warn("batch = 1 in the tune file: trials run one at a time; set batch = N to run N "
              "trials at once on Dask")
+    _say_work([(spec, base)], "tune")
     with progress_bar("tune", spec.trials if spec.search else 1, counts=True) as update:
         def on_trial(number, result, best):
             if best is not None:
@@ -59,6 +60,21 @@ def tune(
         + ", ".join(p.name for p in res["files"]) + f" in {out}")
 
 
+def _say_work(specs, command: str) -> None:
+    """Say the work of a long tune or comparison before it starts; not a short one's.
+
+    Its runs, their samples and the time here (:mod:`adaptarm.tune.work`).
+    """
+    from adaptarm.tune.work import SAY_ABOVE_S, said, work
+
+    found = [work(s, b) for s, b in specs]
+    total = {"runs": sum(w["runs"] for w in found),
+             "samples": max(w["samples"] for w in found),
+             "seconds": sum(w["seconds"] for w in found)}
+    if total["seconds"] > SAY_ABOVE_S:
+        say(f"{command}: {said(total)}", stderr=True)
+
+
 def compare(
     compare_file: Annotated[Path, typer.Argument(help="Compare file (TOML).")],
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path(
@@ -77,6 +93,7 @@ def compare(
     except ValueError as exc:
         fail(exc)
     address = cluster_address(scheduler, dask_local, require_tls)
+    _say_work([(t, b) for _, t, _, b in fams], "compare")
     total = sum(t.trials if t.search else 1 for _, t, _, _ in fams)
     with progress_bar("compare", total, counts=True) as update:
         def progress(done, of, name):
