@@ -71,12 +71,18 @@ def _check_outcome(sets):
                                                                     max_size=3))
 def test_fuzz_validation_path(keys, values):
     """2,000 random --set combinations: each validates and runs, or is refused naming the
-    field; nothing else ever escapes."""
+    field (by the validation, or by simulate() before any work: a full record over
+    simulation.max_record_bytes); nothing else ever escapes."""
     sets = [f"{k}={v}" for k, v in zip(keys, values, strict=False)]
     cfg = _check_outcome(sets)
     if cfg is not None:
         short = cfg.with_changes({"simulation.duration": min(cfg.simulation.duration, 0.003)})
-        res = adaptarm.simulate(short)
+        try:
+            res = adaptarm.simulate(short)
+        except ValueError as exc:
+            assert str(exc).startswith("simulation.duration: ") and \
+                "simulation.max_record_bytes" in str(exc), exc
+            return
         assert isinstance(res.status, str)
 
 
