@@ -5,7 +5,8 @@ measuring stick), bench_fd (one forward-dynamics call: specialized C, generic C,
 Numba), bench_batch (1 vs 2 cores, first result, memory per run), bench_batch_lean
 (a batch's throughput against the single run's), bench_batch_parts (where a batch
 run's time goes), bench_sweep (local
-vs Dask), bench_step (the step API, paper arm and 7-DoF Panda) and bench_integrators
+vs Dask), bench_step (the step API, paper arm and 7-DoF Panda), bench_simulate (a
+single run's fixed cost: a 1 s run against a 10 s one) and bench_integrators
 (the error-controlled plant against fixed-step RK4 on real arms), each in its own
 process, and prints their ratios.
 ``--quick`` runs the batch benchmark on 1,000 runs instead of 10,000.
@@ -25,6 +26,7 @@ def main():
                          ("bench_batch_lean.py", ["--sets", "10"] if quick else []),
                          ("bench_batch_parts.py", ["--batches", "5"] if quick else []),
                          ("bench_sweep.py", []), ("bench_step.py", []),
+                         ("bench_simulate.py", ["--rounds", "5"] if quick else []),
                          ("bench_integrators.py", ["--rounds", "3"] if quick else [])):
         print(f"== {script} {' '.join(args)}", flush=True)
         subprocess.run([sys.executable, str(HERE / script), *args], check=True)
