@@ -92,6 +92,13 @@ def test_report_references_every_figure_readings_and_no_shared_folder(out):
         assert htmllib.escape(row) in page, row
     for unit in ("ISE [rad^2 s]", "max |e| [rad]", "final param. error [rel.]"):
         assert htmllib.escape(unit) in page
+    # the setup names the plant the runs had (it said "RK4" after the default changed)
+    import adaptarm
+    from adaptarm.experiments.report import plant_words
+
+    plant = plant_words(adaptarm.load_scenario("paper-5.2").simulation)
+    assert "error-controlled" in plant and htmllib.escape(plant) in page
+    assert "RK4 plant" not in page
 
 
 def test_report_verdicts_follow_from_the_runs(out, facts):

@@ -133,11 +133,21 @@ def setup(res) -> dict:
             "kv": ", ".join(f"{v:g}" for v in cfg.controller.kv),
             "start": ", ".join(f"{v:g}" for v in tr.start_deg),
             "goal": ", ".join(f"{v:g}" for v in tr.goal_deg), "t_f": tr.t_f,
-            "t0": smp.t0, "duration": sim.duration, "substeps": sim.substeps,
+            "t0": smp.t0, "duration": sim.duration, "plant": plant_words(sim),
             "readings": f"start_acceleration = {tr.start_acceleration}, torque_estimate = "
                         f"{e.torque_estimate}, acceleration = {e.acceleration}, norm = "
                         f"{e.norm}, Coulomb = {cfg.robot.coulomb}"}
     return out
+
+
+def plant_words(sim) -> str:
+    """How the plant is integrated between samples, in words (the report's setup)."""
+    if sim.integrator == "rk4":
+        return f"a fixed-step RK4 plant, {sim.substeps} steps a period"
+    names = {"auto": "Dormand-Prince 5(4), Rosenbrock-W ROS34PW2 where stiff",
+             "dopri5": "Dormand-Prince 5(4)", "rosenbrock": "Rosenbrock-W ROS34PW2"}
+    return (f"an error-controlled plant ({names.get(sim.integrator, sim.integrator)}, "
+            f"rtol {sim.rtol:g}, atol {sim.atol:g})")
 
 
 def _data_uri(path: Path) -> str:
