@@ -261,12 +261,15 @@ def parse_toml(text: str, what: str) -> dict:
         raise ValueError([f"{what}: not valid TOML: {exc}"]) from None
 
 
-def record_bytes(cfg) -> float:
-    """Upper bound of the size of a run's files (``run.nc``, metrics, plots) [bytes].
+#: What a run's files hold besides its record: the metrics, the NetCDF header, the plots.
+FILES_MARGIN = 2 * 2**20
 
-    The full record holds at most ``duration / shortest period + 2`` samples of
-    ``1 + 6 n + r + 13 (+ r^2 with the covariance)`` float64 values; plus 2 MiB for
-    the metrics, the NetCDF header and the plots.
+
+def record_size(cfg) -> float:
+    """Upper bound of the size of a run's full record, in memory or in ``run.nc`` [bytes].
+
+    At most ``duration / shortest period + 2`` samples of ``1 + 6 n + r + 13 (+ r^2
+    with the covariance)`` float64 values.
     """
     from adaptarm.build import build_robot
     from adaptarm.results import SCALAR_VARS
@@ -276,7 +279,15 @@ def record_bytes(cfg) -> float:
     samples = cfg.simulation.duration / cfg.sampling.shortest() + 2
     floats = 1 + 6 * n + r + len(SCALAR_VARS) + (r * r if cfg.simulation.record_covariance
                                                  else 0)
-    return 8.0 * samples * floats + 2 * 2**20
+    return 8.0 * samples * floats
+
+
+def record_bytes(cfg) -> float:
+    """Upper bound of the size of a run's files (``run.nc``, metrics, plots) [bytes].
+
+    :func:`record_size` plus :data:`FILES_MARGIN`.
+    """
+    return record_size(cfg) + FILES_MARGIN
 
 
 def check_record(cfg) -> None:
@@ -287,7 +298,7 @@ def check_record(cfg) -> None:
     ValueError
         One line naming ``simulation.duration``, the record's size and the limit.
     """
-    size = record_bytes(cfg) - 2 * 2**20  # the record alone, without the files' margin
+    size = record_size(cfg)
     limit = cfg.simulation.max_record_bytes
     if size <= limit:
         return

@@ -44,16 +44,27 @@ TASK_OVERHEAD_S = 0.01
 CALIBRATION_SAMPLES = 200_000
 
 
-def _cut(spec, base) -> float:
-    """How many times shorter than the sweep's runs the calibration runs are (>= 1).
+def cut_short(cfg, most: float):
+    """``(config, factor)``: ``cfg`` cut to at most ``most`` samples, and how much shorter.
+
+    ``factor`` is 1 for a run kept as it is. A timed run of the cut config, times
+    ``factor``, is the whole run's time (a sample's cost does not grow with the run).
+    """
+    factor = max(1.0, cfg.simulation.duration / cfg.sampling.shortest() / most)
+    if factor == 1.0:
+        return cfg, factor
+    return cfg.with_changes({"simulation.duration": cfg.simulation.duration / factor}), factor
+
+
+def _calibration_base(spec, base):
+    """The base the calibration runs (:func:`cut_short`), and its factor.
 
     Only the base's duration is cut, so only where no axis sweeps it.
     """
     fields = {a.field for a in spec.grid} | {a.field for a in spec.random}
     if "simulation.duration" in fields:
-        return 1.0
-    samples = base.simulation.duration / base.sampling.shortest()
-    return max(1.0, samples / CALIBRATION_SAMPLES)
+        return base, 1.0
+    return cut_short(base, CALIBRATION_SAMPLES)
 
 
 def _spread(n_runs: int, k: int) -> list[int]:
@@ -110,9 +121,8 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
 
     task = task or run_chunk
     threads = 1  # a chunk's batch, locally as on a Dask worker
-    cut = _cut(spec, base)  # long runs timed shorter: a dry run costs seconds, not runs
-    base_toml = (base if cut == 1.0 else base.with_changes(
-        {"simulation.duration": base.simulation.duration / cut})).to_toml()
+    short, cut = _calibration_base(spec, base)  # a dry run costs seconds, not long runs
+    base_toml = short.to_toml()
     first = _spread(spec.n_runs, 1)
     _, t_first = _timed(task, text, base_toml, first, True, threads)
     _, t_warm = _timed(task, text, base_toml, first, True, threads)

@@ -32,10 +32,10 @@ def work(spec, base) -> dict:
     """
     from adaptarm.batch import MOST_THREADS
     from adaptarm.simulate import simulate
+    from adaptarm.sweep.calibrate import cut_short
 
     samples = base.simulation.duration / base.sampling.shortest()
-    cut = max(1.0, samples / TIMED_SAMPLES)
-    short = base.with_changes({"simulation.duration": base.simulation.duration / cut})
+    short, cut = cut_short(base, TIMED_SAMPLES)
     simulate(short, lean=True)  # loads the loop
     t0 = time.perf_counter()
     simulate(short, lean=True)
