@@ -156,10 +156,17 @@ class Coulomb(Choice):
 
 
 class Profile(Choice):
-    """Point-to-point reference profile (``trajectory.kind``)."""
+    """The reference's kind (``trajectory.kind``).
+
+    Two point-to-point polynomials, then the kinds given as data
+    (:mod:`adaptarm.references`).
+    """
 
     CUBIC = 0
     QUINTIC = 1
+    WAYPOINTS = 2
+    FILE = 3
+    FOURIER = 4
 
 
 class StartAcceleration(Choice):

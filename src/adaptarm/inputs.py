@@ -22,7 +22,6 @@ from adaptarm.enums import (
     Law,
     Norm,
     Prediction,
-    Profile,
     Rule,
     Schedule,
     StartAcceleration,
@@ -33,6 +32,7 @@ from adaptarm.enums import (
 )
 from adaptarm.metrics import metric_accumulators
 from adaptarm.plants.integrators import ode_workspace
+from adaptarm.references import as_model, reference
 from adaptarm.structures import (
     CLOCK,
     EVENTS,
@@ -53,7 +53,6 @@ from adaptarm.structures import (
     SamplingModel,
     SimulationModel,
     SupervisorModel,
-    TrajectoryModel,
     clone,
     pack,
     records,
@@ -225,10 +224,8 @@ def _model(cfg, rob, lean, memo, keys) -> Model:
 
     return Model(
         plant=piece("plant", (), rob.plant),
-        trajectory=piece("trajectory", ("trajectory",), lambda: TrajectoryModel(
-            Profile.of(tr.kind), np.deg2rad(diagonal(tr.start_deg, n, "trajectory.start_deg")),
-            np.deg2rad(diagonal(tr.goal_deg, n, "trajectory.goal_deg")), float(tr.t_f),
-            StartAcceleration.of(tr.start_acceleration))),
+        trajectory=piece("trajectory", ("trajectory",), lambda: as_model(
+            reference(tr, n), StartAcceleration.of(tr.start_acceleration))),
         controller=piece("controller", ("controller",), lambda: ControllerModel(
             ControllerKind.of(ctl.kind), rob.a_unknown.copy(), rob.pi_known.copy(),
             *(a.copy() for a in rob.split),
@@ -270,8 +267,9 @@ def controller_data(cfg, rob) -> ControllerData:
     if cfg.controller.kind == "computed-torque" and cfg.controller.fixed == "true":
         p0 = rob.p_true.copy()
     h_len = max(sv.n1, 2) + 1
-    qd_init = diagonal(sim.initial_qd if sim.initial_qd is not None else 0.0, n,
-                       "simulation.initial_qd")
+    # unset: the reference's rate at t = 0 (0 but for a Fourier series or a file in motion)
+    qd_init = (diagonal(sim.initial_qd, n, "simulation.initial_qd")
+               if sim.initial_qd is not None else reference(cfg.trajectory, n).rate0.copy())
     return ControllerData(clock=clock, memory=memory, p_hat=p0, f=initial_gain(e.f0, r),
                           tau_prev=np.zeros(n), qd_prev=qd_init, acc=np.zeros(n),
                           hist_e=np.zeros((h_len, n)), hist_t=np.zeros(h_len))
@@ -336,8 +334,8 @@ def _data_and_record(cfg, rob, lean) -> tuple[Data, Recording]:
     """:func:`prepare`'s data and record at sample 0."""
     n, r = rob.n_joints, len(rob.unknown)
     sim, tr = cfg.simulation, cfg.trajectory
-    q_init = np.deg2rad(diagonal(sim.initial_q_deg if sim.initial_q_deg is not None
-                                 else tr.start_deg, n, "simulation.initial_q_deg"))
+    q_init = (np.deg2rad(diagonal(sim.initial_q_deg, n, "simulation.initial_q_deg"))
+              if sim.initial_q_deg is not None else reference(tr, n).start.copy())
     ctl = controller_data(cfg, rob)
     plant = PlantData(x=np.concatenate([q_init, ctl.qd_prev]), qdd=np.zeros(n),
                       pi=rob.standard.copy(), events=records(EVENTS),

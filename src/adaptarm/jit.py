@@ -111,8 +111,8 @@ _choose_cpu_model()
 #: every module with a kernel, and every module of the package such a module imports
 #: (but for the Python-side ones it lists), is covered.
 KERNEL_SOURCES = ("control", "plants", "robots", "arrays.py", "codegen.py", "controller.py",
-                  "enums.py", "jit.py", "metrics.py", "simulate.py", "structures.py",
-                  "trajectories.py")
+                  "enums.py", "jit.py", "metrics.py", "packed.py", "simulate.py",
+                  "structures.py", "trajectories.py")
 
 
 def kernel_source_files(root) -> list:

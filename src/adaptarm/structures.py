@@ -28,6 +28,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from adaptarm.jit import inline_kernel
+from adaptarm.packed import Packed, arrays, clone, pack, reset  # noqa: F401 (their API)
 from adaptarm.plants import stage_rows, workspace
 
 F8, I8 = np.float64, np.int64
@@ -67,79 +68,6 @@ SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "tra
 SCALARS = np.dtype([(name, F8) for name in SCALAR_VARS])
 
 
-def arrays(structure, prefix: str = ""):
-    """Every array in a structure (named tuples, nested), as ``(dotted name, array)``."""
-    for name, value in zip(structure._fields, structure, strict=True):
-        if isinstance(value, np.ndarray):
-            yield prefix + name, value
-        elif hasattr(value, "_fields"):
-            yield from arrays(value, f"{prefix}{name}.")
-
-
-#: Byte alignment of each array in a :class:`Packed` buffer (a cache line).
-PACK_ALIGN = 64
-
-
-class Packed(NamedTuple):
-    """Structures of arrays (named tuples, nested) whose arrays are views of one buffer.
-
-    Copied or reset in one go (:func:`clone`, :func:`reset`): a batch's runs take their
-    data this way (:class:`adaptarm.inputs.Memo`). Each array keeps its type (a record
-    array stays one), dtype, shape and alignment, so the compiled loop sees the types
-    that fresh arrays have.
-    """
-
-    parts: tuple            #: the structures
-    buffer: np.ndarray      #: (bytes,) uint8, every array's memory
-    offsets: tuple          #: each array's byte offset in ``buffer``, in :func:`arrays` order
-
-
-def pack(parts: tuple) -> Packed:
-    """A copy of ``parts`` (structures of arrays) as a :class:`Packed`."""
-    leaves = [a for part in parts for _, a in arrays(part)]
-    offsets, size = [], 0
-    for a in leaves:
-        size = -(-size // PACK_ALIGN) * PACK_ALIGN
-        offsets.append(size)
-        size += a.nbytes
-    buffer = _aligned(size)
-    for a, off in zip(leaves, offsets, strict=True):
-        buffer[off:off + a.nbytes] = np.frombuffer(a.tobytes(), np.uint8)
-    return _views(parts, buffer, tuple(offsets))
-
-
-def clone(packed: Packed) -> Packed:
-    """A copy of a :class:`Packed`, in a buffer of its own."""
-    buffer = _aligned(packed.buffer.size)
-    np.copyto(buffer, packed.buffer)
-    return _views(packed.parts, buffer, packed.offsets)
-
-
-def reset(packed: Packed, template: Packed) -> Packed:
-    """``packed`` made equal to ``template`` (a :func:`clone` of it) in place; returns it."""
-    np.copyto(packed.buffer, template.buffer)
-    return packed
-
-
-def _aligned(size: int) -> np.ndarray:
-    """Zeros, ``size`` bytes, from an address that is a multiple of :data:`PACK_ALIGN`."""
-    raw = np.zeros(size + PACK_ALIGN, np.uint8)
-    start = -raw.__array_interface__["data"][0] % PACK_ALIGN
-    return raw[start:start + size]
-
-
-def _views(parts, buffer, offsets) -> Packed:
-    at = iter(offsets)
-
-    def rebuild(structure):
-        return type(structure)(*(
-            np.ndarray.__new__(type(v), v.shape, v.dtype, buffer, next(at))
-            if isinstance(v, np.ndarray) else rebuild(v) if hasattr(v, "_fields") else v
-            for v in structure))
-
-    return Packed(tuple(rebuild(p) for p in parts), buffer, offsets)
-
-
 def records(dtype, rows: int = 1, **values) -> np.ndarray:
     """Record array of ``rows`` rows whose fields read as attributes: zeros, but ``values``.
 
@@ -156,10 +84,16 @@ class TrajectoryModel(NamedTuple):
     """The reference (:mod:`adaptarm.trajectories`)."""
 
     kind: int               #: :class:`~adaptarm.enums.Profile`
-    start: np.ndarray       #: (n,) start angles [rad]
-    goal: np.ndarray        #: (n,) goal angles [rad]
-    t_f: float              #: duration of the move [s]
+    start: np.ndarray       #: (n,) start angles [rad] (the reference at t = 0)
+    goal: np.ndarray        #: (n,) goal angles [rad] (piecewise: held from the last time)
+    t_f: float              #: duration of the move, last time or period [s]
     start_acceleration: int  #: :class:`~adaptarm.enums.StartAcceleration`
+    breaks: np.ndarray      #: (m + 1,) piecewise kinds' break times [s] (else empty)
+    coeffs: np.ndarray      #: (m, n, 6) their coefficients, ascending in t - breaks[j]
+    omega: float            #: 'fourier': 2 pi base_frequency [rad/s] (else 0)
+    a: np.ndarray           #: (n, H) 'fourier': sine, cosine coefficients [rad/s] (else
+    b: np.ndarray           #: (0, 0)) and offsets (n,) [rad] (else empty)
+    offset: np.ndarray
 
 
 class ControllerModel(NamedTuple):

@@ -1,7 +1,12 @@
-"""Reference trajectories: point-to-point polynomials with zero end velocity, then hold.
+"""Reference trajectories, evaluated in the compiled loop from arrays.
 
-A trajectory is a closure ``t -> (q, qd, qdd)``; the compiled loop evaluates the same
-function, :func:`point_to_point`, so the two can never disagree.
+:func:`reference_into` is what the loop calls: the point-to-point polynomials
+(:func:`point_to_point_into`, the paper's), a piecewise polynomial
+(:func:`piecewise_into`: waypoints, a file) or a Fourier series (:func:`fourier_into`),
+by the :class:`~adaptarm.structures.TrajectoryModel`'s kind. How the arrays are made:
+:mod:`adaptarm.references`. :class:`PointToPoint` is a closure ``t -> (q, qd, qdd)``
+over the same kernel, and :func:`sample_reference_into` samples any reference at many
+instants (the limit checks, the excitation design), so none can disagree with the loop.
 """
 
 from __future__ import annotations
@@ -38,6 +43,77 @@ def point_to_point_into(kind, q0, qf, tf, t, q, qd, qdd, start=StartAcceleration
         q[i] = q0[i] + dq * h
         qd[i] = dq * hd
         qdd[i] = dq * hdd
+
+
+@inline_kernel
+def piecewise_into(breaks, coeffs, start, goal, t, q, qd, qdd):
+    """A piecewise polynomial (coefficients ascending in ``t - breaks[j]``) into q, qd, qdd.
+
+    ``start`` is held before ``breaks[0]`` and ``goal`` from ``breaks[-1]`` on, at rest;
+    on segment j (``breaks[j] <= t < breaks[j + 1]``) Horner's rule in the local time.
+    """
+    n = q.shape[0]
+    m = coeffs.shape[0]
+    if t < breaks[0] or t >= breaks[m]:
+        for i in range(n):
+            q[i] = start[i] if t < breaks[0] else goal[i]
+            qd[i] = 0.0
+            qdd[i] = 0.0
+        return
+    lo, hi = 0, m  # the last break <= t: breaks[lo] <= t < breaks[hi]
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if breaks[mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    tau = t - breaks[lo]
+    for i in range(n):
+        c = coeffs[lo, i]
+        q[i] = c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))))
+        qd[i] = c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4]
+                                                                      + tau * 5.0 * c[5])))
+        qdd[i] = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]))
+
+
+@inline_kernel
+def fourier_into(omega, a, b, offset, t, q, qd, qdd):
+    """Swevers' series into q, qd, qdd.
+
+    ``q_i = offset_i + sum_l (a_il sin(w l t) - b_il cos(w l t)) / (w l)``, l = 1..H.
+    """
+    n, h_n = a.shape
+    for i in range(n):
+        q[i] = offset[i]
+        qd[i] = 0.0
+        qdd[i] = 0.0
+    for h in range(h_n):
+        wl = omega * (h + 1)
+        sn = np.sin(wl * t)
+        cs = np.cos(wl * t)
+        for i in range(n):
+            q[i] += (a[i, h] * sn - b[i, h] * cs) / wl
+            qd[i] += a[i, h] * cs + b[i, h] * sn
+            qdd[i] += wl * (b[i, h] * cs - a[i, h] * sn)
+
+
+@inline_kernel
+def reference_into(traj, t, q, qd, qdd):
+    """The reference of ``traj`` (a :class:`~adaptarm.structures.TrajectoryModel`) at ``t``."""
+    if traj.kind == Profile.CUBIC or traj.kind == Profile.QUINTIC:
+        point_to_point_into(traj.kind, traj.start, traj.goal, traj.t_f, t, q, qd, qdd,
+                            traj.start_acceleration)
+    elif traj.kind == Profile.FOURIER:
+        fourier_into(traj.omega, traj.a, traj.b, traj.offset, t, q, qd, qdd)
+    else:
+        piecewise_into(traj.breaks, traj.coeffs, traj.start, traj.goal, t, q, qd, qdd)
+
+
+@kernel
+def sample_reference_into(traj, times, q, qd, qdd):
+    """:func:`reference_into` at each of ``times`` (K,) into rows of q, qd, qdd (K, n)."""
+    for k in range(times.shape[0]):
+        reference_into(traj, times[k], q[k], qd[k], qdd[k])
 
 
 @kernel

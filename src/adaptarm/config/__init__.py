@@ -26,8 +26,8 @@ from adaptarm.config.settings import (
     SamplingSettings,
     SimulationSettings,
     SupervisorSettings,
-    TrajectorySettings,
 )
+from adaptarm.config.trajectory import TrajectorySettings
 
 __all__ = ["Config", "anchored", "ControllerSettings", "EstimatorSettings", "FaultSettings",
            "LinkSettings", "PlantEvent", "RobotSettings", "SamplingSettings",
@@ -154,20 +154,22 @@ class Config(Frozen):
 def anchored(data: dict, folder) -> dict:
     """A config table read from a file in ``folder``, its relative paths made absolute.
 
-    ``robot.urdf``, when a relative path, is resolved against ``folder`` (the config
-    file's, not the working directory); an absolute one is unchanged. A config built
-    in Python, with no file, reads a relative path from the working directory.
+    ``robot.urdf`` and ``trajectory.file``, when relative paths, are resolved against
+    ``folder`` (the config file's, not the working directory); an absolute one is
+    unchanged. A config built in Python, with no file, reads a relative path from the
+    working directory.
 
     Returns
     -------
     dict
         ``data`` itself when nothing is relative, else a copy.
     """
-    robot = data.get("robot") if isinstance(data, dict) else None
-    urdf = robot.get("urdf") if isinstance(robot, dict) else None
-    if not isinstance(urdf, str) or not urdf or Path(urdf).is_absolute():
-        return data
-    return {**data, "robot": {**robot, "urdf": str((Path(folder) / urdf).resolve())}}
+    for section, key in (("robot", "urdf"), ("trajectory", "file")):
+        table = data.get(section) if isinstance(data, dict) else None
+        path = table.get(key) if isinstance(table, dict) else None
+        if isinstance(path, str) and path and not Path(path).is_absolute():
+            data = {**data, section: {**table, key: str((Path(folder) / path).resolve())}}
+    return data
 
 
 #: Dict fields whose keys are free (``with_changes`` may add one); ``*`` stands for a

@@ -37,7 +37,8 @@ def problems(cfg) -> list[str]:
         return out + list(exc.args[0])
     out += _plant_rules(cfg) + list(degenerate_arm(robot))
     n, r = robot.n_joints, len(robot.named_unknown)
-    out += _joint_lengths(cfg, n)
+    lengths = _joint_lengths(cfg, n)
+    out += lengths or _reference_rules(cfg, robot, n)
     out += _estimator_rules(cfg, robot.named_unknown, n)
     out += _controller_rules(cfg, n, r)
     out += _supervision_rules(cfg, n, r)
@@ -200,6 +201,78 @@ def _joint_lengths(cfg, n: int) -> list[str]:
     for field, value in (("controller.kp", ctl.kp), ("controller.kv", ctl.kv)):
         if np.size(value) and np.min(value) <= 0:
             out.append(f"{field}: {value}; allowed: each > 0")
+    return out
+
+
+#: The fields of each kind of reference; those of another kind must stay unset.
+KIND_FIELDS = {"waypoints": ("times", "points_deg", "velocities_deg_s"), "file": ("file",),
+               "fourier": ("base_frequency", "a", "b", "offset_deg")}
+
+
+def _reference_rules(cfg, robot, n: int) -> list[str]:
+    """The reference's fields for its kind, the reference itself, and the joint limits."""
+    from adaptarm.config.derive import reference_fields
+    from adaptarm.limits import joint_limits
+    from adaptarm.references import limit_problems, reference
+
+    tr, out = cfg.trajectory, []
+    own = KIND_FIELDS.get(tr.kind, ())
+    for kind, fields in KIND_FIELDS.items():
+        for field in fields:
+            if field not in own and getattr(tr, field) is not None:
+                out.append(f"trajectory.{field}: set for trajectory.kind {tr.kind!r}; "
+                           f"allowed only with kind {kind!r}")
+    out += _limit_fields(cfg.robot.limits, n)
+    if out:
+        return out
+    try:
+        if tr.point_to_point:
+            ref = reference(cfg.resolved().trajectory, n)
+        else:
+            derived = reference_fields(tr, n)
+            out += _derived_kept(tr, derived)
+            if tr.start_acceleration != "profile":
+                out.append(f"trajectory.start_acceleration: {tr.start_acceleration!r}; "
+                           "allowed only with the point-to-point kinds (else 'profile')")
+            ref = reference(tr, n)
+    except ValueError as exc:
+        return out + [str(exc)]
+    limits = joint_limits(robot.arm, cfg.robot.limits, n)
+    if limits.any:
+        out += limit_problems(ref, limits, names=getattr(robot.arm, "joint_names", None))
+    return out
+
+
+def _derived_kept(tr, derived: dict) -> list[str]:
+    """start_deg, goal_deg, t_f of a reference given as data: unset, or its own values."""
+    out = []
+    for field, value in derived.items():
+        given = getattr(tr, field)
+        if field not in tr.model_fields_set or given is None:
+            continue
+        if not np.allclose(np.broadcast_to(given, np.shape(value)), value, rtol=1e-9,
+                           atol=1e-9):
+            out.append(f"trajectory.{field}: {given}; with kind {tr.kind!r} it is the "
+                       f"reference's own, {np.round(value, 9).tolist()} (leave it unset)")
+    return out
+
+
+def _limit_fields(lim, n: int) -> list[str]:
+    out = []
+    if lim.position_deg is not None:
+        if len(lim.position_deg) != n or any(len(row) != 2 for row in lim.position_deg):
+            out.append(f"robot.limits.position_deg: {lim.position_deg}; allowed: {n} pairs "
+                       "[lower, upper] (one per joint)")
+        elif any(not lo < hi for lo, hi in lim.position_deg):
+            out.append(f"robot.limits.position_deg: {lim.position_deg}; allowed: lower < "
+                       "upper on every joint")
+    for field in ("velocity_deg_s", "acceleration_deg_s2"):
+        value = getattr(lim, field)
+        if value is None:
+            continue
+        arr = _guard(out, diagonal, value, n, f"robot.limits.{field}")
+        if arr is not None and np.any(arr <= 0):
+            out.append(f"robot.limits.{field}: {value}; allowed: each > 0")
     return out
 
 

@@ -27,7 +27,8 @@ def resolve(cfg):
 
     The config must be valid (its robot builds); the values filled are the robot
     build's (:class:`adaptarm.build.RobotBuild` ``start_deg``, ``goal_deg``, ``p0``),
-    and a planar link's unset ``com`` and ``inertia`` a uniform rod's
+    a reference that is not point-to-point its own start, goal and t_f
+    (:func:`reference_fields`), and a planar link's unset ``com`` and ``inertia`` a uniform rod's
     (:func:`adaptarm.robots.defaults.link_com`, ``link_inertia``).
     """
     from adaptarm.build import build_robot
@@ -36,17 +37,33 @@ def resolve(cfg):
     links = cfg.robot.links or []
     rods = any(lk.com is None or lk.inertia is None for lk in links)
     if tr.start_deg is not None and tr.goal_deg is not None and est.p0 is not None \
-            and not rods:
+            and not rods and tr.point_to_point:
         return cfg
     rob = build_robot(cfg.robot)
     update = {"robot": _rods(cfg.robot)} if rods else {}
-    if tr.start_deg is None or tr.goal_deg is None:
+    if not tr.point_to_point:  # start, goal and t_f are the reference's own
+        update["trajectory"] = tr.model_copy(update=reference_fields(tr, rob.n_joints))
+    elif tr.start_deg is None or tr.goal_deg is None:
         update["trajectory"] = tr.model_copy(update={
             "start_deg": rob.start_deg.tolist() if tr.start_deg is None else tr.start_deg,
             "goal_deg": rob.goal_deg.tolist() if tr.goal_deg is None else tr.goal_deg})
     if est.p0 is None:
         update["estimator"] = est.model_copy(update={"p0": rob.p0.tolist()})
     return cfg.model_copy(update=update)
+
+
+def reference_fields(tr, n: int) -> dict:
+    """``start_deg``, ``goal_deg`` and ``t_f`` of a reference that is not point-to-point."""
+    import numpy as np
+
+    from adaptarm.references import reference
+
+    ref = reference(tr, n)
+    if tr.kind == "waypoints":  # the points as given, not through radians and back
+        return {"start_deg": list(map(float, tr.points_deg[0])),
+                "goal_deg": list(map(float, tr.points_deg[-1])), "t_f": ref.t_f}
+    return {"start_deg": np.rad2deg(ref.start).tolist(),
+            "goal_deg": np.rad2deg(ref.goal).tolist(), "t_f": ref.t_f}
 
 
 def _rods(robot):

@@ -37,6 +37,20 @@ class PlantEvent(Frozen):
     true_values: dict[str, float] = Field(description="New true values by parameter name.")
 
 
+class LimitSettings(Frozen):
+    """Joint limits the reference must keep within; each replaces the description's."""
+
+    position_deg: list[list[float]] | None = Field(
+        None, description="[lower, upper] per joint [deg; m x 180/pi for a prismatic "
+        "joint], lower < upper; unset: the URDF's (none for the other models).")
+    velocity_deg_s: float | list[float] | None = Field(
+        None, description="|qd_i| limit [deg/s], a scalar or one per joint, > 0; unset: "
+        "the URDF's velocity (none for the other models).")
+    acceleration_deg_s2: float | list[float] | None = Field(
+        None, description="|qdd_i| limit [deg/s^2], a scalar or one per joint, > 0; "
+        "unset: none.")
+
+
 class RobotSettings(Frozen):
     """The arm: the plant, and which of its parameters the controller must learn."""
 
@@ -95,6 +109,9 @@ class RobotSettings(Frozen):
         "tanh", description="Coulomb friction shape: smooth tanh(qd/coulomb_eps) or the "
         "exact sign function (sign(0) = 0).")
     coulomb_eps: float = Field(0.01, gt=0, description="Velocity scale of tanh [rad/s], > 0.")
+    limits: LimitSettings = Field(
+        default_factory=LimitSettings, description="Joint limits of the reference (see "
+        "robot.limits.*): a reference that leaves them is refused before any work.")
 
     @field_validator("urdf")
     @classmethod

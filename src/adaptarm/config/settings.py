@@ -23,10 +23,8 @@ from adaptarm.enums import (
     Norm,
     PlantKind,
     Prediction,
-    Profile,
     Rule,
     Schedule,
-    StartAcceleration,
     Supervised,
     TorqueEstimate,
     TraceGuard,
@@ -40,28 +38,6 @@ class Frozen(BaseModel):
     # NaN and +-Inf are refused in every numeric field (with the field's name)
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True,
                               allow_inf_nan=False)
-
-
-class TrajectorySettings(Frozen):
-    """Point-to-point reference with zero end velocity, held after t_f."""
-
-    kind: Profile.literal() = Field("cubic", description="Polynomial profile.")
-    start_deg: float | list[float] | None = Field(
-        None, description="Start angles [deg]: one per joint, or a scalar for every "
-        "joint; derived when unset: the model's documented pose (paper arm: [0, 30, 20]), "
-        "else 0 on every joint (the middle of its limits where 0 is outside them).")
-    goal_deg: float | list[float] | None = Field(
-        None, description="Goal angles [deg]: one per joint, or a scalar; derived when "
-        "unset: the model's documented goal (paper arm: [10, -50, -20]), else the "
-        "start + 20 on every joint (- 20 where + would pass its upper limit), clipped "
-        "into the joint limits.")
-    t_f: float = Field(0.5, gt=0, description="Duration of the move [s], > 0.")
-    start_acceleration: StartAcceleration.literal() = Field(
-        "profile", description="Reference acceleration at t = 0: 'profile', the polynomial's "
-        "own (a cubic from rest starts at 6 (goal - start) / t_f^2; the paper's (19) "
-        "defines the reference by the polynomial for 0 <= t <= t_f, and the hold after "
-        "t_f is taken right-continuously the same way), or 'zero' (replaced by 0 at "
-        "t = 0 only). See docs/readings.md.")
 
 
 Gains = float | list[float]

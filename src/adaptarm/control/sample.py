@@ -37,14 +37,13 @@ from adaptarm.control.supervisor import loss, remember, supervise, trace_guard
 from adaptarm.enums import ControllerKind, Fault, Supervised, TorqueEstimate, TraceGuard
 from adaptarm.jit import inline_kernel
 from adaptarm.plants import regressor
-from adaptarm.trajectories import point_to_point_into
+from adaptarm.trajectories import reference_into
 
 
 @inline_kernel
 def reference_and_errors(traj, t, s):
     """The reference at ``t`` into ``s.q_ref``, ``s.qd_ref``, ``s.qdd_ref``; E and dE."""
-    point_to_point_into(traj.kind, traj.start, traj.goal, traj.t_f, t, s.q_ref, s.qd_ref,
-                        s.qdd_ref, traj.start_acceleration)
+    reference_into(traj, t, s.q_ref, s.qd_ref, s.qdd_ref)
     for i in range(s.e.shape[0]):
         s.e[i] = s.q_ref[i] - s.q[i]
         s.ed[i] = s.qd_ref[i] - s.qd[i]

@@ -10,8 +10,9 @@ is built (:func:`adaptarm.build.build_robot`) this module fills them, and
   otherwise every joint at 0, or at the middle of its limits where 0 lies outside them
   (a URDF's ``<limit>``; continuous joints and planar arms have none).
 - **goal** (``goal_deg``): the model's documented goal (the paper's [10, -50, -20]
-  deg); otherwise the start plus :data:`GOAL_OFFSET_DEG` on every joint, minus it where
-  plus would pass the joint's upper limit, clipped into the limits.
+  deg); otherwise the start plus :data:`GOAL_OFFSET_DEG` on every joint (less on a
+  joint whose rate limit the default move would pass: :data:`RATE_SHARE`), minus it
+  where plus would pass the joint's upper limit, clipped into the limits.
 - **initial estimate** (``p0``, in ``robot.unknown`` order): the model's documented
   initial estimate of a parameter (the paper's arm: m1 = 10, m23 = 5, Izz = 1, v1 = 1,
   section 5), otherwise, on a planar arm, :data:`INITIAL_FACTOR` times its nominal
@@ -42,6 +43,11 @@ import numpy as np
 
 #: The goal's offset from the start on every joint when the model documents none [deg].
 GOAL_OFFSET_DEG = 20.0
+#: The goal's offset is smaller on a joint whose rate limit the default move (a quintic,
+#: peak rate 1.875 offset / t_f, in the default t_f = 0.5 s) would pass: at most this
+#: share of the limit (a URDF's ``velocity``; a torso's lift joint at 0.035 m/s, say).
+RATE_SHARE = 0.9
+DEFAULT_T_F, QUINTIC_PEAK = 0.5, 1.875
 #: A planar arm's undocumented initial estimate: this times the nominal value.
 INITIAL_FACTOR = 0.9
 
@@ -84,8 +90,12 @@ def goal_pose(arm, start) -> np.ndarray:
         return np.array(arm.goal_deg, float)
     lo, hi = _limits_deg(arm)
     start = np.asarray(start, float)
-    up = start + GOAL_OFFSET_DEG
-    return np.clip(np.where(up <= hi, up, start - GOAL_OFFSET_DEG), lo, hi)
+    offset = np.full(start.shape, GOAL_OFFSET_DEG)
+    if arm.velocity_limits:
+        rate = np.rad2deg(np.array(arm.velocity_limits, float))
+        offset = np.minimum(offset, RATE_SHARE * rate * DEFAULT_T_F / QUINTIC_PEAK)
+    up = start + offset
+    return np.clip(np.where(up <= hi, up, start - offset), lo, hi)
 
 
 def initial_estimate(arm, names) -> np.ndarray:

@@ -64,6 +64,8 @@ class ParameterTable:
     limits : tuple of (float, float)
         Joint position limits ``(lower, upper)`` [rad, or m for a prismatic joint],
         shape (n,); empty: none.
+    velocity_limits : tuple of float
+        Joint rate limits [rad/s, or m/s], shape (n,) (inf: none); empty: none.
     """
 
     name: str
@@ -75,6 +77,7 @@ class ParameterTable:
     goal_deg: tuple[float, ...] = ()
     initial: tuple[tuple[str, float], ...] = ()
     limits: tuple[tuple[float, float], ...] = ()
+    velocity_limits: tuple[float, ...] = ()
 
     @property
     def n_joints(self) -> int:

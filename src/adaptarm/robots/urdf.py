@@ -42,7 +42,7 @@ from adaptarm.robots.urdf_select import Selection
 
 __all__ = ["SHIPPED", "ShippedUrdf", "shipped_arm", "shipped_path", "Selection", "UrdfArm",
            "urdf_arm", "load_model", "tool_point", "frame_id", "position_limits",
-           "body_parameters", "body_from_parameters", "point_mass"]
+           "velocity_limit", "body_parameters", "body_from_parameters", "point_mass"]
 
 #: Pinocchio's dynamic parameters of one body, in order, and their units.
 BODY = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
@@ -268,7 +268,8 @@ def urdf_arm(path: str, *, locked=(), tool_frame: str | None = None, name: str |
                    default_unknown=("tool_mass",), path=str(path), selection=selection,
                    tool_frame=tool_frame, joint_names=tuple(model.names[1:n + 1]),
                    link_names=links, warnings=prepare(str(path), selection).warnings,
-                   limits=tuple(position_limits(model, i) for i in range(1, n + 1)))
+                   limits=tuple(position_limits(model, i) for i in range(1, n + 1)),
+                   velocity_limits=tuple(velocity_limit(model, i) for i in range(1, n + 1)))
 
 
 def _parameters(model, links, tool_frame) -> list[Parameter]:
@@ -315,6 +316,16 @@ def position_limits(model, i: int) -> tuple[float, float]:
     lo = float(model.lowerPositionLimit[joint.idx_q])
     hi = float(model.upperPositionLimit[joint.idx_q])
     return (lo, hi) if lo < hi else (-np.inf, np.inf)
+
+
+def velocity_limit(model, i: int) -> float:
+    """The rate limit of joint ``i`` (1-based) [rad/s, m/s]: the URDF's ``velocity``.
+
+    A limit that is not positive and finite (none given) is inf.
+    """
+    joint = model.joints[i]
+    v = float(model.velocityLimit[joint.idx_v]) if joint.nv == 1 else np.inf
+    return v if 0 < v < np.inf else np.inf
 
 
 def body_parameters(mass: float, com, inertia_com) -> np.ndarray:
