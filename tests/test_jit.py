@@ -26,7 +26,7 @@ COMPILING = {"kernel", "loop_kernel", "inline_kernel", "call_kernel", "overload"
 ADAPTARM_DECORATORS = {"kernel", "loop_kernel", "inline_kernel", "call_kernel"}
 #: Modules of the package that modules of the core import for Python-side work only
 #: (building a run's inputs, its result, the engine choice), never from compiled code.
-PYTHON_SIDE = {"adaptarm.results", "adaptarm.inputs", "adaptarm.engine"}
+PYTHON_SIDE = {"adaptarm.results", "adaptarm.run_result", "adaptarm.inputs", "adaptarm.engine"}
 
 
 def _module(path: Path) -> str:

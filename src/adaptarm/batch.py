@@ -26,7 +26,7 @@ from numbers import Integral
 
 from adaptarm.engine import runs_compiled
 from adaptarm.inputs import Memo
-from adaptarm.results import result_of_run
+from adaptarm.run_result import result_of_run
 from adaptarm.simulate import compiled_loop, simulate
 
 

@@ -340,7 +340,7 @@ def _data_and_record(cfg, rob, lean) -> tuple[Data, Recording]:
     plant = PlantData(x=np.concatenate([q_init, ctl.qd_prev]), qdd=np.zeros(n),
                       pi=rob.standard.copy(), events=records(EVENTS),
                       integrator=records(INTEGRATOR), ode=ode_workspace(n))
-    data = Data(controller=ctl, plant=plant, metrics=metric_accumulators(n))
+    data = Data(controller=ctl, plant=plant, metrics=metric_accumulators(n, r))
     cap = 2 if lean else _capacity(cfg, n, r)
     try:
         record = Recording(np.zeros(cap), *(np.zeros((cap, n)) for _ in range(6)),

@@ -24,10 +24,72 @@ from adaptarm.structures import METRICS_JOINT, METRICS_TOTAL, Metrics, records
 TIMING = ("wall_time_s", "compile_time_s")
 
 
-def metric_accumulators(n: int) -> Metrics:
-    """Zeroed running metrics of an n-joint run, for :func:`accumulate_metrics`."""
+#: The first window of the regressor's condition [s] (``regressor_condition_1s``).
+FIRST_WINDOW = 1.0
+
+
+def metric_accumulators(n: int, r: int) -> Metrics:
+    """Zeroed running metrics of an n-joint run with r estimated parameters."""
     return Metrics(records(METRICS_JOINT, n), records(METRICS_TOTAL, t_error=np.inf,
-                                                      t_stiff=np.inf))
+                                                      t_stiff=np.inf), np.zeros((2, r, r)))
+
+
+@inline_kernel
+def accumulate_information(metrics, w, t):
+    """Add the rows of the estimator's regressor W_k (n, r) at ``t`` to the information.
+
+    ``information[0] += W^T W`` (upper triangle); at the first ``t`` >= FIRST_WINDOW
+    the sum so far is kept as ``information[1]``, the first window's.
+    """
+    total = metrics.total[0]
+    info = metrics.information
+    if total.window_closed == 0.0 and t >= FIRST_WINDOW:
+        for a in range(info.shape[1]):
+            for b in range(a, info.shape[2]):
+                info[1, a, b] = info[0, a, b]
+        total.window_closed = 1.0
+    n, r = w.shape
+    for i in range(n):
+        for a in range(r):
+            wa = w[i, a]
+            if wa != 0.0:
+                for b in range(a, r):
+                    info[0, a, b] += wa * w[i, b]
+
+
+def information_of(metrics) -> np.ndarray:
+    """The run's information (2, r, r), full matrices.
+
+    The first window's is the run's where the run ended before it (nothing came after).
+    """
+    info = metrics.information.copy()
+    if metrics.total[0].window_closed == 0.0:
+        info[1] = info[0]
+    return np.triu(info) + np.transpose(np.triu(info, 1), (0, 2, 1))
+
+
+def regressor_conditions(information) -> dict:
+    """``regressor_condition`` and ``regressor_condition_1s`` from the information (2, r, r).
+
+    The condition number of the stacked regressor, ``sqrt(lambda_max / lambda_min)`` of
+    its information matrix: inf where the smallest eigenvalue is below
+    ``r eps lambda_max`` (a direction the motion never excited, to the precision the
+    sum keeps: a condition beyond about 1e7 reads as inf), NaN where no regressor was
+    formed (:func:`information_of` gives it).
+    """
+    return {"regressor_condition": _condition(information[0]),
+            "regressor_condition_1s": _condition(information[1])}
+
+
+def _condition(gram) -> float:
+    r = gram.shape[0]
+    if r == 0 or not np.any(gram):
+        return float("nan")
+    lam = np.linalg.eigvalsh(gram)
+    top = lam[-1]
+    if not np.isfinite(top) or lam[0] <= r * np.finfo(float).eps * top:
+        return float("inf")
+    return float(np.sqrt(top / lam[0]))
 
 
 @inline_kernel
@@ -94,7 +156,7 @@ def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names)
     # Python numbers in one call each (a record's field access costs a microsecond)
     joints = metrics.joints.view(np.ndarray).tolist()  # per joint, METRICS_JOINT's order
     (peak, sq_after, after, tau_peak, steps, evals, implicit, error, stiffness, _,
-     _) = metrics.total.view(np.ndarray).tolist()[0]
+     _, _) = metrics.total.view(np.ndarray).tolist()[0]
     nan = float("nan")
     out["ise"] = float(sum(j[0] for j in joints))
     out["iae"] = float(sum(j[1] for j in joints))
@@ -110,6 +172,7 @@ def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names)
         out["peak_torque" + s] = j_tau_peak if samples else nan
     out.update(_parameter_metrics(p_final, p_true, param_names))
     out.update(plant_metrics(steps, evals, implicit, error, stiffness, samples))
+    out.update(regressor_conditions(information_of(metrics)))
     out["n_samples"] = int(samples)
     return out
 
@@ -151,7 +214,7 @@ def _parameter_metrics(p_final, p_true, param_names) -> dict:
 
 
 def compute_metrics(*, t, q, q_ref, tau, period, p_final, p_true, param_names,
-                    t_f, plant=None) -> dict:
+                    t_f, plant=None, information=None) -> dict:
     """Tracking and estimation metrics of a run (flat dict, JSON-ready).
 
     Errors ``e = q_ref - q`` [rad]. Per joint ``j`` (1-based suffix ``_jN``) and in
@@ -164,7 +227,8 @@ def compute_metrics(*, t, q, q_ref, tau, period, p_final, p_true, param_names,
     P = 0), with per-parameter relative errors (absolute where the truth is 0).
     ``plant``: the record's ``plant_steps``, ``plant_evals``, ``plant_implicit``,
     ``plant_error`` and ``plant_stiffness`` arrays, for :func:`plant_metrics` (NaN
-    without them).
+    without them). ``information``: the run's (2, r, r) information
+    (:func:`information_of`), for :func:`regressor_conditions` (NaN without it).
     """
     e = q_ref - q
     n = e.shape[1]
@@ -196,5 +260,7 @@ def compute_metrics(*, t, q, q_ref, tau, period, p_final, p_true, param_names,
             plant["plant_implicit"].sum(),
             plant["plant_error"].max(initial=0.0), plant["plant_stiffness"].max(initial=0.0),
             len(t)))
+    out.update(regressor_conditions(np.zeros((2, 0, 0)) if information is None
+                                    else information))
     out["n_samples"] = int(len(t))
     return out

@@ -33,6 +33,8 @@ action``
 ``plant_stiffness`` (k)     the largest stiffness estimate h lambda of a step
 ``f``          (k, param,   F_k, only with ``simulation.record_covariance``
                param2)
+``information`` (window,    sum of W_k^T W_k (the estimator's regressors) over
+               param, p.2)  the run and its first second (regressor_condition)
 =============  ===========  ================================================
 
 Attributes: ``config`` (full TOML), ``adaptarm_version``, ``status``, ``warnings``,
@@ -46,9 +48,8 @@ from pathlib import Path
 
 import numpy as np
 
-from adaptarm.accuracy import learning_warnings, plant_warnings, undefined_when_stopped
-from adaptarm.enums import STATUS_MESSAGES, Status
-from adaptarm.metrics import compute_metrics, metrics_from_accumulators
+from adaptarm.accuracy import undefined_when_stopped
+from adaptarm.metrics import compute_metrics
 from adaptarm.structures import SCALAR_VARS
 
 #: Per-joint variables of the record, in order.
@@ -134,6 +135,8 @@ class SimulationResult:
     plant_error: Array = None       #: (K,) its largest error estimate over the tolerance
     plant_stiffness: Array = None   #: (K,) its largest stiffness estimate h lambda
     f: Array = None                 #: (K, r, r) F_k, with simulation.record_covariance
+    #: (2, r, r) sum of W_k^T W_k over the run and its first second (lean runs too)
+    information: Array = None
     _metrics: dict | None = field(default=None, repr=False)
 
     @classmethod
@@ -187,7 +190,8 @@ class SimulationResult:
             m = compute_metrics(t=a["t"], q=a["q"], q_ref=a["q_ref"], tau=a["tau"],
                                 period=a["period"], p_final=self.final_p_hat, p_true=self.p_true,
                                 param_names=self.param_names,
-                                t_f=self.config.trajectory.t_f, plant=a)
+                                t_f=self.config.trajectory.t_f, plant=a,
+                                information=self.information)
             undefined_when_stopped(m, self.status)
             m["wall_time_s"] = float(self.wall_time)
             m["compile_time_s"] = float(self.compile_time)
@@ -221,7 +225,10 @@ class SimulationResult:
             data["f"] = (("k", "param", "param2"), a["f"])
         ds = xr.Dataset(data, coords={"t": ("k", a["t"]), "joint": joints,
                                       "param": list(self.param_names)})
-        if a.get("f") is not None:
+        if self.information is not None:  # sum W_k^T W_k: the run's, its first second's
+            ds["information"] = (("window", "param", "param2"), self.information)
+            ds = ds.assign_coords(window=["run", "first_1s"])
+        if a.get("f") is not None or self.information is not None:
             ds = ds.assign_coords(param2=list(self.param_names))
         ds["t"].attrs["units"] = "s"
         for nm, unit in (("q", "rad"), ("qd", "rad/s"), ("q_ref", "rad"), ("qd_ref", "rad/s"),
@@ -287,7 +294,8 @@ class SimulationResult:
             arrays[name] = ds[name].values
         arrays["f"] = ds["f"].values if "f" in ds else None
         return cls.from_arrays(
-            arrays, config=config, param_names=tuple(str(p) for p in ds["param"].values),
+            arrays, information=ds["information"].values if "information" in ds else None,
+            config=config, param_names=tuple(str(p) for p in ds["param"].values),
             p_true=np.atleast_1d(ds.attrs["p_true"]), status=str(ds.attrs["status"]),
             wall_time=float(ds.attrs.get("wall_time_s", np.nan)),
             final_p_hat=np.atleast_1d(ds.attrs["final_p_hat"]),
@@ -347,49 +355,3 @@ class SimulationResult:
             for key, fig in figs.items():
                 fig.savefig(Path(out_dir) / f"{key}.png", dpi=110)
         return figs
-
-
-def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
-                  engine: str = "compiled", compile_time: float = 0.0):
-    """The :class:`SimulationResult` of a run's structures once the loop has finished.
-
-    ``data`` and ``record`` as :func:`adaptarm.inputs.prepare` made them (and the loop
-    advanced them), ``meta`` its dict, ``wall`` the seconds the run took (without
-    ``compile_time``, the seconds spent building or loading the compiled loop), and
-    ``engine`` the engine that ran it.
-    """
-    ctl = data.controller
-    # Python numbers in one call (a record's field access costs a microsecond)
-    clock = dict(zip(ctl.clock.dtype.names, ctl.clock.view(np.ndarray).tolist()[0], strict=True))
-    count = clock["k"]
-    status = STATUS_MESSAGES[Status(clock["status"])]
-    if status != "ok":
-        status += f" at t={clock['t']:.6g} s"
-    total = dict(zip(data.metrics.total.dtype.names,
-                     data.metrics.total.view(np.ndarray).tolist()[0], strict=True))
-    found = plant_warnings(meta["config"].simulation, total)  # the run's own, not a replay
-    # the robot's (a URDF read with changes: urdf_select), the plant's integration's,
-    # and the estimator's (nothing to learn)
-    warnings = (list(getattr(meta["arm"], "warnings", ())) + [whole for _, whole in found]
-                + learning_warnings(meta))
-    if found and status == "ok":
-        status = "inaccurate: " + found[0][0]
-    common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],
-                  status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
-                  engine=engine, compile_time=compile_time, warnings=tuple(warnings))
-    if lean:
-        metrics = metrics_from_accumulators(
-            data.metrics, samples=count, p_final=ctl.p_hat, p_true=meta["p_true"],
-            param_names=meta["unknown"])
-        undefined_when_stopped(metrics, status)
-        metrics.update(wall_time_s=float(wall), compile_time_s=float(compile_time),
-                       engine=engine, status=status, warnings=list(warnings),
-                       name=config.name)
-        return SimulationResult(_metrics=metrics, **common)
-    arrays = {name: getattr(record, name)[:count]
-              for name in ("t", "q", "qd", "q_ref", "qd_ref", "qdd_ref", "tau", "p_hat")}
-    for name in SCALAR_VARS:
-        arrays[name] = np.array(record.scalars[name][:count])
-    arrays["f"] = record.f[:count] if record.f.shape[0] else None
-    return SimulationResult.from_arrays(arrays, **common)
-

@@ -33,9 +33,9 @@ from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
-from adaptarm.metrics import accumulate_metrics, accumulate_plant
+from adaptarm.metrics import accumulate_information, accumulate_metrics, accumulate_plant
 from adaptarm.plants import STAGE_ROWS, forget_kept, hold_torque, joints
-from adaptarm.results import result_of_run
+from adaptarm.run_result import result_of_run
 from adaptarm.structures import make_scratch
 
 #: Chunks a run's simulated time is cut into (the progress callback's granularity).
@@ -105,6 +105,8 @@ def run_loop(model, data, record, t_stop):
         copy_into(plant.qdd, s.qdd)
         out = record.scalars[row]
         fault = controller_sample(model, ctl, s, t, fault, out)
+        if fault == Fault.OK and k >= 1 and clock.have_reading == 1:  # W_k was formed
+            accumulate_information(data.metrics, s.w, t)
         store(record, row, t, plant.x, s, ctl, keep_f)
         out.fault = fault
         accumulate_metrics(data.metrics, s.q_ref, plant.x, s.tau, out.period,

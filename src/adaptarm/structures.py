@@ -59,7 +59,8 @@ METRICS_JOINT = np.dtype([("ise", F8), ("iae", F8), ("peak", F8), ("sq_after", F
 METRICS_TOTAL = np.dtype([("peak", F8), ("sq_after", F8), ("n_after", F8),
                           ("tau_peak", F8), ("plant_steps", F8), ("plant_evals", F8),
                           ("plant_implicit", F8), ("plant_error", F8),
-                          ("plant_stiffness", F8), ("t_error", F8), ("t_stiff", F8)])
+                          ("plant_stiffness", F8), ("t_error", F8), ("t_stiff", F8),
+                          ("window_closed", F8)])
 #: Per-sample scalars of the record, in order (``adaptarm.results`` documents each).
 SCALAR_VARS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "trace_f",
                "loss", "loss_pred", "rho", "supervisor_action", "trace_guard", "fault",
@@ -263,6 +264,9 @@ class Metrics(NamedTuple):
 
     joints: np.recarray     #: (n,) :data:`METRICS_JOINT`
     total: np.recarray      #: (1,) :data:`METRICS_TOTAL`
+    #: (2, r, r) sum of W_k^T W_k (upper triangle) over the estimator's regressors: the
+    #: run's, and the first :data:`adaptarm.metrics.FIRST_WINDOW` seconds'
+    information: np.ndarray
 
 
 class Data(NamedTuple):
