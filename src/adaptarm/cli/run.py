@@ -21,7 +21,8 @@ from adaptarm.cli.output import (
 )
 
 METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
-                 "final_param_error", "plant_steps_per_sample", "plant_error_max",
+                 "final_param_error", "regressor_condition", "plant_steps_per_sample",
+                 "plant_error_max",
                  "wall_time_s", "compile_time_s", "engine")
 UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
          "rms_error_after_tf": "rad", "final_param_error": "rel.", "wall_time_s": "s",

@@ -244,11 +244,17 @@ def _reference_rules(cfg, robot, n: int) -> list[str]:
 
 
 def _derived_kept(tr, derived: dict) -> list[str]:
-    """start_deg, goal_deg, t_f of a reference given as data: unset, or its own values."""
+    """start_deg, goal_deg, t_f of a reference given as data: unset, or its own values.
+
+    Unset is the field's default (t_f's 0.5 too: a config written out with its
+    defaults, ``to_toml``, reads back as it was).
+    """
+    from adaptarm.config.trajectory import TrajectorySettings
+
     out = []
     for field, value in derived.items():
         given = getattr(tr, field)
-        if field not in tr.model_fields_set or given is None:
+        if given is None or given == TrajectorySettings.model_fields[field].default:
             continue
         if not np.allclose(np.broadcast_to(given, np.shape(value)), value, rtol=1e-9,
                            atol=1e-9):

@@ -19,7 +19,8 @@ import numpy as np
 #: The comparison tables' metrics: key, header, unit.
 METRICS = (("ise", "ISE", "rad^2 s"), ("iae", "IAE", "rad s"),
            ("max_abs_error", "max |e|", "rad"), ("rms_error_after_tf", "RMS e after t_f", "rad"),
-           ("final_param_error", "final param. error", "rel."))
+           ("final_param_error", "final param. error", "rel."),
+           ("regressor_condition", "regressor condition", "-"))
 
 _UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
           "rms_error_after_tf": "rad", "final_param_error": "rel.", "param_error": "rel.",

@@ -60,6 +60,9 @@ def family_row(spec, fam, tspec, res, twins) -> dict:
     for name, fn in (("median", np.nanmedian), ("q0.9", lambda a: np.nanquantile(a, 0.9)),
                      ("max", np.nanmax)):
         row[f"holdout_ok:{name}({o.metric})"] = float(fn(v)) if np.isfinite(v).any() else np.nan
+    cond = _ok_values(rows, "regressor_condition")  # could the motion teach the estimator
+    row["holdout_ok:median(regressor_condition)"] = float(np.nanmedian(cond)) \
+        if np.isfinite(cond).any() or np.isinf(cond).any() else np.nan
     per = _ok_values(rows, "mean_period")
     row["holdout:mean(mean_period)"] = float(np.nanmean(per)) if np.isfinite(per).any() \
         else np.nan
@@ -114,11 +117,13 @@ def compare_markdown(spec, table) -> str:
     lines = [markdown(
         ["family", "trials (feasible)", f"training {o.label} {unit}",
          f"held-out {o.label} {unit}", f"held-out median {o.metric} {unit}",
-         f"held-out max {o.metric} {unit}", "held-out failed draws", "mean period [s]"],
+         f"held-out max {o.metric} {unit}", "held-out failed draws", "mean period [s]",
+         "held-out median regressor condition"],
         [[r["family"], f"{r['trials']} ({r['feasible_trials']})",
           _g(r[f"train:{o.label}"]), _g(r[f"holdout:{o.label}"]),
           _g(r[f"holdout_ok:median({o.metric})"]), _g(r[f"holdout_ok:max({o.metric})"]),
-          _g(r["holdout_failed_draws"]), _g(r["holdout:mean(mean_period)"])]
+          _g(r["holdout_failed_draws"]), _g(r["holdout:mean(mean_period)"]),
+          _g(r.get("holdout_ok:median(regressor_condition)", np.nan))]
          for r in table.to_dict("records")])]
     if "law/twin:median" in table:
         sub = table[table["law/twin:median"].notna()]
