@@ -84,6 +84,8 @@ KINDS = {
     "sweep": Kind("a sweep's", ("sweep.json",), ("parts", "runs")),
     "tune": Kind("a tune's", ("tune.json",), debris=("study.journal.lock*",)),
     "compare": Kind("a comparison's", ("compare.json",), ("families",)),
+    "excite": Kind("an excitation's", ("excitation.toml", "excitation.json"),
+                   again="to replace its files"),
     "reproduce": Kind("a reproduction's", ("report.html", "metrics.csv", "runs"), ("runs",),
                       again="to replace its files"),
 }

@@ -88,3 +88,54 @@ def run_figures(result) -> dict:
     axes[-1, 0].set_xlabel("t [s]")
     figs["supervisor"] = fig
     return figs
+
+
+def excitation_figure(excitation):
+    """An excitation over one period (angles, rates, accelerations) and cond(W) compared.
+
+    ``excitation``: an :class:`adaptarm.excite.Excitation`; the rate and acceleration
+    limits it kept within drawn dotted.
+    """
+    from matplotlib.figure import Figure
+
+    from adaptarm.references import sample_reference
+
+    ref = excitation.reference()
+    t = np.linspace(0.0, ref.t_f, 1000)
+    q, qd, qdd = (np.rad2deg(v) for v in sample_reference(ref, t))
+    n = q.shape[1]
+    fig = Figure(figsize=(11, 6.5))
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.9, bottom=0.1, wspace=0.3, hspace=0.15)
+    grid = fig.add_gridspec(3, 2, width_ratios=(2.2, 1))
+    axes = [fig.add_subplot(grid[i, 0]) for i in range(3)]
+    for ax, values, label, bound in zip(
+            axes, (q, qd, qdd), ("angle [deg]", "rate [deg/s]", "accel. [deg/s^2]"),
+            (None, excitation.rate_limit, excitation.acceleration_limit), strict=True):
+        for j in range(n):
+            line, = ax.plot(t, values[:, j], lw=1.2, label=f"joint {j + 1}")
+            if bound is not None and np.isfinite(bound[j]):
+                for sign in (-1, 1):
+                    ax.axhline(sign * np.rad2deg(bound[j]), color=line.get_color(),
+                               ls=":", lw=0.8)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    for ax in axes[:-1]:
+        ax.tick_params(labelbottom=False)
+    axes[-1].set_xlabel("t [s] (one period)")
+    axes[0].legend(ncol=min(n, 6), fontsize=8, loc="upper right")
+    bars = fig.add_subplot(grid[:, 1])
+    names = ("designed", "random,\none\nfactor", "random,\nfull\nrange", "config's\nmotion")
+    values = (excitation.condition, excitation.random_condition,
+              excitation.full_range_condition, excitation.own_condition)
+    shown = [v if np.isfinite(v) else np.nan for v in values]
+    bars.bar(range(4), shown, color=("tab:green", "tab:gray", "tab:gray", "tab:red"))
+    bars.set_yscale("log")
+    bars.set_xticks(range(4), names, fontsize=9)
+    for i, v in enumerate(values):
+        bars.annotate(f"{v:.3g}", (i, shown[i] if np.isfinite(shown[i]) else 1.0),
+                      ha="center", va="bottom", fontsize=9)
+    bars.set_ylabel("cond(W) over one period (log)")
+    bars.grid(alpha=0.3, axis="y")
+    fig.suptitle(f"Fourier excitation, {excitation.a.shape[1]} harmonics at "
+                 f"{excitation.base_frequency:g} Hz ({excitation.criterion})")
+    return fig

@@ -37,7 +37,7 @@ __all__ = ["COMMAND_MODULES", "DEFAULT_SCENARIO", "app", "load_config", "main",
            "parse_assignment"]
 
 #: Modules of ``adaptarm.cli`` that add commands, in the order ``--help`` lists them.
-COMMAND_MODULES = ("reproduce", "run", "sweep", "tune", "info")
+COMMAND_MODULES = ("reproduce", "run", "sweep", "tune", "excite", "info")
 
 
 @contextmanager

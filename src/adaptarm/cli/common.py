@@ -18,6 +18,9 @@ ConfigArg = Annotated[Path | None, typer.Argument(metavar="CONFIG",
                                                  help="TOML config file.")]
 SetOption = Annotated[list[str] | None, typer.Option(
     "--set", help="Change a field: dotted.key=value (TOML value). Repeatable.")]
+WithOption = Annotated[list[Path] | None, typer.Option(
+    "--with", metavar="FRAGMENT", help="A TOML fragment (adaptarm excite's excitation.toml, "
+    "say) whose sections replace the config's, before --set. Repeatable.")]
 SchedulerOption = Annotated[str | None, typer.Option(
     "--scheduler", help="Address of a running Dask scheduler, tcp://HOST:PORT or "
     "tls://HOST:PORT (its workers run the pickled tasks sent them: a cluster you trust).")]
@@ -72,10 +75,13 @@ def parse_assignment(text: str) -> tuple[str, object]:
     return key, value
 
 
-def load_config(config_path: Path | None, scenario: str | None, sets: list[str]):
-    """Build the run's config from a file or a scenario, then ``--set`` changes.
+def load_config(config_path: Path | None, scenario: str | None, sets: list[str],
+                fragments: list[Path] | None = None):
+    """Build the run's config from a file or a scenario, fragments, then ``--set`` changes.
 
-    A relative ``robot.urdf`` in the file is read from the file's folder; one given by
+    Each fragment's top-level tables replace the config's sections whole (a fragment's
+    ``[trajectory]`` is the whole reference). A relative ``robot.urdf`` or
+    ``trajectory.file`` in a file is read from that file's folder; one given by
     ``--set`` from the working directory.
 
     Raises
@@ -95,6 +101,14 @@ def load_config(config_path: Path | None, scenario: str | None, sets: list[str])
         else:
             name = scenario or DEFAULT_SCENARIO
             data = parse_toml(scenario_text(name), f"--scenario {name}")
+        for fragment in fragments or []:
+            part = anchored(parse_toml(read_text_file(fragment, "--with"),
+                                       f"--with {fragment}"), Path(fragment).parent)
+            unknown = sorted(set(part) - set(Config.model_fields))
+            if unknown:
+                raise ValueError([f"--with {fragment}: {unknown[0]!r} is not a config "
+                                  f"section; allowed: {', '.join(Config.model_fields)}"])
+            data = {**data, **part}
         cfg = Config.model_validate(data)
         changes = {}
         for s in sets:

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from adaptarm.cli.common import DEFAULT_SCENARIO, ConfigArg, SetOption, load_config
+from adaptarm.cli.common import DEFAULT_SCENARIO, ConfigArg, SetOption, WithOption, load_config
 from adaptarm.cli.output import (
     fail,
     os_line,
@@ -52,6 +52,7 @@ def run(
     set_: SetOption = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("out"),
     plots: Annotated[bool, typer.Option(help="Write PNG plots.")] = True,
+    with_: WithOption = None,
 ) -> None:
     """Run one simulation; write DIR/run.nc, DIR/metrics.json and PNG plots.
 
@@ -64,7 +65,7 @@ def run(
 
     with contextlib.ExitStack() as hold:
         try:
-            cfg = load_config(config, scenario, set_ or [])
+            cfg = load_config(config, scenario, set_ or [], with_)
             check_record(cfg)  # before the folder: a record that cannot fit in memory
             hold.enter_context(owned(out, "run", need_bytes=record_bytes(cfg),
                                      what="the run's full record (simulation.duration over "
