@@ -28,6 +28,7 @@ nav:
       - A tune: tutorials/tune.md
       - The step API in your own loop: tutorials/step-api.md
       - MuJoCo as the plant: tutorials/mujoco.md
+      - Your own motions, exciting ones: tutorials/motions.md
   - Readings of the paper: readings.md
   - Design: design.md
   - Results: results.md

@@ -26,7 +26,8 @@ ROOT = Path(__file__).resolve().parents[1]
 MARKER = re.compile(r"<!-- output: (.+?) -->\n```text\n(.*?)```", re.S)
 TITLED = re.compile(r"```\w+ title=\"([^\"]+)\"\n(.*?)```", re.S)
 #: Lines of an output that vary from run to run, and the part of a line that does.
-VOLATILE_ROWS = re.compile(r"(wall_time_s|compile_time_s|engine) ")
+VOLATILE_ROWS = re.compile(r"(wall_time_s|compile_time_s|engine) |^the compiled loop is being "
+                           r"built|^compiling the loop once")
 VOLATILE_PARTS = re.compile(r"\bin \d+(\.\d+)? s\b|\d+(\.\d+)? s wall time|"
                             r"\bestimated \d+(\.\d+)? s\b|\d+(\.\d+)? runs/s\b|"
                             r"\(calibrated on [^)]*\)")

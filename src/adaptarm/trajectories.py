@@ -69,11 +69,11 @@ def piecewise_into(breaks, coeffs, start, goal, t, q, qd, qdd):
             hi = mid
     tau = t - breaks[lo]
     for i in range(n):
-        c = coeffs[lo, i]
-        q[i] = c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))))
-        qd[i] = c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4]
-                                                                      + tau * 5.0 * c[5])))
-        qdd[i] = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]))
+        c0, c1, c2 = coeffs[lo, i, 0], coeffs[lo, i, 1], coeffs[lo, i, 2]
+        c3, c4, c5 = coeffs[lo, i, 3], coeffs[lo, i, 4], coeffs[lo, i, 5]
+        q[i] = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
+        qd[i] = c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
+        qdd[i] = 2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))
 
 
 @inline_kernel
@@ -87,10 +87,13 @@ def fourier_into(omega, a, b, offset, t, q, qd, qdd):
         q[i] = offset[i]
         qd[i] = 0.0
         qdd[i] = 0.0
+    s1 = np.sin(omega * t)
+    c1 = np.cos(omega * t)
+    sn, cs = s1, c1
     for h in range(h_n):
         wl = omega * (h + 1)
-        sn = np.sin(wl * t)
-        cs = np.cos(wl * t)
+        if h > 0:  # sin and cos of (h + 1) w t by the angle sum: two calls of sin, cos
+            sn, cs = sn * c1 + cs * s1, cs * c1 - sn * s1
         for i in range(n):
             q[i] += (a[i, h] * sn - b[i, h] * cs) / wl
             qd[i] += a[i, h] * cs + b[i, h] * sn
