@@ -2,16 +2,16 @@
 
 Usage: ``python benchmarks/bench_reference.py [--rounds R]``
 
-paper-5.2-unsupervised and ur5-payload (compiled, lean, 10 s, the fixed-step RK4 plant: the
-same plant work whatever the motion), their own quintic or cubic
-move against the same run tracking waypoints (20 points) and a 5-harmonic Fourier series
-and a 10,000-row recorded trajectory (a file), the runs in a shuffled order each round, ``--rounds`` each;
-the figure is each kind's median microseconds a sample and its ratio to the
+paper-5.2-unsupervised and ur5-payload (compiled, lean, 10 s, the fixed-step RK4
+plant: the same plant work whatever the motion), their own quintic or cubic move against
+the same run tracking waypoints (20 points), a 5-harmonic Fourier series and a
+10,000-row recorded trajectory (a file), in a shuffled order each round, ``--rounds``
+each; the figure is each kind's median microseconds a sample and its ratio to the
 point-to-point run's. A whole run's cost moves with the motion itself (the controller's
 and the plant's work differ along another path), so the second line isolates the
 reference: each kind's nanoseconds a call of the loop's reference kernel (200,000
-increasing instants over 10 s), and the sample's cost with that difference alone added, as a ratio.
-Issue 36's target: within 5 % (ratio <= 1.05).
+increasing instants over 10 s), and the sample's cost with that difference alone added,
+as a ratio. Issue 36's target: within 5 % (ratio <= 1.05).
 """
 
 import argparse

@@ -27,6 +27,7 @@ def main():
                          ("bench_batch_parts.py", ["--batches", "5"] if quick else []),
                          ("bench_sweep.py", []), ("bench_step.py", []),
                          ("bench_simulate.py", ["--rounds", "5"] if quick else []),
+                         ("bench_reference.py", ["--rounds", "3"] if quick else []),
                          ("bench_integrators.py", ["--rounds", "3"] if quick else [])):
         print(f"== {script} {' '.join(args)}", flush=True)
         subprocess.run([sys.executable, str(HERE / script), *args], check=True)
