@@ -32,7 +32,8 @@ VOLATILE_PARTS = re.compile(r"\bin \d+(\.\d+)? s\b|\d+(\.\d+)? s wall time|"
                             r"\bestimated \d+(\.\d+)? s\b|\d+(\.\d+)? runs/s\b|"
                             r"\(calibrated on [^)]*\)")
 #: A progress bar's last state (rich prints it once when not on a terminal).
-PROGRESS = re.compile(r"━\s+(\d+(\.\d+)?%|\d+/\d+)\s+\d+:\d\d:\d\d\s*$")
+#: Its bar may be empty (a run that ends before its first refresh: spaces, no bar).
+PROGRESS = re.compile(r"(━|\s)\s*(\d+(\.\d+)?%|\d+/\d+)\s+\d+:\d\d:\d\d\s*$")
 
 
 def pages() -> list[Path]:

@@ -22,6 +22,7 @@ def test_the_volatile_parts_are_masked_and_nothing_else():
     assert outputs.steady(a) == outputs.steady(b)
     assert outputs.steady(a) != outputs.steady(a.replace("1e-06", "2e-06"))
     assert outputs.PROGRESS.search("paper-5.2 ━━━━━━━━━━━━ 100.0% 0:00:01")
+    assert outputs.PROGRESS.search("ur5-payload-id                      1.2% 0:00:00")
     assert not outputs.PROGRESS.search("┏━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┓")
 
 
