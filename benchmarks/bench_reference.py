@@ -3,15 +3,14 @@
 Usage: ``python benchmarks/bench_reference.py [--rounds R]``
 
 paper-5.2-unsupervised and ur5-payload (compiled, lean, 10 s, the fixed-step RK4
-plant: the same plant work whatever the motion), their own quintic or cubic move against
-the same run tracking waypoints (20 points), a 5-harmonic Fourier series and a
-10,000-row recorded trajectory (a file), in a shuffled order each round, ``--rounds``
-each; the figure is each kind's median microseconds a sample and its ratio to the
-point-to-point run's. A whole run's cost moves with the motion itself (the controller's
-and the plant's work differ along another path), so the second line isolates the
-reference: each kind's nanoseconds a call of the loop's reference kernel (200,000
-increasing instants over 10 s), and the sample's cost with that difference alone added,
-as a ratio. Issue 36's target: within 5 % (ratio <= 1.05).
+plant, a quintic move), against twins tracking the same motion given as data
+(:func:`kinds`) and a 5-harmonic Fourier series, in a shuffled order each round,
+``--rounds`` each: each kind's median microseconds a sample and its ratio to the
+quintic's. The twins' ratio is the reference's own cost; the Fourier series moves
+otherwise, so its ratio also holds the controller's and the plant's other work. The
+last line: each kind's nanoseconds a call of the reference kernel alone (200,000
+increasing instants over 10 s, through the kernel that samples a reference: its row
+views cost more than the loop's scratch does). Issue 36's target: within 5 % (ratio <= 1.05).
 """
 
 import argparse
@@ -23,28 +22,57 @@ import numpy as np
 
 
 def kinds(base, n, folder):
-    """The point-to-point config and its three data-given twins."""
-    t = np.linspace(0.0, 9.0, 20)
-    rng = np.random.default_rng(0)
-    points = rng.uniform(-20, 20, size=(20, n))
-    tf = np.linspace(0.0, 10.0, 10_000)
-    q = 0.3 * np.sin(np.outer(tf, np.arange(1, n + 1)) * 0.5)
+    """The quintic move, its exact twins given as data, and a Fourier series.
+
+    The twins track the same motion as the quintic (to rounding): waypoints at its start
+    and goal (the least-jerk quintic between two points at rest is that polynomial), and
+    a file of the quintic sampled every millisecond with its rates and accelerations
+    (quintic Hermite segments reproduce it). The controller and the plant then do the
+    same work, and the ratio is the reference's cost alone. The Fourier series moves
+    otherwise (its ratio includes that).
+    """
+    from adaptarm.trajectories import PointToPoint
+
+    cfg = base.resolved()
+    tr = cfg.trajectory
+    move = PointToPoint("quintic", tuple(np.deg2rad(tr.start_deg)),
+                        tuple(np.deg2rad(tr.goal_deg)), tr.t_f)
+    tf = np.arange(0.0, tr.t_f + 5e-4, 1e-3)
+    q, qd, qdd = (np.array(v) for v in zip(*(move(t) for t in tf), strict=True))
     path = Path(folder) / "motion.npz"
-    np.savez(path, t=tf, q=q)
-    harm = rng.uniform(-5, 5, size=(n, 5)).tolist()
+    np.savez(path, t=tf, q=q, qd=qd, qdd=qdd)
+    harm = np.random.default_rng(0).uniform(-5, 5, size=(n, 5)).tolist()
     common = {"trajectory.start_deg": None, "trajectory.goal_deg": None,
               "trajectory.t_f": 0.5, "trajectory.start_acceleration": "profile"}
+    series = cfg.with_changes({**common, "trajectory.kind": "fourier",
+                               "trajectory.base_frequency": 0.2, "trajectory.a": harm,
+                               "trajectory.b": harm})
+    from adaptarm.references import reference, sample_reference
+
+    t10 = np.arange(0.0, 10.0 + 5e-4, 1e-3)
+    np.savez(Path(folder) / "series.npz", t=t10,
+             **dict(zip(("q", "qd", "qdd"), sample_reference(reference(
+                 series.trajectory, n), t10), strict=True)))
     return {
-        "point-to-point": base,
-        "waypoints": base.with_changes({**common, "trajectory.kind": "waypoints",
-                                        "trajectory.times": t.tolist(),
-                                        "trajectory.points_deg": points.tolist()}),
-        "fourier": base.with_changes({**common, "trajectory.kind": "fourier",
-                                      "trajectory.base_frequency": 0.2,
-                                      "trajectory.a": harm, "trajectory.b": harm}),
-        "file": base.with_changes({**common, "trajectory.kind": "file",
-                                   "trajectory.file": str(path)}),
+        "point-to-point": cfg,
+        "waypoints": cfg.with_changes({**common, "trajectory.kind": "waypoints",
+                                       "trajectory.times": [0.0, tr.t_f],
+                                       "trajectory.points_deg": [tr.start_deg, tr.goal_deg]}),
+        "file": cfg.with_changes({**common, "trajectory.kind": "file",
+                                  "trajectory.file": str(path)}),
+        "fourier": series,
+        "fourier's file": cfg.with_changes({**common, "trajectory.kind": "file",
+                                            "trajectory.file": str(Path(folder) /
+                                                                   "series.npz")}),
     }
+
+
+def pytest_approx(value):
+    """A value equal to ``value`` to 1e-9 relative (no pytest needed)."""
+    class Near(float):
+        def __eq__(self, other):
+            return abs(other - value) <= 1e-9 * abs(value)
+    return Near(value)
 
 
 def evaluation_ns(cfg, n, calls=200_000):
@@ -75,7 +103,7 @@ def main():
         for name in ("paper-5.2-unsupervised", "ur5-payload"):
             base = adaptarm.load_scenario(name).with_changes(
                 {"simulation.engine": "compiled", "simulation.duration": 10.0,
-                 "simulation.integrator": "rk4"})
+                 "simulation.integrator": "rk4", "trajectory.kind": "quintic"})
             n = build_robot(base.robot).n_joints
             cfgs = kinds(base, n, folder)
             for cfg in cfgs.values():
@@ -94,6 +122,14 @@ def main():
             ref = med["point-to-point"]
             print(f"{name}, whole runs: " + ", ".join(
                 f"{k} {v:.2f} us/sample ({v / ref:.3f})" for k, v in med.items()), flush=True)
+            twin = med["fourier's file"]
+            print(f"{name}: the Fourier series against its file twin (the same motion): "
+                  f"{med['fourier'] / twin:.3f}")
+            same = [k for k in ("waypoints", "file") if
+                    adaptarm.simulate(cfgs[k], lean=True).metrics["ise"] ==
+                    pytest_approx(adaptarm.simulate(cfgs["point-to-point"], lean=True)
+                                  .metrics["ise"])]
+            print(f"{name}: the same motion as the quintic (ISE to 1e-9): {', '.join(same)}")
             evals = {k: evaluation_ns(cfg, n) for k, cfg in cfgs.items()}
             own = evals["point-to-point"]
             print(f"{name}, the reference alone: " + ", ".join(
