@@ -20,7 +20,7 @@ def drive(cfg):
     ctl = adaptarm.Controller(cfg)
     model, data, _, _ = prepare(cfg)
     plant, pi, x = model.plant, data.plant.pi, data.plant.x.copy()
-    n = len(cfg.trajectory.start_deg)
+    n = len(cfg.resolved().trajectory.start_deg)
     qdd = np.zeros(n)
     state = integrator_state(n)
     taus, periods, p_hats, t = [], [], [], 0.0
@@ -43,6 +43,11 @@ def drive(cfg):
                                 "controller.tau_max": [40.0, 30.0, 5.0]}),
     ("paper-5.2-unsupervised", {"controller.kind": "slotine-li",
                                 "controller.adapt_gain": [100.0, 100.0, 1.0, 10.0]}),
+    ("paper-5.2", {"trajectory": {"kind": "waypoints", "times": [0.0, 0.1, 0.25],
+                                  "points_deg": [[0, 30, 20], [5, 0, 0], [10, -50, -20]]}}),
+    ("paper-5.2", {"trajectory": {"kind": "fourier", "base_frequency": 2.0,
+                                  "a": [[10, 5], [5, 2], [3, 1]],
+                                  "b": [[1, 0], [0, 1], [2, 2]]}}),
 ])
 def test_step_api_equals_the_simulator(scenario, changes):
     cfg = adaptarm.load_scenario(scenario).with_changes(

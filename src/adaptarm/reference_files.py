@@ -18,6 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+#: Most samples a file may hold (a 2,000 s recording at 1 kHz): beyond, the spline's
+#: coefficients alone would take gigabytes; refused before they are made.
+MAX_ROWS = 2_000_000
 #: A header cell: a name and its unit in brackets.
 _CELL = re.compile(r"^\s*(t|q|qd|qdd)(\d*)\s*\[\s*([^\]]*?)\s*\]\s*$")
 #: The units a quantity may be given in, and the factor to SI [rad, s].
@@ -47,6 +50,9 @@ def read_motion(path: str, n: int):
 
     if t.size < 2:
         raise ValueError(f"{where}: {t.size} sample(s); allowed: at least 2")
+    if t.size > MAX_ROWS:
+        raise ValueError(f"{where}: {t.size} samples; allowed: at most {MAX_ROWS:,} "
+                         "(resample the recording)")
     if t[0] < 0:
         raise ValueError(f"{where}: {row(0)}: t = {t[0]:g} s; allowed: times >= 0")
     bad = np.flatnonzero(np.diff(t) <= 0)
@@ -78,6 +84,9 @@ def _csv(path, n, where):
     while len(rows) > 1 and not any(c.strip() for c in rows[-1]):
         rows.pop()  # blank lines at the end; one inside is a row of the wrong length
     body = rows[1:]
+    if len(body) > MAX_ROWS:
+        raise ValueError(f"{where}: {len(body)} samples; allowed: at most {MAX_ROWS:,} "
+                         "(resample the recording)")
     data = np.empty((len(body), len(rows[0])))
     for k, row in enumerate(body):
         if len(row) != len(rows[0]):
