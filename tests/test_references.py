@@ -14,9 +14,9 @@ from scipy.interpolate import make_interp_spline
 import adaptarm
 from adaptarm.config import Config
 from adaptarm.enums import Profile
+from adaptarm.limits import limit_problems
 from adaptarm.references import (
     fourier,
-    limit_problems,
     min_jerk,
     piecewise,
     reference,
@@ -203,3 +203,45 @@ def test_fields_of_another_kind_and_derived_fields_that_differ_are_refused():
     cfg = _waypoints()
     again = Config.from_toml(cfg.resolved().to_toml())  # what ran, read back, runs
     assert again.resolved().trajectory == cfg.resolved().trajectory
+
+
+@pytest.mark.parametrize(("trajectory", "expected"), [
+    ({"kind": "file"}, "trajectory.file: unset; kind 'file' needs trajectory.file"),
+    ({"kind": "waypoints", "times": [0, 0.4, 0.7, 1.5, 1e300], "points_deg": POINTS},
+     "allowed: a finite reference"),
+    ({"kind": "waypoints", "times": [0, 1], "points_deg": [[0, 0, 0], [1, 1, 1]],
+      "velocities_deg_s": [[0, 0, 0], [10, 0, 0]]},
+     "trajectory.velocities_deg_s: the last row [10.0, 0.0, 0.0]"),
+])
+def test_a_reference_that_cannot_run_is_refused_in_one_line(trajectory, expected):
+    with pytest.raises(ValueError) as exc:
+        Config.model_validate({"trajectory": trajectory})
+    lines = adaptarm.config.readable_errors(exc.value)
+    assert len(lines) == 1 and expected in lines[0], lines
+
+
+def test_a_recording_that_ends_in_motion_is_refused_under_an_acceleration_limit(tmp_path):
+    t = np.linspace(0, 1, 101)
+    q = np.stack([np.rad2deg(0.2 * t)] * 3, 1)  # still moving at its last sample
+    path = tmp_path / "moving.csv"
+    path.write_text("\ufefft [s],q1 [deg],q2 [deg],q3 [deg]\n" +  # Excel's byte-order mark
+                    "".join(f"{a},{b},{c},{d}\n" for a, b, c, d in np.column_stack([t, q])))
+    ok = Config.model_validate({"trajectory": {"kind": "file", "file": str(path)}})
+    assert ok.resolved().trajectory.t_f == 1.0
+    with pytest.raises(ValueError, match="reference rate jumps from 11.4592 deg/s to 0 at "
+                                         "t = 1 s"):
+        ok.with_changes({"robot.limits.acceleration_deg_s2": 1e4})
+
+
+def test_a_fragment_merges_its_tables_and_replaces_the_reference(tmp_path):
+    from adaptarm.cli.common import load_config
+
+    planar = tmp_path / "planar.toml"
+    planar.write_text('[robot]\nmodel = "planar"\nlinks = [{length = 0.5, mass = 1.0}, '
+                      '{length = 0.4, mass = 0.5}]\n[trajectory]\nkind = "quintic"\n')
+    frag = tmp_path / "frag.toml"
+    frag.write_text('[robot.limits]\nvelocity_deg_s = 1000\n[trajectory]\nkind = "fourier"\n'
+                    'base_frequency = 1.0\na = [[5], [5]]\n')
+    cfg = load_config(planar, None, [], [frag])
+    assert cfg.robot.model == "planar" and len(cfg.robot.links) == 2
+    assert cfg.robot.limits.velocity_deg_s == 1000 and cfg.trajectory.kind == "fourier"

@@ -11,7 +11,7 @@ columns of the parameters the config leaves unknown (``robot.unknown``), the
 Feasible by construction: each joint's part of the series is scaled, after the
 optimizer proposes it, to the largest amplitude its limits allow
 (:data:`MARGIN` of them, on the grid the run's own check uses:
-:func:`adaptarm.references.check_times`). A limit the arm's description and
+:func:`adaptarm.limits.check_times`). A limit the arm's description and
 ``robot.limits`` leave unset is :data:`DEFAULT_RATE_DEG_S` or
 :data:`DEFAULT_ACCELERATION_DEG_S2` for the design, said in :attr:`Excitation.notes`.
 
@@ -111,8 +111,7 @@ class _Problem:
     def __init__(self, cfg, harmonics, base_frequency, points, criterion):
         from adaptarm.build import build_robot
         from adaptarm.inputs import build_model
-        from adaptarm.limits import joint_limits
-        from adaptarm.references import CHECK_POINTS
+        from adaptarm.limits import CHECK_POINTS, joint_limits
 
         self.model, rob = build_model(cfg)
         self.n, self.h = rob.n_joints, harmonics
@@ -128,7 +127,16 @@ class _Problem:
         self.lower, self.upper = lim.lower, lim.upper
         lo = np.where(np.isfinite(lim.lower), lim.lower + OFFSET_INSET, -np.pi)
         hi = np.where(np.isfinite(lim.upper), lim.upper - OFFSET_INSET, np.pi)
-        mid = 0.5 * (lim.lower + lim.upper)
+        mid = 0.5 * (np.where(np.isfinite(lim.lower), lim.lower, 0.0)
+                     + np.where(np.isfinite(lim.upper), lim.upper, 0.0))
+        free = np.flatnonzero(~(np.isfinite(lim.lower) & np.isfinite(lim.upper))) + 1
+        if free.size:
+            self.notes.append(f"no position limit on joint(s) {', '.join(map(str, free))}: "
+                              "their offsets within +-180 deg, their angles free")
+        if self.r <= 1:
+            self.notes.append(f"{self.r} unknown parameter(s): cond(W) is 1 (or undefined) "
+                              "for any motion that excites it; the design has nothing to "
+                              "gain")
         narrow = lo >= hi  # a joint whose range is narrower than the inset: its middle
         self.off_lo, self.off_hi = np.where(narrow, mid, lo), np.where(narrow, mid, hi)
         period = 1.0 / base_frequency

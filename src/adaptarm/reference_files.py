@@ -41,7 +41,8 @@ def read_motion(path: str, n: int):
     """
     where = f"trajectory.file {path}"
     if not Path(path).is_file():
-        raise ValueError(f"{where}: no such file; allowed: a CSV or .npz file")
+        what = "a folder" if Path(path).is_dir() else "no such file"
+        raise ValueError(f"{where}: {what}; allowed: a CSV or .npz file")
     npz = path.endswith(".npz")
     t, cols = _npz(path, n, where) if npz else _csv(path, n, where)
 
@@ -72,7 +73,7 @@ def _row(k: int) -> int:
 
 
 def _csv(path, n, where):
-    with open(path, newline="", encoding="utf-8", errors="strict") as fh:
+    with open(path, newline="", encoding="utf-8-sig", errors="strict") as fh:  # a BOM too
         try:
             rows = list(csv.reader(fh))
         except (UnicodeDecodeError, csv.Error) as exc:
@@ -154,7 +155,14 @@ def _npz(path, n, where):
     if extra or "t" not in arrays or "q" not in arrays:
         raise ValueError(f"{where}: arrays {sorted(arrays)}; allowed: t [s], q [rad] and "
                          "optionally qd [rad/s], qdd [rad/s^2]")
-    t = arrays["t"].astype(float).reshape(-1)
+    for name, value in arrays.items():
+        if value.dtype.kind not in "iuf":
+            raise ValueError(f"{where}: array {name} of dtype {value.dtype}; allowed: real "
+                             "numbers")
+    if arrays["t"].ndim != 1:
+        raise ValueError(f"{where}: array t of shape {arrays['t'].shape}; allowed: (K,), one "
+                         "time a sample")
+    t = arrays["t"].astype(float)
     out = {}
     for name in ("q", "qd", "qdd"):
         if name not in arrays:

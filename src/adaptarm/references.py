@@ -19,7 +19,7 @@ A file's samples are joined by a not-a-knot cubic spline (rates absent) or by qu
 Hermite segments (rates given: accelerations of minimum jerk, or the file's).
 
 :func:`reference` builds one for a trajectory section (cached by its content and the
-file's); :func:`limit_problems` checks it against the joint limits.
+file's); :func:`adaptarm.limits.limit_problems` checks it against the joint limits.
 """
 
 from __future__ import annotations
@@ -30,11 +30,6 @@ from dataclasses import field as _field
 import numpy as np
 
 from adaptarm.enums import Profile
-
-#: Points a segment of a piecewise reference is checked at against the limits (and
-#: points of a point-to-point move or of one Fourier period).
-CHECK_PER_SEGMENT = 32
-CHECK_POINTS = 4001
 
 
 @dataclass(frozen=True, eq=False)
@@ -236,15 +231,36 @@ def _reference(tr, n) -> Reference:
                               tr.t_f, n)
     if tr.kind == "waypoints":
         times, q, v = _waypoints(tr, n)
-        return piecewise(times, q, v, rest=True, kind=int(Profile.WAYPOINTS))
+        with _quiet():
+            return piecewise(times, q, v, rest=True, kind=int(Profile.WAYPOINTS))
     if tr.kind == "file":
         from adaptarm.reference_files import read_motion
 
+        if not tr.file:
+            raise ValueError("trajectory.file: unset; kind 'file' needs trajectory.file, a "
+                             "CSV or .npz path")
         times, q, v, a = read_motion(tr.file, n)
-        if v is None:
-            return cubic_spline(times, q, kind=int(Profile.FILE))
-        return piecewise(times, q, v, a, rest=False, kind=int(Profile.FILE))
-    return _fourier(tr, n)
+        with _quiet():
+            if v is None:
+                return cubic_spline(times, q, kind=int(Profile.FILE))
+            return piecewise(times, q, v, a, rest=False, kind=int(Profile.FILE))
+    with _quiet():
+        return _fourier(tr, n)
+
+
+def _quiet():
+    """Overflow and a singular solve silenced while a reference is made.
+
+    :func:`adaptarm.limits.finite_problems` refuses a reference that is not finite.
+    """
+    import contextlib
+    import warnings
+
+    stack = contextlib.ExitStack()
+    stack.enter_context(np.errstate(all="ignore"))
+    stack.enter_context(warnings.catch_warnings())
+    warnings.simplefilter("ignore")
+    return stack
 
 
 def _waypoints(tr, n):
@@ -274,7 +290,14 @@ def _waypoints(tr, n):
                 raise ValueError(f"trajectory.{field}: row {i + 1} has {len(row)} values; "
                                  f"allowed: {n} (one per joint)")
         rows[field] = np.deg2rad(np.asarray(value, float))
-    return times, rows["points_deg"], rows.get("velocities_deg_s")
+    v = rows.get("velocities_deg_s")
+    if v is not None:
+        for row, name in ((-1, "the last"), (0, "the first")):
+            if np.any(v[row] != 0) and (row == -1 or times[0] > 0):
+                raise ValueError(f"trajectory.velocities_deg_s: {name} row "
+                                 f"{tr.velocities_deg_s[row]}; allowed: zeros (the reference "
+                                 f"is held at {name} point, at rest: a rate there would jump)")
+    return times, rows["points_deg"], v
 
 
 def _fourier(tr, n):
@@ -323,41 +346,3 @@ def sample_reference(ref, times, start_acceleration: int = 0):
     q, qd, qdd = (np.empty((times.shape[0], n)) for _ in range(3))
     sample_reference_into(as_model(ref, start_acceleration), times, q, qd, qdd)
     return q, qd, qdd
-
-
-def check_times(ref: Reference) -> np.ndarray:
-    """The instants [s] a reference is checked at against the limits (sorted)."""
-    if ref.kind == Profile.FOURIER or ref.breaks.size == 0:
-        return np.linspace(0.0, ref.t_f, CHECK_POINTS)
-    frac = np.linspace(0.0, 1.0, CHECK_PER_SEGMENT + 1)[:-1]
-    inner = ref.breaks[:-1, None] + np.diff(ref.breaks)[:, None] * frac
-    return np.concatenate([[0.0], inner.ravel(), ref.breaks[-1:]])
-
-
-def limit_problems(ref: Reference, limits, *, names=None, unit="deg") -> list[str]:
-    """Lines naming the first breach of each joint's position, rate and acceleration limit.
-
-    ``limits``: :class:`adaptarm.limits.JointLimits` [rad, rad/s, rad/s^2]; the
-    reference is sampled at :func:`check_times` (the compiled evaluator,
-    :func:`sample_reference`).
-    """
-    times = check_times(ref)
-    q, qd, qdd = sample_reference(ref, times)
-    out = []
-    for what, values, lo, hi, field, scale, unit_name in (
-            ("angle", q, limits.lower, limits.upper, "position_deg", 180 / np.pi, unit),
-            ("rate", qd, -limits.velocity, limits.velocity, "velocity_deg_s", 180 / np.pi,
-             f"{unit}/s"),
-            ("acceleration", qdd, -limits.acceleration, limits.acceleration,
-             "acceleration_deg_s2", 180 / np.pi, f"{unit}/s^2")):
-        for i in range(values.shape[1]):
-            bad = np.flatnonzero((values[:, i] < lo[i] - 1e-12) | (values[:, i] > hi[i] + 1e-12))
-            if bad.size:
-                k = bad[0]
-                joint = names[i] if names else str(i + 1)
-                out.append(f"trajectory: joint {joint}'s reference {what} "
-                           f"{values[k, i] * scale:.6g} {unit_name} at t = {times[k]:.6g} s "
-                           f"leaves its limits [{lo[i] * scale:.6g}, {hi[i] * scale:.6g}] "
-                           f"{unit_name} ({limits.source(field, i)}); allowed: a reference "
-                           "within them")
-    return out

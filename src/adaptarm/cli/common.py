@@ -20,7 +20,8 @@ SetOption = Annotated[list[str] | None, typer.Option(
     "--set", help="Change a field: dotted.key=value (TOML value). Repeatable.")]
 WithOption = Annotated[list[Path] | None, typer.Option(
     "--with", metavar="FRAGMENT", help="A TOML fragment (adaptarm excite's excitation.toml, "
-    "say) whose sections replace the config's, before --set. Repeatable.")]
+    "say) merged into the config before --set: its [trajectory] replaces the config's, "
+    "its other tables change the fields they name. Repeatable.")]
 SchedulerOption = Annotated[str | None, typer.Option(
     "--scheduler", help="Address of a running Dask scheduler, tcp://HOST:PORT or "
     "tls://HOST:PORT (its workers run the pickled tasks sent them: a cluster you trust).")]
@@ -75,14 +76,27 @@ def parse_assignment(text: str) -> tuple[str, object]:
     return key, value
 
 
+def _merged(data: dict, part: dict) -> dict:
+    """``data`` with a fragment's tables merged in (see :func:`load_config`)."""
+    out = dict(data)
+    for key, value in part.items():
+        old = out.get(key)
+        if key != "trajectory" and isinstance(value, dict) and isinstance(old, dict):
+            out[key] = _merged(old, value)
+        else:
+            out[key] = value
+    return out
+
+
 def load_config(config_path: Path | None, scenario: str | None, sets: list[str],
                 fragments: list[Path] | None = None):
     """Build the run's config from a file or a scenario, fragments, then ``--set`` changes.
 
-    Each fragment's top-level tables replace the config's sections whole (a fragment's
-    ``[trajectory]`` is the whole reference). A relative ``robot.urdf`` or
-    ``trajectory.file`` in a file is read from that file's folder; one given by
-    ``--set`` from the working directory.
+    A fragment's ``[trajectory]`` replaces the config's whole (a reference is one
+    thing: its kind's fields); every other table is merged into the config's, key by
+    key (a fragment's ``[robot.limits]`` changes the limits and keeps the robot). A
+    relative ``robot.urdf`` or ``trajectory.file`` in a file is read from that file's
+    folder; one given by ``--set`` from the working directory.
 
     Raises
     ------
@@ -108,7 +122,7 @@ def load_config(config_path: Path | None, scenario: str | None, sets: list[str],
             if unknown:
                 raise ValueError([f"--with {fragment}: {unknown[0]!r} is not a config "
                                   f"section; allowed: {', '.join(Config.model_fields)}"])
-            data = {**data, **part}
+            data = _merged(data, part)
         cfg = Config.model_validate(data)
         changes = {}
         for s in sets:

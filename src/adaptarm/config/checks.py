@@ -212,8 +212,8 @@ KIND_FIELDS = {"waypoints": ("times", "points_deg", "velocities_deg_s"), "file":
 def _reference_rules(cfg, robot, n: int) -> list[str]:
     """The reference's fields for its kind, the reference itself, and the joint limits."""
     from adaptarm.config.derive import reference_fields
-    from adaptarm.limits import joint_limits
-    from adaptarm.references import limit_problems, reference
+    from adaptarm.limits import finite_problems, joint_limits, limit_problems
+    from adaptarm.references import reference
 
     tr, out = cfg.trajectory, []
     own = KIND_FIELDS.get(tr.kind, ())
@@ -237,6 +237,9 @@ def _reference_rules(cfg, robot, n: int) -> list[str]:
             ref = reference(tr, n)
     except ValueError as exc:
         return out + [str(exc)]
+    found = finite_problems(ref)
+    if found:
+        return out + found
     limits = joint_limits(robot.arm, cfg.robot.limits, n)
     if limits.any:
         out += limit_problems(ref, limits, names=getattr(robot.arm, "joint_names", None))

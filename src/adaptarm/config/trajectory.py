@@ -58,16 +58,20 @@ class TrajectorySettings(Frozen):
         "n angles per time.")
     velocities_deg_s: list[list[float]] | None = Field(
         None, description="'waypoints', optional: the joint rates at each time [deg/s], "
-        "one list of n per time; unset: chosen for minimum jerk, zero at both ends. The "
-        "acceleration is zero at both ends either way.")
+        "one list of n per time, the last zeros (the last point is held: at rest), the "
+        "first too unless the first time is 0; unset: chosen for minimum jerk, zero at "
+        "both ends. The acceleration is zero at both ends either way.")
     file: str | None = Field(
         None, description="'file': a CSV with a header row 't [s], q1 [deg], ...' (units "
         "[s]; [deg] or [rad]; rates qd1.. [deg/s] or [rad/s] and accelerations qdd1.. "
-        "[deg/s^2] or [rad/s^2] optional, all joints or none) or an .npz with arrays t "
+        "[deg/s^2] or [rad/s^2] optional, all joints or none; a byte-order mark is "
+        "read) or an .npz with arrays t "
         "[s], q [rad] (K, n) and optionally qd [rad/s], qdd [rad/s^2]. Times increasing, "
         "the first >= 0. Without rates: a not-a-knot cubic spline through q; with rates: "
-        "a quintic through q and qd (accelerations of minimum jerk, or qdd's). A relative "
-        "path is read from the config file's folder.")
+        "a quintic through q and qd (accelerations of minimum jerk, or qdd's). Held at "
+        "its last sample, at rest: a recording that ends in motion jumps to rest there "
+        "(refused under an acceleration limit). A relative path is read from the config "
+        "file's folder.")
     base_frequency: float | None = Field(
         None, gt=0, description="'fourier': the base frequency f [Hz], > 0; the period is "
         "1 / f.")
