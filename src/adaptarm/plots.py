@@ -105,7 +105,7 @@ def excitation_figure(excitation):
     q, qd, qdd = (np.rad2deg(v) for v in sample_reference(ref, t))
     n = q.shape[1]
     fig = Figure(figsize=(11, 6.5))
-    fig.subplots_adjust(left=0.07, right=0.98, top=0.9, bottom=0.1, wspace=0.3, hspace=0.15)
+    fig.subplots_adjust(left=0.07, right=0.98, top=0.88, bottom=0.1, wspace=0.3, hspace=0.15)
     grid = fig.add_gridspec(3, 2, width_ratios=(2.2, 1))
     axes = [fig.add_subplot(grid[i, 0]) for i in range(3)]
     for ax, values, label, bound in zip(
@@ -122,7 +122,8 @@ def excitation_figure(excitation):
     for ax in axes[:-1]:
         ax.tick_params(labelbottom=False)
     axes[-1].set_xlabel("t [s] (one period)")
-    axes[0].legend(ncol=min(n, 6), fontsize=8, loc="upper right")
+    axes[0].legend(ncol=min(n, 7), fontsize=8, loc="lower left", bbox_to_anchor=(0.0, 1.0),
+                   frameon=False)  # above the panel: no curve under it
     bars = fig.add_subplot(grid[:, 1])
     names = ("designed", "random,\none\nfactor", "random,\nfull\nrange", "config's\nmotion")
     values = (excitation.condition, excitation.random_condition,
