@@ -31,6 +31,8 @@ VOLATILE_ROWS = re.compile(r"(wall_time_s|compile_time_s|engine) |^the compiled 
 VOLATILE_PARTS = re.compile(r"\bin \d+(\.\d+)? s\b|\d+(\.\d+)? s wall time|"
                             r"\bestimated \d+(\.\d+)? s\b|\d+(\.\d+)? runs/s\b|"
                             r"\(calibrated on [^)]*\)")
+SPACES = re.compile(r" +")
+RULES = re.compile(r"([━─═])\1+")
 #: A progress bar's last state (rich prints it once when not on a terminal).
 #: Its bar may be empty (a run that ends before its first refresh: spaces, no bar).
 PROGRESS = re.compile(r"(━|\s)\s*(\d+(\.\d+)?%|\d+/\d+)\s+\d+:\d\d:\d\d\s*$")
@@ -66,9 +68,13 @@ def run_page(page: Path) -> list[tuple[str, str]]:
 
 
 def steady(block: str) -> list[str]:
-    """The lines of an output that do not vary from run to run (timings masked)."""
-    return [VOLATILE_PARTS.sub("<time>", line) for line in block.splitlines()
-            if not VOLATILE_ROWS.search(line)]
+    """The lines of an output that do not vary from run to run (timings masked).
+
+    Spaces and a table's rules are compared by kind, not by count: a timing row left out
+    still sets its column's width (a value of 11 characters in one run, 9 in the next).
+    """
+    return [RULES.sub(r"\1", SPACES.sub(" ", VOLATILE_PARTS.sub("<time>", line))).strip()
+            for line in block.splitlines() if not VOLATILE_ROWS.search(line)]
 
 
 def stale(page: Path) -> list[str]:

@@ -21,6 +21,9 @@ def test_the_volatile_parts_are_masked_and_nothing_else():
     b = "│ ise │ 1e-06 │\n│ wall_time_s │ 9.1 │\nwrote x, 84 runs in 44.0 s\n"
     assert outputs.steady(a) == outputs.steady(b)
     assert outputs.steady(a) != outputs.steady(a.replace("1e-06", "2e-06"))
+    wide = "┃ metric ┃       value ┃\n┡━━━━━━━━╇━━━━━━━━━━━━━┩\n│ ise    │  0.00297081 │\n"
+    narrow = "┃ metric ┃      value ┃\n┡━━━━━━━━╇━━━━━━━━━━━━┩\n│ ise    │ 0.00297081 │\n"
+    assert outputs.steady(wide) == outputs.steady(narrow)  # a timing row's width, gone
     assert outputs.PROGRESS.search("paper-5.2 ━━━━━━━━━━━━ 100.0% 0:00:01")
     assert outputs.PROGRESS.search("ur5-payload-id                      1.2% 0:00:00")
     assert not outputs.PROGRESS.search("┏━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┓")
