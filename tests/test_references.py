@@ -245,3 +245,14 @@ def test_a_fragment_merges_its_tables_and_replaces_the_reference(tmp_path):
     cfg = load_config(planar, None, [], [frag])
     assert cfg.robot.model == "planar" and len(cfg.robot.links) == 2
     assert cfg.robot.limits.velocity_deg_s == 1000 and cfg.trajectory.kind == "fourier"
+
+
+def test_a_run_that_ends_before_its_reference_moves_says_so():
+    cfg = Config.model_validate({"trajectory": {"kind": "waypoints", "times": [1.0, 2.0],
+                                                "points_deg": [[0, 30, 20], [5, 0, 0]]},
+                                 "simulation": {"duration": 0.5}})
+    res = adaptarm.simulate(cfg, lean=True)
+    assert any("ends before the reference starts moving (its first time, 1 s)" in w
+               for w in res.warnings), res.warnings
+    assert not adaptarm.simulate(cfg.with_changes({"simulation.duration": 1.5}),
+                                 lean=True).warnings

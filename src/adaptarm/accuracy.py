@@ -163,6 +163,26 @@ def _independent_dynamics(config):
     return accel, pi_at
 
 
+def motion_warnings(config) -> list[str]:
+    """A line for a run that ends before its reference moves (a file's first time later).
+
+    ``config`` resolved. The run then tracks the held first point only: said, since the
+    metrics would read as a motion tracked.
+    """
+    tr = config.trajectory
+    if tr.point_to_point:
+        return []
+    from adaptarm.references import reference
+
+    ref = reference(tr, len(tr.start_deg))
+    start = float(ref.breaks[0]) if ref.breaks.size else 0.0
+    if config.simulation.duration <= start:
+        return [f"simulation.duration {config.simulation.duration:g} s ends before the "
+                f"reference starts moving (its first time, {start:g} s): the run tracked "
+                "its first point, held"]
+    return []
+
+
 def learning_warnings(meta) -> list[str]:
     """:data:`NOTHING_TO_LEARN` for an adaptive run whose ``p0`` is every truth it meets.
 

@@ -9,7 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from adaptarm.accuracy import learning_warnings, plant_warnings, undefined_when_stopped
+from adaptarm.accuracy import (
+    learning_warnings,
+    motion_warnings,
+    plant_warnings,
+    undefined_when_stopped,
+)
 from adaptarm.enums import STATUS_MESSAGES, Status
 from adaptarm.metrics import information_of, metrics_from_accumulators
 from adaptarm.results import SimulationResult
@@ -38,7 +43,7 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
     # the robot's (a URDF read with changes: urdf_select), the plant's integration's,
     # and the estimator's (nothing to learn)
     warnings = (list(getattr(meta["arm"], "warnings", ())) + [whole for _, whole in found]
-                + learning_warnings(meta))
+                + learning_warnings(meta) + motion_warnings(meta["config"]))
     if found and status == "ok":
         status = "inaccurate: " + found[0][0]
     common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],
