@@ -9,8 +9,8 @@ plant, a quintic move), against twins tracking the same motion given as data
 quintic's. The twins' ratio is the reference's own cost; the Fourier series moves
 otherwise, so its ratio also holds the controller's and the plant's other work. The
 last line: each kind's nanoseconds a call of the reference kernel alone (200,000
-increasing instants over 10 s, through the kernel that samples a reference: its row
-views cost more than the loop's scratch does). Issue 36's target: within 5 % (ratio <= 1.05).
+increasing instants over 10 s, through the kernel that samples a reference), and the
+sample's cost with that difference added. Issue 36's target: within 5 % (<= 1.05).
 """
 
 import argparse

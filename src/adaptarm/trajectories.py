@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from adaptarm.enums import Profile, StartAcceleration
-from adaptarm.jit import inline_kernel, kernel
+from adaptarm.jit import inline_kernel, kernel, unowned
 
 
 @inline_kernel
@@ -115,6 +115,8 @@ def reference_into(traj, t, q, qd, qdd):
 @kernel
 def sample_reference_into(traj, times, q, qd, qdd):
     """:func:`reference_into` at each of ``times`` (K,) into rows of q, qd, qdd (K, n)."""
+    traj = unowned(traj)  # no reference counting of its arrays and rows (the loop's way)
+    q, qd, qdd = unowned(q), unowned(qd), unowned(qdd)
     for k in range(times.shape[0]):
         reference_into(traj, times[k], q[k], qd[k], qdd[k])
 
