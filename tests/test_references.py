@@ -14,7 +14,7 @@ from scipy.interpolate import make_interp_spline
 import adaptarm
 from adaptarm.config import Config
 from adaptarm.enums import Profile
-from adaptarm.limits import limit_problems
+from adaptarm.limits import reference_problems
 from adaptarm.references import (
     fourier,
     min_jerk,
@@ -190,7 +190,7 @@ def test_a_reference_past_the_limits_is_refused_naming_joint_time_and_limit():
     assert "shoulder_pan_joint's reference acceleration" in line and "at t = 0 s" in line
     assert "[-100, 100] deg/s^2 (robot.limits.acceleration_deg_s2)" in line
     ref = reference(cfg.resolved().trajectory, 6)
-    assert limit_problems(ref, limits) == []
+    assert reference_problems(ref, limits) == []
 
 
 def test_fields_of_another_kind_and_derived_fields_that_differ_are_refused():

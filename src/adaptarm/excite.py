@@ -109,7 +109,6 @@ class _Problem:
     """The design's objective over x = (a, b, offset) for one config's arm and split."""
 
     def __init__(self, cfg, harmonics, base_frequency, points, criterion):
-        from adaptarm.build import build_robot
         from adaptarm.inputs import build_model
         from adaptarm.limits import CHECK_POINTS, joint_limits
 
@@ -118,7 +117,7 @@ class _Problem:
         self.r = self.model.controller.a_unknown.shape[1]
         self.f = base_frequency
         self.criterion = criterion
-        lim = joint_limits(build_robot(cfg.robot).arm, cfg.robot.limits, self.n)
+        lim = joint_limits(rob.arm, cfg.robot.limits, self.n)
         self.notes = []
         self.rate = self._limit(lim.velocity, DEFAULT_RATE_DEG_S, "rate", "deg/s",
                                 "velocity_deg_s")

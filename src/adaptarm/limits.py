@@ -3,8 +3,8 @@
 Position limits come from a URDF's ``<limit lower upper>``, rate limits from its
 ``velocity``; a URDF gives no acceleration limit. ``robot.limits`` gives any of the
 three for every joint (a scalar) or per joint, and replaces the description's. The
-reference is checked against them before any work (:func:`limit_problems`, and
-:func:`finite_problems` before it); the excitation design keeps within them.
+reference is checked against them before any work (:func:`reference_problems`); the
+excitation design keeps within them.
 """
 
 from __future__ import annotations
@@ -80,58 +80,55 @@ def check_times(ref) -> np.ndarray:
     return np.concatenate([[0.0], inner.ravel(), ref.breaks[-1:]])
 
 
-def finite_problems(ref) -> list[str]:
-    """A line for a reference that is not finite (sampled at :func:`check_times`).
+def reference_problems(ref, limits, *, names=None) -> list[str]:
+    """Lines for a reference that cannot run, sampled once at :func:`check_times`.
 
-    Numbers too large for a spline's solve (a time of 1e300 s) give one: refused before
-    any work. A finite reference beyond the run's divergence bounds runs, and stops
-    saying so.
+    A reference that is not finite (numbers too large for a spline's solve: a time of
+    1e300 s) is one line, and nothing else is checked; a finite one beyond the run's
+    divergence bounds runs, and stops saying so. Otherwise the first breach of each
+    joint's position, rate and acceleration limit (``limits``:
+    :class:`JointLimits` [rad, rad/s, rad/s^2]), and a rate that jumps to rest where a
+    piecewise reference is held after its last time, under an acceleration limit.
+    ``names``: the joints' (else 1-based numbers).
     """
+    times = check_times(ref)
     with np.errstate(all="ignore"):
-        q, qd, _ = sample_reference(ref, check_times(ref))
+        q, qd, qdd = sample_reference(ref, times)
     for what, values in (("angle", q), ("rate", qd)):
         bad = ~np.isfinite(values)
         if bad.any():
             k, i = np.argwhere(bad)[0]
             return [f"trajectory: joint {i + 1}'s reference {what} is {values[k, i]} at "
-                    f"t = {check_times(ref)[k]:.6g} s; allowed: a finite reference (its "
-                    "numbers are too large to make one)"]
-    return []
+                    f"t = {times[k]:.6g} s; allowed: a finite reference (its numbers are "
+                    "too large to make one)"]
+    if not limits.any:
+        return []
 
+    def joint(i):
+        return names[i] if names else str(i + 1)
 
-def limit_problems(ref, limits, *, names=None, unit="deg") -> list[str]:
-    """Lines naming the first breach of each joint's position, rate and acceleration limit.
-
-    ``limits``: :class:`adaptarm.limits.JointLimits` [rad, rad/s, rad/s^2]; the
-    reference is sampled at :func:`check_times` (the compiled evaluator,
-    :func:`sample_reference`).
-    """
-    times = check_times(ref)
-    q, qd, qdd = sample_reference(ref, times)
     out = []
     if ref.breaks.size and np.isfinite(limits.acceleration).any():
         _, end_rate, _ = sample_reference(ref, [np.nextafter(ref.breaks[-1], -np.inf)])
         for i in np.flatnonzero(np.isfinite(limits.acceleration) & (np.abs(end_rate[0])
                                                                      > 1e-9)):
-            out.append(f"trajectory: joint {names[i] if names else i + 1}'s reference rate "
-                       f"jumps from {np.rad2deg(end_rate[0, i]):.6g} deg/s to 0 at t = "
+            out.append(f"trajectory: joint {joint(i)}'s reference rate jumps from "
+                       f"{np.rad2deg(end_rate[0, i]):.6g} deg/s to 0 at t = "
                        f"{ref.breaks[-1]:.6g} s (held after its last time), past its "
                        f"acceleration limit ({limits.source('acceleration_deg_s2', i)}); "
                        "allowed: a reference at rest at its end")
-    for what, values, lo, hi, field, scale, unit_name in (
-            ("angle", q, limits.lower, limits.upper, "position_deg", 180 / np.pi, unit),
-            ("rate", qd, -limits.velocity, limits.velocity, "velocity_deg_s", 180 / np.pi,
-             f"{unit}/s"),
+    for what, values, lo, hi, field, unit in (
+            ("angle", q, limits.lower, limits.upper, "position_deg", "deg"),
+            ("rate", qd, -limits.velocity, limits.velocity, "velocity_deg_s", "deg/s"),
             ("acceleration", qdd, -limits.acceleration, limits.acceleration,
-             "acceleration_deg_s2", 180 / np.pi, f"{unit}/s^2")):
+             "acceleration_deg_s2", "deg/s^2")):
         for i in range(values.shape[1]):
             bad = np.flatnonzero((values[:, i] < lo[i] - 1e-12) | (values[:, i] > hi[i] + 1e-12))
             if bad.size:
                 k = bad[0]
-                joint = names[i] if names else str(i + 1)
-                out.append(f"trajectory: joint {joint}'s reference {what} "
-                           f"{values[k, i] * scale:.6g} {unit_name} at t = {times[k]:.6g} s "
-                           f"leaves its limits [{lo[i] * scale:.6g}, {hi[i] * scale:.6g}] "
-                           f"{unit_name} ({limits.source(field, i)}); allowed: a reference "
-                           "within them")
+                out.append(f"trajectory: joint {joint(i)}'s reference {what} "
+                           f"{np.rad2deg(values[k, i]):.6g} {unit} at t = {times[k]:.6g} s "
+                           f"leaves its limits [{np.rad2deg(lo[i]):.6g}, "
+                           f"{np.rad2deg(hi[i]):.6g}] {unit} ({limits.source(field, i)}); "
+                           "allowed: a reference within them")
     return out

@@ -150,8 +150,13 @@ def accumulate_plant(metrics, out, t, integrator):
         total.t_stiff = t
 
 
-def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names) -> dict:
-    """The :func:`compute_metrics` dict from running metrics (lean mode)."""
+def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names,
+                              information) -> dict:
+    """The :func:`compute_metrics` dict from running metrics (lean mode).
+
+    ``information``: :func:`information_of` the same metrics (made once, for the result
+    too).
+    """
     out: dict = {}
     # Python numbers in one call each (a record's field access costs a microsecond)
     joints = metrics.joints.view(np.ndarray).tolist()  # per joint, METRICS_JOINT's order
@@ -172,7 +177,7 @@ def metrics_from_accumulators(metrics, *, samples, p_final, p_true, param_names)
         out["peak_torque" + s] = j_tau_peak if samples else nan
     out.update(_parameter_metrics(p_final, p_true, param_names))
     out.update(plant_metrics(steps, evals, implicit, error, stiffness, samples))
-    out.update(regressor_conditions(information_of(metrics)))
+    out.update(regressor_conditions(information))
     out["n_samples"] = int(samples)
     return out
 

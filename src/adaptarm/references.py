@@ -19,7 +19,7 @@ A file's samples are joined by a not-a-knot cubic spline (rates absent) or by qu
 Hermite segments (rates given: accelerations of minimum jerk, or the file's).
 
 :func:`reference` builds one for a trajectory section (cached by its content and the
-file's); :func:`adaptarm.limits.limit_problems` checks it against the joint limits.
+file's); :func:`adaptarm.limits.reference_problems` checks it against the joint limits.
 """
 
 from __future__ import annotations
@@ -251,7 +251,7 @@ def _reference(tr, n) -> Reference:
 def _quiet():
     """Overflow and a singular solve silenced while a reference is made.
 
-    :func:`adaptarm.limits.finite_problems` refuses a reference that is not finite.
+    :func:`adaptarm.limits.reference_problems` refuses a reference that is not finite.
     """
     import contextlib
     import warnings

@@ -46,14 +46,15 @@ def result_of_run(config, data, record, meta, wall: float, *, lean: bool,
                 + learning_warnings(meta) + motion_warnings(meta["config"]))
     if found and status == "ok":
         status = "inaccurate: " + found[0][0]
+    information = information_of(data.metrics)
     common = dict(config=meta["config"], param_names=meta["unknown"], p_true=meta["p_true"],
                   status=status, wall_time=wall, final_p_hat=ctl.p_hat.copy(),
                   engine=engine, compile_time=compile_time, warnings=tuple(warnings),
-                  information=information_of(data.metrics))
+                  information=information)
     if lean:
         metrics = metrics_from_accumulators(
             data.metrics, samples=count, p_final=ctl.p_hat, p_true=meta["p_true"],
-            param_names=meta["unknown"])
+            param_names=meta["unknown"], information=information)
         undefined_when_stopped(metrics, status)
         metrics.update(wall_time_s=float(wall), compile_time_s=float(compile_time),
                        engine=engine, status=status, warnings=list(warnings),

@@ -30,7 +30,7 @@ import numpy as np
 from adaptarm.arrays import copy_into, copy_matrix_into
 from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
-from adaptarm.control.sample import commit, controller_sample
+from adaptarm.control.sample import commit, controller_sample, forms_regressor
 from adaptarm.enums import Fault, Status
 from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
 from adaptarm.metrics import accumulate_information, accumulate_metrics, accumulate_plant
@@ -105,7 +105,7 @@ def run_loop(model, data, record, t_stop):
         copy_into(plant.qdd, s.qdd)
         out = record.scalars[row]
         fault = controller_sample(model, ctl, s, t, fault, out)
-        if fault == Fault.OK and k >= 1 and clock.have_reading == 1:  # W_k was formed
+        if forms_regressor(fault == Fault.OK, k, clock):  # before commit, as the sample
             accumulate_information(data.metrics, s.w, t)
         store(record, row, t, plant.x, s, ctl, keep_f)
         out.fault = fault

@@ -76,13 +76,13 @@ def parse_assignment(text: str) -> tuple[str, object]:
     return key, value
 
 
-def _merged(data: dict, part: dict) -> dict:
+def merge_fragment(data: dict, part: dict) -> dict:
     """``data`` with a fragment's tables merged in (see :func:`load_config`)."""
     out = dict(data)
     for key, value in part.items():
         old = out.get(key)
         if key != "trajectory" and isinstance(value, dict) and isinstance(old, dict):
-            out[key] = _merged(old, value)
+            out[key] = merge_fragment(old, value)
         else:
             out[key] = value
     return out
@@ -122,7 +122,7 @@ def load_config(config_path: Path | None, scenario: str | None, sets: list[str],
             if unknown:
                 raise ValueError([f"--with {fragment}: {unknown[0]!r} is not a config "
                                   f"section; allowed: {', '.join(Config.model_fields)}"])
-            data = _merged(data, part)
+            data = merge_fragment(data, part)
         cfg = Config.model_validate(data)
         changes = {}
         for s in sets:

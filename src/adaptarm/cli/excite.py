@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import contextlib
+import tomllib
 from pathlib import Path
 from typing import Annotated, Literal
 
 import typer
 
-from adaptarm.cli.common import ConfigArg, SetOption, load_config
+from adaptarm.cli.common import ConfigArg, SetOption, load_config, merge_fragment
 from adaptarm.cli.output import fail, os_line, say, show, table
 
 
@@ -34,14 +35,14 @@ def excite(
     DIR/excitation.toml` takes), DIR/excitation.json (the condition numbers) and
     DIR/excitation.png.
     """
+    from adaptarm.config import Config
     from adaptarm.excite import design
     from adaptarm.fileio import save_figures, write_json, write_text
     from adaptarm.ownership import owned
 
     with contextlib.ExitStack() as hold:
         try:
-            cfg = load_config(config, scenario, set_ or [])
-            cfg.checked()
+            cfg = load_config(config, scenario, set_ or [])  # validated, limits and all
             hold.enter_context(owned(out, "excite"))
         except ValueError as exc:
             fail(exc)
@@ -51,9 +52,9 @@ def excite(
             exc_ = design(cfg, harmonics=harmonics, base_frequency=base_frequency,
                           points=points, criterion=criterion, seed=seed)
             fragment = exc_.fragment()
-            merged = cfg.model_validate({**cfg.model_dump(),
-                                         **__import__("tomllib").loads(fragment)})
-            merged.checked()  # the run's own limit check, before the files are written
+            # what `run --with` will make of it, validated (the run's own limit check)
+            # before the files are written
+            Config.model_validate(merge_fragment(cfg.model_dump(), tomllib.loads(fragment)))
         except ValueError as exc:
             fail(exc)
         try:

@@ -212,7 +212,7 @@ KIND_FIELDS = {"waypoints": ("times", "points_deg", "velocities_deg_s"), "file":
 def _reference_rules(cfg, robot, n: int) -> list[str]:
     """The reference's fields for its kind, the reference itself, and the joint limits."""
     from adaptarm.config.derive import reference_fields
-    from adaptarm.limits import finite_problems, joint_limits, limit_problems
+    from adaptarm.limits import joint_limits, reference_problems
     from adaptarm.references import reference
 
     tr, out = cfg.trajectory, []
@@ -237,13 +237,8 @@ def _reference_rules(cfg, robot, n: int) -> list[str]:
             ref = reference(tr, n)
     except ValueError as exc:
         return out + [str(exc)]
-    found = finite_problems(ref)
-    if found:
-        return out + found
     limits = joint_limits(robot.arm, cfg.robot.limits, n)
-    if limits.any:
-        out += limit_problems(ref, limits, names=getattr(robot.arm, "joint_names", None))
-    return out
+    return out + reference_problems(ref, limits, names=getattr(robot.arm, "joint_names", None))
 
 
 def _derived_kept(tr, derived: dict) -> list[str]:

@@ -139,6 +139,12 @@ def control_law(model, ctl, s, valid, period):
 
 
 @inline_kernel
+def forms_regressor(valid, k, clock):
+    """Whether sample k forms W_k (and updates): an accepted reading after an earlier one."""
+    return valid and k >= 1 and clock.have_reading == 1
+
+
+@inline_kernel
 def controller_sample(model, ctl, s, t, fault, out):
     """The controller's part of sample k (see the module docstring).
 
@@ -193,7 +199,7 @@ def controller_sample(model, ctl, s, t, fault, out):
     out.wfw_norm = np.nan
     copy_into(ctl.p_hat, s.p_next)
     copy_matrix_into(ctl.f, s.f_next)
-    if valid and k >= 1 and clock.have_reading == 1:
+    if forms_regressor(valid, k, clock):
         measured_regressor(model, ctl, clock, s, t)
         if model.controller.kind == ControllerKind.ADAPTIVE_CT:
             rho, direction = adaptive_update(model, ctl, s, out, rho, direction)
