@@ -110,11 +110,10 @@ class EstimatorSettings(Frozen):
     dead_zone: float = Field(0.0, ge=0, description="Skip the update of (13) while "
                              "max |E_tau| <= dead_zone [N m], >= 0 (0: off).")
     torque_estimate: TorqueEstimate.literal() = Field(
-        "updated", description="Estimate in the torque (2) at t_k: 'updated', P_hat_{k+1}, "
-        "which (13) computes at t_k from data already measured (Step 2 of section 4.2: "
-        "apply (13), then generate the torque); 'previous', P_hat_k, as eq. (12) is "
-        "indexed. Controller 'adaptive-ct' only (the comparators use their estimate at "
-        "t_k). See docs/readings.md.")
+        "previous", description="Estimate in the torque (2) at t_k: 'previous', P_hat_k, "
+        "as eq. (12) is indexed (default); 'updated', P_hat_{k+1}, which (13) computes at "
+        "t_k from data already measured. Controller 'adaptive-ct' only (the comparators "
+        "use their estimate at t_k). See docs/readings.md.")
 
 
 Weight = float | list[float] | list[list[float]]
