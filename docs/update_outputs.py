@@ -6,7 +6,12 @@ command runs in a shell (``bash -c``) in a fresh folder holding the page's title
 files (each ```lang title="NAME"``` block) and the repository's ``examples/``, one
 folder a page, the page's commands in order (so a later command can read what an
 earlier one wrote), with ``COLUMNS=100``; its output (standard output and error, the
-folder's path and progress bars left out) replaces the block.
+folder's path and progress bars left out) replaces the block, and the marker records
+the fingerprints of the numerics and of the command's scripts (docs/fingerprint.py).
+
+A marker ``<!-- markdown: COMMAND -->`` ... ``<!-- /markdown -->`` is the same, but the
+command prints Markdown (tables, computed findings), pasted between the two lines as it
+is: a page's numbers and the sentences that state them come from the code that ran.
 ``tests/test_docs_outputs.py`` (slow set) runs the same and fails, naming the page and
 the command, where a block differs from what the code prints now, but for what varies
 from run to run (:func:`steady`).
@@ -23,7 +28,15 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-MARKER = re.compile(r"<!-- output: (.+?) -->\n```text\n(.*?)```", re.S)
+sys.path.insert(0, str(ROOT / "docs"))
+from fingerprint import tag  # noqa: E402  (docs/fingerprint.py, beside this file)
+#: A block's opening comment ends with its fingerprints (docs/fingerprint.py), which
+#: are not part of the command.
+_TAG = r"(?: \[numerics [0-9a-f]{12}; source [0-9a-f]{12}\])?"
+MARKER = re.compile(r"<!-- output: (.+?)" + _TAG + r" -->\n```text\n(.*?)```", re.S)
+MARKDOWN = re.compile(r"<!-- markdown: (.+?)" + _TAG + r" -->\n(.*?)<!-- /markdown -->", re.S)
+#: Either kind of marker: (kind, command, pasted block).
+ANY = re.compile(f"(?:{MARKER.pattern})|(?:{MARKDOWN.pattern})", re.S)
 TITLED = re.compile(r"```\w+ title=\"([^\"]+)\"\n(.*?)```", re.S)
 #: Lines of an output that vary from run to run, and the part of a line that does.
 VOLATILE_ROWS = re.compile(r"(wall_time_s|compile_time_s|engine) |^the compiled loop is being "
@@ -41,7 +54,14 @@ PROGRESS = re.compile(r"(━|\s)\s*(\d+(\.\d+)?%|\d+/\d+)\s+\d+:\d\d:\d\d\s*$")
 def pages() -> list[Path]:
     """The docs pages (and README) that hold a marker."""
     found = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
-    return [p for p in found if MARKER.search(p.read_text())]
+    return [p for p in found if ANY.search(p.read_text())]
+
+
+def markers(text: str) -> list[tuple[str, str, str]]:
+    """``(kind, command, block)`` of each marker of a page, in order (kind "output" or
+    "markdown")."""
+    return [("output", m[0], m[1]) if m[0] else ("markdown", m[2], m[3])
+            for m in ANY.findall(text)]
 
 
 def run_page(page: Path) -> list[tuple[str, str]]:
@@ -55,7 +75,7 @@ def run_page(page: Path) -> list[tuple[str, str]]:
         shutil.copytree(ROOT / "examples", work / "examples")
         env = {**os.environ, "COLUMNS": "100", "TERM": "dumb"}
         out = []
-        for command, _ in MARKER.findall(text):
+        for _, command, _ in markers(text):
             proc = subprocess.run(["bash", "-c", command], cwd=work, env=env,
                                   capture_output=True, text=True, timeout=900)
             printed = proc.stdout + proc.stderr
@@ -79,7 +99,7 @@ def steady(block: str) -> list[str]:
 
 def stale(page: Path) -> list[str]:
     """The commands of ``page`` whose pasted output differs from what they print now."""
-    pasted = [block for _, block in MARKER.findall(page.read_text())]
+    pasted = [block for _, _, block in markers(page.read_text())]
     return [command for (command, now), old in zip(run_page(page), pasted, strict=True)
             if steady(now) != steady(old)]
 
@@ -90,9 +110,11 @@ def update(page: Path) -> None:
 
     def replace(match):
         command, now = next(outputs)
-        return f"<!-- output: {command} -->\n```text\n{now}```"
+        if match.group(1) is not None:
+            return f"<!-- output: {command} {tag(command)} -->\n```text\n{now}```"
+        return f"<!-- markdown: {command} {tag(command)} -->\n{now}<!-- /markdown -->"
 
-    page.write_text(MARKER.sub(replace, page.read_text()))
+    page.write_text(ANY.sub(replace, page.read_text()))
     print(f"updated {page.relative_to(ROOT)}")
 
 

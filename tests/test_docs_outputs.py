@@ -35,8 +35,15 @@ def test_every_page_with_markers_is_found():
             "docs/tutorials/mujoco.md"} <= found
 
 
+#: Pages whose commands take minutes (docs/results.md's studies): their staleness is the
+#: everyday set's to notice (tests/test_docs_fresh.py: fingerprints of the numerics and
+#: of each command's scripts), and ``python docs/update_outputs.py PAGE`` rewrites them.
+BY_FINGERPRINT = {"docs/results.md"}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("page", [p.relative_to(ROOT).as_posix() for p in outputs.pages()])
+@pytest.mark.parametrize("page", [p.relative_to(ROOT).as_posix() for p in outputs.pages()
+                                  if p.relative_to(ROOT).as_posix() not in BY_FINGERPRINT])
 def test_pasted_outputs_are_current(page):
     stale = outputs.stale(ROOT / page)
     assert not stale, (f"{page}: the pasted output of {stale} is not what the code prints "
