@@ -334,6 +334,18 @@ def test_ctrl_c_in_a_local_sweep_stops_its_chunks_and_keeps_the_landed(tmp_path)
     assert len(again["table"]) == 18 and (again["table"]["status"] == "ok").all()
 
 
+class _SetAfter:
+    """A stop event that reads as set from its n-th look on (thread-safe)."""
+
+    def __init__(self, n: int):
+        self.looks, self.n, self.lock = 0, n, threading.Lock()
+
+    def is_set(self) -> bool:
+        with self.lock:
+            self.looks += 1
+            return self.looks >= self.n
+
+
 def test_a_batch_stops_when_its_stop_event_is_set():
     """simulate_batch(stop=event): no run begins after it is set, BatchStopped comes out."""
     from adaptarm.batch import BatchStopped
@@ -343,10 +355,10 @@ def test_a_batch_stops_when_its_stop_event_is_set():
     stop.set()
     with pytest.raises(BatchStopped, match="stopped with 0 of 3 runs done"):
         adaptarm.simulate_batch([cfg] * 3, lean=True, stop=stop)
-    stop.clear()
-    with pytest.raises(BatchStopped, match="stopped with [1-9]"):
-        adaptarm.simulate_batch([cfg] * 40, lean=True, chunk=1, stop=stop,
-                                progress=lambda done, total: stop.set())
+    # set while the batch runs: after its 4th look (deterministic, unlike a progress
+    # callback racing the threads through 40 runs of a millisecond each)
+    with pytest.raises(BatchStopped, match="stopped with [1-3] of 40"):
+        adaptarm.simulate_batch([cfg] * 40, lean=True, chunk=1, stop=_SetAfter(4))
     stop.clear()
     assert len(adaptarm.simulate_batch([cfg] * 3, lean=True, stop=stop)) == 3
     stop.set()  # the runs the compiled loop cannot take check it too

@@ -45,6 +45,7 @@ import math
 import os
 import re
 import signal
+import sys
 import tempfile
 import threading
 from collections.abc import Iterator
@@ -305,6 +306,9 @@ def remove_temps(folder) -> list[Path]:
 def save_figures(figures: dict, folder, *, dpi: int = 110, formats=("png",)) -> list[Path]:
     """Write matplotlib figures atomically as ``<folder>/<name>.<format>`` and close them.
 
+    A figure made through pyplot is closed through it (pyplot is never imported here: a
+    user's backend is never chosen or switched); an object-API Figure needs no closing.
+
     Parameters
     ----------
     figures : dict of str to matplotlib Figure
@@ -321,8 +325,6 @@ def save_figures(figures: dict, folder, *, dpi: int = 110, formats=("png",)) -> 
     list of Path
         The files written.
     """
-    import matplotlib.pyplot as plt
-
     written = []
     try:
         for name, fig in figures.items():
@@ -332,8 +334,10 @@ def save_figures(figures: dict, folder, *, dpi: int = 110, formats=("png",)) -> 
                     fig.savefig(f, format=fmt, dpi=dpi)
                 written.append(path)
     finally:
-        for fig in figures.values():
-            plt.close(fig)
+        plt = sys.modules.get("matplotlib.pyplot")
+        if plt is not None:
+            for fig in figures.values():
+                plt.close(fig)
     return written
 
 

@@ -14,11 +14,12 @@ LITERAL = {"parse_math": False}
 
 
 def _heatmap(df, spec, metric: str, a: str, b: str):
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     pa, pb = f"param:{a}", f"param:{b}"
     pivot = df.pivot_table(index=pa, columns=pb, values=metric, aggfunc="mean")
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig = Figure(figsize=(6, 4.5))
+    ax = fig.subplots()
     im = ax.imshow(pivot.values, origin="lower", aspect="auto", cmap="viridis")
     ax.set_xticks(range(len(pivot.columns)), [str(c) for c in pivot.columns], **LITERAL)
     ax.set_yticks(range(len(pivot.index)), [str(i) for i in pivot.index], **LITERAL)
@@ -32,10 +33,11 @@ def _heatmap(df, spec, metric: str, a: str, b: str):
 
 
 def _line(df, spec, metric: str, a: str):
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     mean = df.groupby(f"param:{a}")[metric].mean()
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig = Figure(figsize=(6, 4))
+    ax = fig.subplots()
     ax.plot(range(len(mean)), mean.values, "o-")
     ax.set_xticks(range(len(mean)), [str(v) for v in mean.index], **LITERAL)
     ax.set_xlabel(a, **LITERAL)
@@ -46,9 +48,10 @@ def _line(df, spec, metric: str, a: str):
 
 
 def _box(df, spec, metric: str):
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig = Figure(figsize=(6, 4))
+    ax = fig.subplots()
     if spec.grid:
         key = f"param:{spec.grid[0].field}"
         groups = [(str(k), g[metric].dropna().values) for k, g in df.groupby(key)]
@@ -80,9 +83,6 @@ def plot(out_dir, metric: str = "ise", *, axes: tuple[str, str] | None = None) -
         With lines in ``args[0]``: no finished sweep there, an unknown metric or axis,
         more than two grid axes and no ``axes``, or nothing to plot.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
     import tomllib
 
     import pandas as pd

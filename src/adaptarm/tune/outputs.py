@@ -163,16 +163,14 @@ def importances(spec, trials) -> dict:
 
 def figures(spec, trials, imp: dict, out: Path) -> list[Path]:
     """history.png, importances.png and (several objectives) pareto.png."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure  # the object API: no backend chosen, none switched
 
     from adaptarm.tune.study import pareto_numbers
 
     written = []
     o = spec.objective[0]
-    fig, ax = plt.subplots(figsize=(6.5, 4))
+    fig = Figure(figsize=(6.5, 4))
+    ax = fig.subplots()
     ok = [t for t in trials if t.user_attrs["feasible"]]
     xs = [t.number for t in ok]
     ys = [t.values[0] for t in ok]
@@ -196,7 +194,8 @@ def figures(spec, trials, imp: dict, out: Path) -> list[Path]:
     ax.legend(fontsize=8)
     written.append(_save(fig, out / "history.png"))
     if imp:
-        fig, ax = plt.subplots(figsize=(6.5, 0.4 * len(imp) + 1.2))
+        fig = Figure(figsize=(6.5, 0.4 * len(imp) + 1.2))
+        ax = fig.subplots()
         names = list(imp)[::-1]
         ax.barh(names, [imp[n] for n in names])
         ax.set(xlabel=f"PED-ANOVA importance for {o.label}", title="Parameter importances")
@@ -204,7 +203,8 @@ def figures(spec, trials, imp: dict, out: Path) -> list[Path]:
     if len(spec.objective) > 1 and ok:
         a, b = spec.objective[0], spec.objective[1]
         front = set(pareto_numbers(spec, ok))
-        fig, ax = plt.subplots(figsize=(6, 4.5))
+        fig = Figure(figsize=(6, 4.5))
+        ax = fig.subplots()
         ax.plot([t.values[0] for t in ok], [t.values[1] for t in ok], "o", ms=3, alpha=0.4,
                 label="feasible trial")
         pf = sorted((t.values[0], t.values[1]) for t in ok if t.number in front)
@@ -221,12 +221,9 @@ def figures(spec, trials, imp: dict, out: Path) -> list[Path]:
 
 
 def _save(fig, path: Path) -> Path:
-    import matplotlib.pyplot as plt
-
     fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=100, format="png")
-    plt.close(fig)
     return path
 
 
