@@ -48,6 +48,8 @@ def drive(cfg):
     ("paper-5.2", {"trajectory": {"kind": "fourier", "base_frequency": 2.0,
                                   "a": [[10, 5], [5, 2], [3, 1]],
                                   "b": [[1, 0], [0, 1], [2, 2]]}}),
+    ("ur5-payload", {}),  # a URDF arm: the compiled tree kernels
+    ("panda-payload", {"simulation.duration": 0.1}),
 ])
 def test_step_api_equals_the_simulator(scenario, changes):
     cfg = adaptarm.load_scenario(scenario).with_changes(
@@ -57,6 +59,21 @@ def test_step_api_equals_the_simulator(scenario, changes):
     np.testing.assert_array_equal(taus, res.arrays["tau"])
     np.testing.assert_array_equal(periods, res.arrays["period"])
     np.testing.assert_array_equal(p_hats, res.arrays["p_hat"])
+
+
+def test_warm_up_builds_the_step_and_leaves_the_controller_at_sample_0():
+    cfg = adaptarm.load_scenario("paper-5.2")
+    warmed, fresh = adaptarm.Controller(cfg), adaptarm.Controller(cfg)
+    assert warmed.warm_up() >= 0.0
+    assert warmed.last == {} and warmed.status == "ok"
+    np.testing.assert_array_equal(warmed.p_hat, fresh.p_hat)
+    q0, qd0, qdd0 = np.deg2rad(cfg.trajectory.start_deg), np.zeros(3), np.zeros(3)
+    for t in (0.0, 6e-4, 1.2e-3):
+        a, ta = warmed.step(t, q0, qd0, qdd0)
+        b, tb = fresh.step(t, q0, qd0, qdd0)
+        np.testing.assert_array_equal(a, b)
+        assert ta == tb
+    assert warmed.last == fresh.last
 
 
 def test_rejected_readings_hold_the_torque_and_reset_restarts():

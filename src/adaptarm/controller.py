@@ -81,9 +81,11 @@ class Controller:
 
     Notes
     -----
-    Planar and URDF models run compiled (about 17 us a call from Python for the paper
-    arm, most of it the call itself); ``simulation.engine = "python"`` runs the same code
-    as Python (``benchmarks/bench_step.py`` has both figures).
+    Planar and URDF models run compiled; ``simulation.engine = "python"`` runs the same
+    code as Python. The first step builds the compiled step (or loads it from the disk
+    cache): call :meth:`warm_up` first in a real-time loop. What a call costs, and its
+    latency percentiles: ``benchmarks/bench_step.py``, ``benchmarks/bench_step_latency.py``
+    (docs/benchmarks.md).
     """
 
     def __init__(self, config):
@@ -98,7 +100,7 @@ class Controller:
         from adaptarm.inputs import build_model, controller_data
 
         model, rob = build_model(self.config, lean=True)
-        self._model = model
+        self._model, self._robot = model, rob
         self._data = controller_data(self.config, rob)
         self.param_names = rob.unknown
         self.n_joints = rob.n_joints
@@ -113,6 +115,28 @@ class Controller:
         self._shape = (self.n_joints,)
         self._none = np.zeros(self.n_joints)  # a reading's place where none came
         self._needs_qdd = self.config.estimator.acceleration == "ideal"
+
+    def warm_up(self) -> float:
+        """Build, or load from Numba's disk cache, everything a step runs; the seconds taken.
+
+        Call it before a real-time loop: after it no step compiles, imports or builds
+        anything, so the first step costs what the others do. It runs one step on a
+        throwaway copy of the controller's state: the controller itself is untouched
+        (its next step is still sample 0).
+        """
+        import time
+
+        from adaptarm.inputs import controller_data
+
+        start = time.perf_counter()
+        data = controller_data(self.config, self._robot)
+        a_unknown = self._model.controller.a_unknown
+        scratch = make_scratch(self._model.plant, self.n_joints, a_unknown.shape[0],
+                               a_unknown.shape[1])
+        reading = np.zeros(self.n_joints)
+        self._step_fn(self._model, data, scratch, 0.0, reading, reading, reading, 2,
+                      records(SCALARS), np.empty(self.n_joints))
+        return time.perf_counter() - start
 
     def _vector(self, name, value):
         if type(value) is np.ndarray and value.dtype == np.float64 and \
