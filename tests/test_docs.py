@@ -66,7 +66,7 @@ def test_the_tutorials_files_load_and_the_loop_tracks(tmp_path, monkeypatch, cap
     for page in ("tutorials/urdf-arm.md", "tutorials/sweep.md", "tutorials/step-api.md"):
         files.update(_files_in(page))
     assert set(files) == {"arm.urdf", "my.toml", "my_sweep.toml", "my_loop.py", "same.py",
-                          "table.py"}
+                          "table.py", "which.py"}
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     monkeypatch.chdir(tmp_path)
