@@ -111,14 +111,24 @@ def numerics() -> str:
     return _digest(canonical())
 
 
+def _with_siblings(path: Path, seen: set) -> None:
+    """``path`` and, recursively, the modules beside it that it imports."""
+    if path in seen or not path.is_file() or path == Path(__file__).resolve():
+        return  # this file's own changes move F
+    seen.add(path)
+    if path.suffix == ".py":
+        for name in re.findall(r"^\s*(?:from|import)\s+(\w+)", path.read_text(), re.M):
+            _with_siblings(path.parent / f"{name}.py", seen)
+
+
 def source(command: str) -> str:
     """The fingerprint S of a generator: the files under the repository that ``command``
-    names (``python examples/x.py``, ``docs/update_tuning.py``), hashed; none: ''."""
-    found = []
+    names (``python examples/x.py``, ``docs/update_tuning.py``) and the modules beside
+    them that they import (``examples/results_common.py``), hashed."""
+    seen: set = set()
     for word in re.findall(r"[\w./-]+\.(?:py|toml)", command):
-        path = ROOT / word
-        if path.is_file():
-            found.append(word + "\n" + path.read_text())
+        _with_siblings(ROOT / word, seen)
+    found = [p.relative_to(ROOT).as_posix() + "\n" + p.read_text() for p in seen]
     return hashlib.sha256("\n".join(sorted(found)).encode()).hexdigest()[:12]
 
 
