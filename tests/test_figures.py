@@ -10,8 +10,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 import adaptarm
 from adaptarm.animate import animate, differences, frame_times
 from adaptarm.experiments.figures import FIGURES
+from adaptarm.experiments.figures_more import BAND
 from adaptarm.experiments.paper import run_all
-from adaptarm.experiments.plotting import IDENTICAL, draw, figure
+from adaptarm.experiments.plotting import IDENTICAL, draw, envelope, figure
 
 
 @pytest.fixture(scope="module")
@@ -35,21 +36,90 @@ def line(fig, ax_index, start):
     return found[0]
 
 
+def _legends(fig):
+    return list(fig.legends) + [ax.get_legend() for ax in fig.axes if ax.get_legend()]
+
+
 @pytest.mark.slow
 def test_every_figure_has_curves_and_its_texts_inside_the_image(figs):
     for name, fig in figs.items():
         assert any(ax.get_lines() for ax in fig.axes), name
         canvas = FigureCanvasAgg(fig)
         canvas.draw()
+        renderer = canvas.get_renderer()
         box = fig.bbox
         texts = [fig._suptitle] if fig._suptitle is not None else []
-        texts += [ax.title for ax in fig.axes] + [t for lg in fig.legends for t in lg.texts]
+        texts += [ax.title for ax in fig.axes] + [t for lg in _legends(fig) for t in lg.texts]
         for text in texts:
             if not text.get_text():
                 continue
-            ext = text.get_window_extent(canvas.get_renderer())
+            ext = text.get_window_extent(renderer)
             assert ext.x0 >= box.x0 - 1 and ext.x1 <= box.x1 + 1, (name, text.get_text())
             assert ext.y0 >= box.y0 - 1 and ext.y1 <= box.y1 + 1, (name, text.get_text())
+        for ax in fig.axes:  # a note on a line (c_min = 5) lies inside its panel
+            for text in ax.texts:
+                ext, inner = text.get_window_extent(renderer), ax.bbox
+                assert inner.x0 - 1 <= ext.x0 and ext.x1 <= inner.x1 + 1, (name, text.get_text())
+                assert inner.y0 - 1 <= ext.y0 and ext.y1 <= inner.y1 + 1, (name, text.get_text())
+
+
+#: Height of DejaVu Sans's capitals, per em (1493 / 2048).
+CAP = 0.729
+
+
+@pytest.mark.slow
+def test_legend_tick_and_note_text_is_at_least_9_px_high(figs):
+    """Capitals of 9 px or more in the PNG (shown at its own size in the report)."""
+    from adaptarm.experiments.plotting import DPI
+
+    for name, fig in figs.items():
+        FigureCanvasAgg(fig).draw()
+        texts = [t for lg in _legends(fig) for t in lg.texts]
+        for ax in fig.axes:
+            texts += [ax.title, *ax.texts]
+            texts += [t for axis in (ax.xaxis, ax.yaxis) for t in axis.get_ticklabels()]
+        small = {(t.get_text(), t.get_fontsize()) for t in texts
+                 if t.get_text() and t.get_fontsize() * DPI / 72 * CAP < 9.0}
+        assert not small, (name, sorted(small))
+
+
+def _solid_columns(ax, line) -> int:
+    """Pixel columns of ``ax`` in which ``line`` spans over 30 % of the panel's height.
+
+    A curve that switches from sample to sample, drawn as a line, paints such columns
+    one after the other: a solid block that hides what is under it.
+    """
+    xy = ax.transData.transform(np.asarray(line.get_xydata(), float))
+    xy = xy[np.isfinite(xy).all(axis=1)]
+    if len(xy) < 3:
+        return 0
+    col = np.floor(xy[:, 0]).astype(int)
+    col -= col.min()
+    lo = np.full(col.max() + 1, np.inf)
+    hi = np.full(col.max() + 1, -np.inf)
+    for end in (xy[:-1, 1], xy[1:, 1]):  # a segment counts in the column it ends in
+        np.minimum.at(lo, col[1:], end)
+        np.maximum.at(hi, col[1:], end)
+    return int(np.sum(hi - lo > 0.3 * ax.bbox.height))
+
+
+@pytest.mark.slow
+def test_no_curve_is_drawn_as_a_solid_block(figs):
+    for name, fig in figs.items():
+        FigureCanvasAgg(fig).draw()
+        for ax in fig.axes:
+            for ln in ax.get_lines():
+                assert _solid_columns(ax, ln) < 20, (name, ln.get_label())
+
+
+def test_solid_columns_finds_a_switching_line_and_passes_steps():
+    fig, ax = figure()
+    t = np.linspace(0, 1, 4000)
+    switching = ax[0, 0].plot(t, np.where(np.arange(t.size) % 2, 4.0, 0.0))[0]
+    steps = ax[0, 0].step(t, np.floor(t * 5), where="post")[0]
+    FigureCanvasAgg(fig).draw()
+    assert _solid_columns(ax[0, 0], switching) > 200
+    assert _solid_columns(ax[0, 0], steps) < 5
 
 
 def test_identical_runs_are_drawn_once_and_marked(res, figs):
@@ -118,9 +188,15 @@ def test_new_figures_hold_their_data(res, figs):
     cw = line(figs["fig_c_whole"], 0, "5.2, constant")
     np.testing.assert_array_equal(cw.get_ydata(), res["5.2-fixed-period"].arrays["c"])
     lam = figs["fig_lambda"]
-    np.testing.assert_array_equal(line(lam, 0, "adaptarm").get_ydata(),
-                                  res["5.2-lambda-4s"].arrays["lam"])
-    assert any(lb.startswith("the rule alone") for lb in labels(lam))
+    # each run as its range over BAND samples: the edges hold the data between them
+    upper = line(lam, 0, "adaptarm")
+    lower = lam.axes[0].get_lines()[lam.axes[0].get_lines().index(upper) + 1]
+    assert lower.get_label() == "_lower edge" and lower.get_color() == upper.get_color()
+    data = res["5.2-lambda-4s"].arrays["lam"]
+    np.testing.assert_array_equal(np.c_[lower.get_ydata(), upper.get_ydata()],
+                                  np.c_[envelope(data, BAND)])
+    assert np.all(lower.get_ydata() <= data) and np.all(data <= upper.get_ydata())
+    assert any("the rule alone" in lb for lb in labels(lam))  # (quick: identical runs)
     v1 = line(figs["fig_v1"], 0, "5.1 unsupervised")
     np.testing.assert_array_equal(v1.get_ydata(), res["5.1-unsupervised"].arrays["p_hat"][:, 3])
     comp = labels(figs["fig_comparators"])
@@ -130,6 +206,35 @@ def test_new_figures_hold_their_data(res, figs):
     assert any(lb.startswith("rejected readings") for lb in labels(faults))
     for start in ("plain", "dead zone", "projection"):
         assert any(lb.startswith(start) for lb in labels(faults)), start
+
+
+def test_envelope_is_the_running_range():
+    lo, hi = envelope(np.array([0.0, 1, 0, 1, 0, 5]), 3)
+    np.testing.assert_array_equal(lo, [0, 0, 0, 0, 0, 0])
+    np.testing.assert_array_equal(hi, [1, 1, 1, 1, 5, 5])
+
+
+def test_periods_name_each_run_once(res, figs):
+    # section 5.2's adaptive run is the Law 2 scenario: the figure draws it as Law 2
+    np.testing.assert_array_equal(res["5.2-adaptive"].arrays["period"],
+                                  res["5.2-law2"].arrays["period"])
+    names = [part.removesuffix(f" {IDENTICAL}") for lb in labels(figs["fig_periods"])
+             for part in re.split(r" = (?=[A-Z])", " ".join(lb.split()))]  # not N1 = 3
+    assert len(names) == len(set(names)) and "Law 2" in names, names
+    assert not any("5.2" in n for n in names), names
+    assert "\n" in figs["fig_periods"].axes[0].get_title()  # two lines, broken by hand
+
+
+def test_faults_panels_have_their_own_legends_and_styles(figs):
+    fig = figs["fig_faults"]
+    assert not fig.legends and all(ax.get_legend() for ax in fig.axes)
+    for ax in fig.axes:  # a panel's legend names its own curves only
+        shown = [t.get_text() for t in ax.get_legend().texts]
+        assert shown == [ln.get_label() for ln in ax.get_lines()]
+    style = {}
+    for ln in (ln for ax in fig.axes for ln in ax.get_lines()):
+        key = (ln.get_color(), ln.get_linestyle(), ln.get_marker())
+        assert style.setdefault(key, ln.get_label()) == ln.get_label(), (key, style[key])
 
 
 def test_run_plot_panels_backend_and_literal_names(tmp_path):

@@ -212,16 +212,79 @@ def table(title, columns: Iterable, rows: Iterable[Iterable], *,
     rich.table.Table
     """
     right = set(right)
-    t = Table(title=None if title is None else literal(title), show_header=True)
-    for col in columns:
-        t.add_column(literal(col), justify="right" if col in right else "left")
-    for row in rows:
-        t.add_row(*(literal(c) for c in row))
+    columns = list(columns)
+    cells = [[literal(c) for c in row] for row in rows]
+    t = _Table(title=None if title is None else literal(title), show_header=True)
+    for i, col in enumerate(columns):
+        # a word cut is folded onto the next line, never ended with "..."
+        t.add_column(literal(col), justify="right" if col in right else "left",
+                     overflow="fold")
+        texts = [visible(col), *(row[i].plain for row in cells if i < len(row))]
+        t.words.append((max(_widest(x.splitlines()) for x in texts),
+                        _widest(texts[0].split()),
+                        max((_widest(x.split()) for x in texts[1:]), default=0)))
+    for row in cells:
+        t.add_row(*row)
     return t
+
+
+class _Table(Table):
+    """A :func:`table`: it knows each column's longest line and words, to fit a width."""
+
+    def __init__(self, *args, **kw):
+        super().__init__(*args, **kw)
+        #: per column: its longest line, its header's longest word, its cells' longest
+        self.words: list[tuple[int, int, int]] = []
+
+    def fit(self, width: int) -> None:
+        """Column widths for a table ``width`` wide (its natural ones when they fit).
+
+        Else every column is at least as wide as its longest words, so that names and
+        numbers stay whole: those of header and cells, else of the cells (a header
+        word may fold); the width left goes to the columns furthest from those, then
+        from their natural width. Else (not even that fits) Rich wraps and folds the
+        table: nothing is cut.
+        """
+        frame = 3 * len(self.columns) + 1  # a border and two spaces a column, the edge
+        natural = [n for n, _, _ in self.words]
+        for col in self.columns:
+            col.width = None
+        if sum(natural) + frame <= width:
+            return
+        words = [min(max(h, c), MAX_WORD) for _, h, c in self.words]
+        for widths in (list(words), [min(c, MAX_WORD) for _, _, c in self.words]):
+            if sum(widths) + frame <= width:
+                break
+        else:
+            return
+        spare = width - frame - sum(widths)
+        for target in (words, natural):  # the header words first, then whole lines
+            while spare > 0:
+                gap, i = max((t - w, -i) for i, (t, w) in  # ties: the leftmost first
+                             enumerate(zip(target, widths, strict=True)))
+                if gap <= 0:
+                    break
+                widths[-i] += 1
+                spare -= 1
+        for col, w in zip(self.columns, widths, strict=True):
+            col.width = w
+
+
+#: The widest a :func:`table` column's minimum gets (a longer word folds).
+MAX_WORD = 40
+
+
+def _widest(parts) -> int:
+    """The terminal cells of the widest of ``parts`` (the words or lines of a text)."""
+    from rich.cells import cell_len
+
+    return max((cell_len(p) for p in parts), default=0)
 
 
 def show(renderable) -> None:
     """Print a renderable made here (a :func:`table`) on stdout."""
+    if isinstance(renderable, _Table):
+        renderable.fit(out.width)
     out.print(renderable)
 
 

@@ -16,6 +16,8 @@ import numpy as np
 
 from adaptarm.experiments import figures_more
 from adaptarm.experiments.plotting import (
+    DPI,
+    SMALL_PT,
     draw,
     figure,
     finish,
@@ -78,11 +80,11 @@ def _torque(res, joint, num):
     off = early[(early < lo) | (early > hi)]
     note = (f"; the first 20 ms reach {off[np.argmax(np.abs(off))]:.3g} N m, off this scale"
             if off.size else ", full scale")
-    ax[0, 0].set_title(f"(a) whole run{note}", fontsize=8.5)
+    ax[0, 0].set_title(f"(a) whole run{note}", fontsize=SMALL_PT)
     draw(ax[1, 0], tau, step=True)
     ax[1, 0].set_xlim(0.0, TRANSIENT)
     _ylim(ax[1, 0], tau, lambda x: x <= TRANSIENT)
-    ax[1, 0].set_title(f"(b) the transient, t in [0, {TRANSIENT * 1e3:g}] ms", fontsize=8.5)
+    ax[1, 0].set_title(f"(b) the transient, t in [0, {TRANSIENT * 1e3:g}] ms", fontsize=SMALL_PT)
     title(fig, f"Fig. {num}: torque of joint {joint + 1} under supervision of c_k "
                "(conditions of Fig. 5)")
     finish(ax[0, 0], ylabel=f"tau_{joint + 1} [N m]")
@@ -121,7 +123,7 @@ def fig08_c_wfw(res):
         draw(ax[row, 0], curves)
         plain_ticks(ax[row, 0])
     t = res["5.1-supervised-text"].arrays["t"]
-    title(fig, f"Fig. 8: c_k (a) and ||W_k F_k W_k^T|| (b), samples {lo}-{hi} "
+    title(fig, f"Fig. 8: c_k (a) and ||W_k F_k W_k^T|| (b), samples {lo}-{hi}\n"
                f"(t = {t[lo] * 1e3:.1f}-{t[min(hi, len(t) - 1)] * 1e3:.1f} ms)")
     finish(ax[0, 0], xlabel="", ylabel="c_k")
     finish(ax[1, 0], xlabel="sample k (the caption's '50 to 65 secs' read as samples)",
@@ -214,7 +216,7 @@ def draw_one(res, out_dir, name: str, *, svg: bool = True) -> Path:
     """
     out = Path(out_dir)
     fig = FIGURES[name](res)
-    save(fig, out / f"{name}.png", dpi=100)
+    save(fig, out / f"{name}.png", dpi=DPI)
     if svg:
         fig.set_layout_engine("none")
         save(fig, out / f"{name}.svg")

@@ -17,6 +17,11 @@ import numpy as np
 STYLES = ("-", "--", "-.", ":")
 #: The marker appended to the label of curves drawn once for several runs.
 IDENTICAL = "(identical)"
+#: Resolution of the saved PNGs [dots per inch]; the report shows them at this size.
+DPI = 100
+#: Font size of legends, panel titles and notes [pt]: 9 pt at :data:`DPI` is 12.5 px,
+#: capitals about 9 px high (tick and axis labels keep matplotlib's 10 pt).
+SMALL_PT = 9.0
 
 
 def figure(rows: int = 1, cols: int = 1, *, size=(7.0, 4.0), **kw):
@@ -34,8 +39,12 @@ def literal(text: str) -> str:
 
 
 def title(ax_or_fig, text: str, *, width: int = 74, size: float = 10.5) -> None:
-    """A title wrapped to ``width`` characters (so it fits the figure), taken literally."""
-    wrapped = "\n".join(textwrap.wrap(literal(text), width)) or ""
+    """A title wrapped to ``width`` characters (so it fits the figure), taken literally.
+
+    A newline in ``text`` starts a line of its own (each line is wrapped alone).
+    """
+    wrapped = "\n".join("\n".join(textwrap.wrap(line, width))
+                        for line in literal(text).split("\n"))
     if hasattr(ax_or_fig, "suptitle"):
         ax_or_fig.suptitle(wrapped, fontsize=size)
     else:
@@ -105,13 +114,50 @@ def draw(ax, series, *, step: bool = False, log: bool = False) -> list[list[str]
     return out
 
 
+def envelope(y, width: int):
+    """Running minimum and maximum of ``y`` over ``width`` successive samples (centred).
+
+    The ends repeat the first and last values; a NaN in a window gives NaN there.
+    """
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    y = np.asarray(y, float)
+    pad = width // 2
+    windows = sliding_window_view(np.pad(y, (pad, width - 1 - pad), mode="edge"), width)
+    return windows.min(axis=1), windows.max(axis=1)
+
+
+def draw_band(ax, series, *, width: int = 5, log: bool = False) -> list[list[str]]:
+    """Draw each of ``series`` as its running range over ``width`` samples.
+
+    For curves that switch from sample to sample: drawn as a line, such a curve fills
+    the band it switches across with solid colour and hides the curves under it. Here
+    the band's edges (:func:`envelope`) are lines, light shading lies between them,
+    and where the curve is smooth the two edges are the curve. Identical series are
+    drawn once (as :func:`draw`); colours and line styles are as in :func:`draw`.
+    """
+    out = []
+    for i, (s, labels) in enumerate(group_identical(series)):
+        st = {"lw": 1.2, "color": f"C{i % 10}", "ls": STYLES[i % len(STYLES)],
+              **s.get("style", {})}
+        lo, hi = envelope(s["y"], width)
+        ax.fill_between(s["x"], lo, hi, color=st["color"], alpha=0.2, lw=0,
+                        zorder=st.get("zorder", 2) - 0.5)
+        ax.plot(s["x"], hi, label=literal(joined(labels)), **st)
+        ax.plot(s["x"], lo, label="_lower edge", **st)
+        out.append(labels)
+    if log:
+        ax.set_yscale("log")
+    return out
+
+
 def series(res, rid, label, y, **style) -> dict:
     """A curve of run ``rid`` against its sample times: ``y`` is an array or a function."""
     a = res[rid].arrays
     return {"label": label, "x": a["t"], "y": y(a) if callable(y) else y, "style": style}
 
 
-def finish(ax, *, xlabel="t [s]", ylabel="", legend=False, fontsize=7.5) -> None:
+def finish(ax, *, xlabel="t [s]", ylabel="", legend=False, fontsize=SMALL_PT) -> None:
     """Axis labels and grid; ``legend=True`` adds a legend inside the axes."""
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
@@ -120,7 +166,7 @@ def finish(ax, *, xlabel="t [s]", ylabel="", legend=False, fontsize=7.5) -> None
         ax.legend(fontsize=fontsize, loc="best", framealpha=0.85)
 
 
-def legend_below(fig, *, ncol: int = 1, fontsize: float = 7.5) -> None:
+def legend_below(fig, *, ncol: int = 1, fontsize: float = SMALL_PT) -> None:
     """One legend for the whole figure, below its axes: every label once, in order."""
     seen = {}
     for ax in fig.axes:
@@ -129,6 +175,21 @@ def legend_below(fig, *, ncol: int = 1, fontsize: float = 7.5) -> None:
     if seen:
         fig.legend(list(seen.values()), list(seen), loc="outside lower center", ncol=ncol,
                    fontsize=fontsize, frameon=False)
+
+
+def legend_under(ax, *, ncol: int = 2, fontsize: float = SMALL_PT, drop: float = 30.0
+                 ) -> None:
+    """A legend of ``ax`` alone, under its x label (``drop`` points below the axes).
+
+    For a figure whose panels show different runs: each panel names its own curves.
+    """
+    from matplotlib.transforms import ScaledTranslation
+
+    if ax.get_legend_handles_labels()[0]:
+        shift = ScaledTranslation(0, -drop / 72, ax.figure.dpi_scale_trans)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                  bbox_transform=ax.transAxes + shift, ncol=ncol, fontsize=fontsize,
+                  frameon=False)
 
 
 def plain_ticks(ax) -> None:
