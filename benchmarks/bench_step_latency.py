@@ -96,7 +96,8 @@ def main():
         w, b = r["wrapped"], r["bare"]
         print(f"{name:14s} {r['joints']} joints  step {w['median']:7.2f} / {w['p99']:7.2f} / "
               f"{w['p99.9']:7.2f} / {w['max']:8.1f}   bare {b['median']:7.2f} / "
-              f"{b['p99']:7.2f} / {b['p99.9']:7.2f}   step/bare median x{w['median'] / b['median']:.2f}"
+              f"{b['p99']:7.2f} / {b['p99.9']:7.2f}   "
+              f"step/bare median x{w['median'] / b['median']:.2f}"
               f"  p99.9/median x{w['p99.9'] / w['median']:.2f}  gc runs {r['gc_runs']}  heap "
               f"growth {r['heap_growth_bytes']} B  (warm-up {r['warm_up_s']:.2f} s)")
 

@@ -122,9 +122,12 @@ def _with_siblings(path: Path, seen: set) -> None:
 
 
 def source(command: str) -> str:
-    """The fingerprint S of a generator: the files under the repository that ``command``
-    names (``python examples/x.py``, ``docs/update_tuning.py``) and the modules beside
-    them that they import (``examples/results_common.py``), hashed."""
+    """The fingerprint S of a generator's source.
+
+    The files under the repository that ``command`` names (``python examples/x.py``,
+    ``docs/update_tuning.py``) and the modules beside them that they import
+    (``examples/results_common.py``), hashed.
+    """
     seen: set = set()
     for word in re.findall(r"[\w./-]+\.(?:py|toml)", command):
         _with_siblings(ROOT / word, seen)
@@ -148,9 +151,12 @@ GENERATORS = {"tune-results:start": "docs/update_tuning.py"}
 
 
 def blocks(text: str) -> list[dict]:
-    """Each generated block of a page: its ``label`` (the comment), the ``command`` that
-    regenerates it, the command whose ``source`` it hashes, and the recorded ``numerics``
-    and ``source`` fingerprints (None where the block has no tag)."""
+    """Each generated block of a page.
+
+    Its ``label`` (the comment), the ``command`` that regenerates it, the command whose
+    ``source`` it hashes, and the recorded ``numerics`` and ``source`` fingerprints (None
+    where the block has no tag).
+    """
     found = []
     for m in OPENER.finditer(text):
         kind, rest = m.group(1), m.group(3)
