@@ -75,3 +75,46 @@ def test_lambda_g_needs_k_above_lam_bar():
     with pytest.raises(ValueError, match="supervisor.k_bound"):
         cfg.with_changes({"supervisor.lambda_g": "lam_bar", "supervisor.c_bar": 0.5,
                           "supervisor.k_bound": 0.9})
+
+
+def test_lambda_bound_open_keeps_lambda_below_one_minus_delta_closed_reaches_it():
+    """Remark 4's domain [delta, 1 - delta): 'open' keeps lambda_{k-1} where lambda_bar_k
+    reaches the top (the trace rule's c_k stays finite); 'closed' clips to 1 - delta."""
+    cfg = adaptarm.load_scenario("paper-5.2-lambda").with_changes(
+        {"simulation.duration": 0.3, "supervisor.trace_guard": "none"})
+    hi = 1 - cfg.supervisor.delta
+    assert cfg.supervisor.lambda_bound == "open"  # the default
+    lam = adaptarm.simulate(cfg).arrays["lam"]
+    closed = adaptarm.simulate(cfg.with_changes({"supervisor.lambda_bound": "closed"}))
+    assert lam.max() < hi and np.mean(closed.arrays["lam"] == hi) > 0.1
+    held = np.nonzero(closed.arrays["lam"] == hi)[0]
+    k = held[0]  # where the closed clip first sits at the top, the open one kept lambda_{k-1}
+    assert np.all(lam[:k] == closed.arrays["lam"][:k]) and lam[k] == lam[k - 1]
+    # the verdicts count the samples where the rule has no finite c_k (claim_remark4)
+    from adaptarm.experiments.verdicts import summarize
+
+    f = summarize({"open": adaptarm.simulate(cfg), "closed": closed})
+    assert f["open"]["singular"] == 0 and f["open"]["in_domain"]
+    assert f["closed"]["singular"] == held.size and f["closed"]["in_domain"]
+
+
+def test_readings_variants_only_where_a_reading_changes_a_run():
+    from adaptarm.experiments.paper import RUNS, all_runs, configs
+    from adaptarm.experiments.sensitivity import SEP, VERDICT_READINGS, verdict_runs
+
+    ids = {s.id for s in all_runs()}
+    variants = [s for s in all_runs() if SEP in s.id]
+    assert len(ids) == len(all_runs()) and len(variants) == len(all_runs()) - len(RUNS)
+    assert {v.id.split(SEP)[0] for v in variants} <= set(verdict_runs())
+    assert {v.id.split(SEP)[1] for v in variants} == set(VERDICT_READINGS)
+    assert "5.1-supervised-text@captions-horizons" in ids
+    assert "5.1-supervised-captions@captions-horizons" not in ids  # its own horizons
+    assert "5.1-craig-gamma-1@updated-estimate" not in ids  # the comparators' estimate
+    assert "5.1-craig-gamma-1@start-zero" in ids and "5.2-lambda@closed-lambda" in ids
+    assert not any(i.startswith("5.2-") and i.endswith(("@m1-9.2", "@period-5.1-0.5ms"))
+                   for i in ids)
+    cfgs = configs()
+    for v in variants[::37]:
+        rid, name = v.id.split(SEP)
+        assert cfgs[v.id] == cfgs[rid].with_changes({**VERDICT_READINGS[name][0],
+                                                     "name": v.id})

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 import adaptarm
 from adaptarm.control import supervisor as sv
-from adaptarm.enums import Choice, Prediction, Rule, Supervised, TraceGuard
+from adaptarm.enums import Choice, LambdaBound, Prediction, Rule, Supervised, TraceGuard
 
 LITERAL, MEMORY = Rule.LITERAL, Rule.DIRECTION_MEMORY
 
@@ -155,7 +155,8 @@ def _settings(**kw):
              rise_tol=1e-6, rho0=2.0, delta_rho=0.1, k_bound=10.0, c_bar=5.0, c_min=5.0,
              c_max=5e7, c0=5e6, lam0=1.0, gamma0=1.0, lam_bar=0.5, lam_min=0.01,
              lam_max=0.99, delta=0.01, trace_bound=4e4, trace_guard=TraceGuard.SCALE,
-             gamma_bar=0.5, gamma_min=0.05, gamma_max=1.95, g_offset=5.0)
+             gamma_bar=0.5, gamma_min=0.05, gamma_max=1.95, g_offset=5.0,
+             lam_bound=LambdaBound.CLOSED)
     d.update(kw)
     return SupervisorModel(**{k: int(v) if isinstance(v, Choice) else v for k, v in d.items()})
 
@@ -170,6 +171,14 @@ def test_free_parameters_hand_computed():
     assert c == pytest.approx(0.95 * 1e5 / (4e4 * (1 - 0.95 - 0.01)))
     c, lam, _ = sv.free_parameters(Supervised.LAMBDA, 5.0, 1e5, 0.5, s)
     assert lam == 0.99 and c == 5e7  # at lambda_max the trace rule's gap is 0 -> c_max
+    # the half-open domain [delta, 1 - delta): the move that reaches the top is not taken
+    op = _settings(lam_bound=LambdaBound.OPEN)
+    c, lam, _ = sv.free_parameters(Supervised.LAMBDA, 5.0, 1e6, 0.5, op)
+    assert lam == 0.5 and c == pytest.approx(0.5 * 1e6 / (4e4 * (1 - 0.5 - 0.01)))
+    c, lam, _ = sv.free_parameters(Supervised.LAMBDA, 0.0, 1e5, 0.99, op._replace(lam_bar=0.99))
+    assert 0.99 - 1e-15 < lam < 0.99 and c == 5e7  # just below the top: a finite c_k, clipped
+    assert sv.free_parameters(Supervised.LAMBDA, 0.9, 1e5, 0.5, op) == sv.free_parameters(
+        Supervised.LAMBDA, 0.9, 1e5, 0.5, s)  # inside the domain the two readings agree
     _, _, gamma = sv.free_parameters(Supervised.GAMMA, 0.5, 1e5, 1.2, s)
     assert gamma == pytest.approx(1.1)
     assert sv.free_parameters(Supervised.GAMMA, 5.0, 1e5, 1.2, s)[2] == 1.95

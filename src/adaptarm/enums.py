@@ -198,6 +198,18 @@ class LambdaG(Choice):
         return self.name.lower()
 
 
+class LambdaBound(Choice):
+    """How lambda_k is clipped at the top of [delta, 1 - delta) (``supervisor.lambda_bound``).
+
+    ``OPEN``: the bound is excluded, as Remark 4's domain says: a lambda_bar_k at or
+    above lambda_max leaves lambda_k at lambda_{k-1}. ``CLOSED``: lambda_k = lambda_max,
+    as the printed clip's third case says.
+    """
+
+    OPEN = 0
+    CLOSED = 1
+
+
 class PlantKind(Choice):
     """Which integrator is the plant (``simulation.plant``)."""
 

@@ -19,6 +19,7 @@ from adaptarm.enums import (
     Acceleration,
     ControllerKind,
     Integrator,
+    LambdaBound,
     Law,
     Norm,
     Prediction,
@@ -174,7 +175,8 @@ def _supervisor(cfg, f0, n: int) -> SupervisorModel:
         trace_guard=TraceGuard.of(sv.trace_guard), gamma_bar=float(sv.gamma_bar),
         gamma_min=float(sv.gamma_min), gamma_max=float(sv.gamma_max),
         g_offset=float(sv.lam_bar if sv.parameter == "lambda" and sv.lambda_g == "lam_bar"
-                       else sv.c_bar))
+                       else sv.c_bar),
+        lam_bound=LambdaBound.of(sv.lambda_bound))
 
 
 def _sampling(cfg) -> SamplingModel:

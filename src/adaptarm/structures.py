@@ -166,6 +166,7 @@ class SupervisorModel(NamedTuple):
     gamma_min: float
     gamma_max: float
     g_offset: float         #: x in g_k = (K - x) / (||W F W^T|| drho): c_bar or lam_bar
+    lam_bound: int          #: :class:`~adaptarm.enums.LambdaBound`
 
 
 class SamplingModel(NamedTuple):

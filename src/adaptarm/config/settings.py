@@ -18,6 +18,7 @@ from adaptarm.enums import (
     Engine,
     FixedParameters,
     Integrator,
+    LambdaBound,
     LambdaG,
     Law,
     Norm,
@@ -151,11 +152,17 @@ class SupervisorSettings(Frozen):
     lam_bar: float = Field(0.98, gt=0, description="lambda_bar in lambda_k = rho_k "
                            "lambda_{k-1} + lambda_bar, > 0.")
     delta: float = Field(0.01, gt=0, lt=0.5, description="delta of [lambda_min, lambda_max] "
-                         "= [delta, 1 - delta] and of the trace rule, in (0, 0.5).")
+                         "= [delta, 1 - delta) and of the trace rule, in (0, 0.5).")
     lam_min: float | None = Field(None, description="Lower bound of lambda_k; default delta.")
     lam_max: float | None = Field(None, description="Upper bound of lambda_k; default 1 - "
-                                  "delta (where the trace rule gives c_k = c_max).")
+                                  "delta (excluded with lambda_bound = 'open').")
     trace_bound: float | None = Field(None, description="T_r >= trace(F_0); default trace(F_0).")
+    lambda_bound: LambdaBound.literal() = Field(
+        "open", description="With 'lambda': 'open', lambda_k in [delta, 1 - delta) as "
+        "Remark 4's domain says (a lambda_bar_k at or above lam_max leaves lambda_k at "
+        "lambda_{k-1}, where the trace rule's c_k is finite); 'closed', lambda_k = lam_max "
+        "there, as the printed clip says (the rule then has no finite c_k: c_max). See "
+        "docs/readings.md.")
     trace_guard: TraceGuard.literal() = Field(
         "scale", description="With 'lambda': 'scale' rescales F_{k+1} to trace T_r when the "
         "trace rule alone would exceed it (the rule cannot ensure it when W is poor); "

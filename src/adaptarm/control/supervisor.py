@@ -9,7 +9,9 @@ moves rho_k by the rule of Step 1 (two readings, spec section 6) and sets one fr
 parameter of eq. (13):
 
 - ``c``:      c_k = clip(rho_k ||W F W^T|| + c_bar, c_min, c_max)            (Step 1)
-- ``lambda``: lambda_k = clip(rho_k lambda_{k-1} + lambda_bar, lambda_min, lambda_max),
+- ``lambda``: lambda_k = clip(rho_k lambda_{k-1} + lambda_bar, lambda_min, lambda_max)
+              (the top excluded by default: lambda_{k-1} kept there, Remark 4's
+              [delta, 1 - delta); ``supervisor.lambda_bound``),
               c_k = lambda_k ||W F W^T|| / (T_r (1 - lambda_k - delta))     (Remark 4)
 - ``gamma``:  gamma_k = clip(rho_k gamma_{k-1} + gamma_bar, gamma_min, gamma_max),
               the step of the parameter correction, inside (0, 2)          (section 4.1)
@@ -22,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.arrays import copy_sized
-from adaptarm.enums import Prediction, Rule, Supervised
+from adaptarm.enums import LambdaBound, Prediction, Rule, Supervised
 from adaptarm.jit import UNROLLED_N, inline_kernel
 
 
@@ -262,7 +264,12 @@ def free_parameters(mode, rho, nrm, prev, sup):
     if mode == Supervised.C:
         return clip(rho * nrm + sup.c_bar, sup.c_min, sup.c_max), sup.lam0, sup.gamma0
     if mode == Supervised.LAMBDA:
-        lam = clip(rho * prev + sup.lam_bar, sup.lam_min, sup.lam_max)
+        lam_k = rho * prev + sup.lam_bar
+        if sup.lam_bound == LambdaBound.OPEN and lam_k >= sup.lam_max:
+            # [delta, 1 - delta) excludes its top: the move that reaches it is not taken
+            lam = clip(prev, sup.lam_min, np.nextafter(sup.lam_max, 0.0))
+        else:
+            lam = clip(lam_k, sup.lam_min, sup.lam_max)
         gap = 1.0 - lam - sup.delta
         c = sup.c_max if gap <= 0.0 else clip(lam * nrm / (sup.trace_bound * gap), sup.c_min,
                                                   sup.c_max)
