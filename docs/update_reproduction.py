@@ -1,13 +1,22 @@
 """Regenerate docs/paper-reproduction.md, and the measured block of docs/readings.md.
 
-``python docs/update_reproduction.py [OUT_DIR]`` (default ./adaptarm-results): runs the
-full reproduction, then writes its findings. Every number and comparison on both pages
-comes from this run, through the functions the report uses.
+``python docs/update_reproduction.py [OUT_DIR] [--work DIR]`` (default
+./adaptarm-results): runs the full reproduction, then writes its findings. Every number
+and comparison on both pages comes from this run, through the functions the report uses.
+
+The equal-effort side of each comparison (:mod:`adaptarm.experiments.equal_effort`)
+comes from ``adaptarm compare examples/compare_paper.toml`` in ``DIR/compare`` (default
+``tune-results/compare``, where ``python docs/update_tuning.py`` puts it), resumed
+there: a few seconds when update_tuning.py has just run it, a few minutes from nothing.
+A folder begun under other numerics (docs/fingerprint.py), or holding another
+comparison, is refused with what to delete (docs/update_tuning.py's ``compare_study``).
 """
 
+import argparse
 import sys
 from pathlib import Path
 
+from adaptarm.experiments import equal_effort
 from adaptarm.experiments.notes import figure_notes
 from adaptarm.experiments.paper import COMPARATOR_GAINS, RUNS
 from adaptarm.experiments.report import METRICS, comparison_rows, grid_noise, readings
@@ -17,6 +26,7 @@ from adaptarm.experiments.verdicts import PEAK_NOISE, noise_band
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))
 from fingerprint import tag  # noqa: E402  (docs/fingerprint.py)
+from update_tuning import compare_study  # noqa: E402  (docs/update_tuning.py)
 
 
 def cell(text):
@@ -41,6 +51,7 @@ def claim_lines(found):
     for c in found:
         lines += [f"- **{c['claim']}** Verdict: **{c['verdict']}**. {c['numbers']}"]
         lines += [f"  - {p['what']}: **{p['verdict']}**. {p['numbers']}" for p in c["parts"]]
+        lines += [f"  - {x}" for x in c.get("reading_lines", [])]  # under each open reading
         lines.append("")
     return lines
 
@@ -75,15 +86,33 @@ def comparator_lines(res, facts):
     return lines
 
 
-def page(summary):
-    """docs/paper-reproduction.md as lines."""
+def side_by_side_lines(summary, cmp_dir: Path):
+    """The section that sets the paper's framing beside equal effort.
+
+    From the compare's tables in ``cmp_dir``.
+    """
+    import pandas as pd
+
+    facts = summary["facts"]
+    table = pd.read_parquet(cmp_dir / "compare.parquet")
+    per = pd.read_parquet(cmp_dir / "holdout_per_draw.parquet")
+    rows = equal_effort.side_by_side(facts, noise_band(facts), table, per)
+    note = equal_effort.frozen_note(equal_effort.frozen_estimates(summary["results"], facts),
+                                    facts)
+    return equal_effort.markdown_lines(rows, note)
+
+
+def page(summary, equal=None):
+    """docs/paper-reproduction.md as lines; ``equal``: the side-by-side section's."""
     res, facts = summary["results"], summary["facts"]
     lines = [
         "# Reproduction of De la Sen & Almansa (2002)", "",
         "Command: `adaptarm reproduce` (writes `adaptarm-results/`: `report.html`, the",
         "figures `fig05_theta2.png` ... as PNG and SVG, `metrics.csv` (units in the",
         "headers), `runs/*.nc`, `arm_5.1.gif`). This page: `python",
-        f"docs/update_reproduction.py`; {len(RUNS)} runs, {summary['wall_s']:.1f} s wall time",
+        f"docs/update_reproduction.py`; {len(summary['results'])} runs ({len(RUNS)} at "
+        "adaptarm's defaults, the rest the readings' variants that re-evaluate each verdict), "
+        f"{summary['wall_s']:.1f} s wall time",
         "for this reproduction on the machine that wrote this page.", "",
         "How each formula is read, and the options: [readings.md](readings.md).", "",
         "Every verdict below is computed by `adaptarm.experiments.verdicts` from the runs.",
@@ -91,6 +120,7 @@ def page(summary):
         f" of 1 are no measurable difference, peak and set-point errors within {PEAK_NOISE:.0%}.",
         grid_noise(facts), "", "## The paper's claims", ""]
     lines += claim_lines(summary["claims"])
+    lines += list(equal or [])
     lines += ["## Figures", "", "| figure | the paper says | our runs |", "|---|---|---|"]
     for name, (claim, seen) in figure_notes(res, facts).items():
         lines.append(f"| `{name}` | {cell(claim)} | {cell(seen)} |")
@@ -117,9 +147,15 @@ def measured_block(summary):
 
 def main():
     """Run the reproduction and write both pages."""
-    out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "adaptarm-results")
-    summary = reproduce(out_dir)
-    lines = page(summary)  # its title, then the comment that marks it generated
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out_dir", nargs="?", type=Path, default=Path("adaptarm-results"))
+    ap.add_argument("--work", type=Path, default=HERE.parent / "tune-results",
+                    help="update_tuning.py's folder; the comparison is in its compare/")
+    args = ap.parse_args()
+    compare_study(args.work)
+    summary = reproduce(args.out_dir)
+    lines = page(summary, side_by_side_lines(summary, args.work / "compare"))
+    # its title, then the comment that marks it generated
     lines[1:1] = ["", f"<!-- generated by python docs/update_reproduction.py "
                   f"{tag('docs/update_reproduction.py')} -->"]
     (HERE / "paper-reproduction.md").write_text("\n".join(lines))

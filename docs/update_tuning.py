@@ -9,8 +9,10 @@
 
 then rewrites the text between the ``tune-results`` markers of docs/results.md with
 their tables and the answers computed from them. ``DIR`` (default ``tune-results``)
-keeps both studies: a rerun into the same folder resumes; delete it after changing
-the loop's defaults, or the studies are refused as another config's.
+keeps both studies: a rerun into the same folder resumes. Each folder's numerics
+fingerprint (docs/fingerprint.py) is kept beside it (``compare.numerics``,
+``supervisor.numerics``): a folder begun under other numerics (a default, reading or
+kernel changed since) is refused, with what to delete.
 """
 
 from __future__ import annotations
@@ -25,8 +27,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from adaptarm.tune.compare_out import paired as compare_paired
+
 ROOT = Path(__file__).resolve().parents[1]
-START, END = "<!-- tune-results:start -->", "<!-- tune-results:end -->"
+START, END = "<!-- tune-results:start", "<!-- tune-results:end -->"
+sys.path.insert(0, str(ROOT / "docs"))
+from fingerprint import tag  # noqa: E402  (docs/fingerprint.py)
 
 
 def run(args: list[str]) -> float:
@@ -36,14 +42,47 @@ def run(args: list[str]) -> float:
     return time.perf_counter() - t0
 
 
+def fresh_study(folder: Path) -> None:
+    """Refuse a study folder begun under other numerics; record them for a new one.
+
+    The numerics fingerprint (docs/fingerprint.py) is kept beside the folder, in
+    ``<folder>.numerics``: a resumed study reuses its stored trials, so a folder begun
+    before the code moved a number would give that code's numbers.
+    """
+    from fingerprint import numerics
+
+    now, rec = numerics(), folder.parent / f"{folder.name}.numerics"
+    if folder.exists():
+        was = rec.read_text().strip() if rec.is_file() else "unrecorded"
+        if was != now:
+            sys.exit(f"{folder}: begun under numerics {was}, {now} now (docs/fingerprint.py):"
+                     f" its stored trials are another code's; delete {folder} and "
+                     f"{rec.name} beside it, and run again")
+        return
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    rec.write_text(now + "\n")
+
+
+def compare_study(work: Path) -> float:
+    """``adaptarm compare examples/compare_paper.toml --out WORK/compare``: its wall time [s].
+
+    Run or resumed under this code's numerics (:func:`fresh_study`).
+    """
+    fresh_study(work / "compare")
+    args = ["compare", "examples/compare_paper.toml", "--out", str(work / "compare")]
+    took = run(args)
+    print(f"adaptarm {' '.join(args[:2])}: {took:.0f} s")
+    return took
+
+
 def paired(per: pd.DataFrame, a: str, b: str, metric: str = "ise") -> tuple:
-    """Mean ratio a / b over held-out draws where both ran ok, and a's win share."""
-    x = per[(per["family"] == a) & (per["kind"] == "tuned")].set_index("draw")
-    y = per[(per["family"] == b) & (per["kind"] == "tuned")].set_index("draw")
-    ok = (x["status"] == "ok") & (y["status"] == "ok")
-    r = (x[metric][ok] / y[metric][ok]).values
-    return float(np.mean(x[metric][ok]) / np.mean(y[metric][ok])), float(np.mean(r < 1)), \
-        int(ok.sum()), int((x["status"] != "ok").sum()), int((y["status"] != "ok").sum())
+    """Held-out draws of a against b (:func:`adaptarm.tune.compare_out.paired`).
+
+    Mean ratio a / b over the draws both ran ok, a's win share, those draws, and the
+    draws each failed.
+    """
+    p = compare_paired(per, a, b, metric)
+    return p["ratio"], p["wins"], p["n"], p["failed_a"], p["failed_b"]
 
 
 def answers(table: pd.DataFrame, per: pd.DataFrame) -> list[str]:
@@ -68,8 +107,11 @@ def answers(table: pd.DataFrame, per: pd.DataFrame) -> list[str]:
     for r in laws.to_dict("records"):
         lines.append(
             f"- {r['family']}: mean period {r['holdout:mean(mean_period)'] * 1e3:.4f} ms; "
-            f"median ISE law / equal-period constant = {r['law/twin:median']:.3g}, the law "
-            f"wins on {r['law_wins']:.0%} of {int(r['paired_draws'])} draws.")
+            f"median ISE law / twin (T_0 = {r['twin:mean(first_period)'] * 1e3:.4g} ms "
+            f"first, then {r['twin:mean(held_period)'] * 1e3:.4f} ms) = "
+            f"{r['law/twin:median']:.3g}, the law wins on {r['law_wins']:.0%} of "
+            f"{int(r['paired_draws'])} draws; against the variant (its mean period from "
+            f"t = 0): {r['law/mean-twin:median']:.3g}, {r['law_wins:mean-twin']:.0%}.")
     return lines
 
 
@@ -126,27 +168,8 @@ def verdicts(table: pd.DataFrame, per: pd.DataFrame, sup_dir: Path) -> list[str]
         + f"; in the 200-trial supervisor tune, {bad} of its {scored} best designs fail on "
         "some held-out plant.")
     laws = table[table["law/twin:median"].notna()].set_index("family")
-    beat = laws[laws["law/twin:median"] < 0.9]
-    rest = laws[laws["law/twin:median"] >= 0.9]
-    if len(beat):
-        lines.append(
-            f"- **Tuned sampling laws against a constant period at equal mean period**: "
-            f"{len(beat)} of {len(laws)} laws beat their equal-period twin, by a median "
-            f"ISE factor of {1 / beat['law/twin:median'].max():.2g}-"
-            f"{1 / beat['law/twin:median'].min():.2g}, winning on "
-            + (f"{beat['law_wins'].min():.0%}" if beat['law_wins'].min() ==
-               beat['law_wins'].max() else
-               f"{beat['law_wins'].min():.0%}-{beat['law_wins'].max():.0%}")
-            + " of the plants"
-            + ("; " + ", ".join(f"{f} does not ({r:.3g})" for f, r in
-                                rest["law/twin:median"].items()) if len(rest) else "")
-            + ". Against the tuned constant c_0 at T_0 (held-out median "
-            f"{med['constant c_0']:.3g}), the best tuned law's median is "
-            f"{laws.index.map(med).min():.3g}: "
-            + ("the laws do not beat tuning c_0 alone (the law families keep the paper's "
-               "supervisor; a law and a supervisor tuned together were not tried)."
-               if laws.index.map(med).min() > med["constant c_0"] else
-               "a tuned law beats tuning c_0 alone."))
+    if len(laws):
+        lines.append(_law_sentence(laws, med))
     for comp in ("Craig-Hsu-Sastry", "Slotine-Li"):
         if comp in med:
             r = med[comp] / med["constant c_0"]
@@ -161,6 +184,39 @@ def verdicts(table: pd.DataFrame, per: pd.DataFrame, sup_dir: Path) -> list[str]
         "allowed; a verdict on the adaptation alone needs Kp and Kv searched in every "
         "family (not done here). One seed, and the budget of the file.")
     return lines
+
+
+def _law_sentence(laws: pd.DataFrame, med: pd.Series) -> str:
+    """The laws against their twins (T_0 first, then constant) and the variant."""
+    def beaten(col, wins):
+        beat, rest = laws[laws[col] < 0.9], laws[laws[col] >= 0.9]
+        if not len(beat):
+            return f"none of the {len(laws)} laws beats it"
+        lo, hi = beat[wins].min(), beat[wins].max()
+        return (f"{len(beat)} of {len(laws)} laws beat it, by a median ISE factor of "
+                f"{1 / beat[col].max():.2g}-{1 / beat[col].min():.2g}, winning on "
+                + (f"{lo:.0%}" if lo == hi else f"{lo:.0%}-{hi:.0%}") + " of the plants"
+                + ("; " + ", ".join(f"{f} does not ({r:.3g})" for f, r in rest[col].items())
+                   if len(rest) else ""))
+
+    same = float(np.median(laws["law/twin:median"] / laws["law/mean-twin:median"]))
+    return (
+        "- **Tuned sampling laws against a fixed period at equal computation**: against "
+        "the twin that starts as the law does (T_0 first, then the constant period of "
+        "the law's sample count), " + beaten("law/twin:median", "law_wins") + ". Against "
+        "the variant at the law's mean period from t = 0, " + beaten(
+            "law/mean-twin:median", "law_wins:mean-twin") + f"; the median law / twin "
+        f"ratio is {same:.3g}x the law / variant one (median over the laws): "
+        + _compared(1 / same, "the variant's different start makes the law look better",
+                    "the variant's different start makes the law look worse",
+                    "how the twin starts changes little")
+        + ". Against the tuned constant c_0 at T_0 (held-out median "
+        f"{med['constant c_0']:.3g}), the best tuned law's median is "
+        f"{laws.index.map(med).min():.3g}: "
+        + ("the laws do not beat tuning c_0 alone (the law families keep the paper's "
+           "supervisor; a law and a supervisor tuned together were not tried)."
+           if laws.index.map(med).min() > med["constant c_0"] else
+           "a tuned law beats tuning c_0 alone."))
 
 
 def supervisor_answers(sup_dir: Path) -> list[str]:
@@ -197,7 +253,7 @@ def section(work: Path, timing: str) -> str:
     cmp_md = (cmp_dir / "compare.md").read_text().strip()
     sup_md = (sup_dir / "summary.md").read_text().strip().split("\n", 2)[2]
     return "\n".join([
-        START,
+        f"{START} by docs/update_tuning.py {tag('docs/update_tuning.py')} -->",
         "Generated by `python docs/update_tuning.py`.",
         "",
         "**Every family tuned at equal effort** (`adaptarm compare "
@@ -235,18 +291,19 @@ def main() -> None:
     args = ap.parse_args()
     args.work.mkdir(parents=True, exist_ok=True)
     took, resumed = [], [d for d in ("compare", "supervisor") if (args.work / d).exists()]
-    for args_ in (["compare", "examples/compare_paper.toml", "--out", str(args.work / "compare")],
-                  ["tune", "examples/tune_paper52_supervisor.toml", "--out",
-                   str(args.work / "supervisor")]):
-        took.append(run(args_))
-        print(f"adaptarm {' '.join(args_[:2])}: {took[-1]:.0f} s")
+    took.append(compare_study(args.work))
+    args_ = ["tune", "examples/tune_paper52_supervisor.toml", "--out",
+             str(args.work / "supervisor")]
+    fresh_study(args.work / "supervisor")
+    took.append(run(args_))
+    print(f"adaptarm {' '.join(args_[:2])}: {took[-1]:.0f} s")
     timing = (f"{sum(took):.0f} s here ({took[0]:.0f} s the comparison, {took[1]:.0f} s "
               "the supervisor tune" + (f"; resumed: {', '.join(resumed)})" if resumed else ")"))
     doc = ROOT / "docs" / "results.md"
     text = doc.read_text()
     new = section(args.work, timing)
     if START in text:
-        head, _, rest = text.partition(START)
+        head, _, rest = text.partition(START)  # the old tag goes with the old block
         _, _, tail = rest.partition(END)
         text = head + new + tail
     else:

@@ -305,11 +305,14 @@ def test_compare_end_to_end(tmp_path):
         assert (out / f).is_file(), f
     per = pd.read_parquet(out / "holdout_per_draw.parquet")
     law = per[(per["family"] == "law4") & (per["kind"] == "tuned")].set_index("draw")
-    twin = per[(per["family"] == "law4") & (per["kind"] != "tuned")].set_index("draw")
-    assert len(law) == len(twin) == 3
-    # the twin samples at a constant period equal to the law's mean: same computation
-    assert (law["n_samples"] == twin["n_samples"]).all()
-    np.testing.assert_allclose(law["mean_period"], twin["mean_period"], rtol=1e-12)
+    for kind in ("twin: T_0 first, then constant", "twin: constant from t = 0"):
+        twin = per[(per["family"] == "law4") & (per["kind"] == kind)].set_index("draw")
+        assert len(law) == len(twin) == 3
+        # both twins take the law's number of samples: the same computation
+        assert (law["n_samples"] == twin["n_samples"]).all()
+        np.testing.assert_allclose(law["mean_period"], twin["mean_period"], rtol=1e-12)
+    assert table.loc[2, "twin:mean(first_period)"] == 6e-4  # the law's T_0
+    assert table.loc[2, "law/mean-twin:median"] > 0
     assert table.loc[2, "law/twin:median"] > 0 and np.isnan(table.loc[0, "law/twin:median"])
     # the floor (true parameters) tracks better than the untuned adaptive families
     assert table.loc[0, "holdout:mean(ise)"] < table.loc[1, "holdout:mean(ise)"]

@@ -13,7 +13,8 @@ def facts(ise=1.0, **kw):
          "mean_period": 6e-4, "frac_t_min": 0.0, "frac_t_max": 0.0, "k_bound": 10.0,
          "n_samples": 100, "c_over_k": 0, "first_c_over_k": -1, "c_at_first": float("nan"),
          "wfw_at_first": float("nan"), "trace_violations": 0, "lam_at_max": 0.0,
-         "guard_acted": 0, "first_trace_violation_t": float("nan"), "final_param_error": 0.1}
+         "guard_acted": 0, "first_trace_violation_t": float("nan"), "final_param_error": 0.1,
+         "lambda_bound": "open", "singular": 0, "singular_before_breach": 0}
     for key in ("ise", "max_abs_error", "rms_error_after_tf"):
         for j in (1, 2, 3):
             f[f"{key}_j{j}"] = ise
@@ -140,6 +141,98 @@ def test_domains_and_remarks():
     assert c["verdict"] == V.FAILS and "from t = 2.5 s" in c["numbers"]
     r4["read-rule-alone-4s"]["trace_violations"] = 0
     assert V.claim_remark4(r4)["verdict"] == V.HOLDS
+    # a breach after lambda_k sat at the closed bound 1 - delta (no finite c_k) tests the
+    # bound's reading, not the rule; one with the rule finite up to it refutes the claim
+    r4["read-closed-lambda-bound"] = facts(trace_violations=9, first_trace_violation_t=1.5,
+                                           lambda_bound="closed", singular=40,
+                                           singular_before_breach=40)
+    c = V.claim_remark4(r4)
+    assert c["verdict"] == V.HOLDS and "closed bound (the reading, not the rule): " \
+        "read-closed-lambda-bound" in c["numbers"]
+    r4["5.2-lambda-rule-pinned-0.5"] = facts(trace_violations=7, first_trace_violation_t=0.0012)
+    c = V.claim_remark4(r4)
+    assert c["verdict"] == V.FAILS
+    assert "rule finite up to them: 5.2-lambda-rule-pinned-0.5." in c["numbers"]
+
+
+def _band(ises, t0=6e-4):
+    """Fig. 10's constant run (ISE 1) and a band run per half-width, ISE from ``ises``."""
+    from adaptarm.experiments.paper import BANDS, band_id
+
+    s = {"5.2-fig10-constant": facts(1.0)}
+    for b, rid in zip((1 / 6, *BANDS), ["5.2-fig10-adaptive", *map(band_id, BANDS)],
+                      strict=True):
+        s[rid] = facts(ises[b], t0=t0, t_min=t0 * (1 - b), t_max=t0 * (1 + b))
+    return V.claim_band(s)
+
+
+def test_band_claim_wants_no_harm_up_to_20_percent_and_harm_beyond():
+    ok = {1 / 6: 0.95, 0.1: 1.0, 0.2: 1.05, 0.3: 1.5, 0.5: 3.0}
+    c = _band(ok)
+    assert c["verdict"] == V.HOLDS and "+-16.7 %" in c["parts"][0]["numbers"]
+    assert "against +-20 %" in c["parts"][1]["what"]
+    assert _band({**ok, 0.2: 1.3})["parts"][0]["verdict"] == V.DEPENDS  # +-20 % harms
+    flat = _band({b: 1.0 for b in ok})  # wider bands do no harm either: half the claim
+    assert [p["verdict"] for p in flat["parts"]] == [V.HOLDS, V.FAILS]
+    assert flat["verdict"] == V.DEPENDS
+
+
+def _long(short, longer, within, over):
+    from adaptarm.experiments.paper import LONG_N1, LONG_N2
+
+    n1 = {0: "5.2-fig11-n1-0", 1: "5.2-fig11-n1-1", 3: "5.2-fig10-adaptive",
+          5: "5.2-fig12-n2-0", 6: "5.2-fig11-n1-6", **{n: f"5.2-n1-{n}" for n in LONG_N1}}
+    s = {rid: facts(10.0 if n == 0 else (short if n < 6 else longer)) for n, rid in n1.items()}
+    s[n1[4]]["ise_j3"] = short / 2  # the best short horizon
+    s.update({f"5.2-n1-2-n2-{m}": facts(within if m <= 2 else over) for m in LONG_N2})
+    return V.claim_long_horizons(s)
+
+
+def test_long_horizons_claim_compares_with_the_best_short_one():
+    c = _long(1.0, 2.0, 1.0, 2.0)
+    assert c["verdict"] == V.HOLDS and "(N1 = 4)" in c["parts"][0]["what"]
+    assert "N1 = 12 4 (worse)" in c["parts"][0]["numbers"]  # 2 against the best, 0.5
+    assert _long(1.0, 0.5, 1.0, 1.0)["verdict"] == V.FAILS  # longer better; N2 no matter
+    assert _long(1.0, 2.0, 1.0, 1.0)["verdict"] == V.DEPENDS
+
+
+def test_a_reading_that_flips_one_that_moves_and_one_that_changes_nothing():
+    from adaptarm.experiments import sensitivity as S
+
+    s = {"5.2-fig10-constant": facts(1.0), "5.2-fixed-period": facts(1.0),
+         "5.2-fig10-adaptive": facts(0.5, max_abs_error_j3=0.5), "5.2-adaptive": facts(0.5)}
+    # the variants: start-zero makes adaptive sampling worse (flips), the Frobenius norm
+    # only moves a ratio, the literal rule leaves every number as it was
+    s["5.2-fig10-adaptive@start-zero"] = facts(2.0, max_abs_error_j3=2.0)
+    s["5.2-adaptive@start-zero"] = facts(2.0)
+    s["5.2-adaptive@frobenius-norm"] = facts(0.4)
+    s["5.2-adaptive@literal-rule"] = facts(0.5)
+    c = S.with_readings(V.claim_sampling, s, V.ISE_NOISE)
+    assert c["verdict"] == V.HOLDS
+    got = {r["name"]: (r["effect"], r["verdict"]) for r in c["readings"]}
+    assert got == {"start-zero": ("flips", V.FAILS), "frobenius-norm": ("moves", V.HOLDS),
+                   "literal-rule": ("none", V.HOLDS)}
+    assert c["numbers"].startswith(c["readings_summary"])
+    assert 'flipped by trajectory.start_acceleration = "zero" (does not hold)' in c["numbers"]
+    assert 'moved, verdict kept, by estimator.norm = "frobenius",' in c["numbers"]
+    # a reading that flips a part but not the claim (depends either way) says which part
+    d = {**s, "5.2-adaptive": facts(2.0),
+         "5.2-fig10-adaptive@frobenius-norm": facts(0.5, max_abs_error_j3=1.0)}
+    c2 = S.with_readings(V.claim_sampling, d, V.ISE_NOISE)
+    assert c2["verdict"] == V.DEPENDS
+    assert ('frobenius" (Fig. 10 conditions, joint-3 peak error: holds -> does not hold; '
+            "N1 = 5, N2 = 2, total ISE: does not hold -> holds)") in c2["readings_summary"]
+    assert 'unchanged by supervisor.rule = "literal"' in c["numbers"]
+    flip, move = c["reading_lines"]
+    assert "flips the verdict" in flip and "adaptive / constant T_0: 2 (worse)" in flip
+    assert "Law 2 / constant T_0: 0.4 (better)" in move and "Fig. 10" not in move
+    # a variant that did not end ok is said; a run the claim does not read adds no reading
+    s["5.2-adaptive@frobenius-norm"]["status"] = "diverged"
+    s["5.1-unsupervised@m1-9.2"] = facts(3.0)
+    c = S.with_readings(V.claim_sampling, s, V.ISE_NOISE)
+    assert "m1-9.2" not in {r["name"] for r in c["readings"]}
+    assert "1 of the 1 runs it re-ran end ok at the defaults but not under it: " \
+        "5.2-adaptive." in c["reading_lines"][1]
 
 
 def test_noise_band_is_measured_from_the_grid_runs():
@@ -151,3 +244,19 @@ def test_noise_band_is_measured_from_the_grid_runs():
     assert V.compare(1.2, V.noise_band(s)) == "no measurable difference"
     assert V.combine([True, True]) == V.HOLDS and V.combine([False]) == V.FAILS
     assert V.combine([True, False]) == V.DEPENDS
+
+
+def test_every_run_a_verdict_reads_gets_the_readings_variants():
+    """sensitivity.verdict_runs holds each run a claim reads (claim 4 reads them all;
+    the 81-set Craig runs are claim 5's reference text, not its verdict)."""
+    from adaptarm.experiments.paper import RUNS
+    from adaptarm.experiments.sensitivity import read_runs, verdict_runs
+
+    s = {spec.id: facts(supervised=True) for spec in RUNS}
+    for fn in V.CLAIMS:
+        _, seen, everything = read_runs(fn, s, V.ISE_NOISE)
+        assert everything == (fn is V.claim_domains), fn.__name__
+        if everything:
+            continue
+        missing = seen - set(verdict_runs()) - {"5.1-craig", "5.2-craig"}
+        assert not missing, (fn.__name__, missing)

@@ -21,7 +21,7 @@ def reproduce(
              "copies of the figures, a 6-frame animation; the report says so.")] = False,
 ) -> None:
     """Run every experiment of the paper; write figures, metrics.csv, runs/ and report.html."""
-    from adaptarm.experiments.paper import RUNS
+    from adaptarm.experiments.paper import all_runs
     from adaptarm.experiments.reproduce import reproduce as run_reproduce
     from adaptarm.fileio import check_output_dir
 
@@ -29,11 +29,12 @@ def reproduce(
         check_output_dir(out, option="--out")
     except ValueError as exc:
         fail(exc)
-    with progress_bar("reproducing", len(RUNS), counts=True) as update:
+    runs = all_runs()
+    with progress_bar("reproducing", len(runs), counts=True) as update:
         def progress(done, total):
             update(done, total)
-            if done < len(RUNS):
-                update.label(f"reproducing: {RUNS[done].id}")
+            if done < len(runs):
+                update.label(f"reproducing: {runs[done].id}")
 
         try:
             summary = run_reproduce(out, quick=quick, progress=progress)

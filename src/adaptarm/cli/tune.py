@@ -112,8 +112,11 @@ def compare(
     o = spec.objective[0]
     titles = [f"families tuned with {spec.trials} trials x {spec.scenarios.train} training "
               f"draws; {o.label} on {spec.scenarios.holdout} held-out draws",
-              "sampling laws against a constant period equal to their mean (per draw)"]
-    for title, block in zip(titles, res["markdown"].strip().split("\n\n"), strict=False):
+              "sampling laws against their twins: T_0 first, then constant, as many "
+              "samples (per draw)",
+              "the variant: a constant period at the law's mean from t = 0 (per draw)"]
+    blocks = [b for b in res["markdown"].strip().split("\n\n") if b.startswith("|")]
+    for title, block in zip(titles, blocks, strict=False):
         lines = [ln.strip("|").split("|") for ln in block.splitlines()]
         headers = [h.strip() for h in lines[0]]
         rows = [[c.strip() for c in r] for r in lines[2:]]

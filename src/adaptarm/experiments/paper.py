@@ -1,14 +1,17 @@
 """Every experiment of section 5 as data, and the code that runs them all.
 
 A :class:`RunSpec` names a built-in scenario and the changes that make one run;
-:data:`RUNS` is the whole reproduction (figures 5-12, the laws, the comparators and
-their tuning grid, faults and noise, and one run per reading of the paper that is an
-option, docs/readings.md). :func:`run_all` runs them and returns their results keyed
-by run id.
+:data:`RUNS` is the reproduction at adaptarm's defaults (figures 5-12, the laws, the
+comparators and their tuning grid, faults and noise, section 5.3's band and horizons,
+and one run per reading of the paper that is an option, docs/readings.md).
+:func:`all_runs` adds the variants that re-evaluate each verdict under each open
+reading (:mod:`adaptarm.experiments.sensitivity`). :func:`run_all` runs them all and
+returns their results keyed by run id.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 #: Comparator gains: the best of the coarse scan in ``examples/tune_comparators.py`` on
@@ -118,6 +121,35 @@ MAY_STOP = ("5.2-noise-plain", "5.2-noise-dead-zone", "read-rk4-plant-5.1",
 #: The fixed-step plant of the runs before 2026-12-24: RK4, 4 steps a period.
 RK4_PLANT = {"simulation.integrator": "rk4", "simulation.substeps": 4}
 
+#: Half-widths of the sampling band of the "+-20 %" claim (section 5.3, item 3):
+#: [T_min, T_max] = T_0 (1 -+ b), under Fig. 10's conditions (the paper's own band,
+#: [0.5, 0.7] ms, is b = 1/6: 5.2-fig10-adaptive).
+BANDS = (0.1, 0.2, 0.3, 0.5)
+#: Correction horizons of the "longer horizons deteriorate" claim (N2 = 0, adaptive
+#: sampling as in Fig. 11); with those of Figs 10-12 they cover N1 = 0..6, 9, 12.
+LONG_N1 = (2, 4, 9, 12)
+#: Prediction horizons at N1 = 2 of the same claim: N2 <= N1 against N2 > N1.
+LONG_N2 = (1, 2, 4, 6)
+
+
+def band_id(b: float) -> str:
+    """Run id of the sampling band T_0 (1 -+ b)."""
+    return f"5.2-band-{round(b * 100)}pct"
+
+
+def _bands() -> list[RunSpec]:
+    return [RunSpec(band_id(b), "paper-5.2", f"Law 2, band T_0 (1 +- {b:.0%}) (N1 = 3, N2 = 0)",
+                    "5.2", {**FIG10, "sampling.t_min": 6e-4 * (1 - b),
+                            "sampling.t_max": 6e-4 * (1 + b)}) for b in BANDS]
+
+
+def _long_horizons() -> list[RunSpec]:
+    return [*[RunSpec(f"5.2-n1-{n}", "paper-5.2", f"N1 = {n}, N2 = 0", "5.2",
+                      {"supervisor.n1": n, "supervisor.n2": 0}) for n in LONG_N1],
+            *[RunSpec(f"5.2-n1-2-n2-{m}", "paper-5.2", f"N1 = 2, N2 = {m}", "5.2",
+                      {"supervisor.n1": 2, "supervisor.n2": m}) for m in LONG_N2]]
+
+
 RUNS: list[RunSpec] = [
     # section 5.1: supervision of c_k (Figs 5-9)
     RunSpec("5.1-unsupervised", "paper-5.1-unsupervised", "unsupervised, c_k = c_0 = 5e6",
@@ -156,6 +188,16 @@ RUNS: list[RunSpec] = [
     RunSpec("5.2-lambda", "paper-5.2-lambda", "lambda_k supervised (Remark 4)", "5.2"),
     RunSpec("5.2-lambda-4s", "paper-5.2-lambda", "lambda_k supervised (Remark 4), 4 s", "5.2",
             {"simulation.duration": 4.0}),
+    # Remark 4's rule alone where lambda_k stays off 1 - delta (c_k finite at every sample)
+    RunSpec("5.2-lambda-rule-pinned-0.5", "paper-5.2-lambda",
+            "the trace rule alone, lambda_k pinned at 0.5 (lambda_0 = 0.5, lam_max = 0.51)",
+            "5.2", {**RULE_ALONE, "supervisor.lam_max": 0.51, "estimator.lam": 0.5}),
+    RunSpec("5.2-lambda-rule-lam-bar-0.9", "paper-5.2-lambda",
+            "the trace rule alone, lambda_bar = 0.9, 4 s", "5.2",
+            {**RULE_ALONE, "supervisor.lam_bar": 0.9, "simulation.duration": 4.0}),
+    # the +-20 % band, and horizons longer than six samples (section 5.3)
+    *_bands(),
+    *_long_horizons(),
     *_comparators("5.2", "paper-5.2-unsupervised"),
     # faults and noise (issue 9): drops and NaN readings, and noise on q, qd
     RunSpec("5.2-faults", "paper-5.2", "5 % dropped, 1 % NaN readings", "5.2",
@@ -199,6 +241,13 @@ RUNS: list[RunSpec] = [
             "5.2", {**RULE_ALONE, "simulation.duration": 4.0}),
     RunSpec("read-lambda-g-c-bar", "paper-5.2-lambda", "g_k with c_bar", "5.2",
             {"supervisor.lambda_g": "c_bar"}),
+    RunSpec("read-closed-lambda-bound", "paper-5.2-lambda",
+            "the trace rule alone, lambda_k = 1 - delta at the top (closed), 4 s", "5.2",
+            {**RULE_ALONE, "simulation.duration": 4.0, "supervisor.lambda_bound": "closed"}),
+    *[RunSpec(f"read-5.1-period-{t0 * 1e3:g}ms", "paper-5.1", f"5.1 at T = {t0 * 1e3:g} ms",
+              "5.1", {"sampling.t0": t0}) for t0 in (5e-4, 7e-4)],
+    RunSpec("read-gamma-5.2", "paper-5.2-fixed-period", "gamma_k supervised instead of c_k",
+            "5.2", {"supervisor.parameter": "gamma"}),
     RunSpec("read-rk4-plant-5.1", "paper-5.1", "plant by fixed-step RK4 (4 a period)", "5.1",
             RK4_PLANT),
     RunSpec("read-rk4-plant-5.2", "paper-5.2", "plant by fixed-step RK4 (4 a period)", "5.2",
@@ -225,6 +274,15 @@ READINGS = [
      "Remark 4: the trace rule alone vs adaptarm's, over 4 s", "trace"),
     ("read-lambda-g-c-bar", "5.2-lambda",
      "Remark 4: g_k with c_bar vs with lambda_bar", ""),
+    ("read-closed-lambda-bound", "read-rule-alone-4s",
+     "Remark 4, the rule alone over 4 s: lambda_k = 1 - delta at the top (the printed "
+     "clip, closed) vs lambda_{k-1} kept there ([delta, 1 - delta), half-open)", "trace"),
+    ("read-5.1-period-0.5ms", "5.1-supervised-text",
+     "5.1's sampling period (none in the paper): 0.5 ms vs 5.2's T_0 = 0.6 ms", ""),
+    ("read-5.1-period-0.7ms", "5.1-supervised-text",
+     "5.1's sampling period (none in the paper): 0.7 ms vs 5.2's T_0 = 0.6 ms", ""),
+    ("read-gamma-5.2", "5.2-fixed-period",
+     "free parameter supervised: gamma_k (the correction's step) vs c_k (5.2)", ""),
     ("read-literal-rule", "5.1-supervised-text",
      "rho rule: 'literal' (as printed; freezes once rho stops) vs 'direction-memory'", ""),
     ("read-quadratic-prediction", "5.1-supervised-captions",
@@ -254,25 +312,42 @@ READINGS = [
 QUICK_DURATION = 0.6
 
 
-def configs(quick: bool = False):
-    """The config of every run, keyed by run id; ``quick`` shortens each run."""
+def _base_configs() -> dict:
     from adaptarm.experiments import load_scenario
 
-    out = {}
-    for spec in RUNS:
-        cfg = load_scenario(spec.scenario).with_changes(
-            {**spec.changes, "name": spec.id,
-             **({"simulation.duration": QUICK_DURATION} if quick else {})})
-        out[spec.id] = cfg
-    return out
+    return {spec.id: load_scenario(spec.scenario).with_changes({**spec.changes,
+                                                               "name": spec.id})
+            for spec in RUNS}
+
+
+@functools.cache
+def all_runs() -> tuple[RunSpec, ...]:
+    """:data:`RUNS`, then the readings' variants (ids ``<run>@<reading>``).
+
+    The variants re-evaluate each verdict under each open reading
+    (:mod:`adaptarm.experiments.sensitivity`).
+    """
+    from adaptarm.experiments.sensitivity import variant_specs
+
+    return (*RUNS, *variant_specs(RUNS, _base_configs()))
+
+
+def configs(quick: bool = False):
+    """The config of every run of :func:`all_runs`, keyed by run id; ``quick`` shortens each."""
+    from adaptarm.experiments import load_scenario
+
+    return {spec.id: load_scenario(spec.scenario).with_changes(
+        {**spec.changes, "name": spec.id,
+         **({"simulation.duration": QUICK_DURATION} if quick else {})})
+        for spec in all_runs()}
 
 
 def run_all(*, quick: bool = False, progress=None, each=None) -> dict:
-    """Run every :data:`RUNS` entry; returns ``{run id: SimulationResult}``.
+    """Run every :func:`all_runs` entry; returns ``{run id: SimulationResult}``.
 
     ``progress(done, total)`` (runs) is called after each run (:mod:`adaptarm.progress`);
-    run ``done`` was ``RUNS[done - 1]``. ``each(results)`` is called after each run
-    too, with the runs so far (run id -> SimulationResult, in :data:`RUNS` order).
+    run ``done`` was ``all_runs()[done - 1]``. ``each(results)`` is called after each run
+    too, with the runs so far (run id -> SimulationResult, in :func:`all_runs` order).
     """
     from adaptarm.simulate import simulate
 

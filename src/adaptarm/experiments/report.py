@@ -156,6 +156,13 @@ def _data_uri(path: Path) -> str:
     return f"data:image/{kind};base64,{base64.b64encode(path.read_bytes()).decode()}"
 
 
+def _beside(path: Path, out: Path) -> str | None:
+    """A relative link from the report ``out`` to the file ``path``, if it exists."""
+    if not path.is_file():
+        return None
+    return Path(os.path.relpath(path.resolve(), out.resolve().parent)).as_posix()
+
+
 def readings_link(out: Path) -> str | None:
     """A relative link from ``out``'s folder to docs/readings.md, where a source tree has it."""
     doc = Path(__file__).resolve().parents[3] / "docs" / "readings.md"
@@ -184,13 +191,16 @@ def render(res, s, figures: dict, out: Path, *, animation: Path | None = None,
                              trim_blocks=True, lstrip_blocks=True)
     notes = figure_notes(res, s)
     figs = [{"name": name, "uri": _data_uri(Path(path)), "paper": notes[name][0],
-             "ours": notes[name][1]} for name, path in figures.items()]
+             "ours": notes[name][1], "href": _beside(Path(path), out),
+             "svg": _beside(Path(path).with_suffix(".svg"), out)}
+            for name, path in figures.items()]
     rows = [[r["run"], r["group"], r["label"], *[_fmt(r[k]) for k, *_ in METRICS],
              r["samples"], r["status"]] for r in comparison_rows(res)]
     return env.get_template("report.html.j2").render(
         version=__version__, n_runs=len(res), wall_s=wall_s, quick=quick,
         setup=setup(res), claims=claims(s), figures=figs,
         animation=_data_uri(Path(animation)) if animation is not None else None,
+        animation_href=_beside(Path(animation), out) if animation is not None else None,
         readings=readings(s), readings_href=readings_link(out), ise_noise=noise_band(s),
         peak_noise=PEAK_NOISE, grid_noise=grid_noise(s),
         run_headers=["run", "experiment", "controller / variant",

@@ -37,11 +37,11 @@ def write_metrics(results, path) -> Path:
     """
     import pandas as pd
 
-    from adaptarm.experiments.paper import RUNS
+    from adaptarm.experiments.paper import all_runs
     from adaptarm.experiments.report import metric_header
     from adaptarm.fileio import write_text
 
-    specs = {s.id: s for s in RUNS}
+    specs = {s.id: s for s in all_runs()}
     rows = [{"run": rid, "experiment": specs[rid].group, "label": specs[rid].label,
              "scenario": specs[rid].scenario,
              **{metric_header(k): v for k, v in res.metrics.items()}}
@@ -89,8 +89,9 @@ class _OwnShare:
 
     def rest(self, results) -> None:
         from adaptarm.animate import animate
+        from adaptarm.experiments.sensitivity import base
 
-        self.written.update(save_runs(results, self.out, skip=self.written))
+        self.written.update(save_runs(base(results), self.out, skip=self.written))
         if not self.animated and all(rid in results for rid in ANIMATED):
             animate([results[rid] for rid in ANIMATED], self.gif, frames=self.frames)
             self.animated = True
@@ -100,9 +101,10 @@ def reproduce(out_dir="adaptarm-results", *, quick: bool = False, progress=None,
               animation: bool = True, workers: int | None = None) -> dict:
     """Run every experiment and write the reproduction into ``out_dir``.
 
-    Writes ``runs/<id>.nc`` (one per run), ``metrics.csv`` (a row per run, units in
-    the headers), ``fig*.png`` and ``fig*.svg``, ``arm_5.1.gif`` and ``report.html``,
-    each file atomically (a temporary file, then a rename).
+    Writes ``runs/<id>.nc`` (one per run at adaptarm's defaults; the readings' variant
+    runs, ``<id>@<reading>``, only as rows of ``metrics.csv``), ``metrics.csv`` (a row
+    per run, units in the headers), ``fig*.png`` and ``fig*.svg``, ``arm_5.1.gif`` and
+    ``report.html``, each file atomically (a temporary file, then a rename).
 
     Parameters
     ----------
@@ -153,13 +155,14 @@ def _reproduce_into(out: Path, quick: bool, progress, animation: bool, workers: 
     from adaptarm.experiments.drawing import FigurePool
     from adaptarm.experiments.paper import run_all
     from adaptarm.experiments.report import write_html
+    from adaptarm.experiments.sensitivity import base
     from adaptarm.experiments.verdicts import claims, summarize
 
     gif = out / "arm_5.1.gif" if animation else None
     own = _OwnShare(out, gif, QUICK_FRAMES if quick else FRAMES)
     with FigurePool(workers) as pool:  # started now: its imports overlap the runs
         results = run_all(quick=quick, progress=progress, each=own.after_run)
-        pool.submit(results, out, svg=not quick)
+        pool.submit(base(results), out, svg=not quick)
         own.rest(results)
         write_metrics(results, out / "metrics.csv")
         figures = pool.finish()

@@ -40,7 +40,9 @@ def summarize(results) -> dict:
     ``trace_violations`` (samples with trace(F_k) > T_r), ``first_trace_violation_t`` [s],
     ``guard_acted``, ``lam_at_max`` (fraction of samples at lambda_max), ``k_bound``,
     ``c0``, ``c_over_k`` (samples k >= 1 with c_k > K), ``first_c_over_k`` (that k, or
-    -1), ``c_at_first``, ``wfw_at_first``.
+    -1), ``c_at_first``, ``wfw_at_first``, ``lambda_bound``, ``singular`` (samples
+    where Remark 4's rule has no finite c_k: lambda_k >= 1 - delta; 0 unless lambda is
+    supervised) and ``singular_before_breach`` (those before the first trace breach).
     """
     from adaptarm.experiments.laws import fraction_at_bounds
     from adaptarm.values import initial_gain
@@ -61,7 +63,9 @@ def summarize(results) -> dict:
         if sup.active:
             ok &= bool(np.all((a["c"] >= sup.c_min) & (a["c"] <= sup.c_max)))
         if sup.active and sup.parameter == "lambda":
-            ok &= bool(np.all((a["lam"] >= lo) & (a["lam"] <= hi)))
+            # the default domain [delta, 1 - delta) excludes its top (lambda_bound "open")
+            top = a["lam"] < hi if sup.lambda_bound == "open" else a["lam"] <= hi
+            ok &= bool(np.all((a["lam"] >= lo) & top))
         if smp.adaptive:
             ok &= bool(np.all((period >= smp.t_min) & (period <= smp.t_max)))
         f["in_domain"] = ok
@@ -72,6 +76,14 @@ def summarize(results) -> dict:
                  first_trace_violation_t=float(a["t"][over][0]) if over.any() else np.nan,
                  guard_acted=int(a["trace_guard"].sum()),
                  lam_at_max=float(np.mean(a["lam"] >= hi * (1 - 1e-12))))
+        # samples at lambda_k >= 1 - delta, where the trace rule has no finite c_k (in
+        # floating point 1 - lambda_k - delta is a rounding residue there, and c_k is
+        # c_max or ~1e17 ||W F W^T|| / T_r), and how many came before the first breach
+        singular = (a["lam"] >= 1.0 - sup.delta) if sup.parameter == "lambda" else \
+            np.zeros(len(a["t"]), bool)
+        first = int(np.argmax(over)) if over.any() else len(a["t"])
+        f.update(lambda_bound=sup.lambda_bound, singular=int(singular.sum()),
+                 singular_before_breach=int(singular[:first].sum()))
         above = np.nonzero(a["c"][1:] > sup.k_bound)[0] + 1
         f.update(c_over_k=int(above.size), first_c_over_k=int(above[0]) if above.size else -1,
                  c_at_first=float(a["c"][above[0]]) if above.size else np.nan,
@@ -283,40 +295,70 @@ def claim_remark2(s, noise=ISE_NOISE) -> dict:
                        "for a given norm, not c_k itself."}
 
 
+#: Remark 4's rule alone (c_k unclipped, no trace guard): the paper's values, then
+#: lambda_k held off 1 - delta (pinned at 0.5; lambda_bar = 0.9), then the printed
+#: clip's closed bound (a reading: the rule has no finite c_k there).
+RULE_ALONE_RUNS = ("read-rule-alone", "read-rule-alone-4s", "5.2-lambda-rule-pinned-0.5",
+                   "5.2-lambda-rule-lam-bar-0.9", "read-closed-lambda-bound")
+
+
 def claim_remark4(s, noise=ISE_NOISE) -> dict:
-    """Remark 4: the trace rule keeps trace(F_k) <= T_r for all time."""
-    alone = [r for r in ("read-rule-alone", "read-rule-alone-4s") if r in s]
+    """Remark 4: the trace rule keeps trace(F_k) <= T_r for all time.
+
+    Evidence: the rule alone (:data:`RULE_ALONE_RUNS`). A breach counts against the
+    claim when the rule gave a finite c_k at every sample before it; a breach that
+    follows samples at lambda_k = 1 - delta (the closed bound, where the rule has no
+    finite c_k and adaptarm applies c_max) tests the bound's reading, not the rule.
+    """
+    alone = [r for r in RULE_ALONE_RUNS if r in s]
     guarded = [r for r in ("5.2-lambda", "5.2-lambda-4s") if r in s]
+    genuine = [r for r in alone if s[r]["trace_violations"] and not
+               s[r]["singular_before_breach"]]
+    at_bound = [r for r in alone if s[r]["trace_violations"] and
+                s[r]["singular_before_breach"]]
 
     def say(r):
         f = s[r]
         first = (f", from t = {f['first_trace_violation_t']:.4g} s"
                  if f["trace_violations"] else "")
-        return (f"{r} ({f['n_samples']} samples): trace(F_k) > T_r at "
-                f"{f['trace_violations']}{first}; lambda_k at 1 - delta at "
-                f"{f['lam_at_max']:.1%} of samples")
+        bound = (f"; lambda_k at 1 - delta (no finite c_k) at {f['singular']} samples, "
+                 f"{f['singular_before_breach']} before the first breach"
+                 if f["singular"] else "; lambda_k below 1 - delta throughout")
+        return (f"{r} ({f['n_samples']} samples, lambda_bound {f['lambda_bound']}): "
+                f"trace(F_k) > T_r at {f['trace_violations']}{first}{bound}")
 
+    tail = (f" Breaches with the rule finite up to them: {', '.join(genuine)}."
+            if genuine else " No breach with the rule finite up to it.")
+    if at_bound:
+        tail += (" Breaches only after lambda_k sat at the closed bound (the reading, not "
+                 f"the rule): {', '.join(at_bound)}.")
     return {"claim": "Remark 4: the trace rule c_k = lambda_k ||W F W^T|| / (T_r (1 - "
                      "lambda_k - delta)) keeps trace(F_k) <= T_r for all time.",
-            "verdict": FAILS if any(s[r]["trace_violations"] for r in alone) else HOLDS,
-            "parts": [],
+            "verdict": FAILS if genuine else HOLDS, "parts": [],
             "numbers": "The rule alone (c_k unclipped, no guard): "
-                       + "; ".join(say(r) for r in alone) + ". adaptarm's default (c_k "
-                       "clipped to [c_min, c_max], trace guard): " + "; ".join(
+                       + "; ".join(say(r) for r in alone) + "." + tail + " adaptarm's "
+                       "default (c_k clipped to [c_min, c_max], trace guard): " + "; ".join(
                            f"{say(r)}, guard acted at {s[r]['guard_acted']} samples"
                            for r in guarded) + "."}
 
 
+from adaptarm.experiments.verdicts_53 import claim_band, claim_long_horizons  # noqa: E402
+
 #: The claim functions, in the report's order; each ``fn(facts, noise=band) -> dict``
 #: (the ISE band is unused by those that compare no ISE).
-CLAIMS = (claim_supervision, claim_sampling, claim_horizons, claim_domains, claim_craig,
-          claim_remark2, claim_remark4)
+CLAIMS = (claim_supervision, claim_sampling, claim_horizons, claim_long_horizons,
+          claim_band, claim_domains, claim_craig, claim_remark2, claim_remark4)
 
 
 def claims(s) -> list[dict]:
     """Every claim: ``claim``, ``verdict``, ``numbers`` and ``parts`` (each with its own).
 
-    ISE comparisons use :func:`noise_band` of ``s``.
+    ISE comparisons use :func:`noise_band` of ``s``. Each claim is evaluated on the runs
+    at adaptarm's defaults, then re-evaluated under each open reading whose variant runs
+    ``s`` holds: ``readings``, ``reading_lines``, ``readings_summary``
+    (:func:`adaptarm.experiments.sensitivity.with_readings`).
     """
+    from adaptarm.experiments.sensitivity import with_readings
+
     noise = noise_band(s)
-    return [fn(s, noise=noise) for fn in CLAIMS]
+    return [with_readings(fn, s, noise) for fn in CLAIMS]

@@ -18,14 +18,20 @@ study in ``DIR/families/<name>/``, resumable), then its best trial is scored on 
 held-out draws. A family without ``search`` is scored as it is (computed torque with
 the true parameters: the floor).
 
-**Sampling laws at equal mean period.** For a family whose best config samples
-adaptively, every held-out draw is run a second time with a *constant* period equal
-to the mean period the law achieved on that draw (simulation.duration / n_samples),
-everything else identical (the same tuned supervisor and estimator): the same number of
-samples, i.e. the same computation. The ratio of the two ISEs, draw by draw, says
-whether varying the period beats sampling as often at a constant rate. (A family can
-also be held to the computation of T_0 while it is tuned, with a constraint
-``metric = "mean_period", min = T_0``.)
+**Sampling laws against their twins at equal computation.** For a family whose best
+config samples adaptively, every held-out draw is run again at fixed periods, everything
+else identical (the same tuned supervisor and estimator), twice:
+
+- the twin (:data:`TWIN`): the law's own first period T_0 (an adaptive law takes T_0 at
+  k = 0), then the constant period that gives the law's number of samples over the run
+  (``sampling.law = "sequence"``); both start alike and do the same computation;
+- the variant (:data:`TWIN_MEAN`): a constant period equal to the law's mean period
+  (simulation.duration / n_samples) from t = 0; the same number of samples, but its
+  first period is not the law's.
+
+The ratio of the ISEs, draw by draw, says whether varying the period beats sampling as
+often at a fixed rate. (A family can also be held to the computation of T_0 while it is
+tuned, with a constraint ``metric = "mean_period", min = T_0``.)
 """
 
 from __future__ import annotations
@@ -65,9 +71,10 @@ class Family(Strict):
                                       "dimensions (none: scored as it is).")
     constraint: list[Constraint] = Field(default_factory=list, description="Constraints "
                                          "of this family, besides the shared ones.")
-    equal_period: bool | None = Field(None, description="Score the constant-period twin "
-                                      "at the law's mean period; default: when the "
-                                      "family samples adaptively.")
+    equal_period: bool | None = Field(None, description="Score the fixed-period twins "
+                                      "of equal computation (T_0 first, then constant; "
+                                      "and the law's mean period from t = 0); default: "
+                                      "when the family samples adaptively.")
 
     @model_validator(mode="after")
     def _one(self):
@@ -287,12 +294,47 @@ def _wants_twin(fam, tspec, base, best) -> bool:
     return best_config(tspec, base, best).sampling.adaptive
 
 
-def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_local=None,
-                       require_tls: bool = False):
-    """Held-out rows of the best config at a constant period = the law's mean, per draw.
+#: The twin that starts as the law does: T_0 first, then the constant period of the
+#: law's sample count (the cache key of its rows in ``twins.parquet``).
+TWIN = "T_0 first, then constant"
+#: The variant: the law's mean period from t = 0.
+TWIN_MEAN = "constant from t = 0"
 
-    Cached in ``fdir/twins.parquet``, keyed to the best trial (its ``trial`` column):
-    when the best changes (a larger ``--trials``), the twins are run again for it.
+
+def twin_changes(kind: str, t0: float, duration: float, n_samples) -> dict:
+    """Config changes of a twin of a law run that took ``n_samples`` samples.
+
+    :data:`TWIN`: periods ``[T_0, T_c, ..., T_c]`` (n_samples of them) with ``T_c`` a
+    hair above ``(duration - T_0) / (n_samples - 1)``, so that the run takes exactly
+    ``n_samples`` samples, the first T_0 long as the law's. :data:`TWIN_MEAN`: a constant
+    period a hair above ``duration / n_samples``. Without a sample count (a run that
+    failed before it reported one), both sample at T_0.
+    """
+    fixed = {"sampling.schedule": "none"}
+    n = int(n_samples) if n_samples else 0
+    if kind == TWIN_MEAN:
+        period = float(np.clip(duration / n * (1 + 1e-9), 1e-6, 1.0)) if n else t0
+        return {**fixed, "sampling.law": "constant", "sampling.t0": period}
+    if kind != TWIN:
+        raise ValueError(f"twin {kind!r}; allowed: {TWIN!r} or {TWIN_MEAN!r}")
+    if n < 2:
+        return {**fixed, "sampling.law": "constant", "sampling.t0": t0}
+    held = float(np.clip((duration - t0) / (n - 1) * (1 + 1e-9), 1e-6, 1.0))
+    return {**fixed, "sampling.law": "sequence", "sampling.t0": t0,
+            "sampling.periods": [t0] + [held] * (n - 1)}
+
+
+def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_local=None,
+                       require_tls: bool = False) -> dict:
+    """Held-out rows of the best config's twins (:data:`TWIN`, :data:`TWIN_MEAN`), per draw.
+
+    Returns ``{twin kind: rows}``; each row adds ``twin_first_period`` and
+    ``twin_period`` (the held period) [s] to the run's metrics.
+
+    Cached in ``fdir/twins.parquet``, keyed to the best trial (its ``trial`` column) and
+    to the twin definitions (its ``twin`` column): when the best changes (a larger
+    ``--trials``), or the file comes from another definition of the twins, they are run
+    again.
     """
     import pandas as pd
 
@@ -301,26 +343,32 @@ def equal_period_twins(tspec, base, res, fdir: Path, *, scheduler=None, dask_loc
     from adaptarm.tune.study import Evaluator
 
     path = fdir / "twins.parquet"
-    best = res["best"]
-    df = read_cache(path, ("draw", "trial"))
+    best, kinds, ids = res["best"], (TWIN, TWIN_MEAN), draw_ids(tspec, HOLDOUT)
+    df = read_cache(path, ("draw", "trial", "twin"))
     if df is not None and set(df["trial"]) == {best.number} and \
-            list(df["draw"]) == draw_ids(tspec, HOLDOUT):
-        return [{k: v for k, v in r.items() if not (isinstance(v, float) and v != v)}
-                for r in df.drop(columns=["draw", "trial"]).to_dict("records")]
+            list(df["twin"]) == [k for k in kinds for _ in ids] and \
+            list(df["draw"]) == ids * len(kinds):
+        return {k: [{c: v for c, v in r.items() if not (isinstance(v, float) and v != v)}
+                    for r in df[df["twin"] == k].drop(columns=["draw", "trial", "twin"])
+                    .to_dict("records")] for k in kinds}
     law_rows = res["holdout_rows"][best.number]
-    duration = base.with_changes(param_changes(tspec, best.params)).simulation.duration
-    # a hair above duration / n so that the constant loop takes exactly n samples
-    extra = [{"sampling.law": "constant", "sampling.schedule": "none",
-              "sampling.t0": float(np.clip(duration / r["n_samples"] * (1 + 1e-9), 1e-6, 1.0))
-              if r.get("n_samples") else 6e-4} for r in law_rows]
+    cfg = base.with_changes(param_changes(tspec, best.params))
+    duration, t0 = cfg.simulation.duration, cfg.sampling.t0
+    extra = {k: [twin_changes(k, t0, duration, r.get("n_samples")) for r in law_rows]
+             for k in kinds}
     ev = Evaluator(tspec, base, fdir, scheduler=scheduler, dask_local=dask_local,
                    require_tls=require_tls)
-    try:
-        rows = ev.run([(best.number, param_changes(tspec, best.params))], HOLDOUT,
-                      "holdout-equal-period", extra=extra)[0]
+    try:  # one batch: the design once per twin, its extra changes design-major
+        rows = ev.run([(best.number, param_changes(tspec, best.params))] * len(kinds),
+                      HOLDOUT, "holdout-twins", extra=[x for k in kinds for x in extra[k]])
+        out = dict(zip(kinds, rows, strict=True))
     finally:
         ev.close()
-    df = pd.DataFrame([{"draw": i, "trial": best.number, **r}
-                       for i, r in zip(draw_ids(tspec, HOLDOUT), rows, strict=True)])
+    for k in kinds:
+        for r, ch in zip(out[k], extra[k], strict=True):
+            periods = ch.get("sampling.periods") or [ch["sampling.t0"]]
+            r.update(twin_first_period=periods[0], twin_period=periods[-1])
+    df = pd.DataFrame([{"draw": i, "trial": best.number, "twin": k, **r}
+                       for k in kinds for i, r in zip(ids, out[k], strict=True)])
     write_table(df, path)
-    return rows
+    return out

@@ -25,10 +25,8 @@ def check_compare_dir(out: Path, fams) -> None:
         ``out`` holds a different comparison, or a ``compare.json`` that is not one.
     """
     from adaptarm.tune.folder import read_record
-    from adaptarm.tune.study import study_hash
 
-    digest = hashlib.sha256("".join(study_hash(t, b) for _, t, _, b in fams).encode()
-                            ).hexdigest()
+    digest = compare_digest(fams)
     meta = out / "compare.json"
     if os.path.lexists(meta):
         if read_record(meta, "comparison", out).get("hash") != digest:
@@ -37,6 +35,41 @@ def check_compare_dir(out: Path, fams) -> None:
         return
     write_text(meta, json.dumps({"hash": digest,
                                  "families": [f.name for f, *_ in fams]}, indent=1))
+
+
+def compare_digest(fams) -> str:
+    """Identity of a comparison: its families' study hashes (``compare.json``'s hash)."""
+    from adaptarm.tune.study import study_hash
+
+    return hashlib.sha256("".join(study_hash(t, b) for _, t, _, b in fams).encode()
+                          ).hexdigest()
+
+
+#: ``holdout_per_draw.parquet``'s kind of each twin (see :mod:`adaptarm.tune.compare`).
+TWIN_KINDS = {"T_0 first, then constant": "twin: T_0 first, then constant",
+              "constant from t = 0": "twin: constant from t = 0"}
+#: Column prefixes of the twin and of the variant in ``compare.parquet``.
+TWIN_COLUMNS = {"T_0 first, then constant": "twin", "constant from t = 0": "mean-twin"}
+
+
+def paired(per, a: str, b: str, metric: str = "ise", kind_a: str = "tuned",
+           kind_b: str = "tuned") -> dict:
+    """Held-out draws of family ``a`` against ``b`` where both ran ok.
+
+    Returns ``ratio`` (mean of a / mean of b), ``median`` (median per-draw a / b),
+    ``wins`` (share of draws where a is lower), ``n`` (draws both ran ok), ``failed_a``,
+    ``failed_b`` (draws each did not); ``kind_*`` picks the rows (``"tuned"``, or a
+    twin's :data:`TWIN_KINDS` value).
+    """
+    x = per[(per["family"] == a) & (per["kind"] == kind_a)].set_index("draw")
+    y = per[(per["family"] == b) & (per["kind"] == kind_b)].set_index("draw")
+    ok = (x["status"] == "ok") & (y["status"] == "ok")
+    r = (x[metric][ok] / y[metric][ok]).values
+    return {"ratio": float(np.mean(x[metric][ok]) / np.mean(y[metric][ok])) if ok.any()
+            else np.nan, "median": float(np.median(r)) if r.size else np.nan,
+            "wins": float(np.mean(r < 1)) if r.size else np.nan, "n": int(ok.sum()),
+            "failed_a": int((x["status"] != "ok").sum()),
+            "failed_b": int((y["status"] != "ok").sum())}
 
 
 def _ok_values(rows, metric):
@@ -66,16 +99,25 @@ def family_row(spec, fam, tspec, res, twins) -> dict:
     per = _ok_values(rows, "mean_period")
     row["holdout:mean(mean_period)"] = float(np.nanmean(per)) if np.isfinite(per).any() \
         else np.nan
-    if twins is not None:
-        t = _ok_values(twins, o.metric)
+    for kind, rows_t in (twins or {}).items():
+        p = TWIN_COLUMNS[kind]
+        t = _ok_values(rows_t, o.metric)
         both = np.isfinite(v) & np.isfinite(t) & (t > 0)
         ratio = v[both] / t[both]
-        row["twin:mean(mean_period)"] = float(np.nanmean(_ok_values(twins, "mean_period")))
-        row[f"twin:mean({o.metric})"] = float(np.mean(t[both])) if both.any() else np.nan
-        row[f"law:mean({o.metric})"] = float(np.mean(v[both])) if both.any() else np.nan
-        row["law/twin:median"] = float(np.median(ratio)) if ratio.size else np.nan
-        row["law_wins"] = float(np.mean(ratio < 1)) if ratio.size else np.nan
-        row["paired_draws"] = int(both.sum())
+        if p == "twin":
+            row["twin:mean(first_period)"] = float(np.nanmean(_ok_values(
+                rows_t, "twin_first_period")))
+            row["twin:mean(held_period)"] = float(np.nanmean(_ok_values(rows_t,
+                                                                        "twin_period")))
+            row[f"law:mean({o.metric})"] = float(np.mean(v[both])) if both.any() else np.nan
+        row[f"{p}:mean(mean_period)"] = float(np.nanmean(_ok_values(rows_t, "mean_period")))
+        row[f"{p}:mean({o.metric})"] = float(np.mean(t[both])) if both.any() else np.nan
+        row[f"law/{p}:mean"] = float(np.mean(v[both]) / np.mean(t[both])) if both.any() \
+            else np.nan
+        row[f"law/{p}:median"] = float(np.median(ratio)) if ratio.size else np.nan
+        row[f"law_wins:{p}" if p != "twin" else "law_wins"] = float(np.mean(ratio < 1)) \
+            if ratio.size else np.nan
+        row[f"paired_draws:{p}" if p != "twin" else "paired_draws"] = int(both.sum())
     return row
 
 
@@ -95,10 +137,11 @@ def summarize(spec, results, out: Path) -> dict:
             per.append({"family": fam.name, "draw": i, "kind": "tuned",
                         **{k: r.get(k) for k in ("status", o.metric, "n_samples",
                                                   "mean_period")}})
-        for i, r in enumerate(twins or []):
-            per.append({"family": fam.name, "draw": i, "kind": "equal-period constant",
-                        **{k: r.get(k) for k in ("status", o.metric, "n_samples",
-                                                  "mean_period")}})
+        for kind, rows_t in (twins or {}).items():
+            for i, r in enumerate(rows_t):
+                per.append({"family": fam.name, "draw": i, "kind": TWIN_KINDS[kind],
+                            **{k: r.get(k) for k in ("status", o.metric, "n_samples",
+                                                      "mean_period")}})
     per_df = pd.DataFrame(per)
     write_table(per_df, out / "holdout_per_draw.parquet")
     files = [out / "compare.parquet", out / "holdout_per_draw.parquet"]
@@ -120,23 +163,59 @@ def compare_markdown(spec, table) -> str:
          f"held-out max {o.metric} {unit}", "held-out failed draws", "mean period [s]",
          "held-out median regressor condition"],
         [[r["family"], f"{r['trials']} ({r['feasible_trials']})",
-          _g(r[f"train:{o.label}"]), _g(r[f"holdout:{o.label}"]),
+          _objective(r[f"train:{o.label}"], None, spec.scenarios.train),
+          _objective(r[f"holdout:{o.label}"], r["holdout_failed_draws"],
+                     spec.scenarios.holdout),
           _g(r[f"holdout_ok:median({o.metric})"]), _g(r[f"holdout_ok:max({o.metric})"]),
           _g(r["holdout_failed_draws"]), _g(r["holdout:mean(mean_period)"]),
           _g(r.get("holdout_ok:median(regressor_condition)", np.nan))]
          for r in table.to_dict("records")])]
     if "law/twin:median" in table:
-        sub = table[table["law/twin:median"].notna()]
-        lines += ["", markdown(
-            ["family", "law mean period [s]", "twin period [s]",
-             f"law mean {o.metric} {unit} (paired draws)", f"twin mean {o.metric} {unit}",
-             f"median {o.metric} law / twin", "draws the law wins", "paired draws"],
-            [[r["family"], _g(r["holdout:mean(mean_period)"]),
-              _g(r["twin:mean(mean_period)"]), _g(r[f"law:mean({o.metric})"]),
-              _g(r[f"twin:mean({o.metric})"]), _g(r["law/twin:median"]),
-              f"{r['law_wins']:.0%}", str(int(r["paired_draws"]))]
-             for r in sub.to_dict("records")])]
+        sub = table[table["law/twin:median"].notna()].to_dict("records")
+        lines += ["", "Each sampling law against its twin: the same config at the law's own "
+                  "first period T_0, then at the constant period that gives the law's number "
+                  "of samples (the same start and the same computation), per held-out plant:",
+                  "", markdown(
+                      ["family", "law mean period [s]", "twin first period [s]",
+                       "twin held period [s]", f"law mean {o.metric} {unit} (paired draws)",
+                       f"twin mean {o.metric} {unit}", f"mean {o.metric} law / twin",
+                       f"median {o.metric} law / twin", "draws the law wins",
+                       "paired draws"],
+                      [[r["family"], _g(r["holdout:mean(mean_period)"]),
+                        _g(r["twin:mean(first_period)"]), _g(r["twin:mean(held_period)"]),
+                        _g(r[f"law:mean({o.metric})"]), _g(r[f"twin:mean({o.metric})"]),
+                        _g(r["law/twin:mean"]), _g(r["law/twin:median"]),
+                        _pct(r["law_wins"]), str(int(r["paired_draws"]))] for r in sub])]
+        if "law/mean-twin:median" in table:
+            lines += ["", "The variant: a constant period equal to the law's mean period "
+                      "from t = 0 (the same number of samples; its first period is not the "
+                      "law's T_0):", "", markdown(
+                          ["family", "variant period [s]", f"variant mean {o.metric} {unit}",
+                           f"mean {o.metric} law / variant",
+                           f"median {o.metric} law / variant", "draws the law wins",
+                           "paired draws"],
+                          [[r["family"], _g(r["mean-twin:mean(mean_period)"]),
+                            _g(r[f"mean-twin:mean({o.metric})"]),
+                            _g(r["law/mean-twin:mean"]), _g(r["law/mean-twin:median"]),
+                            _pct(r["law_wins:mean-twin"]),
+                            str(int(r["paired_draws:mean-twin"]))] for r in sub])]
     return "\n".join(lines) + "\n"
+
+
+def _pct(v) -> str:
+    return f"{v:.0%}" if isinstance(v, float) and np.isfinite(v) else "-"
+
+
+def _objective(v, failed, draws: int) -> str:
+    """An objective's cell: an infinite one says why (a failed draw counts as inf).
+
+    ``failed`` is the number of the ``draws`` that did not run ok, or None (not kept).
+    """
+    if not (isinstance(v, float) and np.isinf(v)):
+        return _g(v)
+    if failed is not None and failed == failed and failed > 0:
+        return f"{_g(v)} ({int(failed)} of {draws} draws failed)"
+    return f"{_g(v)} (a draw failed or its metric is NaN)"
 
 
 def _g(v) -> str:
@@ -147,10 +226,7 @@ def _g(v) -> str:
 
 def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
     """Distribution of the held-out metric per family; law / equal-period ratios."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     o = spec.objective[0]
     written = []
@@ -159,7 +235,8 @@ def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
     tuned = per_df[(per_df["kind"] == "tuned") & (per_df["status"] == "ok")]
     names = list(table["family"])
     data = [tuned[tuned["family"] == n][o.metric].dropna().values for n in names]
-    fig, ax = plt.subplots(figsize=(8, 0.35 * len(names) + 1.6))
+    fig = Figure(figsize=(8, 0.35 * len(names) + 1.6))
+    ax = fig.subplots()
     ax.boxplot([d if d.size else [np.nan] for d in data], orientation="horizontal",
                tick_labels=names)
     if all(d.size and (d > 0).all() for d in data):
@@ -168,7 +245,7 @@ def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
            title=f"{o.metric} on {spec.scenarios.holdout} held-out plants, each family tuned "
                  f"with {spec.trials} trials")
     written.append(_save(fig, out / f"holdout_{o.metric}.png"))
-    twins = per_df[per_df["kind"] == "equal-period constant"]
+    twins = per_df[per_df["kind"] == TWIN_KINDS["T_0 first, then constant"]]
     if not twins.empty:
         laws = [n for n in names if (twins["family"] == n).any()]
         ratios = []
@@ -177,22 +254,21 @@ def compare_figures(spec, table, per_df, out: Path) -> list[Path]:
             b = twins[twins["family"] == n].set_index("draw")
             ok = (a["status"] == "ok") & (b["status"] == "ok")
             ratios.append((a[o.metric][ok] / b[o.metric][ok]).values)
-        fig, ax = plt.subplots(figsize=(8.5, 0.35 * len(laws) + 1.6))
+        fig = Figure(figsize=(8.5, 0.35 * len(laws) + 1.6))
+        ax = fig.subplots()
         ax.boxplot([r if r.size else [np.nan] for r in ratios], orientation="horizontal",
                    tick_labels=laws)
         ax.axvline(1.0, color="k", lw=0.8)
-        ax.set(xlabel=f"{o.metric} of the law / {o.metric} at a constant period = the law's "
-                      "mean (per held-out plant)",
-               title="Sampling laws at equal mean period (< 1: the law wins)")
+        ax.set(xlabel=f"{o.metric} of the law / {o.metric} of its twin (T_0 first, then "
+                      "constant, as many samples; per held-out plant)",
+               title="Sampling laws against their twins at equal computation "
+                     "(< 1: the law wins)")
         written.append(_save(fig, out / "equal_period.png"))
     return written
 
 
 def _save(fig, path: Path) -> Path:
-    import matplotlib.pyplot as plt
-
     fig.tight_layout()
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=100, format="png")
-    plt.close(fig)
     return path
