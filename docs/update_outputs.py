@@ -30,6 +30,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "docs"))
 from fingerprint import tag  # noqa: E402  (docs/fingerprint.py, beside this file)
+
 #: A block's opening comment ends with its fingerprints (docs/fingerprint.py), which
 #: are not part of the command.
 _TAG = r"(?: \[numerics [0-9a-f]{12}; source [0-9a-f]{12}\])?"
@@ -58,8 +59,10 @@ def pages() -> list[Path]:
 
 
 def markers(text: str) -> list[tuple[str, str, str]]:
-    """``(kind, command, block)`` of each marker of a page, in order (kind "output" or
-    "markdown")."""
+    """``(kind, command, block)`` of each marker of a page, in order.
+
+    ``kind`` is "output" or "markdown".
+    """
     return [("output", m[0], m[1]) if m[0] else ("markdown", m[2], m[3])
             for m in ANY.findall(text)]
 
