@@ -45,14 +45,46 @@ def readings_table(facts):
     return lines
 
 
+#: A reading's effect on a verdict, in the readings table.
+EFFECT = {"flips": "**flips the verdict**", "moves": "moves numbers, verdict kept",
+          "none": "changes nothing", "undecided": "no verdict (runs stop)"}
+
+
+def reading_table(c):
+    """A claim's open readings as a table, then their numbers in a collapsed block."""
+    rows = c.get("readings", [])
+    if not rows:
+        return []
+    lines = ["| reading | verdict under it | effect | parts whose verdict changes | runs "
+             "that end ok at the defaults, not under it |", "|---|---|---|---|---|"]
+    for r in rows:
+        flips = "; ".join(f"{w}: {a} -> {b}" for w, a, b in r["part_flips"]) or "none"
+        lines.append(f"| {cell(r['words'])} | {r['verdict']} | {EFFECT[r['effect']]} | "
+                     f"{cell(flips)} | {len(r['not_ok'])} of {r['runs']} |")
+    if c.get("reading_lines"):
+        lines += ["", '??? note "The numbers under each reading that changes them"', ""]
+        lines += [f"    - {x}" for x in c["reading_lines"]]
+    return lines + [""]
+
+
 def claim_lines(found):
-    """The claims with their parts, as Markdown."""
+    """The claims with their parts, and under each the readings that move it, as Markdown."""
     lines = []
     for c in found:
-        lines += [f"- **{c['claim']}** Verdict: **{c['verdict']}**. {c['numbers']}"]
+        numbers = c["numbers"]
+        summary = c.get("readings_summary", "")
+        if summary and numbers.startswith(summary):  # the table below says it
+            numbers = numbers[len(summary):].strip()
+        lines += [f"- **{c['claim']}** Verdict: **{c['verdict']}**. {numbers}"]
         lines += [f"  - {p['what']}: **{p['verdict']}**. {p['numbers']}" for p in c["parts"]]
-        lines += [f"  - {x}" for x in c.get("reading_lines", [])]  # under each open reading
         lines.append("")
+        rows = c.get("readings", [])
+        if rows:
+            flips = [r["words"] for r in rows if r["effect"] == "flips"]
+            lines += [(f"Of the {len(rows)} open readings re-run on this claim's runs, "
+                       + (f"{'; '.join(flips)} {'flips' if len(flips) == 1 else 'flip'} "
+                          "its verdict:" if flips else "none flips its verdict:")), ""]
+        lines += reading_table(c)
     return lines
 
 
