@@ -29,6 +29,7 @@ nav:
       - The step API in your own loop: tutorials/step-api.md
       - MuJoCo as the plant: tutorials/mujoco.md
       - Your own motions, exciting ones: tutorials/motions.md
+      - The controller live in the browser: tutorials/explore.md
   - Readings of the paper: readings.md
   - Design: design.md
   - Results: results.md

@@ -1,6 +1,6 @@
 """The ``adaptarm`` command line.
 
-Commands: reproduce, run, laws, animate, sweep, sweep-plot, scenarios, config show,
+Commands: reproduce, run, laws, animate, sweep, sweep-plot, explore, scenarios, config show,
 config params; ``adaptarm --version``.
 
 Exit status: 0 success; 2 invalid input (one line per problem naming the field, option
@@ -37,7 +37,7 @@ __all__ = ["COMMAND_MODULES", "DEFAULT_SCENARIO", "app", "load_config", "main",
            "parse_assignment"]
 
 #: Modules of ``adaptarm.cli`` that add commands, in the order ``--help`` lists them.
-COMMAND_MODULES = ("reproduce", "run", "sweep", "tune", "excite", "info")
+COMMAND_MODULES = ("reproduce", "run", "sweep", "tune", "excite", "explore", "info")
 
 
 @contextmanager

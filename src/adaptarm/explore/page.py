@@ -1,0 +1,354 @@
+"""The explorer's page (Panel): controls on the left, the live results on the right.
+
+One :class:`Explorer` a browser session. A control's change rebuilds the config from
+the one the page was started with and every control's value
+(:func:`adaptarm.explore.controls.apply_changes`); a config the schema refuses shows
+its messages beside the control they name and runs nothing; an accepted one goes to
+the session's :class:`~adaptarm.explore.runner.LatestRunner`, which runs
+:func:`adaptarm.simulate` off the page's thread. Only the latest result is drawn; the
+one before it stays, faded; "pin" keeps the current run, dotted, until unpinned.
+"""
+
+from __future__ import annotations
+
+import html
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+import panel as pn
+from bokeh.models import ColumnDataSource
+from bokeh.plotting import figure
+
+from adaptarm.explore.arm import ArmDrawing
+from adaptarm.explore.controls import (
+    TITLES,
+    Control,
+    Refused,
+    apply_changes,
+    control_specs,
+    parse_value,
+    placed,
+)
+from adaptarm.explore.plots import STYLE, RunPlots, figure_data
+from adaptarm.explore.saving import save_config, save_figures
+from adaptarm.explore.table import metrics_html
+
+__all__ = ["CSS", "Explorer"]
+
+CSS = """
+table.metrics {border-collapse: collapse; font-size: 13px; width: 100%;}
+table.metrics th, table.metrics td {padding: 2px 8px; border-bottom: 1px solid #e4e4e4;
+  text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap;}
+table.metrics th:first-child {text-align: left; font-weight: normal; color: #333;}
+table.metrics thead th {font-weight: 600; border-bottom: 2px solid #bbb;}
+td[data-run="prev"] {color: #999;}
+div[data-refusal] {color: #b00020; font-size: 12px; margin: -6px 0 4px 0;}
+.status {font-size: 13px;} .status.bad {color: #b00020;}
+.note {color: #555; font-size: 12px;}
+"""
+
+
+def _work(job):
+    """The worker's job: run a config, thin its record, compute its metrics."""
+    from adaptarm import simulate
+
+    result = simulate(job)
+    return result, figure_data(result), dict(result.metrics)
+
+
+class Explorer:
+    """The page of one session, for the config it starts from.
+
+    Parameters
+    ----------
+    cfg : Config
+        The starting config (a scenario's, a file's).
+    out : path
+        Folder the save buttons write into.
+    """
+
+    def __init__(self, cfg, out):
+        from adaptarm.build import build_robot
+        from adaptarm.explore.runner import LatestRunner
+
+        self.base, self.cfg, self.out = cfg, cfg, Path(out)
+        self.values: dict = {}
+        self.controls = control_specs(cfg)
+        self.results = {"now": None, "prev": None, "pin": None}
+        self.data = {"now": None, "prev": None, "pin": None}
+        self.metrics = {"now": None, "prev": None, "pin": None}
+        rob = build_robot(cfg.robot)
+        self.drawing = ArmDrawing(rob.arm)
+        self.plots = RunPlots(rob.n_joints, rob.unknown)
+        self.doc = pn.state.curdoc
+        self.runner = LatestRunner(_work, self._done)
+        self._build_widgets()
+        self._build_arm()
+        self.layout = self._layout()
+        self._submit(cfg)
+
+    # --- widgets -------------------------------------------------------------------
+    def _widget(self, c: Control):
+        name = f"{c.label} \u00b7 {c.bounds}" if c.bounds else c.label
+        common = dict(**_named(name), css_classes=[c.css], sizing_mode="stretch_width",
+                      description=c.help or None)
+        if c.kind == "choice":
+            w = pn.widgets.Select(options=list(c.options), value=c.value, **common)
+        elif c.kind == "multi":
+            w = pn.widgets.MultiChoice(options=list(c.options), value=list(c.value),
+                                       **common)
+        else:
+            w = pn.widgets.TextInput(value=_text(c.value), **common)
+        w.param.watch(partial(self._changed, c), "value")
+        return w
+
+    def _build_widgets(self) -> None:
+        self.widgets, self.refusals = {}, {}
+        for c in self.controls:
+            self.widgets[c.key] = self._widget(c)
+            self.refusals[c.key] = pn.pane.HTML("", css_classes=["refusal",
+                                                                  f"refusal-{c.css}"],
+                                                stylesheets=[CSS],
+                                                sizing_mode="stretch_width", visible=False)
+        self.status = pn.pane.HTML("", css_classes=["status-pane"], stylesheets=[CSS],
+                                   sizing_mode="stretch_width")
+        self.table = pn.pane.HTML(metrics_html(self.metrics), css_classes=["metrics-pane"],
+                                  stylesheets=[CSS],
+                                  sizing_mode="stretch_width")
+        self.pin = pn.widgets.Button(**_named("pin this run"), **_primary(),
+                                     css_classes=["pin"])
+        self.unpin = pn.widgets.Button(**_named("unpin"), css_classes=["unpin"], disabled=True)
+        self.folder = pn.widgets.TextInput(**_named("save into folder"), value=str(self.out),
+                                           sizing_mode="stretch_width")
+        self.save_cfg = pn.widgets.Button(**_named("save config"), css_classes=["save-config"])
+        self.save_figs = pn.widgets.Button(**_named("save figures"), css_classes=["save-figures"])
+        self.saved = pn.pane.HTML("", css_classes=["note", "saved"], stylesheets=[CSS],
+                                  sizing_mode="stretch_width")
+        self.pin.on_click(self._pin)
+        self.unpin.on_click(self._unpin)
+        self.save_cfg.on_click(self._save_config)
+        self.save_figs.on_click(self._save_figures)
+
+    def _build_arm(self) -> None:
+        end = float(self.cfg.simulation.duration)
+        self.clock = pn.widgets.FloatSlider(**_named("arm at t [s]"), start=0.0, end=end,
+                                            step=end / 500,
+                                            value=min(float(self.cfg.trajectory.t_f), end),
+                                            sizing_mode="stretch_width", css_classes=["clock"])
+        self.clock.param.watch(lambda _e: self._draw_arm(), "value")
+        fig = figure(title="the arm (faded: previous run; dotted: pinned)", height=330,
+                     width=330, match_aspect=True, tools="pan,wheel_zoom,reset",
+                     x_axis_label="[m]")
+        fig.toolbar.logo = None
+        self.arm_src = {r: ColumnDataSource({"x": [], "y": []}, name=f"arm-{r}")
+                        for r in (*STYLE, "ref")}
+        fig.line("x", "y", source=self.arm_src["ref"], line_color="gray", line_dash="dashed",
+                 line_width=2, legend_label="reference")
+        for role, (alpha, width, dash) in STYLE.items():
+            fig.line("x", "y", source=self.arm_src[role], line_color="#1f77b4",
+                     line_alpha=alpha, line_width=width * 2, line_dash=dash,
+                     **({"legend_label": "arm"} if role == "now" else {}))
+            fig.scatter("x", "y", source=self.arm_src[role], size=6, color="#1f77b4",
+                        alpha=alpha)
+        fig.legend.location = "bottom_right"
+        fig.legend.label_text_font_size = "8pt"
+        self.arm_fig = fig
+        self.arm_note = pn.pane.HTML(f'<span class="note">{html.escape(self.drawing.caption)}'
+                                     "</span>", sizing_mode="stretch_width")
+        self._ranged = False
+
+    def _layout(self):
+        cards = []
+        for section, title in TITLES.items():
+            items = []
+            for c in self.controls:
+                if c.section == section:
+                    items += [self.widgets[c.key], self.refusals[c.key]]
+            if items:
+                cards.append(pn.Card(*items, title=title, sizing_mode="stretch_width",
+                                     collapsed=section in ("robot", "simulation")))
+        side = pn.Column(*cards, pn.Row(self.pin, self.unpin), self.folder,
+                         pn.Row(self.save_cfg, self.save_figs), self.saved, width=340,
+                         scroll=True, styles={"max-height": "100vh", "position": "sticky",
+                                              "top": "0"})
+        self.time_panes = [pn.pane.Bokeh(None, sizing_mode="stretch_width")
+                           for _ in range(len(self.plots.figures))]
+        self._place_figures()
+        half = len(self.plots.columns()[0])
+        plots = pn.Row(pn.Column(*self.time_panes[:half], sizing_mode="stretch_width"),
+                       pn.Column(*self.time_panes[half:], sizing_mode="stretch_width"),
+                       sizing_mode="stretch_width")
+        header = pn.pane.HTML(
+            f"<h2 style='margin:4px 0'>adaptarm explore: {html.escape(self.base.name)}</h2>"
+            f"<div class='note'>{html.escape(self.base.description)}</div>",
+            sizing_mode="stretch_width")
+        top = pn.Row(pn.Column(header, self.status, self.table, sizing_mode="stretch_width"),
+                     pn.Column(pn.pane.Bokeh(self.arm_fig), self.clock, self.arm_note,
+                               width=350), sizing_mode="stretch_width")
+        main = pn.Column(top, pn.pane.HTML("<span class='note'>full colour: this run; "
+                                           "faded: the previous run; dotted: the pinned run. "
+                                           "Click a legend entry to hide its curve.</span>"),
+                         plots,
+                         sizing_mode="stretch_width")
+        return pn.Row(side, main, sizing_mode="stretch_width", stylesheets=[CSS])
+
+    def _place_figures(self) -> None:
+        left, right = self.plots.columns()
+        for pane, fig in zip(self.time_panes, left + right, strict=True):
+            pane.object = fig
+
+    # --- changes -------------------------------------------------------------------
+    def _changed(self, c: Control, event) -> None:
+        self.values[c.key] = parse_value(c, event.new)
+        for pane in self.refusals.values():
+            pane.object, pane.visible = "", False
+        found = apply_changes(self.base, self.values)
+        if isinstance(found, Refused):
+            self.runner.cancel()
+            for key, lines in placed(found.lines, list(self.widgets), c.key).items():
+                pane = self.refusals[key]
+                pane.object = (f'<div data-refusal="{html.escape(key)}">'
+                               + "<br>".join(html.escape(line) for line in lines) + "</div>")
+                pane.visible = True
+            self._say("refused by the config, nothing runs: " + "; ".join(found.lines),
+                      bad=True)
+            return
+        self._submit(found)
+
+    def _say(self, line: str, *, notes=(), bad: bool = False) -> None:
+        """The status line (red when ``bad``), each note on a line of its own."""
+        body = html.escape(line) + "".join(f"<br>note: {html.escape(n)}" for n in notes)
+        self.status.object = f'<div class="status{" bad" if bad else ""}">{body}</div>'
+
+    def _submit(self, cfg) -> None:
+        self.cfg = cfg
+        self._say("running ...")
+        self.runner.submit(cfg)
+
+    def _done(self, token, result, seconds) -> None:
+        """On the worker thread: hand the result to the page's thread."""
+        if self.doc is None:
+            return
+        self.doc.add_next_tick_callback(partial(self._show, token, result, seconds))
+
+    def _show(self, token, result, seconds) -> None:
+        if token != self.runner.latest:
+            return  # superseded while it waited
+        self._draw(token, result, seconds)
+
+    def _draw(self, token, result, seconds) -> None:
+        if isinstance(result, Exception):
+            self._say(f"the run failed: {result}", bad=True)
+            return
+        res, data, metrics = result
+        if tuple(res.param_names) != self.plots.params:
+            self._new_plots(res)
+        for key in ("results", "data", "metrics"):
+            d = getattr(self, key)
+            d["prev"] = d["now"]
+        self.results["now"], self.data["now"], self.metrics["now"] = res, data, metrics
+        self._say(f"run {token}: {metrics['status']}, {metrics['n_samples']} samples, "
+                  f"simulated in {seconds * 1e3:.0f} ms ({res.engine}); "
+                  f"{self.runner.dropped + self.runner.discarded} runs superseded so far",
+                  notes=res.warnings, bad=metrics["status"] != "ok")
+        self.table.object = metrics_html(self.metrics)  # the numbers first, then
+        with pn.io.hold(self.doc):  # the drawings: one message, one repaint
+            self.plots.push(data)
+            self.plots.show_truth(res)
+            self._draw_arm()
+
+    def _new_plots(self, res) -> None:
+        """New figures for a new set of estimates; the other runs' curves are dropped."""
+        self.plots = RunPlots(res.q.shape[1], tuple(res.param_names))
+        self._place_figures()
+        for role in ("prev", "pin", "now"):
+            self.results[role] = self.data[role] = self.metrics[role] = None
+        self.unpin.disabled = True
+
+    # --- the arm -------------------------------------------------------------------
+    def _draw_arm(self) -> None:
+        now = self.results["now"]
+        if now is None:
+            return
+        if not self._ranged:
+            idx = np.linspace(0, len(now.t) - 1, 40).astype(int)
+            (x0, x1), (y0, y1) = self.drawing.extent(np.concatenate([now.q[idx],
+                                                                     now.q_ref[idx]]))
+            self.arm_fig.x_range.start, self.arm_fig.x_range.end = x0, x1
+            self.arm_fig.y_range.start, self.arm_fig.y_range.end = y0, y1
+            self._ranged = True
+        t = float(self.clock.value)
+        self.clock.end = max(float(now.t[-1]), 1e-9)
+        for role in STYLE:
+            res = self.results[role]
+            self.arm_src[role].data = self._pose(res, "q", t) if res is not None else {
+                "x": [], "y": []}
+        self.arm_src["ref"].data = self._pose(now, "q_ref", t)
+
+    def _pose(self, res, name: str, t: float) -> dict:
+        k = int(np.clip(np.searchsorted(res.t, t, side="right") - 1, 0, len(res.t) - 1))
+        pts = self.drawing.points(getattr(res, name)[k])
+        return {"x": pts[:, 0].tolist(), "y": pts[:, 1].tolist()}
+
+    # --- buttons -------------------------------------------------------------------
+    def _pin(self, _event) -> None:
+        if self.results["now"] is None:
+            return
+        self.results["pin"], self.data["pin"] = self.results["now"], self.data["now"]
+        self.metrics["pin"] = self.metrics["now"]
+        self.plots.pin(self.data["pin"])
+        self.table.object = metrics_html(self.metrics)
+        self.unpin.disabled = False
+        self._draw_arm()
+
+    def _unpin(self, _event) -> None:
+        self.results["pin"] = self.data["pin"] = self.metrics["pin"] = None
+        self.plots.pin(None)
+        self.table.object = metrics_html(self.metrics)
+        self.unpin.disabled = True
+        self._draw_arm()
+
+    def _save_config(self, _event) -> None:
+        try:
+            path = save_config(self.cfg, self.folder.value)
+        except OSError as exc:
+            self.saved.object = f"not saved: {html.escape(str(exc))}"
+            return
+        self.saved.object = (f"wrote {html.escape(str(path))}; <code>adaptarm run "
+                             f"{html.escape(str(path))}</code> reruns it")
+
+    def _save_figures(self, _event) -> None:
+        res = self.results["now"]
+        if res is None or res.config != self.cfg.resolved():
+            self.saved.object = "no figures: the current config has not run yet"
+            return
+        try:
+            paths = save_figures(res, self.folder.value)
+        except OSError as exc:
+            self.saved.object = f"not saved: {html.escape(str(exc))}"
+            return
+        self.saved.object = (f"wrote {len(paths)} figures into "
+                             f"{html.escape(str(paths[0].parent))}")
+
+    def close(self) -> None:
+        """Stop the session's worker."""
+        self.runner.close()
+
+
+def _named(text: str) -> dict:
+    """A widget's caption: Panel's ``label`` where it has one (``name`` is deprecated)."""
+    return {"label" if "label" in pn.widgets.TextInput.param else "name": text}
+
+
+def _primary() -> dict:
+    """A button's primary look: Panel's ``color`` where it has it (``button_type`` old)."""
+    return {"color" if "color" in pn.widgets.Button.param else "button_type": "primary"}
+
+
+def _text(value) -> str:
+    """A number as its control shows it: as short as it reads back exactly."""
+    if isinstance(value, float):
+        text = f"{value:.12g}"
+        return text if float(text) == value else repr(value)
+    return str(value)

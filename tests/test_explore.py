@@ -1,0 +1,431 @@
+"""adaptarm explore: controls from the schema, changes, refusals, saving; the page in Chromium."""
+
+import json
+import os
+import re
+import shutil
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import threading
+import time
+import urllib.request
+
+import numpy as np
+import pytest
+
+import adaptarm
+from adaptarm.config import Config, readable_errors
+from adaptarm.explore.controls import (
+    Refused,
+    apply_changes,
+    bounds_text,
+    control_specs,
+    field_info,
+    parse_value,
+    placed,
+    unit_of,
+)
+from adaptarm.explore.runner import LatestRunner, envelope_index
+from adaptarm.explore.saving import save_config
+from adaptarm.explore.table import keys_of, metrics_html, shown
+
+# --- the pure parts (everyday set) -------------------------------------------------
+
+
+def _by_key(cfg):
+    return {c.key: c for c in control_specs(cfg)}
+
+
+def test_controls_come_from_the_schema():
+    cfg = adaptarm.load_scenario("paper-5.1")
+    ctl = _by_key(cfg)
+    c0, lam, law = ctl["estimator.c0"], ctl["estimator.lam"], ctl["sampling.law"]
+    assert c0.kind == "number" and c0.value == cfg.estimator.c0
+    assert c0.help == field_info("estimator", "c0").description
+    assert lam.bounds == "in (0, 1]" and c0.bounds == "> 0"
+    assert ctl["supervisor.n1"].kind == "integer" and ctl["supervisor.n1"].bounds == "in [0, 100]"
+    assert law.kind == "choice" and "law1" in law.options and law.unit == ""
+    assert ctl["sampling.t0"].unit == "s" and ctl["sampling.t0"].label == "t0 [s]"
+    assert ctl["controller.kp"].unit == "1/s^2" and ctl["controller.kp"].value == 100.0
+    assert [ctl[f"trajectory.goal_deg.{j}"].value for j in range(3)] == cfg.trajectory.goal_deg
+    assert ctl["robot.unknown"].value == ["m1", "m23", "Izz", "v1"]
+    assert ctl["robot.true_values.v1"].unit == "N m s/rad"
+    for key in ("supervisor.rule", "supervisor.c_min", "sampling.t_min", "sampling.t_max",
+                "sampling.c", "estimator.gamma", "trajectory.t_f", "robot.true_values.k3"):
+        assert key in ctl
+    assert not any(k.startswith("robot.events") for k in ctl)  # no event in 5.1
+
+
+def test_payload_event_and_urdf_arm_controls():
+    ctl = _by_key(adaptarm.load_scenario("paper-5.2-payload"))
+    assert ctl["robot.events.0.time"].value == 0.25
+    mass = ctl["robot.events.0.true_values.m_payload"]
+    assert mass.value == 0.5 and mass.unit == "kg"
+    ur5 = _by_key(adaptarm.load_scenario("ur5-payload"))
+    assert len([k for k in ur5 if k.startswith("trajectory.goal_deg.")]) == 6
+    assert ur5["robot.events.0.true_values.tool_mass"].value == 1.5
+
+
+def test_units_and_bounds_read_from_descriptions():
+    assert unit_of("Nominal period T_0 [s], in [1e-6, 1].") == "s"
+    assert unit_of("delta of [lambda_min, lambda_max] = [delta, 1 - delta]") == ""
+    assert bounds_text(field_info("estimator", "gamma")) == "in (0, 2)"
+    assert bounds_text(field_info("sampling", "t0")) == "in [1e-06, 1]"
+    assert bounds_text(field_info("supervisor", "rule")) == ""
+
+
+def test_parse_value():
+    ctl = _by_key(adaptarm.load_scenario("paper-5.1"))
+    assert parse_value(ctl["estimator.c0"], " 1e6 ") == 1e6
+    assert parse_value(ctl["supervisor.n1"], "4") == 4 and isinstance(
+        parse_value(ctl["supervisor.n1"], "4"), int)
+    assert parse_value(ctl["estimator.c0"], "abc") == "abc"  # the config says why not
+    assert parse_value(ctl["sampling.law"], "law2") == "law2"
+
+
+def test_changes_map_onto_the_config():
+    base = adaptarm.load_scenario("paper-5.1")
+    cfg = apply_changes(base, {"estimator.c0": 1e6, "trajectory.goal_deg.1": -40.0,
+                               "controller.kp": 150.0, "robot.true_values.v2": 0.7})
+    assert cfg == base.with_changes({"estimator.c0": 1e6, "trajectory.goal_deg":
+                                     [10.0, -40.0, -20.0], "controller.kp": 150.0,
+                                     "robot.true_values.v2": 0.7})
+    assert apply_changes(base, {}) is base
+
+
+def test_unknowns_change_with_their_initial_estimates():
+    base = adaptarm.load_scenario("paper-5.1")
+    cfg = apply_changes(base, {"robot.unknown": ["m1", "Izz", "m_payload"]})
+    assert cfg.robot.unknown == ["m1", "Izz", "m_payload"]
+    # m1 and Izz keep the scenario's initial estimates; m_payload starts derived
+    derived = base.with_changes({"robot.unknown": ["m_payload"], "estimator.p0": None})
+    assert cfg.estimator.p0 == [10.0, 1.0, derived.resolved().estimator.p0[0]]
+
+
+def test_a_refused_value_gives_the_configs_message():
+    base = adaptarm.load_scenario("paper-5.1")
+    found = apply_changes(base, {"estimator.c0": -1.0})
+    assert isinstance(found, Refused)
+    with pytest.raises(ValueError) as exc:
+        base.with_changes({"estimator.c0": -1.0})
+    assert list(found.lines) == readable_errors(exc.value)
+    assert found.lines[0].startswith("estimator.c0: ")
+    keys = list(_by_key(base))
+    assert placed(found.lines, keys, "estimator.lam") == {"estimator.c0": list(found.lines)}
+    # a message on a whole table goes beside the control changed in it
+    bad = apply_changes(base, {"robot.true_values.v2": -1.0})
+    assert isinstance(bad, Refused)
+    assert list(placed(bad.lines, keys, "robot.true_values.v2")) == ["robot.true_values.v2"]
+    text = apply_changes(base, {"estimator.c0": "abc"})
+    assert isinstance(text, Refused) and "valid number" in text.lines[0]
+
+
+def test_saved_toml_round_trips(tmp_path):
+    base = adaptarm.load_scenario("paper-5.2-payload")
+    cfg = apply_changes(base, {"estimator.c0": 2e6, "robot.events.0.time": 0.3,
+                               "robot.events.0.true_values.m_payload": 0.8})
+    path = save_config(cfg, tmp_path / "out")
+    assert path.name == "explore.toml"
+    back = Config.from_file(path)
+    assert back == cfg
+    assert back.robot.events[0].time == 0.3
+
+
+def test_saved_toml_reruns_to_the_same_metrics(tmp_path):
+    cfg = apply_changes(adaptarm.load_scenario("paper-5.1"), {"estimator.c0": 1e5,
+                                                               "supervisor.n1": 4})
+    path = save_config(cfg, tmp_path)
+    r = subprocess.run([sys.executable, "-m", "adaptarm", "run", str(path), "--out",
+                        str(tmp_path / "run")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    ran = json.loads((tmp_path / "run" / "metrics.json").read_text())
+    want = adaptarm.simulate(cfg).metrics
+    for key in keys_of(want):  # a deterministic run: the very same numbers
+        assert ran[key] == want[key], key
+
+
+def test_envelope_keeps_extremes_and_bounds_the_points():
+    k = 100_000
+    y = np.sin(np.linspace(0, 20, k))
+    y[12345] = 50.0  # a spike
+    z = np.cos(np.linspace(0, 7, k))
+    z[777] = -9.0
+    idx = envelope_index(np.column_stack([y, z]), 2000)
+    assert len(idx) <= 2002 and np.all(np.diff(idx) > 0)
+    assert {0, k - 1, 12345, 777} <= set(idx.tolist())
+    assert np.array_equal(envelope_index(y[:500], 2000), np.arange(500))
+
+
+def test_latest_runner_drops_the_superseded():
+    gate = threading.Event()
+    seen = []
+
+    def work(job):
+        if job == 1:
+            gate.wait(5)
+        return job * 10
+
+    runner = LatestRunner(work, lambda token, result, s: seen.append((token, result)))
+    runner.submit(1)       # starts, blocks
+    time.sleep(0.05)
+    runner.submit(2)       # replaced before it starts
+    runner.submit(3)
+    gate.set()
+    assert runner.wait_idle()
+    assert seen == [(3, 30)]   # job 1's result came after 2 and 3 were asked: dropped
+    assert runner.dropped == 1 and runner.discarded == 1
+    runner.cancel()
+    runner.close()
+
+
+def test_metrics_table_cells():
+    m = adaptarm.simulate(adaptarm.load_scenario("paper-5.2-payload")).metrics
+    page = metrics_html({"now": m, "prev": None, "pin": m})
+    assert f'data-key="ise" data-run="now">{shown(m["ise"])}<' in page
+    assert 'data-run="pin"' in page and 'data-run="prev"' not in page
+    assert "final estimate m_payload [kg]" in page
+
+
+# --- the page in a real browser (slow) ------------------------------------------------
+
+DEEP = """
+window.__deep = (sel) => {
+  const walk = (root) => {
+    const hit = root.querySelector(sel);
+    if (hit) return hit;
+    for (const el of root.querySelectorAll('*')) {
+      if (el.shadowRoot) { const f = walk(el.shadowRoot); if (f) return f; }
+    }
+    return null;
+  };
+  return walk(document);
+};
+"""
+
+# Type a value into a control, send its change, and time until a metrics cell changes
+# (the numbers), then until a figure's data changed and the next two frames were painted
+# (the drawings); null where that did not come within the time allowed.
+CHANGE = """async ([css, text, cell, wait]) => {
+  const host = window.__deep('.' + css);
+  const input = host.shadowRoot ? host.shadowRoot.querySelector('input') : host;
+  const old = window.__deep(cell);
+  const before = old ? old.textContent : null;
+  const doc = Bokeh.documents[0];
+  const data = () => ['a-errors', 'b-errors'].map(n => doc.get_model_by_name(n).data);
+  const was = data();
+  const frame = () => new Promise(r => requestAnimationFrame(r));
+  input.value = text;
+  const t0 = performance.now();
+  input.dispatchEvent(new Event('change', {bubbles: true}));
+  let numbers = null, drawn = null;
+  while (performance.now() - t0 < (wait || 30000) && (numbers === null || drawn === null)) {
+    await frame();
+    const now = window.__deep(cell);
+    if (numbers === null && now && now.textContent !== before) numbers = performance.now() - t0;
+    if (drawn === null && data().some((d, i) => d !== was[i])) {
+      await frame(); await frame();
+      drawn = performance.now() - t0;
+    }
+  }
+  return [numbers, window.__deep(cell) ? window.__deep(cell).textContent : null, drawn];
+}"""
+
+TEXT = "(sel) => { const e = window.__deep(sel); return e ? e.textContent : null; }"
+SOURCE = "(name) => Array.from(Bokeh.documents[0].get_model_by_name(name).data['y0'] || [])"
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def _start(args, tmp_path):
+    port = _free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "adaptarm", "explore", *args, "--port",
+                             str(port), "--no-browser", "--out", str(tmp_path / "saved")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    end = time.monotonic() + 120
+    while time.monotonic() < end:
+        line = proc.stdout.readline()
+        if f"http://localhost:{port}/" in line:
+            return proc, f"http://localhost:{port}/"
+        if proc.poll() is not None:
+            break
+    proc.kill()
+    pytest.fail(f"adaptarm explore did not start: {proc.stderr.read()}")
+
+
+def _stop(proc):
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err
+    assert "Traceback" not in err and "Traceback" not in out, err
+
+
+def _metrics_cells(page, cfg):
+    want = adaptarm.simulate(cfg).metrics
+    return {k: page.evaluate(TEXT, f'td[data-key="{k}"][data-run="now"]')
+            for k in keys_of(want)}, {k: shown(want[k]) for k in keys_of(want)}
+
+
+def _latencies(page, css, values, cell):
+    """Milliseconds from each change of a control to the new numbers, and to the drawings.
+
+    Each change waits for the page to be idle (1 s after the one before).
+    """
+    numbers, drawn = [], []
+    for v in values:
+        page.wait_for_timeout(1000)
+        ms, _, paint = page.evaluate(CHANGE, [css, v, cell, 30000])
+        assert ms is not None and paint is not None, f"no new run shown after {css} = {v}"
+        numbers.append(ms)
+        drawn.append(paint)
+    return numbers, drawn
+
+
+@pytest.fixture
+def browser():
+    exe = next((p for p in map(shutil.which, ("chromium", "chromium-browser")) if p), None)
+    if exe is None:
+        pytest.skip("Chromium is not installed here (apt-get install chromium); the "
+                    "explorer page is not checked")
+    sync = pytest.importorskip("playwright.sync_api", reason="playwright not installed")
+    with sync.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=exe, args=[
+            "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+            "--disable-component-update", "--disable-sync", "--no-first-run"])
+        yield b
+        b.close()
+
+
+def _open(browser, url):
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    asked = []
+    page.on("request", lambda r: asked.append(r.url))
+    page.add_init_script(DEEP)
+    page.goto(url)
+    page.wait_for_function("() => window.__deep && window.__deep("
+                           "'td[data-key=\"ise\"][data-run=\"now\"]') !== null",
+                           timeout=60000)
+    return page, asked
+
+
+CELL = 'td[data-key="ise"][data-run="now"]'
+
+
+@pytest.mark.slow
+@pytest.mark.serial
+def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
+    """Offline, live, equal to adaptarm.simulate; a refused value shows the config's line."""
+    base = adaptarm.load_scenario("paper-5.1-unsupervised")  # c_k = c0: c0 matters
+    proc, url = _start(["--scenario", "paper-5.1-unsupervised"], tmp_path)
+    try:
+        page, asked = _open(browser, url)
+        got, want = _metrics_cells(page, base)
+        assert got == want
+        before = page.evaluate(SOURCE, "a-errors")  # the first run's slot
+        assert before and not page.evaluate(SOURCE, "b-errors")
+        ms, text, _ = page.evaluate(CHANGE, ["ctl-estimator-c0", "100000", CELL, 0])
+        assert ms is not None, "the metrics did not change"
+        cfg = base.with_changes({"estimator.c0": 1e5})
+        page.wait_for_timeout(300)
+        got, want = _metrics_cells(page, cfg)
+        assert got == want and text == want["ise"]
+        # the new run in the other slot, drawn in full; the first one kept, faded
+        after = page.evaluate(SOURCE, "b-errors")
+        assert after and after != before and page.evaluate(SOURCE, "a-errors") == before
+        # the previous run in its column
+        assert page.evaluate(TEXT, 'td[data-key="ise"][data-run="prev"]') == shown(
+            adaptarm.simulate(base).metrics["ise"])
+        # a value the config refuses: its message beside the control, nothing runs
+        page.evaluate(CHANGE, ["ctl-estimator-c0", "-1", CELL, 1500])
+        line = readable_errors(_refusal(base, {"estimator.c0": -1.0}))[0]
+        assert page.evaluate(TEXT, 'div[data-refusal="estimator.c0"]') == line
+        assert page.evaluate(TEXT, CELL) == want["ise"]
+        # save config: the TOML of what is shown (c0 back to a valid value first)
+        page.evaluate(CHANGE, ["ctl-estimator-c0", "200000", CELL, 0])
+        page.evaluate("() => window.__deep('.save-config').shadowRoot"
+                      ".querySelector('button').click()")
+        saved = tmp_path / "saved" / "explore.toml"
+        for _ in range(100):
+            if saved.exists():
+                break
+            time.sleep(0.05)
+        assert Config.from_file(saved) == base.with_changes({"estimator.c0": 2e5})
+        here = url.rstrip("/")
+        offsite = [u for u in asked if not u.startswith((here, "blob:" + here, "data:"))]
+        assert not offsite, offsite  # every script, style and font from this server
+        with urllib.request.urlopen(url, timeout=30) as r:
+            served = r.read().decode()
+        links = re.findall(r"https?://[^\s\"'<>)]+", served)
+        assert not [u for u in links if not u.startswith(here)], links  # no CDN named
+        paper = _latencies(page, "ctl-estimator-c0",
+                           ["300000", "400000", "500000", "600000", "700000"], CELL)
+        page.close()
+    finally:
+        _stop(proc)
+    proc, url = _start(["--scenario", "ur5-payload"], tmp_path)
+    try:
+        page, _ = _open(browser, url)
+        # lambda_k supervised: c_k comes from the trace rule, c0 changes nothing here
+        ur5 = _latencies(page, "ctl-controller-kp", ["300", "350", "450", "500", "420"],
+                         CELL)
+        got, want = _metrics_cells(page, adaptarm.load_scenario("ur5-payload").with_changes(
+            {"controller.kp": 420.0}))
+        assert got == want
+        page.close()
+    finally:
+        _stop(proc)
+    with capsys.disabled():
+        for name, (numbers, drawn), target in (("paper-5.1-unsupervised (1 s)", paper, 150),
+                                               ("ur5-payload (2.5 s)", ur5, 500)):
+            print(f"\nexplore latency, {name}, {len(numbers)} changes: to the new metrics "
+                  f"median {statistics.median(numbers):.0f} ms (max {max(numbers):.0f}), to "
+                  f"the plots drawn median {statistics.median(drawn):.0f} ms (max "
+                  f"{max(drawn):.0f}); target {target} ms")
+
+
+def _refusal(base, changes):
+    try:
+        base.with_changes(changes)
+    except ValueError as exc:
+        return exc
+    raise AssertionError("not refused")
+
+
+def test_page_logic_without_a_browser(tmp_path):
+    """The page's objects: a change runs, a new set of unknowns gets new figures, pin, save."""
+    pytest.importorskip("panel")
+    from adaptarm.explore.page import Explorer, _work
+
+    base = adaptarm.load_scenario("paper-5.1-unsupervised")
+    ex = Explorer(base, tmp_path)
+    try:
+        ex._show(ex.runner.latest, _work(base), 0.0)
+        assert ex.plots.current == "a" and len(ex.plots.sources[("a", "errors")].data["t"])
+        ex.widgets["estimator.c0"].value = "1e5"          # the watcher submits it
+        assert ex.cfg == base.with_changes({"estimator.c0": 1e5})
+        ex._show(ex.runner.latest, _work(ex.cfg), 0.0)
+        assert ex.plots.current == "b" and ex.metrics["prev"]["ise"] != ex.metrics["now"]["ise"]
+        ex.pin.clicks += 1
+        assert ex.metrics["pin"] is ex.metrics["now"] and not ex.unpin.disabled
+        ex.widgets["estimator.c0"].value = "-1"           # refused: nothing submitted
+        assert ex.refusals["estimator.c0"].visible and ex.cfg.estimator.c0 == 1e5
+        ex.widgets["estimator.c0"].value = "1e5"
+        assert not ex.refusals["estimator.c0"].visible
+        ex.widgets["robot.unknown"].value = ["m1", "m23"]
+        ex._show(ex.runner.latest, _work(ex.cfg), 0.0)
+        assert ex.plots.params == ("m1", "m23") and ex.metrics["pin"] is None
+        assert ex.time_panes[3].object is ex.plots.figures["estimates"]
+        ex.save_cfg.clicks += 1
+        assert Config.from_file(tmp_path / "explore.toml") == ex.cfg
+        ex.save_figs.clicks += 1
+        assert sorted(p.name for p in (tmp_path / "figures").iterdir()) == [
+            "angles.png", "errors.png", "estimates.png", "supervisor.png", "torques.png"]
+    finally:
+        ex.close()
