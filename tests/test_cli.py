@@ -120,7 +120,7 @@ def test_laws_command(tmp_path):
     assert r.returncode == 0, r.stderr
     for law in ("constant", "eq14", "law1", "law2", "law3", "law4", "law5", "law6"):
         assert law in r.stdout
-    assert "at T_min" in r.stdout
+    assert "T_min" in r.stdout and "T_max" in r.stdout  # the headers "at T_min" may wrap
     import pandas as pd
 
     df = pd.read_csv(csv)
