@@ -35,10 +35,11 @@ def test_every_page_with_markers_is_found():
             "docs/tutorials/mujoco.md"} <= found
 
 
-#: Pages whose commands take minutes (docs/results.md's studies): their staleness is the
-#: everyday set's to notice (tests/test_docs_fresh.py: fingerprints of the numerics and
-#: of each command's scripts), and ``python docs/update_outputs.py PAGE`` rewrites them.
-BY_FINGERPRINT = {"docs/results.md"}
+#: Pages whose commands take minutes (docs/results.md's studies, the motions tutorial's
+#: two excitation designs): their staleness is the everyday set's to notice
+#: (tests/test_docs_fresh.py: fingerprints of the numerics and of each command's
+#: scripts), and ``python docs/update_outputs.py PAGE`` rewrites them.
+BY_FINGERPRINT = {"docs/results.md", "docs/tutorials/motions.md"}
 
 
 @pytest.mark.slow
