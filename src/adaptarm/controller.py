@@ -19,10 +19,11 @@ Example::
 from __future__ import annotations
 
 import numpy as np
+from numba.typed import List
 
 from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import STATUS_MESSAGES, Fault, Status
-from adaptarm.jit import kernel
+from adaptarm.jit import inline_kernel, kernel
 from adaptarm.plants import compiles
 from adaptarm.structures import SCALARS, make_scratch, records
 
@@ -67,6 +68,29 @@ def _step(model, ctl, s, t, q, qd, qdd, reading, out_rows, tau):
 
 
 _compiled_step = kernel(_step)
+_inlined_step = inline_kernel(_step)
+
+
+def _box(model, data, scratch, rows):
+    """The controller's structures held on the compiled side: a one-item typed list.
+
+    Entering compiled code with the structures themselves types and unboxes every array
+    of them, each call (tens of microseconds); a typed list is one pointer to unbox.
+    The list holds the same buffers: what a step writes, the Python side reads.
+    """
+    box = List()
+    box.append((model, data, scratch, rows))
+    return box
+
+
+def _boxed_step(box, t, q, qd, qdd, reading, tau):
+    """:func:`_step` on the structures of a :func:`_box` (the compiled step's entry)."""
+    model, data, scratch, rows = box[0]
+    return _inlined_step(model, data, scratch, t, q, qd, qdd, reading, rows, tau)
+
+
+_compiled_box = kernel(_box)
+_compiled_boxed_step = kernel(_boxed_step)
 
 
 class Controller:
@@ -109,7 +133,7 @@ class Controller:
                                      a_unknown.shape[1])
         self._out = records(SCALARS)
         self.compiled = self.config.simulation.engine != "python" and compiles(model.plant)
-        self._step_fn = _compiled_step if self.compiled else _step
+        self._box = None  # built by the first step, or by warm_up()
         self._t_last = -np.inf
         self._started = False  # a step was taken since reset()
         self._shape = (self.n_joints,)
@@ -134,9 +158,20 @@ class Controller:
         scratch = make_scratch(self._model.plant, self.n_joints, a_unknown.shape[0],
                                a_unknown.shape[1])
         reading = np.zeros(self.n_joints)
-        self._step_fn(self._model, data, scratch, 0.0, reading, reading, reading, 2,
-                      records(SCALARS), np.empty(self.n_joints))
+        if self.compiled:
+            _compiled_boxed_step(_compiled_box(self._model, data, scratch, records(SCALARS)),
+                                 0.0, reading, reading, reading, 2, np.empty(self.n_joints))
+            self._boxed()
+        else:
+            _step(self._model, data, scratch, 0.0, reading, reading, reading, 2,
+                  records(SCALARS), np.empty(self.n_joints))
         return time.perf_counter() - start
+
+    def _boxed(self):
+        """The structures as the compiled step takes them (:func:`_box`), made once."""
+        if self._box is None:
+            self._box = _compiled_box(self._model, self._data, self._scratch, self._out)
+        return self._box
 
     def _vector(self, name, value):
         if type(value) is np.ndarray and value.dtype == np.float64 and \
@@ -205,8 +240,12 @@ class Controller:
                              f"({self.n_joints},)")
         self._t_last = t
         self._started = True
-        period = self._step_fn(self._model, self._data, self._scratch, t, q, qd, qdd,
-                               reading, self._out, out)
+        if self.compiled:
+            box = self._box if self._box is not None else self._boxed()
+            period = _compiled_boxed_step(box, t, q, qd, qdd, reading, out)
+        else:
+            period = _step(self._model, self._data, self._scratch, t, q, qd, qdd, reading,
+                           self._out, out)
         return out, period
 
     @property
