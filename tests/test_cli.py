@@ -136,3 +136,24 @@ def test_run_too_large_for_the_machine_is_an_error_not_a_traceback(tmp_path):
     assert r.returncode == 2, r.stderr
     assert "error:" in r.stderr and "simulation.duration" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_run_says_when_a_background_build_outlives_it(tmp_path, monkeypatch, capsys):
+    """A run that found the compiled loop building says, at its end, that the detached
+    build goes on after it (and how to build in the foreground); one that found it built
+    says nothing of it."""
+    import adaptarm
+    from adaptarm import engine
+    from adaptarm.cli import run as run_cli
+
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.02})
+    building = engine.Plan(engine.run_loop, "python", True, False)
+    monkeypatch.setattr(engine, "plan_for", lambda config: building)
+    run_cli._run_into(cfg, tmp_path / "a", plots=False)
+    err = capsys.readouterr().err
+    assert "goes on in the background after this command" in err
+    assert "ADAPTARM_BACKGROUND_COMPILE=0" in err
+    built = engine.Plan(engine.compiled_loop, "compiled", False, False)
+    monkeypatch.setattr(engine, "plan_for", lambda config: built)
+    run_cli._run_into(cfg, tmp_path / "b", plots=False)
+    assert "in the background" not in capsys.readouterr().err

@@ -29,8 +29,11 @@ UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
          "compile_time_s": "s", "plant_error_max": "of tol."}
 
 
-def announce_engine(cfg) -> None:
-    """Say, before a run, if the compiled loop is not built yet and what happens instead."""
+def announce_engine(cfg):
+    """Say, before a run, if the compiled loop is not built yet and what happens instead.
+
+    Returns the plan (:func:`adaptarm.engine.plan_for`).
+    """
     from adaptarm.engine import plan_for
     from adaptarm.precompile import typical_seconds
 
@@ -43,6 +46,18 @@ def announce_engine(cfg) -> None:
     elif how.compiles_here:
         say(f"compiling the loop once for this robot (about {seconds} s on 2 cores; "
             "cached for later runs)", stderr=True)
+    return how
+
+
+def announce_build_left(cfg, how) -> None:
+    """Say, after a run, if the background build it found or started is still going."""
+    from adaptarm.engine import plan_for
+
+    if how is not None and how.building and plan_for(cfg).building:
+        say("the compiled loop's build goes on in the background after this command: a "
+            "detached process that exits once it has written Numba's cache, which the "
+            "next run loads (ADAPTARM_BACKGROUND_COMPILE=0 builds it in the foreground "
+            "instead)", stderr=True)
 
 
 def run(
@@ -80,8 +95,9 @@ def _run_into(cfg, out: Path, plots: bool) -> None:
     import adaptarm
     from adaptarm.fileio import save_figures
 
+    how = None
     with refusals("config"):
-        announce_engine(cfg)
+        how = announce_engine(cfg)
     with progress_bar(cfg.name, cfg.simulation.duration) as update, refusals("config"):
         result = adaptarm.simulate(cfg, progress=update)
     try:
@@ -108,6 +124,8 @@ def _run_into(cfg, out: Path, plots: bool) -> None:
     if refused is not None:
         fail([refused], code=3 if result.status != "ok" else 2)
     say(f"wrote {out / 'run.nc'}, {out / 'metrics.json'}{plotted}")
+    with refusals("config"):
+        announce_build_left(cfg, how)
     if result.status != "ok":
         raise typer.Exit(code=3)
 
