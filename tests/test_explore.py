@@ -245,6 +245,7 @@ def _free_port():
 
 def _start(args, tmp_path):
     port = _free_port()
+    _start.began = time.monotonic()  # for the start-up's figure: command to first metrics
     proc = subprocess.Popen([sys.executable, "-m", "adaptarm", "explore", *args, "--port",
                              str(port), "--no-browser", "--out", str(tmp_path / "saved")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -326,6 +327,7 @@ def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
     proc, url = _start(["--scenario", "paper-5.1-unsupervised"], tmp_path)
     try:
         page, asked = _open(browser, url)
+        startup = time.monotonic() - _start.began
         got, want = _metrics_cells(page, base)
         assert got == want
         before = page.evaluate(SOURCE, "a-errors")  # the first run's slot
@@ -388,6 +390,8 @@ def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
                   f"median {statistics.median(numbers):.0f} ms (max {max(numbers):.0f}), to "
                   f"the plots drawn median {statistics.median(drawn):.0f} ms (max "
                   f"{max(drawn):.0f}); target {target} ms")
+        print(f"explore start-up, paper-5.1-unsupervised: from the command to the first "
+              f"metrics in the page {startup:.1f} s (warm cache; target 5 s)")
 
 
 def _refusal(base, changes):
