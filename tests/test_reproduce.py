@@ -108,6 +108,13 @@ def test_report_references_every_figure_readings_and_no_shared_folder(out):
     plant = plant_words(adaptarm.load_scenario("paper-5.2").simulation)
     assert "error-controlled" in plant and htmllib.escape(plant) in page
     assert "RK4 plant" not in page
+    # the Craig grid rows that equal computed torque on P_hat_0 say why, with their runs
+    df = pd.read_csv(out / "metrics.csv").set_index("run")
+    same = [r for r in ("5.1-craig-gamma-100000", "5.2-craig-gamma-100000")
+            if df.loc[r, "status"] == "ok" and df.loc[r, "ise [rad^2 s]"] ==
+            df.loc[r.split("-")[0] + "-ct-initial", "ise [rad^2 s]"]]
+    for rid in same:
+        assert rid in page.split("Why some Craig grid rows equal")[1], rid
 
 
 def test_report_verdicts_follow_from_the_runs(out, facts):

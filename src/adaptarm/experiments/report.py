@@ -183,6 +183,7 @@ def render(res, s, figures: dict, out: Path, *, animation: Path | None = None,
     import jinja2
 
     from adaptarm import __version__
+    from adaptarm.experiments.equal_effort import frozen_estimates, frozen_note
     from adaptarm.experiments.notes import figure_notes
     from adaptarm.experiments.verdicts import PEAK_NOISE, claims, noise_band
 
@@ -205,7 +206,7 @@ def render(res, s, figures: dict, out: Path, *, animation: Path | None = None,
         peak_noise=PEAK_NOISE, grid_noise=grid_noise(s),
         run_headers=["run", "experiment", "controller / variant",
                      *[f"{h} [{u}]" for _, h, u in METRICS], "samples", "status"],
-        run_rows=rows)
+        run_rows=rows, frozen_note=frozen_note(frozen_estimates(res, s), s))
 
 
 def write_html(res, s, figures: dict, out, **kw) -> Path:
