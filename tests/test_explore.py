@@ -368,6 +368,15 @@ def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
         assert not [u for u in links if not u.startswith(here)], links  # no CDN named
         paper = _latencies(page, "ctl-estimator-c0",
                            ["300000", "400000", "500000", "600000", "700000"], CELL)
+        # the hidden tabs' figures reach the browser when their tab is opened, with the
+        # latest run's data (the timings above: only the shown tab's figures painted)
+        assert page.evaluate("() => Bokeh.documents[0].get_model_by_name('a-lam')") is None
+        page.evaluate("() => Array.from(window.__deep('.plot-tabs').shadowRoot"
+                      ".querySelectorAll('.bk-tab')).find(e => e.textContent.includes("
+                      "'lambda_k')).click()")
+        page.wait_for_function("() => { const m = Bokeh.documents[0].get_model_by_name("
+                               "'b-lam'); return m !== null && m.data.y0.length > 0; }",
+                               timeout=30000)
         page.close()
     finally:
         _stop(proc)
@@ -404,7 +413,7 @@ def _refusal(base, changes):
 
 def test_page_logic_without_a_browser(tmp_path):
     """The page's objects: a change runs, a new set of unknowns gets new figures, pin, save."""
-    pytest.importorskip("panel")
+    pn = pytest.importorskip("panel")
     from adaptarm.explore.page import Explorer, _work
 
     base = adaptarm.load_scenario("paper-5.1-unsupervised")
@@ -426,6 +435,9 @@ def test_page_logic_without_a_browser(tmp_path):
         ex._show(ex.runner.latest, _work(ex.cfg), 0.0)
         assert ex.plots.params == ("m1", "m23") and ex.metrics["pin"] is None
         assert ex.time_panes[3].object is ex.plots.figures["estimates"]
+        assert ex.tabs.dynamic and ex.tabs.active == 0  # angles and errors shown first
+        assert [p.object for p in ex.tabs[0].select(pn.pane.Bokeh)] == [
+            ex.plots.figures["angles"], ex.plots.figures["errors"]]
         ex.save_cfg.clicks += 1
         assert Config.from_file(tmp_path / "explore.toml") == ex.cfg
         ex.save_figs.clicks += 1

@@ -30,7 +30,7 @@ from adaptarm.explore.controls import (
     parse_value,
     placed,
 )
-from adaptarm.explore.plots import STYLE, RunPlots, figure_data
+from adaptarm.explore.plots import FIGURES, STYLE, TABS, RunPlots, figure_data
 from adaptarm.explore.saving import save_config, save_figures
 from adaptarm.explore.table import metrics_html
 
@@ -172,13 +172,18 @@ class Explorer:
                          pn.Row(self.save_cfg, self.save_figs), self.saved, width=340,
                          scroll=True, styles={"max-height": "100vh", "position": "sticky",
                                               "top": "0"})
+        # one pane a figure, in FIGURES' order; the tabs are dynamic: a hidden tab's
+        # figures are not in the browser, so a new run repaints only the shown ones
         self.time_panes = [pn.pane.Bokeh(None, sizing_mode="stretch_width")
                            for _ in range(len(self.plots.figures))]
         self._place_figures()
-        half = len(self.plots.columns()[0])
-        plots = pn.Row(pn.Column(*self.time_panes[:half], sizing_mode="stretch_width"),
-                       pn.Column(*self.time_panes[half:], sizing_mode="stretch_width"),
-                       sizing_mode="stretch_width")
+        pane = dict(zip(FIGURES, self.time_panes, strict=True))
+        self.tabs = pn.Tabs(*[(title, pn.Row(*[pn.Column(*[pane[k] for k in col],
+                                                         sizing_mode="stretch_width")
+                                               for col in cols], sizing_mode="stretch_width"))
+                              for title, cols in TABS.items()],
+                            dynamic=True, sizing_mode="stretch_width", css_classes=["plot-tabs"])
+        plots = self.tabs
         header = pn.pane.HTML(
             f"<h2 style='margin:4px 0'>adaptarm explore: {html.escape(self.base.name)}</h2>"
             f"<div class='note'>{html.escape(self.base.description)}</div>",
@@ -194,8 +199,7 @@ class Explorer:
         return pn.Row(side, main, sizing_mode="stretch_width", stylesheets=[CSS])
 
     def _place_figures(self) -> None:
-        left, right = self.plots.columns()
-        for pane, fig in zip(self.time_panes, left + right, strict=True):
+        for pane, fig in zip(self.time_panes, self.plots.figures.values(), strict=True):
             pane.object = fig
 
     # --- changes -------------------------------------------------------------------

@@ -17,7 +17,7 @@ from bokeh.plotting import figure
 
 from adaptarm.explore.runner import MAX_POINTS, envelope_index
 
-__all__ = ["FIGURES", "RunPlots", "figure_data"]
+__all__ = ["FIGURES", "TABS", "RunPlots", "figure_data"]
 
 #: The time figures: key -> (title, y label, log y axis).
 FIGURES = {
@@ -28,6 +28,14 @@ FIGURES = {
     "c": ("c_k, the estimator's free parameter", "c_k", True),
     "lam": ("lambda_k, the forgetting factor", "lambda_k", False),
     "period": ("T_k, the sampling period", "T_k [ms]", False),
+}
+
+#: The page's tabs of time figures: title -> columns of figure keys. Only the shown
+#: tab is in the browser, so a run repaints its figures only; the first is shown.
+TABS = {
+    "angles and errors": (("angles",), ("errors",)),
+    "torques and estimates": (("torques",), ("estimates",)),
+    "c_k, lambda_k, T_k": (("c", "lam"), ("period",)),
 }
 
 #: The data slots of each figure (:class:`RunPlots`).
@@ -121,12 +129,6 @@ class RunPlots:
             self._glyphs(fig, key)
             self.figures[key] = fig
         self._truth_glyphs(self.figures["estimates"])
-
-    def columns(self):
-        """The time figures in two columns (their x axes move together)."""
-        f = self.figures
-        return ([f["angles"], f["errors"], f["torques"]],
-                [f["estimates"], f["c"], f["lam"], f["period"]])
 
     def _curves(self, key: str) -> list[tuple[str, str, str]]:
         """(column, legend label, colour) of each curve of a figure."""
