@@ -3,9 +3,10 @@
 A generated block (a pasted output, a Markdown block, a generated table or page) carries
 the tag ``[numerics F; source S]`` in its opening comment:
 
-- ``F`` hashes the metrics of a few short canonical runs (the paper arm supervised and
-  unsupervised, Remark 4, an adaptive sampling law, both comparators, a URDF arm with a
-  payload, a sweep point through the batch engine, a tune trial through its evaluator),
+- ``F`` hashes the metrics of short canonical runs (the paper arm supervised and
+  unsupervised, Remark 4, every sampling law in both units of the error, both
+  comparators, the payload, two URDF arms, MuJoCo as the plant, the interpreted engine,
+  a sweep point through the batch engine, a tune trial through its evaluator),
   each rounded to 10 significant digits (1e-9 relative), and the defaults of the config
   and of every built-in scenario. A change of default, reading or kernel that moves a
   number moves ``F``; one that moves nothing leaves it alone.
@@ -42,6 +43,15 @@ RUNS = [
      {"simulation.duration": 0.15, "controller.kind": "slotine-li"}),
     ("paper-5.2 payload", "paper-5.2-payload", {"simulation.duration": 0.3}),
     ("ur5-payload", "ur5-payload", {"simulation.duration": 0.5}),
+    ("panda-payload", "panda-payload", {"simulation.duration": 0.2}),
+    ("paper-5.2 on MuJoCo", "paper-5.2", {"simulation.duration": 0.05,
+                                          "simulation.plant": "mujoco"}),
+    ("paper-5.2 interpreted", "paper-5.2", {"simulation.duration": 0.02,
+                                            "simulation.engine": "python"}),
+    *[(f"paper-5.2 {law}, error in {unit}", "paper-5.2",
+       {"simulation.duration": 0.15, "sampling.law": law, "sampling.error_unit": unit})
+      for law in ("eq14", "law1", "law3", "law4", "law5", "law6", "second-difference")
+      for unit in ("rad", "deg")],
 ]
 SWEEP = """
 base = "paper-5.2"
@@ -126,11 +136,14 @@ def source(command: str) -> str:
 
     The files under the repository that ``command`` names (``python examples/x.py``,
     ``docs/update_tuning.py``) and the modules beside them that they import
-    (``examples/results_common.py``), hashed.
+    (``examples/results_common.py``), and for an ``adaptarm`` command the command line's
+    own modules (``src/adaptarm/cli``: what it prints), hashed.
     """
     seen: set = set()
     for word in re.findall(r"[\w./-]+\.(?:py|toml)", command):
         _with_siblings(ROOT / word, seen)
+    if re.search(r"(^|[;&|(]\s*)adaptarm\b", command):  # what the command line prints
+        seen.update((ROOT / "src" / "adaptarm" / "cli").glob("*.py"))
     found = [p.relative_to(ROOT).as_posix() + "\n" + p.read_text() for p in seen]
     return hashlib.sha256("\n".join(sorted(found)).encode()).hexdigest()[:12]
 

@@ -172,3 +172,12 @@ def test_simulate_arguments_are_checked():
         adaptarm.simulate(cfg, progress=3)
     with pytest.raises(ValueError, match="^config: "):
         adaptarm.simulate({"name": "x"})
+
+
+def test_a_read_only_out_is_refused_before_the_kernel():
+    ctl = adaptarm.Controller(adaptarm.load_scenario("paper-5.2"))
+    ctl.warm_up()
+    out = np.zeros(3)
+    out.setflags(write=False)
+    with pytest.raises(ValueError, match="out: allowed: a writable C-contiguous float64"):
+        ctl.step(0.0, np.zeros(3), np.zeros(3), np.zeros(3), out=out)

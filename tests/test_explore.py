@@ -445,3 +445,12 @@ def test_page_logic_without_a_browser(tmp_path):
             "angles.png", "errors.png", "estimates.png", "supervisor.png", "torques.png"]
     finally:
         ex.close()
+
+
+def test_an_out_that_is_a_file_is_refused_at_start(tmp_path):
+    from adaptarm.cli.explore import _out_problem
+
+    afile = tmp_path / "f"
+    afile.write_text("")
+    assert "not a folder" in _out_problem(afile)
+    assert _out_problem(tmp_path / "new" / "deeper") is None

@@ -235,8 +235,9 @@ class Controller:
         if out is None:
             out = np.empty(self.n_joints)
         elif not (type(out) is np.ndarray and out.dtype == np.float64 and
-                  out.shape == self._shape and out.flags.c_contiguous):
-            raise ValueError(f"out: allowed: a C-contiguous float64 array of shape "
+                  out.shape == self._shape and out.flags.c_contiguous and
+                  out.flags.writeable):
+            raise ValueError(f"out: allowed: a writable C-contiguous float64 array of shape "
                              f"({self.n_joints},)")
         self._t_last = t
         self._started = True

@@ -22,6 +22,20 @@ def _port_problem(port: int) -> str | None:
     return None
 
 
+def _out_problem(out: Path) -> str | None:
+    """Why the save buttons could not write into ``out``, or None (checked at start)."""
+    import os
+
+    if out.exists() and not out.is_dir():
+        return f"--out {out}: not a folder; allowed: a folder, new or existing"
+    here = out
+    while not here.exists():
+        here = here.parent
+    if not os.access(here, os.W_OK | os.X_OK):
+        return f"--out {out}: {here} is not writable; allowed: a folder you can write into"
+    return None
+
+
 def explore(
     config: ConfigArg = None,
     scenario: Annotated[str | None, typer.Option(
@@ -45,7 +59,7 @@ def explore(
         cfg = load_config(config, scenario, set_ or [])
     except ValueError as exc:
         fail(exc)
-    problem = _port_problem(port)
+    problem = _port_problem(port) or _out_problem(out)
     if problem:
         fail([problem])
     try:

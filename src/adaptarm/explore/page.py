@@ -313,7 +313,21 @@ class Explorer:
         self.unpin.disabled = True
         self._draw_arm()
 
+    def _refused_now(self) -> bool:
+        """Whether the controls hold a value the config refuses, said on the page.
+
+        The view is then the last valid run's, not the controls': nothing is saved.
+        """
+        if isinstance(apply_changes(self.base, self.values), Refused):
+            self.saved.object = ("not saved: a control holds a value the config refuses "
+                                 "(its message is beside it); the plots are the last valid "
+                                 "run's")
+            return True
+        return False
+
     def _save_config(self, _event) -> None:
+        if self._refused_now():
+            return
         try:
             path = save_config(self.cfg, self.folder.value)
         except OSError as exc:
@@ -323,6 +337,8 @@ class Explorer:
                              f"{html.escape(str(path))}</code> reruns it")
 
     def _save_figures(self, _event) -> None:
+        if self._refused_now():
+            return
         res = self.results["now"]
         if res is None or res.config != self.cfg.resolved():
             self.saved.object = "no figures: the current config has not run yet"
