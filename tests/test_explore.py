@@ -159,6 +159,44 @@ def test_envelope_keeps_extremes_and_bounds_the_points():
     assert np.array_equal(envelope_index(y[:500], 2000), np.arange(500))
 
 
+def test_sticky_ranges_hold_while_the_data_fill_them():
+    from adaptarm.explore.plots import sticky_range
+
+    new = sticky_range((-1.0, 1.0), (-54.2, 34.0), False)  # data outside: a round range
+    assert new[0] <= -54.2 and new[1] >= 34.0 and (34.0 + 54.2) >= 0.5 * (new[1] - new[0])
+    assert new == tuple(float(round(v)) for v in new)
+    assert sticky_range(new, (-50.0, 30.0), False) == new   # inside and filling it: kept
+    small = sticky_range(new, (-5.0, 3.0), False)           # a tenth of it: refitted
+    assert small != new and small[0] <= -5.0 and small[1] >= 3.0
+    assert sticky_range(new, None, False) == new            # nothing finite: kept
+    dec = sticky_range((0.1, 1.0), (3e4, 7e5), True)        # log axis: whole decades
+    assert dec == (1e4, 1e6) and sticky_range(dec, (2e4, 9e5), True) == dec
+    assert sticky_range((-1.0, 1.0), (5.0, 5.0), False)[0] < 5.0  # a flat curve
+
+
+def test_legends_do_not_refer_to_the_restyled_curves():
+    """A Bokeh legend is redrawn at any change of what it refers to (a fifth of a
+    change's browser time when it named the curves): only swatches, which a click
+    still hides with their curves."""
+    pytest.importorskip("bokeh")
+    from bokeh.models import Legend
+
+    from adaptarm.explore.plots import RunPlots
+
+    plots = RunPlots(3, ("m1", "m23"))
+    curves = {r for drawn in plots.renderers.values() for r, _ in drawn}
+    for fig in plots.figures.values():
+        for legend in fig.select(Legend):
+            for item in legend.items:
+                assert not set(item.renderers) & curves
+                assert all(np.isnan(r.data_source.data["y"]).all() for r in item.renderers)
+    swatch = plots.figures["angles"].select(Legend)[0].items[0].renderers[0]
+    joint1 = [r for r, _ in plots.renderers[("a", "angles")]
+              if r.glyph.line_color == swatch.glyph.line_color]
+    swatch.visible = False  # what the browser's click sends
+    assert joint1 and not any(r.visible for r in joint1)
+
+
 def test_latest_runner_drops_the_superseded():
     gate = threading.Event()
     seen = []

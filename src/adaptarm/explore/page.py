@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource
+from bokeh.models import ColumnDataSource, Legend, LegendItem
 from bokeh.plotting import figure
 
 from adaptarm.explore.arm import ArmDrawing
@@ -100,6 +100,10 @@ class Explorer:
                                        **common)
         else:
             w = pn.widgets.TextInput(value=_text(c.value), **common)
+        # Panel waits 50 ms (its default) before it handles a browser's change: a third
+        # of the latency the page aims at. With 0 its reply can meet the write of the
+        # acknowledgement and wait for the next event (seen 1 in 10); 10 ms clears it.
+        w._debounce = 10
         w.param.watch(partial(self._changed, c), "value")
         return w
 
@@ -144,15 +148,20 @@ class Explorer:
         self.arm_src = {r: ColumnDataSource({"x": [], "y": []}, name=f"arm-{r}")
                         for r in (*STYLE, "ref")}
         fig.line("x", "y", source=self.arm_src["ref"], line_color="gray", line_dash="dashed",
-                 line_width=2, legend_label="reference")
+                 line_width=2)
         for role, (alpha, width, dash) in STYLE.items():
             fig.line("x", "y", source=self.arm_src[role], line_color="#1f77b4",
-                     line_alpha=alpha, line_width=width * 2, line_dash=dash,
-                     **({"legend_label": "arm"} if role == "now" else {}))
+                     line_alpha=alpha, line_width=width * 2, line_dash=dash)
             fig.scatter("x", "y", source=self.arm_src[role], size=6, color="#1f77b4",
                         alpha=alpha)
-        fig.legend.location = "bottom_right"
-        fig.legend.label_text_font_size = "8pt"
+        # swatches of their own: a legend that refers to the drawn poses is redrawn at
+        # every move of the clock (plots.RunPlots says why)
+        swatches = [LegendItem(label=label, renderers=[fig.line(
+            x=[np.nan], y=[np.nan], line_color=color, line_dash=dash, line_width=2)])
+            for label, color, dash in (("reference", "gray", "dashed"),
+                                       ("arm", "#1f77b4", "solid"))]
+        fig.add_layout(Legend(items=swatches, location="bottom_right",
+                              label_text_font_size="8pt"))
         self.arm_fig = fig
         self.arm_note = pn.pane.HTML(f'<span class="note">{html.escape(self.drawing.caption)}'
                                      "</span>", sizing_mode="stretch_width")

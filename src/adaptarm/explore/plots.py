@@ -10,8 +10,10 @@ replaces only one slot's data; the figures stay. The record is thinned to at mos
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
-from bokeh.models import ColumnDataSource, Legend, LegendItem, Span
+from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d, Span
 from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 
@@ -117,13 +119,14 @@ class RunPlots:
         self.renderers = {}
         self.events: list[list[Span]] = []
         self.figures = {}
-        shared = None
+        self.shown = {"now": None, "prev": None, "pin": None}
+        self.truth_values = None
+        self.x_range = Range1d(0.0, 1.0)
         for key, (title, ylabel, log) in FIGURES.items():
             fig = figure(title=title, height=210, sizing_mode="stretch_width", min_width=300,
                          x_axis_label="t [s]", y_axis_label=ylabel, tools=_TOOLS,
-                         y_axis_type="log" if log else "linear",
-                         **({"x_range": shared} if shared is not None else {}))
-            shared = shared or fig.x_range
+                         y_axis_type="log" if log else "linear", x_range=self.x_range,
+                         y_range=Range1d(0.1, 1.0) if log else Range1d(-1.0, 1.0))
             fig.toolbar.logo = None
             fig.title.text_font_size = "11pt"
             self._glyphs(fig, key)
@@ -170,9 +173,14 @@ class RunPlots:
         if self._curves(key)[0][1] is None:
             return
         legend = []
-        for _col, label, color in self._curves(key):  # a swatch that keeps its colour
-            swatch = fig.line(x=[], y=[], line_color=color, line_width=1.8)
-            legend.append(LegendItem(label=label, renderers=[swatch, *items[label]]))
+        for _col, label, color in self._curves(key):
+            # The legend holds a swatch only: a legend is redrawn at any change of what
+            # it refers to, so it must not refer to the curves a run restyles and
+            # refills. One point, not drawn (NaN): Bokeh draws no swatch for a glyph of
+            # no data. Hiding the swatch (a click) hides its curves (on the server).
+            swatch = fig.line(x=[np.nan], y=[np.nan], line_color=color, line_width=1.8)
+            swatch.on_change("visible", partial(_follow, items[label]))
+            legend.append(LegendItem(label=label, renderers=[swatch]))
         fig.add_layout(Legend(items=legend, location="top_left", click_policy="hide",
                               orientation="horizontal", label_text_font_size="8pt",
                               glyph_width=16, padding=2, margin=2, border_line_alpha=0),
@@ -199,15 +207,41 @@ class RunPlots:
         self._restyle(slot, "now")
         self._restyle(self.current, "prev")
         self.current = slot
+        self.shown["prev"], self.shown["now"] = self.shown["now"], data
+        self._fit()
 
     def pin(self, data: dict | None) -> None:
         """Draw ``data`` as the pinned run (None: none)."""
         for key in FIGURES:
             self.sources[("pin", key)].data = dict(data[key]) if data else self._empty(key)
+        self.shown["pin"] = data
+        self._fit()
+
+    def _fit(self) -> None:
+        """Each figure's ranges around the runs drawn (set here: the browser's own
+        fitting would paint and lay the figures out a second time)."""
+        runs = [d for d in self.shown.values() if d is not None]
+        if not runs:
+            return
+        ends = [float(d["angles"]["t"][-1]) for d in runs if len(d["angles"]["t"])]
+        end = max(ends) if ends else 1.0
+        _set(self.x_range, 0.0, end if end > 0 else 1.0)
+        for key, (_title, _label, log) in FIGURES.items():
+            ys = [np.asarray(v, float).ravel() for d in runs for c, v in d[key].items()
+                  if c != "t"]
+            if key == "estimates" and self.truth_values is not None:
+                ys.append(self.truth_values)
+            rng = self.figures[key].y_range
+            _set(rng, *sticky_range((rng.start, rng.end),
+                                    _span(np.concatenate(ys) if ys else np.empty(0), log),
+                                    log))
 
     def show_truth(self, result) -> None:
         """The true values of the current run's estimates, and its events as lines."""
         self.truth.data = truth_data(result)
+        self.truth_values = np.array([v for k, col in self.truth.data.items() if k != "t"
+                                      for v in col], float)
+        self._fit()
         times = [float(ev.time) for ev in result.config.robot.events]
         while len(self.events) < len(times):  # one dotted line an event, each figure
             spans = [Span(dimension="height", line_color="gray", line_dash="dotdash",
@@ -219,3 +253,61 @@ class RunPlots:
             for span in spans:
                 span.visible = i < len(times)
                 span.location = times[i] if i < len(times) else 0.0
+
+
+def _follow(curves, _attr, _old, new) -> None:
+    """A legend swatch's visibility, given to the curves it names."""
+    for r in curves:
+        r.visible = new
+
+
+def _span(y: np.ndarray, log: bool) -> tuple[float, float]:
+    """The finite values' extent of ``y`` (positive ones on a log axis); None if none."""
+    y = y[np.isfinite(y)]
+    if log:
+        y = y[y > 0]
+    if not len(y):
+        return None
+    return float(y.min()), float(y.max())
+
+
+def _nice(lo: float, hi: float, log: bool) -> tuple[float, float]:
+    """[lo, hi] widened by a tenth and rounded out to a step of 1, 2 or 5 times a power
+    of ten giving at most ten steps (on a log axis, in decades: a half or a whole)."""
+    span = hi - lo if hi > lo else max(abs(hi), 1e-9)
+    lo, hi = lo - 0.1 * span, hi + 0.1 * span
+    if log:
+        step = 1.0 if hi - lo > 2 else 0.5
+    else:
+        step = 10.0 ** (np.floor(np.log10(hi - lo)) - 1)
+        for k in (1, 2, 5, 10):
+            if (hi - lo) / (k * step) <= 10:
+                step *= k
+                break
+    return float(np.floor(lo / step) * step), float(np.ceil(hi / step) * step)
+
+
+def sticky_range(current: tuple[float, float], extent, log: bool) -> tuple[float, float]:
+    """A figure's range for data spanning ``extent``: ``current`` while it holds the
+    data and the data fill at least half of it, else a new round range around them.
+
+    A small change of a control then keeps the axes (and their tick labels) as they
+    are: the curves move against fixed axes, and the browser does not lay the figure
+    out again. On a log axis the same in decades.
+    """
+    if extent is None:
+        return current
+    lo, hi = extent
+    tr = np.log10 if log else (lambda v: v)
+    lo, hi = tr(lo), tr(hi)
+    c0, c1 = (tr(v) for v in current) if (not log or min(current) > 0) else (np.nan,) * 2
+    if c0 <= lo and hi <= c1 and (hi - lo) >= 0.5 * (c1 - c0):
+        return current
+    n0, n1 = _nice(lo, hi, log)
+    return (float(10 ** n0), float(10 ** n1)) if log else (n0, n1)
+
+
+def _set(rng: Range1d, start: float, end: float) -> None:
+    """``rng`` to [start, end], where reset also returns (only values that moved)."""
+    if (rng.start, rng.end) != (start, end):
+        rng.update(start=start, end=end, reset_start=start, reset_end=end)

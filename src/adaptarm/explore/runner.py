@@ -21,7 +21,7 @@ import numpy as np
 __all__ = ["LatestRunner", "MAX_POINTS", "envelope", "envelope_index"]
 
 #: The most points a curve is drawn with.
-MAX_POINTS = 2000
+MAX_POINTS = 1000
 
 
 def _extremes(cols: np.ndarray, buckets: int) -> np.ndarray:
