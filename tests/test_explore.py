@@ -201,7 +201,7 @@ def test_latest_runner_drops_the_superseded():
     gate = threading.Event()
     seen = []
 
-    def work(job):
+    def work(job, stale):
         if job == 1:
             gate.wait(5)
         return job * 10
@@ -216,6 +216,38 @@ def test_latest_runner_drops_the_superseded():
     assert seen == [(3, 30)]   # job 1's result came after 2 and 3 were asked: dropped
     assert runner.dropped == 1 and runner.discarded == 1
     runner.cancel()
+    runner.close()
+
+
+def test_a_started_run_is_cancelled_by_the_next_change():
+    """The page's run stops at its next chunk once a newer change is submitted."""
+    from adaptarm.explore.page import _work
+    from adaptarm.explore.runner import Superseded
+
+    cfg = adaptarm.load_scenario("ur5-payload")
+    seen, started = [], threading.Event()
+
+    def work(job, stale):
+        started.set()
+        return _work(job, stale)
+
+    runner = LatestRunner(work, lambda token, result, s: seen.append((token, result, s)))
+    t0 = time.perf_counter()
+    _work(cfg)
+    whole = time.perf_counter() - t0
+    runner.submit(cfg.with_changes({"simulation.duration": 10.0}))  # four times as long
+    started.wait(5)
+    time.sleep(0.02)
+    runner.submit(cfg)
+    assert runner.wait_idle(30)
+    assert runner.cancelled == 1 and runner.discarded == 0
+    [(token, (res, _data, metrics), seconds)] = seen
+    want = adaptarm.simulate(cfg).metrics
+    assert token == 2 and {k: metrics[k] for k in keys_of(want)} == {
+        k: want[k] for k in keys_of(want)}
+    assert seconds < 2 * whole + 1.0   # not behind a whole 10 s run
+    with pytest.raises(Superseded):
+        _work(cfg, lambda: True)
     runner.close()
 
 
@@ -480,7 +512,9 @@ def test_page_logic_without_a_browser(tmp_path):
         assert Config.from_file(tmp_path / "explore.toml") == ex.cfg
         ex.save_figs.clicks += 1
         assert sorted(p.name for p in (tmp_path / "figures").iterdir()) == [
-            "angles.png", "errors.png", "estimates.png", "supervisor.png", "torques.png"]
+            f"{name}.{fmt}" for name in ("angles", "errors", "estimates", "supervisor",
+                                         "torques") for fmt in ("png", "svg")]
+        assert (tmp_path / "figures" / "angles.svg").read_text().lstrip().startswith("<?xml")
     finally:
         ex.close()
 

@@ -66,10 +66,8 @@ def explore(
         import panel  # noqa: F401
     except ImportError:
         fail(["adaptarm explore needs Panel: pip install 'adaptarm[explore]'"])
-    from adaptarm.explore.serve import make_server, warm
+    from adaptarm.explore.serve import make_server
 
-    say(f"loading {cfg.name} ...", stderr=True)
-    warm(cfg)
     server = make_server(cfg, port=port, out=out, show=not no_browser)
     server.start()
     say(f"adaptarm explore: {cfg.name} at http://localhost:{port}/ (Ctrl-C stops it)")

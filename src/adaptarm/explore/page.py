@@ -12,6 +12,7 @@ one before it stays, faded; "pin" keeps the current run, dotted, until unpinned.
 from __future__ import annotations
 
 import html
+import threading
 from functools import partial
 from pathlib import Path
 
@@ -31,6 +32,7 @@ from adaptarm.explore.controls import (
     placed,
 )
 from adaptarm.explore.plots import FIGURES, STYLE, TABS, RunPlots, figure_data
+from adaptarm.explore.runner import LatestRunner, Superseded
 from adaptarm.explore.saving import save_config, save_figures
 from adaptarm.explore.table import metrics_html
 
@@ -49,11 +51,19 @@ div[data-refusal] {color: #b00020; font-size: 12px; margin: -6px 0 4px 0;}
 """
 
 
-def _work(job):
-    """The worker's job: run a config, thin its record, compute its metrics."""
+def _work(job, stale=lambda: False):
+    """The worker's job: run a config, thin its record, compute its metrics.
+
+    The run stops part way (:class:`~adaptarm.explore.runner.Superseded`) once
+    ``stale()`` is true: a newer change came while it ran.
+    """
     from adaptarm import simulate
 
-    result = simulate(job)
+    def progress(_done, _total):
+        if stale():
+            raise Superseded
+
+    result = simulate(job, progress=progress)
     return result, figure_data(result), dict(result.metrics)
 
 
@@ -70,7 +80,6 @@ class Explorer:
 
     def __init__(self, cfg, out):
         from adaptarm.build import build_robot
-        from adaptarm.explore.runner import LatestRunner
 
         self.base, self.cfg, self.out = cfg, cfg, Path(out)
         self.values: dict = {}
@@ -81,7 +90,9 @@ class Explorer:
         rob = build_robot(cfg.robot)
         self.drawing = ArmDrawing(rob.arm)
         self.plots = RunPlots(rob.n_joints, rob.unknown)
-        self.doc = pn.state.curdoc
+        self.doc = pn.state.curdoc  # None for a page built ahead of its browser
+        self._early = None  # a result that came before the page had its document
+        self._lock = threading.Lock()
         self.runner = LatestRunner(_work, self._done)
         self._build_widgets()
         self._build_arm()
@@ -239,11 +250,39 @@ class Explorer:
         self._say("running ...")
         self.runner.submit(cfg)
 
+    def attach(self, doc) -> None:
+        """Give a page built ahead (:func:`adaptarm.explore.serve.make_server`) the
+        document of the browser session it serves; a run that ended before is drawn
+        now, into the page the browser receives first."""
+        with self._lock:
+            early, self._early = self._early, None
+            if early is not None:
+                self._show(*early)
+            self.doc = doc
+        if doc is not None and doc.session_context is not None:
+            doc.add_next_tick_callback(self._settle)
+
+    def _settle(self) -> None:
+        """Render the text panes once more, as the session begins.
+
+        Panel gives an HTML pane new style-sheet models at its first update in a
+        session, and Bokeh then walks every model of the document again (about 0.2 s
+        a pane on the UR5's page). Done here, while the browser loads its scripts,
+        rather than in the first change's reply.
+        """
+        with self.doc.models.freeze():
+            for pane in (self.status, self.table):
+                pane.param.trigger("object")
+
     def _done(self, token, result, seconds) -> None:
-        """On the worker thread: hand the result to the page's thread."""
-        if self.doc is None:
-            return
-        self.doc.add_next_tick_callback(partial(self._show, token, result, seconds))
+        """On the worker thread: hand the result to the page's thread (kept for
+        :meth:`attach` while the page has no document)."""
+        with self._lock:
+            if self.doc is None:
+                self._early = (token, result, seconds)
+                return
+            doc = self.doc
+        doc.add_next_tick_callback(partial(self._show, token, result, seconds))
 
     def _show(self, token, result, seconds) -> None:
         if token != self.runner.latest:
@@ -263,7 +302,8 @@ class Explorer:
         self.results["now"], self.data["now"], self.metrics["now"] = res, data, metrics
         self._say(f"run {token}: {metrics['status']}, {metrics['n_samples']} samples, "
                   f"simulated in {seconds * 1e3:.0f} ms ({res.engine}); "
-                  f"{self.runner.dropped + self.runner.discarded} runs superseded so far",
+                  f"{self.runner.dropped + self.runner.discarded + self.runner.cancelled} "
+                  "runs superseded so far",
                   notes=res.warnings, bad=metrics["status"] != "ok")
         self.table.object = metrics_html(self.metrics)  # the numbers first, then
         with pn.io.hold(self.doc):  # the drawings: one message, one repaint
@@ -357,7 +397,7 @@ class Explorer:
         except OSError as exc:
             self.saved.object = f"not saved: {html.escape(str(exc))}"
             return
-        self.saved.object = (f"wrote {len(paths)} figures into "
+        self.saved.object = (f"wrote {len(paths)} files (PNG and SVG) into "
                              f"{html.escape(str(paths[0].parent))}")
 
     def close(self) -> None:

@@ -2,9 +2,11 @@
 
 :class:`LatestRunner` keeps one worker thread a page. Each change of a control
 submits a config; the worker runs the newest one submitted and drops those that a
-newer one replaced before they started. A run already started (a compiled loop
-cannot be stopped half way) finishes, but its result is thrown away when a newer
-config was submitted meanwhile: only the latest result is drawn.
+newer one replaced before they started. A job already started is told that it is
+stale (``work(job, stale)``, ``stale()`` true once a newer job came) and may stop by
+raising :class:`Superseded` (the page's runs do, between the chunks of the compiled
+loop, through :func:`adaptarm.simulate`'s ``progress``); a result that still comes
+after a newer job was submitted is thrown away: only the latest result is drawn.
 
 :func:`envelope` thins a curve to a bounded number of points keeping each bucket's
 minimum and maximum, so that a spike of the record stays visible.
@@ -18,7 +20,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["LatestRunner", "MAX_POINTS", "envelope", "envelope_index"]
+__all__ = ["LatestRunner", "MAX_POINTS", "Superseded", "envelope", "envelope_index"]
+
+class Superseded(Exception):  # noqa: N818 - a signal, not an error
+    """Raised by a job that stops because a newer one was submitted."""
+
 
 #: The most points a curve is drawn with.
 MAX_POINTS = 1000
@@ -66,8 +72,10 @@ class LatestRunner:
     Parameters
     ----------
     work : callable
-        ``work(job) -> result``; run on the worker thread. An exception it raises is
-        reported as the result (``done(token, exc, seconds)``).
+        ``work(job, stale) -> result``; run on the worker thread; ``stale()`` tells it
+        whether a newer job was submitted since it started (it may then raise
+        :class:`Superseded`). Another exception it raises is reported as the result
+        (``done(token, exc, seconds)``).
     done : callable
         ``done(token, result, seconds)``, called on the worker thread for the latest
         job only (the page hands it to its own thread).
@@ -83,6 +91,7 @@ class LatestRunner:
         self.started = 0      # jobs started
         self.dropped = 0      # jobs replaced before they started
         self.discarded = 0    # results thrown away: a newer job came while it ran
+        self.cancelled = 0    # jobs that stopped part way: a newer job came
         self._thread = threading.Thread(target=self._loop, name="adaptarm-explore",
                                         daemon=True)
         self._thread.start()
@@ -140,14 +149,17 @@ class LatestRunner:
                 self.started += 1
             start = time.perf_counter()
             try:
-                result = self._work(job)
+                result = self._work(job, lambda token=token: token != self._latest)
             except Exception as exc:  # noqa: BLE001 - shown on the page, not raised
                 result = exc
             seconds = time.perf_counter() - start
             with self._cond:
                 self._running = False
                 current = token == self._latest
-                if not current:
+                if isinstance(result, Superseded):
+                    self.cancelled += 1
+                    current = False
+                elif not current:
                     self.discarded += 1
             if current:
                 self._done(token, result, seconds)

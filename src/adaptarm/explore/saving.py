@@ -4,7 +4,7 @@
 every field set, the derived ones left to derive), which ``adaptarm run`` reads back
 to the same config and so the same metrics (tests/test_explore.py runs it).
 ``save_figures`` writes the library's own figures of the current run
-(:meth:`adaptarm.results.SimulationResult.plot`) as PNG. Both write atomically
+(:meth:`adaptarm.results.SimulationResult.plot`) as PNG and SVG. Both write atomically
 (:mod:`adaptarm.fileio`).
 """
 
@@ -28,9 +28,9 @@ def save_config(cfg, folder) -> Path:
 
 
 def save_figures(result, folder) -> list[Path]:
-    """Write ``result.plot()``'s figures as ``<folder>/figures/<name>.png``."""
+    """Write ``result.plot()``'s figures as ``<folder>/figures/<name>.png`` and ``.svg``."""
     from adaptarm.fileio import save_figures as write
 
     out = Path(folder) / "figures"
     out.mkdir(parents=True, exist_ok=True)
-    return write(result.plot(), out)
+    return write(result.plot(), out, formats=("png", "svg"))

@@ -9,19 +9,18 @@ test checks that the page asks for nothing off this server.
 from __future__ import annotations
 
 import os
+import threading
 
-__all__ = ["make_server", "warm"]
-
-
-def warm(cfg) -> None:
-    """Run ``cfg`` once, so that the compiled loop is loaded before the first page."""
-    from adaptarm import simulate
-
-    simulate(cfg)
+__all__ = ["make_server"]
 
 
 def make_server(cfg, *, port: int, out, address: str = "localhost", show: bool = False):
     """A started-not-yet Bokeh server of the explorer page for ``cfg`` on ``port``.
+
+    The first visitor's page is built ahead, on a thread started with the server: its
+    widgets, its figures and its first run (which loads the compiled loop) are under
+    way while the browser asks for the page and loads its scripts. Later visitors'
+    pages are built when they ask.
 
     Returns
     -------
@@ -35,13 +34,44 @@ def make_server(cfg, *, port: int, out, address: str = "localhost", show: bool =
 
     pn.config.inline = False  # "server" resources: the files of the installed packages
     pn.extension(design="native", notifications=False)
+    ahead = _Ahead(lambda: Explorer(cfg, out))
 
     def page():
-        ex = Explorer(cfg, out)
+        ex = ahead.take() or Explorer(cfg, out)
+        ex.attach(pn.state.curdoc)
         pn.state.on_session_destroyed(lambda _ctx: ex.close())
         return ex.layout
 
-    return pn.serve({"/": page}, port=port, address=address, show=show, start=False,
-                    threaded=False, title=f"adaptarm explore: {cfg.name}",
-                    websocket_origin=[f"localhost:{port}", f"127.0.0.1:{port}"],
-                    verbose=False)
+    server = pn.serve({"/": page}, port=port, address=address, show=show, start=False,
+                      threaded=False, title=f"adaptarm explore: {cfg.name}",
+                      websocket_origin=[f"localhost:{port}", f"127.0.0.1:{port}"],
+                      verbose=False)
+    ahead.start()
+    return server
+
+
+class _Ahead:
+    """One page built on a thread of its own, for the first session that takes it."""
+
+    def __init__(self, build):
+        self._build, self._page, self._error = build, None, None
+        self._thread = threading.Thread(target=self._run, name="adaptarm-explore-ahead",
+                                        daemon=True)
+
+    def start(self) -> None:
+        self._thread.start()
+
+    def _run(self) -> None:
+        try:
+            self._page = self._build()
+        except Exception as exc:  # noqa: BLE001 - raised again by take()
+            self._error = exc
+
+    def take(self):
+        """The page built ahead, once (None after); its build's exception, raised."""
+        self._thread.join()
+        page, self._page = self._page, None
+        error, self._error = self._error, None
+        if error is not None:
+            raise error
+        return page
