@@ -69,6 +69,34 @@ def test_payload_event_and_urdf_arm_controls():
     assert ur5["robot.events.0.true_values.tool_mass"].value == 1.5
 
 
+def test_trajectory_controls_follow_the_kind():
+    base = adaptarm.load_scenario("paper-5.1")
+    ctl = _by_key(base)
+    assert ctl["trajectory.kind"].options == ("cubic", "quintic")
+    assert apply_changes(base, {"trajectory.kind": "quintic"}).trajectory.kind == "quintic"
+    wp = base.with_changes({"trajectory.kind": "waypoints", "trajectory.goal_deg": None,
+                            "trajectory.times": [0.0, 0.4, 0.7, 1.5],
+                            "trajectory.points_deg": [[0, 30, 20], [5, 10, -10],
+                                                      [20, -20, 0], [0, -50, -20]]})
+    ctl = _by_key(wp)
+    assert [ctl[f"trajectory.times.{i}"].value for i in range(4)] == wp.trajectory.times
+    assert ctl["trajectory.points_deg.2.1"].value == -20.0
+    assert ctl["trajectory.points_deg.2.1"].unit == "deg" and "trajectory.kind" not in ctl
+    moved = apply_changes(wp, {"trajectory.points_deg.2.1": -25.0})
+    assert moved.trajectory.points_deg[2] == [20.0, -25.0, 0.0]
+    refused = apply_changes(wp, {"trajectory.times.2": 0.3})   # the config's own rule
+    assert isinstance(refused, Refused) and refused.lines[0].startswith("trajectory.times:")
+    assert placed(refused.lines, list(ctl), "trajectory.times.2") == {
+        "trajectory.times.2": list(refused.lines)}
+    fo = base.with_changes({"trajectory.kind": "fourier", "trajectory.goal_deg": None,
+                            "trajectory.base_frequency": 0.5, "trajectory.a": [[10.0]] * 3,
+                            "trajectory.offset_deg": [0.0, 30.0, 20.0]})
+    ctl = _by_key(fo)
+    assert ctl["trajectory.base_frequency"].bounds == "> 0"
+    assert [ctl[f"trajectory.offset_deg.{j}"].value for j in range(3)] == [0.0, 30.0, 20.0]
+    assert apply_changes(fo, {"trajectory.base_frequency": 0.8}).trajectory.base_frequency == 0.8
+
+
 def test_units_and_bounds_read_from_descriptions():
     assert unit_of("Nominal period T_0 [s], in [1e-6, 1].") == "s"
     assert unit_of("delta of [lambda_min, lambda_max] = [delta, 1 - delta]") == ""

@@ -10,6 +10,7 @@ plant parameter (friction, a payload's mass), from the robot model's
 
 from __future__ import annotations
 
+import dataclasses
 import re
 import typing
 from dataclasses import dataclass, field
@@ -26,7 +27,7 @@ FIELDS = {
     "supervisor": ("parameter", "n1", "n2", "rule", "c_min", "c_max", "delta"),
     "sampling": ("law", "t0", "t_min", "t_max", "c"),
     "controller": ("kp", "kv"),
-    "trajectory": ("goal_deg", "t_f"),
+    "trajectory": ("kind", "goal_deg", "t_f"),  # point-to-point; the others: see below
     "simulation": ("duration",),
 }
 
@@ -156,6 +157,42 @@ def _schema_control(cfg, section: str, name: str, n_joints: int) -> list[Control
     return [Control(f"{section}.{name}", label=label, kind=kind, value=value, **common)]
 
 
+def _trajectory_controls(cfg, n_joints: int) -> list[Control]:
+    """The reference's controls, by its kind.
+
+    Point-to-point: the kind (among the point-to-point ones), each joint's goal and
+    ``t_f``. Waypoints: each time and each point's angle of each joint
+    (``trajectory.times.<i>``, ``trajectory.points_deg.<i>.<j>``). Fourier: the base
+    frequency and each joint's offset (the coefficients are a design of ``adaptarm
+    excite``, not offered one by one). A file: none (the file is the motion).
+    """
+    from adaptarm.config.trajectory import POINT_TO_POINT
+
+    tr = cfg.trajectory
+    if tr.point_to_point:
+        out = []
+        for name in FIELDS["trajectory"]:
+            out.extend(_schema_control(cfg, "trajectory", name, n_joints))
+        return [dataclasses.replace(c, options=POINT_TO_POINT) if c.key == "trajectory.kind"
+                else c for c in out]
+    if tr.kind == "waypoints":
+        times, points = field_info("trajectory", "times"), field_info("trajectory",
+                                                                      "points_deg")
+        out = [Control(f"trajectory.times.{i}", section="trajectory",
+                       label=f"time {i + 1} [s]", kind="number", value=float(t), unit="s",
+                       help=times.description or "") for i, t in enumerate(tr.times)]
+        for i, point in enumerate(tr.points_deg):
+            out += [Control(f"trajectory.points_deg.{i}.{j}", section="trajectory",
+                            label=f"point {i + 1} joint {j + 1} [deg]", kind="number",
+                            value=float(v), unit="deg", help=points.description or "")
+                    for j, v in enumerate(point)]
+        return out
+    if tr.kind == "fourier":
+        return (_schema_control(cfg, "trajectory", "base_frequency", n_joints)
+                + _schema_control(cfg, "trajectory", "offset_deg", n_joints))
+    return []
+
+
 def _resolved(cfg, section, name):
     return getattr(getattr(cfg.resolved(), section), name)
 
@@ -173,8 +210,8 @@ def control_specs(cfg: Config) -> list[Control]:
     The plant's: the unknowns (``robot.unknown``, a choice of the model's parameter
     names), each payload event's time and new values (``robot.events.<i>``), and the
     friction of each joint (``robot.true_values``: viscous ``v<j>``, Coulomb ``k<j>``,
-    where the model has them). The trajectory's goal and ``t_f`` only for a
-    point-to-point reference.
+    where the model has them). The trajectory's by its kind
+    (:func:`_trajectory_controls`).
     """
     from adaptarm.build import build_robot
 
@@ -182,9 +219,10 @@ def control_specs(cfg: Config) -> list[Control]:
     n = rob.n_joints
     out: list[Control] = []
     for section, names in FIELDS.items():
+        if section == "trajectory":
+            out.extend(_trajectory_controls(cfg, n))
+            continue
         for name in names:
-            if section == "trajectory" and not cfg.trajectory.point_to_point:
-                continue
             out.extend(_schema_control(cfg, section, name, n))
     params = {p.name: p for p in rob.arm.parameters}
     info = field_info("robot", "unknown")
