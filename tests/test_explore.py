@@ -466,6 +466,13 @@ def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
         assert not [u for u in links if not u.startswith(here)], links  # no CDN named
         paper = _latencies(page, "ctl-estimator-c0",
                            ["300000", "400000", "500000", "600000", "700000"], CELL)
+        # play: the arm moves through the run in the page (the browser's own timer)
+        pose = page.evaluate("() => JSON.stringify(Bokeh.documents[0].get_model_by_name("
+                             "'arm-now').data)")
+        page.evaluate("() => window.__deep('.arm-play').shadowRoot"
+                      ".querySelector('button.play').click()")
+        page.wait_for_function("(p) => JSON.stringify(Bokeh.documents[0].get_model_by_name("
+                               "'arm-now').data) !== p", arg=pose, timeout=30000)
         # the hidden tabs' figures reach the browser when their tab is opened, with the
         # latest run's data (the timings above: only the shown tab's figures painted)
         assert page.evaluate("() => Bokeh.documents[0].get_model_by_name('a-lam')") is None
@@ -545,6 +552,37 @@ def test_page_logic_without_a_browser(tmp_path):
         assert (tmp_path / "figures" / "angles.svg").read_text().lstrip().startswith("<?xml")
     finally:
         ex.close()
+
+
+def test_the_arm_plays_and_a_urdf_arm_turns(tmp_path):
+    pytest.importorskip("panel")
+    from adaptarm.explore.page import FRAMES, Explorer, _work
+
+    base = adaptarm.load_scenario("ur5-payload")
+    ex = Explorer(base, tmp_path)
+    try:
+        ex._show(ex.runner.latest, _work(base), 0.0)
+        ex.player.value = FRAMES // 2                      # play, half way
+        assert ex.clock.value == pytest.approx(ex.clock.end / 2)
+        before = dict(ex.arm_src["now"].data)
+        ex.player.value = FRAMES
+        assert ex.clock.value == pytest.approx(ex.clock.end) and ex.arm_src["now"].data != before
+        q = ex.results["now"].q[-1]
+        ex.view[1].value = 0                                  # level: page up is z
+        seen = ex.drawing.points(q)
+        ex.view[0].value = 135                                # turn round z
+        assert ex.drawing.view == (135.0, 0.0) and "azimuth 135" in ex.arm_note.object
+        turned = ex.drawing.points(q)
+        # the same arm seen from elsewhere round the vertical: heights kept, not widths
+        assert np.allclose(seen[:, 1], turned[:, 1]) and not np.allclose(seen, turned)
+        assert ex.arm_src["now"].data["x"] == turned[:, 0].tolist()
+    finally:
+        ex.close()
+    paper = Explorer(adaptarm.load_scenario("paper-5.1"), tmp_path)
+    try:
+        assert paper.view == []                               # a planar arm: its plane
+    finally:
+        paper.close()
 
 
 def test_an_out_that_is_a_file_is_refused_at_start(tmp_path):

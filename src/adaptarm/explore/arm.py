@@ -3,8 +3,9 @@
 A planar arm (the paper's, ``planar``) is drawn in its own plane
 (:func:`adaptarm.animate.joint_positions`). A URDF arm is drawn from Pinocchio's
 forward kinematics (each joint's origin, then the tool frame), projected on the
-page by a fixed oblique view (:data:`VIEW`: seen from 45 degrees round the z axis and
-25 degrees above the horizontal plane; z, up, stays up).
+page by an oblique view (:attr:`ArmDrawing.view`, azimuth round the z axis and
+elevation above the horizontal plane; :data:`VIEW` at first; z, up, stays up), which
+the page's sliders turn.
 """
 
 from __future__ import annotations
@@ -41,13 +42,14 @@ class ArmDrawing:
 
         self.arm = arm
         self.urdf = is_urdf_arm(arm)
+        self.view = VIEW  #: (azimuth, elevation) [deg] of a URDF arm's view
 
     @property
     def caption(self) -> str:
         """What the drawing shows, for the page."""
         if self.urdf:
             return (f"joint origins and tool frame from Pinocchio's forward kinematics, seen "
-                    f"from azimuth {VIEW[0]:g} deg, elevation {VIEW[1]:g} deg [m]")
+                    f"from azimuth {self.view[0]:g} deg, elevation {self.view[1]:g} deg [m]")
         return "the arm in its plane [m]"
 
     @cached_property
@@ -76,7 +78,7 @@ class ArmDrawing:
         if tool is not None:
             pin.updateFramePlacements(model, data)
             xyz.append(np.array(data.oMf[tool].translation))
-        return np.array(xyz) @ _projection(*VIEW).T
+        return np.array(xyz) @ _projection(*self.view).T
 
     def extent(self, qs) -> tuple[tuple[float, float], tuple[float, float]]:
         """Square x and y ranges that hold the arm at every angle row of ``qs``."""

@@ -36,7 +36,10 @@ from adaptarm.explore.runner import LatestRunner, Superseded
 from adaptarm.explore.saving import save_config, save_figures
 from adaptarm.explore.table import metrics_html
 
-__all__ = ["CSS", "Explorer"]
+__all__ = ["CSS", "Explorer", "FRAMES"]
+
+#: The steps of the arm's play through a run.
+FRAMES = 100
 
 CSS = """
 table.metrics {border-collapse: collapse; font-size: 13px; width: 100%;}
@@ -152,6 +155,24 @@ class Explorer:
                                             value=min(float(self.cfg.trajectory.t_f), end),
                                             sizing_mode="stretch_width", css_classes=["clock"])
         self.clock.param.watch(lambda _e: self._draw_arm(), "value")
+        # play: the clock through the run, FRAMES steps (in the browser's own timer)
+        self.player = pn.widgets.Player(start=0, end=FRAMES, value=0, interval=40,
+                                        loop_policy="once", show_value=False,
+                                        show_loop_controls=False, css_classes=["arm-play"],
+                                        visible_buttons=["first", "pause", "play"],
+                                        sizing_mode="stretch_width")
+        self.player.param.watch(
+            lambda e: setattr(self.clock, "value", self.clock.end * e.new / FRAMES), "value")
+        self.view = []
+        if self.drawing.urdf:  # a 3-D arm: the view turns
+            for i, (label, lo, hi) in enumerate((("view azimuth [deg]", -180, 180),
+                                                 ("view elevation [deg]", -90, 90))):
+                w = pn.widgets.IntSlider(**_named(label), start=lo, end=hi,
+                                         value=int(self.drawing.view[i]),
+                                         sizing_mode="stretch_width",
+                                         css_classes=[f"view-{i}"])
+                w.param.watch(self._turn, "value")
+                self.view.append(w)
         fig = figure(title="the arm (faded: previous run; dotted: pinned)", height=330,
                      width=330, match_aspect=True, tools="pan,wheel_zoom,reset",
                      x_axis_label="[m]")
@@ -209,7 +230,8 @@ class Explorer:
             f"<div class='note'>{html.escape(self.base.description)}</div>",
             sizing_mode="stretch_width")
         top = pn.Row(pn.Column(header, self.status, self.table, sizing_mode="stretch_width"),
-                     pn.Column(pn.pane.Bokeh(self.arm_fig), self.clock, self.arm_note,
+                     pn.Column(pn.pane.Bokeh(self.arm_fig), self.clock, self.player,
+                               *self.view, self.arm_note,
                                width=350), sizing_mode="stretch_width")
         main = pn.Column(top, pn.pane.HTML("<span class='note'>full colour: this run; "
                                            "faded: the previous run; dotted: the pinned run. "
@@ -338,6 +360,14 @@ class Explorer:
             self.arm_src[role].data = self._pose(res, "q", t) if res is not None else {
                 "x": [], "y": []}
         self.arm_src["ref"].data = self._pose(now, "q_ref", t)
+
+    def _turn(self, _event) -> None:
+        """A view slider moved: the URDF arm seen from there, its ranges fitted again."""
+        self.drawing.view = tuple(float(w.value) for w in self.view)
+        self.arm_note.object = (f'<span class="note">{html.escape(self.drawing.caption)}'
+                                "</span>")
+        self._ranged = False
+        self._draw_arm()
 
     def _pose(self, res, name: str, t: float) -> dict:
         k = int(np.clip(np.searchsorted(res.t, t, side="right") - 1, 0, len(res.t) - 1))
