@@ -33,7 +33,7 @@ def run_figures(result) -> dict:
     dict of str to matplotlib Figure
         Keys ``angles``, ``errors``, ``torques``, ``estimates``, ``supervisor``.
     """
-    from adaptarm.experiments.report import param_unit
+    from adaptarm.units import param_unit
 
     a = result.arrays
     t = a["t"]

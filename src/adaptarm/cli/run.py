@@ -19,15 +19,12 @@ from adaptarm.cli.output import (
     table,
     warn,
 )
+from adaptarm.units import metric_unit
 
 METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
                  "final_param_error", "regressor_condition", "plant_steps_per_sample",
                  "plant_error_max",
                  "wall_time_s", "compile_time_s", "engine")
-UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
-         "rms_error_after_tf": "rad", "final_param_error": "rel.", "wall_time_s": "s",
-         "compile_time_s": "s", "plant_error_max": "of tol."}
-
 
 def announce_engine(cfg):
     """Say, before a run, if the compiled loop is not built yet and what happens instead.
@@ -116,7 +113,7 @@ def _run_into(cfg, out: Path, plots: bool) -> None:
             warn(f"plots not drawn: {type(exc).__name__}: {exc}")
     m = result.metrics
     rows = [(key, f"{m[key]:.6g}" if isinstance(m[key], float) else m[key],
-             UNITS.get(key, "")) for key in METRICS_SHOWN]
+             metric_unit(key)) for key in METRICS_SHOWN]
     show(table(f"{cfg.name}: {m['status']}", ("metric", "value", "unit"), rows,
                right=("value",)))
     for line in result.warnings:

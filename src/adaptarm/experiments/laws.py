@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.config import Config
+from adaptarm.units import METRIC_UNITS, metric_header
 
 
 def fraction_at_bounds(period, t_min, t_max, rtol=1e-9):
@@ -18,17 +19,13 @@ def fraction_at_bounds(period, t_min, t_max, rtol=1e-9):
             float(np.mean(period >= t_max * (1 - rtol))))
 
 
-#: Units of :func:`compare_laws`' row entries (SI; fractions of samples and counts have
-#: none). ``ise_jN`` and ``max_abs_error_jN`` take the unit of ``ise`` and ``max_abs_error``.
-UNITS = {"ise": "rad^2 s", "max_abs_error": "rad", "frac_t_min": "", "frac_t_max": "",
-         "mean_period": "s", "samples": "", "law": "", "status": ""}
+#: Units of :func:`compare_laws`' row entries: the one table (:mod:`adaptarm.units`).
+UNITS = METRIC_UNITS
 
 
 def header(key: str) -> str:
     """A table header for a row entry of :func:`compare_laws`: ``key [unit]`` or ``key``."""
-    base = key.rsplit("_j", 1)[0] if key.rsplit("_j", 1)[-1].isdigit() else key
-    unit = UNITS.get(base, "")
-    return f"{key} [{unit}]" if unit else key
+    return metric_header(key)
 
 
 #: The laws compared, the fixed nominal period first as the baseline.

@@ -16,40 +16,14 @@ from pathlib import Path
 
 import numpy as np
 
-#: The comparison tables' metrics: key, header, unit.
-METRICS = (("ise", "ISE", "rad^2 s"), ("iae", "IAE", "rad s"),
-           ("max_abs_error", "max |e|", "rad"), ("rms_error_after_tf", "RMS e after t_f", "rad"),
-           ("final_param_error", "final param. error", "rel."),
-           ("regressor_condition", "regressor condition", "-"))
+# the units of the metrics and parameters: the one table, named here too
+from adaptarm.units import metric_header, metric_unit, param_unit  # noqa: F401
 
-_UNITS = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
-          "rms_error_after_tf": "rad", "final_param_error": "rel.", "param_error": "rel.",
-          "wall_time_s": "s"}
-
-
-def param_unit(name: str) -> str:
-    """SI unit of a named parameter of the paper's arm (masses, inertia, friction)."""
-    if name.startswith(("m", "tool_mass", "payload_m")):
-        return "kg"
-    if name.startswith("I"):
-        return "kg m^2"
-    if name.startswith("v"):
-        return "N m s/rad"
-    if name.startswith("k"):
-        return "N m"
-    return "SI"
-
-
-def metric_header(key: str) -> str:
-    """``key [unit]`` for a metrics.csv column (plain ``key`` when it has no unit)."""
-    base = key.split("_j")[0] if "_j" in key and key[-1].isdigit() else key
-    if base in _UNITS:
-        return f"{key} [{_UNITS[base]}]"
-    if key.startswith("param_error_"):
-        return f"{key} [rel.]"
-    if key.startswith("p_hat_final_"):
-        return f"{key} [{param_unit(key.removeprefix('p_hat_final_'))}]"
-    return key
+#: The comparison tables' metrics: key, header, unit (:mod:`adaptarm.units`; "-": none).
+METRICS = tuple((key, label, metric_unit(key) or "-") for key, label in (
+    ("ise", "ISE"), ("iae", "IAE"), ("max_abs_error", "max |e|"),
+    ("rms_error_after_tf", "RMS e after t_f"), ("final_param_error", "final param. error"),
+    ("regressor_condition", "regressor condition")))
 
 
 def comparison_rows(res) -> list[dict]:

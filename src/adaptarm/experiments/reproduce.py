@@ -32,14 +32,14 @@ def write_metrics(results, path) -> Path:
     """``metrics.csv``: a row per run, every header with its unit (``ise [rad^2 s]``).
 
     Columns: ``run``, ``experiment``, ``label``, ``scenario``, then the metrics of
-    :func:`adaptarm.results.compute_metrics` under :func:`~adaptarm.experiments.report.
-    metric_header` names (SI units, relative errors ``[rel.]``).
+    :func:`adaptarm.results.compute_metrics` under :func:`adaptarm.units.metric_header`
+    names (SI units, relative errors ``[rel.]``).
     """
     import pandas as pd
 
     from adaptarm.experiments.paper import all_runs
-    from adaptarm.experiments.report import metric_header
     from adaptarm.fileio import write_text
+    from adaptarm.units import metric_header
 
     specs = {s.id: s for s in all_runs()}
     rows = [{"run": rid, "experiment": specs[rid].group, "label": specs[rid].label,

@@ -273,9 +273,11 @@ class Explorer:
         self.runner.submit(cfg)
 
     def attach(self, doc) -> None:
-        """Give a page built ahead (:func:`adaptarm.explore.serve.make_server`) the
-        document of the browser session it serves; a run that ended before is drawn
-        now, into the page the browser receives first."""
+        """Give a page built ahead its browser session's document.
+
+        A page is built ahead by :func:`adaptarm.explore.serve.make_server`; a run
+        that ended before is drawn now, into the page the browser receives first.
+        """
         with self._lock:
             early, self._early = self._early, None
             if early is not None:
@@ -297,8 +299,10 @@ class Explorer:
                 pane.param.trigger("object")
 
     def _done(self, token, result, seconds) -> None:
-        """On the worker thread: hand the result to the page's thread (kept for
-        :meth:`attach` while the page has no document)."""
+        """On the worker thread: hand the result to the page's thread.
+
+        Kept for :meth:`attach` while the page has no document.
+        """
         with self._lock:
             if self.doc is None:
                 self._early = (token, result, seconds)

@@ -218,8 +218,11 @@ class RunPlots:
         self._fit()
 
     def _fit(self) -> None:
-        """Each figure's ranges around the runs drawn (set here: the browser's own
-        fitting would paint and lay the figures out a second time)."""
+        """Each figure's ranges around the runs drawn.
+
+        Set here: the browser's own fitting would paint and lay the figures out a
+        second time.
+        """
         runs = [d for d in self.shown.values() if d is not None]
         if not runs:
             return
@@ -272,8 +275,11 @@ def _span(y: np.ndarray, log: bool) -> tuple[float, float]:
 
 
 def _nice(lo: float, hi: float, log: bool) -> tuple[float, float]:
-    """[lo, hi] widened by a tenth and rounded out to a step of 1, 2 or 5 times a power
-    of ten giving at most ten steps (on a log axis, in decades: a half or a whole)."""
+    """[lo, hi] widened by a tenth and rounded out to a round step.
+
+    The step is 1, 2 or 5 times a power of ten giving at most ten steps (on a log
+    axis, in decades: a half or a whole).
+    """
     span = hi - lo if hi > lo else max(abs(hi), 1e-9)
     lo, hi = lo - 0.1 * span, hi + 0.1 * span
     if log:
@@ -288,8 +294,10 @@ def _nice(lo: float, hi: float, log: bool) -> tuple[float, float]:
 
 
 def sticky_range(current: tuple[float, float], extent, log: bool) -> tuple[float, float]:
-    """A figure's range for data spanning ``extent``: ``current`` while it holds the
-    data and the data fill at least half of it, else a new round range around them.
+    """A figure's range for data spanning ``extent``.
+
+    ``current`` while it holds the data and the data fill at least half of it, else a
+    new round range around them.
 
     A small change of a control then keeps the axes (and their tick labels) as they
     are: the curves move against fixed axes, and the browser does not lay the figure

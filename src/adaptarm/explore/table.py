@@ -42,7 +42,7 @@ def keys_of(metrics: dict) -> list[str]:
 
 
 def _label(key: str) -> str:
-    from adaptarm.experiments.report import metric_header, param_unit
+    from adaptarm.units import metric_header, param_unit
 
     if key.startswith("p_hat_final_"):
         name = key.removeprefix("p_hat_final_")

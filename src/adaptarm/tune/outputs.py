@@ -8,25 +8,12 @@ from pathlib import Path
 import numpy as np
 
 from adaptarm.fileio import atomic_path, write_text
-
-
-def metric_unit(metric: str) -> str:
-    """The SI unit of a metric, for table headers."""
-    stem = metric.split("_j")[0] if "_j" in metric else metric
-    units = {"ise": "rad^2 s", "iae": "rad s", "max_abs_error": "rad",
-             "rms_error_after_tf": "rad", "final_param_error": "rel.", "n_samples": "samples",
-             "mean_period": "s", "peak_torque": "N m", "wall_time_s": "s"}
-    if stem.startswith("param_error"):
-        return "rel."
-    if stem.startswith("p_hat_final"):
-        return "SI"
-    return units.get(stem, "")
+from adaptarm.units import metric_header
 
 
 def header(label: str, metric: str) -> str:
-    """``mean(ise) [rad^2 s]``."""
-    unit = metric_unit(metric)
-    return f"{label} [{unit}]" if unit else label
+    """``mean(ise) [rad^2 s]`` (the unit from :mod:`adaptarm.units`)."""
+    return metric_header(metric, label)
 
 
 def trials_table(spec, trials, holdout: dict):
