@@ -114,6 +114,30 @@ def test_a_sweep_and_a_tune_share_the_rules(tmp_path):
         assert messages[0].split("\n")[0] == messages[1].split("\n")[0]
 
 
+def test_one_random_axis_for_sweeps_and_tunes():
+    """The sweep's random axis is the tune's drawn field: the same class, every dist."""
+    import numpy as np
+
+    from adaptarm.sweep.spec import RandomAxis, SweepSpec, run_values
+    from adaptarm.tune.spec import DrawAxis
+
+    assert DrawAxis is RandomAxis
+    ints = RandomAxis(field="supervisor.n1", dist="integers", low=0, high=5)
+    assert ints.check_points() == [("low", 0), ("high", 5), ("a draw", 4)]
+    rng = np.random.default_rng(3)
+    assert {ints.draw(rng) for _ in range(200)} == set(range(6))
+    pick = RandomAxis(field="supervisor.rule", dist="choice",
+                      values=["literal", "direction-memory"])
+    assert [v for _, v in pick.check_points()] == ["literal", "direction-memory"]
+    with pytest.raises(ValueError, match="values: only with dist 'choice'"):
+        RandomAxis(field="estimator.c0", dist="uniform", low=1.0, high=2.0, values=[1])
+    spec = SweepSpec(base="paper-5.2", random=[ints, pick], draws=4)
+    runs = [run_values(spec, i) for i in range(4)]
+    assert all(v["supervisor.rule"] in ("literal", "direction-memory")
+               and 0 <= v["supervisor.n1"] <= 5 for v in runs)
+    assert runs == [run_values(spec, i) for i in range(4)]  # deterministic
+
+
 @pytest.mark.parametrize("config,why", [
     ("nope.toml", "is not a file (no such path)"),
     ("dir", "is a folder; allowed: a TOML file"),

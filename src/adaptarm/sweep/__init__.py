@@ -13,9 +13,9 @@ A sweep file (TOML)::
     values = [0, 1, 2, 3]         # or: range = [start, stop, step] (stop included)
     [[random]]
     field = "robot.true_values.m1"
-    dist = "uniform"              # "uniform" | "normal" | "loguniform"
+    dist = "uniform"              # "uniform" | "normal" | "loguniform" | "integers" | "choice"
     low = 4.0
-    high = 5.2                    # normal: mean, std, and optional low/high clip
+    high = 5.2                    # normal: mean, std, optional low/high clip; choice: values
 
 A field is a dotted config name; a list entry is addressed by its index
 (``"robot.events.0.true_values.tool_mass"``, see ``examples/sweep_ur5_payload.toml``).

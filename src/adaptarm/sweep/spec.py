@@ -136,37 +136,58 @@ def draw_problem(dist: str, low, high, mean, std) -> str | None:
 
 
 class RandomAxis(_Strict):
-    """One random field, drawn independently for every run."""
+    """One field drawn at random, independently for every run.
 
-    field: str = Field(description="Dotted config field.")
-    dist: Literal["uniform", "normal", "loguniform"] = Field(description="Distribution.")
-    low: float | None = Field(None, description="Lower bound (uniform, loguniform; clip).")
-    high: float | None = Field(None, description="Upper bound (uniform, loguniform; clip).")
+    A sweep's ``random`` and a tune's ``scenarios.random``: the one random axis of both.
+    """
+
+    field: str = Field(description="Dotted config field (e.g. robot.true_values.m1, "
+                       "faults.seed, robot.events.0.time).")
+    dist: Literal["uniform", "loguniform", "normal", "integers", "choice"] = Field(
+        description="'uniform', 'loguniform' (low, high), 'normal' (mean, std, optional "
+        "low/high clip), 'integers' (low..high, both included), 'choice' (values).")
+    low: float | None = Field(None, description="Lower bound (uniform, loguniform, "
+                              "integers; the clip of normal).")
+    high: float | None = Field(None, description="Upper bound (as low).")
     mean: float | None = Field(None, description="Mean (normal).")
-    std: float | None = Field(None, gt=0, description="Standard deviation (normal).")
+    std: float | None = Field(None, gt=0, description="Standard deviation (normal), > 0.")
+    values: list[str | int | float | bool] | None = Field(
+        None, description="The values of 'choice', drawn with equal probability.")
 
     @model_validator(mode="after")
     def _params(self):
-        why = draw_problem(self.dist, self.low, self.high, self.mean, self.std)
+        if self.dist == "integers":
+            why = interval_problem(self.low, self.high, what="integers", integer=True)
+        elif self.dist == "choice":
+            why = None if self.values else "values: choice needs a non-empty list"
+        else:
+            why = draw_problem(self.dist, self.low, self.high, self.mean, self.std)
+        if why is None and self.values is not None and self.dist != "choice":
+            why = f"values: only with dist 'choice' (here {self.dist!r})"
         if why is not None:
             raise ValueError(f"{self.field}: {why}")
         return self
 
-    def draw(self, rng) -> float:
-        """One value."""
+    def draw(self, rng):
+        """One value from ``rng`` (a :class:`numpy.random.Generator`)."""
         if self.dist == "uniform":
             return float(rng.uniform(self.low, self.high))
         if self.dist == "loguniform":
             return float(np.exp(rng.uniform(np.log(self.low), np.log(self.high))))
+        if self.dist == "integers":
+            return int(rng.integers(int(self.low), int(self.high), endpoint=True))
+        if self.dist == "choice":
+            return self.values[int(rng.integers(len(self.values)))]
         v = float(rng.normal(self.mean, self.std))
         return float(np.clip(v, -np.inf if self.low is None else self.low,
                              np.inf if self.high is None else self.high))
 
-    def check_points(self) -> list[tuple[str, float]]:
+    def check_points(self) -> list[tuple[str, object]]:
         """``(name, value)`` of the values validation checks: the ends and a point inside.
 
         Uniform and loguniform: low, high, and a point 0.707 of the way (so an integer
-        field, which draws of floats cannot take, is caught); normal: the mean, one
+        field, which draws of floats cannot take, is caught); integers: low, high and
+        the integer nearest that point; choice: every value; normal: the mean, one
         standard deviation either side and the clip bounds.
         """
         f = 2**-0.5
@@ -176,6 +197,11 @@ class RandomAxis(_Strict):
         if self.dist == "loguniform":
             inner = float(np.exp(np.log(self.low) + f * (np.log(self.high) - np.log(self.low))))
             return [("low", self.low), ("high", self.high), ("a draw", inner)]
+        if self.dist == "integers":
+            lo, hi = int(self.low), int(self.high)
+            return [("low", lo), ("high", hi), ("a draw", int(round(lo + f * (hi - lo))))]
+        if self.dist == "choice":
+            return [(f"values[{i}]", v) for i, v in enumerate(self.values)]
         lo = -np.inf if self.low is None else self.low
         hi = np.inf if self.high is None else self.high
         pts = [("mean", float(np.clip(self.mean, lo, hi))),

@@ -8,10 +8,9 @@ from __future__ import annotations
 
 from typing import Literal
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from adaptarm.sweep.spec import draw_problem, interval_problem
+from adaptarm.sweep.spec import RandomAxis, interval_problem
 
 #: The metric adaptarm tune derives from a run besides ``SimulationResult.metrics``:
 #: ``mean_period`` = simulation.duration / n_samples [s] (the computation: samples per
@@ -98,47 +97,8 @@ class SearchParam(Strict):
         return FloatDistribution(self.low, self.high, log=self.log, step=self.step)
 
 
-class DrawAxis(Strict):
-    """One field of the scenario set drawn at random, independently for every draw."""
-
-    field: str = Field(description="Dotted config field (e.g. robot.true_values.m1, "
-                       "faults.seed, robot.events.0.time).")
-    dist: Literal["uniform", "loguniform", "normal", "integers", "choice"] = Field(
-        description="'uniform', 'loguniform' (low, high), 'normal' (mean, std, optional "
-        "low/high clip), 'integers' (low..high, both included), 'choice' (values).")
-    low: float | None = Field(None, description="Lower bound (uniform, loguniform, "
-                              "integers; the clip of normal).")
-    high: float | None = Field(None, description="Upper bound (as low).")
-    mean: float | None = Field(None, description="Mean (normal).")
-    std: float | None = Field(None, gt=0, description="Standard deviation (normal), > 0.")
-    values: list[str | int | float | bool] | None = Field(
-        None, description="The values of 'choice', drawn with equal probability.")
-
-    @model_validator(mode="after")
-    def _check(self):
-        if self.dist == "integers":  # the sweep's rules, plus integer bounds
-            why = interval_problem(self.low, self.high, what="integers", integer=True)
-        elif self.dist == "choice":
-            why = None if self.values else "values: choice needs a non-empty list"
-        else:
-            why = draw_problem(self.dist, self.low, self.high, self.mean, self.std)
-        if why is not None:
-            raise ValueError(f"{self.field}: {why}")
-        return self
-
-    def draw(self, rng):
-        """One value from ``rng`` (a :class:`numpy.random.Generator`)."""
-        if self.dist == "uniform":
-            return float(rng.uniform(self.low, self.high))
-        if self.dist == "loguniform":
-            return float(np.exp(rng.uniform(np.log(self.low), np.log(self.high))))
-        if self.dist == "integers":
-            return int(rng.integers(int(self.low), int(self.high), endpoint=True))
-        if self.dist == "choice":
-            return self.values[int(rng.integers(len(self.values)))]
-        v = float(rng.normal(self.mean, self.std))
-        return float(np.clip(v, -np.inf if self.low is None else self.low,
-                             np.inf if self.high is None else self.high))
+#: A drawn field of the scenario set: the sweep's random axis, the same class.
+DrawAxis = RandomAxis
 
 
 class Scenarios(Strict):
