@@ -16,12 +16,11 @@ import threading
 from functools import partial
 from pathlib import Path
 
-import numpy as np
 import panel as pn
-from bokeh.models import ColumnDataSource, Legend, LegendItem
-from bokeh.plotting import figure
 
 from adaptarm.explore.arm import ArmDrawing
+from adaptarm.explore.arm_view import FRAMES, ArmView
+from adaptarm.explore.arm_view import named as _named
 from adaptarm.explore.controls import (
     TITLES,
     Control,
@@ -31,15 +30,12 @@ from adaptarm.explore.controls import (
     parse_value,
     placed,
 )
-from adaptarm.explore.plots import FIGURES, STYLE, TABS, RunPlots, figure_data
+from adaptarm.explore.plots import FIGURES, TABS, RunPlots, figure_data
 from adaptarm.explore.runner import LatestRunner, Superseded
 from adaptarm.explore.saving import save_config, save_figures
 from adaptarm.explore.table import metrics_html
 
 __all__ = ["CSS", "Explorer", "FRAMES"]
-
-#: The steps of the arm's play through a run.
-FRAMES = 100
 
 CSS = """
 table.metrics {border-collapse: collapse; font-size: 13px; width: 100%;}
@@ -98,7 +94,9 @@ class Explorer:
         self._lock = threading.Lock()
         self.runner = LatestRunner(_work, self._done)
         self._build_widgets()
-        self._build_arm()
+        self.arm = ArmView(self.drawing, cfg)
+        self.clock, self.player, self.view = self.arm.clock, self.arm.player, self.arm.view
+        self.arm_src, self.arm_note = self.arm.sources, self.arm.note
         self.layout = self._layout()
         self._submit(cfg)
 
@@ -148,57 +146,6 @@ class Explorer:
         self.save_cfg.on_click(self._save_config)
         self.save_figs.on_click(self._save_figures)
 
-    def _build_arm(self) -> None:
-        end = float(self.cfg.simulation.duration)
-        self.clock = pn.widgets.FloatSlider(**_named("arm at t [s]"), start=0.0, end=end,
-                                            step=end / 500,
-                                            value=min(float(self.cfg.trajectory.t_f), end),
-                                            sizing_mode="stretch_width", css_classes=["clock"])
-        self.clock.param.watch(lambda _e: self._draw_arm(), "value")
-        # play: the clock through the run, FRAMES steps (in the browser's own timer)
-        self.player = pn.widgets.Player(start=0, end=FRAMES, value=0, interval=40,
-                                        loop_policy="once", show_value=False,
-                                        show_loop_controls=False, css_classes=["arm-play"],
-                                        visible_buttons=["first", "pause", "play"],
-                                        sizing_mode="stretch_width")
-        self.player.param.watch(
-            lambda e: setattr(self.clock, "value", self.clock.end * e.new / FRAMES), "value")
-        self.view = []
-        if self.drawing.urdf:  # a 3-D arm: the view turns
-            for i, (label, lo, hi) in enumerate((("view azimuth [deg]", -180, 180),
-                                                 ("view elevation [deg]", -90, 90))):
-                w = pn.widgets.IntSlider(**_named(label), start=lo, end=hi,
-                                         value=int(self.drawing.view[i]),
-                                         sizing_mode="stretch_width",
-                                         css_classes=[f"view-{i}"])
-                w.param.watch(self._turn, "value")
-                self.view.append(w)
-        fig = figure(title="the arm (faded: previous run; dotted: pinned)", height=330,
-                     width=330, match_aspect=True, tools="pan,wheel_zoom,reset",
-                     x_axis_label="[m]")
-        fig.toolbar.logo = None
-        self.arm_src = {r: ColumnDataSource({"x": [], "y": []}, name=f"arm-{r}")
-                        for r in (*STYLE, "ref")}
-        fig.line("x", "y", source=self.arm_src["ref"], line_color="gray", line_dash="dashed",
-                 line_width=2)
-        for role, (alpha, width, dash) in STYLE.items():
-            fig.line("x", "y", source=self.arm_src[role], line_color="#1f77b4",
-                     line_alpha=alpha, line_width=width * 2, line_dash=dash)
-            fig.scatter("x", "y", source=self.arm_src[role], size=6, color="#1f77b4",
-                        alpha=alpha)
-        # swatches of their own: a legend that refers to the drawn poses is redrawn at
-        # every move of the clock (plots.RunPlots says why)
-        swatches = [LegendItem(label=label, renderers=[fig.line(
-            x=[np.nan], y=[np.nan], line_color=color, line_dash=dash, line_width=2)])
-            for label, color, dash in (("reference", "gray", "dashed"),
-                                       ("arm", "#1f77b4", "solid"))]
-        fig.add_layout(Legend(items=swatches, location="bottom_right",
-                              label_text_font_size="8pt"))
-        self.arm_fig = fig
-        self.arm_note = pn.pane.HTML(f'<span class="note">{html.escape(self.drawing.caption)}'
-                                     "</span>", sizing_mode="stretch_width")
-        self._ranged = False
-
     def _layout(self):
         cards = []
         for section, title in TITLES.items():
@@ -230,8 +177,7 @@ class Explorer:
             f"<div class='note'>{html.escape(self.base.description)}</div>",
             sizing_mode="stretch_width")
         top = pn.Row(pn.Column(header, self.status, self.table, sizing_mode="stretch_width"),
-                     pn.Column(pn.pane.Bokeh(self.arm_fig), self.clock, self.player,
-                               *self.view, self.arm_note,
+                     pn.Column(*self.arm.widgets(),
                                width=350), sizing_mode="stretch_width")
         main = pn.Column(top, pn.pane.HTML("<span class='note'>full colour: this run; "
                                            "faded: the previous run; dotted: the pinned run. "
@@ -347,36 +293,7 @@ class Explorer:
 
     # --- the arm -------------------------------------------------------------------
     def _draw_arm(self) -> None:
-        now = self.results["now"]
-        if now is None:
-            return
-        if not self._ranged:
-            idx = np.linspace(0, len(now.t) - 1, 40).astype(int)
-            (x0, x1), (y0, y1) = self.drawing.extent(np.concatenate([now.q[idx],
-                                                                     now.q_ref[idx]]))
-            self.arm_fig.x_range.start, self.arm_fig.x_range.end = x0, x1
-            self.arm_fig.y_range.start, self.arm_fig.y_range.end = y0, y1
-            self._ranged = True
-        t = float(self.clock.value)
-        self.clock.end = max(float(now.t[-1]), 1e-9)
-        for role in STYLE:
-            res = self.results[role]
-            self.arm_src[role].data = self._pose(res, "q", t) if res is not None else {
-                "x": [], "y": []}
-        self.arm_src["ref"].data = self._pose(now, "q_ref", t)
-
-    def _turn(self, _event) -> None:
-        """A view slider moved: the URDF arm seen from there, its ranges fitted again."""
-        self.drawing.view = tuple(float(w.value) for w in self.view)
-        self.arm_note.object = (f'<span class="note">{html.escape(self.drawing.caption)}'
-                                "</span>")
-        self._ranged = False
-        self._draw_arm()
-
-    def _pose(self, res, name: str, t: float) -> dict:
-        k = int(np.clip(np.searchsorted(res.t, t, side="right") - 1, 0, len(res.t) - 1))
-        pts = self.drawing.points(getattr(res, name)[k])
-        return {"x": pts[:, 0].tolist(), "y": pts[:, 1].tolist()}
+        self.arm.draw(self.results)
 
     # --- buttons -------------------------------------------------------------------
     def _pin(self, _event) -> None:
@@ -437,11 +354,6 @@ class Explorer:
     def close(self) -> None:
         """Stop the session's worker."""
         self.runner.close()
-
-
-def _named(text: str) -> dict:
-    """A widget's caption: Panel's ``label`` where it has one (``name`` is deprecated)."""
-    return {"label" if "label" in pn.widgets.TextInput.param else "name": text}
 
 
 def _primary() -> dict:
