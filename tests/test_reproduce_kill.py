@@ -51,11 +51,13 @@ def test_kills_of_reproduce_write_nothing_after_and_the_rerun_is_a_straight_one(
     try:
         code, full = server.run([*cmd, "--out", "straight"], tmp_path, tmp_path / "s.log")
         assert code == 0, (tmp_path / "s.log").read_text()
-        killed = 0
+        killed, window = 0, full
         for k in range(3 * KILLS):
             log = tmp_path / f"k{k}.log"
-            code, _ = server.run([*cmd, "--out", "killed"], tmp_path, log,
-                                 kill_after=rng.uniform(0, full), timeout=120)
+            code, took = server.run([*cmd, "--out", "killed"], tmp_path, log,
+                                    kill_after=rng.uniform(0, window), timeout=120)
+            if code == 0:  # ended before its kill (a resumed folder runs shorter): the
+                window = took  # next kill is aimed within this run's time
             assert code in (0, -signal.SIGKILL), log.read_text()
             assert "Traceback" not in log.read_text(), log.read_text()
             if code == -signal.SIGKILL:

@@ -123,19 +123,22 @@ def _kill_chain(server, tmp_path: Path, cmd: list[str], out: str, full: float, r
                 kills: int, states: list) -> None:
     """``kills`` kills of ``adaptarm cmd --out out`` on one folder, then the resume.
 
-    Each at a random instant of ``full`` seconds, or (a quarter) the moment a new
-    temporary file appears; every attempt must exit 0 or die by the kill (never be
+    Each at a random instant of ``full`` seconds (of the last attempt's time, once an
+    attempt ended before its kill), or (a quarter) the moment a new temporary file
+    appears; every attempt must exit 0 or die by the kill (never be
     refused, never hang). ``states`` gets, after each kill, the trials stored and
     whether temporary files were left.
     """
-    landed = 0
+    landed, window = 0, full
     for k in range(3 * kills):  # until this chain's kills landed
         log = tmp_path / f"{out}-{k}.log"
         mid_write = rng.random() < 0.25
-        code, _ = server.run([*cmd, "--out", out], tmp_path, log,
-                             kill_after=None if mid_write else rng.uniform(0, full),
-                             kill_when=_writing(tmp_path / out) if mid_write else None,
-                             timeout=60)
+        code, took = server.run([*cmd, "--out", out], tmp_path, log,
+                                kill_after=None if mid_write else rng.uniform(0, window),
+                                kill_when=_writing(tmp_path / out) if mid_write else None,
+                                timeout=60)
+        if code == 0:  # it ended before its kill: a resumed folder runs shorter than
+            window = took  # a fresh one, so the next kill is aimed within this run's time
         assert code in (0, -signal.SIGKILL), log.read_text()
         assert "Traceback" not in log.read_text()
         if code == -signal.SIGKILL and (tmp_path / out).is_dir():
