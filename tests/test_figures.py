@@ -315,20 +315,19 @@ def test_animation_frames_are_full_drawings(res, tmp_path):
 
 
 def test_laws_table_units():
-    from adaptarm.experiments.laws import UNITS, header
-    from adaptarm.units import metric_header
+    from adaptarm.units import METRIC_UNITS, metric_header
 
-    assert header("ise_j3") == "ise_j3 [rad^2 s]" == metric_header("ise_j3")
-    assert header("max_abs_error_j3") == metric_header("max_abs_error_j3")
-    assert header("mean_period") == "mean_period [s]" and header("frac_t_max") == "frac_t_max"
-    assert UNITS["max_abs_error"] == "rad"  # one unit per quantity, as in metrics.csv
+    assert metric_header("ise_j3") == "ise_j3 [rad^2 s]"
+    assert metric_header("max_abs_error_j3") == "max_abs_error_j3 [rad]"
+    assert metric_header("mean_period") == "mean_period [s]"
+    assert metric_header("frac_t_max") == "frac_t_max"
+    assert METRIC_UNITS["max_abs_error"] == "rad"  # one unit per quantity, as in metrics.csv
 
 
 def test_one_unit_table_for_every_output():
     """Metrics and parameters take their units from adaptarm.units wherever shown."""
     from adaptarm.cli.run import METRICS_SHOWN
     from adaptarm.experiments.report import METRICS
-    from adaptarm.experiments.report import metric_header as report_header
     from adaptarm.explore.table import _label
     from adaptarm.tune.outputs import header as tune_header
     from adaptarm.units import METRIC_UNITS, metric_header, metric_unit, param_unit
@@ -340,7 +339,6 @@ def test_one_unit_table_for_every_output():
         "kg", "kg", "kg m", "kg m", "kg", "kg m^2", "kg m^2", "N m s/rad", "N m", "SI"]
     assert metric_unit("p_hat_final_payload_my") == "kg m"
     for key in ("ise", "final_param_error", "p_hat_final_Izz", "max_abs_error_j2"):
-        assert report_header(key) == metric_header(key)
         assert tune_header("mean", key) == metric_header(key, "mean")
     assert _label("ise") == metric_header("ise")
     assert all(unit in (METRIC_UNITS[k], "-") for k, _l, unit in METRICS if k in METRIC_UNITS)

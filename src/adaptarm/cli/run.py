@@ -19,7 +19,7 @@ from adaptarm.cli.output import (
     table,
     warn,
 )
-from adaptarm.units import metric_unit
+from adaptarm.units import metric_header, metric_unit
 
 METRICS_SHOWN = ("n_samples", "ise", "iae", "max_abs_error", "rms_error_after_tf",
                  "final_param_error", "regressor_condition", "plant_steps_per_sample",
@@ -153,7 +153,7 @@ def laws(
             check_output_file(csv, option="--csv")
     except ValueError as exc:
         fail(exc)
-    from adaptarm.experiments.laws import LAW_ORDER, compare_laws, header
+    from adaptarm.experiments.laws import LAW_ORDER, compare_laws
 
     with progress_bar(f"{cfg.name}: laws", len(LAW_ORDER), counts=True) as update, \
             refusals("config"):
@@ -176,7 +176,7 @@ def laws(
 
         try:
             with atomic_file(csv, "w") as f:  # headers with units, as metrics.csv's
-                pd.DataFrame(rows).rename(columns=header).to_csv(f, index=False)
+                pd.DataFrame(rows).rename(columns=metric_header).to_csv(f, index=False)
         except OSError as exc:
             fail([os_line(exc, f"--csv {csv}", "the file there before, if any, is "
                           "untouched")])

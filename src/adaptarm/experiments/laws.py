@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.config import Config
-from adaptarm.units import METRIC_UNITS, metric_header
 
 
 def fraction_at_bounds(period, t_min, t_max, rtol=1e-9):
@@ -17,15 +16,6 @@ def fraction_at_bounds(period, t_min, t_max, rtol=1e-9):
     period = np.asarray(period)
     return (float(np.mean(period <= t_min * (1 + rtol))),
             float(np.mean(period >= t_max * (1 - rtol))))
-
-
-#: Units of :func:`compare_laws`' row entries: the one table (:mod:`adaptarm.units`).
-UNITS = METRIC_UNITS
-
-
-def header(key: str) -> str:
-    """A table header for a row entry of :func:`compare_laws`: ``key [unit]`` or ``key``."""
-    return metric_header(key)
 
 
 #: The laws compared, the fixed nominal period first as the baseline.
@@ -51,7 +41,7 @@ def compare_laws(config: Config, *, laws=LAW_ORDER, progress=None) -> list[dict]
         Per law: ``law``, ``samples``, ``ise`` [rad^2 s], ``ise_jN`` [rad^2 s] and
         ``max_abs_error_jN`` [rad] of the driving joint N, ``frac_t_min``,
         ``frac_t_max`` (fraction of samples at each bound), ``mean_period`` [s],
-        ``status``; :data:`UNITS` and :func:`header` give the units for a table.
+        ``status``; :func:`adaptarm.units.metric_header` gives each entry's table header.
     """
     from adaptarm.simulate import simulate
 

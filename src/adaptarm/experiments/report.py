@@ -16,8 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-# the units of the metrics and parameters: the one table, named here too
-from adaptarm.units import metric_header, metric_unit, param_unit  # noqa: F401
+from adaptarm.units import metric_unit
 
 #: The comparison tables' metrics: key, header, unit (:mod:`adaptarm.units`; "-": none).
 METRICS = tuple((key, label, metric_unit(key) or "-") for key, label in (
