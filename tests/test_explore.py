@@ -3,7 +3,6 @@
 import json
 import os
 import re
-import shutil
 import signal
 import socket
 import statistics
@@ -15,6 +14,7 @@ import urllib.request
 
 import numpy as np
 import pytest
+from browser_helpers import chromium
 
 import adaptarm
 from adaptarm.config import Config, readable_errors
@@ -389,17 +389,8 @@ def _latencies(page, css, values, cell):
 
 @pytest.fixture
 def browser():
-    exe = next((p for p in map(shutil.which, ("chromium", "chromium-browser")) if p), None)
-    if exe is None:
-        pytest.skip("Chromium is not installed here (apt-get install chromium); the "
-                    "explorer page is not checked")
-    sync = pytest.importorskip("playwright.sync_api", reason="playwright not installed")
-    with sync.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=exe, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-            "--disable-component-update", "--disable-sync", "--no-first-run"])
+    with chromium("the explorer page is not checked") as b:
         yield b
-        b.close()
 
 
 def _open(browser, url):
@@ -556,31 +547,33 @@ def test_page_logic_without_a_browser(tmp_path):
 
 def test_the_arm_plays_and_a_urdf_arm_turns(tmp_path):
     pytest.importorskip("panel")
-    from adaptarm.explore.page import FRAMES, Explorer, _work
+    from adaptarm.explore.arm_view import FRAMES
+    from adaptarm.explore.page import Explorer, _work
 
     base = adaptarm.load_scenario("ur5-payload")
     ex = Explorer(base, tmp_path)
     try:
         ex._show(ex.runner.latest, _work(base), 0.0)
-        ex.player.value = FRAMES // 2                      # play, half way
-        assert ex.clock.value == pytest.approx(ex.clock.end / 2)
-        before = dict(ex.arm_src["now"].data)
-        ex.player.value = FRAMES
-        assert ex.clock.value == pytest.approx(ex.clock.end) and ex.arm_src["now"].data != before
+        ex.arm.player.value = FRAMES // 2                      # play, half way
+        assert ex.arm.clock.value == pytest.approx(ex.arm.clock.end / 2)
+        before = dict(ex.arm.sources["now"].data)
+        ex.arm.player.value = FRAMES
+        assert ex.arm.clock.value == pytest.approx(ex.arm.clock.end)
+        assert ex.arm.sources["now"].data != before
         q = ex.results["now"].q[-1]
-        ex.view[1].value = 0                                  # level: page up is z
-        seen = ex.drawing.points(q)
-        ex.view[0].value = 135                                # turn round z
-        assert ex.drawing.view == (135.0, 0.0) and "azimuth 135" in ex.arm_note.object
-        turned = ex.drawing.points(q)
+        ex.arm.view[1].value = 0                                  # level: page up is z
+        seen = ex.arm.drawing.points(q)
+        ex.arm.view[0].value = 135                                # turn round z
+        assert ex.arm.drawing.view == (135.0, 0.0) and "azimuth 135" in ex.arm.note.object
+        turned = ex.arm.drawing.points(q)
         # the same arm seen from elsewhere round the vertical: heights kept, not widths
         assert np.allclose(seen[:, 1], turned[:, 1]) and not np.allclose(seen, turned)
-        assert ex.arm_src["now"].data["x"] == turned[:, 0].tolist()
+        assert ex.arm.sources["now"].data["x"] == turned[:, 0].tolist()
     finally:
         ex.close()
     paper = Explorer(adaptarm.load_scenario("paper-5.1"), tmp_path)
     try:
-        assert paper.view == []                               # a planar arm: its plane
+        assert paper.arm.view == []                               # a planar arm: its plane
     finally:
         paper.close()
 

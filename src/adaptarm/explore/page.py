@@ -19,7 +19,7 @@ from pathlib import Path
 import panel as pn
 
 from adaptarm.explore.arm import ArmDrawing
-from adaptarm.explore.arm_view import FRAMES, ArmView
+from adaptarm.explore.arm_view import ArmView
 from adaptarm.explore.arm_view import named as _named
 from adaptarm.explore.controls import (
     TITLES,
@@ -35,7 +35,7 @@ from adaptarm.explore.runner import LatestRunner, Superseded
 from adaptarm.explore.saving import save_config, save_figures
 from adaptarm.explore.table import metrics_html
 
-__all__ = ["CSS", "Explorer", "FRAMES"]
+__all__ = ["CSS", "Explorer"]
 
 CSS = """
 table.metrics {border-collapse: collapse; font-size: 13px; width: 100%;}
@@ -87,16 +87,13 @@ class Explorer:
         self.data = {"now": None, "prev": None, "pin": None}
         self.metrics = {"now": None, "prev": None, "pin": None}
         rob = build_robot(cfg.robot)
-        self.drawing = ArmDrawing(rob.arm)
         self.plots = RunPlots(rob.n_joints, rob.unknown)
         self.doc = pn.state.curdoc  # None for a page built ahead of its browser
         self._early = None  # a result that came before the page had its document
         self._lock = threading.Lock()
         self.runner = LatestRunner(_work, self._done)
         self._build_widgets()
-        self.arm = ArmView(self.drawing, cfg)
-        self.clock, self.player, self.view = self.arm.clock, self.arm.player, self.arm.view
-        self.arm_src, self.arm_note = self.arm.sources, self.arm.note
+        self.arm = ArmView(ArmDrawing(rob.arm), cfg)
         self.layout = self._layout()
         self._submit(cfg)
 
@@ -171,7 +168,6 @@ class Explorer:
                                                for col in cols], sizing_mode="stretch_width"))
                               for title, cols in TABS.items()],
                             dynamic=True, sizing_mode="stretch_width", css_classes=["plot-tabs"])
-        plots = self.tabs
         header = pn.pane.HTML(
             f"<h2 style='margin:4px 0'>adaptarm explore: {html.escape(self.base.name)}</h2>"
             f"<div class='note'>{html.escape(self.base.description)}</div>",
@@ -182,8 +178,7 @@ class Explorer:
         main = pn.Column(top, pn.pane.HTML("<span class='note'>full colour: this run; "
                                            "faded: the previous run; dotted: the pinned run. "
                                            "Click a legend entry to hide its curve.</span>"),
-                         plots,
-                         sizing_mode="stretch_width")
+                         self.tabs, sizing_mode="stretch_width")
         return pn.Row(side, main, sizing_mode="stretch_width", stylesheets=[CSS])
 
     def _place_figures(self) -> None:
@@ -274,14 +269,12 @@ class Explorer:
         self.results["now"], self.data["now"], self.metrics["now"] = res, data, metrics
         self._say(f"run {token}: {metrics['status']}, {metrics['n_samples']} samples, "
                   f"simulated in {seconds * 1e3:.0f} ms ({res.engine}); "
-                  f"{self.runner.dropped + self.runner.discarded + self.runner.cancelled} "
-                  "runs superseded so far",
+                  f"{self.runner.superseded} runs superseded so far",
                   notes=res.warnings, bad=metrics["status"] != "ok")
         self.table.object = metrics_html(self.metrics)  # the numbers first, then
         with pn.io.hold(self.doc):  # the drawings: one message, one repaint
-            self.plots.push(data)
-            self.plots.show_truth(res)
-            self._draw_arm()
+            self.plots.push(data, res)
+            self.arm.draw(self.results)
 
     def _new_plots(self, res) -> None:
         """New figures for a new set of estimates; the other runs' curves are dropped."""
@@ -290,10 +283,6 @@ class Explorer:
         for role in ("prev", "pin", "now"):
             self.results[role] = self.data[role] = self.metrics[role] = None
         self.unpin.disabled = True
-
-    # --- the arm -------------------------------------------------------------------
-    def _draw_arm(self) -> None:
-        self.arm.draw(self.results)
 
     # --- buttons -------------------------------------------------------------------
     def _pin(self, _event) -> None:
@@ -304,14 +293,14 @@ class Explorer:
         self.plots.pin(self.data["pin"])
         self.table.object = metrics_html(self.metrics)
         self.unpin.disabled = False
-        self._draw_arm()
+        self.arm.draw(self.results)
 
     def _unpin(self, _event) -> None:
         self.results["pin"] = self.data["pin"] = self.metrics["pin"] = None
         self.plots.pin(None)
         self.table.object = metrics_html(self.metrics)
         self.unpin.disabled = True
-        self._draw_arm()
+        self.arm.draw(self.results)
 
     def _refused_now(self) -> bool:
         """Whether the controls hold a value the config refuses, said on the page.

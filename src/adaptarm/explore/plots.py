@@ -199,8 +199,14 @@ class RunPlots:
                 if not ref:
                     r.glyph.line_width = width
 
-    def push(self, data: dict) -> None:
-        """Draw ``data`` (:func:`figure_data`) as the current run; the last one fades."""
+    def push(self, data: dict, result=None) -> None:
+        """Draw ``data`` (:func:`figure_data`) as the current run; the last one fades.
+
+        ``result`` (its SimulationResult) gives the estimates' true values and the
+        events' lines; the ranges are fitted once, to all of it.
+        """
+        if result is not None:
+            self._truth(result)
         slot = "a" if self.current == "b" else "b"
         for key in FIGURES:
             self.sources[(slot, key)].data = dict(data[key])
@@ -239,12 +245,11 @@ class RunPlots:
                                     _span(np.concatenate(ys) if ys else np.empty(0), log),
                                     log))
 
-    def show_truth(self, result) -> None:
+    def _truth(self, result) -> None:
         """The true values of the current run's estimates, and its events as lines."""
         self.truth.data = truth_data(result)
         self.truth_values = np.array([v for k, col in self.truth.data.items() if k != "t"
                                       for v in col], float)
-        self._fit()
         times = [float(ev.time) for ev in result.config.robot.events]
         while len(self.events) < len(times):  # one dotted line an event, each figure
             spans = [Span(dimension="height", line_color="gray", line_dash="dotdash",
@@ -264,7 +269,7 @@ def _follow(curves, _attr, _old, new) -> None:
         r.visible = new
 
 
-def _span(y: np.ndarray, log: bool) -> tuple[float, float]:
+def _span(y: np.ndarray, log: bool) -> tuple[float, float] | None:
     """The finite values' extent of ``y`` (positive ones on a log axis); None if none."""
     y = y[np.isfinite(y)]
     if log:

@@ -115,6 +115,11 @@ class LatestRunner:
             self._pending = None
 
     @property
+    def superseded(self) -> int:
+        """Jobs a newer one replaced: dropped, cancelled part way, or their result discarded."""
+        return self.dropped + self.discarded + self.cancelled
+
+    @property
     def latest(self) -> int:
         """The token of the newest job submitted (or cancelled)."""
         return self._latest

@@ -9,7 +9,7 @@ test checks that the page asks for nothing off this server.
 from __future__ import annotations
 
 import os
-import threading
+from concurrent.futures import ThreadPoolExecutor
 
 __all__ = ["make_server"]
 
@@ -34,10 +34,10 @@ def make_server(cfg, *, port: int, out, address: str = "localhost", show: bool =
 
     pn.config.inline = False  # "server" resources: the files of the installed packages
     pn.extension(design="native", notifications=False)
-    ahead = _Ahead(lambda: Explorer(cfg, out))
+    ahead = []  # the first visitor's page, as a Future (its build's exception raised)
 
-    def page():
-        ex = ahead.take() or Explorer(cfg, out)
+    def page():  # on the server's thread only
+        ex = ahead.pop().result() if ahead else Explorer(cfg, out)
         ex.attach(pn.state.curdoc)
         pn.state.on_session_destroyed(lambda _ctx: ex.close())
         return ex.layout
@@ -46,32 +46,7 @@ def make_server(cfg, *, port: int, out, address: str = "localhost", show: bool =
                       threaded=False, title=f"adaptarm explore: {cfg.name}",
                       websocket_origin=[f"localhost:{port}", f"127.0.0.1:{port}"],
                       verbose=False)
-    ahead.start()
+    pool = ThreadPoolExecutor(1, thread_name_prefix="adaptarm-explore-ahead")
+    ahead.append(pool.submit(Explorer, cfg, out))  # the widgets and figures; the first
+    pool.shutdown(wait=False)                      # run goes on the page's own worker
     return server
-
-
-class _Ahead:
-    """One page built on a thread of its own, for the first session that takes it."""
-
-    def __init__(self, build):
-        self._build, self._page, self._error = build, None, None
-        self._thread = threading.Thread(target=self._run, name="adaptarm-explore-ahead",
-                                        daemon=True)
-
-    def start(self) -> None:
-        self._thread.start()
-
-    def _run(self) -> None:
-        try:
-            self._page = self._build()
-        except Exception as exc:  # noqa: BLE001 - raised again by take()
-            self._error = exc
-
-    def take(self):
-        """The page built ahead, once (None after); its build's exception, raised."""
-        self._thread.join()
-        page, self._page = self._page, None
-        error, self._error = self._error, None
-        if error is not None:
-            raise error
-        return page
