@@ -2,7 +2,6 @@
 
 import html as htmllib
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -10,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from browser_helpers import chromium
 
 from adaptarm.experiments.figures import FIGURES
 from adaptarm.experiments.paper import MAY_STOP, RUNS, all_runs, grid_ids
@@ -135,14 +135,6 @@ def test_report_verdicts_follow_from_the_runs(out, facts):
     assert f"{ratio:.3g}" in sampling["parts"][0]["numbers"]
 
 
-def _chromium():
-    for name in ("chromium", "chromium-browser"):
-        path = shutil.which(name)
-        if path:
-            return path
-    return None
-
-
 LAYOUT = """() => {
   const vw = document.documentElement.clientWidth;
   const imgs = Array.from(document.images).map(i => {
@@ -173,15 +165,7 @@ def test_report_fits_the_screen_in_headless_chromium(out, tmp_path, width):
     """Nothing sideways; every image loads; at 1400 px the figures are shown at their
     own size (their 9 pt legends as drawn, tests/test_figures.py); an image shown smaller
     (all of them at 420 px) links to its full-size file beside the report."""
-    exe = _chromium()
-    if exe is None:
-        pytest.skip("Chromium is not installed here (apt-get install chromium); "
-                    "the report's layout is not checked")
-    sync = pytest.importorskip("playwright.sync_api", reason="playwright not installed")
-    with sync.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=exe, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-            "--disable-component-update", "--disable-sync", "--no-first-run"])
+    with chromium("the report's layout is not checked") as browser:
         page = browser.new_page(viewport={"width": width, "height": 900})
         page.goto(Path(out / "report.html").as_uri())
         page.wait_for_load_state("load")
@@ -190,7 +174,6 @@ def test_report_fits_the_screen_in_headless_chromium(out, tmp_path, width):
         shot = tmp_path / f"report-{width}.png"
         page.screenshot(path=str(shot), full_page=True)
         title = page.title()
-        browser.close()
     imgs = layout["imgs"]
     assert [i["alt"] for i in imgs] == [*FIGURES, "arm_5.1"]
     assert all(i["ok"] for i in imgs), [i["alt"] for i in imgs if not i["ok"]]
