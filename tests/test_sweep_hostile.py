@@ -372,9 +372,9 @@ def test_a_dry_run_of_long_runs_times_them_cut_short_and_scales(tmp_path):
 
     ran = []
 
-    def task(text, base_toml, ids, lean, threads):
+    def task(text, base_toml, ids, *rest):  # (locally with the sweep's stop and slots)
         ran.append(tomllib.loads(base_toml)["simulation"]["duration"])
-        return run_chunk(text, base_toml, ids, lean, threads)
+        return run_chunk(text, base_toml, ids, *rest)
 
     spec_file = tmp_path / "long.toml"
     spec_file.write_text('base = "paper-5.2"\n[set]\n"simulation.duration" = 10000.0\n'

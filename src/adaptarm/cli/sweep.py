@@ -51,7 +51,7 @@ def _dry_run(sweep_file: Path, out: Path, address, dask_local, require_tls) -> N
     est = estimate(spec, text, base, workers=workers, local_cluster=dask_local is not None)
     where = f"{workers} Dask worker{'s' * (workers != 1)}" if workers else "this machine"
     say(f"{spec.n_runs} runs in {spec.n_chunks} chunks of {spec.chunk}{resume}; estimated "
-        f"{est['seconds'] + t_load:.1f} s on {where} (calibrated on {est['calibrated']} "
+        f"{_seconds(est['seconds'] + t_load)} s on {where} (calibrated on {est['calibrated']} "
         f"runs here: {est['run_s'] * 1e3:.3g} ms a run, loading {est['load_s']:.1f} s)")
     if est["load_s"] > 5:
         say(f"(loading took {est['load_s']:.0f} s: the compiled loop was built here, once, "
@@ -60,6 +60,11 @@ def _dry_run(sweep_file: Path, out: Path, address, dask_local, require_tls) -> N
     if est["invalid"]:
         warn(f"{est['invalid']} of {est['sampled']} sampled runs have an invalid config "
              "(a combination of axis values): their rows will say why")
+
+
+def _seconds(s: float) -> str:
+    """Seconds to 0.01 s below 10 s (a 0.35 s sweep is not "0.3 s"), whole above."""
+    return f"{s:.2f}" if s < 10 else f"{s:.0f}"
 
 
 def _done(out: Path, spec) -> set[int]:

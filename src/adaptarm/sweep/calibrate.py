@@ -5,10 +5,14 @@ its axes) through the chunk function the sweep uses, in this process:
 
 1. one run, twice: the first pays the loading (or compiling) of the compiled loop,
    the second is warm;
-2. up to :data:`MAX_BATCHES` batches of up to one chunk of sampled runs each, as the
-   sweep would run them one run at a time (a Dask worker's chunk; locally the runs of
-   the chunks side by side share the cores, a run a core), as many as fit the time
-   budget;
+2. locally: up to :data:`MAX_GROUPS` groups of up to one chunk of sampled runs each,
+   as many as fit the time budget, run *as the sweep runs its chunks*: side by side,
+   through the sweep's own local path (:func:`adaptarm.sweep.runner._local`), each
+   group's table written to a part file in this thread as it lands. Their wall time is
+   the sweep's per run, with what the cores, the interpreter's lock and the writing
+   cost one another (short runs are mostly Python, and do not run two at once);
+   on Dask: up to :data:`MAX_BATCHES` batches one after the other, as one worker
+   would run its chunks;
 3. the writing and reading of one chunk's table (the part file, and its share of
    metrics.parquet);
 4. for Dask, one chunk in a fresh Python process: a worker's import and loading of the
@@ -17,9 +21,11 @@ its axes) through the chunk function the sweep uses, in this process:
 Runs of more than :data:`CALIBRATION_SAMPLES` samples are timed cut to that many (the
 base's duration shortened, where no axis sweeps it) and their times scaled up.
 
-The estimate is then: loading + chunks x (time of a chunk + its files), the chunks
-divided over this machine's cores (local) or the Dask workers (at most the cores they
-share here), plus a cluster's
+The estimate is then, locally: loading + runs x (the groups' wall time a run) + the
+chunks' part files where they differ from the groups' + their reading into
+metrics.parquet, as the sweep combines it along the way and at the end
+(:func:`combine_seconds`); on Dask: loading + chunks x (time of a chunk + its files), the chunks
+divided over the workers (at most the cores they share here), plus a cluster's
 start-up (:data:`CLUSTER_START_S` + :data:`WORKER_START_S` per worker, measured on
 the project's 2-core machine) for ``--dask-local``.
 """
@@ -35,8 +41,11 @@ import numpy as np
 
 #: Start-up of a local Dask cluster, and per worker [s] (its process and imports).
 CLUSTER_START_S, WORKER_START_S = 1.2, 0.4
-#: Most calibration batches (of up to a chunk each).
+#: Most calibration batches (of up to a chunk each) on Dask, one after the other ...
 MAX_BATCHES = 8
+#: ... and most groups (of up to a chunk each) locally, side by side: as many as the
+#: budget holds, so that a moment's hiccup of a shared machine is a small part of it.
+MAX_GROUPS = 64
 #: Per-task overhead of Dask (scheduling, pickling a chunk's table) [s].
 TASK_OVERHEAD_S = 0.01
 #: Most samples a calibration run takes: longer runs are timed cut to this many
@@ -128,34 +137,108 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     _, t_warm = _timed(task, text, base_toml, first, True, threads)
     cores = MOST_THREADS
     size = min(spec.chunk, spec.n_runs)
-    k = int(min(size, max(1, budget_s / max(t_warm, 1e-6))))
-    guess = t_warm * k
-    batches = int(min(MAX_BATCHES, spec.n_chunks, max(1, budget_s / max(guess, 1e-6))))
-    ids = _spread(spec.n_runs, k * batches)
-    times, frames = [], []
-    for b in range(batches):
-        df, t = _timed(task, text, base_toml, ids[b::batches], True, threads)
-        times.append(t / len(ids[b::batches]))
-        frames.append(df)
-    per_run = float(np.mean(times)) * cut  # (the loading, t_first - t_warm, is not cut)
-    io = min(_io_seconds(frames[0], size) for _ in range(2))
-    chunk_s = per_run * size + (TASK_OVERHEAD_S if workers else 0.0)
-    # locally every run takes a free core, whichever chunk it is of; on Dask a chunk a
-    # worker (each worker's chunks one after the other)
-    parallel = min(workers, cores, spec.n_chunks) if workers else min(cores, spec.n_runs)
     load = max(0.0, t_first - t_warm)
-    if workers:  # each worker is a fresh process: it pays the loading whatever we did here
-        cold = _cold_start(text, base_toml, first) - t_warm
-        load = max(load, cold) * workers / parallel
     n_chunks = spec.n_chunks
-    seconds = load + n_chunks * chunk_s / parallel + n_chunks * io
-    if workers and local_cluster:
-        seconds += CLUSTER_START_S + WORKER_START_S * workers
+    if workers is None:
+        seconds, per_run, frames, n_cal, parallel = _local_seconds(
+            spec, task, text, base_toml, t_warm, cores, budget_s, cut)
+        write, read = _io_seconds(frames[0], size)
+        seconds += load + combine_seconds(seconds, n_chunks, read)
+        chunk_s, io = per_run * size, write + read
+    else:
+        k = int(min(size, max(1, budget_s / max(t_warm, 1e-6))))
+        batches = int(min(MAX_BATCHES, n_chunks, max(1, budget_s / max(t_warm * k, 1e-6))))
+        ids = _spread(spec.n_runs, k * batches)
+        times, frames = [], []
+        for b in range(batches):
+            df, t = _timed(task, text, base_toml, ids[b::batches], True, threads)
+            times.append(t / len(ids[b::batches]))
+            frames.append(df)
+        per_run = float(np.mean(times)) * cut  # (the loading, t_first - t_warm, is not cut)
+        io = sum(_io_seconds(frames[0], size))
+        chunk_s = per_run * size + TASK_OVERHEAD_S
+        parallel = min(workers, cores, n_chunks)  # a chunk a worker, one after the other
+        cold = _cold_start(text, base_toml, first) - t_warm  # each worker a fresh process
+        load = max(load, cold) * workers / parallel
+        seconds = load + n_chunks * chunk_s / parallel + n_chunks * io
+        if local_cluster:
+            seconds += CLUSTER_START_S + WORKER_START_S * workers
+        n_cal = len(ids)
     statuses = [str(s) for f in frames if "status" in f for s in f["status"]]
     invalid = sum(s.startswith("invalid") for s in statuses)
     return {"seconds": seconds, "load_s": load, "run_s": per_run, "chunk_s": chunk_s,
-            "io_s": io, "parallel": parallel, "calibrated": len(ids) + 2, "invalid": invalid,
-            "sampled": len(ids)}
+            "io_s": io, "parallel": parallel, "calibrated": n_cal + 2, "invalid": invalid,
+            "sampled": n_cal}
+
+
+def _local_seconds(spec, task, text, base_toml, t_warm, cores, budget_s, cut):
+    """The local path's runs and part files, timed as the sweep runs them (step 2).
+
+    Returns ``(seconds, per_run, frames, runs, parallel)``: the sweep's runs and the
+    writing of its part files [s], a run's time on its core [s], the groups' tables,
+    how many runs were timed and how many ran at once.
+    """
+    size = min(spec.chunk, spec.n_runs)
+    reach = max(1, int(budget_s * cores / max(t_warm, 1e-6)))  # runs the budget holds
+    groups = int(min(MAX_GROUPS, spec.n_chunks, max(min(cores, spec.n_chunks),
+                                                    -(-reach // size))))
+    k = int(min(size, max(1, reach // groups)))
+    ids = _spread(spec.n_runs, k * groups)
+    parts = [ids[g::groups] for g in range(groups)]
+    wall, frames = _side_by_side(spec, task, text, base_toml, [p for p in parts if p])
+    parallel = min(cores, len(ids))
+    per_run = wall / len(ids)  # the sweep's wall time a run, its part file's share in
+    seconds = per_run * cut * spec.n_runs
+    if k < size:  # the groups wrote a part a k runs; the sweep writes one a chunk
+        write_k, _ = _io_seconds(frames[0], k)
+        write, _ = _io_seconds(frames[0], size)
+        seconds += spec.n_chunks * write - spec.n_runs / k * write_k
+    return max(seconds, 0.0), per_run * cut * parallel, frames, len(ids), parallel
+
+
+def combine_seconds(work_s: float, n_chunks: int, read_s: float) -> float:
+    """The combining of metrics.parquet during and after a sweep [s].
+
+    :func:`adaptarm.sweep.runner._compute` combines the parts landed so far every
+    :data:`~adaptarm.sweep.runner.COMBINE_EVERY_S` s, at least
+    :data:`~adaptarm.sweep.runner.COMBINE_SPACING` times the last combine's cost apart,
+    and once at the end; a combine reads every part landed (``read_s`` each). The parts
+    land evenly over the sweep's ``work_s`` seconds of runs and writing.
+    """
+    from adaptarm.sweep.runner import COMBINE_EVERY_S, COMBINE_SPACING
+
+    t, spent, every = 0.0, 0.0, COMBINE_EVERY_S
+    while work_s > 0 and t + every < work_s:
+        t += every
+        cost = n_chunks * t / work_s * read_s
+        spent += cost
+        every = max(COMBINE_EVERY_S, COMBINE_SPACING * cost)
+    return spent + n_chunks * read_s
+
+
+def _side_by_side(spec, task, text, base_toml, groups) -> tuple[float, list]:
+    """Wall time [s] of running ``groups`` as the local sweep runs its chunks.
+
+    ``groups`` are lists of run ids; each one's table is written to a part file in this
+    thread as it lands, as the sweep writes its chunks'.
+    """
+    import contextlib
+
+    from adaptarm.sweep.chunk import failed_chunk
+    from adaptarm.sweep.runner import _local
+    from adaptarm.sweep.store import write_part
+
+    frames = []
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        todo = list(enumerate(groups))
+        with contextlib.closing(_local(task, text, base_toml, todo, len(todo))) as items:
+            for ci, _ids, df, reason in items:
+                if reason is not None:  # as the sweep does: its rows say why
+                    df = failed_chunk(spec, _ids, reason)
+                write_part(df, Path(tmp) / f"chunk-{ci:05d}.parquet", "0" * 64)
+                frames.append(df)
+        return time.perf_counter() - t0, frames
 
 
 def _cold_start(text: str, base_toml: str, ids: list[int]) -> float:
@@ -176,20 +259,28 @@ def _cold_start(text: str, base_toml: str, ids: list[int]) -> float:
         return 0.0
 
 
-def _io_seconds(df, size: int) -> float:
-    """Writing one chunk's part, and reading it back (for metrics.parquet) [s]."""
+def _io_seconds(df, size: int) -> tuple[float, float]:
+    """Writing one chunk's part, and reading it back (for metrics.parquet) [s].
+
+    The least of two tries each.
+    """
     import pandas as pd
 
     from adaptarm.sweep.store import write_part
 
     reps = max(1, -(-size // max(len(df), 1)))
     frame = pd.concat([df] * reps, ignore_index=True).iloc[:size]
+    write, read = [], []
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "chunk-00000.parquet"
-        t0 = time.perf_counter()
-        write_part(frame, path, "0" * 64)
-        pd.read_parquet(path)
-        return time.perf_counter() - t0
+        for i in range(2):
+            path = Path(tmp) / f"chunk-{i:05d}.parquet"
+            t0 = time.perf_counter()
+            write_part(frame, path, "0" * 64)
+            t1 = time.perf_counter()
+            pd.read_parquet(path)
+            write.append(t1 - t0)
+            read.append(time.perf_counter() - t1)
+    return min(write), min(read)
 
 
 def estimate_seconds(spec, base, cores: int | None = None, *, text: str | None = None) -> float:

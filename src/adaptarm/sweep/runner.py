@@ -52,6 +52,12 @@ def check_cluster_options(scheduler, dask_local, require_tls: bool = False) -> s
     return None if scheduler is None else check_address(scheduler, require_tls=require_tls)
 
 
+#: metrics.parquet is combined from the parts as they land, at most this often [s] ...
+COMBINE_EVERY_S = 2.0
+#: ... and at least this many times its last cost apart (so it costs at most 1/(1+this)).
+COMBINE_SPACING = 4.0
+
+
 def _landed(out: Path, ci: int, df, digest: str) -> None:
     from adaptarm.sweep.store import part_path, write_part
 
@@ -68,7 +74,7 @@ def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress
     from adaptarm.sweep.store import combine, part_path, write_part
 
     counts = {"computed": 0, "failed": 0}
-    last, every = time.perf_counter(), 2.0
+    last, every = time.perf_counter(), COMBINE_EVERY_S
 
     def landed(ci, ids, df, reason):
         nonlocal last, every, finished
@@ -86,7 +92,7 @@ def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress
             t0 = time.perf_counter()
             combine(out)
             last = time.perf_counter()
-            every = max(2.0, 4 * (last - t0))  # combining costs at most a fifth
+            every = max(COMBINE_EVERY_S, COMBINE_SPACING * (last - t0))  # at most a fifth
 
     if client is not None:
         from adaptarm.sweep.cluster import stream
