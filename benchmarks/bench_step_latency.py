@@ -11,8 +11,9 @@ motion it drives itself, as in a real loop. A reading held fixed for minutes mak
 estimates diverge, and a diverged controller only holds its torque: the script prints
 the status at the end. The baseline, in the
 same run, is the bare compiled kernel the call enters
-(``adaptarm.controller._compiled_boxed_step``, on the structures held on the compiled
-side) called directly with the same arguments: the difference is the Python wrapper's
+(the machine-code entry of ``adaptarm.controller._compiled_held_step``, on the
+structures held on the compiled side, ``Controller._entry``) called directly with the
+same arguments: the difference is the Python wrapper's
 cost, and the ratio of percentiles says how much jitter it adds. Also
 counted over the N timed calls: the garbage collector's runs (``gc.callbacks``); and
 over N more, traced by ``tracemalloc`` (which slows every allocation, so apart from the
@@ -27,7 +28,6 @@ import tracemalloc
 import numpy as np
 
 import adaptarm
-from adaptarm.controller import _compiled_boxed_step
 
 CASES = ("paper-5.2", "ur5-payload", "panda-payload")
 
@@ -84,12 +84,12 @@ def case(name: str, calls: int) -> dict:
     grown = tracemalloc.get_traced_memory()[0] - before
     tracemalloc.stop()
     # the bare kernel, on the controller's own structures (t goes on increasing)
-    box = ctl._boxed()
+    entry, address, ty = ctl._entry, ctl._address, ctl._ty
 
     def bare(i):
         k = clock["k"]
         clock["k"] = k + 1
-        _compiled_boxed_step(box, ts[k], qs[k], qds[k], qs[k], 1, out)
+        entry(address, ty, float(ts[k]), qs[k], qds[k], qs[k], 1, out)
 
     bare_ns = _timed(bare, calls)
     # the simulator's cost a sample (controller and plant), lean, the best of 3 runs of 10 s

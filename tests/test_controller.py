@@ -179,5 +179,30 @@ def test_a_read_only_out_is_refused_before_the_kernel():
     ctl.warm_up()
     out = np.zeros(3)
     out.setflags(write=False)
-    with pytest.raises(ValueError, match="out: allowed: a writable C-contiguous float64"):
+    with pytest.raises(ValueError, match=r"out: allowed: a writable float64 array of shape "
+                                         r"\(3,\)"):
         ctl.step(0.0, np.zeros(3), np.zeros(3), np.zeros(3), out=out)
+
+
+def test_readings_of_any_strides_dtype_or_kind_give_the_same_step():
+    """The compiled step is entered without Numba's dispatch (its argument types fixed):
+    strided views, other dtypes, lists and a strided ``out`` are read as the values
+    they hold, and a wrong shape is refused before the kernel."""
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes({"simulation.duration": 0.05})
+    rec = adaptarm.simulate(cfg.with_changes({"estimator.acceleration": "difference"})).arrays
+    ts, qs, qds = rec["t"][:20], rec["q"][:20], rec["qd"][:20]
+    cfg = cfg.with_changes({"estimator.acceleration": "difference"})
+    plain, odd = adaptarm.Controller(cfg), adaptarm.Controller(cfg)
+    wide = np.zeros((2, 6))  # the readings as every other element of a row
+    column = np.zeros((3, 2))  # out as a column
+    for k in range(len(ts)):
+        tau, period = plain.step(ts[k], qs[k].copy(), qds[k].copy())
+        wide[0, ::2] = qs[k]
+        qd = np.asarray(qds[k], dtype=">f8") if k % 2 else list(qds[k])  # big-endian, a list
+        tau_odd, period_odd = odd.step(ts[k], wide[0, ::2], qd, out=column[:, 1])
+        assert period_odd == period and np.array_equal(tau_odd, tau)
+        assert np.array_equal(column[:, 1], tau) and not column[:, 0].any()
+    assert plain.last == odd.last
+    for bad in (np.zeros(4), np.zeros((1, 3)), [0.0, 1.0]):
+        with pytest.raises(ValueError, match=r"^q: shape .*; allowed: \(3,\)$"):
+            odd.step(1.0, bad, np.zeros(3))

@@ -19,13 +19,13 @@ Example::
 from __future__ import annotations
 
 import numpy as np
-from numba.typed import List
-
 from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import STATUS_MESSAGES, Fault, Status
-from adaptarm.jit import inline_kernel, kernel
+from adaptarm.jit import borrowed, held, inline_kernel, kernel
 from adaptarm.plants import compiles
 from adaptarm.structures import SCALARS, make_scratch, records
+
+_ARRAY, _F64, _INF = np.ndarray, np.dtype(np.float64), float("inf")
 
 #: What :attr:`Controller.last` holds after a step (record names, ``adaptarm.results``).
 CONTROLLER_OUTPUTS = ("period", "period_law_raw", "c", "lam", "gamma", "wfw_norm", "loss",
@@ -71,26 +71,51 @@ _compiled_step = kernel(_step)
 _inlined_step = inline_kernel(_step)
 
 
-def _box(model, data, scratch, rows):
-    """The controller's structures held on the compiled side: a one-item typed list.
+def _hold(model, data, scratch, rows):
+    """The controller's structures held on the compiled side, as bytes (:func:`held`).
 
     Entering compiled code with the structures themselves types and unboxes every array
-    of them, each call (tens of microseconds); a typed list is one pointer to unbox.
-    The list holds the same buffers: what a step writes, the Python side reads.
+    of them, each call (tens of microseconds); the step enters with the bytes' address,
+    a number, and reads them back with one load (:func:`borrowed`). The arrays are the
+    Python side's: what a step writes, the Python side reads. The Controller keeps the
+    structures, so the arrays outlive the bytes.
     """
-    box = List()
-    box.append((model, data, scratch, rows))
-    return box
+    return held((model, data, scratch, rows))
 
 
-def _boxed_step(box, t, q, qd, qdd, reading, tau):
-    """:func:`_step` on the structures of a :func:`_box` (the compiled step's entry)."""
-    model, data, scratch, rows = box[0]
+def _held_step(address, ty, t, q, qd, qdd, reading, tau):
+    """:func:`_step` on the structures :func:`_hold` stored at ``address`` (of type ``ty``).
+
+    The compiled step's entry: ``address`` an integer, ``ty`` a ``TypeRef`` (nothing to
+    unbox), so a call unboxes two scalars, an integer and four arrays.
+    """
+    model, data, scratch, rows = borrowed(address, ty)
     return _inlined_step(model, data, scratch, t, q, qd, qdd, reading, rows, tau)
 
 
-_compiled_box = kernel(_box)
-_compiled_boxed_step = kernel(_boxed_step)
+_compiled_hold = kernel(_hold)
+_compiled_held_step = kernel(_held_step)
+
+
+def held_entry(structures, reading: np.ndarray, tau: np.ndarray):
+    """``(bytes, entry)``: the structures held (:func:`_hold`), and the compiled step's
+    machine-code entry for their types, built or loaded from the disk cache.
+
+    ``entry(bytes.ctypes.data, ty, t, q, qd, qdd, reading, tau)`` runs a step without
+    Numba's dispatch (typing every argument, choosing the overload): the caller passes
+    arguments of exactly the types it was built for (``t`` a float, ``reading`` an int,
+    the others float64 arrays of shape (n,), any strides; ``tau`` writable).
+    """
+    from numba import typeof, types
+
+    held_bytes = _compiled_hold(*structures)
+    ty = typeof(tuple(structures))
+    vector = types.Array(types.float64, 1, "A")  # any strides: a row or column of a table
+    sig = (types.intp, types.TypeRef(ty), types.float64, vector, vector, vector, types.intp,
+           vector)
+    if sig not in _compiled_held_step.overloads:
+        _compiled_held_step.compile(sig)
+    return held_bytes, ty, _compiled_held_step.overloads[sig].entry_point
 
 
 class Controller:
@@ -133,7 +158,7 @@ class Controller:
                                      a_unknown.shape[1])
         self._out = records(SCALARS)
         self.compiled = self.config.simulation.engine != "python" and compiles(model.plant)
-        self._box = None  # built by the first step, or by warm_up()
+        self._entry = None  # the compiled step, made by the first step or by warm_up()
         self._t_last = -np.inf
         self._started = False  # a step was taken since reset()
         self._shape = (self.n_joints,)
@@ -159,25 +184,28 @@ class Controller:
                                a_unknown.shape[1])
         reading = np.zeros(self.n_joints)
         if self.compiled:
-            _compiled_boxed_step(_compiled_box(self._model, data, scratch, records(SCALARS)),
-                                 0.0, reading, reading, reading, 2, np.empty(self.n_joints))
-            self._boxed()
+            tau = np.empty(self.n_joints)
+            held_bytes, ty, entry = held_entry((self._model, data, scratch, records(SCALARS)),
+                                               reading, tau)
+            entry(held_bytes.ctypes.data, ty, 0.0, reading, reading, reading, 2, tau)
+            self._held()
         else:
             _step(self._model, data, scratch, 0.0, reading, reading, reading, 2,
                   records(SCALARS), np.empty(self.n_joints))
         return time.perf_counter() - start
 
-    def _boxed(self):
-        """The structures as the compiled step takes them (:func:`_box`), made once."""
-        if self._box is None:
-            self._box = _compiled_box(self._model, self._data, self._scratch, self._out)
-        return self._box
+    def _held(self):
+        """The compiled step's entry, on the structures held (:func:`held_entry`), made once."""
+        if self._entry is None:
+            self._bytes, ty, entry = held_entry(
+                (self._model, self._data, self._scratch, self._out), self._none,
+                np.empty(self.n_joints))
+            self._address, self._ty, self._entry = self._bytes.ctypes.data, ty, entry
+        return self._entry
 
     def _vector(self, name, value):
-        if type(value) is np.ndarray and value.dtype == np.float64 and \
-                value.shape == self._shape:
-            return value  # as it comes (the kernel only reads it)
-        arr = np.asarray(value, dtype=float)
+        """``value`` as the step takes it: a float64 array of shape (n,) (the slow path)."""
+        arr = np.asarray(value, dtype=np.float64)
         if arr.shape != self._shape:
             raise ValueError(f"{name}: shape {arr.shape}; allowed: ({self.n_joints},)")
         return arr
@@ -199,7 +227,8 @@ class Controller:
             ``estimator.acceleration = "ideal"`` (the other sources use ``qd``); NaN/Inf
             in it rejects the reading too.
         out : ndarray, shape (n,), float64, optional
-            Where to write the torque (and returned): a call then allocates nothing.
+            Where to write the torque (and returned; writable, any strides): a call
+            then allocates nothing.
 
         Returns
         -------
@@ -217,15 +246,21 @@ class Controller:
             For a shape, a time going backwards, or a missing ``qdd``.
         """
         t = float(t)
-        if not t >= self._t_last or t == np.inf:  # NaN fails the first
+        if not self._t_last <= t < _INF:  # NaN fails
             raise ValueError(f"t: {t}; allowed: finite and >= the previous step's "
                              f"{self._t_last}")
+        shape = self._shape  # the checks below are what the compiled entry relies on
         if q is None or qd is None:
             reading, q, qd = 0, self._none, self._none
         else:
-            reading, q, qd = 1, self._vector("q", q), self._vector("qd", qd)
+            reading = 1
+            if type(q) is not _ARRAY or q.dtype is not _F64 or q.shape != shape:
+                q = self._vector("q", q)
+            if type(qd) is not _ARRAY or qd.dtype is not _F64 or qd.shape != shape:
+                qd = self._vector("qd", qd)
         if qdd is not None:
-            qdd = self._vector("qdd", qdd)
+            if type(qdd) is not _ARRAY or qdd.dtype is not _F64 or qdd.shape != shape:
+                qdd = self._vector("qdd", qdd)
             reading = 2 if reading else 0
         elif self._needs_qdd and self._started:
             raise ValueError("qdd: estimator.acceleration = 'ideal' needs the measured "
@@ -234,16 +269,16 @@ class Controller:
             qdd = self._none
         if out is None:
             out = np.empty(self.n_joints)
-        elif not (type(out) is np.ndarray and out.dtype == np.float64 and
-                  out.shape == self._shape and out.flags.c_contiguous and
-                  out.flags.writeable):
-            raise ValueError(f"out: allowed: a writable C-contiguous float64 array of shape "
+        elif type(out) is not _ARRAY or out.dtype is not _F64 or out.shape != shape or \
+                not out.flags.writeable:
+            raise ValueError(f"out: allowed: a writable float64 array of shape "
                              f"({self.n_joints},)")
         self._t_last = t
         self._started = True
-        if self.compiled:
-            box = self._box if self._box is not None else self._boxed()
-            period = _compiled_boxed_step(box, t, q, qd, qdd, reading, out)
+        if self._entry is not None:
+            period = self._entry(self._address, self._ty, t, q, qd, qdd, reading, out)
+        elif self.compiled:
+            period = self._held()(self._address, self._ty, t, q, qd, qdd, reading, out)
         else:
             period = _step(self._model, self._data, self._scratch, t, q, qd, qdd, reading,
                            self._out, out)

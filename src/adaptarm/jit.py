@@ -335,6 +335,102 @@ def _tuple_field_aliases(instr, args, typemap, func_ir, alias_map, arg_aliases):
 ir_utils.alias_analysis_extensions[ir.Assign] = _tuple_field_aliases
 
 
+def held(x):
+    """``x`` (a tuple of arrays and scalars, nested), stored in a new byte array.
+
+    Compiled only. The bytes are ``x``'s native value with its arrays' owners removed
+    (:func:`unowned`): :func:`borrowed` reads it back at the cost of one load, where
+    entering compiled code with ``x`` itself types and unboxes every array of it
+    (tens of microseconds for the controller's structures). The caller keeps ``x``'s
+    arrays alive (and unresized) for as long as the bytes are read.
+    """
+    raise TypeError("held() runs compiled only")
+
+
+def borrowed(address, ty):
+    """The value :func:`held` stored at ``address`` (its bytes' data), of type ``ty``.
+
+    Compiled only; ``ty`` is the held value's Numba type, passed as an argument (a
+    ``TypeRef``: nothing to unbox). Its arrays have no owner (:func:`unowned`).
+    """
+    raise TypeError("borrowed() runs compiled only")
+
+
+@intrinsic
+def _sizeof(typingctx, x):
+    def codegen(context, builder, sig, args):
+        size = context.get_abi_sizeof(context.get_value_type(sig.args[0]))
+        return context.get_constant(types.intp, size)
+
+    return types.intp(x), codegen
+
+
+@intrinsic
+def _store_unowned(typingctx, x, buf):
+    def codegen(context, builder, sig, args):
+        ty = sig.args[0]
+        data = context.make_array(sig.args[1])(context, builder, value=args[1]).data
+        ptr = builder.bitcast(data, context.get_value_type(ty).as_pointer())
+        builder.store(_strip(context, builder, ty, args[0]), ptr)
+        return context.get_dummy_value()
+
+    return types.none(x, buf), codegen
+
+
+def _load_leaves(builder, ptr):
+    """The aggregate at ``ptr``, loaded a scalar field at a time.
+
+    One load of the whole aggregate (thousands of bytes for the controller's structures)
+    copies all of it each call; loads of its scalar fields, inserted into the value,
+    are each removed by LLVM where nothing reads that field.
+    """
+    from llvmlite import ir as llvm_ir
+
+    ty = ptr.type.pointee
+    if not isinstance(ty, llvm_ir.BaseStructType | llvm_ir.ArrayType):
+        return builder.load(ptr)
+    value = llvm_ir.Constant(ty, llvm_ir.Undefined)
+    count = len(ty.elements) if isinstance(ty, llvm_ir.BaseStructType) else ty.count
+    zero = llvm_ir.Constant(llvm_ir.IntType(32), 0)
+    for i in range(count):
+        leaf = _load_leaves(builder, builder.gep(ptr, [zero, llvm_ir.Constant(
+            llvm_ir.IntType(32), i)], inbounds=True))
+        value = builder.insert_value(value, leaf, i)
+    return value
+
+
+@intrinsic
+def _load_unowned(typingctx, address, ty):
+    held_ty = ty.instance_type
+
+    def codegen(context, builder, sig, args):
+        ptr = builder.inttoptr(args[0], context.get_value_type(held_ty).as_pointer())
+        return _load_leaves(builder, ptr)
+
+    return held_ty(address, ty), codegen
+
+
+@overload(held, jit_options=_LINKED)
+def _held_impl(x):
+    import numpy as np
+
+    def impl(x):
+        buf = np.empty(_sizeof(x), np.uint8)  # NumPy's allocations are 16-byte aligned
+        _store_unowned(x, buf)
+        return buf
+
+    return impl
+
+
+@overload(borrowed, jit_options=_LINKED)
+def _borrowed_impl(address, ty):
+    return lambda address, ty: _load_unowned(address, ty)
+
+
+# Numba's alias analysis: what borrowed() returns is memory the caller owns (as unowned())
+ir_utils.alias_func_extensions[("borrowed", __name__)] = _unowned_aliases
+
+
 @overload(keep_alive, jit_options=_LINKED)
 def _keep_alive_impl(x):
     return lambda x: None
