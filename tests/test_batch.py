@@ -168,6 +168,25 @@ def test_memo_gives_the_structures_prepare_makes(configs):
     assert model_a.controller is model_b.controller and model_a.faults is not model_b.faults
 
 
+def test_a_memo_s_lean_data_follow_every_setting_they_read(configs):
+    """Lean runs one after another, each changing one setting of the simulation section
+    (a lean run's data read its initial state only: the memo's key is narrower there):
+    the memo's data equal fresh ones, array for array."""
+    from adaptarm.inputs import Memo, prepare
+    from adaptarm.structures import arrays
+
+    changes = ({}, {"simulation.duration": 0.07}, {"simulation.initial_q_deg": [1.0, 2.0, 3.0]},
+               {}, {"simulation.initial_qd": [0.1, 0.0, 0.0]},
+               {"simulation.initial_qd": [0.1, 0.0, 0.0], "simulation.record_covariance": True},
+               {}, {"simulation.integrator": "rk4"}, {"sampling.t0": 0.0006}, {})
+    memo = Memo()
+    for change in changes:
+        cfg = configs[0].with_changes(change)
+        fresh, kept = prepare(cfg, lean=True)[1], prepare(cfg, lean=True, memo=memo)[1]
+        for (name, va), (_, vb) in zip(arrays(fresh), arrays(kept), strict=True):
+            assert va.tobytes() == vb.tobytes(), (change, name)
+
+
 def test_a_released_lean_run_s_structures_come_back_equal_to_fresh_ones(configs):
     """Memo.release: the next lean run of the same sections takes the same buffer, reset:
     every array equal to a fresh one in bytes, type and Numba type (no second build of

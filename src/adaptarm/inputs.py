@@ -323,8 +323,10 @@ def prepare(cfg, *, lean: bool = False,
     if memo is None:
         data, record = make()
     else:  # the data are the controller's, the plant's and the record's sections'
+        sim = cfg.simulation  # of it, a lean run's data read the initial state only
         key = tuple(keys[name] for name in ("estimator", "supervisor", "sampling",
-                                             "controller", "simulation", "trajectory"))
+                                             "controller", "trajectory")) + (
+            (sim.initial_q_deg, sim.initial_qd) if lean else keys["simulation"],)
         made = memo.get("data", rob, key + (lean,), (lambda: pack(make())) if lean else make)
         data, record = memo.fresh(made).parts if lean else (_fresh(v) for v in made)
     meta = {"arm": rob.arm, "unknown": rob.unknown, "base": rob.reduction,
