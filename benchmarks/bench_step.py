@@ -6,10 +6,12 @@ estimator, control law) on
 
 - paper-5.2 (3 joints, 4 unknowns), compiled: the baseline of the ratios;
 - the same config with ``simulation.engine = "python"`` (the same code, interpreted);
-- paper-5.2 on ``paper-3r-urdf`` (4 unknowns: Izz1..3, v1; Pinocchio, Python path);
-- panda-payload (7 joints through Pinocchio, lambda supervised, Python path).
+- paper-5.2 on ``paper-3r-urdf`` (4 unknowns: Izz1..3, v1; the compiled tree kernels);
+- panda-payload (7 joints, the compiled tree kernels, lambda supervised).
 
-Each is fed a fixed reading at a fixed period, so every call does the full work.
+Each is fed a fixed reading at a fixed period. A reading held fixed can make an
+estimate diverge, after which a call only holds its torque (the Panda's does):
+``bench_step_latency.py`` replays a simulated motion instead, and prints the status.
 """
 
 import argparse
@@ -44,10 +46,10 @@ def main():
     cases = [
         ("paper arm, compiled (baseline)", paper, args.steps),
         ("paper arm, python engine", paper.with_changes({"simulation.engine": "python"}), few),
-        ("paper arm as URDF, Pinocchio", paper.with_changes(
+        ("paper arm as URDF, compiled tree", paper.with_changes(
             {"robot.model": "paper-3r-urdf", "robot.unknown": ["Izz1", "Izz2", "Izz3", "v1"],
              "estimator.p0": [1.0, 0.5, 0.2, 0.8]}), few),
-        ("Panda 7-DoF, Pinocchio", adaptarm.load_scenario("panda-payload"), few),
+        ("Panda 7-DoF, compiled tree", adaptarm.load_scenario("panda-payload"), few),
     ]
     base = None
     for label, cfg, steps in cases:
