@@ -3,7 +3,7 @@
 Usage: ``python benchmarks/bench_aba.py [--calls N] [--rounds R] [--seed S]``
 
 One call, compiled (Numba, an entry point built as the loop's are, the arrays borrowed
-as the loop borrows them: :func:`adaptarm.jit.unowned`), of
+as the loop borrows them: :func:`adaptarm.borrow.unowned`), of
 
 - ``forward_dynamics`` (:mod:`adaptarm.robots.tree_dynamics`: mass matrix by Jacobian
   columns, RNEA at zero acceleration, Cholesky; the plant's before issue 16's item);
@@ -48,7 +48,8 @@ def random_chain(rng, n):
 
 
 def _timers():
-    from adaptarm.jit import kernel, unowned
+    from adaptarm.borrow import unowned
+    from adaptarm.jit import kernel
     from adaptarm.robots.tree_aba import aba_workspace, articulated_forward_dynamics
     from adaptarm.robots.tree_dynamics import forward_dynamics, tree_workspace
 

@@ -9,7 +9,7 @@ sample (4 RK4 stages x 4 substeps + the plant acceleration). This times one call
   are: one code for every planar arm);
 - adaptarm's compiled ``forward_dynamics`` (Numba), as the loop calls it: the link
   lengths a tuple (the joint count known when compiling) and the arrays borrowed
-  (:func:`adaptarm.jit.unowned`); and with the lengths an array (one code for every
+  (:func:`adaptarm.borrow.unowned`); and with the lengths an array (one code for every
   joint count), for comparison.
 
 Each is called 10^6 times at a state that changes every call (no hoisting), best of 10.
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from adaptarm.jit import unowned
+from adaptarm.borrow import unowned
 from adaptarm.plants import forward_dynamics
 from adaptarm.plants.planar import PlanarPlant
 

@@ -18,13 +18,13 @@ import numpy as np
 from numba import njit
 
 import adaptarm
+from adaptarm.borrow import keep_alive, unowned
 from adaptarm.control.computed_torque import computed_torque, parameter_regressor
 from adaptarm.control.estimator import apply_into, gain_norm_into
 from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import reference_and_errors
 from adaptarm.inputs import prepare
-from adaptarm.jit import keep_alive, unowned
 from adaptarm.metrics import accumulate_metrics
 from adaptarm.plants import forward_dynamics, mass_matrix, regressor
 from adaptarm.simulate import compiled_loop, store

@@ -230,7 +230,7 @@ def test_unowned_views_share_memory_and_are_identity_in_python():
     arrays, keep scalars and nesting, and are the objects themselves in Python."""
     from numba import njit
 
-    from adaptarm.jit import keep_alive, unowned
+    from adaptarm.borrow import keep_alive, unowned
 
     @njit
     def write_through(a, t):

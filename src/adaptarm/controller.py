@@ -19,9 +19,11 @@ Example::
 from __future__ import annotations
 
 import numpy as np
+
+from adaptarm.borrow import borrowed, held
 from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import STATUS_MESSAGES, Fault, Status
-from adaptarm.jit import borrowed, held, inline_kernel, kernel
+from adaptarm.jit import inline_kernel, kernel
 from adaptarm.plants import compiles
 from adaptarm.structures import SCALARS, make_scratch, records
 
@@ -98,9 +100,10 @@ _compiled_held_step = kernel(_held_step)
 
 
 def held_entry(structures, reading: np.ndarray, tau: np.ndarray):
-    """``(bytes, entry)``: the structures held (:func:`_hold`), and the compiled step's
-    machine-code entry for their types, built or loaded from the disk cache.
+    """``(bytes, ty, entry)``: the structures held, their type, the step's entry.
 
+    The structures are held by :func:`_hold`; ``ty`` is their Numba type, and ``entry``
+    the compiled step's machine-code entry for it, built or loaded from the disk cache:
     ``entry(bytes.ctypes.data, ty, t, q, qd, qdd, reading, tau)`` runs a step without
     Numba's dispatch (typing every argument, choosing the overload): the caller passes
     arguments of exactly the types it was built for (``t`` a float, ``reading`` an int,

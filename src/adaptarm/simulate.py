@@ -28,11 +28,12 @@ import time
 import numpy as np
 
 from adaptarm.arrays import copy_into, copy_matrix_into
+from adaptarm.borrow import keep_alive, unowned
 from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import commit, controller_sample, forms_regressor
 from adaptarm.enums import Fault, Status
-from adaptarm.jit import inline_kernel, keep_alive, loop_kernel, unowned
+from adaptarm.jit import inline_kernel, loop_kernel
 from adaptarm.metrics import accumulate_information, accumulate_metrics, accumulate_plant
 from adaptarm.plants import STAGE_ROWS, forget_kept, hold_torque, joints
 from adaptarm.run_result import result_of_run

@@ -15,8 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from adaptarm.borrow import unowned
 from adaptarm.enums import Profile, StartAcceleration
-from adaptarm.jit import inline_kernel, kernel, unowned
+from adaptarm.jit import inline_kernel, kernel
 
 
 @inline_kernel

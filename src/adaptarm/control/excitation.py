@@ -8,8 +8,9 @@ the regressor of the parameters the estimator learns (the same kernels as the lo
 
 from __future__ import annotations
 
+from adaptarm.borrow import keep_alive, unowned
 from adaptarm.control.computed_torque import parameter_regressor
-from adaptarm.jit import keep_alive, kernel, unowned
+from adaptarm.jit import kernel
 from adaptarm.plants import joints, regressor
 from adaptarm.structures import make_scratch
 

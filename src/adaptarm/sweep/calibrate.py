@@ -7,7 +7,7 @@ its axes) through the chunk function the sweep uses, in this process:
    the second is warm;
 2. locally: up to :data:`MAX_GROUPS` groups of up to one chunk of sampled runs each,
    as many as fit the time budget, run *as the sweep runs its chunks*: side by side,
-   through the sweep's own local path (:func:`adaptarm.sweep.runner._local`), each
+   through the sweep's own local path (:func:`adaptarm.sweep.runner.run_local`), each
    group's table written to a part file in this thread as it lands. Their wall time is
    the sweep's per run, with what the cores, the interpreter's lock and the writing
    cost one another (short runs are mostly Python, and do not run two at once);
@@ -24,8 +24,9 @@ base's duration shortened, where no axis sweeps it) and their times scaled up.
 The estimate is then, locally: loading + runs x (the groups' wall time a run) + the
 chunks' part files where they differ from the groups' + their reading into
 metrics.parquet, as the sweep combines it along the way and at the end
-(:func:`combine_seconds`); on Dask: loading + chunks x (time of a chunk + its files), the chunks
-divided over the workers (at most the cores they share here), plus a cluster's
+(:func:`combine_seconds`); on Dask: loading + chunks x (time of a chunk + its part
+file), the chunks divided over the workers (at most the cores they share here), + the
+combining, plus a cluster's
 start-up (:data:`CLUSTER_START_S` + :data:`WORKER_START_S` per worker, measured on
 the project's 2-core machine) for ``--dask-local``.
 """
@@ -146,29 +147,43 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
         seconds += load + combine_seconds(seconds, n_chunks, read)
         chunk_s, io = per_run * size, write + read
     else:
-        k = int(min(size, max(1, budget_s / max(t_warm, 1e-6))))
-        batches = int(min(MAX_BATCHES, n_chunks, max(1, budget_s / max(t_warm * k, 1e-6))))
-        ids = _spread(spec.n_runs, k * batches)
-        times, frames = [], []
-        for b in range(batches):
-            df, t = _timed(task, text, base_toml, ids[b::batches], True, threads)
-            times.append(t / len(ids[b::batches]))
-            frames.append(df)
-        per_run = float(np.mean(times)) * cut  # (the loading, t_first - t_warm, is not cut)
-        io = sum(_io_seconds(frames[0], size))
-        chunk_s = per_run * size + TASK_OVERHEAD_S
-        parallel = min(workers, cores, n_chunks)  # a chunk a worker, one after the other
-        cold = _cold_start(text, base_toml, first) - t_warm  # each worker a fresh process
-        load = max(load, cold) * workers / parallel
-        seconds = load + n_chunks * chunk_s / parallel + n_chunks * io
+        seconds, per_run, frames, n_cal, parallel, chunk_s, io, load = _dask_seconds(
+            spec, task, text, base_toml, t_warm, load, budget_s, cut, workers)
         if local_cluster:
             seconds += CLUSTER_START_S + WORKER_START_S * workers
-        n_cal = len(ids)
     statuses = [str(s) for f in frames if "status" in f for s in f["status"]]
     invalid = sum(s.startswith("invalid") for s in statuses)
     return {"seconds": seconds, "load_s": load, "run_s": per_run, "chunk_s": chunk_s,
             "io_s": io, "parallel": parallel, "calibrated": n_cal + 2, "invalid": invalid,
             "sampled": n_cal}
+
+
+def _dask_seconds(spec, task, text, base_toml, t_warm, load, budget_s, cut, workers):
+    """The Dask path's estimate (step 2's batches one after the other, and step 4).
+
+    Returns ``(seconds, per_run, frames, runs, parallel, chunk_s, io, load)``.
+    """
+    from adaptarm.batch import MOST_THREADS
+
+    size, n_chunks = min(spec.chunk, spec.n_runs), spec.n_chunks
+    k = int(min(size, max(1, budget_s / max(t_warm, 1e-6))))
+    batches = int(min(MAX_BATCHES, n_chunks, max(1, budget_s / max(t_warm * k, 1e-6))))
+    ids = _spread(spec.n_runs, k * batches)
+    times, frames = [], []
+    for b in range(batches):
+        df, t = _timed(task, text, base_toml, ids[b::batches], True, 1)
+        times.append(t / len(ids[b::batches]))
+        frames.append(df)
+    per_run = float(np.mean(times)) * cut  # (the loading, t_first - t_warm, is not cut)
+    write, read = _io_seconds(frames[0], size)
+    io = write + read
+    chunk_s = per_run * size + TASK_OVERHEAD_S
+    parallel = min(workers, MOST_THREADS, n_chunks)  # a chunk a worker, one after another
+    cold = _cold_start(text, base_toml, _spread(spec.n_runs, 1)) - t_warm  # fresh processes
+    load = max(load, cold) * workers / parallel
+    work = n_chunks * chunk_s / parallel + n_chunks * write
+    seconds = load + work + combine_seconds(work, n_chunks, read)
+    return seconds, per_run, frames, len(ids), parallel, chunk_s, io, load
 
 
 def _local_seconds(spec, task, text, base_toml, t_warm, cores, budget_s, cut):
@@ -225,14 +240,14 @@ def _side_by_side(spec, task, text, base_toml, groups) -> tuple[float, list]:
     import contextlib
 
     from adaptarm.sweep.chunk import failed_chunk
-    from adaptarm.sweep.runner import _local
+    from adaptarm.sweep.runner import run_local
     from adaptarm.sweep.store import write_part
 
     frames = []
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         todo = list(enumerate(groups))
-        with contextlib.closing(_local(task, text, base_toml, todo, len(todo))) as items:
+        with contextlib.closing(run_local(task, text, base_toml, todo, len(todo))) as items:
             for ci, _ids, df, reason in items:
                 if reason is not None:  # as the sweep does: its rows say why
                     df = failed_chunk(spec, _ids, reason)

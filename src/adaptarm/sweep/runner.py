@@ -101,7 +101,7 @@ def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress
                            todo):
             landed(*item)
     else:  # closed at once on an exception here too (Ctrl-C): its chunks stop
-        with contextlib.closing(_local(task, text, base_toml, todo, n_todo)) as items:
+        with contextlib.closing(run_local(task, text, base_toml, todo, n_todo)) as items:
             for item in items:
                 landed(*item)
     return counts
@@ -110,7 +110,7 @@ def _compute(spec, text, base_toml, todo, out, digest, *, client, task, progress
 _DONE = object()  # posted by a chunk thread that found no chunk left
 
 
-def _local(task, text, base_toml, todo, n_todo: int):
+def run_local(task, text, base_toml, todo, n_todo: int):
     """Run the ``n_todo`` chunks of ``todo`` here, side by side; yield each as it ends.
 
     Up to one chunk a core (of the cores this process may run on) at once, each a
