@@ -143,24 +143,35 @@ def test_one_random_axis_for_sweeps_and_tunes():
     ("dir", "is a folder; allowed: a TOML file"),
     ("latin.toml", "not UTF-8 text (byte 0xe9 at offset 11); allowed: a UTF-8 TOML file"),
     ("bad.toml", "not valid TOML: "),
+    ("refused.toml", "estimator.lam: "),
 ])
 def test_a_base_config_file_that_cannot_be_read_is_named(tmp_path, config, why):
-    """Was ``config: 2``, ``config: 21``, ``config: utf-8``: nothing named."""
+    """Was ``config: 2``, ``config: 21``, ``config: utf-8``: nothing named. The sweep's,
+    the tune's and the compare's base configs are read by one loader: the same line,
+    behind the file's own prefix."""
     (tmp_path / "dir").mkdir()
     (tmp_path / "latin.toml").write_bytes('name = "caf\xe9"\n'.encode("latin-1"))
     (tmp_path / "bad.toml").write_text("this = is = not toml\n")
+    (tmp_path / "refused.toml").write_text('name = "x"\n[estimator]\nlam = 7.0\n')
     text = TUNE.replace('base = "paper-5.2-unsupervised"', f'config = "{config}"')
-    for cmd, path in (("tune", tune_file(tmp_path, text)),
-                      ("compare", tune_file(tmp_path, text.replace("[[search]]",
-                                            '[[family]]\nname = "f"\n[[family.search]]'),
-                                            "c.toml"))):
-        r = invoke(cmd, path, "--out", tmp_path / "o")
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(f'config = "{config}"\n[[grid]]\nfield = "supervisor.n1"\n'
+                     'values = [1, 2]\n')
+    bodies = set()
+    for cmd, path, prefix in (
+            ("tune", tune_file(tmp_path, text), ""),
+            ("compare", tune_file(tmp_path, text.replace(
+                "[[search]]", '[[family]]\nname = "f"\n[[family.search]]'), "c.toml"),
+             "family[0] (f): "),
+            ("sweep", sweep, f"SWEEP {sweep}: ")):
+        r = invoke(cmd, path, "--out", tmp_path / "o", *(["--dry-run"] if cmd == "sweep" else []))
         assert r.exit_code == 2, r.output
         (line,) = errors(r)
         shown = f"config = {tmp_path / config}: {why}"
-        assert line.startswith(f"error: {'family[0] (f): ' if cmd == 'compare' else ''}"
-                               f"{shown}" if why != "not valid TOML: " else "error: "), line
-        assert shown in line
+        assert line.startswith(f"error: {prefix}"), line
+        assert line.removeprefix(f"error: {prefix}").startswith(shown), line
+        bodies.add(line.removeprefix(f"error: {prefix}"))
+    assert len(bodies) == 1, bodies
 
 
 def test_a_tune_file_that_is_not_utf8_is_named(tmp_path):

@@ -129,8 +129,8 @@ def load_spec(path) -> tuple:
         With readable lines in ``args[0]``, each naming the sweep file's field (or the
         file) and the reason.
     """
-    from adaptarm.config import Config, anchored, readable_errors
-    from adaptarm.experiments import scenario_text
+    from adaptarm.config import readable_errors
+    from adaptarm.experiments import base_config
     from adaptarm.fileio import parse_toml, read_text_file
     from adaptarm.sweep.spec import SweepSpec
 
@@ -141,23 +141,10 @@ def load_spec(path) -> tuple:
         spec = SweepSpec.model_validate(data)
     except ValueError as exc:
         raise ValueError([f"SWEEP {path}: {line}" for line in readable_errors(exc)]) from None
-    if spec.base is not None:
-        try:
-            base_data = parse_toml(scenario_text(spec.base), f"base {spec.base!r}")
-        except ValueError as exc:
-            raise ValueError([f"SWEEP {path}: base: {line}"
-                              for line in readable_errors(exc)]) from None
-        origin = f"base {spec.base!r}"
-    else:
-        cfg_path = path.parent / spec.config
-        base_data = anchored(parse_toml(read_text_file(cfg_path, f"SWEEP {path}: config ="),
-                                        f"SWEEP {path}: config = {cfg_path}"), cfg_path.parent)
-        origin = f"config {cfg_path}"
     try:
-        base = Config.model_validate(base_data)
+        base = base_config(spec.base, spec.config, path.parent)
     except ValueError as exc:
-        raise ValueError([f"SWEEP {path}: {origin}: {line}"
-                          for line in readable_errors(exc)]) from None
+        raise ValueError([f"SWEEP {path}: {line}" for line in exc.args[0]]) from None
     if spec.changes:
         try:
             base = base.with_changes(spec.changes)

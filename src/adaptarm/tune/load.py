@@ -18,12 +18,13 @@ def parse_tune(data: dict, where: Path):
         With one readable line per problem in ``args[0]``.
     """
     from adaptarm.config import readable_errors
+    from adaptarm.experiments import base_config
 
     try:
         spec = TuneSpec.model_validate(data)
     except ValueError as exc:
         raise ValueError([field_line(line) for line in readable_errors(exc)]) from None
-    base = _base_config(spec, Path(where))
+    base = base_config(spec.base, spec.config, Path(where))
     problems = []
     try:
         base = base.with_changes(dict(spec.set)) if spec.set else base
@@ -34,36 +35,6 @@ def parse_tune(data: dict, where: Path):
     if problems:
         raise ValueError(problems)
     return spec, base
-
-
-def _base_config(spec, where: Path):
-    """The base config of a tune (a scenario, or a file read from ``where``).
-
-    Raises
-    ------
-    ValueError
-        One line per problem naming ``base`` or ``config = <path>``: no such scenario,
-        the file missing, a folder, unreadable, not UTF-8, not TOML, or refused.
-    """
-    from adaptarm.config import Config, anchored, readable_errors
-    from adaptarm.experiments import scenario_text
-    from adaptarm.fileio import parse_toml, read_text_file
-
-    if spec.base:
-        try:
-            data = parse_toml(scenario_text(spec.base), f"base {spec.base!r}")
-        except ValueError as exc:
-            raise ValueError([f"base: {line}" for line in readable_errors(exc)]) from None
-        origin = f"base {spec.base!r}"
-    else:
-        path = where / spec.config
-        data = anchored(parse_toml(read_text_file(path, "config ="), f"config = {path}"),
-                        path.parent)
-        origin = f"config = {path}"
-    try:
-        return Config.model_validate(data)
-    except ValueError as exc:
-        raise ValueError([f"{origin}: {line}" for line in readable_errors(exc)]) from None
 
 
 def field_line(line: str) -> str:
