@@ -380,3 +380,35 @@ def test_a_real_write_limit_on_the_record_is_one_line(tmp_path):
     assert lines[0].startswith(f"error: --out {out}: cannot write {out / 'run.nc'} (the "
                                "NetCDF library could not write it (NetCDF: HDF error; ")
     assert (out / "run.nc").read_bytes() == b"the earlier record" and no_temps(out)
+
+
+@pytest.mark.parametrize("code,status,err", [(3, 3, ""), (None, 0, ""), ("a message", 1,
+                                                                            "a message")])
+def test_the_command_ends_after_what_the_interpreter_s_exit_runs(tmp_path, code, status, err):
+    """``adaptarm.cli.main`` ends the process with ``os._exit`` (no teardown of the
+    interpreter): what an exit runs still runs first, in its order, and nothing
+    buffered is lost."""
+    script = f'''
+import atexit, sys, threading, time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+out = Path({str(tmp_path)!r})
+atexit.register(lambda: (out / "atexit").write_text(
+    "after the thread" if (out / "thread").exists() else "before the thread"))
+def late():
+    time.sleep(0.3)
+    (out / "thread").write_text("joined")
+threading.Thread(target=late).start()
+pool = ThreadPoolExecutor(1)
+pool.submit(lambda: (time.sleep(0.2), (out / "task").write_text("done")))
+sys.stdout.write("no newline, still buffered")
+from adaptarm.cli import _end
+_end({code!r})
+'''
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == status, r.stderr
+    assert r.stdout == "no newline, still buffered" and r.stderr.strip() == err
+    assert (tmp_path / "thread").read_text() == "joined"
+    assert (tmp_path / "task").read_text() == "done"
+    assert (tmp_path / "atexit").read_text() == "after the thread"

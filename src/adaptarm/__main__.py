@@ -1,5 +1,5 @@
 """``python -m adaptarm``: the command line."""
 
-from adaptarm.cli import app
+from adaptarm.cli import main
 
-app(prog_name="adaptarm")
+main()

@@ -23,7 +23,7 @@ is held by one command at a time (:mod:`adaptarm.ownership`).
 from __future__ import annotations
 
 import sys
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from importlib import import_module
 from typing import Annotated
 
@@ -130,6 +130,50 @@ for _name in COMMAND_MODULES:
     import_module(f"adaptarm.cli.{_name}").register(app)
 
 
-def main() -> None:  # pragma: no cover - console entry point
-    """Entry point."""
-    app(prog_name="adaptarm")
+def main() -> None:
+    """The ``adaptarm`` command: the console script and ``python -m adaptarm``.
+
+    Once the command is done and the process's exit hooks have run (:func:`_end`), the
+    process ends at once. The interpreter's own teardown frees every module, Numba's
+    and LLVM's machine code among them, and shows nothing to the user; it cost 0.2 s
+    after the imports alone and 1.2 s after a warm ``adaptarm run``
+    (``benchmarks/bench_cli_run.py``). In-process callers (``CliRunner``, a notebook)
+    call :data:`app` and keep their interpreter.
+    """
+    try:
+        app(prog_name="adaptarm")
+        code = 0
+    except SystemExit as exc:
+        code = exc.code
+    _end(code)
+
+
+def _end(code) -> None:
+    """Exit with ``code`` after what the interpreter's exit would run, without its teardown.
+
+    What runs, in the interpreter's order: the threads' exit hooks (an executor's
+    workers told to stop) and the join of every non-daemon thread; the ``atexit``
+    handlers (``weakref.finalize`` callbacks among them, logging's flush); the flush
+    of the standard streams (a closed or broken one ignored, as the command's guard
+    does). Then ``os._exit``. Where the interpreter has not those hooks (not CPython),
+    the usual ``sys.exit``.
+    """
+    import atexit
+    import os
+    import threading
+
+    shutdown = getattr(threading, "_shutdown", None)
+    exit_hooks = getattr(atexit, "_run_exitfuncs", None)
+    if shutdown is None or exit_hooks is None:
+        sys.exit(code)
+    if not isinstance(code, int):  # as the interpreter treats SystemExit's argument
+        if code is not None:
+            with suppress(OSError, ValueError):
+                print(code, file=sys.stderr)
+        code = 0 if code is None else 1
+    shutdown()
+    exit_hooks()
+    for stream in (sys.stdout, sys.stderr):
+        with suppress(OSError, ValueError, AttributeError):
+            stream.flush()
+    os._exit(code & 0xFF)
