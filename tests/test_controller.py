@@ -206,3 +206,45 @@ def test_readings_of_any_strides_dtype_or_kind_give_the_same_step():
     for bad in (np.zeros(4), np.zeros((1, 3)), [0.0, 1.0]):
         with pytest.raises(ValueError, match=r"^q: shape .*; allowed: \(3,\)$"):
             odd.step(1.0, bad, np.zeros(3))
+
+
+def test_a_copy_or_a_pickle_of_a_stepped_controller_goes_on_by_itself():
+    """The held bytes point into the controller's own arrays: a copy (or an unpickled
+    controller) must hold its own, not step the original's (it did, then crashed once
+    the original was freed)."""
+    import copy
+    import gc
+    import pickle
+
+    cfg = adaptarm.load_scenario("paper-5.2").with_changes(
+        {"estimator.acceleration": "difference", "simulation.duration": 0.05})
+    rec = adaptarm.simulate(cfg).arrays
+    ts, qs, qds = rec["t"], rec["q"], rec["qd"]
+    original, alone = adaptarm.Controller(cfg), adaptarm.Controller(cfg)
+    for k in range(10):
+        original.step(ts[k], qs[k], qds[k])
+        alone.step(ts[k], qs[k], qds[k])
+    copies = [copy.deepcopy(original), pickle.loads(pickle.dumps(original))]
+    before = original.p_hat
+    del original
+    gc.collect()
+    for k in range(10, len(ts)):
+        tau, period = alone.step(ts[k], qs[k], qds[k])
+        for c in copies:
+            tau_c, period_c = c.step(ts[k], qs[k], qds[k])
+            assert np.array_equal(tau_c, tau) and period_c == period
+    assert all(np.array_equal(c.p_hat, alone.p_hat) for c in copies)
+    assert not np.array_equal(before, alone.p_hat)
+
+
+def test_odd_instants_and_readings_are_refused_or_read_as_they_mean():
+    ctl = adaptarm.Controller(adaptarm.load_scenario("paper-5.2"))
+    z = np.zeros(3)
+    for t in ("0.5", b"0", 10**400, 1j):
+        with pytest.raises(ValueError, match=r"^t: .*allowed: a (finite )?real number"):
+            ctl.step(t, z, z)
+    with pytest.raises(ValueError, match=r"^q: complex values; allowed: real numbers$"):
+        ctl.step(0.0, np.array([1j, 0, 0]), z)
+    masked = np.ma.masked_array([0.1, 0.2, 0.3], mask=[False, True, False])
+    ctl.step(0.0, masked, z)  # the masked angle is NaN: a rejected reading
+    assert ctl.last["fault"] != 0 and ctl.status == "ok"

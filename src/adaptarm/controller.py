@@ -187,10 +187,11 @@ class Controller:
                                a_unknown.shape[1])
         reading = np.zeros(self.n_joints)
         if self.compiled:
-            tau = np.empty(self.n_joints)
-            held_bytes, ty, entry = held_entry((self._model, data, scratch, records(SCALARS)),
-                                               reading, tau)
+            tau, rows = np.empty(self.n_joints), records(SCALARS)  # alive past the step:
+            held_bytes, ty, entry = held_entry((self._model, data, scratch, rows),  # the
+                                               reading, tau)  # bytes own none of them
             entry(held_bytes.ctypes.data, ty, 0.0, reading, reading, reading, 2, tau)
+            del held_bytes, rows, data, scratch  # (the bytes first: they point into them)
             self._held()
         else:
             _step(self._model, data, scratch, 0.0, reading, reading, reading, 2,
@@ -206,12 +207,42 @@ class Controller:
             self._address, self._ty, self._entry = self._bytes.ctypes.data, ty, entry
         return self._entry
 
+    def __getstate__(self):
+        """The state a copy or a pickle takes, without the held bytes and the entry.
+
+        The bytes point into this controller's arrays: a copy holds its own again at its
+        first step.
+        """
+        state = dict(self.__dict__)
+        for name in ("_bytes", "_address", "_ty"):
+            state.pop(name, None)
+        state["_entry"] = None
+        return state
+
     def _vector(self, name, value):
-        """``value`` as the step takes it: a float64 array of shape (n,) (the slow path)."""
+        """``value`` as the step takes it: a float64 array of shape (n,) (the slow path).
+
+        A masked reading's masked values are NaN (a rejected reading); a complex one
+        is refused.
+        """
+        if isinstance(value, np.ma.MaskedArray):
+            value = value.astype(np.float64).filled(np.nan)
+        if np.iscomplexobj(value):
+            raise ValueError(f"{name}: complex values; allowed: real numbers")
         arr = np.asarray(value, dtype=np.float64)
         if arr.shape != self._shape:
             raise ValueError(f"{name}: shape {arr.shape}; allowed: ({self.n_joints},)")
         return arr
+
+    @staticmethod
+    def _instant(t) -> float:
+        """``t`` as a float (the slow path): a real number, not text."""
+        if isinstance(t, str | bytes) or np.iscomplexobj(t):
+            raise ValueError(f"t: {t!r}; allowed: a real number [s]")
+        try:
+            return float(t)
+        except (TypeError, ValueError, OverflowError):
+            raise ValueError(f"t: {t!r}; allowed: a finite real number [s]") from None
 
     def step(self, t: float, q, qd, qdd=None, *, out=None) -> tuple[np.ndarray, float]:
         """One sample: the torque to hold from ``t`` and the period to hold it for.
@@ -248,7 +279,8 @@ class Controller:
         ValueError
             For a shape, a time going backwards, or a missing ``qdd``.
         """
-        t = float(t)
+        if type(t) is not float:
+            t = self._instant(t)
         if not self._t_last <= t < _INF:  # NaN fails
             raise ValueError(f"t: {t}; allowed: finite and >= the previous step's "
                              f"{self._t_last}")
