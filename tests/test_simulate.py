@@ -263,3 +263,23 @@ def test_without_a_dead_zone_every_sample_updates_even_at_a_zero_residual():
     a = adaptarm.simulate(cfg).arrays
     assert np.any(a["p_hat"][1:, 0] == a["p_hat"][:-1, 0])  # E_tau exactly 0 somewhere
     assert np.all(np.diff(a["trace_f"][1:]) < 0)  # k = 0: no update (no torque before)
+
+
+def test_the_alias_extension_keeps_one_registered_before_it():
+    """Numba keeps one alias-analysis extension a statement kind, process-wide: the
+    package's runs another library's registered before it, also after a reload of the
+    package's module (which must not chain the extension to itself)."""
+    import subprocess
+    import sys
+
+    code = ("import numba.core.ir as ir, numba.core.ir_utils as u\n"
+            "seen = []\n"
+            "u.alias_analysis_extensions[ir.Assign] = lambda *a: seen.append(a[0])\n"
+            "import importlib, adaptarm.borrow as b\n"
+            "for _ in range(2):\n"
+            "    u.alias_analysis_extensions[ir.Assign](None, (), None, None, {}, set())\n"
+            "    importlib.reload(b)\n"
+            "print(len(seen), u.alias_analysis_extensions[ir.Assign] is b._tuple_field_aliases)\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=300)
+    assert r.stdout.split() == ["2", "True"], r.stderr

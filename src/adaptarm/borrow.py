@@ -84,8 +84,12 @@ def _tuple_field_aliases(instr, args, typemap, func_ir, alias_map, arg_aliases):
     ``getattr(s, "e")`` to ``s`` only when ``s`` is (an alias of) an argument, so after
     an overload is inlined its dead-code elimination drops writes into the fields of a
     locally made tuple that is read later only through another ``getattr``. Relate
-    them always (and a tuple unpacking's iterator to its tuple).
+    them always (and a tuple unpacking's iterator to its tuple). Numba keeps one such
+    extension a statement kind, process-wide: one registered before this module's
+    import (another library's) runs too.
     """
+    if _OTHER_ASSIGN_ALIASES is not None:
+        _OTHER_ASSIGN_ALIASES(instr, args, typemap, func_ir, alias_map, arg_aliases)
     if not isinstance(instr, ir.Assign) or not isinstance(instr.value, ir.Expr):
         return
     expr = instr.value
@@ -94,6 +98,10 @@ def _tuple_field_aliases(instr, args, typemap, func_ir, alias_map, arg_aliases):
         ir_utils._add_alias(instr.target.name, expr.value.name, alias_map, arg_aliases)
 
 
+_registered = ir_utils.alias_analysis_extensions.get(ir.Assign)
+_OTHER_ASSIGN_ALIASES = (globals().get("_OTHER_ASSIGN_ALIASES")  # reloaded: what it chained
+                         if getattr(_registered, "__module__", None) == __name__
+                         else _registered)
 ir_utils.alias_analysis_extensions[ir.Assign] = _tuple_field_aliases
 
 
@@ -101,7 +109,8 @@ def held(x):
     """``x`` (a tuple of arrays and scalars, nested), stored in a new byte array.
 
     Compiled only. The bytes are ``x``'s native value with its arrays' owners removed
-    (:func:`unowned`): :func:`borrowed` reads it back at the cost of one load, where
+    (:func:`unowned`): :func:`borrowed` reads back the fields a kernel uses, one load
+    each, where
     entering compiled code with ``x`` itself types and unboxes every array of it
     (tens of microseconds for the controller's structures). The caller keeps ``x``'s
     arrays alive (and unresized) for as long as the bytes are read.
