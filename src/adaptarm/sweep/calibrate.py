@@ -141,9 +141,8 @@ def estimate(spec, text: str, base, *, workers: int | None = None, local_cluster
     load = max(0.0, t_first - t_warm)
     n_chunks = spec.n_chunks
     if workers is None:
-        seconds, per_run, frames, n_cal, parallel = _local_seconds(
+        seconds, per_run, frames, n_cal, parallel, write, read = _local_seconds(
             spec, task, text, base_toml, t_warm, cores, budget_s, cut)
-        write, read = _io_seconds(frames[0], size)
         seconds += load + combine_seconds(seconds, n_chunks, read)
         chunk_s, io = per_run * size, write + read
     else:
@@ -189,9 +188,10 @@ def _dask_seconds(spec, task, text, base_toml, t_warm, load, budget_s, cut, work
 def _local_seconds(spec, task, text, base_toml, t_warm, cores, budget_s, cut):
     """The local path's runs and part files, timed as the sweep runs them (step 2).
 
-    Returns ``(seconds, per_run, frames, runs, parallel)``: the sweep's runs and the
-    writing of its part files [s], a run's time on its core [s], the groups' tables,
-    how many runs were timed and how many ran at once.
+    Returns ``(seconds, per_run, frames, runs, parallel, write, read)``: the sweep's
+    runs and the writing of its part files [s], a run's time on its core [s], the
+    groups' tables, how many runs were timed and how many ran at once, and the writing
+    and reading of one chunk's part [s] (:func:`_io_seconds`).
     """
     size = min(spec.chunk, spec.n_runs)
     reach = max(1, int(budget_s * cores / max(t_warm, 1e-6)))  # runs the budget holds
@@ -204,11 +204,12 @@ def _local_seconds(spec, task, text, base_toml, t_warm, cores, budget_s, cut):
     parallel = min(cores, len(ids))
     per_run = wall / len(ids)  # the sweep's wall time a run, its part file's share in
     seconds = per_run * cut * spec.n_runs
+    write, read = _io_seconds(frames[0], size)
     if k < size:  # the groups wrote a part a k runs; the sweep writes one a chunk
         write_k, _ = _io_seconds(frames[0], k)
-        write, _ = _io_seconds(frames[0], size)
         seconds += spec.n_chunks * write - spec.n_runs / k * write_k
-    return max(seconds, 0.0), per_run * cut * parallel, frames, len(ids), parallel
+    return (max(seconds, 0.0), per_run * cut * parallel, frames, len(ids), parallel, write,
+            read)
 
 
 def combine_seconds(work_s: float, n_chunks: int, read_s: float) -> float:
