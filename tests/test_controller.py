@@ -203,6 +203,11 @@ def test_readings_of_any_strides_dtype_or_kind_give_the_same_step():
         assert period_odd == period and np.array_equal(tau_odd, tau)
         assert np.array_equal(column[:, 1], tau) and not column[:, 0].any()
     assert plain.last == odd.last
+    tagged = np.zeros(3, dtype=np.dtype(np.float64, metadata={"unit": "N m"}))  # == float64
+    t_next = float(ts[-1]) + 1e-3
+    tau_a, _ = plain.step(t_next, qs[-1], qds[-1])
+    tau_b, _ = odd.step(t_next, qs[-1], qds[-1], out=tagged)
+    assert tau_b is tagged and np.array_equal(tagged, tau_a)
     for bad in (np.zeros(4), np.zeros((1, 3)), [0.0, 1.0]):
         with pytest.raises(ValueError, match=r"^q: shape .*; allowed: \(3,\)$"):
             odd.step(1.0, bad, np.zeros(3))

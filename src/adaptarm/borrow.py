@@ -110,9 +110,8 @@ def held(x):
 
     Compiled only. The bytes are ``x``'s native value with its arrays' owners removed
     (:func:`unowned`): :func:`borrowed` reads back the fields a kernel uses, one load
-    each, where
-    entering compiled code with ``x`` itself types and unboxes every array of it
-    (tens of microseconds for the controller's structures). The caller keeps ``x``'s
+    each, where entering compiled code with ``x`` itself types and unboxes every array
+    of it (tens of microseconds for the controller's structures). The caller keeps ``x``'s
     arrays alive (and unresized) for as long as the bytes are read.
     """
     raise TypeError("held() runs compiled only")
@@ -186,7 +185,7 @@ def _held_impl(x):
     import numpy as np
 
     def impl(x):
-        buf = np.empty(_sizeof(x), np.uint8)  # NumPy's allocations are 16-byte aligned
+        buf = np.empty(_sizeof(x), np.uint8)  # NRT's allocations: aligned for any field
         _store_unowned(x, buf)
         return buf
 

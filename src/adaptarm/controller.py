@@ -78,7 +78,7 @@ def _hold(model, data, scratch, rows):
 
     Entering compiled code with the structures themselves types and unboxes every array
     of them, each call (tens of microseconds); the step enters with the bytes' address,
-    a number, and reads them back with one load (:func:`borrowed`). The arrays are the
+    a number, and reads back the fields it uses (:func:`borrowed`). The arrays are the
     Python side's: what a step writes, the Python side reads. The Controller keeps the
     structures, so the arrays outlive the bytes.
     """
@@ -89,7 +89,7 @@ def _held_step(address, ty, t, q, qd, qdd, reading, tau):
     """:func:`_step` on the structures :func:`_hold` stored at ``address`` (of type ``ty``).
 
     The compiled step's entry: ``address`` an integer, ``ty`` a ``TypeRef`` (nothing to
-    unbox), so a call unboxes two scalars, an integer and four arrays.
+    unbox), so a call unboxes two integers, a float and four arrays.
     """
     model, data, scratch, rows = borrowed(address, ty)
     return _inlined_step(model, data, scratch, t, q, qd, qdd, reading, rows, tau)
@@ -187,11 +187,13 @@ class Controller:
                                a_unknown.shape[1])
         reading = np.zeros(self.n_joints)
         if self.compiled:
-            tau, rows = np.empty(self.n_joints), records(SCALARS)  # alive past the step:
-            held_bytes, ty, entry = held_entry((self._model, data, scratch, rows),  # the
-                                               reading, tau)  # bytes own none of them
+            # the bytes own none of the arrays they point into: each is held here
+            # until the step has run
+            tau, rows = np.empty(self.n_joints), records(SCALARS)
+            held_bytes, ty, entry = held_entry((self._model, data, scratch, rows), reading,
+                                               tau)
             entry(held_bytes.ctypes.data, ty, 0.0, reading, reading, reading, 2, tau)
-            del held_bytes, rows, data, scratch  # (the bytes first: they point into them)
+            del held_bytes, rows, data, scratch
             self._held()
         else:
             _step(self._model, data, scratch, 0.0, reading, reading, reading, 2,
@@ -304,8 +306,8 @@ class Controller:
             qdd = self._none
         if out is None:
             out = np.empty(self.n_joints)
-        elif type(out) is not _ARRAY or out.dtype is not _F64 or out.shape != shape or \
-                not out.flags.writeable:
+        elif type(out) is not _ARRAY or (out.dtype is not _F64 and out.dtype != _F64) or \
+                out.shape != shape or not out.flags.writeable:
             raise ValueError(f"out: allowed: a writable float64 array of shape "
                              f"({self.n_joints},)")
         self._t_last = t
