@@ -81,6 +81,13 @@ class Explorer:
         from adaptarm.build import build_robot
 
         self.base, self.cfg, self.out = cfg, cfg, Path(out)
+        # the first run first: it runs on the worker while the widgets and figures are
+        # built, and is drawn into the page the browser receives (attach)
+        self.doc = None  # the session's document, given by attach()
+        self._early = None  # a result that came before the page had its document
+        self._lock = threading.Lock()
+        self.runner = LatestRunner(_work, self._done)
+        self.runner.submit(cfg)
         self.values: dict = {}
         self.controls = control_specs(cfg)
         self.results = {"now": None, "prev": None, "pin": None}
@@ -88,14 +95,10 @@ class Explorer:
         self.metrics = {"now": None, "prev": None, "pin": None}
         rob = build_robot(cfg.robot)
         self.plots = RunPlots(rob.n_joints, rob.unknown)
-        self.doc = pn.state.curdoc  # None for a page built ahead of its browser
-        self._early = None  # a result that came before the page had its document
-        self._lock = threading.Lock()
-        self.runner = LatestRunner(_work, self._done)
         self._build_widgets()
         self.arm = ArmView(ArmDrawing(rob.arm), cfg)
         self.layout = self._layout()
-        self._submit(cfg)
+        self._say("running ...")
 
     # --- widgets -------------------------------------------------------------------
     def _widget(self, c: Control):
@@ -214,10 +217,11 @@ class Explorer:
         self.runner.submit(cfg)
 
     def attach(self, doc) -> None:
-        """Give a page built ahead its browser session's document.
+        """Give the page its browser session's document (every page is built without).
 
-        A page is built ahead by :func:`adaptarm.explore.serve.make_server`; a run
-        that ended before is drawn now, into the page the browser receives first.
+        A run that ended before (the first run, often: it starts as the page is
+        built, or ahead of its browser by :func:`adaptarm.explore.serve.make_server`)
+        is drawn now, into the page the browser receives first.
         """
         with self._lock:
             early, self._early = self._early, None
