@@ -139,7 +139,15 @@ def main() -> None:
     after the imports alone and 1.2 s after a warm ``adaptarm run``
     (``benchmarks/bench_cli_run.py``). In-process callers (``CliRunner``, a notebook)
     call :data:`app` and keep their interpreter.
+
+    The objects its imports made (modules, classes, functions: about 300,000 with the
+    compiled core's) are moved out of the garbage collector's reach first
+    (:func:`gc.freeze`): they live as long as the process, and each full collection
+    scanned them all (about 0.1 s each, three or four in a start-up).
     """
+    import gc
+
+    gc.freeze()
     try:
         app(prog_name="adaptarm")
         code = 0

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import gc
 import socket
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
@@ -36,6 +38,21 @@ def _out_problem(out: Path) -> str | None:
     return None
 
 
+@contextmanager
+def _long_lived():
+    """Objects made inside (the server's imports: Panel, Bokeh, Numba's compiler
+    context) live as long as the process: no collection while they are made, and none
+    scans them after (:func:`gc.freeze`). The start-up's full collections took about
+    0.3 s of its 2 s before the server listens (``benchmarks/bench_explore_startup.py``).
+    """
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.enable()
+
+
 def explore(
     config: ConfigArg = None,
     scenario: Annotated[str | None, typer.Option(
@@ -55,20 +72,21 @@ def explore(
     packages) with a control for each setting that matters, the plots, the metrics and
     a drawing of the arm, rerun on every change. Ctrl-C stops it (exit status 0).
     """
-    try:
-        cfg = load_config(config, scenario, set_ or [])
-    except ValueError as exc:
-        fail(exc)
-    problem = _port_problem(port) or _out_problem(out)
-    if problem:
-        fail([problem])
-    try:
-        import panel  # noqa: F401
-    except ImportError:
-        fail(["adaptarm explore needs Panel: pip install 'adaptarm[explore]'"])
-    from adaptarm.explore.serve import make_server
+    with _long_lived():
+        try:
+            cfg = load_config(config, scenario, set_ or [])
+        except ValueError as exc:
+            fail(exc)
+        problem = _port_problem(port) or _out_problem(out)
+        if problem:
+            fail([problem])
+        try:
+            import panel  # noqa: F401
+        except ImportError:
+            fail(["adaptarm explore needs Panel: pip install 'adaptarm[explore]'"])
+        from adaptarm.explore.serve import make_server
 
-    server = make_server(cfg, port=port, out=out, show=not no_browser)
+        server = make_server(cfg, port=port, out=out, show=not no_browser)
     server.start()
     say(f"adaptarm explore: {cfg.name} at http://localhost:{port}/ (Ctrl-C stops it)")
     try:
