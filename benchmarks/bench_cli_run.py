@@ -8,7 +8,8 @@ run: its parts timed one after the other in a fresh process of their own, the sa
 way the command does them:
 
 - the interpreter's start (``python -c pass``, timed apart, the median of the rounds);
-- the imports of the command line (``adaptarm.cli``);
+- the imports of the command line (``adaptarm.cli``), their objects then frozen out of
+  the garbage collector's reach, as the command does;
 - the scenario loaded and validated;
 - the run (``adaptarm.simulate``; of it, loading the compiled loop from Numba's cache);
 - its record written (``run.nc``, ``metrics.json``);
@@ -33,6 +34,8 @@ import json, sys, time
 from pathlib import Path
 t0 = time.perf_counter()
 import adaptarm.cli  # noqa: F401
+import gc
+gc.freeze()  # as the command does (adaptarm.cli.main)
 t1 = time.perf_counter()
 import adaptarm
 cfg = adaptarm.load_scenario(sys.argv[1])

@@ -26,6 +26,7 @@ from adaptarm.explore.controls import (
     field_info,
     parse_value,
     placed,
+    slide_of,
     unit_of,
 )
 from adaptarm.explore.runner import LatestRunner, envelope_index
@@ -103,6 +104,52 @@ def test_units_and_bounds_read_from_descriptions():
     assert bounds_text(field_info("estimator", "gamma")) == "in (0, 2)"
     assert bounds_text(field_info("sampling", "t0")) == "in [1e-06, 1]"
     assert bounds_text(field_info("supervisor", "rule")) == ""
+
+
+def _inside(v, c):
+    lo, hi = c.limits
+    low_ok = lo is None or (v > lo if c.bounds.startswith(("in (", "> ")) else v >= lo)
+    high_ok = hi is None or (v < hi if c.bounds.endswith(")") or c.bounds.startswith("< ")
+                             else v <= hi)
+    return low_ok and high_ok
+
+
+@pytest.mark.parametrize("name", adaptarm.scenarios())
+def test_every_slider_stays_inside_its_fields_bounds_and_starts_at_its_value(name):
+    """A slider's ends and every position in between give a value its field allows; it
+    starts where the field's value is, and gives it back (to 3 significant figures on a
+    decade slider, to the step's decimals on a linear one)."""
+    for c in control_specs(adaptarm.load_scenario(name)):
+        slide = slide_of(c)
+        if c.kind not in ("number", "integer"):
+            assert slide is None
+            continue
+        assert slide is not None and slide.start < slide.end, c.key
+        positions = np.linspace(slide.start, slide.end, 41)
+        for p in positions:
+            assert _inside(slide.value(p), c), (c.key, p, slide.value(p))
+        at = slide.position(c.value)
+        assert slide.start <= at <= slide.end
+        back = slide.value(at)
+        if slide.log:
+            assert back == pytest.approx(c.value, rel=5e-3), c.key
+        else:
+            assert abs(back - c.value) <= slide.step, c.key
+        if slide.log:  # ratios: the same step a decade apart is the same ratio
+            assert slide.value(at + 1.0) == pytest.approx(10 * back, rel=1e-2) or \
+                at + 1.0 > slide.end
+
+
+def test_a_slider_moves_in_decades_where_ratios_matter():
+    ctl = _by_key(adaptarm.load_scenario("paper-5.1"))
+    assert slide_of(ctl["estimator.c0"]).log and slide_of(ctl["controller.kp"]).log
+    assert slide_of(ctl["sampling.t0"]).log   # [1e-6, 1]: six decades
+    assert not slide_of(ctl["estimator.lam"]).log   # within a decade of its top, 1
+    assert not slide_of(ctl["trajectory.goal_deg.0"]).log   # an angle: any sign
+    n1 = slide_of(ctl["supervisor.n1"])
+    assert (n1.start, n1.step) == (0.0, 1.0) and not n1.log
+    assert slide_of(ctl["supervisor.rule"]) is None
+    assert slide_of(ctl["estimator.c0"]).position(-1.0) is None  # no place for it
 
 
 def test_parse_value():
@@ -387,6 +434,30 @@ def _latencies(page, css, values, cell):
     return numbers, drawn
 
 
+FIELD = ("(css) => { const h = window.__deep('.' + css); "
+         "return (h.shadowRoot ? h.shadowRoot.querySelector('input') : h).value; }")
+HANDLE = ("(css) => { const h = window.__deep('.' + css); const r = h.shadowRoot"
+          ".querySelector('.noUi-handle').getBoundingClientRect(); "
+          "return [r.x + r.width / 2, r.y + r.height / 2]; }")
+RUN = "() => Number((window.__deep('.status').textContent.match(/run (\\d+)/) || [0, 0])[1])"
+
+
+def _dragged(page, css, moves):
+    """Drag a slider's handle right in ``moves`` steps of 5 px, 80 ms apart; the runs
+    that ended while the mouse was down."""
+    x, y = page.evaluate(HANDLE, css)
+    first = page.evaluate(RUN)
+    page.mouse.move(x, y)
+    page.mouse.down()
+    for k in range(1, moves + 1):
+        page.mouse.move(x + 5 * k, y)
+        page.wait_for_timeout(80)
+    runs = page.evaluate(RUN) - first
+    page.mouse.up()
+    page.wait_for_timeout(500)
+    return runs
+
+
 @pytest.fixture
 def browser():
     with chromium("the explorer page is not checked") as b:
@@ -448,6 +519,19 @@ def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
                 break
             time.sleep(0.05)
         assert Config.from_file(saved) == base.with_changes({"estimator.c0": 2e5})
+        # a slider dragged: runs follow the hand, its field holds the value it set,
+        # and the page ends on that value's run
+        runs = _dragged(page, "slide-estimator-c0", 8)
+        assert runs >= 2, f"{runs} runs while the slider moved"
+        text = page.evaluate(FIELD, "ctl-estimator-c0")
+        assert float(text) > 2e5        # dragged right: c0 up, in decades
+        slid = base.with_changes({"estimator.c0": float(text)})
+        want = shown(adaptarm.simulate(slid).metrics["ise"])
+        page.wait_for_function("([sel, want]) => { const e = window.__deep(sel); "
+                               "return e !== null && e.textContent === want; }",
+                               arg=[CELL, want], timeout=30000)
+        got, want = _metrics_cells(page, slid)
+        assert got == want
         here = url.rstrip("/")
         offsite = [u for u in asked if not u.startswith((here, "blob:" + here, "data:"))]
         assert not offsite, offsite  # every script, style and font from this server
@@ -523,10 +607,20 @@ def test_page_logic_without_a_browser(tmp_path):
         assert ex.plots.current == "b" and ex.metrics["prev"]["ise"] != ex.metrics["now"]["ise"]
         ex.pin.clicks += 1
         assert ex.metrics["pin"] is ex.metrics["now"] and not ex.unpin.disabled
+        assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # the field's 1e5
         ex.widgets["estimator.c0"].value = "-1"           # refused: nothing submitted
         assert ex.refusals["estimator.c0"].visible and ex.cfg.estimator.c0 == 1e5
+        assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # no place for -1
         ex.widgets["estimator.c0"].value = "1e5"
         assert not ex.refusals["estimator.c0"].visible
+        ex.sliders["estimator.c0"].value = 5.5            # the slider types its value
+        assert ex.widgets["estimator.c0"].value == "316000"
+        assert ex.cfg == base.with_changes({"estimator.c0": 316000.0})
+        ex.sliders["supervisor.n1"].value = 3
+        assert ex.widgets["supervisor.n1"].value == "3" and ex.cfg.supervisor.n1 == 3
+        ex.widgets["estimator.c0"].value = "1e5"
+        ex.widgets["supervisor.n1"].value = "0"
+        assert ex.cfg == base.with_changes({"estimator.c0": 1e5})
         ex.widgets["robot.unknown"].value = ["m1", "m23"]
         ex._show(ex.runner.latest, _work(ex.cfg), 0.0)
         assert ex.plots.params == ("m1", "m23") and ex.metrics["pin"] is None

@@ -11,14 +11,15 @@ plant parameter (friction, a payload's mass), from the robot model's
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 import typing
 from dataclasses import dataclass, field
 
 from adaptarm.config import Config, readable_errors
 
-__all__ = ["Control", "FIELDS", "Refused", "apply_changes", "bounds_text", "control_specs",
-           "field_info", "parse_value", "unit_of"]
+__all__ = ["Control", "FIELDS", "Refused", "Slide", "apply_changes", "bounds_text",
+           "control_specs", "field_info", "limits_of", "parse_value", "slide_of", "unit_of"]
 
 #: The fields the explorer offers, by section, in the order shown. A field that is a
 #: list per joint is offered per joint where its entries differ, else as one scalar.
@@ -66,6 +67,9 @@ class Control:
         The allowed range, from the field's bounds (``"in (0, 1]"``, ``"> 0"``).
     help : str
         The field's description.
+    limits : tuple
+        The bounds as numbers, ``(lo, hi)``, None where the field has none (the slider's
+        range is made from them: :func:`slide_of`).
     """
 
     key: str
@@ -77,6 +81,7 @@ class Control:
     unit: str = ""
     bounds: str = ""
     help: str = ""
+    limits: tuple = (None, None)
 
     @property
     def css(self) -> str:
@@ -90,6 +95,89 @@ class Refused:
 
     lines: tuple[str, ...]
     changes: dict = field(default_factory=dict)
+
+
+#: The decades a logarithmic slider spans each side of the value it starts at.
+DECADES = 2
+#: The positions of a slider between its ends.
+STEPS = 400
+
+
+@dataclass(frozen=True)
+class Slide:
+    """A number control's slider: its ends, its step, and whether it moves in decades.
+
+    A logarithmic slide's ends and step are exponents (the value is ``10**position``).
+    """
+
+    start: float
+    end: float
+    step: float
+    log: bool = False
+
+    def value(self, position: float) -> float:
+        """The field's value at a slider ``position``: short (three significant figures
+        for a decade slide, the step's own decimals for a linear one)."""
+        if self.log:
+            return float(f"{10.0 ** position:.3g}")
+        return round(float(position), max(0, 1 - math.floor(math.log10(self.step))))
+
+    def position(self, value: float) -> float | None:
+        """Where ``value`` sits on the slider, within its ends; None where it cannot."""
+        if self.log:
+            if not (isinstance(value, int | float) and value > 0 and math.isfinite(value)):
+                return None
+            value = math.log10(value)
+        if not (isinstance(value, int | float) and math.isfinite(value)):
+            return None
+        return min(max(float(value), self.start), self.end)
+
+
+def slide_of(c: Control) -> Slide | None:
+    """The slider of a number or integer control, or None (a choice, a non-number).
+
+    - An integer: from its lower bound (or 0) to four times the value (at least ten
+      more), cut at its upper bound.
+    - A value above zero, of a field with no negative values allowed, that is not an
+      angle and not within a decade of its upper bound: in decades, :data:`DECADES` each
+      side of the value, in steps of a hundredth of one, cut at the bounds (gains,
+      ``c0``, periods, friction: their effects follow ratios, not differences).
+    - Else linear: between the bounds where both are finite, or round the value (within
+      180 of it for degrees, twice its size, at least 1, otherwise), cut at a bound.
+
+    An open end (``> 0``) is one step inside it.
+    """
+    value = c.value
+    if c.kind not in ("number", "integer") or isinstance(value, bool) \
+            or not isinstance(value, int | float) or not math.isfinite(value):
+        return None
+    lo, hi = c.limits
+    open_lo = c.bounds.startswith(("in (", ">")) and not c.bounds.startswith(">=")
+    open_hi = c.bounds.endswith(")") or (c.bounds.startswith("<")
+                                         and not c.bounds.startswith("<="))
+    if c.kind == "integer":
+        start = int(lo) + open_lo if lo is not None else 0
+        end = max(start + 10, 4 * int(value))
+        return Slide(float(start), float(min(end, hi - open_hi) if hi is not None else end),
+                     1.0)
+    near_top = hi is not None and hi <= 10 * value
+    if value > 0 and (lo is None or lo >= 0) and c.unit != "deg" and not near_top:
+        e, step = math.log10(value), 0.01
+        start, end = e - DECADES, e + DECADES
+        if lo is not None and lo > 0:
+            start = max(start, math.log10(lo) + step * open_lo)
+        if hi is not None:
+            end = min(end, math.log10(hi) - step * open_hi)
+        return Slide(start, end, step, log=True)
+    if lo is not None and hi is not None:
+        start, end = lo, hi
+    else:
+        width = 180.0 if c.unit == "deg" else 2 * max(abs(value), 1.0)
+        start = value - width if lo is None else max(value - width, lo)
+        end = value + width if hi is None else min(value + width, hi)
+    step = (end - start) / STEPS
+    return Slide(start + step * (open_lo and start == lo),
+                 end - step * (open_hi and end == hi), step)
 
 
 def field_info(section: str, name: str):
@@ -107,8 +195,9 @@ def unit_of(description: str) -> str:
     return ""
 
 
-def bounds_text(info) -> str:
-    """The allowed range of a field from its bounds: ``"in (0, 1]"``, ``"> 0"``, ``""``."""
+def _bounds(info):
+    """A field's bounds ``(lo, hi)``, each ``(mark, value)`` ("(" or "[" below, ")" or "]"
+    above), or None."""
     lo = hi = None
     for m in info.metadata:
         for attr, side, mark in (("gt", "lo", "("), ("ge", "lo", "["), ("lt", "hi", ")"),
@@ -119,6 +208,18 @@ def bounds_text(info) -> str:
                     lo = (mark, v)
                 else:
                     hi = (mark, v)
+    return lo, hi
+
+
+def limits_of(info) -> tuple:
+    """A field's bounds as numbers, ``(lo, hi)``, None where it has none."""
+    lo, hi = _bounds(info)
+    return (float(lo[1]) if lo else None, float(hi[1]) if hi else None)
+
+
+def bounds_text(info) -> str:
+    """The allowed range of a field from its bounds: ``"in (0, 1]"``, ``"> 0"``, ``""``."""
+    lo, hi = _bounds(info)
     if lo and hi:
         return f"in {lo[0]}{lo[1]:g}, {hi[1]:g}{hi[0]}"
     if lo:
@@ -141,7 +242,8 @@ def _schema_control(cfg, section: str, name: str, n_joints: int) -> list[Control
     options = _literal_options(info.annotation)
     unit, bounds = ("" if options else unit_of(desc)), bounds_text(info)
     label = f"{name} [{unit}]" if unit else name
-    common = dict(section=section, unit=unit, bounds=bounds, help=desc)
+    common = dict(section=section, unit=unit, bounds=bounds, help=desc,
+                  limits=limits_of(info))
     if options:
         return [Control(f"{section}.{name}", label=label, kind="choice", value=value,
                         options=options, **common)]
@@ -199,7 +301,7 @@ def _resolved(cfg, section, name):
 
 def _parameter_control(key: str, label: str, param, value: float) -> Control:
     return Control(key, section="robot", label=f"{label} [{param.unit}]", kind="number",
-                   value=float(value), unit=param.unit, bounds=">= 0",
+                   value=float(value), unit=param.unit, bounds=">= 0", limits=(0.0, None),
                    help=f"{param.description} (a true value of the plant: "
                         "robot.true_values; the controller is not told)")
 
@@ -234,6 +336,7 @@ def control_specs(cfg: Config) -> list[Control]:
         out.append(Control(f"robot.events.{i}.time", section="robot",
                            label=f"event {i + 1} time [s]", kind="number",
                            value=float(ev.time), unit="s", bounds=">= 0",
+                           limits=(0.0, None),
                            help="When the plant changes [s] (robot.events), >= 0: "
                                 + (info.description or "")))
         for pname, v in ev.true_values.items():
