@@ -80,3 +80,23 @@ def test_blocks_are_found_with_or_without_tags(text, kind):
     assert kind in b["label"]
     assert (b["numerics"] is None) == ("[numerics" not in text)
     assert "[numerics" not in b["source_of"]
+
+
+def test_design_s_field_table_is_where_the_fields_land_now():
+    """docs/design.md's table of config field -> structure leaves, found again (seconds)."""
+    import contextlib
+    import io
+
+    spec = importlib.util.spec_from_file_location("field_map", ROOT / "examples" / "field_map.py")
+    field_map = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(field_map)
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        field_map.main()
+    page = (ROOT / "docs" / "design.md").read_text()
+    assert printed.getvalue() in page, ("docs/design.md's field table is stale: run "
+                                        "python docs/update_outputs.py docs/design.md")
+    found = field_map.field_map()
+    # a field that changes name on its way, and one that lands in two places
+    assert found["estimator.acceleration_filter_tau"] == ["model.estimator.filter_tau"]
+    assert found["estimator.c0"] == ["data.controller.memory.c", "model.supervisor.c0"]

@@ -40,10 +40,12 @@ def _out_problem(out: Path) -> str | None:
 
 @contextmanager
 def _long_lived():
-    """Objects made inside (the server's imports: Panel, Bokeh, Numba's compiler
-    context) live as long as the process: no collection while they are made, and none
-    scans them after (:func:`gc.freeze`). The start-up's full collections took about
-    0.3 s of its 2 s before the server listens (``benchmarks/bench_explore_startup.py``).
+    """Make the objects made inside live as long as the process, out of the collector's way.
+
+    They are the server's imports (Panel, Bokeh, Numba's compiler context): no
+    collection runs while they are made, and none scans them after
+    (:func:`gc.freeze`). The start-up's full collections took about 0.3 s of its 2 s
+    before the server listens (``benchmarks/bench_explore_startup.py``).
     """
     gc.disable()
     try:

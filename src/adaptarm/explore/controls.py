@@ -116,8 +116,11 @@ class Slide:
     log: bool = False
 
     def value(self, position: float) -> float:
-        """The field's value at a slider ``position``: short (three significant figures
-        for a decade slide, the step's own decimals for a linear one)."""
+        """The field's value at a slider ``position``, short.
+
+        Three significant figures on a decade slide, the step's own decimals on a
+        linear one.
+        """
         if self.log:
             return float(f"{10.0 ** position:.3g}")
         return round(float(position), max(0, 1 - math.floor(math.log10(self.step))))
@@ -196,8 +199,10 @@ def unit_of(description: str) -> str:
 
 
 def _bounds(info):
-    """A field's bounds ``(lo, hi)``, each ``(mark, value)`` ("(" or "[" below, ")" or "]"
-    above), or None."""
+    """A field's bounds ``(lo, hi)``, each ``(mark, value)`` or None.
+
+    The mark is "(" or "[" below, ")" or "]" above.
+    """
     lo = hi = None
     for m in info.metadata:
         for attr, side, mark in (("gt", "lo", "("), ("ge", "lo", "["), ("lt", "hi", ")"),
