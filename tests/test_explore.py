@@ -26,11 +26,11 @@ from adaptarm.explore.controls import (
     field_info,
     parse_value,
     placed,
-    slide_of,
     unit_of,
 )
 from adaptarm.explore.runner import LatestRunner, envelope_index
 from adaptarm.explore.saving import save_config
+from adaptarm.explore.sliders import slide_of
 from adaptarm.explore.table import keys_of, metrics_html, shown
 
 # --- the pure parts (everyday set) -------------------------------------------------

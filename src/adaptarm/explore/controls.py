@@ -11,15 +11,14 @@ plant parameter (friction, a payload's mass), from the robot model's
 from __future__ import annotations
 
 import dataclasses
-import math
 import re
 import typing
 from dataclasses import dataclass, field
 
 from adaptarm.config import Config, readable_errors
 
-__all__ = ["Control", "FIELDS", "Refused", "Slide", "apply_changes", "bounds_text",
-           "control_specs", "field_info", "limits_of", "parse_value", "slide_of", "unit_of"]
+__all__ = ["Control", "FIELDS", "Refused", "apply_changes", "bounds_text", "control_specs",
+           "field_info", "limits_of", "parse_value", "text_of", "unit_of"]
 
 #: The fields the explorer offers, by section, in the order shown. A field that is a
 #: list per joint is offered per joint where its entries differ, else as one scalar.
@@ -69,7 +68,7 @@ class Control:
         The field's description.
     limits : tuple
         The bounds as numbers, ``(lo, hi)``, None where the field has none (the slider's
-        range is made from them: :func:`slide_of`).
+        range is made from them: :func:`adaptarm.explore.sliders.slide_of`).
     """
 
     key: str
@@ -95,92 +94,6 @@ class Refused:
 
     lines: tuple[str, ...]
     changes: dict = field(default_factory=dict)
-
-
-#: The decades a logarithmic slider spans each side of the value it starts at.
-DECADES = 2
-#: The positions of a slider between its ends.
-STEPS = 400
-
-
-@dataclass(frozen=True)
-class Slide:
-    """A number control's slider: its ends, its step, and whether it moves in decades.
-
-    A logarithmic slide's ends and step are exponents (the value is ``10**position``).
-    """
-
-    start: float
-    end: float
-    step: float
-    log: bool = False
-
-    def value(self, position: float) -> float:
-        """The field's value at a slider ``position``, short.
-
-        Three significant figures on a decade slide, the step's own decimals on a
-        linear one.
-        """
-        if self.log:
-            return float(f"{10.0 ** position:.3g}")
-        return round(float(position), max(0, 1 - math.floor(math.log10(self.step))))
-
-    def position(self, value: float) -> float | None:
-        """Where ``value`` sits on the slider, within its ends; None where it cannot."""
-        if self.log:
-            if not (isinstance(value, int | float) and value > 0 and math.isfinite(value)):
-                return None
-            value = math.log10(value)
-        if not (isinstance(value, int | float) and math.isfinite(value)):
-            return None
-        return min(max(float(value), self.start), self.end)
-
-
-def slide_of(c: Control) -> Slide | None:
-    """The slider of a number or integer control, or None (a choice, a non-number).
-
-    - An integer: from its lower bound (or 0) to four times the value (at least ten
-      more), cut at its upper bound.
-    - A value above zero, of a field with no negative values allowed, that is not an
-      angle and not within a decade of its upper bound: in decades, :data:`DECADES` each
-      side of the value, in steps of a hundredth of one, cut at the bounds (gains,
-      ``c0``, periods, friction: their effects follow ratios, not differences).
-    - Else linear: between the bounds where both are finite, or round the value (within
-      180 of it for degrees, twice its size, at least 1, otherwise), cut at a bound.
-
-    An open end (``> 0``) is one step inside it.
-    """
-    value = c.value
-    if c.kind not in ("number", "integer") or isinstance(value, bool) \
-            or not isinstance(value, int | float) or not math.isfinite(value):
-        return None
-    lo, hi = c.limits
-    open_lo = c.bounds.startswith(("in (", ">")) and not c.bounds.startswith(">=")
-    open_hi = c.bounds.endswith(")") or (c.bounds.startswith("<")
-                                         and not c.bounds.startswith("<="))
-    if c.kind == "integer":
-        start = int(lo) + open_lo if lo is not None else 0
-        end = max(start + 10, 4 * int(value))
-        return Slide(float(start), float(min(end, hi - open_hi) if hi is not None else end),
-                     1.0)
-    near_top = hi is not None and hi <= 10 * value
-    if value > 0 and (lo is None or lo >= 0) and c.unit != "deg" and not near_top:
-        e, step = math.log10(value), 0.01
-        start, end = e - DECADES, e + DECADES
-        if lo is not None and lo > 0:
-            start = max(start, math.log10(lo) + step * open_lo)
-        if hi is not None:
-            end = min(end, math.log10(hi) - step * open_hi)
-        return Slide(start, end, step, log=True)
-    if lo is not None and hi is not None:
-        start, end = lo, hi
-    else:
-        width = 180.0 if c.unit == "deg" else 2 * max(abs(value), 1.0)
-        start = value - width if lo is None else max(value - width, lo)
-        end = value + width if hi is None else min(value + width, hi)
-    step = (end - start) / STEPS
-    return Slide(start + step * (open_lo and start == lo),
-                 end - step * (open_hi and end == hi), step)
 
 
 def field_info(section: str, name: str):
@@ -423,3 +336,11 @@ def placed(lines, keys, changed: str) -> dict[str, list[str]]:
         where = changed if changed in named or not named else max(named, key=len)
         out.setdefault(where, []).append(line)
     return out
+
+
+def text_of(value) -> str:
+    """A number as its control shows it: as short as it reads back exactly."""
+    if isinstance(value, float):
+        text = f"{value:.12g}"
+        return text if float(text) == value else repr(value)
+    return str(value)

@@ -29,11 +29,12 @@ from adaptarm.explore.controls import (
     control_specs,
     parse_value,
     placed,
-    slide_of,
+    text_of,
 )
 from adaptarm.explore.plots import FIGURES, TABS, RunPlots, figure_data
 from adaptarm.explore.runner import LatestRunner, Superseded
 from adaptarm.explore.saving import save_config, save_figures
+from adaptarm.explore.sliders import Sliders
 from adaptarm.explore.table import metrics_html
 
 __all__ = ["CSS", "Explorer"]
@@ -112,7 +113,7 @@ class Explorer:
             w = pn.widgets.MultiChoice(options=list(c.options), value=list(c.value),
                                        **common)
         else:
-            w = pn.widgets.TextInput(value=_text(c.value), **common)
+            w = pn.widgets.TextInput(value=text_of(c.value), **common)
         # Panel waits 50 ms (its default) before it handles a browser's change: a third
         # of the latency the page aims at. With 0 its reply can meet the write of the
         # acknowledgement and wait for the next event (seen 1 in 10); 10 ms clears it.
@@ -120,55 +121,15 @@ class Explorer:
         w.param.watch(partial(self._changed, c), "value")
         return w
 
-    def _slider(self, c: Control):
-        """The slider under a number's field, or None: moving it types its value there.
-
-        It runs the config as it moves (the latest position only: a run started for an
-        older one is superseded); a decade slider's position is the value's exponent.
-        """
-        slide = slide_of(c)
-        if slide is None:
-            return None
-        kind = pn.widgets.IntSlider if c.kind == "integer" else pn.widgets.FloatSlider
-        args = dict(start=slide.start, end=slide.end, step=slide.step)
-        if c.kind == "integer":
-            args = {k: int(v) for k, v in args.items()}
-        w = kind(**_named(""), value=type(args["start"])(slide.position(c.value)),
-                 show_value=False, tooltips=False, sizing_mode="stretch_width",
-                 css_classes=[c.css.replace("ctl-", "slide-", 1)], margin=(0, 12, 6, 12),
-                 **args)
-        w._debounce = 10
-        w.param.watch(partial(self._slid, c, slide), "value")
-        return w
-
-    def _slid(self, c: Control, slide, event) -> None:
-        if not self._syncing:
-            self.widgets[c.key].value = _text(slide.value(event.new))  # runs it
-
-    def _follow(self, c: Control, value) -> None:
-        """Put a number's slider where its field's new ``value`` is (if it can be)."""
-        w = self.sliders.get(c.key)
-        at = self.slides[c.key].position(value) if w is not None else None
-        if at is None or self._syncing:
-            return
-        self._syncing = True
-        try:
-            w.value = type(w.value)(round(at) if c.kind == "integer" else at)
-        finally:
-            self._syncing = False
-
     def _build_widgets(self) -> None:
-        self.widgets, self.refusals, self.sliders, self.slides = {}, {}, {}, {}
-        self._syncing = False  # a slider being put where its field's value is
+        self.widgets, self.refusals = {}, {}
         for c in self.controls:
             self.widgets[c.key] = self._widget(c)
-            slider = self._slider(c)
-            if slider is not None:
-                self.sliders[c.key], self.slides[c.key] = slider, slide_of(c)
             self.refusals[c.key] = pn.pane.HTML("", css_classes=["refusal",
                                                                   f"refusal-{c.css}"],
                                                 stylesheets=[CSS],
                                                 sizing_mode="stretch_width", visible=False)
+        self.sliders = Sliders(self.controls, self.widgets)
         self.status = pn.pane.HTML("", css_classes=["status-pane"], stylesheets=[CSS],
                                    sizing_mode="stretch_width")
         self.table = pn.pane.HTML(metrics_html(self.metrics), css_classes=["metrics-pane"],
@@ -194,8 +155,7 @@ class Explorer:
             items = []
             for c in self.controls:
                 if c.section == section:
-                    items += [self.widgets[c.key], *([self.sliders[c.key]]
-                                                    if c.key in self.sliders else []),
+                    items += [self.widgets[c.key], *self.sliders.under(c.key),
                               self.refusals[c.key]]
             if items:
                 cards.append(pn.Card(*items, title=title, sizing_mode="stretch_width",
@@ -235,7 +195,7 @@ class Explorer:
     # --- changes -------------------------------------------------------------------
     def _changed(self, c: Control, event) -> None:
         self.values[c.key] = parse_value(c, event.new)
-        self._follow(c, self.values[c.key])
+        self.sliders.follow(c, self.values[c.key])
         for pane in self.refusals.values():
             pane.object, pane.visible = "", False
         found = apply_changes(self.base, self.values)
@@ -397,11 +357,3 @@ class Explorer:
 def _primary() -> dict:
     """A button's primary look: Panel's ``color`` where it has it (``button_type`` old)."""
     return {"color" if "color" in pn.widgets.Button.param else "button_type": "primary"}
-
-
-def _text(value) -> str:
-    """A number as its control shows it: as short as it reads back exactly."""
-    if isinstance(value, float):
-        text = f"{value:.12g}"
-        return text if float(text) == value else repr(value)
-    return str(value)
