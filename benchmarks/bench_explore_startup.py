@@ -11,7 +11,9 @@ caches):
 - ``page``: the page's first byte reaches the browser (the page's first run is drawn
   into it when it has ended by then);
 - ``scripts``: Bokeh's and Panel's scripts loaded and run (the document is interactive);
-- ``metrics``: the first run's metrics are in the page (what the test reports).
+- ``metrics``: the first run's metrics are in the page (what the test reports);
+- ``sliders``: the numbers' sliders are in the page (they are sent once the browser
+  has drawn the rest).
 
 The baseline, in the same run: the imports the command cannot start without
 (``adaptarm.cli`` and Panel) in a fresh process of their own, the median of the rounds.
@@ -46,6 +48,7 @@ window.__deep = (sel) => {
 """
 METRICS = ("() => window.__deep && "
            "window.__deep('td[data-key=\"ise\"][data-run=\"now\"]') !== null")
+SLIDER = "() => window.__deep('.slide-estimator-c0') !== null"
 NAV = ("() => { const n = performance.getEntriesByType('navigation')[0];"
        " return [performance.timeOrigin, n.responseStart, n.domInteractive]; }")
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
@@ -75,6 +78,8 @@ def _round(browser, scenario: str, out: str) -> dict:
         page.goto(f"http://localhost:{port}/")
         page.wait_for_function(METRICS, timeout=60000, polling=10)
         metrics = time.time() - began
+        page.wait_for_function(SLIDER, timeout=60000, polling=10)
+        sliders = time.time() - began
         origin, first_byte, interactive = page.evaluate(NAV)
         page.close()
     finally:
@@ -82,7 +87,7 @@ def _round(browser, scenario: str, out: str) -> dict:
         proc.communicate(timeout=30)
     start = origin / 1e3 - began
     return {"address": address, "page": start + first_byte / 1e3,
-            "scripts": start + interactive / 1e3, "metrics": metrics}
+            "scripts": start + interactive / 1e3, "metrics": metrics, "sliders": sliders}
 
 
 def _imports() -> float:

@@ -445,6 +445,8 @@ RUN = "() => Number((window.__deep('.status').textContent.match(/run (\\d+)/) ||
 def _dragged(page, css, moves):
     """Drag a slider's handle right in ``moves`` steps of 5 px, 80 ms apart; the runs
     that ended while the mouse was down."""
+    page.wait_for_function("(css) => window.__deep('.' + css) !== null", arg=css,
+                           timeout=30000)  # the sliders come once the page is drawn
     x, y = page.evaluate(HANDLE, css)
     first = page.evaluate(RUN)
     page.mouse.move(x, y)
@@ -607,6 +609,10 @@ def test_page_logic_without_a_browser(tmp_path):
         assert ex.plots.current == "b" and ex.metrics["prev"]["ise"] != ex.metrics["now"]["ise"]
         ex.pin.clicks += 1
         assert ex.metrics["pin"] is ex.metrics["now"] and not ex.unpin.disabled
+        assert ex.sliders.under("estimator.c0")[0] not in ex.cards["estimator"]
+        ex.place_sliders()                                # as the browser's page is ready
+        assert ex.cards["estimator"].objects[:3] == [
+            ex.widgets["estimator.c0"], ex.sliders["estimator.c0"], ex.refusals["estimator.c0"]]
         assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # the field's 1e5
         ex.widgets["estimator.c0"].value = "-1"           # refused: nothing submitted
         assert ex.refusals["estimator.c0"].visible and ex.cfg.estimator.c0 == 1e5

@@ -149,17 +149,21 @@ class Explorer:
         self.save_cfg.on_click(self._save_config)
         self.save_figs.on_click(self._save_figures)
 
+    def _items(self, section: str, sliders: bool) -> list:
+        """A section card's widgets: each field, its slider (if ``sliders``), its refusal."""
+        return [w for c in self.controls if c.section == section
+                for w in (self.widgets[c.key], *(self.sliders.under(c.key) if sliders
+                                                 else ()), self.refusals[c.key])]
+
     def _layout(self):
-        cards = []
+        cards, self.cards = [], {}
         for section, title in TITLES.items():
-            items = []
-            for c in self.controls:
-                if c.section == section:
-                    items += [self.widgets[c.key], *self.sliders.under(c.key),
-                              self.refusals[c.key]]
+            items = self._items(section, sliders=False)  # the sliders: once drawn
             if items:
-                cards.append(pn.Card(*items, title=title, sizing_mode="stretch_width",
-                                     collapsed=section in ("robot", "simulation")))
+                self.cards[section] = pn.Card(*items, title=title,
+                                              sizing_mode="stretch_width",
+                                              collapsed=section in ("robot", "simulation"))
+                cards.append(self.cards[section])
         side = pn.Column(*cards, pn.Row(self.pin, self.unpin), self.folder,
                          pn.Row(self.save_cfg, self.save_figs), self.saved, width=340,
                          scroll=True, styles={"max-height": "100vh", "position": "sticky",
@@ -235,6 +239,19 @@ class Explorer:
             self.doc = doc
         if doc is not None and doc.session_context is not None:
             doc.add_next_tick_callback(self._settle)
+            pn.state.onload(self.place_sliders)
+
+    def place_sliders(self) -> None:
+        """Put each number's slider under its field: once the browser has drawn the page.
+
+        The sliders are a third of the page's widgets, and drawing them took the
+        browser about as long as the rest of the page: the first run's plots and
+        metrics come first, the sliders a moment after (``pn.state.onload``: the
+        browser's "document ready").
+        """
+        with pn.io.hold(self.doc):
+            for section, card in self.cards.items():
+                card.objects = self._items(section, sliders=True)
 
     def _settle(self) -> None:
         """Render the text panes once more, as the session begins.
