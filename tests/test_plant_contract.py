@@ -1,0 +1,97 @@
+"""One plant contract, every family (adaptarm.plant_contract.check_plant), and what breaks it."""
+
+import numpy as np
+import pytest
+
+import adaptarm
+from adaptarm.config import Config
+from adaptarm.inputs import prepare
+from adaptarm.plant_contract import check_plant
+
+
+def _planar(n):
+    return {"robot": {"model": "planar", "links": [
+        {"length": 0.3 + 0.05 * k, "mass": 1.0 + k, "com": 0.1, "inertia": 0.01}
+        for k in range(n)]}}
+
+
+def _plant(family):
+    """A plant of ``family`` and its true standard parameters."""
+    name, robot = family.split(":")
+    cfg = (Config.model_validate(_planar(int(robot[-1]))) if robot.startswith("planar")
+           else adaptarm.load_scenario(robot))
+    model, data, _, meta = prepare(cfg)
+    if name == "pinocchio":
+        from adaptarm.plants.pinocchio import PinocchioPlant
+
+        return PinocchioPlant(meta["arm"], model.plant.coulomb, model.plant.eps), data.plant.pi
+    if name == "mujoco":
+        from adaptarm.plants.mujoco import MujocoPlant
+
+        return MujocoPlant(model.plant, cfg.robot.model, arm=meta["arm"]), data.plant.pi
+    return model.plant, data.plant.pi
+
+
+FAMILIES = ["planar:paper-5.2", "planar:planar-2", "planar:planar-5", "tree:ur5-payload",
+            "tree:panda-payload", "pinocchio:ur5-payload", "mujoco:paper-5.2",
+            "mujoco:ur5-payload"]
+
+
+@pytest.mark.parametrize("family", FAMILIES)
+def test_every_plant_family_keeps_the_contract(family):
+    plant, pi = _plant(family)
+    assert check_plant(plant, pi, states=3) == []
+
+
+class _Broken:
+    """A plant's methods, one of them wrong in the way ``fault`` names."""
+
+    def __init__(self, plant, fault):
+        self.plant, self.fault, self.n = plant, fault, len(plant.lengths)
+        self._ws = plant.workspace()
+
+    def workspace(self):
+        return self._ws if self.fault == "workspace" else self.plant.workspace()
+
+    def regressor(self, q, qd, qd_r, qdd, ws, out):
+        self.plant.regressor(q, qd, qd_r, qdd, ws, out)
+        if self.fault == "regressor":
+            out += 1e-3 * qd[:, None]  # a velocity term the dynamics do not have
+
+    def mass_matrix(self, pi, q, ws, out):
+        self.plant.mass_matrix(pi, q, ws, out)
+        if self.fault == "asymmetric":
+            out[0, -1] += 1e-3
+        if self.fault == "mass":
+            out *= 1.001  # symmetric, positive definite, and not the regressor's
+
+    def forward_dynamics(self, pi, q, qd, tau, ws, out):
+        self.plant.forward_dynamics(pi, q, qd, tau, ws, out)
+
+    def hold_torque(self, pi, x, qdd, tau, period, sim, ws, stages, ode, state, out):
+        if self.fault == "hold":
+            period = period * 1.001  # holds the torque a little too long
+        return self.plant.hold_torque(pi, x, qdd, tau, period, sim, ws, stages, ode, state,
+                                      out)
+
+
+@pytest.mark.parametrize("fault,said", [
+    ("workspace", "workspace: the same object twice"),
+    ("regressor", "is not the torque forward dynamics took"),
+    ("asymmetric", "not symmetric"),
+    ("mass", "M(q) is not the regressor's"),
+    ("hold", "is not the motion of the forward dynamics"),
+])
+def test_the_check_names_what_a_broken_plant_breaks(fault, said):
+    plant, pi = _plant("planar:paper-5.2")
+    assert check_plant(_Broken(plant, None), pi, states=2) == []  # the wrapper alone: fine
+    problems = check_plant(_Broken(plant, fault), pi, states=2)
+    assert problems and said in problems[0], problems  # first, what is wrong itself
+
+
+def test_the_check_is_deterministic_and_says_what_it_cannot_size():
+    plant, pi = _plant("planar:planar-2")
+    broken = _Broken(plant, "mass")
+    assert check_plant(broken, pi, seed=3) == check_plant(broken, pi, seed=3)
+    with pytest.raises(ValueError, match="n_joints"):
+        check_plant(object(), np.zeros(4))
