@@ -65,8 +65,8 @@ def test_the_tutorials_files_load_and_the_loop_tracks(tmp_path, monkeypatch, cap
     files = {}
     for page in ("tutorials/urdf-arm.md", "tutorials/sweep.md", "tutorials/step-api.md"):
         files.update(_files_in(page))
-    assert set(files) == {"arm.urdf", "my.toml", "my_sweep.toml", "my_loop.py", "same.py",
-                          "table.py", "which.py"}
+    assert set(files) == {"arm.urdf", "my.toml", "my_sweep.toml", "my_loop.py", "pair.py",
+                          "same.py", "table.py", "which.py"}
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     monkeypatch.chdir(tmp_path)
@@ -83,3 +83,6 @@ def test_the_tutorials_files_load_and_the_loop_tracks(tmp_path, monkeypatch, cap
     sim = adaptarm.simulate(adaptarm.load_scenario("paper-5.2")).metrics
     assert (f"{sim['n_samples']} samples, max tracking error "
             f"{np.rad2deg(sim['max_abs_error']):.4f} deg") in printed
+    runpy.run_path(str(tmp_path / "pair.py"))  # Controller and Simulator: simulate()'s
+    mine, theirs = capsys.readouterr().out.strip().splitlines()
+    assert mine.split(", ") == theirs.removeprefix("simulate(): ").split(", ")

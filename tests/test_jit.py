@@ -25,8 +25,10 @@ COMPILING = {"kernel", "loop_kernel", "inline_kernel", "call_kernel", "overload"
              "intrinsic", "register_jitable", "njit", "jit"}
 ADAPTARM_DECORATORS = {"kernel", "loop_kernel", "inline_kernel", "call_kernel"}
 #: Modules of the package that modules of the core import for Python-side work only
-#: (building a run's inputs, its result, the engine choice), never from compiled code.
-PYTHON_SIDE = {"adaptarm.results", "adaptarm.run_result", "adaptarm.inputs", "adaptarm.engine"}
+#: (building a run's inputs, its result, the engine choice, the plant it moves), never
+#: from compiled code.
+PYTHON_SIDE = {"adaptarm.results", "adaptarm.run_result", "adaptarm.inputs", "adaptarm.engine",
+               "adaptarm.simulator"}
 
 
 def _module(path: Path) -> str:

@@ -26,7 +26,8 @@ paper is read. The flow, module by module::
   sweeps (sweep), tuning (tune/), the paper's reproduction and report (experiments/)
 
 The same controller sample runs alone in your own loop: ``adaptarm.Controller(cfg)``
-and ``ctl.step(t, q, qd, qdd)`` (controller.py).
+and ``ctl.step(t, q, qd, qdd)`` (controller.py); ``adaptarm.Simulator(cfg)`` is the
+config's plant for such a loop (simulator.py), the two giving the simulator's record.
 
 Quick use::
 
@@ -49,6 +50,7 @@ from adaptarm.controller import Controller  # noqa: E402
 from adaptarm.experiments import load_scenario, scenario_text, scenarios  # noqa: E402
 from adaptarm.results import SimulationResult  # noqa: E402
 from adaptarm.simulate import simulate  # noqa: E402
+from adaptarm.simulator import Simulator  # noqa: E402
 
-__all__ = ["Config", "Controller", "SimulationResult", "load_scenario", "scenario_text",
-           "scenarios", "simulate", "simulate_batch", "__version__"]
+__all__ = ["Config", "Controller", "SimulationResult", "Simulator", "load_scenario",
+           "scenario_text", "scenarios", "simulate", "simulate_batch", "__version__"]

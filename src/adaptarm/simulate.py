@@ -173,6 +173,7 @@ def simulate(config, *, progress=None, lean: bool = False):
     """
     from adaptarm.engine import check_arguments, handover, interim_model, plan
     from adaptarm.inputs import prepare
+    from adaptarm.simulator import plant_of
 
     check_arguments(config, progress=progress, lean=lean)
     lean = bool(lean)
@@ -186,11 +187,7 @@ def simulate(config, *, progress=None, lean: bool = False):
     # their sections are the same: 0.1 ms of a 1 s paper run's 2 ms; a full record is
     # made anew (a copy of a long one would cost more than making it)
     model, data, record, meta = prepare(config, lean=lean, memo=_MEMO if lean else None)
-    if config.simulation.plant == "mujoco":
-        from adaptarm.plants.mujoco import MujocoPlant
-
-        model = model._replace(plant=MujocoPlant(model.plant, config.robot.model,
-                                                 arm=meta["arm"]))
+    model = model._replace(plant=plant_of(config, model, meta["arm"]))
     args = (model, data, record, 0.0)
     t_compile = time.perf_counter()
     how = plan(config, model, args)  # compiled (loaded from the cache), or interpreted
