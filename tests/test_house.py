@@ -95,3 +95,65 @@ def test_config_problems_come_from_one_robot_build():
     model, _, _, meta = prepare(cfg)
     assert build_robot(cfg.robot).arm is meta["arm"]
     assert model.controller.a_unknown.shape == build_robot(cfg.robot).a_unknown.shape
+
+
+def _imports_of(path: Path, modules: dict) -> set:
+    """The package's modules ``path`` imports, at any level of the file."""
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        names = []
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+        for name in names:
+            while name and name not in modules:  # a name in a module: that module
+                name = name.rpartition(".")[0]
+            if name.startswith("adaptarm."):
+                out.add(name)
+    return out
+
+
+def _import_circles() -> list[frozenset]:
+    """The package's import circles: the strongly connected sets of modules, two or more."""
+    import numpy as np
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    modules = {}
+    for path in SRC.rglob("*.py"):
+        parts = list(path.relative_to(SRC.parent).with_suffix("").parts)
+        modules[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    names = sorted(modules)
+    at = {name: i for i, name in enumerate(names)}
+    edges = [(at[name], at[m]) for name in names
+             for m in _imports_of(modules[name], modules) if m != name]
+    rows, cols = zip(*edges, strict=True)
+    graph = coo_matrix((np.ones(len(edges)), (rows, cols)), shape=(len(names),) * 2)
+    _, label = connected_components(graph, directed=True, connection="strong")
+    groups = {}
+    for name, k in zip(names, label, strict=True):
+        groups.setdefault(k, set()).add(name)
+    return [frozenset(g) for g in groups.values() if len(g) > 1]
+
+
+#: The import circles left (issue 35 aims at none): a package's __init__ and the modules
+#: that import names from it (robots, plants with structures), the config and its error
+#: text, the engine with the loop's module and the background build, the paper's
+#: experiments and their verdicts. A new circle, or a module joining one, fails.
+KNOWN_CIRCLES = [
+    {"robots", "robots.defaults", "robots.model", "robots.paper", "robots.shipped",
+     "robots.urdf"},
+    {"plants", "plants.integrators", "plants.planar", "plants.rk4", "plants.steppers",
+     "plants.tree", "structures"},
+    {"config", "config.text"},
+    {"engine", "precompile", "simulate"},
+    {"experiments.paper", "experiments.sensitivity", "experiments.verdicts",
+     "experiments.verdicts_53"},
+]
+
+
+def test_no_import_circle_is_added():
+    known = [frozenset(f"adaptarm.{m}" for m in c) for c in KNOWN_CIRCLES]
+    new = [sorted(c) for c in _import_circles() if not any(c <= k for k in known)]
+    assert not new, f"import circles beyond the known ones: {new}"

@@ -39,7 +39,6 @@ from adaptarm.structures import (
     EVENTS,
     INTEGRATOR,
     MEMORY,
-    SCALAR_VARS,
     SCALARS,
     ControllerData,
     ControllerModel,
@@ -70,9 +69,10 @@ def _capacity(cfg, n: int, r: int) -> int:
     ValueError
         If those arrays would not fit in this machine's memory.
     """
+    from adaptarm.outpaths import record_shape
+
     sim = cfg.simulation
-    cap = int(np.ceil(sim.duration / cfg.sampling.shortest())) + 2
-    floats = 1 + 6 * n + r + len(SCALAR_VARS) + (r * r if sim.record_covariance else 0)
+    cap, floats = record_shape(cfg, n, r)
     need = 8.0 * cap * floats
     try:
         have = float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))

@@ -18,6 +18,8 @@ import tempfile
 import tomllib
 from pathlib import Path
 
+import numpy as np
+
 
 def _reason(exc: OSError) -> str:
     return exc.strerror or type(exc).__name__
@@ -265,20 +267,31 @@ def parse_toml(text: str, what: str) -> dict:
 FILES_MARGIN = 2 * 2**20
 
 
+def record_shape(cfg, n: int, r: int) -> tuple[int, int]:
+    """The full record's samples and float64 values a sample, for n joints, r unknowns.
+
+    The samples: the most the run can take (its duration at its shortest period),
+    plus two. A sample: t, six joint arrays (q, qd, their references, qdd_ref, tau),
+    the estimate, the scalars of :data:`adaptarm.structures.SCALAR_VARS`, and the
+    covariance's r^2 with ``simulation.record_covariance``.
+    """
+    from adaptarm.structures import SCALAR_VARS
+
+    samples = int(np.ceil(cfg.simulation.duration / cfg.sampling.shortest())) + 2
+    floats = 1 + 6 * n + r + len(SCALAR_VARS) + (r * r if cfg.simulation.record_covariance
+                                                 else 0)
+    return samples, floats
+
+
 def record_size(cfg) -> float:
     """Upper bound of the size of a run's full record, in memory or in ``run.nc`` [bytes].
 
-    At most ``duration / shortest period + 2`` samples of ``1 + 6 n + r + 13 (+ r^2
-    with the covariance)`` float64 values.
+    :func:`record_shape`'s samples of its float64 values.
     """
     from adaptarm.build import build_robot
-    from adaptarm.results import SCALAR_VARS
 
     rob = build_robot(cfg.robot)
-    n, r = rob.n_joints, len(rob.unknown)
-    samples = cfg.simulation.duration / cfg.sampling.shortest() + 2
-    floats = 1 + 6 * n + r + len(SCALAR_VARS) + (r * r if cfg.simulation.record_covariance
-                                                 else 0)
+    samples, floats = record_shape(cfg, rob.n_joints, len(rob.unknown))
     return 8.0 * samples * floats
 
 
