@@ -61,6 +61,7 @@ def test_the_events_change_the_true_parameters_and_reset_restarts():
     ([0.0, 0.0, 0.0], 0.0, "period: 0.0; allowed: a finite number of seconds > 0"),
     ([0.0, 0.0, 0.0], float("inf"), "period: inf"),
     ([0.0, 0.0, 0.0], "1e-3", "period: '1e-3'"),
+    ([0.0, 0.0, 0.0], True, "period: True"),
 ])
 def test_bad_steps_are_refused_and_change_nothing(tau, period, said):
     sim = adaptarm.Simulator(adaptarm.load_scenario("paper-5.2"))

@@ -20,6 +20,8 @@ are not applied here.
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 __all__ = ["Simulator", "plant_of"]
@@ -132,8 +134,8 @@ class Simulator:
         if tau.shape != (self.n_joints,) or not np.all(np.isfinite(tau)):
             raise ValueError(f"tau: {self.n_joints} finite torques [N m] allowed; got "
                              f"shape {tau.shape}")
-        if not (isinstance(period, int | float | np.floating) and np.isfinite(period)
-                and period > 0):
+        if isinstance(period, bool) or not (isinstance(period, numbers.Real)
+                                            and np.isfinite(period) and period > 0):
             raise ValueError(f"period: {period!r}; allowed: a finite number of seconds > 0")
         while self.t >= self._times[self._next]:  # plant events (a payload...)
             self._pi = self._pis[self._next].copy()
