@@ -202,6 +202,27 @@ def test_ur5_payload_on_mujoco_equals_the_pinocchio_plant():
     assert 0.0 < np.abs(ours["q"] - mj["q"]).max() < 1e-4
 
 
+def test_a_payload_taken_off_again_leaves_mujoco_s_body_as_the_file_made_it():
+    """An event that puts a parameter back to its file value gives MuJoCo the file's
+    body again (it kept the payload's: 7.6e-3 rad off the internal plant), and a
+    Simulator reset after an event starts from the file's bodies (it was 1.2 rad off)."""
+    base = adaptarm.load_scenario("ur5-payload").with_changes({"simulation.duration": 0.5})
+    events = [{"time": 0.1, "true_values": {"tool_mass": 1.5}},
+              {"time": 0.2, "true_values": {"tool_mass": 0.0}}]
+    ours, mj = _pair(base.with_changes({"robot.events": events}))
+    assert np.abs(ours["q"] - mj["q"]).max() < 1e-9
+    cfg = base.with_changes({"simulation.plant": "mujoco"})
+    record = adaptarm.simulate(cfg).arrays
+    sim = adaptarm.Simulator(cfg)
+    for _ in range(2):  # the second time after a reset from past the event
+        sim.reset()
+        q = []
+        for tau, period in zip(record["tau"], record["period"], strict=True):
+            q.append(sim.q)
+            sim.step(tau, float(period))
+        np.testing.assert_array_equal(np.array(q), record["q"])
+
+
 def test_mujoco_plant_config_errors():
     from pydantic import ValidationError
 

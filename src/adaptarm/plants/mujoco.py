@@ -170,6 +170,7 @@ class MujocoPlant:
         self.viscous, self.coulomb_at = arm.friction_offsets
         self.coulomb_mode, self.eps = int(robot.coulomb), float(robot.eps)
         self.bodies = [int(self.mj.jnt_bodyid[j]) for j in range(self.mj.njnt)]
+        self.sameframe = {b: int(self.mj.body_sameframe[b]) for b in self.bodies}
         self.original = {b: (float(self.mj.body_mass[b]), self.mj.body_ipos[b].copy(),
                              self.mj.body_inertia[b].copy(), self.mj.body_iquat[b].copy())
                          for b in self.bodies}
@@ -210,7 +211,16 @@ class MujocoPlant:
                 delta = pi[10 * j:10 * j + 10] - self.pi_file[10 * j:10 * j + 10]
                 if np.any(delta):
                     self._set_body(b, _body_parameters(self.mujoco, *self.original[b]) + delta)
+                else:  # the file's body again (a payload taken off, a reset)
+                    self._restore_body(b)
         self._pi = pi.copy()
+
+    def _restore_body(self, b) -> None:
+        """Body ``b`` as the file made it: its mass, inertial frame and inertia."""
+        mass, ipos, inertia, iquat = self.original[b]
+        self.mj.body_mass[b], self.mj.body_ipos[b] = mass, ipos
+        self.mj.body_inertia[b], self.mj.body_iquat[b] = inertia, iquat
+        self.mj.body_sameframe[b] = self.sameframe[b]
 
     def _set_body(self, b, values) -> None:
         m, c, i_com = body_from_parameters(values)
