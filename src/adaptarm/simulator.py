@@ -15,7 +15,15 @@ integrates it (``simulation.integrator``, ``rtol``, ``atol``, ``max_steps``,
 
 The readings are the plant's true state: the config's sensor faults (``faults``: noise,
 quantization, dropped or non-finite readings) are the simulator's model of a sensor and
-are not applied here.
+are not applied here. Two differences from :func:`adaptarm.simulate` remain:
+
+- ``simulate()`` stops a run whose state leaves ``simulation.max_abs_q`` /
+  ``max_abs_qd`` or whose estimate's M_hat(q) is not positive definite; the pair goes
+  on (``Simulator.status`` says when the state is out of bounds; the M_hat check is
+  made by neither).
+- With ``simulation.plant = "mujoco"`` on a URDF arm, ``simulate()``'s controller reads
+  Pinocchio's regressor (its run is interpreted) and ``Controller`` the compiled tree
+  kernels: the torques agree to about 1e-13 relative, not bit for bit.
 """
 
 from __future__ import annotations
@@ -85,6 +93,41 @@ class Simulator:
         self._next = 0
         self._state = integrator_state(self.n_joints)
         self.t = 0.0
+        self._events()
+
+    def __getstate__(self) -> dict:
+        """The config and the plant's state; a copy or a pickle makes its plant anew.
+
+        MuJoCo's model cannot be pickled: it is loaded again from the config.
+        """
+        return {"config": self.config, "x": self._x, "pi": self._pi, "qdd": self._qdd,
+                "next": self._next, "t": self.t, "integrator": self._state}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(state["config"])
+        self._x, self._pi, self._qdd = state["x"], state["pi"], state["qdd"]
+        self._next, self.t, self._state = state["next"], state["t"], state["integrator"]
+
+    def _events(self) -> None:
+        """The true parameters of the events due at ``t`` (a payload...)."""
+        while self._next < len(self._pis) and self.t >= self._times[self._next]:
+            self._pi = self._pis[self._next].copy()
+            self._next += 1
+
+    @property
+    def status(self) -> str:
+        """``"ok"``, or why :func:`adaptarm.simulate` would have stopped at this state.
+
+        The state's bounds (``simulation.max_abs_q``, ``max_abs_qd``); the estimate's
+        checks are the controller's (:attr:`adaptarm.Controller.status`).
+        """
+        n, sim = self.n_joints, self.config.simulation
+        q, qd = np.abs(self._x[:n]).max(), np.abs(self._x[n:]).max()
+        if q > sim.max_abs_q or qd > sim.max_abs_qd:
+            return (f"diverged: |q| = {q:.3g} rad or |qd| = {qd:.3g} rad/s beyond "
+                    f"simulation.max_abs_q = {sim.max_abs_q:g}, max_abs_qd = "
+                    f"{sim.max_abs_qd:g} at t = {self.t:.6g} s")
+        return "ok"
 
     @property
     def q(self) -> np.ndarray:
@@ -107,7 +150,10 @@ class Simulator:
 
     @property
     def pi(self) -> np.ndarray:
-        """The plant's true standard parameters now, shape (s,) (after the events due)."""
+        """The plant's true standard parameters now, shape (s,).
+
+        Those of the events due at ``t`` included: an event at ``t`` acts from ``t`` on.
+        """
         return self._pi.copy()
 
     def step(self, tau, period: float) -> None:
@@ -123,25 +169,45 @@ class Simulator:
         Raises
         ------
         ValueError
-            If ``tau`` is not n finite numbers or ``period`` not a finite number > 0.
+            If ``tau`` is not n finite real numbers (a masked array, text, complex
+            numbers refused) or ``period`` not a finite number > 0 with ``t + period``
+            finite.
         RuntimeError
             If the plant's integrator could not meet its tolerance (the run's status
-            "stopped: the plant's integrator ...").
+            "stopped: the plant's integrator ..."), or the state it reached is not
+            finite. The plant is then left as it was.
         """
         from adaptarm.plants import acceleration, integrate
 
-        tau = np.asarray(tau, dtype=float)
-        if tau.shape != (self.n_joints,) or not np.all(np.isfinite(tau)):
-            raise ValueError(f"tau: {self.n_joints} finite torques [N m] allowed; got "
-                             f"shape {tau.shape}")
-        if isinstance(period, bool) or not (isinstance(period, numbers.Real)
-                                            and np.isfinite(period) and period > 0):
-            raise ValueError(f"period: {period!r}; allowed: a finite number of seconds > 0")
-        while self.t >= self._times[self._next]:  # plant events (a payload...)
-            self._pi = self._pis[self._next].copy()
-            self._next += 1
+        tau = _torque(tau, self.n_joints)
+        if isinstance(period, bool) or not isinstance(period, numbers.Real) or \
+                not np.isfinite(period) or period <= 0 or not np.isfinite(self.t + period):
+            raise ValueError(f"period: {period!r}; allowed: a finite number of seconds > 0 "
+                             f"(t + period finite)")
         n = self.n_joints
-        self._x = integrate(self.plant, self._pi, self._x, tau, float(period),
-                            self._substeps, state=self._state, **self._settings)
-        self._qdd = acceleration(self.plant, self._pi, self._x[:n], self._x[n:], tau)
+        x = integrate(self.plant, self._pi, self._x, tau, float(period), self._substeps,
+                      state=self._state, **self._settings)
+        if not np.all(np.isfinite(x)):
+            raise RuntimeError(f"the plant's state is not finite after holding tau over "
+                               f"{float(period):g} s from t = {self.t:.6g} s (the step "
+                               f"too long for simulation.integrator = "
+                               f"{self._settings['integrator']!r}?)")
+        self._x = x
+        self._qdd = acceleration(self.plant, self._pi, x[:n], x[n:], tau)
         self.t += float(period)
+        self._events()
+
+
+def _torque(tau, n: int) -> np.ndarray:
+    """``tau`` as n finite float64 torques, or a one-line ``ValueError`` saying why not."""
+    if isinstance(tau, np.ma.MaskedArray) and np.ma.is_masked(tau):
+        raise ValueError(f"tau: masked values; allowed: {n} finite torques [N m]")
+    a = np.asarray(tau)
+    if a.dtype.kind not in "iuf":
+        raise ValueError(f"tau: {a.dtype} values; allowed: {n} finite real torques [N m]")
+    if a.shape != (n,):
+        raise ValueError(f"tau: shape {a.shape}; allowed: ({n},), torques [N m]")
+    a = a.astype(float)
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"tau: {a.tolist()}; allowed: {n} finite torques [N m]")
+    return a
