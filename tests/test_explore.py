@@ -140,6 +140,20 @@ def test_every_slider_stays_inside_its_fields_bounds_and_starts_at_its_value(nam
                 at + 1.0 > slide.end
 
 
+@pytest.mark.parametrize("changes,key", [
+    ({"sampling.t0": 0.5, "sampling.t_max": 1.0}, "sampling.t0"),  # linear on [1e-6, 1]
+    ({"estimator.c0": 1e307}, "estimator.c0"),                      # past float64's top
+    ({"estimator.c0": 1e-300}, "estimator.c0"),
+    ({"controller.kp": 1e308}, "controller.kp"),
+])
+def test_a_slider_s_ends_are_inside_the_bounds_at_extreme_values(changes, key):
+    c = _by_key(adaptarm.load_scenario("paper-5.2-unsupervised").with_changes(changes))[key]
+    slide = slide_of(c)
+    for p in (slide.start, slide.end, *np.linspace(slide.start, slide.end, 9)):
+        v = slide.value(p)
+        assert np.isfinite(v) and _inside(v, c), (p, v)
+
+
 def test_a_slider_moves_in_decades_where_ratios_matter():
     ctl = _by_key(adaptarm.load_scenario("paper-5.1"))
     assert slide_of(ctl["estimator.c0"]).log and slide_of(ctl["controller.kp"]).log

@@ -18,6 +18,8 @@ __all__ = ["DECADES", "STEPS", "Slide", "Sliders", "slide_of"]
 
 #: The decades a logarithmic slider spans each side of the value it starts at.
 DECADES = 2
+#: The exponents a decade slider stays within: 10 to them is a normal float64.
+EXPONENTS = (-300.0, 308.0)
 #: The positions of a slider between its ends.
 STEPS = 400
 
@@ -40,9 +42,15 @@ class Slide:
         Three significant figures on a decade slide, the step's own decimals on a
         linear one.
         """
+        position = min(max(float(position), self.start), self.end)
         if self.log:
-            return float(f"{10.0 ** position:.3g}")
-        return round(float(position), max(0, 1 - math.floor(math.log10(self.step))))
+            exact, short = 10.0 ** position, float(f"{10.0 ** position:.3g}")
+        else:
+            exact = position
+            short = round(position, max(0, 1 - math.floor(math.log10(self.step))))
+        ends = (self.start, self.end) if not self.log else (10.0 ** self.start,
+                                                            10.0 ** self.end)
+        return short if ends[0] <= short <= ends[1] else exact  # not rounded past an end
 
     def position(self, value: float) -> float | None:
         """Where ``value`` sits on the slider, within its ends; None where it cannot."""
@@ -85,7 +93,7 @@ def slide_of(c: Control) -> Slide | None:
     near_top = hi is not None and hi <= 10 * value
     if value > 0 and (lo is None or lo >= 0) and c.unit != "deg" and not near_top:
         e, step = math.log10(value), 0.01
-        start, end = e - DECADES, e + DECADES
+        start, end = max(e - DECADES, EXPONENTS[0]), min(e + DECADES, EXPONENTS[1])
         if lo is not None and lo > 0:
             start = max(start, math.log10(lo) + step * open_lo)
         if hi is not None:
