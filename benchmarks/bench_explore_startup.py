@@ -31,28 +31,16 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
-#: finds a selector through the shadow roots Panel's components draw into
-DEEP = """
-window.__deep = (sel) => {
-  const walk = (root) => {
-    const hit = root.querySelector(sel);
-    if (hit) return hit;
-    for (const el of root.querySelectorAll('*')) {
-      if (el.shadowRoot) { const f = walk(el.shadowRoot); if (f) return f; }
-    }
-    return null;
-  };
-  return walk(document);
-};
-"""
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from browser_helpers import ARGS, DEEP  # noqa: E402  (the browser tests' flags and finder)
+
 METRICS = ("() => window.__deep && "
            "window.__deep('td[data-key=\"ise\"][data-run=\"now\"]') !== null")
 SLIDER = "() => window.__deep('.slide-estimator-c0') !== null"
 NAV = ("() => { const n = performance.getEntriesByType('navigation')[0];"
        " return [performance.timeOrigin, n.responseStart, n.domInteractive]; }")
-ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 
 def _port() -> int:

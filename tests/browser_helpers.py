@@ -13,6 +13,23 @@ ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
         "--disable-component-update", "--disable-sync", "--no-first-run"]
 
 
+#: Defines ``window.__deep(selector)``: the first match in the page or in any shadow root
+#: under it (Panel's components draw into shadow roots).
+DEEP = """
+window.__deep = (sel) => {
+  const walk = (root) => {
+    const hit = root.querySelector(sel);
+    if (hit) return hit;
+    for (const el of root.querySelectorAll('*')) {
+      if (el.shadowRoot) { const f = walk(el.shadowRoot); if (f) return f; }
+    }
+    return null;
+  };
+  return walk(document);
+};
+"""
+
+
 @contextmanager
 def chromium(unchecked: str):
     """A launched headless Chromium (Playwright's), closed afterwards.

@@ -14,7 +14,7 @@ import urllib.request
 
 import numpy as np
 import pytest
-from browser_helpers import chromium
+from browser_helpers import DEEP, chromium
 
 import adaptarm
 from adaptarm.config import Config, readable_errors
@@ -349,20 +349,6 @@ def test_metrics_table_cells():
 
 
 # --- the page in a real browser (slow) ------------------------------------------------
-
-DEEP = """
-window.__deep = (sel) => {
-  const walk = (root) => {
-    const hit = root.querySelector(sel);
-    if (hit) return hit;
-    for (const el of root.querySelectorAll('*')) {
-      if (el.shadowRoot) { const f = walk(el.shadowRoot); if (f) return f; }
-    }
-    return null;
-  };
-  return walk(document);
-};
-"""
 
 # Type a value into a control, send its change, and time until a metrics cell changes
 # (the numbers), then until a figure's data changed and the next two frames were painted
