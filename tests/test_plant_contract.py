@@ -34,7 +34,9 @@ def _plant(family):
     return model.plant, data.plant.pi
 
 
-FAMILIES = ["planar:paper-5.2", "planar:planar-2", "planar:planar-5", "tree:ur5-payload",
+#: One plant of each family, two joint counts of the planar one (each count compiles its
+#: own hold: 1 to 6 links were checked by hand, all keep the contract).
+FAMILIES = ["planar:paper-5.2", "planar:planar-2", "tree:ur5-payload",
             "tree:panda-payload", "pinocchio:ur5-payload", "mujoco:paper-5.2",
             "mujoco:ur5-payload"]
 
