@@ -38,7 +38,7 @@ def _plant(family):
 #: own hold: 1 to 6 links were checked by hand, all keep the contract).
 FAMILIES = ["planar:paper-5.2", "planar:planar-2", "tree:ur5-payload",
             "tree:panda-payload", "pinocchio:ur5-payload", "mujoco:paper-5.2",
-            "mujoco:ur5-payload"]
+            "mujoco:ur5-payload", "mujoco:panda-payload"]  # the Panda: MuJoCo's limits
 
 
 @pytest.mark.parametrize("family", FAMILIES)

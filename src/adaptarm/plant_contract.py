@@ -69,8 +69,7 @@ def _arguments(pi, n_joints, seed, states, period, tol, q_range) -> list[str]:
 
 
 def check_plant(plant, pi, *, n_joints: int | None = None, seed: int = 0, states: int = 4,
-                period: float = 1e-3, tol: float = 1e-7,
-                q_range=(-np.pi, np.pi)) -> list[str]:
+                period: float = 1e-3, tol: float = 1e-7, q_range=None) -> list[str]:
     """The ways ``plant`` breaks the plant contract (the module docstring), one line each.
 
     Parameters
@@ -92,9 +91,10 @@ def check_plant(plant, pi, *, n_joints: int | None = None, seed: int = 0, states
     tol : float
         The largest difference allowed, relative to the size of what is compared (the
         torques for the regressor, M's largest entry, the state for the hold).
-    q_range : (low, high)
-        The angles the states are drawn in [rad], scalars or (n,) arrays: within the
-        joint limits for a plant that enforces them (MuJoCo's does).
+    q_range : (low, high), optional
+        The angles the states are drawn in [rad], scalars or (n,) arrays. None: within
+        the joint limits of a plant that enforces them (MuJoCo's: its model's limited
+        joints' ranges), else [-pi, pi].
 
     Returns
     -------
@@ -108,10 +108,13 @@ def check_plant(plant, pi, *, n_joints: int | None = None, seed: int = 0, states
         cannot be read.
     """
     pi = np.asarray(pi, float)
-    problems = _arguments(pi, n_joints, seed, states, period, tol, q_range)
+    problems = _arguments(pi, n_joints, seed, states, period, tol,
+                          q_range if q_range is not None else (-np.pi, np.pi))
     if problems:
         raise ValueError("; ".join(problems))
     n = n_joints or _joints(plant)
+    if q_range is None:
+        q_range = _enforced_limits(plant, n)
     try:
         a, b = plant.workspace(), plant.workspace()
         if a is not None and a is b:
@@ -213,6 +216,21 @@ def _hold(plant, pi, scaled, q, qd, tau, n, tol, period, used) -> str | None:
         return (f"the hold over {period:g} s is not the motion of the forward dynamics "
                 f"({_said(_off(held, finer, size))} from SciPy's DOP853)")
     return None
+
+
+def _enforced_limits(plant, n: int) -> tuple:
+    """The angles a plant's own dynamics allow, within [-pi, pi].
+
+    A MuJoCo model's limited joints' ranges (MuJoCo enforces them); [-pi, pi] for the
+    other plants.
+    """
+    mj = getattr(plant, "mj", None)
+    if mj is None or not hasattr(mj, "jnt_range"):
+        return (-np.pi, np.pi)
+    limited = np.asarray(mj.jnt_limited[:n], bool)
+    ranges = np.asarray(mj.jnt_range[:n], float)
+    return (np.maximum(np.where(limited, ranges[:, 0], -np.pi), -np.pi),
+            np.minimum(np.where(limited, ranges[:, 1], np.pi), np.pi))
 
 
 def _joints(plant) -> int:
