@@ -118,16 +118,17 @@ class Simulator:
     def status(self) -> str:
         """``"ok"``, or why :func:`adaptarm.simulate` would have stopped at this state.
 
-        The state's bounds (``simulation.max_abs_q``, ``max_abs_qd``); the estimate's
-        checks are the controller's (:attr:`adaptarm.Controller.status`).
+        The plant state's check of the loop (:func:`adaptarm.control.safety.check`:
+        ``simulation.max_abs_q``, ``max_abs_qd``), said as a run's ``status`` says it;
+        the estimate's checks are the controller's (:attr:`adaptarm.Controller.status`).
         """
-        n, sim = self.n_joints, self.config.simulation
-        q, qd = np.abs(self._x[:n]).max(), np.abs(self._x[n:]).max()
-        if q > sim.max_abs_q or qd > sim.max_abs_qd:
-            return (f"diverged: |q| = {q:.3g} rad or |qd| = {qd:.3g} rad/s beyond "
-                    f"simulation.max_abs_q = {sim.max_abs_q:g}, max_abs_qd = "
-                    f"{sim.max_abs_qd:g} at t = {self.t:.6g} s")
-        return "ok"
+        from adaptarm.control.safety import check
+        from adaptarm.enums import STATUS_MESSAGES, Status
+
+        sim = self.config.simulation
+        code = check(self._x, np.zeros(0), sim.max_abs_q, sim.max_abs_qd, np.inf)
+        status = STATUS_MESSAGES[Status(code)]
+        return status if code == Status.OK else f"{status} at t={self.t:.6g} s"
 
     @property
     def q(self) -> np.ndarray:
