@@ -2,38 +2,9 @@
 
 import numpy as np
 import pytest
+from step_loop import drive
 
 import adaptarm
-from adaptarm.inputs import prepare
-from adaptarm.plants import acceleration, integrate, integrator_state
-
-
-def plant_settings(cfg) -> dict:
-    """``integrate``'s keywords for the run's own plant integration."""
-    sim = cfg.simulation
-    return dict(integrator=sim.integrator, rtol=sim.rtol, atol=sim.atol,
-                max_steps=sim.max_steps)
-
-
-def drive(cfg):
-    """A user's loop: our plant, integrated by hand, driven by Controller.step."""
-    ctl = adaptarm.Controller(cfg)
-    model, data, _, _ = prepare(cfg)
-    plant, pi, x = model.plant, data.plant.pi, data.plant.x.copy()
-    n = len(cfg.resolved().trajectory.start_deg)
-    qdd = np.zeros(n)
-    state = integrator_state(n)
-    taus, periods, p_hats, t = [], [], [], 0.0
-    while t < cfg.simulation.duration:
-        p_hats.append(ctl.p_hat)
-        tau, period = ctl.step(t, x[:n], x[n:], qdd)
-        taus.append(tau)
-        periods.append(period)
-        x = integrate(plant, pi, x, tau, period, cfg.simulation.substeps, state=state,
-                      **plant_settings(cfg))
-        qdd = acceleration(plant, pi, x[:n], x[n:], tau)
-        t += period
-    return np.array(taus), np.array(periods), np.array(p_hats)
 
 
 @pytest.mark.parametrize("scenario,changes", [
@@ -55,10 +26,9 @@ def test_step_api_equals_the_simulator(scenario, changes):
     cfg = adaptarm.load_scenario(scenario).with_changes(
         {"simulation.duration": 0.3, **changes})
     res = adaptarm.simulate(cfg)
-    taus, periods, p_hats = drive(cfg)
-    np.testing.assert_array_equal(taus, res.arrays["tau"])
-    np.testing.assert_array_equal(periods, res.arrays["period"])
-    np.testing.assert_array_equal(p_hats, res.arrays["p_hat"])
+    mine = drive(cfg)
+    for name in ("tau", "period", "p_hat"):
+        np.testing.assert_array_equal(mine[name], res.arrays[name])
 
 
 def test_warm_up_builds_the_step_and_leaves_the_controller_at_sample_0():

@@ -5,20 +5,10 @@ import re
 
 import numpy as np
 import pytest
+from step_loop import drive
 
 import adaptarm
-
-
-def _pair(cfg):
-    ctl, sim = adaptarm.Controller(cfg), adaptarm.Simulator(cfg)
-    qs, taus, periods = [], [], []
-    while sim.t < cfg.simulation.duration:
-        qs.append(sim.q)
-        tau, period = ctl.step(sim.t, sim.q, sim.qd, sim.qdd)
-        taus.append(tau)
-        periods.append(period)
-        sim.step(tau, period)
-    return np.array(qs), np.array(taus), np.array(periods)
+from adaptarm.enums import STATUS_MESSAGES, Status
 
 
 @pytest.mark.parametrize("scenario,changes", [
@@ -32,10 +22,9 @@ def _pair(cfg):
 def test_controller_and_simulator_are_the_simulator(scenario, changes):
     cfg = adaptarm.load_scenario(scenario).with_changes(changes)
     res = adaptarm.simulate(cfg)
-    qs, taus, periods = _pair(cfg)
-    np.testing.assert_array_equal(qs, res.arrays["q"])
-    np.testing.assert_array_equal(taus, res.arrays["tau"])
-    np.testing.assert_array_equal(periods, res.arrays["period"])
+    mine = drive(cfg)
+    for name in ("q", "tau", "period", "p_hat"):
+        np.testing.assert_array_equal(mine[name], res.arrays[name])
 
 
 def test_the_events_change_the_true_parameters_and_reset_restarts():
@@ -92,7 +81,7 @@ def test_the_status_says_where_simulate_would_stop_on_the_state():
     sim = adaptarm.Simulator(cfg)
     while sim.status == "ok" and sim.t < 0.5:
         sim.step([20.0, 0.0, 0.0], 1e-3)
-    assert sim.status.startswith("diverged: ") and "max_abs_qd = 0.5" in sim.status
+    assert sim.status == f"{STATUS_MESSAGES[Status.STATE_BOUND]} at t={sim.t:.6g} s"
 
 
 @pytest.mark.parametrize("scenario,plant", [("paper-5.2-payload", "internal"),
@@ -121,7 +110,8 @@ def test_a_urdf_arm_on_mujoco_agrees_to_rounding():
     cfg = adaptarm.load_scenario("ur5-payload").with_changes(
         {"simulation.plant": "mujoco", "simulation.duration": 0.5})
     res = adaptarm.simulate(cfg)
-    qs, taus, periods = _pair(cfg)
-    np.testing.assert_array_equal(periods, res.arrays["period"])
+    mine = drive(cfg)
+    np.testing.assert_array_equal(mine["period"], res.arrays["period"])
+    taus = mine["tau"]
     assert np.abs(taus - res.arrays["tau"]).max() <= 1e-11 * np.abs(taus).max()
-    assert np.abs(qs - res.arrays["q"]).max() < 1e-12
+    assert np.abs(mine["q"] - res.arrays["q"]).max() < 1e-12
