@@ -1,5 +1,6 @@
 """adaptarm.Simulator, the config's plant for a loop of one's own: with Controller, the
-simulator's record bit for bit (events and MuJoCo included); its inputs checked."""
+simulator's record bit for bit (events, and MuJoCo on the paper arm, included; a URDF
+arm on MuJoCo to rounding); its inputs checked."""
 
 import re
 
