@@ -270,11 +270,12 @@ def test_legends_do_not_refer_to_the_restyled_curves():
     pytest.importorskip("bokeh")
     from bokeh.models import Legend
 
-    from adaptarm.explore.plots import RunPlots
+    from adaptarm.explore.plots import FIGURES, RunPlots
 
     plots = RunPlots(3, ("m1", "m23"))
+    figures = [plots.figure(key) for key in FIGURES]
     curves = {r for drawn in plots.renderers.values() for r, _ in drawn}
-    for fig in plots.figures.values():
+    for fig in figures:
         for legend in fig.select(Legend):
             for item in legend.items:
                 assert not set(item.renderers) & curves
@@ -284,6 +285,41 @@ def test_legends_do_not_refer_to_the_restyled_curves():
               if r.glyph.line_color == swatch.glyph.line_color]
     swatch.visible = False  # what the browser's click sends
     assert joint1 and not any(r.visible for r in joint1)
+
+
+def test_a_figure_made_when_its_tab_opens_draws_what_one_made_first_draws():
+    """The hidden tabs' figures are made when first shown, after runs were pushed: they
+    must show those runs in their roles' styles, the pinned run and the events' lines,
+    as figures made before the runs do."""
+    pytest.importorskip("bokeh")
+    from bokeh.models import Span
+
+    from adaptarm.explore.page import _work
+    from adaptarm.explore.plots import FIGURES, RunPlots
+
+    cfg = adaptarm.load_scenario("paper-5.2-payload")
+    runs = [_work(cfg.with_changes({"estimator.c0": c0})) for c0 in (1e3, 1e5, 1e7)]
+    names = tuple(runs[0][0].param_names)
+    early, late = RunPlots(2, names), RunPlots(2, names)
+    for key in FIGURES:
+        early.figure(key)
+    for plots in (early, late):
+        for res, data, _metrics in runs[:2]:
+            plots.push(data, res)
+        plots.pin(runs[2][1])
+        plots.push(runs[2][1], runs[2][0])
+
+    def look(plots, key):
+        fig = plots.figure(key)
+        curves = [(r.data_source.name, r.glyph.y, r.glyph.line_alpha, r.glyph.line_width,
+                   r.visible) for r in fig.renderers]
+        spans = [(s.location, s.visible) for s in fig.center if isinstance(s, Span)]
+        return curves, spans, (fig.y_range.start, fig.y_range.end)
+
+    assert cfg.robot.events  # the payload's lines are drawn
+    for key in FIGURES:
+        assert look(late, key) == look(early, key), key
+        assert late.sources[("pin", key)].data.keys() == early.sources[("pin", key)].data.keys()
 
 
 def test_latest_runner_drops_the_superseded():
@@ -612,10 +648,13 @@ def test_page_logic_without_a_browser(tmp_path):
         assert ex.sliders.under("estimator.c0")[0] not in ex.cards["estimator"]
         ex.place_sliders()                                # as the browser's page is ready
         assert ex.cards["estimator"].objects[:3] == [
-            ex.widgets["estimator.c0"], ex.sliders["estimator.c0"], ex.refusals["estimator.c0"]]
+            ex.widgets["estimator.c0"], ex.sliders["estimator.c0"], ex.widgets["estimator.lam"]]
         assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # the field's 1e5
+        assert not ex.refusals  # a refusal's pane is made at the first refusal
         ex.widgets["estimator.c0"].value = "-1"           # refused: nothing submitted
         assert ex.refusals["estimator.c0"].visible and ex.cfg.estimator.c0 == 1e5
+        assert ex.cards["estimator"].objects[:3] == [
+            ex.widgets["estimator.c0"], ex.sliders["estimator.c0"], ex.refusals["estimator.c0"]]
         assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # no place for -1
         ex.widgets["estimator.c0"].value = "1e5"
         assert not ex.refusals["estimator.c0"].visible
@@ -627,13 +666,29 @@ def test_page_logic_without_a_browser(tmp_path):
         ex.widgets["estimator.c0"].value = "1e5"
         ex.widgets["supervisor.n1"].value = "0"
         assert ex.cfg == base.with_changes({"estimator.c0": 1e5})
+        # a collapsed card's controls: in the page once it is opened, or when one of
+        # its fields is refused (opened then, to show the message)
+        assert ex.cards["robot"].collapsed and ex.cards["robot"].objects == []
+        assert ex.cards["simulation"].collapsed and ex.cards["simulation"].objects == []
+        ex.widgets["robot.true_values.v1"].value = "-2"
+        assert not ex.cards["robot"].collapsed and ex.refusals["robot.true_values.v1"].visible
+        assert ex.cards["robot"].objects[:3] == [ex.widgets["robot.unknown"],
+                                                 ex.widgets["robot.true_values.v1"],
+                                                 ex.sliders["robot.true_values.v1"]]
+        ex.widgets["robot.true_values.v1"].value = "0.5"
+        assert not ex.refusals["robot.true_values.v1"].visible
+        ex.cards["simulation"].collapsed = False
+        assert ex.cards["simulation"].objects[0] is ex.widgets["simulation.duration"]
         ex.widgets["robot.unknown"].value = ["m1", "m23"]
         ex._show(ex.runner.latest, _work(ex.cfg), 0.0)
         assert ex.plots.params == ("m1", "m23") and ex.metrics["pin"] is None
-        assert ex.time_panes[3].object is ex.plots.figures["estimates"]
         assert ex.tabs.dynamic and ex.tabs.active == 0  # angles and errors shown first
         assert [p.object for p in ex.tabs[0].select(pn.pane.Bokeh)] == [
             ex.plots.figures["angles"], ex.plots.figures["errors"]]
+        assert set(ex.plots.figures) == {"angles", "errors"}  # the others: when opened
+        assert ex.time_panes[3].object is None
+        ex.tabs.active = 1
+        assert ex.time_panes[3].object is ex.plots.figures["estimates"]
         ex.save_cfg.clicks += 1
         assert Config.from_file(tmp_path / "explore.toml") == ex.cfg
         ex.save_figs.clicks += 1

@@ -39,6 +39,9 @@ from adaptarm.explore.table import metrics_html
 
 __all__ = ["CSS", "Explorer"]
 
+#: The sections whose cards the page shows collapsed (their controls: once opened).
+COLLAPSED = ("robot", "simulation")
+
 CSS = """
 table.metrics {border-collapse: collapse; font-size: 13px; width: 100%;}
 table.metrics th, table.metrics td {padding: 2px 8px; border-bottom: 1px solid #e4e4e4;
@@ -122,13 +125,9 @@ class Explorer:
         return w
 
     def _build_widgets(self) -> None:
-        self.widgets, self.refusals = {}, {}
-        for c in self.controls:
-            self.widgets[c.key] = self._widget(c)
-            self.refusals[c.key] = pn.pane.HTML("", css_classes=["refusal",
-                                                                  f"refusal-{c.css}"],
-                                                stylesheets=[CSS],
-                                                sizing_mode="stretch_width", visible=False)
+        self.widgets = {c.key: self._widget(c) for c in self.controls}
+        self.refusals = {}  # a field's refusal pane, made at its first refusal (_refusal)
+        self.sliders_placed = False
         self.sliders = Sliders(self.controls, self.widgets)
         self.status = pn.pane.HTML("", css_classes=["status-pane"], stylesheets=[CSS],
                                    sizing_mode="stretch_width")
@@ -149,36 +148,73 @@ class Explorer:
         self.save_cfg.on_click(self._save_config)
         self.save_figs.on_click(self._save_figures)
 
-    def _items(self, section: str, sliders: bool) -> list:
-        """A section card's widgets: each field, its slider (if ``sliders``), its refusal."""
+    def _refusal(self, key: str):
+        """The refusal pane under the field ``key``, made at the field's first refusal.
+
+        A hidden pane a field, made up front, was a fifth of the first page's models.
+        """
+        if key not in self.refusals:
+            css = next(c.css for c in self.controls if c.key == key)
+            self.refusals[key] = pn.pane.HTML("", css_classes=["refusal", f"refusal-{css}"],
+                                              stylesheets=[CSS], sizing_mode="stretch_width",
+                                              visible=False)
+        return self.refusals[key]
+
+    def _items(self, section: str) -> list:
+        """A section card's widgets: each field, its slider, its refusal pane.
+
+        The sliders once placed (:meth:`place_sliders`), a refusal pane once made; no
+        widget while the card has never been opened.
+        """
+        if section not in self.opened_cards:
+            return []
         return [w for c in self.controls if c.section == section
-                for w in (self.widgets[c.key], *(self.sliders.under(c.key) if sliders
-                                                 else ()), self.refusals[c.key])]
+                for w in (self.widgets[c.key],
+                          *(self.sliders.under(c.key) if self.sliders_placed else ()),
+                          *((self.refusals[c.key],) if c.key in self.refusals else ()))]
+
+    def _refill(self, section: str) -> None:
+        """The card of ``section`` given its items anew (Panel keeps the unchanged)."""
+        items = self._items(section)
+        if self.cards[section].objects != items:
+            self.cards[section].objects = items
+
+    def _card_toggled(self, section: str, event) -> None:
+        """A collapsed card's controls are made into the page when it is first opened."""
+        if not event.new and section not in self.opened_cards:
+            self.opened_cards.add(section)
+            self._refill(section)
 
     def _layout(self):
         cards, self.cards = [], {}
+        # the cards shown collapsed get their controls when first opened
+        self.opened_cards = {s for s in TITLES if s not in COLLAPSED}
         for section, title in TITLES.items():
-            items = self._items(section, sliders=False)  # the sliders: once drawn
-            if items:
-                self.cards[section] = pn.Card(*items, title=title,
+            if any(c.section == section for c in self.controls):
+                self.cards[section] = pn.Card(*self._items(section), title=title,
                                               sizing_mode="stretch_width",
-                                              collapsed=section in ("robot", "simulation"))
+                                              collapsed=section in COLLAPSED)
+                self.cards[section].param.watch(partial(self._card_toggled, section),
+                                                "collapsed")
                 cards.append(self.cards[section])
         side = pn.Column(*cards, pn.Row(self.pin, self.unpin), self.folder,
                          pn.Row(self.save_cfg, self.save_figs), self.saved, width=340,
                          scroll=True, styles={"max-height": "100vh", "position": "sticky",
                                               "top": "0"})
         # one pane a figure, in FIGURES' order; the tabs are dynamic: a hidden tab's
-        # figures are not in the browser, so a new run repaints only the shown ones
+        # figures are not in the browser, so a new run repaints only the shown ones,
+        # and they are made when their tab is first opened (_place_figures)
         self.time_panes = [pn.pane.Bokeh(None, sizing_mode="stretch_width")
-                           for _ in range(len(self.plots.figures))]
-        self._place_figures()
+                           for _ in FIGURES]
         pane = dict(zip(FIGURES, self.time_panes, strict=True))
         self.tabs = pn.Tabs(*[(title, pn.Row(*[pn.Column(*[pane[k] for k in col],
                                                          sizing_mode="stretch_width")
                                                for col in cols], sizing_mode="stretch_width"))
                               for title, cols in TABS.items()],
                             dynamic=True, sizing_mode="stretch_width", css_classes=["plot-tabs"])
+        self.opened_tabs = {0}  # the tabs shown so far: their figures are made
+        self._place_figures()
+        self.tabs.param.watch(self._opened, "active")
         header = pn.pane.HTML(
             f"<h2 style='margin:4px 0'>adaptarm explore: {html.escape(self.base.name)}</h2>"
             f"<div class='note'>{html.escape(self.base.description)}</div>",
@@ -193,8 +229,18 @@ class Explorer:
         return pn.Row(side, main, sizing_mode="stretch_width", stylesheets=[CSS])
 
     def _place_figures(self) -> None:
-        for pane, fig in zip(self.time_panes, self.plots.figures.values(), strict=True):
-            pane.object = fig
+        """Each opened tab's figures into their panes (made now if new)."""
+        keys = {k for i, cols in enumerate(TABS.values()) if i in self.opened_tabs
+                for col in cols for k in col}
+        for pane, key in zip(self.time_panes, FIGURES, strict=True):
+            if key in keys and pane.object is not self.plots.figure(key):
+                pane.object = self.plots.figure(key)
+
+    def _opened(self, event) -> None:
+        """A tab shown: its figures made and placed, with the runs drawn so far."""
+        if event.new not in self.opened_tabs:
+            self.opened_tabs.add(event.new)
+            self._place_figures()
 
     # --- changes -------------------------------------------------------------------
     def _changed(self, c: Control, event) -> None:
@@ -205,7 +251,15 @@ class Explorer:
         found = apply_changes(self.base, self.values)
         if isinstance(found, Refused):
             self.runner.cancel()
-            for key, lines in placed(found.lines, list(self.widgets), c.key).items():
+            where = placed(found.lines, list(self.widgets), c.key)
+            for key in where:
+                self._refusal(key)
+            for section in {c.section for c in self.controls if c.key in where}:
+                if section not in self.opened_cards:  # a refusal in a collapsed card:
+                    self.opened_cards.add(section)    # opened, to be seen
+                    self.cards[section].collapsed = False
+                self._refill(section)
+            for key, lines in where.items():
                 pane = self.refusals[key]
                 pane.object = (f'<div data-refusal="{html.escape(key)}">'
                                + "<br>".join(html.escape(line) for line in lines) + "</div>")
@@ -249,9 +303,10 @@ class Explorer:
         metrics come first, the sliders a moment after (``pn.state.onload``: the
         browser's "document ready").
         """
+        self.sliders_placed = True
         with pn.io.hold(self.doc):
-            for section, card in self.cards.items():
-                card.objects = self._items(section, sliders=True)
+            for section in self.cards:
+                self._refill(section)
 
     def _settle(self) -> None:
         """Render the text panes once more, as the session begins.

@@ -112,26 +112,45 @@ class RunPlots:
     def __init__(self, n: int, params: tuple):
         self.n, self.params = n, tuple(params)
         self.current = "b"  # the first push goes into "a"
+        self.roles = {"a": "now", "b": "now", "pin": "pin"}  # each slot's style
         self.sources = {(slot, key): ColumnDataSource(self._empty(key), name=f"{slot}-{key}")
                         for slot in SLOTS for key in FIGURES}
         self.truth = ColumnDataSource({"t": [], **{f"y{i}": [] for i in range(len(params))}},
                                       name="now-truth")
         self.renderers = {}
         self.events: list[list[Span]] = []
-        self.figures = {}
+        self.event_times: list[float] = []
+        self.figures = {}  # the figures made so far (figure())
         self.shown = {"now": None, "prev": None, "pin": None}
         self.truth_values = None
         self.x_range = Range1d(0.0, 1.0)
-        for key, (title, ylabel, log) in FIGURES.items():
+        self.y_ranges = {key: Range1d(0.1, 1.0) if log else Range1d(-1.0, 1.0)
+                         for key, (_title, _label, log) in FIGURES.items()}
+
+    def figure(self, key: str):
+        """The figure of ``key`` (in :data:`FIGURES`), made at its first call.
+
+        A figure is made when its tab is first shown: the hidden tabs' figures (five
+        of the seven, about 0.4 s of Bokeh models) are not made before the first page.
+        Made later, it draws the runs already in its sources, in their styles, and
+        the events' lines.
+        """
+        if key not in self.figures:
+            title, ylabel, log = FIGURES[key]
             fig = figure(title=title, height=210, sizing_mode="stretch_width", min_width=300,
                          x_axis_label="t [s]", y_axis_label=ylabel, tools=_TOOLS,
                          y_axis_type="log" if log else "linear", x_range=self.x_range,
-                         y_range=Range1d(0.1, 1.0) if log else Range1d(-1.0, 1.0))
+                         y_range=self.y_ranges[key])
             fig.toolbar.logo = None
             fig.title.text_font_size = "11pt"
             self._glyphs(fig, key)
+            if key == "estimates":
+                self._truth_glyphs(fig)
             self.figures[key] = fig
-        self._truth_glyphs(self.figures["estimates"])
+            for slot, role in self.roles.items():
+                self._restyle(slot, role, keys=(key,))
+            self._event_lines()
+        return self.figures[key]
 
     def _curves(self, key: str) -> list[tuple[str, str, str]]:
         """(column, legend label, colour) of each curve of a figure."""
@@ -154,7 +173,7 @@ class RunPlots:
         step = key in ("torques", "period", "c", "lam")
         items = {}
         for slot in SLOTS:
-            alpha, width, dash = STYLE["pin" if slot == "pin" else "now"]
+            alpha, width, dash = STYLE[self.roles[slot]]
             src = self.sources[(slot, key)]
             drawn = []
             for col, label, color in self._curves(key):
@@ -191,9 +210,11 @@ class RunPlots:
             fig.step(x="t", y=f"y{i}", source=self.truth, mode="after", line_color="black",
                      line_dash="dashed", line_width=1.2)
 
-    def _restyle(self, slot: str, role: str) -> None:
+    def _restyle(self, slot: str, role: str, keys=None) -> None:
+        """The curves of ``slot`` in the figures of ``keys`` (None: all made) as ``role``."""
+        self.roles[slot] = role
         alpha, width, _dash = STYLE[role]
-        for key in FIGURES:
+        for key in self.figures if keys is None else keys:
             for r, ref in self.renderers[(slot, key)]:
                 r.glyph.line_alpha = alpha * (0.8 if ref else 1.0)
                 if not ref:
@@ -240,7 +261,7 @@ class RunPlots:
                   if c != "t"]
             if key == "estimates" and self.truth_values is not None:
                 ys.append(self.truth_values)
-            rng = self.figures[key].y_range
+            rng = self.y_ranges[key]
             _set(rng, *sticky_range((rng.start, rng.end),
                                     _span(np.concatenate(ys) if ys else np.empty(0), log),
                                     log))
@@ -250,13 +271,20 @@ class RunPlots:
         self.truth.data = truth_data(result)
         self.truth_values = np.array([v for k, col in self.truth.data.items() if k != "t"
                                       for v in col], float)
-        times = [float(ev.time) for ev in result.config.robot.events]
-        while len(self.events) < len(times):  # one dotted line an event, each figure
-            spans = [Span(dimension="height", line_color="gray", line_dash="dotdash",
-                          line_width=1, location=0.0) for _ in self.figures]
-            for fig, span in zip(self.figures.values(), spans, strict=True):
-                fig.add_layout(span)
-            self.events.append(spans)
+        self.event_times = [float(ev.time) for ev in result.config.robot.events]
+        self._event_lines()
+
+    def _event_lines(self) -> None:
+        """One dotted line an event of the current run, in each figure made."""
+        times, figs = self.event_times, list(self.figures.values())
+        while len(self.events) < len(times):
+            self.events.append([])
+        for spans in self.events:
+            while len(spans) < len(figs):
+                span = Span(dimension="height", line_color="gray", line_dash="dotdash",
+                            line_width=1, location=0.0)
+                figs[len(spans)].add_layout(span)
+                spans.append(span)
         for i, spans in enumerate(self.events):
             for span in spans:
                 span.visible = i < len(times)
