@@ -700,6 +700,38 @@ def test_page_logic_without_a_browser(tmp_path):
         ex.close()
 
 
+@pytest.mark.parametrize("scenario", ["paper-5.2-payload", "ur5-payload"])
+def test_the_pages_documents_pass_bokehs_checks(tmp_path, scenario):
+    """The server skips Bokeh's check of each session's document (a tenth of a second
+    of the start-up): the page's documents are checked here, every part of them shown
+    (each tab, each card, the sliders, a refusal)."""
+    pn = pytest.importorskip("panel")
+    from bokeh.core.validation import check_integrity
+    from bokeh.document import Document
+
+    from adaptarm.explore.page import Explorer, _work
+
+    base = adaptarm.load_scenario(scenario)
+    ex = Explorer(base, tmp_path)
+    try:
+        doc = Document()
+        doc.add_root(ex.layout.get_root(doc))
+        assert check_integrity(doc.models) == check_integrity([])  # no error, no warning
+        ex._show(ex.runner.latest, _work(base), 0.0)
+        ex.place_sliders()
+        for i in range(len(ex.tabs)):
+            ex.tabs.active = i
+        for card in ex.cards.values():
+            card.collapsed = False
+        ex.widgets["estimator.c0"].value = "-1"
+        assert ex.refusals["estimator.c0"].visible
+        assert len(doc.models) > 300
+        assert check_integrity(doc.models) == check_integrity([])
+        assert isinstance(ex.layout, pn.Row)
+    finally:
+        ex.close()
+
+
 def test_the_arm_plays_and_a_urdf_arm_turns(tmp_path):
     pytest.importorskip("panel")
     from adaptarm.explore.arm_view import FRAMES

@@ -28,6 +28,10 @@ def make_server(cfg, *, port: int, out, address: str = "localhost", show: bool =
         Call ``.start()`` and run ``.io_loop.start()``; ``.stop()`` to end.
     """
     os.environ.setdefault("BOKEH_RESOURCES", "server")
+    # Bokeh checks each session's new document for mistakes of the page's making (0.1 s
+    # of a start-up); the page's own documents are checked by its tests instead
+    # (test_the_pages_documents_pass_bokehs_checks)
+    os.environ.setdefault("BOKEH_VALIDATE_DOC", "false")
     import panel as pn
 
     from adaptarm.explore.page import Explorer
