@@ -97,6 +97,22 @@ def test_config_problems_come_from_one_robot_build():
     assert model.controller.a_unknown.shape == build_robot(cfg.robot).a_unknown.shape
 
 
+def _bound(path) -> set:
+    """The names a module binds at its top level (a package's __init__: a submodule's
+    name it rebinds, as ``adaptarm`` does ``simulate``, is a name of the package)."""
+    if path is None:
+        return set()
+    out = set()
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            out |= {(a.asname or a.name).split(".")[0] for a in node.names}
+        elif isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            out.add(node.name)
+        elif isinstance(node, ast.Assign):
+            out |= {t.id for t in node.targets if isinstance(t, ast.Name)}
+    return out
+
+
 def _imports_of(path: Path, modules: dict) -> set:
     """The package's modules ``path`` imports, at any level of the file."""
     out = set()
@@ -105,7 +121,13 @@ def _imports_of(path: Path, modules: dict) -> set:
         if isinstance(node, ast.Import):
             names = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            # ``from package import submodule`` depends on the submodule (the package's
+            # __init__ runs, but none of its names is used); a name from the package's
+            # __init__ depends on it
+            names = [f"{node.module}.{a.name}" for a in node.names]
+            if any(name not in modules or a.name in _bound(modules.get(node.module))
+                   for name, a in zip(names, node.names, strict=True)):
+                names.append(node.module)
         for name in names:
             while name and name not in modules:  # a name in a module: that module
                 name = name.rpartition(".")[0]
@@ -142,8 +164,7 @@ def _import_circles() -> list[frozenset]:
 #: text, the engine with the loop's module and the background build, the paper's
 #: experiments and their verdicts. A new circle, or a module joining one, fails.
 KNOWN_CIRCLES = [
-    {"robots", "robots.defaults", "robots.model", "robots.paper", "robots.shipped",
-     "robots.urdf"},
+    {"robots.shipped", "robots.urdf"},
     {"plants", "plants.integrators", "plants.planar", "plants.rk4", "plants.steppers",
      "plants.tree", "structures"},
     {"config", "config.text"},
