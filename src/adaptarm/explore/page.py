@@ -21,26 +21,21 @@ import panel as pn
 from adaptarm.explore.arm import ArmDrawing
 from adaptarm.explore.arm_view import ArmView
 from adaptarm.explore.arm_view import named as _named
+from adaptarm.explore.cards import Cards
 from adaptarm.explore.controls import (
-    TITLES,
     Control,
     Refused,
     apply_changes,
     control_specs,
     parse_value,
     placed,
-    text_of,
 )
 from adaptarm.explore.plots import FIGURES, TABS, RunPlots, figure_data
 from adaptarm.explore.runner import LatestRunner, Superseded
 from adaptarm.explore.saving import save_config, save_figures
-from adaptarm.explore.sliders import Sliders
 from adaptarm.explore.table import metrics_html
 
 __all__ = ["CSS", "Explorer"]
-
-#: The sections whose cards the page shows collapsed (their controls: once opened).
-COLLAPSED = ("robot", "simulation")
 
 CSS = """
 table.metrics {border-collapse: collapse; font-size: 13px; width: 100%;}
@@ -106,29 +101,11 @@ class Explorer:
         self._say("running ...")
 
     # --- widgets -------------------------------------------------------------------
-    def _widget(self, c: Control):
-        name = f"{c.label} \u00b7 {c.bounds}" if c.bounds else c.label
-        common = dict(**_named(name), css_classes=[c.css], sizing_mode="stretch_width",
-                      description=c.help or None)
-        if c.kind == "choice":
-            w = pn.widgets.Select(options=list(c.options), value=c.value, **common)
-        elif c.kind == "multi":
-            w = pn.widgets.MultiChoice(options=list(c.options), value=list(c.value),
-                                       **common)
-        else:
-            w = pn.widgets.TextInput(value=text_of(c.value), **common)
-        # Panel waits 50 ms (its default) before it handles a browser's change: a third
-        # of the latency the page aims at. With 0 its reply can meet the write of the
-        # acknowledgement and wait for the next event (seen 1 in 10); 10 ms clears it.
-        w._debounce = 10
-        w.param.watch(partial(self._changed, c), "value")
-        return w
-
     def _build_widgets(self) -> None:
-        self.widgets = {c.key: self._widget(c) for c in self.controls}
-        self.refusals = {}  # a field's refusal pane, made at its first refusal (_refusal)
-        self.sliders_placed = False
-        self.sliders = Sliders(self.controls, self.widgets)
+        self.side = Cards(self.controls, self._changed, CSS)
+        # the controls' widgets, sliders and refusal panes, by field key
+        self.widgets, self.sliders = self.side.widgets, self.side.sliders
+        self.refusals, self.cards = self.side.refusals, self.side.cards
         self.status = pn.pane.HTML("", css_classes=["status-pane"], stylesheets=[CSS],
                                    sizing_mode="stretch_width")
         self.table = pn.pane.HTML(metrics_html(self.metrics), css_classes=["metrics-pane"],
@@ -148,56 +125,8 @@ class Explorer:
         self.save_cfg.on_click(self._save_config)
         self.save_figs.on_click(self._save_figures)
 
-    def _refusal(self, key: str):
-        """The refusal pane under the field ``key``, made at the field's first refusal.
-
-        A hidden pane a field, made up front, was a fifth of the first page's models.
-        """
-        if key not in self.refusals:
-            css = next(c.css for c in self.controls if c.key == key)
-            self.refusals[key] = pn.pane.HTML("", css_classes=["refusal", f"refusal-{css}"],
-                                              stylesheets=[CSS], sizing_mode="stretch_width",
-                                              visible=False)
-        return self.refusals[key]
-
-    def _items(self, section: str) -> list:
-        """A section card's widgets: each field, its slider, its refusal pane.
-
-        The sliders once placed (:meth:`place_sliders`), a refusal pane once made; no
-        widget while the card has never been opened.
-        """
-        if section not in self.opened_cards:
-            return []
-        return [w for c in self.controls if c.section == section
-                for w in (self.widgets[c.key],
-                          *(self.sliders.under(c.key) if self.sliders_placed else ()),
-                          *((self.refusals[c.key],) if c.key in self.refusals else ()))]
-
-    def _refill(self, section: str) -> None:
-        """The card of ``section`` given its items anew (Panel keeps the unchanged)."""
-        items = self._items(section)
-        if self.cards[section].objects != items:
-            self.cards[section].objects = items
-
-    def _card_toggled(self, section: str, event) -> None:
-        """A collapsed card's controls are made into the page when it is first opened."""
-        if not event.new and section not in self.opened_cards:
-            self.opened_cards.add(section)
-            self._refill(section)
-
     def _layout(self):
-        cards, self.cards = [], {}
-        # the cards shown collapsed get their controls when first opened
-        self.opened_cards = {s for s in TITLES if s not in COLLAPSED}
-        for section, title in TITLES.items():
-            if any(c.section == section for c in self.controls):
-                self.cards[section] = pn.Card(*self._items(section), title=title,
-                                              sizing_mode="stretch_width",
-                                              collapsed=section in COLLAPSED)
-                self.cards[section].param.watch(partial(self._card_toggled, section),
-                                                "collapsed")
-                cards.append(self.cards[section])
-        side = pn.Column(*cards, pn.Row(self.pin, self.unpin), self.folder,
+        side = pn.Column(*self.cards.values(), pn.Row(self.pin, self.unpin), self.folder,
                          pn.Row(self.save_cfg, self.save_figs), self.saved, width=340,
                          scroll=True, styles={"max-height": "100vh", "position": "sticky",
                                               "top": "0"})
@@ -246,24 +175,11 @@ class Explorer:
     def _changed(self, c: Control, event) -> None:
         self.values[c.key] = parse_value(c, event.new)
         self.sliders.follow(c, self.values[c.key])
-        for pane in self.refusals.values():
-            pane.object, pane.visible = "", False
+        self.side.clear()
         found = apply_changes(self.base, self.values)
         if isinstance(found, Refused):
             self.runner.cancel()
-            where = placed(found.lines, list(self.widgets), c.key)
-            for key in where:
-                self._refusal(key)
-            for section in {c.section for c in self.controls if c.key in where}:
-                if section not in self.opened_cards:  # a refusal in a collapsed card:
-                    self.opened_cards.add(section)    # opened, to be seen
-                    self.cards[section].collapsed = False
-                self._refill(section)
-            for key, lines in where.items():
-                pane = self.refusals[key]
-                pane.object = (f'<div data-refusal="{html.escape(key)}">'
-                               + "<br>".join(html.escape(line) for line in lines) + "</div>")
-                pane.visible = True
+            self.side.refuse(placed(found.lines, list(self.widgets), c.key))
             self._say("refused by the config, nothing runs: " + "; ".join(found.lines),
                       bad=True)
             return
@@ -303,10 +219,8 @@ class Explorer:
         metrics come first, the sliders a moment after (``pn.state.onload``: the
         browser's "document ready").
         """
-        self.sliders_placed = True
         with pn.io.hold(self.doc):
-            for section in self.cards:
-                self._refill(section)
+            self.side.place_sliders()
 
     def _settle(self) -> None:
         """Render the text panes once more, as the session begins.

@@ -1,0 +1,133 @@
+"""The explorer's controls: a card a config section, a field's widget, slider and refusal.
+
+:class:`Cards` makes a widget for each control (:func:`adaptarm.explore.controls.
+control_specs`), puts them in one card a section, and shows the config's refusal lines
+under the fields they name. What the first page does not show is made when first shown:
+the controls of a card that starts collapsed when it is opened, a field's refusal pane
+at its first refusal, the sliders once the browser has drawn the page
+(:meth:`Cards.place_sliders`).
+"""
+
+from __future__ import annotations
+
+import html
+from functools import partial
+
+import panel as pn
+
+from adaptarm.explore.arm_view import named as _named
+from adaptarm.explore.controls import TITLES, Control, text_of
+from adaptarm.explore.sliders import Sliders
+
+__all__ = ["COLLAPSED", "Cards"]
+
+#: The sections whose cards the page shows collapsed (their controls: once opened).
+COLLAPSED = ("robot", "simulation")
+
+
+def _widget(c: Control, changed):
+    """The widget of control ``c``; ``changed(c, event)`` watches its value."""
+    name = f"{c.label} \u00b7 {c.bounds}" if c.bounds else c.label
+    common = dict(**_named(name), css_classes=[c.css], sizing_mode="stretch_width",
+                  description=c.help or None)
+    if c.kind == "choice":
+        w = pn.widgets.Select(options=list(c.options), value=c.value, **common)
+    elif c.kind == "multi":
+        w = pn.widgets.MultiChoice(options=list(c.options), value=list(c.value), **common)
+    else:
+        w = pn.widgets.TextInput(value=text_of(c.value), **common)
+    # Panel waits 50 ms (its default) before it handles a browser's change: a third
+    # of the latency the page aims at. With 0 its reply can meet the write of the
+    # acknowledgement and wait for the next event (seen 1 in 10); 10 ms clears it.
+    w._debounce = 10
+    w.param.watch(partial(changed, c), "value")
+    return w
+
+
+class Cards:
+    """The controls of ``controls`` in their section's cards.
+
+    Parameters
+    ----------
+    controls : list of Control
+        The page's controls.
+    changed : callable
+        ``changed(control, event)``: a widget's value changed.
+    css : str
+        The style sheet of the refusal panes.
+    """
+
+    def __init__(self, controls, changed, css: str):
+        self.controls, self.css = controls, css
+        self.section_of = {c.key: c.section for c in controls}
+        self.widgets = {c.key: _widget(c, changed) for c in controls}
+        self.refusals = {}  # a field's refusal pane, made at its first refusal
+        self.sliders = Sliders(controls, self.widgets)
+        self.sliders_placed = False
+        self.opened = {s for s in TITLES if s not in COLLAPSED}  # cards with controls
+        self.cards = {}
+        for section, title in TITLES.items():
+            if section in self.section_of.values():
+                card = pn.Card(*self._items(section), title=title, sizing_mode="stretch_width",
+                               collapsed=section in COLLAPSED)
+                card.param.watch(partial(self._toggled, section), "collapsed")
+                self.cards[section] = card
+
+    def _items(self, section: str) -> list:
+        """A section card's widgets: each field, its slider, its refusal pane.
+
+        The sliders once placed, a refusal pane once made; no widget while the card
+        has never been opened.
+        """
+        if section not in self.opened:
+            return []
+        return [w for c in self.controls if c.section == section
+                for w in (self.widgets[c.key],
+                          *(self.sliders.under(c.key) if self.sliders_placed else ()),
+                          *((self.refusals[c.key],) if c.key in self.refusals else ()))]
+
+    def _refill(self, section: str) -> None:
+        """The card of ``section`` given its items anew (Panel keeps the unchanged)."""
+        items = self._items(section)
+        if self.cards[section].objects != items:
+            self.cards[section].objects = items
+
+    def _toggled(self, section: str, event) -> None:
+        """A collapsed card's controls are made into the page when it is first opened."""
+        if not event.new and section not in self.opened:
+            self.opened.add(section)
+            self._refill(section)
+
+    def place_sliders(self) -> None:
+        """Put each number's slider under its field (the page calls it once drawn)."""
+        self.sliders_placed = True
+        for section in self.cards:
+            self._refill(section)
+
+    def clear(self) -> None:
+        """No refusal shown."""
+        for pane in self.refusals.values():
+            pane.object, pane.visible = "", False
+
+    def refuse(self, where: dict[str, list[str]]) -> None:
+        """Show each field's refusal lines (``where``: key -> lines) under it.
+
+        A field's pane is made at its first refusal; a card that holds one and was
+        never opened is opened, for the message to be seen.
+        """
+        for key in where:
+            if key not in self.refusals:
+                css = next(c.css for c in self.controls if c.key == key)
+                self.refusals[key] = pn.pane.HTML(
+                    "", css_classes=["refusal", f"refusal-{css}"], stylesheets=[self.css],
+                    sizing_mode="stretch_width", visible=False)
+        for section in {self.section_of[key] for key in where}:
+            if section not in self.opened:
+                self.opened.add(section)
+                self.cards[section].collapsed = False
+            self._refill(section)
+        for key, lines in where.items():
+            pane = self.refusals[key]
+            pane.object = (f'<div data-refusal="{html.escape(key)}">'
+                           + "<br>".join(html.escape(line) for line in lines) + "</div>")
+            pane.visible = True
