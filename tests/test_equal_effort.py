@@ -12,7 +12,7 @@ import pytest
 
 import adaptarm
 from adaptarm.experiments import equal_effort as ee
-from adaptarm.experiments.verdicts import FAILS, HOLDS
+from adaptarm.experiments.outcomes import FAILS, HOLDS
 from adaptarm.tune.compare import TWIN, TWIN_MEAN, run_compare, twin_changes
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -159,18 +159,16 @@ def _import_circles() -> list[frozenset]:
     return [frozenset(g) for g in groups.values() if len(g) > 1]
 
 
-#: The import circles left (issue 35 aims at none): a package's __init__ and the modules
-#: that import names from it (robots, plants with structures), the config and its error
-#: text, the engine with the loop's module and the background build, the paper's
-#: experiments and their verdicts. A new circle, or a module joining one, fails.
+#: The import circles left (issue 35 aims at none): the shipped URDF models and the URDF
+#: reader, the plants' package __init__ and the modules that import names from it (with
+#: structures), the config and its error text, the engine with the loop's module and
+#: the background build. A new circle, or a module joining one, fails.
 KNOWN_CIRCLES = [
     {"robots.shipped", "robots.urdf"},
     {"plants", "plants.integrators", "plants.planar", "plants.rk4", "plants.steppers",
      "plants.tree", "structures"},
     {"config", "config.text"},
     {"engine", "precompile", "simulate"},
-    {"experiments.paper", "experiments.sensitivity", "experiments.verdicts",
-     "experiments.verdicts_53"},
 ]
 
 

@@ -12,7 +12,8 @@ import pytest
 from browser_helpers import chromium
 
 from adaptarm.experiments.figures import FIGURES
-from adaptarm.experiments.paper import MAY_STOP, RUNS, all_runs, grid_ids
+from adaptarm.experiments.grid import grid_ids
+from adaptarm.experiments.paper import MAY_STOP, RUNS, all_runs
 from adaptarm.experiments.sensitivity import is_variant
 from adaptarm.experiments.verdicts import claims, summarize
 from adaptarm.results import SimulationResult

@@ -3,7 +3,7 @@
 import pytest
 
 from adaptarm.experiments import verdicts as V
-from adaptarm.experiments.paper import GRID, GRID_NOISE, grid_ids
+from adaptarm.experiments.grid import GRID, GRID_NOISE, grid_ids
 
 
 def facts(ise=1.0, **kw):
@@ -157,7 +157,7 @@ def test_domains_and_remarks():
 
 def _band(ises, t0=6e-4):
     """Fig. 10's constant run (ISE 1) and a band run per half-width, ISE from ``ises``."""
-    from adaptarm.experiments.paper import BANDS, band_id
+    from adaptarm.experiments.grid import BANDS, band_id
 
     s = {"5.2-fig10-constant": facts(1.0)}
     for b, rid in zip((1 / 6, *BANDS), ["5.2-fig10-adaptive", *map(band_id, BANDS)],
@@ -178,7 +178,7 @@ def test_band_claim_wants_no_harm_up_to_20_percent_and_harm_beyond():
 
 
 def _long(short, longer, within, over):
-    from adaptarm.experiments.paper import LONG_N1, LONG_N2
+    from adaptarm.experiments.grid import LONG_N1, LONG_N2
 
     n1 = {0: "5.2-fig11-n1-0", 1: "5.2-fig11-n1-1", 3: "5.2-fig10-adaptive",
           5: "5.2-fig12-n2-0", 6: "5.2-fig11-n1-6", **{n: f"5.2-n1-{n}" for n in LONG_N1}}

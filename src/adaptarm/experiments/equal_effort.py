@@ -6,7 +6,7 @@ effort is ``adaptarm compare examples/compare_paper.toml``
 (:mod:`adaptarm.tune.compare`): every family tuned with the same trials on the same
 training plants, then scored on the same held-out plants. Each side gets its numbers
 and a verdict computed by the same rules (:mod:`adaptarm.experiments.verdicts`):
-"comparable" within a factor :data:`~adaptarm.experiments.verdicts.COMPARABLE`, "better"
+"comparable" within a factor :data:`~adaptarm.experiments.outcomes.COMPARABLE`, "better"
 outside the ISE band. At equal effort the ratio is of the held-out mean ISE (the
 objective every family was tuned for) over the plants both ran ok.
 
@@ -20,7 +20,7 @@ import json
 
 import numpy as np
 
-from adaptarm.experiments.verdicts import COMPARABLE, FAILS, HOLDS, combine, compare
+from adaptarm.experiments.outcomes import COMPARABLE, FAILS, HOLDS, combine, compare
 
 #: The compare file whose outputs give the equal-effort side (relative to the repository).
 COMPARE_FILE = "examples/compare_paper.toml"
@@ -179,7 +179,7 @@ def frozen_estimates(results, s) -> list[dict]:
     its group) and ``diff`` (largest relative difference of its total ISE and peak error
     from that run's).
     """
-    from adaptarm.experiments.paper import grid_ids
+    from adaptarm.experiments.grid import grid_ids
 
     out = []
     for group in ("5.1", "5.2"):
@@ -201,7 +201,7 @@ def frozen_note(frozen, s) -> str:
     """Why some Craig grid rows equal the run without adaptation, from their facts."""
     if not frozen:
         return ""
-    from adaptarm.experiments.paper import grid_ids
+    from adaptarm.experiments.grid import grid_ids
 
     diverged = [r for g in ("5.1", "5.2") for r in grid_ids(g)[1]
                 if r in s and str(s[r]["status"]).startswith("diverged")]

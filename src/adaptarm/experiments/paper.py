@@ -12,7 +12,19 @@ returns their results keyed by run id.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+
+from adaptarm.experiments.grid import (
+    BANDS,
+    GRID,
+    GRID_NOISE,
+    LONG_N1,
+    LONG_N2,
+    RunSpec,
+    band_id,
+    grid_c0,
+    grid_gamma,
+)
+from adaptarm.experiments.sensitivity import variant_specs
 
 #: Comparator gains: the best of the coarse scan in ``examples/tune_comparators.py`` on
 #: paper-5.1-unsupervised's arm, reference and initial estimates (the paper gives none;
@@ -26,56 +38,6 @@ COMPARATOR_GAINS = {
 #: Fig. 10's horizons (section 5.2): N1 = 3, N2 = 0.
 FIG10 = {"supervisor.n1": 3, "supervisor.n2": 0}
 
-
-@dataclass(frozen=True)
-class RunSpec:
-    """One run of the reproduction.
-
-    Attributes
-    ----------
-    id : str
-        File-safe identifier (``runs/<id>.nc``, a row of ``metrics.csv``).
-    scenario : str
-        Built-in scenario it starts from.
-    label : str
-        Legend text.
-    group : str
-        ``"5.1"`` or ``"5.2"``: the experiment whose conditions it keeps.
-    changes : dict
-        Dotted-field changes applied to the scenario.
-    """
-
-    id: str
-    scenario: str
-    label: str
-    group: str
-    changes: dict = field(default_factory=dict)
-
-
-#: Constant periods a hair from T_0 = 0.6 ms [s]: how much the sample grid alone moves
-#: the metrics (the verdicts' noise band, :func:`adaptarm.experiments.verdicts.noise_band`).
-GRID_NOISE = (5.99e-4, 6.01e-4, 6.05e-4)
-
-#: The tuning grid of claims 1 and 5: j = 0..6 decades of each side's adaptation-rate
-#: knob from its untuned value, c_0 = 5e6 / 10^j for (13), Gamma = 10^j I for Craig.
-GRID = tuple(range(7))
-
-
-def grid_c0(j: int) -> float:
-    """c_0 of grid point ``j`` [units of ||W F W^T||]."""
-    return 5e6 / 10.0**j
-
-
-def grid_gamma(j: int) -> float:
-    """Craig's scalar Gamma of grid point ``j``."""
-    return 10.0**j
-
-
-def grid_ids(group: str) -> tuple[list[str], list[str]]:
-    """Run ids of the tuning grid of ``group``: (paper's loop, Craig), j = 0 first."""
-    return ([f"{group}-unsupervised"] + [f"{group}-unsupervised-c0-{grid_c0(j):g}"
-                                         for j in GRID[1:]],
-            [f"{group}-craig-gamma-{grid_gamma(j):g}" for j in GRID])
 
 
 def _grid(group: str, scenario: str) -> list[RunSpec]:
@@ -120,22 +82,6 @@ MAY_STOP = ("5.2-noise-plain", "5.2-noise-dead-zone", "read-rk4-plant-5.1",
             "read-rk4-plant-5.2")
 #: The fixed-step plant of the runs before 2026-12-24: RK4, 4 steps a period.
 RK4_PLANT = {"simulation.integrator": "rk4", "simulation.substeps": 4}
-
-#: Half-widths of the sampling band of the "+-20 %" claim (section 5.3, item 3):
-#: [T_min, T_max] = T_0 (1 -+ b), under Fig. 10's conditions (the paper's own band,
-#: [0.5, 0.7] ms, is b = 1/6: 5.2-fig10-adaptive).
-BANDS = (0.1, 0.2, 0.3, 0.5)
-#: Correction horizons of the "longer horizons deteriorate" claim (N2 = 0, adaptive
-#: sampling as in Fig. 11); with those of Figs 10-12 they cover N1 = 0..6, 9, 12.
-LONG_N1 = (2, 4, 9, 12)
-#: Prediction horizons at N1 = 2 of the same claim: N2 <= N1 against N2 > N1.
-LONG_N2 = (1, 2, 4, 6)
-
-
-def band_id(b: float) -> str:
-    """Run id of the sampling band T_0 (1 -+ b)."""
-    return f"5.2-band-{round(b * 100)}pct"
-
 
 def _bands() -> list[RunSpec]:
     return [RunSpec(band_id(b), "paper-5.2", f"Law 2, band T_0 (1 +- {b:.0%}) (N1 = 3, N2 = 0)",
@@ -327,8 +273,6 @@ def all_runs() -> tuple[RunSpec, ...]:
     The variants re-evaluate each verdict under each open reading
     (:mod:`adaptarm.experiments.sensitivity`).
     """
-    from adaptarm.experiments.sensitivity import variant_specs
-
     return (*RUNS, *variant_specs(RUNS, _base_configs()))
 
 

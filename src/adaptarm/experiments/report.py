@@ -75,8 +75,9 @@ def readings(s) -> list[dict]:
 
 def grid_noise(s) -> str:
     """The sentence that measures the sample grid's noise (why the ISE band)."""
-    from adaptarm.experiments.paper import GRID_NOISE
-    from adaptarm.experiments.verdicts import ISE_NOISE, noise_band
+    from adaptarm.experiments.grid import GRID_NOISE
+    from adaptarm.experiments.outcomes import ISE_NOISE
+    from adaptarm.experiments.verdicts import noise_band
 
     b = s["5.2-fig10-constant"]
     parts = []
@@ -158,7 +159,8 @@ def render(res, s, figures: dict, out: Path, *, animation: Path | None = None,
     from adaptarm import __version__
     from adaptarm.experiments.equal_effort import frozen_estimates, frozen_note
     from adaptarm.experiments.notes import figure_notes
-    from adaptarm.experiments.verdicts import PEAK_NOISE, claims, noise_band
+    from adaptarm.experiments.outcomes import PEAK_NOISE
+    from adaptarm.experiments.verdicts import claims, noise_band
 
     env = jinja2.Environment(loader=jinja2.PackageLoader("adaptarm.experiments", "templates"),
                              autoescape=True, undefined=jinja2.StrictUndefined,

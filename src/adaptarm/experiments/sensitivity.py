@@ -15,6 +15,9 @@ comparators' gains (tuned, not read: :mod:`adaptarm.experiments.equal_effort`).
 
 from __future__ import annotations
 
+from adaptarm.experiments.grid import BANDS, LONG_N1, LONG_N2, RunSpec, band_id, grid_ids
+from adaptarm.experiments.outcomes import RULE_ALONE_RUNS
+
 #: Separates a run id from the reading its variant changes (``5.1-unsupervised@start-zero``).
 SEP = "@"
 
@@ -69,9 +72,6 @@ def verdict_runs() -> tuple[str, ...]:
     Each claim's of :data:`~adaptarm.experiments.verdicts.CLAIMS` (claim 4 reads every
     run; it is re-evaluated on these).
     """
-    from adaptarm.experiments.paper import BANDS, LONG_N1, LONG_N2, band_id, grid_ids
-    from adaptarm.experiments.verdicts import RULE_ALONE_RUNS
-
     return tuple(dict.fromkeys([
         "5.1-supervised-text", "5.2-fixed-period", *grid_ids("5.1")[0], *grid_ids("5.2")[0],
         "5.2-fig10-adaptive", "5.2-fig10-constant", "5.2-adaptive",
@@ -91,12 +91,10 @@ def variant_id(rid: str, reading: str) -> str:
 def variant_specs(specs, cfgs) -> list:
     """The variant runs: each of :func:`verdict_runs` under each reading that changes it.
 
-    ``specs``: the reproduction's :class:`~adaptarm.experiments.paper.RunSpec` list;
+    ``specs``: the reproduction's :class:`~adaptarm.experiments.grid.RunSpec` list;
     ``cfgs``: their configs by id. A reading that leaves a run's config as it is (5.1's
     captions' horizons on the captions' run) adds no run.
     """
-    from adaptarm.experiments.paper import RunSpec
-
     by_id = {s.id: s for s in specs}
     out = []
     for name, (changes, words, scope) in VERDICT_READINGS.items():

@@ -18,13 +18,20 @@ from __future__ import annotations
 
 import numpy as np
 
-#: ISE ratios within this band of 1 are "no measurable difference".
-ISE_NOISE = 0.10
-#: The same band for peak and set-point (after t_f) errors.
-PEAK_NOISE = 0.01
-#: "Comparable" results: ISE within this factor of each other.
-COMPARABLE = 2.0
-HOLDS, FAILS, DEPENDS = "holds", "does not hold", "depends"
+from adaptarm.experiments.grid import GRID_NOISE, grid_ids
+from adaptarm.experiments.outcomes import (
+    COMPARABLE,
+    DEPENDS,
+    FAILS,
+    HOLDS,
+    ISE_NOISE,
+    PEAK_NOISE,
+    RULE_ALONE_RUNS,
+    combine,
+    compare,
+)
+from adaptarm.experiments.sensitivity import with_readings
+from adaptarm.experiments.verdicts_53 import claim_band, claim_long_horizons
 
 
 def _g(x) -> str:
@@ -99,29 +106,12 @@ def noise_band(s) -> float:
     constant period a hair from T_0 (rounded up to a percent); without those runs,
     :data:`ISE_NOISE`.
     """
-    from adaptarm.experiments.paper import GRID_NOISE
-
     ids = [f"5.2-grid-noise-{t0 * 1e3:g}ms" for t0 in GRID_NOISE]
     base = "5.2-fig10-constant"
     if base not in s or not all(i in s for i in ids):
         return ISE_NOISE
     worst = max(abs(s[i]["ise_j3"] / s[base]["ise_j3"] - 1) for i in ids)
     return max(ISE_NOISE, float(np.ceil(worst * 100) / 100))
-
-
-def compare(ratio: float, noise: float = ISE_NOISE) -> str:
-    """``"better"`` (ratio below 1 - noise), ``"worse"`` or ``"no measurable difference"``."""
-    if abs(ratio - 1) <= noise:
-        return "no measurable difference"
-    return "better" if ratio < 1 else "worse"
-
-
-def combine(outcomes) -> str:
-    """:data:`HOLDS` if every outcome is True, :data:`FAILS` if none is, else :data:`DEPENDS`."""
-    outcomes = [bool(o) for o in outcomes]
-    if all(outcomes):
-        return HOLDS
-    return FAILS if not any(outcomes) else DEPENDS
 
 
 def _part(what, outcomes, numbers) -> dict:
@@ -144,8 +134,6 @@ def best_of(s, ids, key="ise"):
 
 def claim_supervision(s, noise=ISE_NOISE) -> dict:
     """Claim 1: supervised c_k beats constant c_0, against the baseline and the best c_0."""
-    from adaptarm.experiments.paper import grid_ids
-
     pairs = (("5.1", "5.1-supervised-text", "5.1-unsupervised"),
              ("5.2", "5.2-fixed-period", "5.2-unsupervised"))
     parts = []
@@ -247,8 +235,6 @@ def claim_domains(s, noise=ISE_NOISE) -> dict:
 
 def claim_craig(s, noise=ISE_NOISE) -> dict:
     """Claim 5: unsupervised comparable to Craig, like with like (untuned, and best)."""
-    from adaptarm.experiments.paper import grid_ids
-
     parts = []
     for label in ("each at its untuned setting (c_0 = 5e6, Gamma = I)",
                   "each at its best on the same grid"):
@@ -295,13 +281,6 @@ def claim_remark2(s, noise=ISE_NOISE) -> dict:
                        "for a given norm, not c_k itself."}
 
 
-#: Remark 4's rule alone (c_k unclipped, no trace guard): the paper's values, then
-#: lambda_k held off 1 - delta (pinned at 0.5; lambda_bar = 0.9), then the printed
-#: clip's closed bound (a reading: the rule has no finite c_k there).
-RULE_ALONE_RUNS = ("read-rule-alone", "read-rule-alone-4s", "5.2-lambda-rule-pinned-0.5",
-                   "5.2-lambda-rule-lam-bar-0.9", "read-closed-lambda-bound")
-
-
 def claim_remark4(s, noise=ISE_NOISE) -> dict:
     """Remark 4: the trace rule keeps trace(F_k) <= T_r for all time.
 
@@ -342,8 +321,6 @@ def claim_remark4(s, noise=ISE_NOISE) -> dict:
                            for r in guarded) + "."}
 
 
-from adaptarm.experiments.verdicts_53 import claim_band, claim_long_horizons  # noqa: E402
-
 #: The claim functions, in the report's order; each ``fn(facts, noise=band) -> dict``
 #: (the ISE band is unused by those that compare no ISE).
 CLAIMS = (claim_supervision, claim_sampling, claim_horizons, claim_long_horizons,
@@ -358,7 +335,5 @@ def claims(s) -> list[dict]:
     ``s`` holds: ``readings``, ``reading_lines``, ``readings_summary``
     (:func:`adaptarm.experiments.sensitivity.with_readings`).
     """
-    from adaptarm.experiments.sensitivity import with_readings
-
     noise = noise_band(s)
     return [with_readings(fn, s, noise) for fn in CLAIMS]

@@ -8,7 +8,8 @@ deteriorate, and N2 should not exceed N1 (:func:`claim_long_horizons`, runs
 
 from __future__ import annotations
 
-from adaptarm.experiments.verdicts import HOLDS, ISE_NOISE, combine, compare
+from adaptarm.experiments.grid import BANDS, LONG_N1, LONG_N2, band_id
+from adaptarm.experiments.outcomes import HOLDS, ISE_NOISE, combine, compare
 
 
 def _g(x) -> str:
@@ -20,7 +21,7 @@ def _ratio(s, a, b, key):
 
 
 def _part(what, outcomes, numbers) -> dict:
-    """A part of a claim, its verdict by :func:`~adaptarm.experiments.verdicts.combine`."""
+    """A part of a claim, its verdict by :func:`~adaptarm.experiments.outcomes.combine`."""
     return {"what": what, "verdict": combine(outcomes), "numbers": numbers}
 
 
@@ -30,8 +31,6 @@ def _pct(x) -> str:
 
 def claim_band(s, noise=ISE_NOISE) -> dict:
     """Section 5.3, item 3: a sampling band of up to +-20 % of T_0 does no harm; wider ones do."""
-    from adaptarm.experiments.paper import BANDS, band_id
-
     co = "5.2-fig10-constant"
 
     def half(r):
@@ -64,8 +63,6 @@ def claim_band(s, noise=ISE_NOISE) -> dict:
 
 def claim_long_horizons(s, noise=ISE_NOISE) -> dict:
     """Section 5.3, item 1: horizons of six samples and more deteriorate; N2 <= N1."""
-    from adaptarm.experiments.paper import LONG_N1, LONG_N2
-
     n1 = {0: "5.2-fig11-n1-0", 1: "5.2-fig11-n1-1", 3: "5.2-fig10-adaptive",
           5: "5.2-fig12-n2-0", 6: "5.2-fig11-n1-6", **{n: f"5.2-n1-{n}" for n in LONG_N1}}
     short = [n for n in sorted(n1) if 1 <= n < 6]
