@@ -34,7 +34,7 @@ OLD_READINGS = {"trajectory.start_acceleration": "zero",
 
 def _run(cfg, lean):
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     prepared = prepare(cfg, lean=lean)
     if hasattr(prepared[0], "plant"):          # named structures: model, data, record

@@ -35,7 +35,7 @@ import numpy as np
 def measure(sets: int, runs: int) -> None:
     import adaptarm
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     base = adaptarm.load_scenario("paper-5.2").with_changes({"faults.noise_q": 1e-9})
     cfgs = [base.with_changes({"faults.seed": i}) for i in range(2 * runs)]

@@ -22,8 +22,8 @@ def measure(batches: int, runs: int) -> None:
     import adaptarm
     import adaptarm.batch as batch
     from adaptarm.inputs import prepare
+    from adaptarm.loop import compiled_loop
     from adaptarm.results import result_of_run
-    from adaptarm.simulate import compiled_loop
 
     parts = []
 

@@ -59,7 +59,7 @@ def run_c(exe: Path, repeats: int):
 
 def time_adaptarm(cfg, repeats, lean):
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     best = np.inf
     for _ in range(repeats + 1):

@@ -30,7 +30,7 @@ def child(name: str) -> None:
 
     import adaptarm
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     cfg = adaptarm.load_scenario(name).with_changes({"simulation.duration": 0.01})
     model, data, record, _ = prepare(cfg, lean=True)

@@ -38,7 +38,7 @@ def child(calls, work: Path, instrumented: bool):
 
     import adaptarm
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     cfg = adaptarm.load_scenario("paper-5.2-unsupervised").with_changes(
         {"simulation.integrator": "rk4", "simulation.substeps": 4})  # as its earlier counts

@@ -27,7 +27,7 @@ SCENARIOS = ("paper-5.2-unsupervised", "paper-5.2-fixed-period", "paper-5.2")
 
 def _one(cfg, duration):
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     model, data, record, _ = prepare(cfg)
     t0 = time.perf_counter()

@@ -2,7 +2,7 @@
 
 Usage: ``python benchmarks/bench_sample.py [--calls N]``
 
-Each piece of :func:`adaptarm.simulate.run_loop` is compiled alone, on the loop's own
+Each piece of :func:`adaptarm.loop.run_loop` is compiled alone, on the loop's own
 structures (``prepare`` of the scenario, borrowed as the loop borrows them), and
 called ``--calls`` times at a state that changes every call, best of 5: ns a call and
 its count a sample (17 forward dynamics: 4 RK4 stages x 4 substeps and the plant's
@@ -25,10 +25,10 @@ from adaptarm.control.faults import measure
 from adaptarm.control.safety import status_after_sample
 from adaptarm.control.sample import reference_and_errors
 from adaptarm.inputs import prepare
+from adaptarm.loop import compiled_loop, store
 from adaptarm.metrics import accumulate_metrics
 from adaptarm.plants import forward_dynamics, mass_matrix, regressor
-from adaptarm.simulate import compiled_loop, store
-from adaptarm.structures import make_scratch
+from adaptarm.scratch import make_scratch
 
 JIT = {"error_model": "numpy", "cache": True}  # cached: bench_instructions runs them under valgrind
 

@@ -43,7 +43,7 @@ RK4 = {"simulation.integrator": "rk4", "simulation.substeps": 2}
 def compiled_per_sample(name, repeats):
     import adaptarm
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     cfg = adaptarm.load_scenario(name).with_changes(RK4)
     times = []

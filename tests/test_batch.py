@@ -194,7 +194,7 @@ def test_a_released_lean_run_s_structures_come_back_equal_to_fresh_ones(configs)
     import numba
 
     from adaptarm.inputs import Memo, prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
     from adaptarm.structures import arrays
 
     memo = Memo(lend=True)

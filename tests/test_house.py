@@ -159,20 +159,8 @@ def _import_circles() -> list[frozenset]:
     return [frozenset(g) for g in groups.values() if len(g) > 1]
 
 
-#: The import circles left (issue 35 aims at none): the shipped URDF models and the URDF
-#: reader, the plants' package __init__ and the modules that import names from it (with
-#: structures), the config and its error text, the engine with the loop's module and
-#: the background build. A new circle, or a module joining one, fails.
-KNOWN_CIRCLES = [
-    {"robots.shipped", "robots.urdf"},
-    {"plants", "plants.integrators", "plants.planar", "plants.rk4", "plants.steppers",
-     "plants.tree", "structures"},
-    {"config", "config.text"},
-    {"engine", "precompile", "simulate"},
-]
-
-
-def test_no_import_circle_is_added():
-    known = [frozenset(f"adaptarm.{m}" for m in c) for c in KNOWN_CIRCLES]
-    new = [sorted(c) for c in _import_circles() if not any(c <= k for k in known)]
-    assert not new, f"import circles beyond the known ones: {new}"
+def test_no_import_circle():
+    """No two modules of the package import each other, at any level of the files (a
+    function-level import counts: it is a circle put off, not one gone)."""
+    circles = [sorted(c) for c in _import_circles()]
+    assert not circles, f"import circles: {circles}"

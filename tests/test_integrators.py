@@ -224,7 +224,7 @@ def test_compiled_and_interpreted_integrators_agree_bit_for_bit(stiff, integrato
 def test_a_run_is_the_same_however_it_is_cut_into_loop_calls(stiff):
     """The integrator's state (step, mode, Jacobian) lives in the run's data: a run in
     one call of the loop equals simulate()'s twenty."""
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     cfg = stiff.with_changes({"simulation.duration": 0.03})
     ref = adaptarm.simulate(cfg)

@@ -238,3 +238,35 @@ def test_the_cpu_model_changes_no_number(tmp_path):
                     NUMBA_CPU_NAME=jit.llvm_cpu_model(host, None, None) or "generic")
     own = _fresh(_FD, tmp_path / "b", NUMBA_CPU_NAME=host)
     assert picked == own
+
+
+def test_an_index_of_the_package_written_by_another_version_is_a_miss(tmp_path):
+    """An index naming a class the package no longer has (moved, renamed: an upgrade) is
+    a cache miss, the function built anew; another library's unreadable index still
+    fails as Numba makes it fail."""
+    import pickle
+
+    import numba
+    from numba.core.caching import IndexDataCacheFile
+
+    def index(folder, payload):
+        folder.mkdir(parents=True, exist_ok=True)
+        cache = IndexDataCacheFile(str(folder), "f-1.py311", ("stamp", 1))
+        with open(cache._index_path, "wb") as f:
+            pickle.dump(numba.__version__, f, protocol=-1)
+            f.write(payload)
+        return cache
+
+    # a pickle of a global that adaptarm.structures does not define (Scratch moved out)
+    gone = b"cadaptarm.structures\nScratch\n."
+    with pytest.raises(AttributeError):
+        pickle.loads(gone)
+    assert index(tmp_path / "anywhere", gone)._load_index() == {}
+    core = Path(jit.__file__).resolve().parent / "__pycache__" / "test-stale-index"
+    try:
+        assert index(core, b"not a pickle")._load_index() == {}
+    finally:
+        shutil.rmtree(core, ignore_errors=True)
+    other = b"csomewhere_else\nCls\n."
+    with pytest.raises(ModuleNotFoundError):
+        index(tmp_path / "other", other)._load_index()

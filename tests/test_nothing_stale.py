@@ -158,7 +158,7 @@ def test_a_compile_lock_left_or_planted_stops_no_build(tmp_path):
     one, or planted naming a live pid (1), is not a build under way; a held one is."""
     from adaptarm import precompile
     from adaptarm.inputs import prepare
-    from adaptarm.simulate import compiled_loop
+    from adaptarm.loop import compiled_loop
 
     model, data, record, _ = prepare(adaptarm.load_scenario("paper-5.2"), lean=True)
     sig = precompile.signature(compiled_loop, (model, data, record, 0.0))

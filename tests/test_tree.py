@@ -8,6 +8,7 @@ from numba import njit
 
 import adaptarm
 from adaptarm.inputs import prepare
+from adaptarm.loop import compiled_loop, run_loop
 from adaptarm.plants.pinocchio import PinocchioPlant
 from adaptarm.plants.tree import tree_plant
 from adaptarm.robots import tree_dynamics as td
@@ -15,7 +16,6 @@ from adaptarm.robots.tree import pin_configuration
 from adaptarm.robots.tree_aba import aba_workspace, articulated_forward_dynamics
 from adaptarm.robots.tree_regressor import body_regressor
 from adaptarm.robots.urdf import SHIPPED, shipped_arm
-from adaptarm.simulate import compiled_loop, run_loop
 
 STATES = 200
 

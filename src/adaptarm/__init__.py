@@ -9,7 +9,7 @@ paper is read. The flow, module by module::
       v
   Model (constant) + Data (mutable) + Recording        (structures.py)
       |
-      v   simulate.run_loop, compiled (Numba) or the same code interpreted
+      v   loop.run_loop, compiled (Numba) or the same code interpreted
   +--------------------------- sample k, at t_k ---------------------------------+
   |  faults: the reading q_k, qd_k            (control/faults.py)                |
   |  controller: control/sample.controller_sample                              |

@@ -26,8 +26,9 @@ from numbers import Integral
 
 from adaptarm.engine import runs_compiled
 from adaptarm.inputs import Memo
+from adaptarm.loop import compiled_loop
 from adaptarm.run_result import result_of_run
-from adaptarm.simulate import compiled_loop, simulate
+from adaptarm.simulate import simulate
 
 
 class BatchStopped(Exception):

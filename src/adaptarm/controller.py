@@ -25,7 +25,8 @@ from adaptarm.control.sample import commit, controller_sample
 from adaptarm.enums import STATUS_MESSAGES, Fault, Status
 from adaptarm.jit import inline_kernel, kernel
 from adaptarm.plants import compiles
-from adaptarm.structures import SCALARS, make_scratch, records
+from adaptarm.scratch import make_scratch
+from adaptarm.structures import SCALARS, records
 
 _ARRAY, _F64, _INF = np.ndarray, np.dtype(np.float64), float("inf")
 

@@ -12,8 +12,8 @@ from typing import NamedTuple
 import numpy as np
 
 from adaptarm import precompile
+from adaptarm.loop import compiled_loop, run_loop
 from adaptarm.plants import compiles
-from adaptarm.simulate import compiled_loop, run_loop
 
 
 def runs_compiled(config) -> bool:

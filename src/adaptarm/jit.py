@@ -111,7 +111,7 @@ _choose_cpu_model()
 #: (but for the Python-side ones it lists), is covered.
 KERNEL_SOURCES = ("control", "plants", "robots", "arrays.py", "borrow.py", "codegen.py",
                   "controller.py",
-                  "enums.py", "jit.py", "metrics.py", "packed.py", "simulate.py",
+                  "enums.py", "jit.py", "loop.py", "metrics.py", "packed.py", "scratch.py",
                   "structures.py", "trajectories.py")
 
 
@@ -168,31 +168,46 @@ class _CoreStampedImpl(CompileResultCacheImpl):
         self._locator = _CoreStampedLocator(self._locator)
 
 
-class _ReadableIndexFile(IndexDataCacheFile):
-    """Numba's cache index, where one that cannot be unpickled is a miss, not an error.
+#: What unpickling an index written by another version of the package raises.
+_STALE_INDEX = (AttributeError, ImportError, EOFError, IndexError, TypeError, ValueError,
+                pickle.UnpicklingError)
+
+
+def _lenient(load_index):
+    """Numba's index loader, where an unreadable index of this package is a miss.
+
+    A miss: the function is built anew, where Numba raised.
 
     An index written by another version of the package names the classes of that
-    version (the loop's named tuples): after an upgrade that renamed or moved one,
-    Numba's own ``pickle.loads`` raised ``AttributeError`` from every run instead of
-    building anew (seen when :class:`~adaptarm.plants.integrators.OdeWorkspace` moved).
+    version (the loop's named tuples, in the signatures it holds): after an upgrade
+    that renamed or moved one, Numba's own ``pickle.loads`` raised ``AttributeError``
+    from every run instead of building anew (seen when
+    :class:`~adaptarm.plants.integrators.OdeWorkspace` moved, and again when
+    :class:`~adaptarm.scratch.Scratch` did: the overloads of :mod:`adaptarm.borrow`,
+    cached by Numba's own cache, hold it in their signatures). Set on Numba's index
+    class, so that it covers every cache that holds the package's types; an index that
+    is not the package's (not under its folder, naming none of its modules) fails as
+    Numba makes it fail.
     """
-
     def _load_index(self):
         try:
-            return super()._load_index()
-        except (AttributeError, ImportError, EOFError, IndexError, TypeError, ValueError,
-                pickle.UnpicklingError):
-            return {}
+            return load_index(self)
+        except _STALE_INDEX as exc:
+            if "adaptarm" in str(exc) or Path(self._index_path).resolve().is_relative_to(
+                    Path(__file__).resolve().parent):
+                return {}
+            raise
+
+    return _load_index
+
+
+IndexDataCacheFile._load_index = _lenient(IndexDataCacheFile._load_index)
 
 
 class _CoreStampedCache(FunctionCache):
     """Numba's function cache, valid only for the compiled core it was built from."""
 
     _impl_class = _CoreStampedImpl
-
-    def __init__(self, py_func):
-        super().__init__(py_func)
-        self._cache_file.__class__ = _ReadableIndexFile
 
 
 def _core_cached(decorator):

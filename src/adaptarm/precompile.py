@@ -210,7 +210,7 @@ def main(argv=None) -> int:
         os.write(fd, str(os.getpid()).encode())
         from adaptarm.config import Config
         from adaptarm.inputs import prepare
-        from adaptarm.simulate import compiled_loop
+        from adaptarm.loop import compiled_loop
 
         cfg = Config.from_toml(sys.stdin.read())
         model, data, record, _ = prepare(cfg, lean=True)

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import tomli_w
-from pydantic import Field, PrivateAttr, model_validator
+from pydantic import BaseModel, Field, PrivateAttr, model_validator
 
 from adaptarm.config.robot import LinkSettings, PlantEvent, RobotSettings
 from adaptarm.config.settings import (
@@ -27,6 +27,7 @@ from adaptarm.config.settings import (
     SimulationSettings,
     SupervisorSettings,
 )
+from adaptarm.config.text import ROOTS, format_validation_error, readable_errors, toml_value
 from adaptarm.config.trajectory import TrajectorySettings
 
 __all__ = ["Config", "anchored", "ControllerSettings", "EstimatorSettings", "FaultSettings",
@@ -209,10 +210,37 @@ def flat_changes(changes: dict, prefix: str = "") -> dict:
     return flat
 
 
-# The config as text for people (error lines, the reference): adaptarm.config.text.
-from adaptarm.config.text import (  # noqa: E402
-    format_validation_error,
-    readable_errors,
-    reference_markdown,
-    toml_value,
-)
+def reference_markdown() -> str:
+    """The configuration reference as Markdown tables, generated from the field docs.
+
+    Defaults are shown as ``adaptarm config show`` prints them (TOML: ``false``, ``[]``,
+    ``{}`` for a table); "unset" where a field has no value unless given; "derived"
+    for the fields sized by the robot (:data:`~adaptarm.config.settings.DERIVED`), which
+    ``config show`` prints filled for its robot by the rule of
+    :mod:`adaptarm.robots.defaults`.
+    """
+    sections = [("(top level)", Config)] + [
+        (name, f.annotation) for name, f in Config.model_fields.items()
+        if isinstance(f.annotation, type) and issubclass(f.annotation, BaseModel)]
+    sections.append(("robot.links[]", LinkSettings))
+    lines = []
+    for title, model in sections:
+        lines += [f"**`[{title}]`**" if title != "(top level)" else "**top level**", "",
+                  "| field | default | meaning |", "|---|---|---|"]
+        for name, f in model.model_fields.items():
+            if isinstance(f.annotation, type) and issubclass(f.annotation, BaseModel):
+                continue
+            if f.is_required():
+                default = "required"
+            elif f"{title}.{name}" in DERIVED:
+                default = "derived"
+            else:
+                value = f.default_factory() if f.default_factory is not None else f.default
+                default = "unset" if value is None else toml_value(value)
+            desc = (f.description or "").replace("|", "\\|")
+            lines.append(f"| `{name}` | `{default}` | {desc} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+ROOTS["Config"] = Config  # an error line quotes a field's description

@@ -12,7 +12,7 @@ from adaptarm.borrow import keep_alive, unowned
 from adaptarm.control.computed_torque import parameter_regressor
 from adaptarm.jit import kernel
 from adaptarm.plants import joints, regressor
-from adaptarm.structures import make_scratch
+from adaptarm.scratch import make_scratch
 
 
 @kernel

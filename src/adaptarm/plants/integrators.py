@@ -48,7 +48,7 @@ import numpy as np
 
 from adaptarm.enums import Integrator
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import (
+from adaptarm.plants.dispatch import (
     STAGE_ROWS,
     forward_dynamics,
     forward_dynamics_keep,

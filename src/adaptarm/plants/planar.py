@@ -14,7 +14,7 @@ from types import SimpleNamespace
 from typing import NamedTuple
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import register_compiled
+from adaptarm.plants.dispatch import register_compiled
 from adaptarm.plants.integrators import hold
 from adaptarm.robots import planar, planar_closed
 

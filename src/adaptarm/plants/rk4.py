@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import (
+from adaptarm.plants.dispatch import (
     STAGE_ROWS,
     forward_dynamics,
     forward_dynamics_keep,

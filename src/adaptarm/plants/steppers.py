@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import forward_dynamics, forward_dynamics_keep
+from adaptarm.plants.dispatch import forward_dynamics, forward_dynamics_keep
 from adaptarm.robots.small_linalg import lu_factor, lu_solve
 
 # Dormand & Prince (1980), RK5(4)7FM: nodes, coefficients (row i: stage i's), and the

@@ -22,7 +22,7 @@ from typing import NamedTuple
 import numpy as np
 
 from adaptarm.jit import inline_kernel
-from adaptarm.plants import register_compiled
+from adaptarm.plants.dispatch import register_compiled
 from adaptarm.plants.integrators import hold
 from adaptarm.robots import planar
 from adaptarm.robots.filecache import by_file

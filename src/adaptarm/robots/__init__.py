@@ -71,7 +71,7 @@ def get_model(name: str, links=None, *, urdf: str | None = None, locked=(),
 
         return urdf_arm(urdf, **chosen)
     if is_urdf(name):
-        from adaptarm.robots.shipped import shipped_arm
+        from adaptarm.robots.urdf import shipped_arm
 
         return shipped_arm(name, **chosen)
     raise ValueError(f"robot.model: {name!r} is not a model; allowed: {list(MODELS)}")

@@ -3,21 +3,19 @@
 ``ur5`` and ``panda`` come from the ``example-robot-data`` package (its URDFs ship inside
 the wheel), ``paper-3r-urdf`` is the paper's arm written as a URDF (equal to
 :func:`adaptarm.robots.paper.paper_arm`, tested). Each is read by
-:func:`adaptarm.robots.urdf.urdf_arm` with its own locked joints and tool frame.
+:func:`adaptarm.robots.urdf.shipped_arm` (with :func:`~adaptarm.robots.urdf.urdf_arm`)
+with its own locked joints and tool frame.
 """
 
 from __future__ import annotations
 
 import functools
 import importlib.metadata
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from adaptarm.robots.paper import PAPER_GOAL_DEG, PAPER_START_DEG
 
-if TYPE_CHECKING:
-    from adaptarm.robots.urdf import UrdfArm
 
 @dataclass(frozen=True)
 class ShippedUrdf:
@@ -72,22 +70,3 @@ def shipped_path(name: str) -> str:
         if str(f).endswith(item.file):
             return str(f.locate())
     raise ValueError(f"robot.model: {item.file} not found in {item.package!r}")
-
-
-def shipped_arm(name: str, *, tool_frame: str | None = None, tip: str | None = None,
-                base: str | None = None, locked=(), locked_pose=None) -> UrdfArm:
-    """A shipped model by name (see :data:`SHIPPED`).
-
-    ``tool_frame`` overrides its tool (default: the tip when one is given, else the
-    model's); ``tip``, ``base``, ``locked`` (joints locked besides the model's own) and
-    ``locked_pose`` are :func:`urdf_arm`'s.
-    """
-    from adaptarm.robots.urdf import urdf_arm
-
-    path = shipped_path(name)
-    item = SHIPPED[name]
-    tool = tool_frame or (tip if tip is not None else item.tool_frame)
-    arm = urdf_arm(path, locked=tuple(dict.fromkeys(item.locked + tuple(locked))),
-                   tool_frame=tool, name=name, source=item.source, tip=tip, base=base,
-                   locked_pose=locked_pose)
-    return replace(arm, start_deg=item.start_deg, goal_deg=item.goal_deg)

@@ -30,14 +30,14 @@ the paper's arm written as a URDF.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from adaptarm.robots.filecache import by_file
 from adaptarm.robots.model import Parameter, ParameterTable
-from adaptarm.robots.shipped import SHIPPED, ShippedUrdf, shipped_arm, shipped_path
+from adaptarm.robots.shipped import SHIPPED, ShippedUrdf, shipped_path
 from adaptarm.robots.urdf_select import Selection
 
 __all__ = ["SHIPPED", "ShippedUrdf", "shipped_arm", "shipped_path", "Selection", "UrdfArm",
@@ -372,3 +372,20 @@ def point_mass(mass: float, com) -> dict[str, float]:
         raise ValueError(f"com: shape {c.shape}; allowed: (3,)")
     vals = body_parameters(mass, c, np.zeros((3, 3)))
     return {f"payload_{f}": float(v) for f, v in zip(BODY, vals, strict=True)}
+
+
+def shipped_arm(name: str, *, tool_frame: str | None = None, tip: str | None = None,
+                base: str | None = None, locked=(), locked_pose=None) -> UrdfArm:
+    """A shipped model by name (see :data:`SHIPPED`).
+
+    ``tool_frame`` overrides its tool (default: the tip when one is given, else the
+    model's); ``tip``, ``base``, ``locked`` (joints locked besides the model's own) and
+    ``locked_pose`` are :func:`urdf_arm`'s.
+    """
+    path = shipped_path(name)
+    item = SHIPPED[name]
+    tool = tool_frame or (tip if tip is not None else item.tool_frame)
+    arm = urdf_arm(path, locked=tuple(dict.fromkeys(item.locked + tuple(locked))),
+                   tool_frame=tool, name=name, source=item.source, tip=tip, base=base,
+                   locked_pose=locked_pose)
+    return replace(arm, start_deg=item.start_deg, goal_deg=item.goal_deg)
