@@ -647,13 +647,15 @@ def test_page_logic_without_a_browser(tmp_path):
         assert ex.metrics["pin"] is ex.metrics["now"] and not ex.unpin.disabled
         assert ex.sliders.under("estimator.c0")[0] not in ex.cards["estimator"]
         ex.place_sliders()                                # as the browser's page is ready
-        assert ex.cards["estimator"].objects[:3] == [
-            ex.widgets["estimator.c0"], ex.sliders["estimator.c0"], ex.widgets["estimator.lam"]]
         assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # the field's 1e5
-        assert not ex.refusals  # a refusal's pane is made at the first refusal
+        assert "robot.true_values.v1" not in ex.refusals  # made when its card opens
+        children = list(ex.cards["estimator"].objects)
         ex.widgets["estimator.c0"].value = "-1"           # refused: nothing submitted
         assert ex.refusals["estimator.c0"].visible and ex.cfg.estimator.c0 == 1e5
-        assert ex.cards["estimator"].objects[:3] == [
+        # the card's children are as they were: the browser draws no widget anew (the
+        # field being typed in keeps its focus, a slider being dragged its handle)
+        assert ex.cards["estimator"].objects == children
+        assert children[:3] == [
             ex.widgets["estimator.c0"], ex.sliders["estimator.c0"], ex.refusals["estimator.c0"]]
         assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # no place for -1
         ex.widgets["estimator.c0"].value = "1e5"
@@ -672,9 +674,11 @@ def test_page_logic_without_a_browser(tmp_path):
         assert ex.cards["simulation"].collapsed and ex.cards["simulation"].objects == []
         ex.widgets["robot.true_values.v1"].value = "-2"
         assert not ex.cards["robot"].collapsed and ex.refusals["robot.true_values.v1"].visible
-        assert ex.cards["robot"].objects[:3] == [ex.widgets["robot.unknown"],
-                                                 ex.widgets["robot.true_values.v1"],
-                                                 ex.sliders["robot.true_values.v1"]]
+        objects = ex.cards["robot"].objects
+        at = objects.index(ex.widgets["robot.true_values.v1"])
+        assert objects[0] is ex.widgets["robot.unknown"] and objects[at:at + 3] == [
+            ex.widgets["robot.true_values.v1"], ex.sliders["robot.true_values.v1"],
+            ex.refusals["robot.true_values.v1"]]
         ex.widgets["robot.true_values.v1"].value = "0.5"
         assert not ex.refusals["robot.true_values.v1"].visible
         ex.cards["simulation"].collapsed = False

@@ -3,9 +3,11 @@
 :class:`Cards` makes a widget for each control (:func:`adaptarm.explore.controls.
 control_specs`), puts them in one card a section, and shows the config's refusal lines
 under the fields they name. What the first page does not show is made when first shown:
-the controls of a card that starts collapsed when it is opened, a field's refusal pane
-at its first refusal, the sliders once the browser has drawn the page
-(:meth:`Cards.place_sliders`).
+the controls of a card that starts collapsed (with their refusal panes, hidden) when it
+is opened, the sliders once the browser has drawn the page (:meth:`Cards.place_sliders`).
+A card's children are set only then: setting them makes the browser draw the card's
+widgets anew, which would take the focus from a field being typed in, or the handle
+from a slider being dragged.
 """
 
 from __future__ import annotations
@@ -61,10 +63,13 @@ class Cards:
         self.controls, self.css = controls, css
         self.section_of = {c.key: c.section for c in controls}
         self.widgets = {c.key: _widget(c, changed) for c in controls}
-        self.refusals = {}  # a field's refusal pane, made at its first refusal
+        self.refusals = {}  # a field's refusal pane (hidden), made with its card's controls
         self.sliders = Sliders(controls, self.widgets)
         self.sliders_placed = False
-        self.opened = {s for s in TITLES if s not in COLLAPSED}  # cards with controls
+        self.opened = set()  # the sections whose cards hold their controls
+        for section in TITLES:
+            if section not in COLLAPSED:
+                self._open(section)
         self.cards = {}
         for section, title in TITLES.items():
             if section in self.section_of.values():
@@ -73,18 +78,26 @@ class Cards:
                 card.param.watch(partial(self._toggled, section), "collapsed")
                 self.cards[section] = card
 
+    def _open(self, section: str) -> None:
+        """The section's controls made part of its card: their refusal panes made."""
+        self.opened.add(section)
+        for c in self.controls:
+            if c.section == section and c.key not in self.refusals:
+                self.refusals[c.key] = pn.pane.HTML(
+                    "", css_classes=["refusal", f"refusal-{c.css}"], stylesheets=[self.css],
+                    sizing_mode="stretch_width", visible=False)
+
     def _items(self, section: str) -> list:
         """A section card's widgets: each field, its slider, its refusal pane.
 
-        The sliders once placed, a refusal pane once made; no widget while the card
-        has never been opened.
+        The sliders once placed; no widget while the card has never been opened.
         """
         if section not in self.opened:
             return []
         return [w for c in self.controls if c.section == section
                 for w in (self.widgets[c.key],
                           *(self.sliders.under(c.key) if self.sliders_placed else ()),
-                          *((self.refusals[c.key],) if c.key in self.refusals else ()))]
+                          self.refusals[c.key])]
 
     def _refill(self, section: str) -> None:
         """The card of ``section`` given its items anew (Panel keeps the unchanged)."""
@@ -95,7 +108,7 @@ class Cards:
     def _toggled(self, section: str, event) -> None:
         """A collapsed card's controls are made into the page when it is first opened."""
         if not event.new and section not in self.opened:
-            self.opened.add(section)
+            self._open(section)
             self._refill(section)
 
     def place_sliders(self) -> None:
@@ -112,20 +125,14 @@ class Cards:
     def refuse(self, where: dict[str, list[str]]) -> None:
         """Show each field's refusal lines (``where``: key -> lines) under it.
 
-        A field's pane is made at its first refusal; a card that holds one and was
-        never opened is opened, for the message to be seen.
+        A card that holds one and was never opened is opened, for the message to be
+        seen (its controls made then); the others' children stay as they are.
         """
-        for key in where:
-            if key not in self.refusals:
-                css = next(c.css for c in self.controls if c.key == key)
-                self.refusals[key] = pn.pane.HTML(
-                    "", css_classes=["refusal", f"refusal-{css}"], stylesheets=[self.css],
-                    sizing_mode="stretch_width", visible=False)
         for section in {self.section_of[key] for key in where}:
             if section not in self.opened:
-                self.opened.add(section)
+                self._open(section)
                 self.cards[section].collapsed = False
-            self._refill(section)
+                self._refill(section)
         for key, lines in where.items():
             pane = self.refusals[key]
             pane.object = (f'<div data-refusal="{html.escape(key)}">'
