@@ -17,7 +17,10 @@ caches):
 
 The baseline, in the same run: the imports the command cannot start without
 (``adaptarm.cli`` and Panel) in a fresh process of their own, the median of the rounds.
-Needs Chromium and Playwright (``pip install 'adaptarm[test]'``).
+With ``--against REV``, a second baseline: the same command from the package at the
+git revision REV (a worktree of it, first on the path), its rounds alternating with
+this one's, and each phase's ratio. Needs Chromium and Playwright
+(``pip install 'adaptarm[test]'``); ``--against`` needs git.
 """
 
 import argparse
@@ -49,13 +52,18 @@ def _port() -> int:
         return s.getsockname()[1]
 
 
-def _round(browser, scenario: str, out: str) -> dict:
+def _round(browser, scenario: str, out: str, src: str | None = None) -> dict:
+    """One start-up's phases; ``src``: the package's folder to run instead (first on
+    the path), None for the installed one."""
     port = _port()
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    if src is not None:
+        env["PYTHONPATH"] = os.pathsep.join([src, *filter(None, [env.get("PYTHONPATH")])])
     began = time.time()
     proc = subprocess.Popen([sys.executable, "-m", "adaptarm", "explore", "--scenario",
                              scenario, "--port", str(port), "--no-browser", "--out", out],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"})
+                            env=env)
     try:
         while f"localhost:{port}/" not in proc.stdout.readline():
             if proc.poll() is not None:
@@ -78,6 +86,16 @@ def _round(browser, scenario: str, out: str) -> dict:
             "scripts": start + interactive / 1e3, "metrics": metrics, "sliders": sliders}
 
 
+def _built(src: str, scenario: str) -> None:
+    """The compiled loop of ``scenario`` built for the package at ``src``, in the
+    foreground (a cold cache would make its first rounds run interpreted beside a
+    background build)."""
+    code = ("import adaptarm, sys; adaptarm.simulate(adaptarm.load_scenario(sys.argv[1])"
+            ".with_changes({'simulation.engine': 'compiled'}))")
+    subprocess.run([sys.executable, "-c", code, scenario], check=True, capture_output=True,
+                   env={**os.environ, "PYTHONPATH": src})
+
+
 def _imports() -> float:
     code = ("import time; t = time.perf_counter(); import adaptarm.cli, panel; "
             "print(time.perf_counter() - t)")
@@ -90,22 +108,39 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--scenario", default="paper-5.1-unsupervised")
+    ap.add_argument("--against", metavar="REV", help="also time the package at this git "
+                    "revision, rounds alternating")
     args = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
     exe = next((p for p in map(shutil.which, ("chromium", "chromium-browser")) if p), None)
     if exe is None:
         raise SystemExit("Chromium is not installed here (apt-get install chromium)")
-    rounds, base = [], []
+    rounds, base, theirs = [], [], []
+    root = Path(__file__).resolve().parents[1]
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
+        other = None
+        if args.against:
+            tree = str(Path(tmp) / "against")
+            subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", tree,
+                            args.against], check=True, capture_output=True)
+            other = str(Path(tree) / "src")
+            _built(other, args.scenario)
         browser = p.chromium.launch(executable_path=exe, args=ARGS)
         try:
             _round(browser, args.scenario, tmp)  # fills the disk caches
+            if other:
+                _round(browser, args.scenario, tmp, other)  # and the revision's
             for _ in range(args.rounds):
                 rounds.append(_round(browser, args.scenario, tmp))
                 base.append(_imports())
+                if other:
+                    theirs.append(_round(browser, args.scenario, tmp, other))
         finally:
             browser.close()
+            if other:
+                subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force",
+                                tree], check=False, capture_output=True)
     med = {k: statistics.median(r[k] for r in rounds) for k in rounds[0]}
     imports = statistics.median(base)
     print(f"adaptarm explore --scenario {args.scenario}: from the command, the median of "
@@ -115,7 +150,15 @@ def main() -> None:
         print(f"  {k:8s} {v:5.2f} s  (rounds: {each})")
     print(f"baseline: import adaptarm.cli, panel in a fresh process {imports:.2f} s; "
           f"first metrics / baseline x{med['metrics'] / imports:.2f}")
-    print(json.dumps({"median": med, "imports": imports}))
+    result = {"median": med, "imports": imports}
+    if theirs:
+        them = {k: statistics.median(r[k] for r in theirs) for k in theirs[0]}
+        print(f"against {args.against}, rounds alternating with these:")
+        for k, v in them.items():
+            each = ", ".join(f"{r[k]:.2f}" for r in theirs)
+            print(f"  {k:8s} {v:5.2f} s  (rounds: {each})  this / that x{med[k] / v:.2f}")
+        result["against"] = {"rev": args.against, "median": them}
+    print(json.dumps(result))
 
 
 if __name__ == "__main__":
