@@ -476,6 +476,29 @@ HANDLE = ("(css) => { const h = window.__deep('.' + css); const r = h.shadowRoot
           ".querySelector('.noUi-handle').getBoundingClientRect(); "
           "return [r.x + r.width / 2, r.y + r.height / 2]; }")
 RUN = "() => Number((window.__deep('.status').textContent.match(/run (\\d+)/) || [0, 0])[1])"
+#: Click the header of the card whose title holds the text given (the title is drawn in
+#: shadow roots inside the card's own); true if one was found.
+OPEN_CARD = """(title) => {
+  const text = (n) => (n.shadowRoot ? Array.from(n.shadowRoot.childNodes).map(text).join('')
+                                    : '') +
+    Array.from(n.childNodes || []).map(c => c.nodeType === 3 ? c.textContent : text(c)).join('');
+  const cards = [];
+  const walk = (root) => { for (const el of root.querySelectorAll('*')) {
+    if (el.classList && el.classList.contains('card')) cards.push(el);
+    if (el.shadowRoot) walk(el.shadowRoot); } };
+  walk(document);
+  for (const c of cards) {
+    const row = c.shadowRoot.querySelector('.card-header-row');
+    if (row && text(row).includes(title)) {
+      c.shadowRoot.querySelector('button.card-header').click(); return true; }
+  }
+  return false;
+}"""
+_INPUT = "const h = window.__deep('.' + css); const i = h.shadowRoot ? " \
+         "h.shadowRoot.querySelector('input') : h;"
+#: Keep a field's input element; then whether it is still that element, in the page.
+KEEP = "(css) => { " + _INPUT + " window.__kept = i; return true; }"
+KEPT = "(css) => { " + _INPUT + " return window.__kept === i && i.isConnected; }"
 
 
 def _dragged(page, css, moves):
@@ -520,7 +543,8 @@ CELL = 'td[data-key="ise"][data-run="now"]'
 @pytest.mark.slow
 @pytest.mark.serial
 def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
-    """Offline, live, equal to adaptarm.simulate; a refused value shows the config's line."""
+    """Offline, live, equal to adaptarm.simulate; a refused value shows the config's line;
+    a dragged slider's runs; the hidden tabs and a collapsed card, made when opened."""
     base = adaptarm.load_scenario("paper-5.1-unsupervised")  # c_k = c0: c0 matters
     proc, url = _start(["--scenario", "paper-5.1-unsupervised"], tmp_path)
     try:
@@ -595,6 +619,26 @@ def test_page_follows_the_controls_in_chromium(browser, tmp_path, capsys):
         page.wait_for_function("() => { const m = Bokeh.documents[0].get_model_by_name("
                                "'b-lam'); return m !== null && m.data.y0.length > 0; }",
                                timeout=30000)
+        # a collapsed card's controls reach the page when it is opened; a refusal there
+        # leaves the card as it is drawn (the field's input is the same element)
+        v1 = "ctl-robot-true-values-v1"
+        assert page.evaluate(f"() => window.__deep('.{v1}')") is None
+        assert page.evaluate(OPEN_CARD, "Plant:")
+        page.wait_for_function(f"() => window.__deep('.{v1}') !== null", timeout=30000)
+        page.evaluate(KEEP, v1)
+        page.evaluate(CHANGE, [v1, "-2", CELL, 1500])
+        line = readable_errors(_refusal(base, {"robot.true_values.v1": -2.0}))[0]
+        assert page.evaluate(TEXT, 'div[data-refusal="robot.true_values.v1"]') == line
+        assert page.evaluate(KEPT, v1)
+        # a valid value runs (the metrics only: the errors' figure is in the hidden tab)
+        valid = base.with_changes({"estimator.c0": 700000.0, "robot.true_values.v1": 0.9})
+        want = shown(adaptarm.simulate(valid).metrics["ise"])
+        page.evaluate(CHANGE, [v1, "0.9", CELL, 1])
+        page.wait_for_function("([sel, want]) => { const e = window.__deep(sel); "
+                               "return e !== null && e.textContent === want; }",
+                               arg=[CELL, want], timeout=30000)
+        got, want = _metrics_cells(page, valid)
+        assert got == want
         page.close()
     finally:
         _stop(proc)
