@@ -16,7 +16,7 @@ import numpy as np
 
 from adaptarm.engine import check_arguments, handover, interim_model, plan
 from adaptarm.enums import Status
-from adaptarm.inputs import prepare
+from adaptarm.inputs import Memo, prepare
 from adaptarm.run_result import result_of_run
 from adaptarm.simulator import plant_of
 
@@ -29,7 +29,7 @@ CHUNK_SAMPLES = 100_000
 
 
 #: The memo of single lean runs (:class:`adaptarm.inputs.Memo`: threads may share it).
-_MEMO = None
+_MEMO = Memo()
 
 
 def chunks(config, how, progress) -> int:
@@ -63,11 +63,6 @@ def simulate(config, *, progress=None, lean: bool = False):
     """
     check_arguments(config, progress=progress, lean=lean)
     lean = bool(lean)
-    global _MEMO
-    if _MEMO is None:
-        from adaptarm.inputs import Memo
-
-        _MEMO = Memo()
     t_start = time.perf_counter()
     # a lean run shares the model's pieces of the run before (and copies its data) where
     # their sections are the same: 0.1 ms of a 1 s paper run's 2 ms; a full record is

@@ -146,9 +146,7 @@ class RunPlots:
             self._glyphs(fig, key)
             if key == "estimates":
                 self._truth_glyphs(fig)
-            self.figures[key] = fig
-            for slot, role in self.roles.items():
-                self._restyle(slot, role, keys=(key,))
+            self.figures[key] = fig  # its curves drawn in their slots' roles (_glyphs)
             self._event_lines()
         return self.figures[key]
 
@@ -210,11 +208,11 @@ class RunPlots:
             fig.step(x="t", y=f"y{i}", source=self.truth, mode="after", line_color="black",
                      line_dash="dashed", line_width=1.2)
 
-    def _restyle(self, slot: str, role: str, keys=None) -> None:
-        """The curves of ``slot`` in the figures of ``keys`` (None: all made) as ``role``."""
+    def _restyle(self, slot: str, role: str) -> None:
+        """The curves of ``slot`` in the figures made as ``role`` (and later ones too)."""
         self.roles[slot] = role
         alpha, width, _dash = STYLE[role]
-        for key in self.figures if keys is None else keys:
+        for key in self.figures:
             for r, ref in self.renderers[(slot, key)]:
                 r.glyph.line_alpha = alpha * (0.8 if ref else 1.0)
                 if not ref:
