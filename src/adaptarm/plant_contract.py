@@ -32,6 +32,8 @@ import numbers
 
 import numpy as np
 
+from adaptarm.plants import acceleration, integrate
+
 __all__ = ["check_plant"]
 
 
@@ -173,8 +175,6 @@ def _mass(plant, pi, scaled, q, qd, tau, n, tol, period, used) -> str | None:
 
 def _inverse(plant, pi, scaled, q, qd, tau, n, tol, period, used) -> str | None:
     """The regressor: the inverse of forward dynamics."""
-    from adaptarm.plants import acceleration
-
     acc = acceleration(plant, pi, q, qd, tau.copy())
     back = _regressor(plant, pi.shape[0], q, qd, qd, acc) @ pi
     off = _off(back, tau, max(float(np.abs(tau).max()), 1.0))
@@ -198,8 +198,6 @@ def _memo(plant, pi, scaled, q, qd, tau, n, tol, period, used) -> str | None:
 def _hold(plant, pi, scaled, q, qd, tau, n, tol, period, used) -> str | None:
     """The hold: the motion of the forward dynamics."""
     from scipy.integrate import solve_ivp
-
-    from adaptarm.plants import acceleration, integrate
 
     x0 = np.concatenate([q, qd])
     held = integrate(plant, pi, x0, tau.copy(), period, integrator="auto", rtol=1e-11,

@@ -32,6 +32,11 @@ import numbers
 
 import numpy as np
 
+from adaptarm.control.safety import check
+from adaptarm.enums import STATUS_MESSAGES, Status
+from adaptarm.inputs import prepare
+from adaptarm.plants import acceleration, integrate, integrator_state
+
 __all__ = ["Simulator", "plant_of"]
 
 
@@ -44,7 +49,7 @@ def plant_of(config, model, arm):
     (:class:`~adaptarm.plants.mujoco.MujocoPlant`).
     """
     if config.simulation.plant == "mujoco":
-        from adaptarm.plants.mujoco import MujocoPlant
+        from adaptarm.plants.mujoco import MujocoPlant  # MuJoCo imported for its runs only
 
         return MujocoPlant(model.plant, config.robot.model, arm=arm)
     return model.plant
@@ -69,8 +74,6 @@ class Simulator:
     """
 
     def __init__(self, config):
-        from adaptarm.inputs import prepare
-
         self.config = config.checked()
         model, data, _, meta = prepare(self.config, lean=True)
         self.plant = plant_of(self.config, model, meta["arm"])
@@ -86,8 +89,6 @@ class Simulator:
 
     def reset(self) -> None:
         """Back to t = 0: the initial state, the true parameters before any event."""
-        from adaptarm.plants import integrator_state
-
         x, pi, qdd = self._start
         self._x, self._pi, self._qdd = x.copy(), pi.copy(), qdd.copy()
         self._next = 0
@@ -122,9 +123,6 @@ class Simulator:
         ``simulation.max_abs_q``, ``max_abs_qd``), said as a run's ``status`` says it;
         the estimate's checks are the controller's (:attr:`adaptarm.Controller.status`).
         """
-        from adaptarm.control.safety import check
-        from adaptarm.enums import STATUS_MESSAGES, Status
-
         sim = self.config.simulation
         code = check(self._x, np.zeros(0), sim.max_abs_q, sim.max_abs_qd, np.inf)
         status = STATUS_MESSAGES[Status(code)]
@@ -178,8 +176,6 @@ class Simulator:
             "stopped: the plant's integrator ..."), or the state it reached is not
             finite. The plant is then left as it was.
         """
-        from adaptarm.plants import acceleration, integrate
-
         tau = _torque(tau, self.n_joints)
         if isinstance(period, bool) or not isinstance(period, numbers.Real) or \
                 not np.isfinite(period) or period <= 0 or not np.isfinite(self.t + period):

@@ -123,9 +123,9 @@ class Sliders:
     """
 
     def __init__(self, controls, fields: dict):
-        import panel as pn
+        import panel as pn  # here: slide_of and Slide need no Panel
 
-        from adaptarm.explore.arm_view import named
+        from adaptarm.explore.arm_view import named  # (a Panel module)
 
         self.fields, self.widgets, self.slides = fields, {}, {}
         self._syncing = False  # a slider or a field being set from the other
