@@ -12,7 +12,7 @@ import pytest
 from scipy.interpolate import make_interp_spline
 
 import adaptarm
-from adaptarm.config import Config
+from adaptarm.config import Config, readable_errors
 from adaptarm.enums import Profile
 from adaptarm.limits import reference_problems
 from adaptarm.references import (
@@ -256,3 +256,13 @@ def test_a_run_that_ends_before_its_reference_moves_says_so():
                for w in res.warnings), res.warnings
     assert not adaptarm.simulate(cfg.with_changes({"simulation.duration": 1.5}),
                                  lean=True).warnings
+
+
+def test_a_reference_too_large_to_make_names_the_fields_of_its_kind():
+    """A subnormal t_f makes the cubic's rate infinite: the line names the fields the
+    reference is made of (found by the validation fuzzer, which wants a field named)."""
+    with pytest.raises(ValueError) as err:
+        adaptarm.load_scenario("paper-5.2").with_changes({"trajectory.t_f": 2.2250738585e-313})
+    (line,) = readable_errors(err.value)
+    assert line.startswith("trajectory.start_deg, trajectory.goal_deg, trajectory.t_f: "
+                           "joint 1's reference rate is inf"), line

@@ -80,7 +80,7 @@ def check_times(ref) -> np.ndarray:
     return np.concatenate([[0.0], inner.ravel(), ref.breaks[-1:]])
 
 
-def reference_problems(ref, limits, *, names=None) -> list[str]:
+def reference_problems(ref, limits, *, names=None, fields: str = "trajectory") -> list[str]:
     """Lines for a reference that cannot run, sampled once at :func:`check_times`.
 
     A reference that is not finite (numbers too large for a spline's solve: a time of
@@ -89,7 +89,8 @@ def reference_problems(ref, limits, *, names=None) -> list[str]:
     joint's position, rate and acceleration limit (``limits``:
     :class:`JointLimits` [rad, rad/s, rad/s^2]), and a rate that jumps to rest where a
     piecewise reference is held after its last time, under an acceleration limit.
-    ``names``: the joints' (else 1-based numbers).
+    ``names``: the joints' (else 1-based numbers); ``fields``: what the non-finite
+    line names as the reference's making (the fields of its kind).
     """
     times = check_times(ref)
     with np.errstate(all="ignore"):
@@ -98,7 +99,7 @@ def reference_problems(ref, limits, *, names=None) -> list[str]:
         bad = ~np.isfinite(values)
         if bad.any():
             k, i = np.argwhere(bad)[0]
-            return [f"trajectory: joint {i + 1}'s reference {what} is {values[k, i]} at "
+            return [f"{fields}: joint {i + 1}'s reference {what} is {values[k, i]} at "
                     f"t = {times[k]:.6g} s; allowed: a finite reference (its numbers are "
                     "too large to make one)"]
     if not limits.any:

@@ -238,7 +238,9 @@ def _reference_rules(cfg, robot, n: int) -> list[str]:
     except ValueError as exc:
         return out + [str(exc)]
     limits = joint_limits(robot.arm, cfg.robot.limits, n)
-    return out + reference_problems(ref, limits, names=getattr(robot.arm, "joint_names", None))
+    made_of = ("start_deg", "goal_deg", "t_f") if tr.point_to_point else own
+    return out + reference_problems(ref, limits, names=getattr(robot.arm, "joint_names", None),
+                                    fields=", ".join(f"trajectory.{f}" for f in made_of))
 
 
 def _derived_kept(tr, derived: dict) -> list[str]:
