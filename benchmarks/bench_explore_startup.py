@@ -96,6 +96,15 @@ def _built(src: str, scenario: str) -> None:
                    env={**os.environ, "PYTHONPATH": src})
 
 
+def _bytecode(src: str) -> None:
+    """The package's bytecode written at ``src`` (a fresh worktree has none, and
+    PYTHONDONTWRITEBYTECODE, if set, keeps a round from writing it: each round would
+    compile the sources again)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    subprocess.run([sys.executable, "-m", "compileall", "-q", src], check=True,
+                   capture_output=True, env=env)
+
+
 def _imports() -> float:
     code = ("import time; t = time.perf_counter(); import adaptarm.cli, panel; "
             "print(time.perf_counter() - t)")
@@ -125,7 +134,9 @@ def main() -> None:
             subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", tree,
                             args.against], check=True, capture_output=True)
             other = str(Path(tree) / "src")
+            _bytecode(other)
             _built(other, args.scenario)
+        _bytecode(str(root / "src"))
         browser = p.chromium.launch(executable_path=exe, args=ARGS)
         try:
             _round(browser, args.scenario, tmp)  # fills the disk caches

@@ -389,13 +389,21 @@ def test_metrics_table_cells():
 # Type a value into a control, send its change, and time until a metrics cell changes
 # (the numbers), then until a figure's data changed and the next two frames were painted
 # (the drawings); null where that did not come within the time allowed.
+#: Set a field's text and report [ms to the new numbers, the cell's text, ms to the plots
+#: drawn]: the numbers when the metrics cell changes, the plots two frames after their
+#: data changed. Each frame it looks in the metrics pane's own shadow root and at the
+#: two sources found once: a walk of every shadow root of the page (window.__deep) at
+#: each frame took the page's thread about 12 ms a change, which the measure counted.
 CHANGE = """async ([css, text, cell, wait]) => {
   const host = window.__deep('.' + css);
   const input = host.shadowRoot ? host.shadowRoot.querySelector('input') : host;
-  const old = window.__deep(cell);
+  const pane = window.__deep('.metrics-pane');
+  const find = () => pane.shadowRoot.querySelector(cell);
+  const old = find();
   const before = old ? old.textContent : null;
   const doc = Bokeh.documents[0];
-  const data = () => ['a-errors', 'b-errors'].map(n => doc.get_model_by_name(n).data);
+  const sources = ['a-errors', 'b-errors'].map(n => doc.get_model_by_name(n));
+  const data = () => sources.map(m => m.data);
   const was = data();
   const frame = () => new Promise(r => requestAnimationFrame(r));
   input.value = text;
@@ -404,14 +412,14 @@ CHANGE = """async ([css, text, cell, wait]) => {
   let numbers = null, drawn = null;
   while (performance.now() - t0 < (wait || 30000) && (numbers === null || drawn === null)) {
     await frame();
-    const now = window.__deep(cell);
+    const now = find();
     if (numbers === null && now && now.textContent !== before) numbers = performance.now() - t0;
     if (drawn === null && data().some((d, i) => d !== was[i])) {
       await frame(); await frame();
       drawn = performance.now() - t0;
     }
   }
-  return [numbers, window.__deep(cell) ? window.__deep(cell).textContent : null, drawn];
+  return [numbers, find() ? find().textContent : null, drawn];
 }"""
 
 TEXT = "(sel) => { const e = window.__deep(sel); return e ? e.textContent : null; }"

@@ -19,7 +19,7 @@ import panel as pn
 
 from adaptarm.explore.arm_view import named as _named
 from adaptarm.explore.controls import TITLES, Control, text_of
-from adaptarm.explore.sliders import Sliders
+from adaptarm.explore.sliders import Sliders, prioritized
 
 __all__ = ["COLLAPSED", "Cards"]
 
@@ -39,9 +39,10 @@ def _widget(c: Control, changed):
     else:
         w = pn.widgets.TextInput(value=text_of(c.value), **common)
     # Panel waits 50 ms (its default) before it handles a browser's change: a third
-    # of the latency the page aims at. With 0 its reply can meet the write of the
-    # acknowledgement and wait for the next event (seen 1 in 10); 10 ms clears it.
-    w._debounce = 10
+    # of the latency the page aims at. A "priority" change is handled at once. (The
+    # page then sends nothing until the run is drawn, Explorer._changed: a message
+    # sent while Panel still writes its acknowledgement would wait 10 ms for it.)
+    prioritized(w)
     w.param.watch(partial(changed, c), "value")
     return w
 
@@ -118,9 +119,14 @@ class Cards:
             self._refill(section)
 
     def clear(self) -> None:
-        """No refusal shown."""
+        """No refusal shown.
+
+        Only the panes that show one are changed: each change of a pane is a message
+        to the browser.
+        """
         for pane in self.refusals.values():
-            pane.object, pane.visible = "", False
+            if pane.visible:
+                pane.object, pane.visible = "", False
 
     def refuse(self, where: dict[str, list[str]]) -> None:
         """Show each field's refusal lines (``where``: key -> lines) under it.

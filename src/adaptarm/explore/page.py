@@ -35,7 +35,10 @@ from adaptarm.explore.runner import LatestRunner, Superseded
 from adaptarm.explore.saving import save_config, save_figures
 from adaptarm.explore.table import metrics_html
 
-__all__ = ["CSS", "Explorer"]
+__all__ = ["CSS", "Explorer", "SAY_RUNNING_MS"]
+
+#: A run not drawn this long (ms) after its change is said to be running.
+SAY_RUNNING_MS = 250
 
 CSS = """
 table.metrics {border-collapse: collapse; font-size: 13px; width: 100%;}
@@ -85,6 +88,8 @@ class Explorer:
         # built, and is drawn into the page the browser receives (attach)
         self.doc = None  # the session's document, given by attach()
         self._early = None  # a result that came before the page had its document
+        self._drawn = 0  # the token of the run drawn last
+        self._follow = {}  # key -> (control, value): changes the controls follow (_tidy)
         self._lock = threading.Lock()
         self.runner = LatestRunner(_work, self._done)
         self.runner.submit(cfg)
@@ -173,17 +178,33 @@ class Explorer:
 
     # --- changes -------------------------------------------------------------------
     def _changed(self, c: Control, event) -> None:
+        """A control's new value: run the config it makes, or show why it is refused.
+
+        A run is all the change does at once: the controls follow it (its slider, the
+        refusals cleared) with the run's drawings, in their message (:meth:`_tidy`).
+        A message sent now, while the server still writes its reply to the browser's
+        change, would wait for that write and then delay the run's own messages.
+        """
         self.values[c.key] = parse_value(c, event.new)
-        self.sliders.follow(c, self.values[c.key])
-        self.side.clear()
+        if not self.sliders.setting:  # a slider moved stays where the hand put it
+            self._follow[c.key] = (c, self.values[c.key])
         found = apply_changes(self.base, self.values)
-        if isinstance(found, Refused):
-            self.runner.cancel()
+        if not isinstance(found, Refused):
+            self._submit(found)
+            return
+        self.runner.cancel()
+        with pn.io.hold(self.doc):
+            self._tidy()
             self.side.refuse(placed(found.lines, list(self.widgets), c.key))
             self._say("refused by the config, nothing runs: " + "; ".join(found.lines),
                       bad=True)
-            return
-        self._submit(found)
+
+    def _tidy(self) -> None:
+        """The controls follow the changes made: sliders at their fields' values, no refusal."""
+        follow, self._follow = self._follow, {}
+        for c, value in follow.values():
+            self.sliders.follow(c, value)
+        self.side.clear()
 
     def _say(self, line: str, *, notes=(), bad: bool = False) -> None:
         """The status line (red when ``bad``), each note on a line of its own."""
@@ -191,9 +212,24 @@ class Explorer:
         self.status.object = f'<div class="status{" bad" if bad else ""}">{body}</div>'
 
     def _submit(self, cfg) -> None:
+        """Run ``cfg``; "running ..." is said if it is not drawn :data:`SAY_RUNNING_MS` after.
+
+        A run of the paper's arm is drawn before: the message, and the browser's
+        drawing of it, would only delay its plots.
+        """
         self.cfg = cfg
-        self._say("running ...")
-        self.runner.submit(cfg)
+        token = self.runner.submit(cfg)
+        if self.doc is not None and self.doc.session_context is not None:
+            self.doc.add_timeout_callback(partial(self._running, token), SAY_RUNNING_MS)
+        else:
+            self._running(token)
+
+    def _running(self, token: int) -> None:
+        """A run not drawn yet: the controls follow, and "running ..." is said."""
+        with pn.io.hold(self.doc):
+            self._tidy()
+            if token == self.runner.latest and token != self._drawn:
+                self._say("running ...")
 
     def attach(self, doc) -> None:
         """Give the page its browser session's document (every page is built without).
@@ -253,7 +289,9 @@ class Explorer:
 
     def _draw(self, token, result, seconds) -> None:
         if isinstance(result, Exception):
-            self._say(f"the run failed: {result}", bad=True)
+            with pn.io.hold(self.doc):
+                self._tidy()
+                self._say(f"the run failed: {result}", bad=True)
             return
         res, data, metrics = result
         if tuple(res.param_names) != self.plots.params:
@@ -262,14 +300,16 @@ class Explorer:
             d = getattr(self, key)
             d["prev"] = d["now"]
         self.results["now"], self.data["now"], self.metrics["now"] = res, data, metrics
-        self._say(f"run {token}: {metrics['status']}, {metrics['n_samples']} samples, "
-                  f"simulated in {seconds * 1e3:.0f} ms ({res.engine}); "
-                  f"{self.runner.superseded} runs superseded so far",
-                  notes=res.warnings, bad=metrics["status"] != "ok")
+        self._drawn = token
         self.table.object = metrics_html(self.metrics)  # the numbers first, then
-        with pn.io.hold(self.doc):  # the drawings: one message, one repaint
+        with pn.io.hold(self.doc):  # the drawings and the status: one message
             self.plots.push(data, res)
             self.arm.draw(self.results)
+            self._tidy()
+            self._say(f"run {token}: {metrics['status']}, {metrics['n_samples']} samples, "
+                      f"simulated in {seconds * 1e3:.0f} ms ({res.engine}); "
+                      f"{self.runner.superseded} runs superseded so far",
+                      notes=res.warnings, bad=metrics["status"] != "ok")
 
     def _new_plots(self, res) -> None:
         """New figures for a new set of estimates; the other runs' curves are dropped."""

@@ -14,7 +14,7 @@ from functools import partial
 
 from adaptarm.explore.controls import Control, text_of
 
-__all__ = ["DECADES", "STEPS", "Slide", "Sliders", "slide_of"]
+__all__ = ["DECADES", "STEPS", "Slide", "Sliders", "prioritized", "slide_of"]
 
 #: The decades a logarithmic slider spans each side of the value it starts at.
 DECADES = 2
@@ -61,6 +61,15 @@ class Slide:
         if not (isinstance(value, int | float) and math.isfinite(value)):
             return None
         return min(max(float(value), self.start), self.end)
+
+
+def prioritized(w):
+    """Panel widget ``w``, its value's changes handled as they come.
+
+    Panel's default is 50 ms after the browser sent one, in case more come.
+    """
+    w._priority_changes = ["value"]
+    return w
 
 
 def slide_of(c: Control) -> Slide | None:
@@ -141,7 +150,7 @@ class Sliders:
                      show_value=False, tooltips=False, sizing_mode="stretch_width",
                      css_classes=[c.css.replace("ctl-", "slide-", 1)],
                      margin=(0, 12, 6, 12), **ends)
-            w._debounce = 10  # as the fields' (adaptarm.explore.page)
+            prioritized(w)  # as the fields (adaptarm.explore.cards)
             w.param.watch(partial(self._moved, c, slide), "value")
             self.widgets[c.key], self.slides[c.key] = w, slide
 
@@ -165,6 +174,11 @@ class Sliders:
             self.fields[c.key].value = text_of(slide.value(event.new))
         finally:
             self._syncing = False
+
+    @property
+    def setting(self) -> bool:
+        """Whether a slider (or a field) is being set from the other now."""
+        return self._syncing
 
     def follow(self, c: Control, value) -> None:
         """Put a number's slider where its field's new ``value`` is (if it can be)."""
