@@ -266,7 +266,7 @@ def test_sticky_ranges_hold_while_the_data_fill_them():
 def test_legends_do_not_refer_to_the_restyled_curves():
     """A Bokeh legend is redrawn at any change of what it refers to (a fifth of a
     change's browser time when it named the curves): only swatches, which a click
-    still hides with their curves."""
+    still hides with their curves. A slot's curves are drawn only while it holds a run."""
     pytest.importorskip("bokeh")
     from bokeh.models import Legend
 
@@ -281,10 +281,22 @@ def test_legends_do_not_refer_to_the_restyled_curves():
                 assert not set(item.renderers) & curves
                 assert all(np.isnan(r.data_source.data["y"]).all() for r in item.renderers)
     swatch = plots.figures["angles"].select(Legend)[0].items[0].renderers[0]
-    joint1 = [r for r, _ in plots.renderers[("a", "angles")]
+    joint1 = [r for slot in ("a", "pin") for r, _ in plots.renderers[(slot, "angles")]
               if r.glyph.line_color == swatch.glyph.line_color]
+    pinned = plots.renderers[("pin", "angles")][0][0]
+    a_curves = [r for r, _ in plots.renderers[("a", "angles")]]
+    assert not any(r.visible for r in curves)  # no run: nothing drawn
+    data = {key: {c: np.zeros(3) for c in plots._empty(key)} for key in FIGURES}
+    plots.push(data)
+    assert all(r.visible for r in a_curves) and not pinned.visible  # the empty pin: not
     swatch.visible = False  # what the browser's click sends
-    assert joint1 and not any(r.visible for r in joint1)
+    assert len(joint1) == 4 and not any(r.visible for r in joint1)
+    plots.pin(data)
+    assert not pinned.visible  # pinned, but its joint hidden
+    swatch.visible = True
+    assert all(r.visible for r in joint1)
+    plots.pin(None)
+    assert not pinned.visible and all(r.visible for r in a_curves)
 
 
 def test_a_figure_made_when_its_tab_opens_draws_what_one_made_first_draws():
@@ -796,7 +808,10 @@ def test_the_arm_plays_and_a_urdf_arm_turns(tmp_path):
     base = adaptarm.load_scenario("ur5-payload")
     ex = Explorer(base, tmp_path)
     try:
+        assert not any(r.visible for rs in ex.arm.poses.values() for r in rs)  # no run yet
         ex._show(ex.runner.latest, _work(base), 0.0)
+        drawn = {role: all(r.visible for r in rs) for role, rs in ex.arm.poses.items()}
+        assert drawn == {"now": True, "prev": False, "pin": False}  # an empty role: not
         ex.arm.player.value = FRAMES // 2                      # play, half way
         assert ex.arm.clock.value == pytest.approx(ex.arm.clock.end / 2)
         before = dict(ex.arm.sources["now"].data)

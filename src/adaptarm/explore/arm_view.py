@@ -79,11 +79,14 @@ class ArmView:
                         for r in (*STYLE, "ref")}
         fig.line("x", "y", source=self.sources["ref"], line_color="gray", line_dash="dashed",
                  line_width=2)
+        self.poses = {}  # role -> its renderers, drawn while the role holds a run
         for role, (alpha, width, dash) in STYLE.items():
-            fig.line("x", "y", source=self.sources[role], line_color="#1f77b4",
-                     line_alpha=alpha, line_width=width * 2, line_dash=dash)
-            fig.scatter("x", "y", source=self.sources[role], size=6, color="#1f77b4",
-                        alpha=alpha)
+            self.poses[role] = [
+                fig.line("x", "y", source=self.sources[role], line_color="#1f77b4",
+                         line_alpha=alpha, line_width=width * 2, line_dash=dash,
+                         visible=False),
+                fig.scatter("x", "y", source=self.sources[role], size=6, color="#1f77b4",
+                            alpha=alpha, visible=False)]
         # swatches of their own: a legend that refers to the drawn poses is redrawn at
         # every move of the clock (plots.RunPlots says why)
         swatches = [LegendItem(label=label, renderers=[fig.line(
@@ -123,6 +126,8 @@ class ArmView:
             res = self.results.get(role)
             self.sources[role].data = self._pose(res, "q", t) if res is not None else {
                 "x": [], "y": []}
+            for r in self.poses[role]:  # an empty role's not drawn (plots.RunPlots)
+                r.visible = res is not None
         self.sources["ref"].data = self._pose(now, "q_ref", t)
 
     def _turn(self, _event) -> None:

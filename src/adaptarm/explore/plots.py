@@ -117,7 +117,10 @@ class RunPlots:
                         for slot in SLOTS for key in FIGURES}
         self.truth = ColumnDataSource({"t": [], **{f"y{i}": [] for i in range(len(params))}},
                                       name="now-truth")
-        self.renderers = {}
+        self.renderers = {}  # (slot, key) -> [(renderer, is the reference's), ...]
+        self.labels = {}  # (slot, key) -> each renderer's legend label, in that order
+        self.filled = dict.fromkeys(SLOTS, False)  # slots that hold a run
+        self.hidden = set()  # (key, label) of the curves hidden by a click on the legend
         self.events: list[list[Span]] = []
         self.event_times: list[float] = []
         self.figures = {}  # the figures made so far (figure())
@@ -169,24 +172,24 @@ class RunPlots:
 
     def _glyphs(self, fig, key: str) -> None:
         step = key in ("torques", "period", "c", "lam")
-        items = {}
         for slot in SLOTS:
             alpha, width, dash = STYLE[self.roles[slot]]
             src = self.sources[(slot, key)]
-            drawn = []
+            drawn, labels = [], []
             for col, label, color in self._curves(key):
                 kw = dict(x="t", y=col, source=src, line_color=color, line_alpha=alpha,
                           line_width=width, line_dash=dash)
                 r = fig.step(mode="after", **kw) if step else fig.line(**kw)
                 drawn.append((r, False))
-                items.setdefault(label, []).append(r)
+                labels.append(label)
             if key == "angles":
                 for j in range(self.n):
                     r = fig.line(x="t", y=f"r{j}", source=src, line_color=_color(j),
                                  line_alpha=alpha * 0.8, line_width=1.0, line_dash="dashed")
                     drawn.append((r, True))
-                    items[f"joint {j + 1}"].append(r)
-            self.renderers[(slot, key)] = drawn
+                    labels.append(f"joint {j + 1}")
+            self.renderers[(slot, key)], self.labels[(slot, key)] = drawn, labels
+            self._show_slot(slot, key)
         if self._curves(key)[0][1] is None:
             return
         legend = []
@@ -195,13 +198,37 @@ class RunPlots:
             # it refers to, so it must not refer to the curves a run restyles and
             # refills. One point, not drawn (NaN): Bokeh draws no swatch for a glyph of
             # no data. Hiding the swatch (a click) hides its curves (on the server).
-            swatch = fig.line(x=[np.nan], y=[np.nan], line_color=color, line_width=1.8)
-            swatch.on_change("visible", partial(_follow, items[label]))
+            swatch = fig.line(x=[np.nan], y=[np.nan], line_color=color, line_width=1.8,
+                              visible=(key, label) not in self.hidden)
+            swatch.on_change("visible", partial(self._follow, key, label))
             legend.append(LegendItem(label=label, renderers=[swatch]))
         fig.add_layout(Legend(items=legend, location="top_left", click_policy="hide",
                               orientation="horizontal", label_text_font_size="8pt",
                               glyph_width=16, padding=2, margin=2, border_line_alpha=0),
                        "above")  # off the curves; the figures' widths stay alike
+
+    def _show_slot(self, slot: str, key: str) -> None:
+        """The curves of ``slot`` in figure ``key``: drawn if it holds a run, and not hidden.
+
+        An empty slot's curves are not drawn at all: the browser's cost of a figure's
+        repaint goes with the number of its curves, empty or not (the pinned slot is
+        empty until a run is pinned; a third of the curves).
+        """
+        for (r, _ref), label in zip(self.renderers[(slot, key)], self.labels[(slot, key)],
+                                    strict=True):
+            r.visible = self.filled[slot] and (key, label) not in self.hidden
+
+    def _fill(self, slot: str, filled: bool) -> None:
+        if self.filled[slot] != filled:
+            self.filled[slot] = filled
+            for key in self.figures:
+                self._show_slot(slot, key)
+
+    def _follow(self, key: str, label: str, _attr, _old, new) -> None:
+        """A legend swatch's visibility, given to the curves it names."""
+        (self.hidden.discard if new else self.hidden.add)((key, label))
+        for slot in SLOTS:
+            self._show_slot(slot, key)
 
     def _truth_glyphs(self, fig) -> None:
         for i in range(len(self.params)):
@@ -231,6 +258,7 @@ class RunPlots:
             self.sources[(slot, key)].data = dict(data[key])
         self._restyle(slot, "now")
         self._restyle(self.current, "prev")
+        self._fill(slot, True)
         self.current = slot
         self.shown["prev"], self.shown["now"] = self.shown["now"], data
         self._fit()
@@ -239,6 +267,7 @@ class RunPlots:
         """Draw ``data`` as the pinned run (None: none)."""
         for key in FIGURES:
             self.sources[("pin", key)].data = dict(data[key]) if data else self._empty(key)
+        self._fill("pin", data is not None)
         self.shown["pin"] = data
         self._fit()
 
@@ -287,12 +316,6 @@ class RunPlots:
             for span in spans:
                 span.visible = i < len(times)
                 span.location = times[i] if i < len(times) else 0.0
-
-
-def _follow(curves, _attr, _old, new) -> None:
-    """A legend swatch's visibility, given to the curves it names."""
-    for r in curves:
-        r.visible = new
 
 
 def _span(y: np.ndarray, log: bool) -> tuple[float, float] | None:
