@@ -28,7 +28,6 @@ import json
 import os
 import shutil
 import signal
-import socket
 import statistics
 import subprocess
 import sys
@@ -37,6 +36,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+import explore_tree  # noqa: E402  (beside this file)
 from browser_helpers import ARGS, DEEP  # noqa: E402  (the browser tests' flags and finder)
 
 METRICS = ("() => window.__deep && "
@@ -46,19 +46,11 @@ NAV = ("() => { const n = performance.getEntriesByType('navigation')[0];"
        " return [performance.timeOrigin, n.responseStart, n.domInteractive]; }")
 
 
-def _port() -> int:
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
-
-
 def _round(browser, scenario: str, out: str, src: str | None = None) -> dict:
     """One start-up's phases; ``src``: the package's folder to run instead (first on
     the path), None for the installed one."""
-    port = _port()
-    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-    if src is not None:
-        env["PYTHONPATH"] = os.pathsep.join([src, *filter(None, [env.get("PYTHONPATH")])])
+    port = explore_tree.port()
+    env = explore_tree.env_for(src)
     began = time.time()
     proc = subprocess.Popen([sys.executable, "-m", "adaptarm", "explore", "--scenario",
                              scenario, "--port", str(port), "--no-browser", "--out", out],
@@ -96,15 +88,6 @@ def _built(src: str, scenario: str) -> None:
                    env={**os.environ, "PYTHONPATH": src})
 
 
-def _bytecode(src: str) -> None:
-    """The package's bytecode written at ``src`` (a fresh worktree has none, and
-    PYTHONDONTWRITEBYTECODE, if set, keeps a round from writing it: each round would
-    compile the sources again)."""
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    subprocess.run([sys.executable, "-m", "compileall", "-q", src], check=True,
-                   capture_output=True, env=env)
-
-
 def _imports() -> float:
     code = ("import time; t = time.perf_counter(); import adaptarm.cli, panel; "
             "print(time.perf_counter() - t)")
@@ -126,17 +109,8 @@ def main() -> None:
     if exe is None:
         raise SystemExit("Chromium is not installed here (apt-get install chromium)")
     rounds, base, theirs = [], [], []
-    root = Path(__file__).resolve().parents[1]
-    with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p:
-        other = None
-        if args.against:
-            tree = str(Path(tmp) / "against")
-            subprocess.run(["git", "-C", str(root), "worktree", "add", "--detach", tree,
-                            args.against], check=True, capture_output=True)
-            other = str(Path(tree) / "src")
-            _bytecode(other)
-            _built(other, args.scenario)
-        _bytecode(str(root / "src"))
+    with tempfile.TemporaryDirectory() as tmp, sync_playwright() as p, \
+            explore_tree.revision(args.against, args.scenario, tmp) as other:
         browser = p.chromium.launch(executable_path=exe, args=ARGS)
         try:
             _round(browser, args.scenario, tmp)  # fills the disk caches
@@ -149,9 +123,6 @@ def main() -> None:
                     theirs.append(_round(browser, args.scenario, tmp, other))
         finally:
             browser.close()
-            if other:
-                subprocess.run(["git", "-C", str(root), "worktree", "remove", "--force",
-                                tree], check=False, capture_output=True)
     med = {k: statistics.median(r[k] for r in rounds) for k in rounds[0]}
     imports = statistics.median(base)
     print(f"adaptarm explore --scenario {args.scenario}: from the command, the median of "

@@ -14,7 +14,7 @@ import urllib.request
 
 import numpy as np
 import pytest
-from browser_helpers import DEEP, chromium
+from browser_helpers import CHANGE, DEEP, chromium
 
 import adaptarm
 from adaptarm.config import Config, readable_errors
@@ -401,39 +401,6 @@ def test_metrics_table_cells():
 # Type a value into a control, send its change, and time until a metrics cell changes
 # (the numbers), then until a figure's data changed and the next two frames were painted
 # (the drawings); null where that did not come within the time allowed.
-#: Set a field's text and report [ms to the new numbers, the cell's text, ms to the plots
-#: drawn]: the numbers when the metrics cell changes, the plots two frames after their
-#: data changed. Each frame it looks in the metrics pane's own shadow root and at the
-#: two sources found once: a walk of every shadow root of the page (window.__deep) at
-#: each frame took the page's thread about 12 ms a change, which the measure counted.
-CHANGE = """async ([css, text, cell, wait]) => {
-  const host = window.__deep('.' + css);
-  const input = host.shadowRoot ? host.shadowRoot.querySelector('input') : host;
-  const pane = window.__deep('.metrics-pane');
-  const find = () => pane.shadowRoot.querySelector(cell);
-  const old = find();
-  const before = old ? old.textContent : null;
-  const doc = Bokeh.documents[0];
-  const sources = ['a-errors', 'b-errors'].map(n => doc.get_model_by_name(n));
-  const data = () => sources.map(m => m.data);
-  const was = data();
-  const frame = () => new Promise(r => requestAnimationFrame(r));
-  input.value = text;
-  const t0 = performance.now();
-  input.dispatchEvent(new Event('change', {bubbles: true}));
-  let numbers = null, drawn = null;
-  while (performance.now() - t0 < (wait || 30000) && (numbers === null || drawn === null)) {
-    await frame();
-    const now = find();
-    if (numbers === null && now && now.textContent !== before) numbers = performance.now() - t0;
-    if (drawn === null && data().some((d, i) => d !== was[i])) {
-      await frame(); await frame();
-      drawn = performance.now() - t0;
-    }
-  }
-  return [numbers, find() ? find().textContent : null, drawn];
-}"""
-
 TEXT = "(sel) => { const e = window.__deep(sel); return e ? e.textContent : null; }"
 SOURCE = "(name) => Array.from(Bokeh.documents[0].get_model_by_name(name).data['y0'] || [])"
 
