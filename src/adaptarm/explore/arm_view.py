@@ -17,7 +17,7 @@ import panel as pn
 from bokeh.models import ColumnDataSource, Legend, LegendItem
 from bokeh.plotting import figure
 
-from adaptarm.explore.plots import STYLE
+from adaptarm.explore.plots import STYLE, bare, nowhere
 
 __all__ = ["FRAMES", "ArmView", "named"]
 
@@ -89,13 +89,14 @@ class ArmView:
                             alpha=alpha, visible=False)]
         # swatches of their own: a legend that refers to the drawn poses is redrawn at
         # every move of the clock (plots.RunPlots says why)
+        swatch = nowhere()
         swatches = [LegendItem(label=label, renderers=[fig.line(
-            x=[np.nan], y=[np.nan], line_color=color, line_dash=dash, line_width=2)])
+            x="x", y="y", source=swatch, line_color=color, line_dash=dash, line_width=2)])
             for label, color, dash in (("reference", "gray", "dashed"),
                                        ("arm", "#1f77b4", "solid"))]
         fig.add_layout(Legend(items=swatches, location="bottom_right",
                               label_text_font_size="8pt"))
-        return fig
+        return bare(fig)
 
     def _caption(self) -> str:
         return f'<span class="note">{html.escape(self.drawing.caption)}</span>'

@@ -13,7 +13,15 @@ from __future__ import annotations
 from functools import partial
 
 import numpy as np
-from bokeh.models import ColumnDataSource, Legend, LegendItem, Range1d, Span
+from bokeh.models import (
+    CDSView,
+    ColumnDataSource,
+    GlyphRenderer,
+    Legend,
+    LegendItem,
+    Range1d,
+    Span,
+)
 from bokeh.palettes import Category10_10
 from bokeh.plotting import figure
 
@@ -117,6 +125,7 @@ class RunPlots:
                         for slot in SLOTS for key in FIGURES}
         self.truth = ColumnDataSource({"t": [], **{f"y{i}": [] for i in range(len(params))}},
                                       name="now-truth")
+        self.nowhere = nowhere()  # the legends' swatches' one point, not drawn
         self.renderers = {}  # (slot, key) -> [(renderer, is the reference's), ...]
         self.labels = {}  # (slot, key) -> each renderer's legend label, in that order
         self.filled = dict.fromkeys(SLOTS, False)  # slots that hold a run
@@ -149,6 +158,7 @@ class RunPlots:
             self._glyphs(fig, key)
             if key == "estimates":
                 self._truth_glyphs(fig)
+            bare(fig)
             self.figures[key] = fig  # its curves drawn in their slots' roles (_glyphs)
             self._event_lines()
         return self.figures[key]
@@ -198,8 +208,8 @@ class RunPlots:
             # it refers to, so it must not refer to the curves a run restyles and
             # refills. One point, not drawn (NaN): Bokeh draws no swatch for a glyph of
             # no data. Hiding the swatch (a click) hides its curves (on the server).
-            swatch = fig.line(x=[np.nan], y=[np.nan], line_color=color, line_width=1.8,
-                              visible=(key, label) not in self.hidden)
+            swatch = fig.line(x="x", y="y", source=self.nowhere, line_color=color,
+                              line_width=1.8, visible=(key, label) not in self.hidden)
             swatch.on_change("visible", partial(self._follow, key, label))
             legend.append(LegendItem(label=label, renderers=[swatch]))
         fig.add_layout(Legend(items=legend, location="top_left", click_policy="hide",
@@ -316,6 +326,27 @@ class RunPlots:
             for span in spans:
                 span.visible = i < len(times)
                 span.location = times[i] if i < len(times) else 0.0
+
+
+def nowhere() -> ColumnDataSource:
+    """A source of one point that is not drawn (NaN), for the legends' swatches."""
+    return ColumnDataSource({"x": [np.nan], "y": [np.nan]})
+
+
+def bare(fig):
+    """``fig``, its curves without the models the page does not use; returns ``fig``.
+
+    Bokeh gives each curve a glyph for a selection and one for a mute, and a view of
+    its source of its own: the page selects and mutes nothing, and the curves of one
+    source can share its view (all its rows). A quarter of the first page's models
+    fewer, which the page's document and the browser's build of it cost.
+    """
+    views = {}
+    for r in fig.renderers:
+        if isinstance(r, GlyphRenderer):
+            r.nonselection_glyph = r.muted_glyph = None
+            r.view = views.setdefault(id(r.data_source), CDSView())
+    return fig
 
 
 def _span(y: np.ndarray, log: bool) -> tuple[float, float] | None:
