@@ -249,7 +249,7 @@ def test_envelope_keeps_extremes_and_bounds_the_points():
 
 
 def test_sticky_ranges_hold_while_the_data_fill_them():
-    from adaptarm.explore.plots import sticky_range
+    from adaptarm.explore.ranges import sticky_range
 
     new = sticky_range((-1.0, 1.0), (-54.2, 34.0), False)  # data outside: a round range
     assert new[0] <= -54.2 and new[1] >= 34.0 and (34.0 + 54.2) >= 0.5 * (new[1] - new[0])
