@@ -25,7 +25,6 @@ this one's, and each phase's ratio. Needs Chromium and Playwright
 
 import argparse
 import json
-import os
 import shutil
 import signal
 import statistics
@@ -76,16 +75,6 @@ def _round(browser, scenario: str, out: str, src: str | None = None) -> dict:
     start = origin / 1e3 - began
     return {"address": address, "page": start + first_byte / 1e3,
             "scripts": start + interactive / 1e3, "metrics": metrics, "sliders": sliders}
-
-
-def _built(src: str, scenario: str) -> None:
-    """The compiled loop of ``scenario`` built for the package at ``src``, in the
-    foreground (a cold cache would make its first rounds run interpreted beside a
-    background build)."""
-    code = ("import adaptarm, sys; adaptarm.simulate(adaptarm.load_scenario(sys.argv[1])"
-            ".with_changes({'simulation.engine': 'compiled'}))")
-    subprocess.run([sys.executable, "-c", code, scenario], check=True, capture_output=True,
-                   env={**os.environ, "PYTHONPATH": src})
 
 
 def _imports() -> float:
