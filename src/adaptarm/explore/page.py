@@ -84,15 +84,12 @@ class Explorer:
         from adaptarm.build import build_robot
 
         self.base, self.cfg, self.out = cfg, cfg, Path(out)
-        # the first run first: it runs on the worker while the widgets and figures are
-        # built, and is drawn into the page the browser receives (attach)
         self.doc = None  # the session's document, given by attach()
         self._early = None  # a result that came before the page had its document
         self._drawn = 0  # the token of the run drawn last
         self._follow = {}  # key -> (control, value): changes the controls follow (_tidy)
         self._lock = threading.Lock()
         self.runner = LatestRunner(_work, self._done)
-        self.runner.submit(cfg)
         self.values: dict = {}
         self.controls = control_specs(cfg)
         self.results = {"now": None, "prev": None, "pin": None}
@@ -104,6 +101,10 @@ class Explorer:
         self.arm = ArmView(ArmDrawing(rob.arm), cfg)
         self.layout = self._layout()
         self._say("running ...")
+        # the first run once the page is built (beside it, the two would share the
+        # interpreter): it runs while the browser loads the page's scripts, and is
+        # drawn into the document the browser then pulls, or sent when it ends
+        self.runner.submit(cfg)
 
     # --- widgets -------------------------------------------------------------------
     def _build_widgets(self) -> None:
