@@ -235,9 +235,10 @@ class Explorer:
     def attach(self, doc) -> None:
         """Give the page its browser session's document (every page is built without).
 
-        A run that ended before (the first run, often: it starts as the page is
-        built, or ahead of its browser by :func:`adaptarm.explore.serve.make_server`)
-        is drawn now, into the page the browser receives first.
+        A run that ended before (the first run, when the page was built ahead of
+        its browser by :func:`adaptarm.explore.serve.make_server`) is drawn now,
+        into the page the browser receives first; one that ends later is drawn into
+        the document before the browser pulls it, or sent to it.
         """
         with self._lock:
             early, self._early = self._early, None

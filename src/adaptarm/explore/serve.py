@@ -18,9 +18,9 @@ def make_server(cfg, *, port: int, out, address: str = "localhost", show: bool =
     """A started-not-yet Bokeh server of the explorer page for ``cfg`` on ``port``.
 
     The first visitor's page is built ahead, on a thread started with the server: its
-    widgets, its figures and its first run (which loads the compiled loop) are under
-    way while the browser asks for the page and loads its scripts. Later visitors'
-    pages are built when they ask.
+    widgets and its figures, then its first run (which loads the compiled loop), are
+    under way while the browser asks for the page and loads its scripts. Later
+    visitors' pages are built when they ask.
 
     Returns
     -------
