@@ -691,6 +691,15 @@ def test_page_logic_without_a_browser(tmp_path):
         assert ex.sliders["estimator.c0"].value == pytest.approx(5.0)  # no place for -1
         ex.widgets["estimator.c0"].value = "1e5"
         assert not ex.refusals["estimator.c0"].visible
+        # a valid change, then a refused one before the first was drawn: the first's
+        # "running ..." (its timeout, in a browser's session) leaves the refusal shown
+        ex.widgets["estimator.c0"].value = "2e5"
+        valid = ex.runner.latest
+        ex.widgets["estimator.c0"].value = "-1"
+        ex._running(valid)
+        assert ex.refusals["estimator.c0"].visible and "refused" in ex.status.object
+        ex.widgets["estimator.c0"].value = "1e5"
+        assert not ex.refusals["estimator.c0"].visible
         ex.sliders["estimator.c0"].value = 5.5            # the slider types its value
         assert ex.widgets["estimator.c0"].value == "316000"
         assert ex.cfg == base.with_changes({"estimator.c0": 316000.0})

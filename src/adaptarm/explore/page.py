@@ -226,11 +226,16 @@ class Explorer:
             self._running(token)
 
     def _running(self, token: int) -> None:
-        """A run not drawn yet: the controls follow, and "running ..." is said."""
+        """The run of ``token`` not drawn yet: the controls follow, "running ..." is said.
+
+        Nothing if a newer change came since (it shows what it is, a refusal too) or
+        the run is drawn already.
+        """
+        if token != self.runner.latest or token == self._drawn:
+            return
         with pn.io.hold(self.doc):
             self._tidy()
-            if token == self.runner.latest and token != self._drawn:
-                self._say("running ...")
+            self._say("running ...")
 
     def attach(self, doc) -> None:
         """Give the page its browser session's document (every page is built without).
