@@ -703,6 +703,15 @@ def test_page_logic_without_a_browser(tmp_path):
         ex.sliders["estimator.c0"].value = 5.5            # the slider types its value
         assert ex.widgets["estimator.c0"].value == "316000"
         assert ex.cfg == base.with_changes({"estimator.c0": 316000.0})
+        # in a browser's session a typed value's slider moves when its run is drawn
+        # (or said running); the slider dragged before then stays where the hand put it
+        running, ex._running = ex._running, lambda _token: None  # the timeout not yet
+        ex.widgets["estimator.c0"].value = "1e5"
+        ex.sliders["estimator.c0"].value = 5.52
+        assert not ex._follow                                  # the typed value's dropped
+        running(ex.runner.latest)
+        assert ex.sliders["estimator.c0"].value == 5.52
+        del ex._running
         ex.sliders["supervisor.n1"].value = 3
         assert ex.widgets["supervisor.n1"].value == "3" and ex.cfg.supervisor.n1 == 3
         ex.widgets["estimator.c0"].value = "1e5"

@@ -187,7 +187,9 @@ class Explorer:
         change, would wait for that write and then delay the run's own messages.
         """
         self.values[c.key] = parse_value(c, event.new)
-        if not self.sliders.setting:  # a slider moved stays where the hand put it
+        if self.sliders.setting:  # a slider moved stays where the hand put it
+            self._follow.pop(c.key, None)
+        else:
             self._follow[c.key] = (c, self.values[c.key])
         found = apply_changes(self.base, self.values)
         if not isinstance(found, Refused):
