@@ -712,6 +712,11 @@ def test_page_logic_without_a_browser(tmp_path):
         running(ex.runner.latest)
         assert ex.sliders["estimator.c0"].value == 5.52
         del ex._running
+        # a run that failed is said so, and its "running ..." (its timeout) says nothing
+        ex.widgets["estimator.c0"].value = "2e5"
+        ex._show(ex.runner.latest, RuntimeError("boom"), 0.0)
+        ex._running(ex.runner.latest)
+        assert "the run failed: boom" in ex.status.object
         ex.sliders["supervisor.n1"].value = 3
         assert ex.widgets["supervisor.n1"].value == "3" and ex.cfg.supervisor.n1 == 3
         ex.widgets["estimator.c0"].value = "1e5"

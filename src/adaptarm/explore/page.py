@@ -297,6 +297,7 @@ class Explorer:
         self._draw(token, result, seconds)
 
     def _draw(self, token, result, seconds) -> None:
+        self._drawn = token  # shown, its failure too: no "running ..." over it
         if isinstance(result, Exception):
             with pn.io.hold(self.doc):
                 self._tidy()
@@ -309,7 +310,6 @@ class Explorer:
             d = getattr(self, key)
             d["prev"] = d["now"]
         self.results["now"], self.data["now"], self.metrics["now"] = res, data, metrics
-        self._drawn = token
         self.table.object = metrics_html(self.metrics)  # the numbers first, then
         with pn.io.hold(self.doc):  # the drawings and the status: one message
             self.plots.push(data, res)

@@ -338,12 +338,15 @@ def bare(fig):
 
     Bokeh gives each curve a glyph for a selection and one for a mute, and a view of
     its source of its own: the page selects and mutes nothing, and the curves of one
-    source can share its view (all its rows). A quarter of the first page's models
-    fewer, which the page's document and the browser's build of it cost.
+    source drawn by glyphs of one kind can share its view (all its rows). A quarter
+    of the first page's models fewer, which the page's document and the browser's
+    build of it cost.
     """
     views = {}
     for r in fig.renderers:
         if isinstance(r, GlyphRenderer):
             r.nonselection_glyph = r.muted_glyph = None
-            r.view = views.setdefault(id(r.data_source), CDSView())
+            # (one view a source and kind of glyph: the browser keeps on the view
+            # which of the source's points its glyph draws)
+            r.view = views.setdefault((id(r.data_source), type(r.glyph)), CDSView())
     return fig
