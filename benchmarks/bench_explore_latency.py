@@ -25,19 +25,14 @@ import statistics
 import subprocess
 import sys
 import tempfile
-from functools import reduce
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import explore_tree  # noqa: E402  (beside this file)
 from browser_helpers import ARGS, CHANGE, DEEP  # noqa: E402  (the browser tests' own)
 
-CELL = 'td[data-key="ise"][data-run="now"]'
-READY = ("() => window.__deep && window.__deep('td[data-key=\"ise\"][data-run=\"now\"]')"
-         " !== null")
 
-
-def _round(browser, args, values, out: str, src: str | None = None) -> list:
+def _round(browser, args, css: str, values, out: str, src: str | None = None) -> list:
     """One page's changes: [(ms to the metrics, ms to the plots drawn), ...]."""
     port = explore_tree.port()
     proc = subprocess.Popen([sys.executable, "-m", "adaptarm", "explore", "--scenario",
@@ -51,13 +46,12 @@ def _round(browser, args, values, out: str, src: str | None = None) -> list:
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
         page.add_init_script(DEEP)
         page.goto(f"http://localhost:{port}/")
-        page.wait_for_function(READY, timeout=60000)
+        page.wait_for_function(explore_tree.METRICS_SHOWN, timeout=60000)
         page.wait_for_timeout(2000)  # the sliders placed, the page idle
-        css = "ctl-" + args.field.replace(".", "-").replace("_", "-")
         times = []
         for v in values:
             page.wait_for_timeout(1000)
-            numbers, _text, drawn = page.evaluate(CHANGE, [css, v, CELL, 30000])
+            numbers, _text, drawn = page.evaluate(CHANGE, [css, v, explore_tree.CELL, 30000])
             if numbers is None or drawn is None:
                 raise SystemExit(f"no new run shown after {args.field} = {v}")
             times.append((numbers, drawn))
@@ -93,8 +87,15 @@ def main() -> None:
     from playwright.sync_api import sync_playwright
 
     import adaptarm
+    from adaptarm.explore.controls import control_specs
 
-    start = float(reduce(getattr, args.field.split("."), adaptarm.load_scenario(args.scenario)))
+    controls = {c.key: c for c in control_specs(adaptarm.load_scenario(args.scenario))}
+    control = controls.get(args.field)
+    numbers = [k for k, c in controls.items() if c.kind == "number"]
+    if control is None or control.kind != "number":
+        raise SystemExit(f"--field: {args.field!r} is not a number control of the page; "
+                         f"those are {', '.join(numbers)}")
+    start = float(control.value)
     values = [f"{start * (1 + 0.01 * (k + 1)):.6g}" for k in range(args.changes)]
     exe = next((p for p in map(shutil.which, ("chromium", "chromium-browser")) if p), None)
     if exe is None:
@@ -105,9 +106,9 @@ def main() -> None:
         browser = p.chromium.launch(executable_path=exe, args=ARGS)
         try:
             for _ in range(args.rounds):
-                mine += _round(browser, args, values, tmp)
+                mine += _round(browser, args, control.css, values, tmp)
                 if other:
-                    theirs += _round(browser, args, values, tmp, other)
+                    theirs += _round(browser, args, control.css, values, tmp, other)
         finally:
             browser.close()
     print(f"adaptarm explore --scenario {args.scenario}, {args.field} changed "

@@ -38,8 +38,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import explore_tree  # noqa: E402  (beside this file)
 from browser_helpers import ARGS, DEEP  # noqa: E402  (the browser tests' flags and finder)
 
-METRICS = ("() => window.__deep && "
-           "window.__deep('td[data-key=\"ise\"][data-run=\"now\"]') !== null")
 SLIDER = "() => window.__deep('.slide-estimator-c0') !== null"
 NAV = ("() => { const n = performance.getEntriesByType('navigation')[0];"
        " return [performance.timeOrigin, n.responseStart, n.domInteractive]; }")
@@ -63,7 +61,7 @@ def _round(browser, scenario: str, out: str, src: str | None = None) -> dict:
         page = browser.new_page(viewport={"width": 1400, "height": 1000})
         page.add_init_script(DEEP)
         page.goto(f"http://localhost:{port}/")
-        page.wait_for_function(METRICS, timeout=60000, polling=10)
+        page.wait_for_function(explore_tree.METRICS_SHOWN, timeout=60000, polling=10)
         metrics = time.time() - began
         page.wait_for_function(SLIDER, timeout=60000, polling=10)
         sliders = time.time() - began

@@ -16,6 +16,10 @@ from pathlib import Path
 
 #: The repository's root.
 ROOT = Path(__file__).resolve().parents[1]
+#: The metrics cell of the current run, in the page.
+CELL = 'td[data-key="ise"][data-run="now"]'
+#: True once the page shows the current run's metrics (``window.__deep``: browser_helpers).
+METRICS_SHOWN = f"() => window.__deep && window.__deep('{CELL}') !== null"
 
 
 def port() -> int:
